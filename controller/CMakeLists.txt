@@ -1,0 +1,12 @@
+# controller/: pure computation, Eigen only (no I/O, no YAML, no Bullet).
+add_library(twistbench_controller STATIC
+  error_model.cpp
+  tracking_controller.cpp
+  metrics.cpp
+  velocity_profile.cpp
+  waypoint_planner.cpp
+  table_reference.cpp
+)
+add_library(twistbench::controller ALIAS twistbench_controller)
+target_include_directories(twistbench_controller PUBLIC ${TWISTBENCH_INCLUDE_ROOT})
+target_link_libraries(twistbench_controller PUBLIC Eigen3::Eigen PRIVATE twistbench_warnings)

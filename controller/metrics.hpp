@@ -1,0 +1,57 @@
+#pragma once
+/// Tracking and chattering metrics of one run, computed from the per-period records.
+/// Definitions are in docs/metrics.md.
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "controller/types.hpp"
+
+namespace twistbench {
+
+/// What the metrics need of one control period.
+struct PeriodRecord {
+  double t_s = 0.0;
+  std::array<double, 2> e{};  ///< [Lh_e_m, phi_e_rad]
+  std::array<double, 2> s{};  ///< sliding variable
+  Twist2 command;             ///< command sent (after limits)
+  bool saturated = false;
+};
+
+/// Settings of the metrics.
+struct MetricsConfig {
+  double transient_s = 0.0;                        ///< RMS, IAE, max use t >= transient_s
+  std::array<double, 2> settling_band = {0.02, DegToRad(2.0)};  ///< |e_i| band [m, rad]
+  std::array<double, 2> reaching_band = {0.02, 0.02};           ///< |s_i| band
+};
+
+/// Metrics of one error channel.
+struct ChannelMetrics {
+  double rms = 0.0;               ///< sqrt(mean e^2) over t >= transient
+  double iae = 0.0;               ///< sum |e| Ts over t >= transient
+  double max_abs = 0.0;           ///< max |e| over t >= transient
+  double reaching_time_s = NAN;   ///< first t after which |s| stays in its band (NaN: never)
+  double settling_time_s = NAN;   ///< first t after which |e| stays in its band (NaN: never)
+  double s_sign_changes_per_s = 0.0;  ///< sign changes of s per second
+};
+
+/// Metrics of a run.
+struct RunMetrics {
+  std::array<ChannelMetrics, 2> channel;   ///< [Lh_e, phi_e]
+  double tv_v_mps_per_s = 0.0;             ///< total variation of v_cmd per second, m/s per s
+  double tv_w_radps_per_s = 0.0;           ///< total variation of w_cmd per second
+  double effort_v = 0.0;                   ///< sqrt(mean v_cmd^2), m/s
+  double effort_w = 0.0;                   ///< sqrt(mean w_cmd^2), rad/s
+  double peak_v_mps = 0.0;                 ///< max |v_cmd|
+  double peak_w_radps = 0.0;               ///< max |w_cmd|
+  double saturated_fraction = 0.0;         ///< fraction of periods with a limit active
+  double duration_s = 0.0;                 ///< span of the records
+  int periods = 0;
+};
+
+/// Computes the metrics. Records are in time order, spaced by period_s.
+RunMetrics ComputeMetrics(const std::vector<PeriodRecord>& records, const MetricsConfig& config,
+                          double period_s);
+
+}  // namespace twistbench

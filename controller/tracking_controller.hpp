@@ -1,0 +1,91 @@
+#pragma once
+/// The paper's trajectory-tracking controllers: eq. (11) with the super-twisting law
+/// (12)-(14) and the conventional SMC baselines, all sharing s, ke, A and B.
+
+#include <array>
+#include <cmath>
+
+#include "controller/error_model.hpp"
+#include "controller/types.hpp"
+
+namespace twistbench {
+
+/// Which law produces u1 in eq. (11).
+enum class ControllerType {
+  kStsmc,             ///< super twisting, eqs. (12)-(13)
+  kSmc,               ///< u1 = -K sign(s)
+  kSmcBoundaryLayer,  ///< u1 = -K sat(s / Phi)
+  kFeedbackLinearization,  ///< u1 = 0
+};
+
+/// How the integral in s (eq. 14) starts.
+enum class IntegralInit {
+  kZero,                ///< integral(0) = 0, so s(0) = e(0) (the paper)
+  kCancelInitialError,  ///< integral(0) = -e(0) / ke, so s(0) = 0
+};
+
+/// Optional saturation of the command; infinity means no limit.
+struct CommandLimits {
+  double v_max_mps = INFINITY;        ///< |v_c| limit
+  double w_max_radps = INFINITY;      ///< |w_c| limit
+  double wheel_max_radps = INFINITY;  ///< |omega_R|, |omega_L| limit (both scaled together)
+};
+
+/// Controller parameters; defaults are the paper's (Section IV).
+struct ControllerConfig {
+  ControllerType type = ControllerType::kStsmc;
+  double period_s = 0.1;                              ///< Ts, control period
+  double d_m = 0.2;                                   ///< d, offset of the controlled point
+  std::array<double, 2> ke = {1.25, 0.35};            ///< ke = diag(ke1, ke2), 1/s
+  std::array<double, 4> k = {0.05, 0.1, 0.004, 0.005};  ///< STSMC k1..k4
+  std::array<double, 2> smc_gain = {0.1, 0.1};        ///< K of the SMC laws, per channel
+  std::array<double, 2> boundary_layer = {0.05, 0.05};  ///< Phi of smc_bl, per channel (> 0)
+  IntegralInit integral_init = IntegralInit::kZero;
+  CommandLimits limits;
+};
+
+/// Everything one controller update computed, for the recorder.
+struct ControlOutput {
+  TrackingError error;                 ///< e and the geometry at t_k
+  std::array<double, 2> s{};           ///< sliding variable at t_k
+  std::array<double, 2> sigma{};       ///< STSMC sigma at t_k (zero for other laws)
+  std::array<double, 2> u1{};          ///< the law's output
+  Twist2 command_unsaturated;          ///< u_c of eq. (11) before limits
+  Twist2 command;                      ///< u_c after limits (what is sent)
+  WheelSpeeds wheels;                  ///< eq. (18) of `command`
+  bool saturated = false;              ///< a limit was active this period
+};
+
+/// Wheel speeds of eq. (18) with the full track L: omega_R,L = (v +- w L / 2) / R.
+WheelSpeeds WheelSpeedsFromTwist(const Twist2& twist, const DriveGeometry& geometry);
+/// Inverse of WheelSpeedsFromTwist.
+Twist2 TwistFromWheelSpeeds(const WheelSpeeds& wheels, const DriveGeometry& geometry);
+
+/// Discrete-time tracking controller. Call Update() once per period Ts with the feedback pose
+/// and the reference at t_k; the integral and sigma advance by forward Euler after the command
+/// of the period is computed, and freeze while a limit is active (anti-windup).
+class TrackingController {
+ public:
+  /// Preconditions: period_s > 0, d_m > 0, ke >= 0 (> 0 with kCancelInitialError),
+  /// boundary_layer > 0, formation.Lh_d_m >= 0, geometry positive.
+  TrackingController(const ControllerConfig& config, const FormationConfig& formation,
+                     const DriveGeometry& geometry);
+
+  /// Forgets all state (integral, sigma, held bearing).
+  void Reset();
+
+  /// One control period at t_k.
+  ControlOutput Update(const Pose2& robot, const ReferenceSample& reference);
+
+  const ControllerConfig& config() const { return config_; }
+
+ private:
+  ControllerConfig config_;
+  ErrorModel error_model_;
+  DriveGeometry geometry_;
+  bool started_ = false;
+  std::array<double, 2> integral_{};  // integral of e, per channel
+  std::array<double, 2> sigma_{};     // STSMC sigma, per channel
+};
+
+}  // namespace twistbench

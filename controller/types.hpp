@@ -1,0 +1,59 @@
+#pragma once
+/// Plain value types shared by the controller library and everything above it.
+/// SI units and radians throughout; frames: W is the world (ground) frame.
+
+#include <cmath>
+#include <numbers>
+
+namespace twistbench {
+
+/// Planar pose of a robot frame in the world frame W.
+struct Pose2 {
+  double x_m = 0.0;        ///< x of the frame origin in W
+  double y_m = 0.0;        ///< y of the frame origin in W
+  double theta_rad = 0.0;  ///< heading, angle from W's x axis to the robot's x axis
+};
+
+/// State of the virtual (reference) robot at one instant, consistent with eq. (2).
+struct ReferenceSample {
+  double t_s = 0.0;      ///< time of the sample
+  Pose2 pose;            ///< q_d(t): pose of the virtual robot in W
+  double v_mps = 0.0;    ///< v_d(t): linear velocity of the virtual robot
+  double w_radps = 0.0;  ///< w_d(t): angular velocity of the virtual robot
+};
+
+/// Body velocity of a unicycle.
+struct Twist2 {
+  double v_mps = 0.0;    ///< forward velocity
+  double w_radps = 0.0;  ///< yaw rate
+};
+
+/// Angular speeds of the two drive wheels, positive forward.
+struct WheelSpeeds {
+  double right_radps = 0.0;
+  double left_radps = 0.0;
+};
+
+/// Geometry the drive kinematics need (eq. 18 with the full track).
+struct DriveGeometry {
+  double wheel_radius_m = 0.0975;  ///< R
+  double track_m = 0.33;           ///< L, wheel centre to wheel centre (not the half-track)
+};
+
+/// Degrees to radians.
+constexpr double DegToRad(double deg) { return deg * std::numbers::pi / 180.0; }
+/// Radians to degrees.
+constexpr double RadToDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+/// Wraps an angle to (-pi, pi].
+inline double WrapAngle(double a_rad) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  double r = std::remainder(a_rad, kTwoPi);  // in [-pi, pi]
+  if (r <= -std::numbers::pi) r += kTwoPi;
+  return r;
+}
+
+/// sign with sign(0) = 0 (the paper's switching functions need it).
+constexpr double Sign(double x) { return (x > 0.0) ? 1.0 : ((x < 0.0) ? -1.0 : 0.0); }
+
+}  // namespace twistbench

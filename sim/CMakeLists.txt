@@ -1,0 +1,31 @@
+# sim/: one library per concern; arrows point from run/ down to the backends and scenario/,
+# and from every backend down to hal/.
+add_library(twistbench_sim_hal STATIC hal/robot_hardware.cpp)
+add_library(twistbench::sim_hal ALIAS twistbench_sim_hal)
+target_include_directories(twistbench_sim_hal PUBLIC ${TWISTBENCH_INCLUDE_ROOT})
+target_link_libraries(twistbench_sim_hal PUBLIC twistbench::controller
+                      PRIVATE twistbench_warnings)
+
+add_library(twistbench_sim_kinematic STATIC kinematic/kinematic_robot.cpp)
+add_library(twistbench::sim_kinematic ALIAS twistbench_sim_kinematic)
+target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
+                      PRIVATE twistbench_warnings)
+
+add_library(twistbench_sim_scenario STATIC
+  scenario/make_reference.cpp
+  scenario/scenario_loader.cpp
+)
+add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
+target_include_directories(twistbench_sim_scenario PUBLIC ${TWISTBENCH_INCLUDE_ROOT})
+target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller
+                      PRIVATE yaml-cpp fmt::fmt twistbench_warnings)
+
+add_library(twistbench_sim_run STATIC
+  run/atomic_file.cpp
+  run/runner.cpp
+  run/recorder.cpp
+)
+add_library(twistbench::sim_run ALIAS twistbench_sim_run)
+target_link_libraries(twistbench_sim_run
+  PUBLIC twistbench::sim_scenario twistbench::sim_hal twistbench::sim_kinematic
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)

@@ -1,0 +1,37 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# tests mirror the libraries: tests/<lib>/<file>_test.cpp
+add_executable(twistbench_controller_tests
+  controller/error_model_test.cpp
+  controller/tracking_controller_test.cpp
+  controller/metrics_test.cpp
+  controller/velocity_profile_test.cpp
+  controller/waypoint_planner_test.cpp
+  controller/table_reference_test.cpp
+)
+target_link_libraries(twistbench_controller_tests PRIVATE twistbench::controller GTest::gtest_main
+                      twistbench_warnings)
+gtest_discover_tests(twistbench_controller_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(twistbench_sim_tests
+  sim/scenario_loader_test.cpp
+  sim/kinematic_robot_test.cpp
+  sim/runner_test.cpp
+)
+target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run GTest::gtest_main
+                      twistbench_warnings)
+target_compile_definitions(twistbench_sim_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# the CLI, run as a user runs it: exit codes, messages, files
+add_executable(twistbench_cli_tests tools/cli_test.cpp)
+target_link_libraries(twistbench_cli_tests PRIVATE GTest::gtest_main twistbench_warnings)
+target_compile_definitions(twistbench_cli_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TWISTBENCH_CLI="$<TARGET_FILE:twistbench>")
+add_dependencies(twistbench_cli_tests twistbench)
+gtest_discover_tests(twistbench_cli_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
