@@ -1,0 +1,118 @@
+#include "controller/tracking_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/check.hpp"
+
+namespace twistbench {
+
+TrackingController::TrackingController(const ControllerConfig& config,
+                                       const FormationConfig& formation,
+                                       const DriveGeometry& geometry)
+    : config_(config), error_model_(formation, config.d_m), geometry_(geometry) {
+  TB_DEMAND(config.period_s > 0.0);
+  TB_DEMAND(geometry.wheel_radius_m > 0.0 && geometry.track_m > 0.0);
+  for (int i = 0; i < 2; ++i) {
+    TB_DEMAND(config.ke[i] >= 0.0);
+    TB_DEMAND(config.boundary_layer[i] > 0.0);
+    if (config.integral_init == IntegralInit::kCancelInitialError) TB_DEMAND(config.ke[i] > 0.0);
+  }
+}
+
+void TrackingController::Reset() {
+  error_model_.Reset();
+  started_ = false;
+  integral_ = {};
+  sigma_ = {};
+}
+
+namespace {
+
+// u1 of the selected law for one channel
+double LawOutput(const ControllerConfig& c, int i, double s, double sigma) {
+  switch (c.type) {
+    case ControllerType::kStsmc:
+      return -c.k[0] * Sign(s) * std::sqrt(std::abs(s)) - c.k[1] * s + sigma;
+    case ControllerType::kSmc:
+      return -c.smc_gain[i] * Sign(s);
+    case ControllerType::kSmcBoundaryLayer:
+      return -c.smc_gain[i] * std::clamp(s / c.boundary_layer[i], -1.0, 1.0);
+    case ControllerType::kFeedbackLinearization:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+// clamps the command to the limits; true when a limit was active
+bool Saturate(const CommandLimits& limits, const DriveGeometry& geometry, Twist2& twist,
+              WheelSpeeds& wheels) {
+  bool saturated = false;
+  if (std::abs(twist.v_mps) > limits.v_max_mps) {
+    twist.v_mps = std::copysign(limits.v_max_mps, twist.v_mps);
+    saturated = true;
+  }
+  if (std::abs(twist.w_radps) > limits.w_max_radps) {
+    twist.w_radps = std::copysign(limits.w_max_radps, twist.w_radps);
+    saturated = true;
+  }
+  wheels = WheelSpeedsFromTwist(twist, geometry);
+  // scale both wheels together so the path curvature is kept
+  const double peak = std::max(std::abs(wheels.right_radps), std::abs(wheels.left_radps));
+  if (peak > limits.wheel_max_radps) {
+    const double scale = limits.wheel_max_radps / peak;
+    wheels.right_radps *= scale;
+    wheels.left_radps *= scale;
+    twist = TwistFromWheelSpeeds(wheels, geometry);
+    saturated = true;
+  }
+  return saturated;
+}
+
+}  // namespace
+
+ControlOutput TrackingController::Update(const Pose2& robot, const ReferenceSample& reference) {
+  ControlOutput out;
+  out.error = error_model_.Evaluate(robot, reference);
+  const Eigen::Vector2d& e = out.error.e;
+
+  // first period: start the integral (s(0) = e(0), or s(0) = 0 when cancelling)
+  if (!started_) {
+    started_ = true;
+    for (int i = 0; i < 2; ++i) {
+      integral_[i] = (config_.integral_init == IntegralInit::kCancelInitialError)
+                         ? -e(i) / config_.ke[i]
+                         : 0.0;
+    }
+  }
+
+  // eq. (14) and the law
+  for (int i = 0; i < 2; ++i) {
+    out.s[i] = e(i) + config_.ke[i] * integral_[i];
+    out.sigma[i] = sigma_[i];
+    out.u1[i] = LawOutput(config_, i, out.s[i], sigma_[i]);
+  }
+
+  // eq. (11) multiplied out: r = u1 - ke e - A, with Lh * r1 computed without a division
+  const double r0 = out.u1[0] - config_.ke[0] * e(0) - out.error.Lh_A(0);
+  const double lh_r1 =
+      out.error.Lh_m * (out.u1[1] - config_.ke[1] * e(1)) - out.error.Lh_A(1);
+  out.command_unsaturated = ErrorModel::SolveCommand(out.error, config_.d_m, r0, lh_r1);
+
+  out.command = out.command_unsaturated;
+  out.saturated = Saturate(config_.limits, geometry_, out.command, out.wheels);
+
+  // forward Euler after the command; frozen while saturated (anti-windup)
+  if (!out.saturated) {
+    const double ts = config_.period_s;
+    for (int i = 0; i < 2; ++i) {
+      integral_[i] += ts * e(i);
+      if (config_.type == ControllerType::kStsmc) {
+        sigma_[i] += ts * (-config_.k[2] * Sign(out.s[i]) - config_.k[3] * out.s[i]);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace twistbench

@@ -56,11 +56,6 @@ struct ControlOutput {
   bool saturated = false;              ///< a limit was active this period
 };
 
-/// Wheel speeds of eq. (18) with the full track L: omega_R,L = (v +- w L / 2) / R.
-WheelSpeeds WheelSpeedsFromTwist(const Twist2& twist, const DriveGeometry& geometry);
-/// Inverse of WheelSpeedsFromTwist.
-Twist2 TwistFromWheelSpeeds(const WheelSpeeds& wheels, const DriveGeometry& geometry);
-
 /// Discrete-time tracking controller. Call Update() once per period Ts with the feedback pose
 /// and the reference at t_k; the integral and sigma advance by forward Euler after the command
 /// of the period is computed, and freeze while a limit is active (anti-windup).

@@ -40,6 +40,21 @@ struct DriveGeometry {
   double track_m = 0.33;           ///< L, wheel centre to wheel centre (not the half-track)
 };
 
+/// Wheel speeds of eq. (18) with the full track L: omega_R,L = (v +- w L / 2) / R.
+/// (The paper prints L / R, which is right only if L is the half-track.)
+inline WheelSpeeds WheelSpeedsFromTwist(const Twist2& twist, const DriveGeometry& geometry) {
+  const double half_track = 0.5 * geometry.track_m;
+  return WheelSpeeds{(twist.v_mps + twist.w_radps * half_track) / geometry.wheel_radius_m,
+                     (twist.v_mps - twist.w_radps * half_track) / geometry.wheel_radius_m};
+}
+
+/// Inverse of WheelSpeedsFromTwist.
+inline Twist2 TwistFromWheelSpeeds(const WheelSpeeds& wheels, const DriveGeometry& geometry) {
+  const double r = geometry.wheel_radius_m;
+  return Twist2{0.5 * r * (wheels.right_radps + wheels.left_radps),
+                r * (wheels.right_radps - wheels.left_radps) / geometry.track_m};
+}
+
 /// Degrees to radians.
 constexpr double DegToRad(double deg) { return deg * std::numbers::pi / 180.0; }
 /// Radians to degrees.

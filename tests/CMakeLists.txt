@@ -10,6 +10,7 @@ add_executable(twistbench_controller_tests
   controller/waypoint_planner_test.cpp
   controller/table_reference_test.cpp
 )
+target_include_directories(twistbench_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twistbench_controller_tests PRIVATE twistbench::controller GTest::gtest_main
                       twistbench_warnings)
 gtest_discover_tests(twistbench_controller_tests DISCOVERY_TIMEOUT 60)
@@ -19,6 +20,7 @@ add_executable(twistbench_sim_tests
   sim/kinematic_robot_test.cpp
   sim/runner_test.cpp
 )
+target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_sim_tests PRIVATE

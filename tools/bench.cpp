@@ -1,0 +1,99 @@
+// `twistbench bench`: Google Benchmark cases for the controller and the closed loop.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "controller/tracking_controller.hpp"
+#include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace tb = twistbench;
+
+namespace {
+
+// the bundled paper scenario, or $TWISTBENCH_BENCH_SCENARIO
+std::string PaperScenarioPath() {
+  if (const char* p = std::getenv("TWISTBENCH_BENCH_SCENARIO")) return p;
+  return std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml";
+}
+
+const tb::Scenario& PaperScenario() {
+  static const tb::Scenario scenario = [] {
+    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath());
+    if (!r.scenario) {
+      for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.Format().c_str());
+      std::exit(2);
+    }
+    return *r.scenario;
+  }();
+  return scenario;
+}
+
+// one controller update on a state that changes every call
+void BM_ControllerUpdate(benchmark::State& state) {
+  tb::ControllerConfig config;
+  config.type = static_cast<tb::ControllerType>(state.range(0));
+  tb::TrackingController controller(config, tb::FormationConfig{}, tb::DriveGeometry{});
+  tb::ReferenceSample ref;
+  ref.v_mps = 0.4;
+  ref.w_radps = 0.1;
+  tb::Pose2 robot{-0.5, 0.2, 0.1};
+  double t = 0.0;
+  for (auto _ : state) {
+    ref.t_s = t;
+    ref.pose = {0.4 * t, 0.0, 0.0};
+    robot.x_m = 0.4 * t - 0.5;
+    benchmark::DoNotOptimize(controller.Update(robot, ref));
+    t += 0.1;
+  }
+}
+BENCHMARK(BM_ControllerUpdate)->ArgName("law")->DenseRange(0, 3);
+
+// one physics step of the kinematic plant alone
+void BM_KinematicPlantStep(benchmark::State& state) {
+  tb::KinematicRobot robot(tb::DriveGeometry{}, tb::Pose2{});
+  robot.Configure();
+  robot.Activate();
+  robot.Write(0.0, tb::WheelSpeeds{4.0, 3.5});
+  for (auto _ : state) {
+    robot.Step(1e-3);
+    benchmark::DoNotOptimize(robot.GroundTruthPose());
+  }
+}
+BENCHMARK(BM_KinematicPlantStep);
+
+// the whole paper_path run (closed loop, kinematic backend, 1 kHz physics), without file output
+void BM_PaperPathKinematicRun(benchmark::State& state) {
+  const tb::Scenario& sc = PaperScenario();
+  const auto reference = tb::MakeReference(sc.reference);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    tb::Backend backend = tb::MakeBackend(sc);
+    tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
+    benchmark::DoNotOptimize(r.metrics);
+    simulated_s += sc.duration_s;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["physics_steps_per_s"] = benchmark::Counter(
+      simulated_s * sc.physics_rate_hz, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int RunBenchmarks(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  static std::string name = "twistbench bench";
+  argv.push_back(name.data());
+  for (std::string& a : args) argv.push_back(a.data());
+  int argc = static_cast<int>(argv.size());
+  benchmark::Initialize(&argc, argv.data());
+  if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

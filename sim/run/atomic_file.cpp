@@ -1,0 +1,60 @@
+#include "sim/run/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace twistbench {
+
+namespace {
+
+std::string Why(const std::string& what, const std::filesystem::path& p) {
+  return what + " " + p.string() + ": " + std::strerror(errno);
+}
+
+}  // namespace
+
+std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
+  const std::filesystem::path tmp =
+      path.parent_path() / ("." + path.filename().string() + "." + std::to_string(getpid()) +
+                            ".tmp");
+  // write the whole content to the temporary file and flush it to disk
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return Why("cannot create", tmp);
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      std::string err = Why("cannot write", tmp);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return err;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    std::string err = Why("cannot flush", tmp);
+    ::unlink(tmp.c_str());
+    return err;
+  }
+  // publish it under its name, then make the rename itself durable
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::string err = Why("cannot rename to", path);
+    ::unlink(tmp.c_str());
+    return err;
+  }
+  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+  return {};
+}
+
+}  // namespace twistbench

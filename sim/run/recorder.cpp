@@ -1,0 +1,116 @@
+#include "sim/run/recorder.hpp"
+
+#include <cmath>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sim/run/atomic_file.hpp"
+
+namespace twistbench {
+
+namespace {
+
+const char* ControllerTypeName(ControllerType type) {
+  switch (type) {
+    case ControllerType::kStsmc:
+      return "stsmc";
+    case ControllerType::kSmc:
+      return "smc";
+    case ControllerType::kSmcBoundaryLayer:
+      return "smc_bl";
+    case ControllerType::kFeedbackLinearization:
+      return "fl";
+  }
+  return "?";
+}
+
+// NaN and inf are not JSON: null
+nlohmann::ordered_json Number(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+nlohmann::ordered_json ChannelJson(const ChannelMetrics& c) {
+  nlohmann::ordered_json j;
+  j["rms"] = Number(c.rms);
+  j["iae"] = Number(c.iae);
+  j["max_abs"] = Number(c.max_abs);
+  j["reaching_time_s"] = Number(c.reaching_time_s);
+  j["settling_time_s"] = Number(c.settling_time_s);
+  j["s_sign_changes_per_s"] = Number(c.s_sign_changes_per_s);
+  return j;
+}
+
+}  // namespace
+
+std::string LogCsvHeader() {
+  return "t_s,x_m,y_m,theta_rad,xd_m,yd_m,thetad_rad,vd_mps,wd_radps,"
+         "x_fb_m,y_fb_m,theta_fb_rad,Lh_m,phi_rad,Lh_e_m,phi_e_rad,"
+         "s1,s2,sigma1,sigma2,u1_1,u1_2,v_raw_mps,w_raw_radps,"
+         "v_cmd_mps,w_cmd_radps,wR_cmd_radps,wL_cmd_radps,v_robot_mps,w_robot_radps,saturated";
+}
+
+std::string FormatLogCsv(const RunResult& result) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "{}\n", LogCsvHeader());
+  for (const LogRow& r : result.rows) {
+    const ControlOutput& c = r.control;
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},", r.t_s, r.true_pose.x_m,
+                   r.true_pose.y_m, r.true_pose.theta_rad, r.reference.pose.x_m,
+                   r.reference.pose.y_m, r.reference.pose.theta_rad, r.reference.v_mps,
+                   r.reference.w_radps);
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", r.feedback_pose.x_m,
+                   r.feedback_pose.y_m, r.feedback_pose.theta_rad, c.error.Lh_m, c.error.phi_rad,
+                   c.error.e(0), c.error.e(1));
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},", c.s[0], c.s[1],
+                   c.sigma[0], c.sigma[1], c.u1[0], c.u1[1], c.command_unsaturated.v_mps,
+                   c.command_unsaturated.w_radps);
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{}\n", c.command.v_mps,
+                   c.command.w_radps, c.wheels.right_radps, c.wheels.left_radps,
+                   r.robot_twist.v_mps, r.robot_twist.w_radps, c.saturated ? 1 : 0);
+  }
+  return fmt::to_string(out);
+}
+
+std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result) {
+  const RunMetrics& m = result.metrics;
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario.name;
+  j["controller"] = ControllerTypeName(scenario.controller.type);
+  j["status"] = RunStatusName(result.status);
+  j["reason"] = result.reason;
+  j["seed"] = scenario.seed;
+  j["period_s"] = scenario.controller.period_s;
+  j["physics_rate_hz"] = scenario.physics_rate_hz;
+  j["duration_s"] = Number(m.duration_s);
+  j["periods"] = m.periods;
+  j["transient_s"] = scenario.metrics.transient_s;
+  j["Lh_e_m"] = ChannelJson(m.channel[0]);
+  j["phi_e_rad"] = ChannelJson(m.channel[1]);
+  j["chattering"] = {{"tv_v_cmd_mps_per_s", Number(m.tv_v_mps_per_s)},
+                     {"tv_w_cmd_radps_per_s", Number(m.tv_w_radps_per_s)},
+                     {"s1_sign_changes_per_s", Number(m.channel[0].s_sign_changes_per_s)},
+                     {"s2_sign_changes_per_s", Number(m.channel[1].s_sign_changes_per_s)}};
+  j["effort"] = {{"rms_v_cmd_mps", Number(m.effort_v)}, {"rms_w_cmd_radps", Number(m.effort_w)}};
+  j["peak_v_cmd_mps"] = Number(m.peak_v_mps);
+  j["peak_w_cmd_radps"] = Number(m.peak_w_radps);
+  j["saturated_fraction"] = Number(m.saturated_fraction);
+  return j.dump(2) + "\n";
+}
+
+std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
+                            const std::string& effective_yaml, const RunResult& result) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return "cannot create " + dir.string() + ": " + ec.message();
+  // the log first, metrics last: a metrics.json always has its log beside it
+  if (std::string err = WriteFileAtomically(dir / "scenario.yaml", effective_yaml); !err.empty())
+    return err;
+  if (std::string err = WriteFileAtomically(dir / "log.csv", FormatLogCsv(result)); !err.empty())
+    return err;
+  return WriteFileAtomically(dir / "metrics.json", FormatMetricsJson(scenario, result));
+}
+
+}  // namespace twistbench

@@ -1,0 +1,128 @@
+#include "sim/run/runner.hpp"
+
+#include <cmath>
+
+#include "sim/kinematic/kinematic_robot.hpp"
+
+namespace twistbench {
+
+const char* RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kDiverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+Backend MakeBackend(const Scenario& scenario) {
+  Backend b;
+  switch (scenario.robot.backend) {
+    case BackendType::kKinematic: {
+      auto robot = std::make_unique<KinematicRobot>(scenario.robot.model.geometry,
+                                                    scenario.robot.initial_pose);
+      b.plant = robot.get();
+      b.robot = std::move(robot);
+      break;
+    }
+  }
+  return b;
+}
+
+namespace {
+
+bool Finite(const ControlOutput& c) {
+  return std::isfinite(c.command.v_mps) && std::isfinite(c.command.w_radps) &&
+         std::isfinite(c.s[0]) && std::isfinite(c.s[1]) && std::isfinite(c.error.e(0)) &&
+         std::isfinite(c.error.e(1));
+}
+
+PeriodRecord ToRecord(const LogRow& row) {
+  PeriodRecord r;
+  r.t_s = row.t_s;
+  r.e = {row.control.error.e(0), row.control.error.e(1)};
+  r.s = row.control.s;
+  r.command = row.control.command;
+  r.saturated = row.control.saturated;
+  return r;
+}
+
+}  // namespace
+
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
+                        RobotHardware& robot, SimulatedPlant& plant) {
+  RunResult result;
+  const double period_s = scenario.controller.period_s;
+  const double dt_s = 1.0 / scenario.physics_rate_hz;
+  const auto steps_per_period = static_cast<int>(std::llround(period_s * scenario.physics_rate_hz));
+  // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
+  const auto last_period = static_cast<long>(std::floor(scenario.duration_s / period_s + 1e-9));
+  result.rows.reserve(static_cast<std::size_t>(last_period + 1));
+
+  TrackingController controller(scenario.controller, scenario.formation,
+                                scenario.robot.model.geometry);
+  auto fail = [&](RunStatus status, std::string why) {
+    result.status = status;
+    result.reason = std::move(why);
+  };
+
+  // lifecycle: configure, activate
+  if (HalStatus st = robot.Configure(); !st.ok) {
+    fail(RunStatus::kFailed, "robot configure: " + st.message);
+    return result;
+  }
+  if (HalStatus st = robot.Activate(); !st.ok) {
+    fail(RunStatus::kFailed, "robot activate: " + st.message);
+    return result;
+  }
+
+  for (long k = 0; k <= last_period; ++k) {
+    const double t_s = static_cast<double>(k) * period_s;
+    // read -> feedback -> controller -> write, through the HAL only
+    const SensorState sensors = robot.Read(t_s);
+    LogRow row;
+    row.t_s = t_s;
+    row.true_pose = plant.GroundTruthPose();
+    row.robot_twist = plant.GroundTruthTwist();
+    row.feedback_pose = sensors.has_reported_pose ? sensors.reported_pose : row.true_pose;
+    row.reference = reference.Sample(t_s);
+    row.control = controller.Update(row.feedback_pose, row.reference);
+    const bool finite = Finite(row.control);
+    const double lh_e = row.control.error.e(0);
+    result.rows.push_back(row);
+    if (!finite) {
+      fail(RunStatus::kFailed, "non-finite error or command at t = " + std::to_string(t_s) + " s");
+      break;
+    }
+    if (std::abs(lh_e) > scenario.divergence_Lh_e_m) {
+      fail(RunStatus::kDiverged, "|Lh_e| exceeded divergence_Lh_e_m at t = " +
+                                     std::to_string(t_s) + " s");
+      break;
+    }
+    if (HalStatus st = robot.Write(t_s, row.control.wheels); !st.ok) {
+      fail(RunStatus::kFailed, "robot write: " + st.message);
+      break;
+    }
+    if (k == last_period) break;
+    // zero-order hold over the period
+    for (int j = 0; j < steps_per_period; ++j) plant.Step(dt_s);
+  }
+  robot.Deactivate();
+
+  std::vector<PeriodRecord> records;
+  records.reserve(result.rows.size());
+  for (const LogRow& row : result.rows) records.push_back(ToRecord(row));
+  result.metrics = ComputeMetrics(records, scenario.metrics, period_s);
+  return result;
+}
+
+RunResult RunScenario(const Scenario& scenario) {
+  const std::unique_ptr<Reference> reference = MakeReference(scenario.reference);
+  Backend backend = MakeBackend(scenario);
+  return RunClosedLoop(scenario, *reference, *backend.robot, *backend.plant);
+}
+
+}  // namespace twistbench

@@ -1,0 +1,32 @@
+#pragma once
+/// The paper's ideal unicycle (eq. 1) behind the HAL: wheels follow their commands at once, no
+/// slip, no inertia. Its reported pose is the exact integrated pose (ideal odometry).
+
+#include "controller/types.hpp"
+#include "sim/hal/robot_hardware.hpp"
+
+namespace twistbench {
+
+class KinematicRobot final : public RobotHardware, public SimulatedPlant {
+ public:
+  /// Preconditions: geometry positive.
+  KinematicRobot(const DriveGeometry& geometry, const Pose2& initial_pose);
+
+  void Step(double dt_s) override;
+  Pose2 GroundTruthPose() const override { return pose_; }
+  Twist2 GroundTruthTwist() const override { return twist_; }
+
+ protected:
+  HalStatus DoDeactivate() override;
+  SensorState DoRead(double t_s) override;
+  HalStatus DoWrite(double t_s, const WheelSpeeds& command) override;
+
+ private:
+  DriveGeometry geometry_;
+  Pose2 pose_;
+  WheelSpeeds wheels_;          // held command = actual wheel speeds
+  Twist2 twist_;                // body twist of wheels_
+  double wheel_angle_rad_[2] = {0.0, 0.0};  // [right, left], for the encoder state
+};
+
+}  // namespace twistbench

@@ -1,0 +1,27 @@
+#pragma once
+/// Run outputs: log.csv (a row per control period), metrics.json and the effective scenario,
+/// each written atomically.
+
+#include <filesystem>
+#include <string>
+
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace twistbench {
+
+/// The header line of log.csv (without the newline).
+std::string LogCsvHeader();
+
+/// log.csv's whole text. Numbers in shortest round-trip form, so equal runs give equal bytes.
+std::string FormatLogCsv(const RunResult& result);
+
+/// metrics.json's whole text (NaN, as for a time never reached, is written as null).
+std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result);
+
+/// Creates `dir` and writes log.csv, metrics.json and scenario.yaml (the effective scenario)
+/// into it. Returns an empty string on success, else what went wrong.
+std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
+                            const std::string& effective_yaml, const RunResult& result);
+
+}  // namespace twistbench

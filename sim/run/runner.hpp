@@ -1,0 +1,56 @@
+#pragma once
+/// The closed loop: the plant steps at physics_rate_hz, the controller runs every period_s
+/// with a zero-order hold, and the two meet only through the HAL.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller/metrics.hpp"
+#include "controller/reference.hpp"
+#include "controller/tracking_controller.hpp"
+#include "sim/hal/robot_hardware.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace twistbench {
+
+/// One control period as recorded: the state and errors at t_k and the command computed
+/// from them.
+struct LogRow {
+  double t_s = 0.0;
+  Pose2 true_pose;          ///< ground truth at t_k (recorder only)
+  Pose2 feedback_pose;      ///< the pose the controller was given
+  ReferenceSample reference;
+  ControlOutput control;
+  Twist2 robot_twist;       ///< true body velocity at t_k (before this period's command)
+};
+
+/// How a run ended.
+enum class RunStatus { kOk, kFailed, kDiverged };
+
+/// "ok", "failed", "diverged".
+const char* RunStatusName(RunStatus status);
+
+struct RunResult {
+  RunStatus status = RunStatus::kOk;
+  std::string reason;         ///< why, when not ok
+  std::vector<LogRow> rows;   ///< every period that was computed
+  RunMetrics metrics;
+};
+
+/// Runs the closed loop over `robot` (which must also be `plant`, or the plant behind it).
+/// Does not throw; a NaN, a HAL error or divergence ends the run with that status.
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
+                        RobotHardware& robot, SimulatedPlant& plant);
+
+/// Builds the scenario's reference and backend, and runs it.
+RunResult RunScenario(const Scenario& scenario);
+
+/// The scenario's robot backend, as a HAL robot that is also a simulated plant.
+struct Backend {
+  std::unique_ptr<RobotHardware> robot;
+  SimulatedPlant* plant = nullptr;  ///< the same object seen as a plant
+};
+Backend MakeBackend(const Scenario& scenario);
+
+}  // namespace twistbench
