@@ -1,1 +1,118 @@
+#include "sim/run/runner.hpp"
+
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "sim/run/recorder.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+// a scenario text, loaded as if it were a file in scenarios/ (so the model path resolves)
+Scenario Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  LoadResult r = LoadScenarioFromString(
+      yaml, std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_inline.yaml", overrides);
+  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+  return r.scenario.value();
+}
+
+// straight 10 s, then a left arc, then straight: the virtual robot starts at the origin
+const char* kProfile = R"(
+name: profile
+duration_s: 60
+robot: {backend: kinematic, model: ../models/pioneer3dx.yaml,
+        initial_pose: {x_m: -0.9, y_m: -0.5, theta_deg: 15}}
+reference:
+  type: velocity_profile
+  initial_pose: {x_m: 0, y_m: 0, theta_deg: 0}
+  knots: [[0, 0.3, 0], [10, 0.3, 0], [10, 0.3, 0.2], [25, 0.3, 0.2], [25, 0.3, 0]]
+controller: {type: stsmc}
+)";
+
+const char* kPaper = R"(
+name: paper
+duration_s: 1
+robot: {backend: kinematic, model: ../models/pioneer3dx.yaml}
+reference: {type: velocity_profile, knots: [[0, 0, 0]]}
+controller: {type: stsmc}
+)";
+
+double MaxAbsAfter(const RunResult& r, int channel, double t0) {
+  double m = 0.0;
+  for (const LogRow& row : r.rows) {
+    if (row.t_s >= t0) m = std::max(m, std::abs(row.control.error.e(channel)));
+  }
+  return m;
+}
+
+// STSMC with the paper's gains on a velocity profile with a step in w: the formation error
+// starts at ~0.6 m / ~60 deg and decays with the ke time constants (1/1.25 s, 1/0.35 s) plus the
+// slow reaching of s under the small k1, k2; the w step at 10 s and 25 s kicks it again.
+// Bounds measured with margin (observed max after 40 s: see the assertion messages).
+TEST(RunnerTest, StsmcConvergesOnVelocityProfile) {
+  const Scenario sc = Load(kProfile);
+  const RunResult r = RunScenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
+  ASSERT_EQ(r.rows.size(), 601u);
+  EXPECT_GT(std::abs(r.rows.front().control.error.e(0)), 0.3);
+  EXPECT_LT(MaxAbsAfter(r, 0, 40.0), 0.01);
+  EXPECT_LT(MaxAbsAfter(r, 1, 40.0), DegToRad(1.0));
+}
+
+TEST(RunnerTest, SmcConvergesOnVelocityProfile) {
+  const Scenario sc = Load(kProfile, {"controller.type=smc"});
+  const RunResult r = RunScenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
+  EXPECT_LT(MaxAbsAfter(r, 0, 40.0), 0.01);
+  EXPECT_LT(MaxAbsAfter(r, 1, 40.0), DegToRad(1.0));
+}
+
+// the sampled sign law switches every period once on the surface; super twisting does not
+TEST(RunnerTest, SmcChattersMoreThanStsmc) {
+  const RunResult st = RunScenario(Load(kProfile));
+  const RunResult smc = RunScenario(Load(kProfile, {"controller.type=smc"}));
+  EXPECT_GT(smc.metrics.tv_w_radps_per_s, 2.0 * st.metrics.tv_w_radps_per_s);
+  EXPECT_GT(smc.metrics.tv_v_mps_per_s, 2.0 * st.metrics.tv_v_mps_per_s);
+  EXPECT_GT(smc.metrics.channel[1].s_sign_changes_per_s,
+            st.metrics.channel[1].s_sign_changes_per_s);
+}
+
+TEST(RunnerTest, PeriodsAndTimesComeFromTheScenario) {
+  const RunResult r = RunScenario(Load(kPaper, {"controller.period_s=0.05", "duration_s=1"}));
+  ASSERT_EQ(r.rows.size(), 21u);
+  EXPECT_DOUBLE_EQ(r.rows[20].t_s, 1.0);
+  EXPECT_DOUBLE_EQ(r.rows[7].t_s, 7 * 0.05);
+}
+
+// the command is held between periods: the robot moves by exactly the arc of the held twist
+TEST(RunnerTest, ZeroOrderHoldBetweenPeriods) {
+  const Scenario sc = Load(kProfile, {"duration_s=0.2"});
+  const RunResult r = RunScenario(sc);
+  ASSERT_EQ(r.rows.size(), 3u);
+  const Twist2 held = TwistFromWheelSpeeds(r.rows[0].control.wheels, sc.robot.model.geometry);
+  EXPECT_NEAR(r.rows[1].true_pose.theta_rad - r.rows[0].true_pose.theta_rad,
+              held.w_radps * 0.1, 1e-12);
+  EXPECT_NEAR(r.rows[1].robot_twist.v_mps, held.v_mps, 1e-12);
+}
+
+TEST(RunnerTest, TwoRunsGiveIdenticalLogs) {
+  const Scenario sc = Load(kProfile);
+  EXPECT_EQ(FormatLogCsv(RunScenario(sc)), FormatLogCsv(RunScenario(sc)));
+}
+
+TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
+  // a 2 m/s reference against a robot capped at 0.1 m/s
+  const Scenario sc = Load(kProfile, {"reference.knots[0][1]=2", "reference.knots[1][1]=2",
+                                      "controller.limits.v_max_mps=0.1", "divergence_Lh_e_m=3"});
+  const RunResult r = RunScenario(sc);
+  EXPECT_EQ(r.status, RunStatus::kDiverged);
+  EXPECT_NE(r.reason.find("divergence_Lh_e_m"), std::string::npos) << r.reason;
+  EXPECT_LT(r.rows.size(), 601u);
+  EXPECT_GT(std::abs(r.rows.back().control.error.e(0)), 3.0);
+}
+
+}  // namespace
+}  // namespace twistbench
