@@ -29,9 +29,12 @@ struct VelocityKnot {
   double w_radps = 0.0;
 };
 
-/// Velocity profile integrated as a unicycle from `initial`.
-/// Preconditions: knots non-empty, knots[0].t_s == 0, times non-decreasing, at most two knots
-/// share a time (a repeated time is a step). After the last knot v and w hold their last value.
+/// Velocity profile integrated as a unicycle from `initial` (heading exact, x and y to
+/// round-off: closed form for constant twist, Gauss-Legendre over steps <= 10 ms otherwise).
+/// Preconditions: knots non-empty and finite, knots[0].t_s == 0, times non-decreasing, at most
+/// two knots share a time (a repeated time is a step: the second knot's values hold from that
+/// time on). After the last knot v and w hold their last value, so the pose keeps moving;
+/// EndTime() is the last knot's time. Before t = 0 the initial state holds. Sample is O(log n).
 std::unique_ptr<Reference> MakeVelocityProfile(const Pose2& initial,
                                                std::vector<VelocityKnot> knots);
 
@@ -45,15 +48,23 @@ struct PlannerLimits {
 };
 
 /// Smooth (C2) path through 2-D waypoints with a time-optimal velocity profile under
-/// `limits`, found by a forward/backward pass; starts and ends at rest. Past the end the virtual
-/// robot stands still at the last waypoint. Preconditions: at least two waypoints, consecutive
-/// waypoints distinct.
+/// `limits`, found by a forward/backward pass; starts and ends at rest. The path is a natural
+/// cubic spline in x and y over cumulative chord length (straight for two waypoints; with few,
+/// far-apart waypoints it turns in wide arcs that overshoot corners, with dense ones it hugs the
+/// polyline and corners become slow, tight turns). Samples satisfy eq. (2): heading along the
+/// tangent, w = kappa v, |dv/dt| <= a_max. Before t = 0 and past the end the virtual robot stands
+/// still (v = w = 0) at the first or last waypoint. Preconditions: at least two finite
+/// waypoints, consecutive waypoints distinct, limits positive (v_max, a_max, ds finite). A path
+/// that doubles back on itself exactly (a cusp) is crawled through with a jump in heading.
+/// waypoint_planner.hpp exposes the plan (curvature, speed limit, profile) for plots.
 std::unique_ptr<Reference> PlanWaypoints(const std::vector<Eigen::Vector2d>& waypoints_m,
                                          const PlannerLimits& limits);
 
 /// A time-stamped table (e.g. read from CSV), linearly interpolated (heading along the shorter
-/// arc). Before the first row and after the last one the nearest row holds.
-/// Preconditions: non-empty, times strictly increasing.
+/// arc, wrapped to (-pi, pi]). Before the first row and after the last one the virtual robot
+/// stands still at the nearest row's pose (v = w = 0); at a row's time exactly, that row.
+/// EndTime() is the last row's time. Preconditions: non-empty, finite, times strictly
+/// increasing.
 std::unique_ptr<Reference> MakeTableReference(std::vector<ReferenceSample> rows);
 
 }  // namespace twistbench

@@ -1,1 +1,199 @@
+#include "controller/waypoint_planner.hpp"
+
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "controller/reference.hpp"
+
+namespace twistbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+PlannerLimits Limits() {
+  PlannerLimits limits;
+  limits.v_max_mps = 0.5;
+  limits.a_max_mps2 = 0.3;
+  limits.w_max_radps = 1.0;
+  return limits;
+}
+
+// a 90-degree corner at (2, 0) with waypoints every 0.5 m along both legs, as road-axis points
+// would come: the spline hugs the legs and turns within ~0.1 m of the corner
+std::vector<Eigen::Vector2d> DenseCorner() {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i <= 4; ++i) points.emplace_back(0.5 * i, 0.0);
+  for (int i = 1; i <= 4; ++i) points.emplace_back(2.0, 0.5 * i);
+  return points;
+}
+
+TEST(WaypointPlannerTest, StraightPathIsTrapezoidOfClosedFormTime) {
+  const double heading = 0.7;
+  const double distance = 3.0;
+  const Eigen::Vector2d start(1.0, 1.0);
+  const Eigen::Vector2d goal =
+      start + distance * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  const PlannerLimits limits = Limits();
+  const auto ref = PlanWaypoints({start, goal}, limits);
+
+  // accelerate at a_max to v_max, cruise, brake: T = d / v + v / a (d >= v^2 / a here)
+  const double v = limits.v_max_mps;
+  const double a = limits.a_max_mps2;
+  const double closed_form = distance / v + v / a;
+  // the discrete profile is exact except in the two intervals where the speed reaches and
+  // leaves v_max; each costs at most 2 a ds^2 / v^3 of extra time (ds = the sample spacing)
+  const double ds = limits.ds_m;
+  EXPECT_GE(ref->EndTime(), closed_form - 1e-12);
+  EXPECT_LE(ref->EndTime(), closed_form + 4.0 * a * ds * ds / (v * v * v));
+
+  // straight, along the heading, reaching v_max; w is exactly 0 on a line
+  double v_peak = 0.0;
+  for (double t = 0.0; t <= ref->EndTime(); t += 0.01) {
+    const ReferenceSample s = ref->Sample(t);
+    v_peak = std::max(v_peak, s.v_mps);
+    EXPECT_NEAR(s.pose.theta_rad, heading, 1e-12);
+    EXPECT_EQ(s.w_radps, 0.0);
+    const Eigen::Vector2d p(s.pose.x_m, s.pose.y_m);
+    const Eigen::Vector2d along = p - start;
+    EXPECT_NEAR(along.x() * std::sin(heading) - along.y() * std::cos(heading), 0.0, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(v_peak, v);
+
+  // the profile is symmetric: half-way in time is half-way in distance (within rounding)
+  const ReferenceSample mid = ref->Sample(0.5 * ref->EndTime());
+  EXPECT_NEAR((Eigen::Vector2d(mid.pose.x_m, mid.pose.y_m) - start).norm(), 0.5 * distance, 1e-9);
+}
+
+TEST(WaypointPlannerTest, StartsAndEndsAtRestAtFirstAndLastWaypoint) {
+  const std::vector<Eigen::Vector2d> points = {{0.0, 0.0}, {4.0, 0.0}, {4.0, 3.0}};
+  const auto ref = PlanWaypoints(points, Limits());
+  const ReferenceSample first = ref->Sample(0.0);
+  EXPECT_EQ(first.v_mps, 0.0);
+  EXPECT_EQ(first.w_radps, 0.0);
+  EXPECT_NEAR(first.pose.x_m, 0.0, 1e-12);
+  EXPECT_NEAR(first.pose.y_m, 0.0, 1e-12);
+  for (double t : {ref->EndTime(), ref->EndTime() + 10.0}) {
+    const ReferenceSample s = ref->Sample(t);
+    EXPECT_EQ(s.v_mps, 0.0);
+    EXPECT_EQ(s.w_radps, 0.0);
+    EXPECT_NEAR(s.pose.x_m, 4.0, 1e-12);
+    EXPECT_NEAR(s.pose.y_m, 3.0, 1e-12);
+  }
+  // the end heading is the tangent with which the path arrives (1 ms before the end, the
+  // heading changes by at most w_max * 1e-3)
+  EXPECT_NEAR(ref->Sample(ref->EndTime()).pose.theta_rad,
+              ref->Sample(ref->EndTime() - 1e-3).pose.theta_rad, 1e-3);
+}
+
+TEST(WaypointPlannerTest, PathPassesThroughEveryWaypoint) {
+  const std::vector<Eigen::Vector2d> points = {{0.0, 0.0},  {2.0, 1.0},   {3.0, -1.0},
+                                               {1.0, -2.0}, {-1.0, -1.5}, {-0.5, 0.5}};
+  const PlannerLimits limits = Limits();
+  const auto ref = PlanWaypoints(points, limits);
+  // sampled every 1 ms, the closest sample is at most half a step of arc, v_max * 0.5 ms, away
+  const double dt = 1e-3;
+  const double tol = 0.5 * limits.v_max_mps * dt + 1e-12;
+  for (const Eigen::Vector2d& w : points) {
+    double closest = std::numeric_limits<double>::infinity();
+    for (double t = 0.0; t <= ref->EndTime() + dt; t += dt) {
+      const ReferenceSample s = ref->Sample(t);
+      closest = std::min(closest, (Eigen::Vector2d(s.pose.x_m, s.pose.y_m) - w).norm());
+    }
+    EXPECT_LE(closest, tol) << w.transpose();
+  }
+
+  // the plan puts each waypoint at an arc length where its path position is the waypoint
+  // (within the sample spacing: the nearest sample is at most ds / 2 of arc away)
+  const WaypointPlan plan = ComputeWaypointPlan(points, limits);
+  ASSERT_EQ(plan.waypoint_s_m.size(), points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto j = static_cast<std::size_t>(std::lround(plan.waypoint_s_m[k] / plan.ds_m));
+    EXPECT_LE((plan.p_m[j] - points[k]).norm(), 0.5 * plan.ds_m + 1e-12) << k;
+  }
+  EXPECT_NEAR(plan.waypoint_s_m.back(), plan.s_m.back(), 1e-9);
+}
+
+// v(t) is affine between samples with slope (v1^2 - v0^2) / (2 ds), which the forward/backward
+// pass keeps within a_max, and the interval speed limits use the curvature maximum over the
+// interval: all bounds hold to rounding, so the relative tolerance is 1e-9
+TEST(WaypointPlannerTest, NeverExceedsSpeedYawRateLateralOrTangentialLimits) {
+  std::vector<Eigen::Vector2d> points = DenseCorner();
+  points.emplace_back(0.0, 4.0);  // and a wide curve onwards
+  PlannerLimits limits = Limits();
+  limits.a_lat_max_mps2 = 0.1;
+  const auto ref = PlanWaypoints(points, limits);
+
+  const double rel = 1e-9;
+  const double dt = 1e-3;
+  double w_peak = 0.0;
+  double lat_peak = 0.0;
+  double accel_peak = 0.0;
+  ReferenceSample previous = ref->Sample(0.0);
+  for (double t = dt; t <= ref->EndTime() + dt; t += dt) {
+    const ReferenceSample s = ref->Sample(t);
+    EXPECT_GE(s.v_mps, 0.0);
+    EXPECT_LE(s.v_mps, limits.v_max_mps * (1.0 + rel)) << t;
+    EXPECT_LE(std::abs(s.w_radps), limits.w_max_radps * (1.0 + rel)) << t;
+    EXPECT_LE(std::abs(s.w_radps) * s.v_mps, limits.a_lat_max_mps2 * (1.0 + rel)) << t;
+    // a difference quotient over dt averages the affine pieces' slopes; rounding of v is 1e-16
+    const double accel = (s.v_mps - previous.v_mps) / dt;
+    EXPECT_LE(std::abs(accel), limits.a_max_mps2 * (1.0 + rel) + 1e-12) << t;
+    w_peak = std::max(w_peak, std::abs(s.w_radps));
+    lat_peak = std::max(lat_peak, std::abs(s.w_radps) * s.v_mps);
+    accel_peak = std::max(accel_peak, std::abs(accel));
+    previous = s;
+  }
+  // every limit is active somewhere, so the checks above are not vacuous
+  EXPECT_GT(w_peak, 0.9 * limits.w_max_radps);
+  EXPECT_GT(lat_peak, 0.9 * limits.a_lat_max_mps2);
+  EXPECT_GT(accel_peak, 0.9 * limits.a_max_mps2);
+}
+
+TEST(WaypointPlannerTest, SharpCornerSlowsTheTurn) {
+  const PlannerLimits limits = Limits();
+  const WaypointPlan plan = ComputeWaypointPlan(DenseCorner(), limits);
+  const auto corner = static_cast<std::size_t>(std::lround(plan.waypoint_s_m[4] / plan.ds_m));
+  // cruising on the legs, below a quarter of v_max in the corner, where w_max binds; the
+  // corner is the slowest place away from the start and the end (1 m each)
+  const auto leg = static_cast<std::size_t>(std::lround(1.0 / plan.ds_m));
+  const auto middle = plan.v_mps.begin() + static_cast<std::ptrdiff_t>(leg);
+  const double v_min =
+      *std::min_element(middle, plan.v_mps.end() - static_cast<std::ptrdiff_t>(leg));
+  EXPECT_LT(plan.v_mps[corner], 0.25 * limits.v_max_mps);
+  // the curvature peak lies within a sample or two of the waypoint
+  EXPECT_NEAR(v_min, plan.v_mps[corner], 0.01);
+  EXPECT_NEAR(plan.v_mps[corner] * std::abs(plan.kappa_radpm[corner]), limits.w_max_radps, 0.05);
+  EXPECT_DOUBLE_EQ(plan.v_mps[leg], limits.v_max_mps);
+}
+
+// x' = v cos(theta), y' = v sin(theta), theta' = w by central differences with h = 1e-6 s:
+// where the acceleration jumps (at the samples) the truncation is up to h |jump of x''| / 2 <=
+// 1e-6 * 2 a_max * (1 + kappa_max v) ~ 1e-6; round-off 1e-16 * 5 m / h ~ 1e-9; so 1e-5
+TEST(WaypointPlannerTest, SamplesSatisfyUnicycleKinematics) {
+  // heading near pi: the samples cross the cut
+  const std::vector<Eigen::Vector2d> points = {{0.0, 0.0}, {-4.0, 0.0}, {-4.0, -3.0}};
+  const auto ref = PlanWaypoints(points, Limits());
+  const double h = 1e-6;
+  bool crossed = false;
+  for (double t = 0.01; t < ref->EndTime(); t += 0.0173) {
+    const ReferenceSample s = ref->Sample(t);
+    const ReferenceSample a = ref->Sample(t - h);
+    const ReferenceSample b = ref->Sample(t + h);
+    EXPECT_NEAR((b.pose.x_m - a.pose.x_m) / (2.0 * h), s.v_mps * std::cos(s.pose.theta_rad), 1e-5);
+    EXPECT_NEAR((b.pose.y_m - a.pose.y_m) / (2.0 * h), s.v_mps * std::sin(s.pose.theta_rad), 1e-5);
+    EXPECT_NEAR(WrapAngle(b.pose.theta_rad - a.pose.theta_rad) / (2.0 * h), s.w_radps, 1e-5);
+    EXPECT_GT(s.pose.theta_rad, -kPi);
+    EXPECT_LE(s.pose.theta_rad, kPi);
+    crossed = crossed || (s.pose.theta_rad < -3.0);
+  }
+  EXPECT_TRUE(crossed);
+}
+
+}  // namespace
+}  // namespace twistbench
