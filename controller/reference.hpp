@@ -45,6 +45,10 @@ struct PlannerLimits {
   double w_max_radps = 1.0;          ///< yaw-rate limit, |kappa| v <= w_max (> 0, inf: none)
   double a_lat_max_mps2 = INFINITY;  ///< lateral acceleration limit, kappa v^2 <= a_lat (> 0)
   double ds_m = 0.005;               ///< arc-length resolution of the planned path (> 0)
+  /// Legs longer than this get evenly spaced points inserted before the spline is fitted, so
+  /// the path follows the polyline and its corners stay sharp (> 0; inf: a spline through the
+  /// given points only, which rounds sparse corners into wide arcs).
+  double leg_spacing_m = 0.5;
 };
 
 /// Smooth (C2) path through 2-D waypoints with a time-optimal velocity profile under

@@ -291,6 +291,23 @@ class WaypointReference final : public Reference {
   Plan plan_;
 };
 
+// the spline's knots: the waypoints, with points inserted along legs longer than the spacing;
+// `original` receives the knot index of each waypoint
+std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& waypoints_m,
+                                     double spacing_m, std::vector<std::size_t>* original) {
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t k = 0; k < waypoints_m.size(); ++k) {
+    if (k > 0) {
+      const Eigen::Vector2d a = waypoints_m[k - 1], b = waypoints_m[k];
+      const double pieces = std::isfinite(spacing_m) ? std::ceil((b - a).norm() / spacing_m) : 1.0;
+      for (int j = 1; j < static_cast<int>(pieces); ++j) out.push_back(a + (b - a) * (j / pieces));
+    }
+    if (original != nullptr) original->push_back(out.size());
+    out.push_back(waypoints_m[k]);
+  }
+  return out;
+}
+
 void DemandValid(const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerLimits& limits) {
   TB_DEMAND(waypoints_m.size() >= 2);
   for (std::size_t k = 0; k < waypoints_m.size(); ++k) {
@@ -302,6 +319,7 @@ void DemandValid(const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerL
   TB_DEMAND(limits.w_max_radps > 0.0);
   TB_DEMAND(limits.a_lat_max_mps2 > 0.0);
   TB_DEMAND(limits.ds_m > 0.0 && std::isfinite(limits.ds_m));
+  TB_DEMAND(limits.leg_spacing_m > 0.0);
 }
 
 }  // namespace
@@ -309,7 +327,8 @@ void DemandValid(const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerL
 WaypointPlan ComputeWaypointPlan(const std::vector<Eigen::Vector2d>& waypoints_m,
                                  const PlannerLimits& limits) {
   DemandValid(waypoints_m, limits);
-  const PathSpline spline(waypoints_m);
+  std::vector<std::size_t> original;
+  const PathSpline spline(Densify(waypoints_m, limits.leg_spacing_m, &original));
   Plan plan = BuildPlan(spline, limits);
 
   WaypointPlan out;
@@ -326,19 +345,20 @@ WaypointPlan ComputeWaypointPlan(const std::vector<Eigen::Vector2d>& waypoints_m
   out.v_limit_mps = std::move(plan.v_limit_mps);
   out.v_mps = std::move(plan.v_mps);
 
-  // the waypoints lie at the spline knots
+  // the waypoints lie at their spline knots
   const std::vector<double>& knots = spline.knots();
-  out.waypoint_s_m.push_back(0.0);
+  std::vector<double> knot_s{0.0};
   for (std::size_t k = 1; k < knots.size(); ++k) {
-    out.waypoint_s_m.push_back(out.waypoint_s_m.back() + spline.ArcLength(knots[k - 1], knots[k]));
+    knot_s.push_back(knot_s.back() + spline.ArcLength(knots[k - 1], knots[k]));
   }
+  for (std::size_t k : original) out.waypoint_s_m.push_back(knot_s[k]);
   return out;
 }
 
 std::unique_ptr<Reference> PlanWaypoints(const std::vector<Eigen::Vector2d>& waypoints_m,
                                          const PlannerLimits& limits) {
   DemandValid(waypoints_m, limits);
-  PathSpline spline(waypoints_m);
+  PathSpline spline(Densify(waypoints_m, limits.leg_spacing_m, nullptr));
   Plan plan = BuildPlan(spline, limits);
   return std::make_unique<WaypointReference>(std::move(spline), std::move(plan));
 }

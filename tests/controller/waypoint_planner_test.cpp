@@ -39,7 +39,8 @@ TEST(WaypointPlannerTest, StraightPathIsTrapezoidOfClosedFormTime) {
   const Eigen::Vector2d start(1.0, 1.0);
   const Eigen::Vector2d goal =
       start + distance * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-  const PlannerLimits limits = Limits();
+  PlannerLimits limits = Limits();
+  limits.leg_spacing_m = std::numeric_limits<double>::infinity();  // two knots: an exact line
   const auto ref = PlanWaypoints({start, goal}, limits);
 
   // accelerate at a_max to v_max, cruise, brake: T = d / v + v / a (d >= v^2 / a here)
@@ -170,6 +171,29 @@ TEST(WaypointPlannerTest, SharpCornerSlowsTheTurn) {
   EXPECT_NEAR(v_min, plan.v_mps[corner], 0.01);
   EXPECT_NEAR(plan.v_mps[corner] * std::abs(plan.kappa_radpm[corner]), limits.w_max_radps, 0.05);
   EXPECT_DOUBLE_EQ(plan.v_mps[leg], limits.v_max_mps);
+}
+
+// corner points alone: the legs are filled in at leg_spacing_m (0.5 m), which gives exactly the
+// dense corner's knots (binary fractions), so the same slow turn; without filling in, the
+// natural spline rounds the corner into a wide arc passed at nearly full speed
+TEST(WaypointPlannerTest, SparseCornerIsFilledInIntoASlowTurn) {
+  const std::vector<Eigen::Vector2d> sparse = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}};
+  PlannerLimits dense_limits = Limits();
+  dense_limits.leg_spacing_m = std::numeric_limits<double>::infinity();
+  const WaypointPlan filled = ComputeWaypointPlan(sparse, Limits());
+  const WaypointPlan dense = ComputeWaypointPlan(DenseCorner(), dense_limits);
+  ASSERT_EQ(filled.v_mps.size(), dense.v_mps.size());
+  for (std::size_t i = 0; i < filled.v_mps.size(); ++i) {
+    ASSERT_EQ(filled.v_mps[i], dense.v_mps[i]) << i;
+  }
+  ASSERT_EQ(filled.waypoint_s_m.size(), 3u);
+  EXPECT_DOUBLE_EQ(filled.waypoint_s_m[1], dense.waypoint_s_m[4]);
+  const auto corner = static_cast<std::size_t>(std::lround(filled.waypoint_s_m[1] / filled.ds_m));
+  EXPECT_LT(filled.v_mps[corner], 0.25 * Limits().v_max_mps);
+
+  const WaypointPlan arc = ComputeWaypointPlan(sparse, dense_limits);
+  const auto arc_corner = static_cast<std::size_t>(std::lround(arc.waypoint_s_m[1] / arc.ds_m));
+  EXPECT_GT(arc.v_mps[arc_corner], 0.6 * Limits().v_max_mps);
 }
 
 // x' = v cos(theta), y' = v sin(theta), theta' = w by central differences with h = 1e-6 s:
