@@ -13,7 +13,9 @@ target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
 
 add_library(twistbench_sim_scenario STATIC
   scenario/make_reference.cpp
+  scenario/reference_csv.cpp
   scenario/scenario_loader.cpp
+  scenario/yaml_tree.cpp
 )
 add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
 target_include_directories(twistbench_sim_scenario PUBLIC ${TWISTBENCH_INCLUDE_ROOT})

@@ -1,0 +1,23 @@
+#include <memory>
+
+#include "controller/check.hpp"
+#include "controller/reference.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace twistbench {
+
+std::unique_ptr<Reference> MakeReference(const ReferenceSpec& spec) {
+  // one builder per reference type; the loader has checked their preconditions
+  switch (spec.type) {
+    case ReferenceType::kVelocityProfile:
+      return MakeVelocityProfile(spec.initial_pose, spec.knots);
+    case ReferenceType::kWaypoints:
+      return PlanWaypoints(spec.waypoints_m, spec.limits);
+    case ReferenceType::kCsv:
+      return MakeTableReference(spec.table);
+  }
+  TB_DEMAND(false && "unknown ReferenceType");
+  return nullptr;
+}
+
+}  // namespace twistbench

@@ -17,12 +17,24 @@
 
 namespace twistbench {
 
-/// Physical model of the robot (models/pioneer3dx.yaml). Only what the backends use so far.
+/// Physical model of the robot (models/pioneer3dx.yaml, where each value's source is given).
+/// Lengths along the robot's x axis are measured from the drive-axle centre, positive backwards
+/// where the name says "behind".
 struct RobotModel {
   std::string name;             ///< e.g. "pioneer3dx"
   DriveGeometry geometry;       ///< wheel radius and track
   double mass_kg = 9.0;         ///< total mass
   double max_wheel_speed_radps = 12.3;  ///< no-load top wheel speed
+  double wheel_width_m = 0.045;         ///< drive-wheel tyre width
+  double caster_wheel_radius_m = 0.0375;   ///< rear caster wheel radius
+  double caster_swivel_behind_axle_m = 0.19;  ///< caster swivel axis behind the drive axle
+  double caster_trail_m = 0.026;        ///< caster wheel centre behind its swivel axis
+  double com_behind_axle_m = 0.06;      ///< centre of mass behind the drive axle
+  double com_height_m = 0.16;           ///< centre of mass above the floor
+  double body_length_m = 0.511;         ///< footprint length (bumpers included)
+  double body_width_m = 0.381;          ///< body width (without the wheels)
+  double body_height_m = 0.217;         ///< body height above the floor
+  double encoder_ticks_per_wheel_rev = 76600;  ///< quadrature counts per wheel revolution
 };
 
 enum class BackendType { kKinematic };

@@ -1,0 +1,712 @@
+#include "sim/scenario/scenario_loader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <map>
+#include <tuple>
+#include <utility>
+
+#include "sim/scenario/reference_csv.hpp"
+#include "sim/scenario/yaml_tree.hpp"
+
+namespace twistbench {
+
+std::string ConfigError::Format() const {
+  if (key_path.empty()) return fmt::format("{}:{}:{}: {}", file, line, column, message);
+  return fmt::format("{}:{}:{}: {}: {}", file, line, column, key_path, message);
+}
+
+namespace {
+
+using scenario_internal::Describe;
+using scenario_internal::ErrorList;
+using scenario_internal::IndexPath;
+using scenario_internal::JoinPath;
+using scenario_internal::NumberParse;
+using scenario_internal::Source;
+using scenario_internal::TreeNode;
+using Kind = TreeNode::Kind;
+
+// the range a number must lie in
+enum class Bound { kAny, kPositive, kNonNegative };
+
+template <typename T>
+using Choices = std::initializer_list<std::pair<std::string_view, T>>;
+
+std::string Items(std::size_t n) { return fmt::format("{} item{}", n, n == 1 ? "" : "s"); }
+
+// a map of the schema: checks its type and its keys, then hands out values
+class MapReader {
+ public:
+  // reports a node that is not a map and every key not in `known` (nearest known key
+  // suggested when within edit distance 2)
+  MapReader(ErrorList& errors, const TreeNode& node, std::string path,
+            const std::vector<std::string_view>& known)
+      : errors_(errors), node_(node), path_(std::move(path)) {
+    if (node_.kind != Kind::kMap) {
+      errors_.Add(node_.source, path_, fmt::format("expected a map (got {})", Describe(node_)));
+      return;
+    }
+    for (std::size_t i = 0; i < node_.keys.size(); ++i) {
+      const std::string& key = node_.keys[i];
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string_view nearest;
+      std::size_t best = 3;
+      for (const std::string_view candidate : known) {
+        const std::size_t d = scenario_internal::EditDistance(key, candidate);
+        if (d < best) best = d, nearest = candidate;
+      }
+      errors_.Add(node_.key_sources[i], Path(key),
+                  nearest.empty() ? std::string("unknown key")
+                                  : fmt::format("unknown key (did you mean \"{}\"?)", nearest));
+    }
+  }
+
+  bool ok() const { return node_.kind == Kind::kMap; }
+  const TreeNode& node() const { return node_; }
+  ErrorList& errors() const { return errors_; }
+  std::string Path(std::string_view key) const { return JoinPath(path_, key); }
+
+  // the value of `key`, or nullptr when absent
+  const TreeNode* Get(std::string_view key) const { return ok() ? node_.Find(key) : nullptr; }
+
+  // the value of `key`; reports it missing (at this map) when absent
+  const TreeNode* Require(std::string_view key) const {
+    if (!ok()) return nullptr;
+    const TreeNode* value = node_.Find(key);
+    if (value == nullptr) errors_.Add(node_.source, Path(key), "missing required key");
+    return value;
+  }
+
+ private:
+  ErrorList& errors_;
+  const TreeNode& node_;
+  std::string path_;
+};
+
+// a finite number in `bound`
+std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
+                               Bound bound = Bound::kAny) {
+  double value = 0.0;
+  const NumberParse parsed = (node.kind == Kind::kScalar && node.plain)
+                                 ? scenario_internal::ParseNumber(node.text, value)
+                                 : NumberParse::kNotANumber;
+  if (parsed == NumberParse::kNotANumber) {
+    errors.Add(node.source, path, fmt::format("expected a number (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  if (parsed == NumberParse::kNotFinite) {
+    errors.Add(node.source, path, fmt::format("must be finite (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  if (bound == Bound::kPositive && !(value > 0.0)) {
+    errors.Add(node.source, path, fmt::format("must be > 0 (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  if (bound == Bound::kNonNegative && !(value >= 0.0)) {
+    errors.Add(node.source, path, fmt::format("must be >= 0 (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  return value;
+}
+
+// an optional number: `out` keeps its default when absent; false when present and invalid
+bool ReadNumber(const MapReader& map, std::string_view key, double& out,
+                Bound bound = Bound::kAny) {
+  const TreeNode* node = map.Get(key);
+  if (node == nullptr) return true;
+  const auto value = AsNumber(map.errors(), *node, map.Path(key), bound);
+  if (value) out = *value;
+  return value.has_value();
+}
+
+// a required number
+std::optional<double> RequireNumber(const MapReader& map, std::string_view key, Bound bound) {
+  const TreeNode* node = map.Require(key);
+  if (node == nullptr) return std::nullopt;
+  return AsNumber(map.errors(), *node, map.Path(key), bound);
+}
+
+// a list of exactly n numbers, each in `bound`
+std::optional<std::vector<double>> AsNumberList(ErrorList& errors, const TreeNode& node,
+                                                const std::string& path, std::size_t n,
+                                                Bound bound) {
+  if (node.kind != Kind::kList) {
+    errors.Add(node.source, path,
+               fmt::format("expected a list of {} numbers (got {})", n, Describe(node)));
+    return std::nullopt;
+  }
+  if (node.children.size() != n) {
+    errors.Add(
+        node.source, path,
+        fmt::format("expected a list of {} numbers (got {})", n, Items(node.children.size())));
+    return std::nullopt;
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto value = AsNumber(errors, node.children[i], IndexPath(path, i), bound);
+    if (value) values.push_back(*value);
+  }
+  if (values.size() != n) return std::nullopt;
+  return values;
+}
+
+// an optional fixed-size list of numbers; false when present and invalid
+template <std::size_t N>
+bool ReadNumbers(const MapReader& map, std::string_view key, std::array<double, N>& out,
+                 Bound bound) {
+  const TreeNode* node = map.Get(key);
+  if (node == nullptr) return true;
+  const auto values = AsNumberList(map.errors(), *node, map.Path(key), N, bound);
+  if (!values) return false;
+  std::copy(values->begin(), values->end(), out.begin());
+  return true;
+}
+
+// any scalar, as text
+std::optional<std::string> AsString(ErrorList& errors, const TreeNode& node,
+                                    const std::string& path) {
+  if (node.kind != Kind::kScalar) {
+    errors.Add(node.source, path, fmt::format("expected a string (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  return node.text;
+}
+
+// one of `choices`, by name
+template <typename T>
+std::optional<T> AsEnum(ErrorList& errors, const TreeNode& node, const std::string& path,
+                        Choices<T> choices) {
+  if (node.kind == Kind::kScalar) {
+    for (const auto& [name, value] : choices) {
+      if (node.text == name) return value;
+    }
+  }
+  std::string names;
+  for (const auto& choice : choices) {
+    names += names.empty() ? "" : ", ";
+    names += choice.first;
+  }
+  errors.Add(node.source, path, fmt::format("must be one of {} (got {})", names, Describe(node)));
+  return std::nullopt;
+}
+
+// a uint64 written in decimal
+std::optional<std::uint64_t> AsSeed(ErrorList& errors, const TreeNode& node,
+                                    const std::string& path) {
+  const std::string_view text = node.text;
+  const bool digits =
+      node.kind == Kind::kScalar && node.plain && !text.empty() &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits) {
+    errors.Add(node.source, path,
+               fmt::format("expected a whole number >= 0 (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  std::uint64_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) {
+    errors.Add(node.source, path, fmt::format("must be below 2^64 (got {})", Describe(node)));
+    return std::nullopt;
+  }
+  return value;
+}
+
+// a pose map {x_m, y_m, theta_deg}, each key optional
+void ReadPose(const MapReader& parent, std::string_view key, Pose2& out) {
+  const TreeNode* node = parent.Get(key);
+  if (node == nullptr) return;
+  const MapReader pose(parent.errors(), *node, parent.Path(key), {"x_m", "y_m", "theta_deg"});
+  if (!pose.ok()) return;
+  ReadNumber(pose, "x_m", out.x_m);
+  ReadNumber(pose, "y_m", out.y_m);
+  double theta_deg = RadToDeg(out.theta_rad);
+  if (ReadNumber(pose, "theta_deg", theta_deg) && pose.Get("theta_deg") != nullptr) {
+    out.theta_rad = DegToRad(theta_deg);
+  }
+}
+
+// a file named relative to the scenario's folder: the name for messages (relative as the user
+// gave the scenario) and the absolute path
+struct ResolvedPath {
+  std::string display;
+  std::filesystem::path absolute;
+};
+
+ResolvedPath Resolve(const std::filesystem::path& scenario_file, const std::string& text) {
+  const std::filesystem::path written(text);
+  const std::filesystem::path joined =
+      written.is_absolute() ? written : scenario_file.parent_path() / written;
+  return ResolvedPath{joined.lexically_normal().string(),
+                      std::filesystem::absolute(joined).lexically_normal()};
+}
+
+// a required, non-empty path string, resolved
+std::optional<ResolvedPath> ReadPath(const MapReader& map, std::string_view key, bool required,
+                                     const std::filesystem::path& scenario_file) {
+  const TreeNode* node = required ? map.Require(key) : map.Get(key);
+  if (node == nullptr) return std::nullopt;
+  const auto text = AsString(map.errors(), *node, map.Path(key));
+  if (!text) return std::nullopt;
+  if (text->empty()) {
+    map.errors().Add(node->source, map.Path(key), "must not be empty (got \"\")");
+    return std::nullopt;
+  }
+  return Resolve(scenario_file, *text);
+}
+
+// the robot's model file: every key required, every number > 0
+struct ModelField {
+  std::string_view key;
+  double& (*field)(RobotModel&);
+};
+
+constexpr std::array<ModelField, 14> kModelFields = {{
+    {"mass_kg", [](RobotModel& m) -> double& { return m.mass_kg; }},
+    {"wheel_radius_m", [](RobotModel& m) -> double& { return m.geometry.wheel_radius_m; }},
+    {"track_m", [](RobotModel& m) -> double& { return m.geometry.track_m; }},
+    {"max_wheel_speed_radps", [](RobotModel& m) -> double& { return m.max_wheel_speed_radps; }},
+    {"wheel_width_m", [](RobotModel& m) -> double& { return m.wheel_width_m; }},
+    {"caster_wheel_radius_m", [](RobotModel& m) -> double& { return m.caster_wheel_radius_m; }},
+    {"caster_swivel_behind_axle_m",
+     [](RobotModel& m) -> double& { return m.caster_swivel_behind_axle_m; }},
+    {"caster_trail_m", [](RobotModel& m) -> double& { return m.caster_trail_m; }},
+    {"com_behind_axle_m", [](RobotModel& m) -> double& { return m.com_behind_axle_m; }},
+    {"com_height_m", [](RobotModel& m) -> double& { return m.com_height_m; }},
+    {"body_length_m", [](RobotModel& m) -> double& { return m.body_length_m; }},
+    {"body_width_m", [](RobotModel& m) -> double& { return m.body_width_m; }},
+    {"body_height_m", [](RobotModel& m) -> double& { return m.body_height_m; }},
+    {"encoder_ticks_per_wheel_rev",
+     [](RobotModel& m) -> double& { return m.encoder_ticks_per_wheel_rev; }},
+}};
+
+void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
+  std::vector<std::string_view> known = {"name"};
+  for (const ModelField& field : kModelFields) known.push_back(field.key);
+  const MapReader map(errors, root, "", known);
+  if (!map.ok()) return;
+  if (const TreeNode* node = map.Require("name")) {
+    if (const auto name = AsString(errors, *node, "name")) model.name = *name;
+  }
+  for (const ModelField& field : kModelFields) {
+    if (const auto value = RequireNumber(map, field.key, Bound::kPositive)) {
+      field.field(model) = *value;
+    }
+  }
+}
+
+void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file, RobotSpec& out) {
+  ErrorList& errors = robot.errors();
+  if (const TreeNode* node = robot.Require("backend")) {
+    if (const auto backend = AsEnum<BackendType>(errors, *node, robot.Path("backend"),
+                                                 {{"kinematic", BackendType::kKinematic}})) {
+      out.backend = *backend;
+    }
+  }
+  if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
+    out.model_file = model->absolute;
+    std::string why;
+    const auto text = scenario_internal::ReadTextFile(model->absolute, why);
+    if (!text) {
+      errors.Add(robot.Get("model")->source, robot.Path("model"),
+                 fmt::format("cannot read {}: {} (got {})", model->display, why,
+                             Describe(*robot.Get("model"))));
+    } else if (const auto tree = scenario_internal::ParseYaml(*text, model->display, errors)) {
+      ReadModel(*tree, errors, out.model);
+    }
+  }
+  ReadPose(robot, "initial_pose", out.initial_pose);
+}
+
+// knots [[t_s, v_mps, w_radps], ...]: first at 0, non-decreasing, at most two per time
+void ReadKnots(ErrorList& errors, const TreeNode& node, const std::string& path,
+               std::vector<VelocityKnot>& out) {
+  if (node.kind != Kind::kList) {
+    errors.Add(node.source, path,
+               fmt::format("expected a list of [t_s, v_mps, w_radps] (got {})", Describe(node)));
+    return;
+  }
+  if (node.children.empty()) {
+    errors.Add(node.source, path, "expected at least one knot (got an empty list)");
+    return;
+  }
+  std::optional<double> last_t;
+  std::string last_text;
+  int same_time = 0;
+  for (std::size_t i = 0; i < node.children.size(); ++i) {
+    const TreeNode& item = node.children[i];
+    const auto values = AsNumberList(errors, item, IndexPath(path, i), 3, Bound::kAny);
+    if (!values) continue;
+    const double t = (*values)[0];
+    const std::string t_path = IndexPath(IndexPath(path, i), 0);
+    const Source& t_source = item.children[0].source;
+    if (i == 0 && t != 0.0) {
+      errors.Add(t_source, t_path,
+                 fmt::format("the first knot must be at t = 0 (got {})", item.children[0].text));
+    } else if (last_t && t < *last_t) {
+      errors.Add(t_source, t_path,
+                 fmt::format("times must be non-decreasing (got {} after {})",
+                             item.children[0].text, last_text));
+    } else if (last_t && t == *last_t && ++same_time >= 2) {
+      errors.Add(t_source, t_path,
+                 fmt::format("at most two knots may share a time (got a third at {})",
+                             item.children[0].text));
+    }
+    if (!last_t || t != *last_t) same_time = 0;
+    last_t = t;
+    last_text = item.children[0].text;
+    out.push_back(VelocityKnot{t, (*values)[1], (*values)[2]});
+  }
+}
+
+// waypoints [[x, y], ...]: at least two, consecutive ones distinct
+void ReadWaypoints(ErrorList& errors, const TreeNode& node, const std::string& path,
+                   std::vector<Eigen::Vector2d>& out) {
+  if (node.kind != Kind::kList) {
+    errors.Add(node.source, path,
+               fmt::format("expected a list of [x_m, y_m] points (got {})", Describe(node)));
+    return;
+  }
+  if (node.children.size() < 2) {
+    errors.Add(node.source, path,
+               fmt::format("expected at least 2 points (got {})", Items(node.children.size())));
+  }
+  std::optional<Eigen::Vector2d> last;
+  for (std::size_t i = 0; i < node.children.size(); ++i) {
+    const TreeNode& item = node.children[i];
+    const auto values = AsNumberList(errors, item, IndexPath(path, i), 2, Bound::kAny);
+    if (!values) {
+      last.reset();
+      continue;
+    }
+    const Eigen::Vector2d point((*values)[0], (*values)[1]);
+    if (last && point == *last) {
+      errors.Add(item.source, IndexPath(path, i),
+                 fmt::format("consecutive points must be distinct (got [{}, {}] twice)",
+                             item.children[0].text, item.children[1].text));
+    }
+    last = point;
+    out.push_back(point);
+  }
+}
+
+constexpr std::string_view ReferenceTypeName(ReferenceType type) {
+  switch (type) {
+    case ReferenceType::kVelocityProfile:
+      return "velocity_profile";
+    case ReferenceType::kWaypoints:
+      return "waypoints";
+    case ReferenceType::kCsv:
+      return "csv";
+  }
+  return "";
+}
+
+// the keys each reference type uses (besides `type`)
+std::vector<std::string_view> ReferenceKeys(ReferenceType type) {
+  switch (type) {
+    case ReferenceType::kVelocityProfile:
+      return {"initial_pose", "knots"};
+    case ReferenceType::kWaypoints:
+      return {"waypoints_m", "v_max_mps", "a_max_mps2", "w_max_radps", "a_lat_max_mps2", "ds_m"};
+    case ReferenceType::kCsv:
+      return {"file"};
+  }
+  return {};
+}
+
+void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_file,
+                   ReferenceSpec& out) {
+  ErrorList& errors = ref.errors();
+  std::optional<ReferenceType> type;
+  if (const TreeNode* node = ref.Require("type")) {
+    type = AsEnum<ReferenceType>(errors, *node, ref.Path("type"),
+                                 {{"waypoints", ReferenceType::kWaypoints},
+                                  {"velocity_profile", ReferenceType::kVelocityProfile},
+                                  {"csv", ReferenceType::kCsv}});
+    if (type) out.type = *type;
+  }
+  // keys of another type are errors; with no valid type every known key is checked
+  const auto used = [&](ReferenceType owner) { return !type || *type == owner; };
+  if (type) {
+    const auto own = ReferenceKeys(*type);
+    for (const ReferenceType other :
+         {ReferenceType::kVelocityProfile, ReferenceType::kWaypoints, ReferenceType::kCsv}) {
+      if (other == *type) continue;
+      for (const std::string_view key : ReferenceKeys(other)) {
+        if (std::find(own.begin(), own.end(), key) != own.end()) continue;
+        for (std::size_t i = 0; i < ref.node().keys.size(); ++i) {
+          if (ref.node().keys[i] != key) continue;
+          errors.Add(ref.node().key_sources[i], ref.Path(key),
+                     fmt::format("not used by reference type {}", ReferenceTypeName(*type)));
+        }
+      }
+    }
+  }
+  const bool is_type_known = type.has_value();
+  const auto required = [&](ReferenceType owner, std::string_view key) {
+    return is_type_known && *type == owner ? ref.Require(key) : ref.Get(key);
+  };
+
+  if (used(ReferenceType::kVelocityProfile)) {
+    ReadPose(ref, "initial_pose", out.initial_pose);
+    if (const TreeNode* knots = required(ReferenceType::kVelocityProfile, "knots")) {
+      ReadKnots(errors, *knots, ref.Path("knots"), out.knots);
+    }
+  }
+  if (used(ReferenceType::kWaypoints)) {
+    if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
+      ReadWaypoints(errors, *points, ref.Path("waypoints_m"), out.waypoints_m);
+    }
+    ReadNumber(ref, "v_max_mps", out.limits.v_max_mps, Bound::kPositive);
+    ReadNumber(ref, "a_max_mps2", out.limits.a_max_mps2, Bound::kPositive);
+    ReadNumber(ref, "w_max_radps", out.limits.w_max_radps, Bound::kPositive);
+    ReadNumber(ref, "a_lat_max_mps2", out.limits.a_lat_max_mps2, Bound::kPositive);
+    ReadNumber(ref, "ds_m", out.limits.ds_m, Bound::kPositive);
+  }
+  if (used(ReferenceType::kCsv)) {
+    const bool csv = is_type_known && *type == ReferenceType::kCsv;
+    if (const auto file = ReadPath(ref, "file", csv, scenario_file)) {
+      out.file = file->absolute;
+      std::string why;
+      const auto text = scenario_internal::ReadTextFile(file->absolute, why);
+      if (!text) {
+        errors.Add(ref.Get("file")->source, ref.Path("file"),
+                   fmt::format("cannot read {}: {} (got {})", file->display, why,
+                               Describe(*ref.Get("file"))));
+      } else {
+        out.table = scenario_internal::ReadReferenceCsv(*text, file->display, errors);
+      }
+    }
+  }
+}
+
+void ReadController(const MapReader& ctl, ControllerConfig& out) {
+  ErrorList& errors = ctl.errors();
+  if (const TreeNode* node = ctl.Require("type")) {
+    if (const auto type =
+            AsEnum<ControllerType>(errors, *node, ctl.Path("type"),
+                                   {{"stsmc", ControllerType::kStsmc},
+                                    {"smc", ControllerType::kSmc},
+                                    {"smc_bl", ControllerType::kSmcBoundaryLayer},
+                                    {"fl", ControllerType::kFeedbackLinearization}})) {
+      out.type = *type;
+    }
+  }
+  ReadNumber(ctl, "period_s", out.period_s, Bound::kPositive);
+  ReadNumber(ctl, "d_m", out.d_m, Bound::kPositive);
+  const bool ke_ok = ReadNumbers(ctl, "ke", out.ke, Bound::kNonNegative);
+  ReadNumbers(ctl, "k", out.k, Bound::kNonNegative);
+  ReadNumbers(ctl, "K", out.smc_gain, Bound::kNonNegative);
+  ReadNumbers(ctl, "boundary_layer", out.boundary_layer, Bound::kPositive);
+  if (const TreeNode* node = ctl.Get("integral_init")) {
+    const auto init =
+        AsEnum<IntegralInit>(errors, *node, ctl.Path("integral_init"),
+                             {{"zero", IntegralInit::kZero},
+                              {"cancel_initial_error", IntegralInit::kCancelInitialError}});
+    if (init) out.integral_init = *init;
+    // s(0) = 0 divides e(0) by ke
+    if (init == IntegralInit::kCancelInitialError && ke_ok &&
+        !(out.ke[0] > 0.0 && out.ke[1] > 0.0)) {
+      errors.Add(node->source, ctl.Path("integral_init"),
+                 fmt::format("cancel_initial_error needs ke > 0 on both channels (got ke = [{}, "
+                             "{}])",
+                             out.ke[0], out.ke[1]));
+    }
+  }
+  if (const TreeNode* node = ctl.Get("limits")) {
+    const MapReader limits(errors, *node, ctl.Path("limits"),
+                           {"v_max_mps", "w_max_radps", "wheel_max_radps"});
+    if (limits.ok()) {
+      ReadNumber(limits, "v_max_mps", out.limits.v_max_mps, Bound::kPositive);
+      ReadNumber(limits, "w_max_radps", out.limits.w_max_radps, Bound::kPositive);
+      ReadNumber(limits, "wheel_max_radps", out.limits.wheel_max_radps, Bound::kPositive);
+    }
+  }
+}
+
+void ReadScenario(const TreeNode& root, const std::filesystem::path& file, ErrorList& errors,
+                  Scenario& out) {
+  const MapReader top(errors, root, "",
+                      {"name", "duration_s", "seed", "physics_rate_hz", "divergence_Lh_e_m",
+                       "robot", "reference", "formation", "controller", "metrics", "output"});
+  if (!top.ok()) return;
+
+  // the run
+  if (const TreeNode* node = top.Require("name")) {
+    if (const auto name = AsString(errors, *node, "name")) {
+      const bool valid = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
+        return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+               c == '_' || c == '.' || c == '-';
+      });
+      if (valid) {
+        out.name = *name;
+      } else {
+        errors.Add(node->source, "name",
+                   fmt::format("must match [A-Za-z0-9_.-]+ (got {})", Describe(*node)));
+      }
+    }
+  }
+  if (const auto duration = RequireNumber(top, "duration_s", Bound::kPositive)) {
+    out.duration_s = *duration;
+  }
+  if (const TreeNode* node = top.Get("seed")) {
+    if (const auto seed = AsSeed(errors, *node, "seed")) out.seed = *seed;
+  }
+  const bool rate_ok = ReadNumber(top, "physics_rate_hz", out.physics_rate_hz, Bound::kPositive);
+  ReadNumber(top, "divergence_Lh_e_m", out.divergence_Lh_e_m, Bound::kPositive);
+
+  // the robot and its model file
+  if (const TreeNode* node = top.Require("robot")) {
+    const MapReader robot(errors, *node, "robot", {"backend", "model", "initial_pose"});
+    if (robot.ok()) ReadRobot(robot, file, out.robot);
+  }
+
+  // the reference
+  if (const TreeNode* node = top.Require("reference")) {
+    const MapReader ref(errors, *node, "reference",
+                        {"type", "initial_pose", "knots", "waypoints_m", "v_max_mps", "a_max_mps2",
+                         "w_max_radps", "a_lat_max_mps2", "ds_m", "file"});
+    if (ref.ok()) ReadReference(ref, file, out.reference);
+  }
+
+  // the formation, in degrees on input
+  if (const TreeNode* node = top.Get("formation")) {
+    const MapReader formation(errors, *node, "formation", {"Lh_d_m", "phi_d_deg"});
+    if (formation.ok()) {
+      ReadNumber(formation, "Lh_d_m", out.formation.Lh_d_m, Bound::kNonNegative);
+      double phi_d_deg = RadToDeg(out.formation.phi_d_rad);
+      if (formation.Get("phi_d_deg") != nullptr && ReadNumber(formation, "phi_d_deg", phi_d_deg)) {
+        out.formation.phi_d_rad = DegToRad(phi_d_deg);
+      }
+    }
+  }
+
+  // the controller; its period must be a whole number of physics steps
+  bool period_ok = false;
+  const TreeNode* period_node = nullptr;
+  if (const TreeNode* node = top.Require("controller")) {
+    const MapReader ctl(
+        errors, *node, "controller",
+        {"type", "period_s", "d_m", "ke", "k", "K", "boundary_layer", "integral_init", "limits"});
+    if (ctl.ok()) {
+      const std::size_t before = errors.errors().size();
+      ReadController(ctl, out.controller);
+      period_node = ctl.Get("period_s");
+      period_ok = period_node == nullptr ||
+                  std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
+                               errors.errors().end(), [](const ConfigError& e) {
+                                 return e.key_path == "controller.period_s";
+                               });
+    }
+  }
+  if (period_ok && rate_ok) {
+    const double steps = out.controller.period_s * out.physics_rate_hz;
+    const double whole = std::round(steps);
+    if (whole < 1.0 || std::abs(steps - whole) > 1e-9 * steps) {
+      const double step_s = 1.0 / out.physics_rate_hz;
+      if (period_node != nullptr) {
+        errors.Add(period_node->source, "controller.period_s",
+                   fmt::format("must be a whole multiple of the physics step 1/physics_rate_hz "
+                               "= {} s (got {})",
+                               step_s, Describe(*period_node)));
+      } else if (const TreeNode* rate = top.Get("physics_rate_hz")) {
+        errors.Add(rate->source, "physics_rate_hz",
+                   fmt::format("1/physics_rate_hz must divide controller.period_s = {} s (got {})",
+                               out.controller.period_s, Describe(*rate)));
+      }
+    }
+  }
+
+  // metrics
+  if (const TreeNode* node = top.Get("metrics")) {
+    const MapReader metrics(errors, *node, "metrics",
+                            {"transient_s", "settling_band", "reaching_band"});
+    if (metrics.ok()) {
+      ReadNumber(metrics, "transient_s", out.metrics.transient_s, Bound::kNonNegative);
+      ReadNumbers(metrics, "settling_band", out.metrics.settling_band, Bound::kPositive);
+      ReadNumbers(metrics, "reaching_band", out.metrics.reaching_band, Bound::kPositive);
+    }
+  }
+
+  // output
+  if (const TreeNode* node = top.Get("output")) {
+    const MapReader output(errors, *node, "output", {"dir"});
+    if (output.ok()) {
+      if (const auto dir = ReadPath(output, "dir", false, file)) out.output.dir = dir->absolute;
+    }
+  }
+}
+
+// the defaults of the schema's fixed-size lists, for overrides such as controller.k[1]=0.2
+template <std::size_t N>
+std::vector<std::string> Texts(const std::array<double, N>& values) {
+  std::vector<std::string> texts;
+  for (const double value : values) texts.push_back(fmt::format("{}", value));
+  return texts;
+}
+
+scenario_internal::ListDefaults MakeListDefaults() {
+  const ControllerConfig controller;
+  const MetricsConfig metrics;
+  return {{"controller.ke", Texts(controller.ke)},
+          {"controller.k", Texts(controller.k)},
+          {"controller.K", Texts(controller.smc_gain)},
+          {"controller.boundary_layer", Texts(controller.boundary_layer)},
+          {"metrics.settling_band", Texts(metrics.settling_band)},
+          {"metrics.reaching_band", Texts(metrics.reaching_band)}};
+}
+
+// errors in file order: the scenario first, then the files it names, then the overrides
+void SortErrors(std::vector<ConfigError>& errors, const std::string& scenario_file) {
+  std::map<std::string, int> rank{{scenario_file, 0}, {"--set", 1 << 30}};
+  for (const ConfigError& e : errors) rank.emplace(e.file, static_cast<int>(rank.size()));
+  std::stable_sort(errors.begin(), errors.end(), [&](const ConfigError& a, const ConfigError& b) {
+    return std::tuple(rank[a.file], a.line, a.column) < std::tuple(rank[b.file], b.line, b.column);
+  });
+}
+
+}  // namespace
+
+LoadResult LoadScenarioFromString(std::string_view yaml, const std::filesystem::path& file,
+                                  const std::vector<std::string>& overrides) {
+  LoadResult result;
+  ErrorList errors;
+  const std::string file_name = file.string();
+  if (auto tree = scenario_internal::ParseYaml(yaml, file_name, errors)) {
+    // overrides go into the tree before anything is validated
+    const scenario_internal::ListDefaults list_defaults = MakeListDefaults();
+    for (std::size_t i = 0; i < overrides.size(); ++i) {
+      scenario_internal::ApplyOverride(overrides[i], static_cast<int>(i) + 1, list_defaults, *tree,
+                                       errors);
+    }
+    result.effective_yaml = scenario_internal::EmitYaml(*tree);
+    Scenario scenario;
+    scenario.file = std::filesystem::absolute(file).lexically_normal();
+    ReadScenario(*tree, file, errors, scenario);
+    if (errors.empty()) result.scenario = std::move(scenario);
+  }
+  result.errors = std::move(errors.errors());
+  SortErrors(result.errors, file_name);
+  return result;
+}
+
+LoadResult LoadScenario(const std::filesystem::path& file,
+                        const std::vector<std::string>& overrides) {
+  std::string why;
+  const auto text = scenario_internal::ReadTextFile(file, why);
+  if (!text) {
+    LoadResult result;
+    result.errors.push_back(
+        ConfigError{file.string(), 1, 1, "", fmt::format("cannot read file: {}", why)});
+    return result;
+  }
+  return LoadScenarioFromString(*text, file, overrides);
+}
+
+}  // namespace twistbench

@@ -1,1 +1,534 @@
+#include "sim/scenario/scenario_loader.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace twistbench {
+namespace {
+
+const std::string kSourceDir = TWISTBENCH_SOURCE_DIR;
+const std::string kData = kSourceDir + "/tests/data";
+// inline fixtures are named as if they lived in tests/data, so ../../models resolves
+const std::string kFile = kData + "/inline.yaml";
+
+// "kFile:line:col: rest"
+std::string At(int line, int column, std::string_view rest) {
+  return kFile + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+         std::string(rest);
+}
+
+std::vector<std::string> Messages(const LoadResult& result) {
+  std::vector<std::string> messages;
+  for (const ConfigError& error : result.errors) messages.push_back(error.Format());
+  return messages;
+}
+
+LoadResult Load(std::string_view yaml, const std::vector<std::string>& overrides = {}) {
+  return LoadScenarioFromString(yaml, kFile, overrides);
+}
+
+// lines 1-5
+constexpr std::string_view kHead =
+    "name: t\n"
+    "duration_s: 10\n"
+    "robot:\n"
+    "  backend: kinematic\n"
+    "  model: ../../models/pioneer3dx.yaml\n";
+// lines 6-8
+constexpr std::string_view kWaypoints =
+    "reference:\n"
+    "  type: waypoints\n"
+    "  waypoints_m: [[0, 0], [1, 0]]\n";
+
+// a valid scenario whose controller map goes on at line 11 with `extra`
+std::string WithController(std::string_view extra) {
+  return std::string(kHead) + std::string(kWaypoints) + "controller:\n  type: stsmc\n" +
+         std::string(extra);
+}
+
+// a scenario with `reference` (from line 6) and a valid controller after it
+std::string WithReference(std::string_view reference) {
+  return std::string(kHead) + std::string(reference) + "controller:\n  type: stsmc\n";
+}
+
+TEST(ScenarioLoaderTest, LoadsFullScenarioFile) {
+  const LoadResult result = LoadScenario(kData + "/scenario_full.yaml");
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  ASSERT_TRUE(result.scenario.has_value());
+  const Scenario& s = *result.scenario;
+  // degrees become radians exactly as DegToRad computes them; 1e-15 is a few ulps of pi/2
+  constexpr double kTol = 1e-15;
+
+  EXPECT_EQ(s.file, std::filesystem::path(kData + "/scenario_full.yaml"));
+  EXPECT_EQ(s.name, "full_scenario-1.0");
+  EXPECT_EQ(s.duration_s, 80.0);
+  EXPECT_EQ(s.seed, 18446744073709551615ULL);
+  EXPECT_EQ(s.physics_rate_hz, 500.0);
+  EXPECT_EQ(s.divergence_Lh_e_m, 20.0);
+
+  EXPECT_EQ(s.robot.backend, BackendType::kKinematic);
+  EXPECT_EQ(s.robot.model_file, std::filesystem::path(kSourceDir + "/models/pioneer3dx.yaml"));
+  EXPECT_EQ(s.robot.model.name, "pioneer3dx");
+  EXPECT_EQ(s.robot.model.mass_kg, 9.0);
+  EXPECT_EQ(s.robot.model.geometry.wheel_radius_m, 0.0975);
+  EXPECT_EQ(s.robot.model.geometry.track_m, 0.33);
+  EXPECT_EQ(s.robot.model.max_wheel_speed_radps, 12.3);
+  EXPECT_EQ(s.robot.model.encoder_ticks_per_wheel_rev, 76600.0);
+  EXPECT_EQ(s.robot.initial_pose.x_m, 0.5);
+  EXPECT_EQ(s.robot.initial_pose.y_m, -0.25);
+  EXPECT_NEAR(s.robot.initial_pose.theta_rad, std::numbers::pi / 2, kTol);
+
+  EXPECT_EQ(s.reference.type, ReferenceType::kWaypoints);
+  ASSERT_EQ(s.reference.waypoints_m.size(), 3u);
+  EXPECT_EQ(s.reference.waypoints_m[1], Eigen::Vector2d(2, 0));
+  EXPECT_EQ(s.reference.waypoints_m[2], Eigen::Vector2d(2, 2));
+  EXPECT_EQ(s.reference.limits.v_max_mps, 0.4);
+  EXPECT_EQ(s.reference.limits.a_max_mps2, 0.2);
+  EXPECT_EQ(s.reference.limits.w_max_radps, 0.8);
+  EXPECT_EQ(s.reference.limits.a_lat_max_mps2, 0.5);
+  EXPECT_EQ(s.reference.limits.ds_m, 0.01);
+
+  EXPECT_EQ(s.formation.Lh_d_m, 0.5);
+  EXPECT_NEAR(s.formation.phi_d_rad, -std::numbers::pi / 2, kTol);
+
+  const ControllerConfig& c = s.controller;
+  EXPECT_EQ(c.type, ControllerType::kSmcBoundaryLayer);
+  EXPECT_EQ(c.period_s, 0.05);
+  EXPECT_EQ(c.d_m, 0.15);
+  EXPECT_EQ(c.ke, (std::array<double, 2>{1.0, 0.5}));
+  EXPECT_EQ(c.k, (std::array<double, 4>{0.1, 0.2, 0.01, 0.02}));
+  EXPECT_EQ(c.smc_gain, (std::array<double, 2>{0.3, 0.4}));
+  EXPECT_EQ(c.boundary_layer, (std::array<double, 2>{0.1, 0.2}));
+  EXPECT_EQ(c.integral_init, IntegralInit::kCancelInitialError);
+  EXPECT_EQ(c.limits.v_max_mps, 1.2);
+  EXPECT_EQ(c.limits.w_max_radps, 3.0);
+  EXPECT_EQ(c.limits.wheel_max_radps, 12.0);
+
+  EXPECT_EQ(s.metrics.transient_s, 5.0);
+  EXPECT_EQ(s.metrics.settling_band, (std::array<double, 2>{0.01, 0.02}));
+  EXPECT_EQ(s.metrics.reaching_band, (std::array<double, 2>{0.03, 0.04}));
+  EXPECT_EQ(s.output.dir, std::filesystem::path(kData + "/runs/full"));
+  EXPECT_NE(result.effective_yaml.find("name: full_scenario-1.0"), std::string::npos);
+}
+
+TEST(ScenarioLoaderTest, AppliesStructDefaults) {
+  const LoadResult result = Load(WithController(""));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const Scenario& s = *result.scenario;
+  const Scenario defaults;
+  const ControllerConfig controller;
+  const PlannerLimits limits;
+  EXPECT_EQ(s.seed, defaults.seed);
+  EXPECT_EQ(s.physics_rate_hz, defaults.physics_rate_hz);
+  EXPECT_EQ(s.divergence_Lh_e_m, defaults.divergence_Lh_e_m);
+  EXPECT_EQ(s.robot.initial_pose.x_m, 0.0);
+  EXPECT_EQ(s.robot.initial_pose.theta_rad, 0.0);
+  EXPECT_EQ(s.formation.Lh_d_m, FormationConfig{}.Lh_d_m);
+  EXPECT_EQ(s.formation.phi_d_rad, FormationConfig{}.phi_d_rad);
+  EXPECT_EQ(s.controller.type, ControllerType::kStsmc);
+  EXPECT_EQ(s.controller.period_s, controller.period_s);
+  EXPECT_EQ(s.controller.d_m, controller.d_m);
+  EXPECT_EQ(s.controller.ke, controller.ke);
+  EXPECT_EQ(s.controller.k, controller.k);
+  EXPECT_EQ(s.controller.smc_gain, controller.smc_gain);
+  EXPECT_EQ(s.controller.boundary_layer, controller.boundary_layer);
+  EXPECT_EQ(s.controller.integral_init, IntegralInit::kZero);
+  EXPECT_TRUE(std::isinf(s.controller.limits.v_max_mps));
+  EXPECT_TRUE(std::isinf(s.controller.limits.w_max_radps));
+  EXPECT_TRUE(std::isinf(s.controller.limits.wheel_max_radps));
+  EXPECT_EQ(s.reference.limits.v_max_mps, limits.v_max_mps);
+  EXPECT_EQ(s.reference.limits.ds_m, limits.ds_m);
+  EXPECT_TRUE(std::isinf(s.reference.limits.a_lat_max_mps2));
+  EXPECT_EQ(s.metrics.transient_s, MetricsConfig{}.transient_s);
+  EXPECT_EQ(s.metrics.settling_band, MetricsConfig{}.settling_band);
+  EXPECT_TRUE(s.output.dir.empty());
+}
+
+TEST(ScenarioLoaderTest, LoadsVelocityProfileInDegrees) {
+  const LoadResult result =
+      Load(WithReference("reference:\n"
+                         "  type: velocity_profile\n"
+                         "  initial_pose: {theta_deg: 180}\n"
+                         "  knots: [[0, 0.1, 0], [5, 0.1, 0], [5, 0.2, 0.1], [10, 0.2, 0.1]]\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const ReferenceSpec& ref = result.scenario->reference;
+  EXPECT_EQ(ref.type, ReferenceType::kVelocityProfile);
+  EXPECT_EQ(ref.initial_pose.x_m, 0.0);
+  EXPECT_NEAR(ref.initial_pose.theta_rad, std::numbers::pi, 1e-15);  // a few ulps of pi
+  ASSERT_EQ(ref.knots.size(), 4u);
+  EXPECT_EQ(ref.knots[2].t_s, 5.0);
+  EXPECT_EQ(ref.knots[2].v_mps, 0.2);
+  EXPECT_EQ(ref.knots[2].w_radps, 0.1);
+}
+
+TEST(ScenarioLoaderTest, LoadsCsvReferenceRelativeToScenario) {
+  const LoadResult result = LoadScenario(kData + "/scenario_csv.yaml");
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const ReferenceSpec& ref = result.scenario->reference;
+  EXPECT_EQ(ref.type, ReferenceType::kCsv);
+  EXPECT_EQ(ref.file, std::filesystem::path(kData + "/reference_ok.csv"));
+  ASSERT_EQ(ref.table.size(), 3u);
+  EXPECT_EQ(ref.table[2].t_s, 2.5);
+  EXPECT_EQ(ref.table[2].pose.x_m, 0.25);
+  EXPECT_EQ(ref.table[2].pose.y_m, 1e-3);
+  EXPECT_EQ(ref.table[2].pose.theta_rad, -0.5);
+  EXPECT_EQ(ref.table[2].v_mps, 0.1);
+  EXPECT_EQ(ref.table[2].w_radps, -0.05);
+}
+
+TEST(ScenarioLoaderTest, MakeReferenceBuildsEachType) {
+  // the builders are tested in tests/controller; here only that each type reaches its builder.
+  // 1e-12 is far above the rounding of an interpolation at a knot and far below any mix-up.
+  constexpr double kTol = 1e-12;
+  const LoadResult csv = LoadScenario(kData + "/scenario_csv.yaml");
+  ASSERT_TRUE(csv.scenario.has_value());
+  const auto table = MakeReference(csv.scenario->reference);
+  ASSERT_NE(table, nullptr);
+  EXPECT_NEAR(table->Sample(1.0).pose.x_m, 0.1, kTol);
+  EXPECT_NEAR(table->Sample(1.0).w_radps, 0.05, kTol);
+
+  const LoadResult profile =
+      Load(WithReference("reference:\n"
+                         "  type: velocity_profile\n"
+                         "  initial_pose: {x_m: 3}\n"
+                         "  knots: [[0, 0.25, 0]]\n"));
+  ASSERT_TRUE(profile.scenario.has_value());
+  const auto velocity = MakeReference(profile.scenario->reference);
+  ASSERT_NE(velocity, nullptr);
+  EXPECT_NEAR(velocity->Sample(0.0).pose.x_m, 3.0, kTol);
+  EXPECT_NEAR(velocity->Sample(0.0).v_mps, 0.25, kTol);
+
+  const LoadResult planned = Load(WithController(""));
+  ASSERT_TRUE(planned.scenario.has_value());
+  const auto path = MakeReference(planned.scenario->reference);
+  ASSERT_NE(path, nullptr);
+  EXPECT_NEAR(path->Sample(0.0).pose.x_m, 0.0, kTol);
+  EXPECT_NEAR(path->Sample(0.0).v_mps, 0.0, kTol);  // starts at rest
+}
+
+TEST(ScenarioLoaderTest, UnknownKeySuggestsNearestKey) {
+  EXPECT_EQ(
+      Messages(Load(WithController("  dm: 0.2\n"))),
+      std::vector<std::string>{At(11, 3, "controller.dm: unknown key (did you mean \"d_m\"?)")});
+}
+
+TEST(ScenarioLoaderTest, UnknownKeyWithoutNearKey) {
+  EXPECT_EQ(Messages(Load(WithController("  gains: [1, 2]\n"))),
+            std::vector<std::string>{At(11, 3, "controller.gains: unknown key")});
+}
+
+TEST(ScenarioLoaderTest, StringWhereNumberWanted) {
+  EXPECT_EQ(
+      Messages(Load(WithController("  period_s: fast\n"))),
+      std::vector<std::string>{At(11, 13, "controller.period_s: expected a number (got fast)")});
+  EXPECT_EQ(
+      Messages(Load(WithController("  period_s: \"0.1\"\n"))),
+      std::vector<std::string>{At(11, 13, "controller.period_s: expected a number (got \"0.1\")")});
+}
+
+TEST(ScenarioLoaderTest, MapWhereListWanted) {
+  EXPECT_EQ(Messages(Load(WithController("  ke: {a: 1}\n"))),
+            std::vector<std::string>{
+                At(11, 7, "controller.ke: expected a list of 2 numbers (got a map)")});
+}
+
+TEST(ScenarioLoaderTest, WrongListLength) {
+  EXPECT_EQ(Messages(Load(WithController("  k: [1, 2, 3]\n"))),
+            std::vector<std::string>{
+                At(11, 6, "controller.k: expected a list of 4 numbers (got 3 items)")});
+}
+
+TEST(ScenarioLoaderTest, MissingRequiredKeyPointsAtParentMap) {
+  const std::string yaml = std::string(kHead) + std::string(kWaypoints) +
+                           "controller:\n"
+                           "  period_s: 0.1\n";
+  EXPECT_EQ(Messages(Load(yaml)),
+            std::vector<std::string>{At(10, 3, "controller.type: missing required key")});
+  EXPECT_EQ(Messages(Load(std::string(kHead) + std::string(kWaypoints))),
+            std::vector<std::string>{At(1, 1, "controller: missing required key")});
+}
+
+TEST(ScenarioLoaderTest, PeriodMustBePositive) {
+  EXPECT_EQ(Messages(Load(WithController("  period_s: 0\n"))),
+            std::vector<std::string>{At(11, 13, "controller.period_s: must be > 0 (got 0)")});
+  EXPECT_EQ(Messages(Load(WithController("  period_s: -0.1\n"))),
+            std::vector<std::string>{At(11, 13, "controller.period_s: must be > 0 (got -0.1)")});
+}
+
+TEST(ScenarioLoaderTest, DMustBePositive) {
+  EXPECT_EQ(Messages(Load(WithController("  d_m: 0\n"))),
+            std::vector<std::string>{At(11, 8, "controller.d_m: must be > 0 (got 0)")});
+}
+
+TEST(ScenarioLoaderTest, NanIsRejected) {
+  EXPECT_EQ(Messages(Load(WithController("  d_m: .nan\n"))),
+            std::vector<std::string>{At(11, 8, "controller.d_m: must be finite (got .nan)")});
+}
+
+TEST(ScenarioLoaderTest, InfinityIsRejected) {
+  EXPECT_EQ(Messages(Load(WithController("  ke: [.inf, 1]\n  limits: {v_max_mps: -.inf}\n"))),
+            (std::vector<std::string>{
+                At(11, 8, "controller.ke[0]: must be finite (got .inf)"),
+                At(12, 23, "controller.limits.v_max_mps: must be finite (got -.inf)")}));
+}
+
+TEST(ScenarioLoaderTest, BadEnumListsTheChoices) {
+  const std::string yaml = std::string(kHead) + std::string(kWaypoints) +
+                           "controller:\n"
+                           "  type: pid\n";
+  EXPECT_EQ(Messages(Load(yaml)),
+            std::vector<std::string>{
+                At(10, 9, "controller.type: must be one of stsmc, smc, smc_bl, fl (got pid)")});
+}
+
+TEST(ScenarioLoaderTest, CancelInitialErrorNeedsPositiveKe) {
+  EXPECT_EQ(Messages(Load(WithController("  ke: [1.25, 0]\n"
+                                         "  integral_init: cancel_initial_error\n"))),
+            std::vector<std::string>{
+                At(12, 18,
+                   "controller.integral_init: cancel_initial_error needs ke > 0 on both "
+                   "channels (got ke = [1.25, 0])")});
+}
+
+TEST(ScenarioLoaderTest, PeriodMustBeWholeNumberOfPhysicsSteps) {
+  EXPECT_EQ(Messages(Load(WithController("  period_s: 0.1005\n"))),
+            std::vector<std::string>{
+                At(11, 13,
+                   "controller.period_s: must be a whole multiple of the physics step "
+                   "1/physics_rate_hz = 0.001 s (got 0.1005)")});
+  // the default step count, 100, is accepted
+  EXPECT_TRUE(Load(WithController("  period_s: 0.1\n")).errors.empty());
+}
+
+TEST(ScenarioLoaderTest, DuplicateKey) {
+  EXPECT_EQ(
+      Messages(Load(WithController("  d_m: 0.2\n  d_m: 0.3\n"))),
+      std::vector<std::string>{At(12, 3, "controller.d_m: duplicate key (first at line 11)")});
+}
+
+TEST(ScenarioLoaderTest, SeedMustBeUnsigned) {
+  EXPECT_EQ(Messages(Load("seed: -1\n" + WithController(""))),
+            std::vector<std::string>{At(1, 7, "seed: expected a whole number >= 0 (got -1)")});
+}
+
+TEST(ScenarioLoaderTest, KnotTimesGoingBackwards) {
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: velocity_profile\n"
+                                        "  knots:\n"
+                                        "    - [0, 0.1, 0]\n"
+                                        "    - [2, 0.1, 0]\n"
+                                        "    - [1, 0.2, 0]\n"))),
+            std::vector<std::string>{
+                At(11, 8, "reference.knots[2][0]: times must be non-decreasing (got 1 after 2)")});
+}
+
+TEST(ScenarioLoaderTest, ThreeKnotsAtOneTime) {
+  EXPECT_EQ(
+      Messages(Load(WithReference("reference:\n"
+                                  "  type: velocity_profile\n"
+                                  "  knots:\n"
+                                  "    - [0, 0.1, 0]\n"
+                                  "    - [1, 0.1, 0]\n"
+                                  "    - [1, 0.2, 0]\n"
+                                  "    - [1, 0.3, 0]\n"))),
+      std::vector<std::string>{At(
+          12, 8, "reference.knots[3][0]: at most two knots may share a time (got a third at 1)")});
+}
+
+TEST(ScenarioLoaderTest, FirstKnotMustBeAtZero) {
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: velocity_profile\n"
+                                        "  knots: [[0.5, 0.1, 0]]\n"))),
+            std::vector<std::string>{
+                At(8, 12, "reference.knots[0][0]: the first knot must be at t = 0 (got 0.5)")});
+}
+
+TEST(ScenarioLoaderTest, ReferenceKeyOfAnotherType) {
+  EXPECT_EQ(
+      Messages(Load(WithReference(std::string(kWaypoints) + "  file: path.csv\n"))),
+      std::vector<std::string>{At(9, 3, "reference.file: not used by reference type waypoints")});
+}
+
+TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
+  EXPECT_EQ(
+      Messages(Load(WithReference("reference:\n"
+                                  "  type: waypoints\n"
+                                  "  waypoints_m: [[1, 2], [1, 2]]\n"))),
+      std::vector<std::string>{
+          At(8, 25,
+             "reference.waypoints_m[1]: consecutive points must be distinct (got [1, 2] twice)")});
+}
+
+TEST(ScenarioLoaderTest, MissingModelFile) {
+  const std::string yaml =
+      "name: t\n"
+      "duration_s: 10\n"
+      "robot:\n"
+      "  backend: kinematic\n"
+      "  model: nope.yaml\n" +
+      std::string(kWaypoints) + "controller: {type: stsmc}\n";
+  EXPECT_EQ(Messages(Load(yaml)),
+            std::vector<std::string>{At(
+                5, 10,
+                "robot.model: cannot read " + kData + "/nope.yaml: no such file (got nope.yaml)")});
+}
+
+TEST(ScenarioLoaderTest, ModelFileErrorsNameTheModelFile) {
+  const std::string yaml =
+      "name: t\n"
+      "duration_s: 10\n"
+      "robot:\n"
+      "  backend: kinematic\n"
+      "  model: model_bad.yaml\n" +
+      std::string(kWaypoints) + "controller: {type: stsmc}\n";
+  const std::string model = kData + "/model_bad.yaml";
+  EXPECT_EQ(Messages(Load(yaml)),
+            (std::vector<std::string>{
+                model + ":2:1: track_m: missing required key",
+                model + ":3:10: mass_kg: must be > 0 (got -1)",
+                model + ":16:1: wheel_radius: unknown key (did you mean \"wheel_radius_m\"?)"}));
+}
+
+TEST(ScenarioLoaderTest, MalformedYamlReportsParserMark) {
+  EXPECT_EQ(Messages(Load("name: t\nduration_s: [1, 2\nrobot: {}\n")),
+            std::vector<std::string>{At(3, 6, "malformed YAML: end of sequence flow not found")});
+}
+
+TEST(ScenarioLoaderTest, MissingScenarioFile) {
+  EXPECT_EQ(Messages(LoadScenario(kData + "/nope.yaml")),
+            std::vector<std::string>{kData + "/nope.yaml:1:1: cannot read file: no such file"});
+}
+
+// a scenario naming a CSV file in tests/data
+std::string WithCsv(std::string_view csv) {
+  return WithReference("reference: {type: csv, file: " + std::string(csv) + "}\n");
+}
+
+TEST(ScenarioLoaderTest, CsvBadHeader) {
+  const std::string csv = kData + "/reference_bad_header.csv";
+  EXPECT_EQ(Messages(Load(WithCsv("reference_bad_header.csv"))),
+            std::vector<std::string>{
+                csv + ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (got "
+                      "t,x,y,theta,v,w)"});
+}
+
+TEST(ScenarioLoaderTest, CsvBadNumbers) {
+  const std::string csv = kData + "/reference_bad_number.csv";
+  EXPECT_EQ(Messages(Load(WithCsv("reference_bad_number.csv"))),
+            (std::vector<std::string>{csv + ":3:7: y_m: expected a number (got abc)",
+                                      csv + ":3:17: w_radps: must be finite (got nan)"}));
+}
+
+TEST(ScenarioLoaderTest, CsvTimesMustIncrease) {
+  const std::string csv = kData + "/reference_time_backwards.csv";
+  EXPECT_EQ(Messages(Load(WithCsv("reference_time_backwards.csv"))),
+            (std::vector<std::string>{
+                csv + ":4:1: t_s: times must be strictly increasing (got 1 after 1)",
+                csv + ":5:1: t_s: times must be strictly increasing (got 0.5 after 1)"}));
+}
+
+TEST(ScenarioLoaderTest, ReportsEveryErrorInFileOrder) {
+  // formation comes last in the file but is read before the controller
+  const std::string yaml =
+      "name: bad name\n"
+      "duration_s: -1\n"
+      "robot:\n"
+      "  backend: kinematic\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "  colour: red\n"
+      "reference:\n"
+      "  type: waypoints\n"
+      "  waypoints_m: [[0, 0]]\n"
+      "controller:\n"
+      "  d_m: .nan\n"
+      "  ke: [1, 2, 3]\n"
+      "formation: {Lh_d_m: -1}\n";
+  const LoadResult result = Load(yaml);
+  EXPECT_FALSE(result.scenario.has_value());
+  EXPECT_EQ(
+      Messages(result),
+      (std::vector<std::string>{
+          At(1, 7, "name: must match [A-Za-z0-9_.-]+ (got bad name)"),
+          At(2, 13, "duration_s: must be > 0 (got -1)"), At(6, 3, "robot.colour: unknown key"),
+          At(9, 16, "reference.waypoints_m: expected at least 2 points (got 1 item)"),
+          At(11, 3, "controller.type: missing required key"),
+          At(11, 8, "controller.d_m: must be finite (got .nan)"),
+          At(12, 7, "controller.ke: expected a list of 2 numbers (got 3 items)"),
+          At(13, 21, "formation.Lh_d_m: must be >= 0 (got -1)")}));
+}
+
+TEST(ScenarioLoaderTest, SetOverridesApplyBeforeValidation) {
+  const LoadResult result =
+      Load(WithController(""), {"controller.k[1]=0.2", "controller.period_s=0.05",
+                                "controller.type=smc", "metrics.transient_s=5"});
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  EXPECT_EQ(result.scenario->controller.k[1], 0.2);
+  EXPECT_EQ(result.scenario->controller.k[0], ControllerConfig{}.k[0]);
+  EXPECT_EQ(result.scenario->controller.period_s, 0.05);
+  EXPECT_EQ(result.scenario->controller.type, ControllerType::kSmc);
+  EXPECT_EQ(result.scenario->metrics.transient_s, 5.0);
+  // the effective YAML holds the overrides and loads to the same scenario
+  const LoadResult again = Load(result.effective_yaml);
+  ASSERT_TRUE(again.errors.empty()) << result.effective_yaml;
+  EXPECT_EQ(again.scenario->controller.type, ControllerType::kSmc);
+  EXPECT_EQ(again.scenario->controller.period_s, 0.05);
+  EXPECT_EQ(again.scenario->metrics.transient_s, 5.0);
+}
+
+TEST(ScenarioLoaderTest, SetOverrideIndexesIntoLists) {
+  const LoadResult result =
+      Load(WithController("  k: [0.05, 0.1, 0.004, 0.005]\n"), {"controller.k[1]=0.2"});
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  EXPECT_EQ(result.scenario->controller.k, (std::array<double, 4>{0.05, 0.2, 0.004, 0.005}));
+}
+
+TEST(ScenarioLoaderTest, SetBadValueReportedAgainstSet) {
+  EXPECT_EQ(Messages(Load(WithController(""), {"controller.period_s=-1"})),
+            std::vector<std::string>{"--set:1:21: controller.period_s: must be > 0 (got -1)"});
+  EXPECT_EQ(
+      Messages(Load(WithController(""), {"controller.d_m=0.1", "controller.ke=1"})),
+      std::vector<std::string>{"--set:2:15: controller.ke: expected a list of 2 numbers (got 1)"});
+}
+
+TEST(ScenarioLoaderTest, SetOnMapRejected) {
+  EXPECT_EQ(Messages(Load(WithController(""), {"controller=smc"})),
+            std::vector<std::string>{
+                "--set:1:1: controller: cannot override a map with a single value (got smc)"});
+}
+
+TEST(ScenarioLoaderTest, SetMalformedOverride) {
+  EXPECT_EQ(Messages(Load(WithController(""), {"controller.period_s"})),
+            std::vector<std::string>{"--set:1:1: malformed override, expected key.path=value (got "
+                                     "controller.period_s)"});
+}
+
+TEST(ScenarioLoaderTest, SetIndexOutOfRange) {
+  EXPECT_EQ(Messages(Load(WithController(""), {"reference.waypoints_m[5][0]=1"})),
+            std::vector<std::string>{
+                "--set:1:1: reference.waypoints_m[5]: index out of range (got 5, the list has "
+                "2 items)"});
+}
+
+TEST(ScenarioLoaderTest, SetFailedOverrideLeavesTreeUnchanged) {
+  const LoadResult result = Load(WithController(""), {"extra.list[0]=1", "controller.k[4]=1"});
+  EXPECT_EQ(Messages(result),
+            (std::vector<std::string>{
+                "--set:1:1: extra.list: is not a list (got nothing)",
+                "--set:2:1: controller.k[4]: index out of range (got 4, the list has 4 items)"}));
+  EXPECT_EQ(result.effective_yaml.find("extra"), std::string::npos);
+}
+
+TEST(ScenarioLoaderTest, SetUnknownKeyReportedAgainstSet) {
+  EXPECT_EQ(
+      Messages(Load(WithController("  dm: 1\n"), {"controller.bogus=1"})),
+      (std::vector<std::string>{At(11, 3, "controller.dm: unknown key (did you mean \"d_m\"?)"),
+                                "--set:1:1: controller.bogus: unknown key"}));
+}
+
+}  // namespace
+}  // namespace twistbench

@@ -1,0 +1,403 @@
+#include "sim/scenario/yaml_tree.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+namespace twistbench::scenario_internal {
+namespace {
+
+constexpr std::string_view kSetFile = "--set";
+
+// a 0-based yaml-cpp mark as a 1-based source; null marks fall back
+Source FromMark(const YAML::Mark& mark, const std::string& file, const Source& fallback) {
+  if (mark.is_null() || mark.line < 0 || mark.column < 0) return fallback;
+  return Source{file, mark.line + 1, mark.column + 1};
+}
+
+TreeNode Convert(const YAML::Node& node, const std::string& file, const Source& fallback,
+                 const std::string& path, ErrorList& errors) {
+  TreeNode out;
+  out.source = FromMark(node.Mark(), file, fallback);
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      out.kind = TreeNode::Kind::kScalar;
+      out.text = node.Scalar();
+      out.plain = node.Tag() == "?";
+      break;
+    case YAML::NodeType::Sequence: {
+      out.kind = TreeNode::Kind::kList;
+      std::size_t i = 0;
+      for (const YAML::Node& item : node) {
+        out.children.push_back(Convert(item, file, out.source, IndexPath(path, i), errors));
+        ++i;
+      }
+      break;
+    }
+    case YAML::NodeType::Map:
+      out.kind = TreeNode::Kind::kMap;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const Source key_source = FromMark(it->first.Mark(), file, out.source);
+        // keys must be plain strings
+        if (!it->first.IsScalar()) {
+          TreeNode key = Convert(it->first, file, key_source, path, errors);
+          errors.Add(key_source, path,
+                     fmt::format("expected a string key (got {})", Describe(key)));
+          continue;
+        }
+        const std::string key = it->first.Scalar();
+        const std::string key_path = JoinPath(path, key);
+        // duplicates are reported; the first one stays in effect
+        if (const auto first = std::find(out.keys.begin(), out.keys.end(), key);
+            first != out.keys.end()) {
+          const auto index = static_cast<std::size_t>(first - out.keys.begin());
+          errors.Add(key_source, key_path,
+                     fmt::format("duplicate key (first at line {})", out.key_sources[index].line));
+        }
+        out.keys.push_back(key);
+        out.key_sources.push_back(key_source);
+        // an empty value points at its key, not at the next token
+        TreeNode value = Convert(it->second, file, key_source, key_path, errors);
+        if (value.kind == TreeNode::Kind::kNull) value.source = key_source;
+        out.children.push_back(std::move(value));
+      }
+      break;
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      out.kind = TreeNode::Kind::kNull;
+      break;
+  }
+  return out;
+}
+
+// one step of an override's key path: a map key, then any list indexes
+struct PathStep {
+  std::string key;
+  std::vector<std::size_t> indexes;
+};
+
+std::optional<std::vector<PathStep>> ParseKeyPath(std::string_view path) {
+  std::vector<PathStep> steps;
+  std::size_t i = 0;
+  while (true) {
+    PathStep step;
+    while (i < path.size() && path[i] != '.' && path[i] != '[' && path[i] != ']') {
+      step.key.push_back(path[i++]);
+    }
+    if (step.key.empty()) return std::nullopt;
+    // [n][m]...
+    while (i < path.size() && path[i] == '[') {
+      ++i;
+      std::size_t index = 0;
+      const std::size_t digits_start = i;
+      while (i < path.size() && path[i] >= '0' && path[i] <= '9') {
+        if (i - digits_start >= 9) return std::nullopt;
+        index = index * 10 + static_cast<std::size_t>(path[i++] - '0');
+      }
+      if (i == digits_start || i >= path.size() || path[i] != ']') return std::nullopt;
+      ++i;
+      step.indexes.push_back(index);
+    }
+    steps.push_back(std::move(step));
+    if (i == path.size()) return steps;
+    if (path[i] != '.') return std::nullopt;
+    ++i;
+  }
+}
+
+bool AllFlat(const TreeNode& node) {
+  return std::all_of(node.children.begin(), node.children.end(), [](const TreeNode& child) {
+    if (child.kind == TreeNode::Kind::kMap) return false;
+    return child.kind != TreeNode::Kind::kList || AllFlat(child);
+  });
+}
+
+void Emit(const TreeNode& node, YAML::Emitter& out) {
+  switch (node.kind) {
+    case TreeNode::Kind::kNull:
+      out << YAML::Null;
+      break;
+    case TreeNode::Kind::kScalar:
+      if (node.plain) {
+        out << node.text;
+      } else {
+        out << YAML::DoubleQuoted << node.text;
+      }
+      break;
+    case TreeNode::Kind::kList:
+      if (AllFlat(node)) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const TreeNode& child : node.children) Emit(child, out);
+      out << YAML::EndSeq;
+      break;
+    case TreeNode::Kind::kMap:
+      out << YAML::BeginMap;
+      for (std::size_t i = 0; i < node.keys.size(); ++i) {
+        out << YAML::Key << node.keys[i] << YAML::Value;
+        Emit(node.children[i], out);
+      }
+      out << YAML::EndMap;
+      break;
+  }
+}
+
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+}  // namespace
+
+const TreeNode* TreeNode::Find(std::string_view key) const {
+  if (kind != Kind::kMap) return nullptr;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (keys[i] == key) return &children[i];
+  }
+  return nullptr;
+}
+
+TreeNode* TreeNode::Find(std::string_view key) {
+  return const_cast<TreeNode*>(std::as_const(*this).Find(key));
+}
+
+void ErrorList::Add(const Source& source, std::string key_path, std::string message) {
+  errors_.push_back(ConfigError{source.file, source.line, source.column, std::move(key_path),
+                                std::move(message)});
+}
+
+std::string JoinPath(std::string_view parent, std::string_view key) {
+  if (parent.empty()) return std::string(key);
+  return fmt::format("{}.{}", parent, key);
+}
+
+std::string IndexPath(std::string_view parent, std::size_t index) {
+  return fmt::format("{}[{}]", parent, index);
+}
+
+std::string Describe(const TreeNode& node) {
+  switch (node.kind) {
+    case TreeNode::Kind::kNull:
+      return "nothing";
+    case TreeNode::Kind::kMap:
+      return "a map";
+    case TreeNode::Kind::kList:
+      return "a list";
+    case TreeNode::Kind::kScalar:
+      break;
+  }
+  return node.plain ? node.text : fmt::format("\"{}\"", node.text);
+}
+
+std::optional<std::string> ReadTextFile(const std::filesystem::path& path, std::string& why) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) {
+    why = "no such file";
+    return std::nullopt;
+  }
+  if (std::filesystem::is_directory(status)) {
+    why = "is a directory";
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    why = "cannot be opened";
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    why = "cannot be read";
+    return std::nullopt;
+  }
+  return text.str();
+}
+
+std::optional<TreeNode> ParseYaml(std::string_view text, const std::string& file,
+                                  ErrorList& errors) {
+  const Source start{file, 1, 1};
+  YAML::Node document;
+  try {
+    document = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    errors.Add(FromMark(e.mark, file, start), "", fmt::format("malformed YAML: {}", e.msg));
+    return std::nullopt;
+  }
+  TreeNode root = Convert(document, file, start, "", errors);
+  // an empty document is an empty map (so that the missing keys get reported)
+  if (root.kind == TreeNode::Kind::kNull) {
+    root.kind = TreeNode::Kind::kMap;
+    root.source = start;
+  }
+  return root;
+}
+
+void ApplyOverride(std::string_view override_text, int position, const ListDefaults& list_defaults,
+                   TreeNode& root, ErrorList& errors) {
+  const Source at_path{std::string(kSetFile), position, 1};
+  const std::size_t eq = override_text.find('=');
+  if (eq == std::string_view::npos) {
+    errors.Add(at_path, "",
+               fmt::format("malformed override, expected key.path=value (got {})", override_text));
+    return;
+  }
+  const std::string_view path_text = override_text.substr(0, eq);
+  const std::string_view value_text = override_text.substr(eq + 1);
+  const Source at_value{std::string(kSetFile), position, static_cast<int>(eq) + 2};
+  const auto steps = ParseKeyPath(path_text);
+  if (!steps) {
+    errors.Add(at_path, "", fmt::format("malformed key path (got {})", path_text));
+    return;
+  }
+
+  // the value: one YAML scalar (or nothing)
+  TreeNode value;
+  value.source = at_value;
+  try {
+    const YAML::Node parsed = YAML::Load(std::string(value_text));
+    if (parsed.IsMap() || parsed.IsSequence()) {
+      errors.Add(
+          at_value, std::string(path_text),
+          fmt::format("expected a single value (got {})", parsed.IsMap() ? "a map" : "a list"));
+      return;
+    }
+    if (parsed.IsScalar()) {
+      value.kind = TreeNode::Kind::kScalar;
+      value.text = parsed.Scalar();
+      value.plain = parsed.Tag() == "?";
+    }
+  } catch (const YAML::Exception& e) {
+    errors.Add(at_value, std::string(path_text),
+               fmt::format("malformed value: {} (got {})", e.msg, value_text));
+    return;
+  }
+
+  // walk down a copy, creating missing map keys; the tree changes only if all goes well
+  TreeNode updated = root;
+  TreeNode* node = &updated;
+  std::string walked;
+  for (const PathStep& step : *steps) {
+    if (node->kind == TreeNode::Kind::kNull) {
+      node->kind = TreeNode::Kind::kMap;
+      node->source = at_path;
+    }
+    if (node->kind != TreeNode::Kind::kMap) {
+      errors.Add(
+          at_path, walked.empty() ? std::string(path_text) : walked,
+          fmt::format("is not a map, cannot set {} in it (got {})", step.key, Describe(*node)));
+      return;
+    }
+    walked = JoinPath(walked, step.key);
+    TreeNode* child = node->Find(step.key);
+    if (child == nullptr) {
+      node->keys.push_back(step.key);
+      node->key_sources.push_back(at_path);
+      node->children.push_back(TreeNode{TreeNode::Kind::kNull, at_path, {}, true, {}, {}, {}});
+      child = &node->children.back();
+    }
+    node = child;
+    for (const std::size_t index : step.indexes) {
+      // an absent list with a default starts as that default
+      if (const auto defaults = list_defaults.find(walked);
+          node->kind == TreeNode::Kind::kNull && defaults != list_defaults.end()) {
+        node->kind = TreeNode::Kind::kList;
+        node->source = at_path;
+        for (const std::string& text : defaults->second) {
+          node->children.push_back(
+              TreeNode{TreeNode::Kind::kScalar, at_path, text, true, {}, {}, {}});
+        }
+      }
+      if (node->kind != TreeNode::Kind::kList) {
+        errors.Add(at_path, walked, fmt::format("is not a list (got {})", Describe(*node)));
+        return;
+      }
+      if (index >= node->children.size()) {
+        errors.Add(at_path, IndexPath(walked, index),
+                   fmt::format("index out of range (got {}, the list has {} items)", index,
+                               node->children.size()));
+        return;
+      }
+      walked = IndexPath(walked, index);
+      node = &node->children[index];
+    }
+  }
+
+  // only single values are replaced
+  if (node->kind == TreeNode::Kind::kMap || node->kind == TreeNode::Kind::kList) {
+    errors.Add(at_path, walked,
+               fmt::format("cannot override {} with a single value (got {})",
+                           node->kind == TreeNode::Kind::kMap ? "a map" : "a list", value_text));
+    return;
+  }
+  *node = std::move(value);
+  root = std::move(updated);
+}
+
+std::string EmitYaml(const TreeNode& root) {
+  YAML::Emitter out;
+  Emit(root, out);
+  std::string text = out.c_str();
+  if (!text.empty() && text.back() != '\n') text.push_back('\n');
+  return text;
+}
+
+NumberParse ParseNumber(std::string_view text, double& value) {
+  std::string_view body = text;
+  bool negative = false;
+  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
+    negative = body[0] == '-';
+    body.remove_prefix(1);
+  }
+  // yaml 1.2 core schema specials
+  if (body == ".inf" || body == ".Inf" || body == ".INF") {
+    value = negative ? -INFINITY : INFINITY;
+    return NumberParse::kNotFinite;
+  }
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") {
+    value = NAN;
+    return NumberParse::kNotFinite;
+  }
+  // [0-9]+(.[0-9]*)? | .[0-9]+, then ([eE][-+]?[0-9]+)?
+  std::size_t i = 0;
+  std::size_t mantissa_digits = 0;
+  while (i < body.size() && IsDigit(body[i])) ++i, ++mantissa_digits;
+  if (i < body.size() && body[i] == '.') {
+    ++i;
+    while (i < body.size() && IsDigit(body[i])) ++i, ++mantissa_digits;
+  }
+  if (mantissa_digits == 0) return NumberParse::kNotANumber;
+  if (i < body.size() && (body[i] == 'e' || body[i] == 'E')) {
+    ++i;
+    if (i < body.size() && (body[i] == '+' || body[i] == '-')) ++i;
+    const std::size_t exponent_start = i;
+    while (i < body.size() && IsDigit(body[i])) ++i;
+    if (i == exponent_start) return NumberParse::kNotANumber;
+  }
+  if (i != body.size()) return NumberParse::kNotANumber;
+  // the text is well formed: strtod (C locale) does the conversion
+  const std::string copy(text);
+  errno = 0;
+  value = std::strtod(copy.c_str(), nullptr);
+  return std::isfinite(value) ? NumberParse::kOk : NumberParse::kNotFinite;
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace twistbench::scenario_internal

@@ -1,0 +1,96 @@
+#pragma once
+/// Internal to sim/scenario: a YAML document as a plain tree in which every node remembers
+/// where it came from (file:line:col, 1-based), so that --set overrides can be merged into it
+/// and every error can point at its source. Also the collector of ConfigErrors and the strict
+/// scalar parsers the loaders share.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench::scenario_internal {
+
+/// Where a node (or a key) was written.
+struct Source {
+  std::string file;  ///< as the user named it, or "--set"
+  int line = 1;      ///< 1-based
+  int column = 1;    ///< 1-based
+};
+
+/// One YAML node and its source. Maps keep their keys in file order, duplicates included.
+struct TreeNode {
+  enum class Kind { kNull, kScalar, kMap, kList };
+
+  Kind kind = Kind::kNull;
+  Source source;
+  std::string text;                 ///< kScalar: the scalar's value (quotes removed)
+  bool plain = true;                ///< kScalar: unquoted and untagged (so it may be a number)
+  std::vector<std::string> keys;    ///< kMap: keys, in file order
+  std::vector<Source> key_sources;  ///< kMap: where each key was written
+  std::vector<TreeNode> children;   ///< kMap: values, parallel to keys; kList: the items
+
+  /// The value of the first `key` of a map, or nullptr (also when this is not a map).
+  const TreeNode* Find(std::string_view key) const;
+  TreeNode* Find(std::string_view key);
+};
+
+/// Collects ConfigErrors.
+class ErrorList {
+ public:
+  /// Records "source: key_path: message".
+  void Add(const Source& source, std::string key_path, std::string message);
+  std::vector<ConfigError>& errors() { return errors_; }
+  bool empty() const { return errors_.empty(); }
+
+ private:
+  std::vector<ConfigError> errors_;
+};
+
+/// "a.b" from "a" and "b"; just "b" when `parent` is empty.
+std::string JoinPath(std::string_view parent, std::string_view key);
+/// "a[3]".
+std::string IndexPath(std::string_view parent, std::size_t index);
+
+/// What a node holds, for "(got X)": the scalar as written (in quotes when it was quoted),
+/// "a map", "a list" or "nothing".
+std::string Describe(const TreeNode& node);
+
+/// Reads a whole file. On failure returns nullopt and sets `why` ("no such file", ...).
+std::optional<std::string> ReadTextFile(const std::filesystem::path& path, std::string& why);
+
+/// Parses one YAML document. A parse error (reported with yaml-cpp's mark) returns nullopt;
+/// duplicate keys are reported and kept in the tree. An empty document is an empty map at 1:1.
+std::optional<TreeNode> ParseYaml(std::string_view text, const std::string& file,
+                                  ErrorList& errors);
+
+/// Default values of the fixed-size lists of a schema, by key path ("controller.k"), as
+/// scalar texts: an override indexing into an absent list starts from these.
+using ListDefaults = std::map<std::string, std::vector<std::string>, std::less<>>;
+
+/// Applies one --set override "key.path=value" (the `position`-th, 1-based) to `root`:
+/// creates missing map keys (and absent lists named in `list_defaults`), replaces only
+/// scalars (or nulls). Problems are reported against file "--set", line `position`.
+void ApplyOverride(std::string_view override_text, int position, const ListDefaults& list_defaults,
+                   TreeNode& root, ErrorList& errors);
+
+/// The tree as YAML text (lists of scalars in flow style).
+std::string EmitYaml(const TreeNode& root);
+
+/// Result of parsing a number strictly.
+enum class NumberParse { kOk, kNotANumber, kNotFinite };
+
+/// Parses a YAML 1.2 decimal number (int or float, optional sign and exponent). `.inf`,
+/// `.nan` and values too large for a double are kNotFinite; anything else is kNotANumber.
+NumberParse ParseNumber(std::string_view text, double& value);
+
+/// Levenshtein distance between two strings.
+std::size_t EditDistance(std::string_view a, std::string_view b);
+
+}  // namespace twistbench::scenario_internal
