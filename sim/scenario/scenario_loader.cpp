@@ -413,7 +413,8 @@ std::vector<std::string_view> ReferenceKeys(ReferenceType type) {
     case ReferenceType::kVelocityProfile:
       return {"initial_pose", "knots"};
     case ReferenceType::kWaypoints:
-      return {"waypoints_m", "v_max_mps", "a_max_mps2", "w_max_radps", "a_lat_max_mps2", "ds_m"};
+      return {"waypoints_m",    "v_max_mps", "a_max_mps2",   "w_max_radps",
+              "a_lat_max_mps2", "ds_m",      "leg_spacing_m"};
     case ReferenceType::kCsv:
       return {"file"};
   }
@@ -468,6 +469,7 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     ReadNumber(ref, "w_max_radps", out.limits.w_max_radps, Bound::kPositive);
     ReadNumber(ref, "a_lat_max_mps2", out.limits.a_lat_max_mps2, Bound::kPositive);
     ReadNumber(ref, "ds_m", out.limits.ds_m, Bound::kPositive);
+    ReadNumber(ref, "leg_spacing_m", out.limits.leg_spacing_m, Bound::kPositive);
   }
   if (used(ReferenceType::kCsv)) {
     const bool csv = is_type_known && *type == ReferenceType::kCsv;
@@ -571,7 +573,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
   if (const TreeNode* node = top.Require("reference")) {
     const MapReader ref(errors, *node, "reference",
                         {"type", "initial_pose", "knots", "waypoints_m", "v_max_mps", "a_max_mps2",
-                         "w_max_radps", "a_lat_max_mps2", "ds_m", "file"});
+                         "w_max_radps", "a_lat_max_mps2", "ds_m", "leg_spacing_m", "file"});
     if (ref.ok()) ReadReference(ref, file, out.reference);
   }
 
@@ -662,6 +664,19 @@ scenario_internal::ListDefaults MakeListDefaults() {
           {"metrics.reaching_band", Texts(metrics.reaching_band)}};
 }
 
+// replaces the scalar at a key path of maps, if it is there
+void SetScalar(TreeNode& root, std::initializer_list<std::string_view> path, std::string text) {
+  TreeNode* node = &root;
+  for (std::string_view key : path) {
+    node = node->Find(key);
+    if (node == nullptr) return;
+  }
+  if (node->kind == TreeNode::Kind::kScalar) {
+    node->text = std::move(text);
+    node->plain = false;
+  }
+}
+
 // errors in file order: the scenario first, then the files it names, then the overrides
 void SortErrors(std::vector<ConfigError>& errors, const std::string& scenario_file) {
   std::map<std::string, int> rank{{scenario_file, 0}, {"--set", 1 << 30}};
@@ -685,11 +700,18 @@ LoadResult LoadScenarioFromString(std::string_view yaml, const std::filesystem::
       scenario_internal::ApplyOverride(overrides[i], static_cast<int>(i) + 1, list_defaults, *tree,
                                        errors);
     }
-    result.effective_yaml = scenario_internal::EmitYaml(*tree);
     Scenario scenario;
     scenario.file = std::filesystem::absolute(file).lexically_normal();
     ReadScenario(*tree, file, errors, scenario);
-    if (errors.empty()) result.scenario = std::move(scenario);
+    if (errors.empty()) {
+      // the record names its files by absolute path, so it loads again from anywhere
+      SetScalar(*tree, {"robot", "model"}, scenario.robot.model_file.string());
+      if (scenario.reference.type == ReferenceType::kCsv) {
+        SetScalar(*tree, {"reference", "file"}, scenario.reference.file.string());
+      }
+      result.scenario = std::move(scenario);
+    }
+    result.effective_yaml = scenario_internal::EmitYaml(*tree);
   }
   result.errors = std::move(errors.errors());
   SortErrors(result.errors, file_name);

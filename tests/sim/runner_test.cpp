@@ -48,27 +48,52 @@ double MaxAbsAfter(const RunResult& r, int channel, double t0) {
   return m;
 }
 
-// STSMC with the paper's gains on a velocity profile with a step in w: the formation error
-// starts at ~0.6 m / ~60 deg and decays with the ke time constants (1/1.25 s, 1/0.35 s) plus the
-// slow reaching of s under the small k1, k2; the w step at 10 s and 25 s kicks it again.
-// Bounds measured with margin (observed max after 40 s: see the assertion messages).
+// STSMC with the paper's gains on a velocity profile with steps in w: the formation error
+// starts at ~0.45 m and decays with the ke time constants (0.8 s, 2.9 s) plus the slow reaching
+// of s under the small k1, k2; the w steps at 10 s and 25 s kick it again. 15 s after the last
+// step (over 5 of the slower time constants) the error is within 1 mm and 1 mrad (observed
+// 0.1 mm and 0.16 mrad: a tenfold margin).
 TEST(RunnerTest, StsmcConvergesOnVelocityProfile) {
   const Scenario sc = Load(kProfile);
   const RunResult r = RunScenario(sc);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
   ASSERT_EQ(r.rows.size(), 601u);
   EXPECT_GT(std::abs(r.rows.front().control.error.e(0)), 0.3);
-  EXPECT_LT(MaxAbsAfter(r, 0, 40.0), 0.01);
-  EXPECT_LT(MaxAbsAfter(r, 1, 40.0), DegToRad(1.0));
+  EXPECT_LT(MaxAbsAfter(r, 0, 40.0), 1e-3);
+  EXPECT_LT(MaxAbsAfter(r, 1, 40.0), 1e-3);
 }
 
+// the sampled sign law keeps |s| within about K Ts = 0.01 and e with it: 1 cm and 1 deg
+// (observed 6 mm and 0.7 deg)
 TEST(RunnerTest, SmcConvergesOnVelocityProfile) {
   const Scenario sc = Load(kProfile, {"controller.type=smc"});
   const RunResult r = RunScenario(sc);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
+  EXPECT_GT(std::abs(r.rows.front().control.error.e(0)), 0.3);
   EXPECT_LT(MaxAbsAfter(r, 0, 40.0), 0.01);
   EXPECT_LT(MaxAbsAfter(r, 1, 40.0), DegToRad(1.0));
 }
+
+// the bundled paper scenario (waypoints, sharp turns, Ts = 0.1 s): once the reaching phase is
+// over (t >= 10 s) the zero-order hold through the corners, where w_d changes within a few
+// periods, dominates the error. Observed max: STSMC 2.7 cm / 0.043 rad, SMC 1.5 cm / 0.026 rad,
+// so 5 cm and 0.08 rad bound both with about a twofold margin; the RMS is a few mm.
+class PaperPathTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperPathTest, TracksTheWaypointPathAfterReaching) {
+  LoadResult loaded = LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml",
+                                   {std::string("controller.type=") + GetParam()});
+  ASSERT_TRUE(loaded.scenario.has_value());
+  const RunResult r = RunScenario(*loaded.scenario);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
+  EXPECT_GT(std::abs(r.rows.front().control.error.e(0)), 0.3);
+  EXPECT_LT(MaxAbsAfter(r, 0, 10.0), 0.05);
+  EXPECT_LT(MaxAbsAfter(r, 1, 10.0), 0.08);
+  EXPECT_LT(r.metrics.channel[0].rms, 0.01);
+  EXPECT_LT(r.metrics.channel[1].rms, 0.03);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, PaperPathTest, ::testing::Values("stsmc", "smc"));
 
 // the sampled sign law switches every period once on the surface; super twisting does not
 TEST(RunnerTest, SmcChattersMoreThanStsmc) {
