@@ -1,5 +1,6 @@
 # Pioneer 3-DX physical parameters, SI units (unit in every key name).
-# Sources and their conflicts: /work/shared/pioneer3dx.md. Every key is required and > 0;
+# Sources: the Webots Pioneer3dx guide and PROTO, the ROS p2os URDF, AriaCoda params/p3dx.p,
+# MobileSim; where they conflict, the comment says which is used. Every key is required and > 0;
 # an unknown key is an error (docs/scenario.md).
 name: pioneer3dx
 mass_kg: 9                       # Webots guide; p2os URDF 20-40 kg ("may be wrong") not used

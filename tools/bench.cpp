@@ -78,8 +78,9 @@ void BM_PaperPathKinematicRun(benchmark::State& state) {
     simulated_s += sc.duration_s;
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
-  state.counters["physics_steps_per_s"] = benchmark::Counter(
-      simulated_s * sc.physics_rate_hz, benchmark::Counter::kIsRate);
+  // wall time per physics step of the whole loop, to set beside BM_KinematicPlantStep
+  state.counters["ns_per_physics_step"] = benchmark::Counter(
+      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
 

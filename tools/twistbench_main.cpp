@@ -53,7 +53,8 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
   fmt::print("  effort: RMS v_cmd {:.3f} m/s, RMS w_cmd {:.3f} rad/s; peak |v| {:.3f} m/s, "
              "peak |w| {:.3f} rad/s; saturated {:.1f} % of periods\n",
              m.effort_v, m.effort_w, m.peak_v_mps, m.peak_w_radps, 100.0 * m.saturated_fraction);
-  fmt::print("  wrote {}/{{log.csv,metrics.json,scenario.yaml}}\n", dir.string());
+  fmt::print("  wrote {}/{{log.csv,metrics.json,scenario.yaml}}\n",
+             std::filesystem::proximate(dir).string());
 }
 
 int Run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
