@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include <fmt/format.h>
+
 namespace twistbench {
 
 namespace {
@@ -18,8 +20,7 @@ std::string Why(const std::string& what, const std::filesystem::path& p) {
 
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path tmp =
-      path.parent_path() / ("." + path.filename().string() + "." + std::to_string(getpid()) +
-                            ".tmp");
+      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), getpid());
   // write the whole content to the temporary file and flush it to disk
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return Why("cannot create", tmp);
