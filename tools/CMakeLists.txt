@@ -4,8 +4,8 @@ target_link_libraries(twistbench PRIVATE twistbench::sim_run CLI11::CLI11 fmt::f
                       twistbench_warnings)
 target_compile_definitions(twistbench PRIVATE TWISTBENCH_VERSION="${PROJECT_VERSION}")
 if(TWISTBENCH_BUILD_BENCHMARKS)
-  target_sources(twistbench PRIVATE bench.cpp)
-  target_link_libraries(twistbench PRIVATE benchmark::benchmark)
+  target_sources(twistbench PRIVATE bench.cpp bullet_choice_bench.cpp)
+  target_link_libraries(twistbench PRIVATE benchmark::benchmark PkgConfig::BULLET)
   target_compile_definitions(twistbench PRIVATE TWISTBENCH_HAVE_BENCHMARK=1
                              TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -9,7 +9,7 @@ TWISTBENCH_BUILD="${TWISTBENCH_BUILD:-$TWISTBENCH_ROOT/build}"
 packages=(
   cmake make g++ pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  libgtest-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev libbullet-dev
 )
 
 # install only what is missing, so a ready machine needs no network and no root

@@ -1,0 +1,1 @@
+// Bullet rig comparison benchmark (being written).
