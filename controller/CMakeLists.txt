@@ -3,6 +3,7 @@ add_library(twistbench_controller STATIC
   error_model.cpp
   tracking_controller.cpp
   metrics.cpp
+  odometry.cpp
   velocity_profile.cpp
   waypoint_planner.cpp
   table_reference.cpp

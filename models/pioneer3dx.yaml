@@ -17,3 +17,43 @@ body_length_m: 0.511             # ARIA p3dx.p footprint (0.210 front, 0.301 rea
 body_width_m: 0.381              # ARIA p3dx.p body width, Webots; footprint with wheels 0.425
 body_height_m: 0.217             # Webots body box
 encoder_ticks_per_wheel_rev: 76600  # assumption, unverified: 500 ticks/motor rev (Webots guide) x 38.3:1 gear x 4 (quadrature)
+
+# --- masses (the chassis gets mass_kg less both wheels and the caster) ---
+wheel_mass_kg: 0.5               # assumption: p2os/Webots give 0.5-1 kg; a 195 mm rubber tyre on a plastic hub
+caster_mass_kg: 0.2              # assumption: small caster wheel and swivel fork
+
+# --- contact with the floor (floor coefficient 1, so these are the pair's coefficients) ---
+wheel_friction: 0.9              # assumption: rubber tyre on indoor floor, along the rolling direction
+wheel_lateral_friction: 0.9      # assumption: same rubber along the axle (isotropic tyre)
+# the tyre's rolling loss (coefficient ~0.01: ~0.04 N m per wheel) is folded into
+# drive_coulomb_friction_nm: Bullet's rolling-friction rows would cost 12 % of each step
+wheel_rolling_friction_m: 0
+caster_friction: 0.5             # assumption: hard caster tyre
+# Bullet's rolling friction on the caster ball also resists its spin about the vertical, which
+# steers the robot (1 deg of heading drift in 10 s straight): the caster's small rolling loss is
+# left to the drive friction instead
+caster_rolling_friction_m: 0
+
+# --- drive train per wheel. No public datasheet gives motor constants, gear ratio or stall
+# current: they are derived here from what is known, and are assumptions.
+gear_ratio: 38.3                 # commonly quoted for the Pioneer 3 motors (unverified)
+battery_voltage_v: 12            # p2os, MobileSim (12 V nominal)
+# k_t = k_e chosen so that the ideal no-load wheel speed V / (k_e G) = 12 / (0.025 * 38.3)
+# = 12.5 rad/s, which with the friction below settles at about 12.2 rad/s (1.19 m/s): the
+# ~1.2 m/s top speed (Webots)
+motor_torque_constant_nm_per_a: 0.025
+# R chosen so that the stall torque at the wheel G k_t V / R = 38.3 * 0.025 * 12 / 2.3 = 5.0 N m,
+# the wheel-torque limit other simulators use (p2os Gazebo plugin)
+motor_resistance_ohm: 2.3
+motor_current_limit_a: 5.2       # the stall current V / R: the driver never exceeds the 5 N m stall torque
+# assumption: typical of a 12 V brushed motor of ~40 mm diameter; through the gear it adds
+# 6e-6 * 38.3^2 = 0.0088 kg m^2 to each wheel's inertia about its axle (3.7 times the tyre's own)
+motor_rotor_inertia_kgm2: 6e-6
+drive_viscous_friction_nm_per_radps: 0.005  # assumption: gearbox and bearing losses at the wheel
+drive_coulomb_friction_nm: 0.08             # assumption: gearbox ~0.04 N m plus the tyre's rolling loss ~0.04 N m
+# firmware velocity loop (PI on each wheel's speed; the defaults of TransKP/KI are not public):
+# kp = 5 V per rad/s gives ~20 ms response with the robot's inertia; ki removes the steady error
+velocity_loop_kp_v_per_radps: 5
+velocity_loop_ki_v_per_rad: 50
+trans_accel_mps2: 0.3            # MobileSim default TransAccel (used with robot.firmware_accel_limits)
+rot_accel_radps2: 1.745          # MobileSim default RotAccel, 100 deg/s^2

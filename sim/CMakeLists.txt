@@ -30,4 +30,14 @@ add_library(twistbench_sim_run STATIC
 add_library(twistbench::sim_run ALIAS twistbench_sim_run)
 target_link_libraries(twistbench_sim_run
   PUBLIC twistbench::sim_scenario twistbench::sim_hal twistbench::sim_kinematic
+         twistbench::sim_bullet
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)
+
+# the Bullet Pioneer 3-DX; Bullet stays private to this target
+add_library(twistbench_sim_bullet STATIC
+  bullet/bullet_robot.cpp
+  bullet/drive_train.cpp
+)
+add_library(twistbench::sim_bullet ALIAS twistbench_sim_bullet)
+target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_hal twistbench::sim_scenario
+                      PRIVATE PkgConfig::BULLET twistbench_warnings)

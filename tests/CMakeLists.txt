@@ -6,6 +6,7 @@ add_executable(twistbench_controller_tests
   controller/error_model_test.cpp
   controller/tracking_controller_test.cpp
   controller/metrics_test.cpp
+  controller/odometry_test.cpp
   controller/velocity_profile_test.cpp
   controller/waypoint_planner_test.cpp
   controller/table_reference_test.cpp
@@ -19,9 +20,11 @@ add_executable(twistbench_sim_tests
   sim/scenario_loader_test.cpp
   sim/kinematic_robot_test.cpp
   sim/runner_test.cpp
+  sim/bullet_robot_test.cpp
+  sim/drive_train_test.cpp
 )
 target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run GTest::gtest_main
+target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_sim_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

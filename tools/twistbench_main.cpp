@@ -33,7 +33,7 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
   const tb::RunMetrics& m = r.metrics;
   const char* law[] = {"stsmc", "smc", "smc_bl", "fl"};
   fmt::print("{} ({}, {} backend): {} periods of {} s, status {}{}\n", sc.name,
-             law[static_cast<int>(sc.controller.type)], "kinematic", m.periods,
+             law[static_cast<int>(sc.controller.type)], sc.robot.backend == tb::BackendType::kBullet ? "bullet" : "kinematic", m.periods,
              sc.controller.period_s, tb::RunStatusName(r.status),
              r.reason.empty() ? "" : " (" + r.reason + ")");
   fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("after t >= {} s", sc.metrics.transient_s),

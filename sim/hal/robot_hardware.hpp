@@ -18,7 +18,8 @@ struct SensorState {
   std::array<std::int64_t, 2> encoder_ticks{};  ///< [right, left] cumulative ticks
   double ticks_per_wheel_rev = 0.0;          ///< encoder resolution (0: no encoders)
   WheelSpeeds wheel_speeds;                  ///< wheel speed estimates
-  double gyro_z_radps = 0.0;                 ///< z gyro rate
+  double gyro_z_radps = 0.0;                 ///< z gyro rate, latest sample
+  double gyro_angle_rad = 0.0;               ///< z gyro rate integrated since start (unwrapped)
   bool has_reported_pose = false;            ///< the robot reports its own pose estimate
   Pose2 reported_pose;                       ///< the robot's pose estimate (e.g. ARCOS SIP)
 };
@@ -67,6 +68,13 @@ class RobotHardware {
   State state_ = State::kUnconfigured;
 };
 
+/// What only a simulator knows about its robot, for the recorder: [right, left] per wheel.
+struct PlantTelemetry {
+  std::array<double, 2> motor_torque_nm{};   ///< drive torque at the wheel (motor side)
+  std::array<double, 2> slip_ratio{};        ///< (omega R - v_x) / max(|omega R|, |v_x|)
+  std::array<double, 2> lateral_slip_mps{};  ///< wheel-centre velocity along the axle
+};
+
 /// The simulator side of a simulated robot: stepping and ground truth. The runner steps it; the
 /// controller never sees it. Ground truth goes to the recorder only.
 class SimulatedPlant {
@@ -78,6 +86,8 @@ class SimulatedPlant {
   virtual Pose2 GroundTruthPose() const = 0;
   /// True body velocity.
   virtual Twist2 GroundTruthTwist() const = 0;
+  /// Torques and slip (zero where the model has none).
+  virtual PlantTelemetry Telemetry() const { return {}; }
 };
 
 }  // namespace twistbench

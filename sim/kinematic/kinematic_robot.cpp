@@ -29,6 +29,7 @@ void KinematicRobot::Step(double dt_s) {
     pose_.y_m += -r * (std::cos(th0 + dth) - std::cos(th0));
   }
   pose_.theta_rad = WrapAngle(th0 + dth);
+  heading_unwrapped_rad_ += dth;
   wheel_angle_rad_[0] += wheels_.right_radps * dt_s;
   wheel_angle_rad_[1] += wheels_.left_radps * dt_s;
 }
@@ -44,6 +45,7 @@ SensorState KinematicRobot::DoRead(double t_s) {
   s.t_s = t_s;
   s.wheel_speeds = wheels_;
   s.gyro_z_radps = twist_.w_radps;
+  s.gyro_angle_rad = heading_unwrapped_rad_;
   s.has_reported_pose = true;
   s.reported_pose = pose_;
   // ideal encoders: no quantisation on this backend, ticks in units of 1e-6 rad

@@ -49,7 +49,9 @@ std::string LogCsvHeader() {
   return "t_s,x_m,y_m,theta_rad,xd_m,yd_m,thetad_rad,vd_mps,wd_radps,"
          "x_fb_m,y_fb_m,theta_fb_rad,Lh_m,phi_rad,Lh_e_m,phi_e_rad,"
          "s1,s2,sigma1,sigma2,u1_1,u1_2,v_raw_mps,w_raw_radps,"
-         "v_cmd_mps,w_cmd_radps,wR_cmd_radps,wL_cmd_radps,v_robot_mps,w_robot_radps,saturated";
+         "v_cmd_mps,w_cmd_radps,wR_cmd_radps,wL_cmd_radps,v_robot_mps,w_robot_radps,saturated,"
+         "x_odom_m,y_odom_m,theta_odom_rad,tauR_nm,tauL_nm,slipR,slipL,lat_slipR_mps,"
+         "lat_slipL_mps";
 }
 
 std::string FormatLogCsv(const RunResult& result) {
@@ -67,9 +69,14 @@ std::string FormatLogCsv(const RunResult& result) {
     fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},", c.s[0], c.s[1],
                    c.sigma[0], c.sigma[1], c.u1[0], c.u1[1], c.command_unsaturated.v_mps,
                    c.command_unsaturated.w_radps);
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{}\n", c.command.v_mps,
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", c.command.v_mps,
                    c.command.w_radps, c.wheels.right_radps, c.wheels.left_radps,
                    r.robot_twist.v_mps, r.robot_twist.w_radps, c.saturated ? 1 : 0);
+    const PlantTelemetry& p = r.telemetry;
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{}\n", r.odometry_pose.x_m,
+                   r.odometry_pose.y_m, r.odometry_pose.theta_rad, p.motor_torque_nm[0],
+                   p.motor_torque_nm[1], p.slip_ratio[0], p.slip_ratio[1], p.lateral_slip_mps[0],
+                   p.lateral_slip_mps[1]);
   }
   return fmt::to_string(out);
 }

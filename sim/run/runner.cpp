@@ -1,7 +1,10 @@
 #include "sim/run/runner.hpp"
 
 #include <cmath>
+#include <optional>
 
+#include "controller/odometry.hpp"
+#include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 
 namespace twistbench {
@@ -24,6 +27,19 @@ Backend MakeBackend(const Scenario& scenario) {
     case BackendType::kKinematic: {
       auto robot = std::make_unique<KinematicRobot>(scenario.robot.model.geometry,
                                                     scenario.robot.initial_pose);
+      b.plant = robot.get();
+      b.robot = std::move(robot);
+      break;
+    }
+    case BackendType::kBullet: {
+      BulletRobotConfig config;
+      config.model = scenario.robot.model;
+      config.initial_pose = scenario.robot.initial_pose;
+      config.physics_rate_hz = scenario.physics_rate_hz;
+      config.firmware_accel_limits = scenario.robot.firmware_accel_limits;
+      config.sensors = scenario.robot.sensors;
+      config.seed = scenario.seed;
+      auto robot = std::make_unique<BulletRobot>(config);
       b.plant = robot.get();
       b.robot = std::move(robot);
       break;
@@ -64,6 +80,16 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
 
   TrackingController controller(scenario.controller, scenario.formation,
                                 scenario.robot.model.geometry);
+  // the odometry starts from the known initial pose, as ARIA's does
+  OdometryConfig odometry_config;
+  odometry_config.geometry = scenario.robot.model.geometry;
+  odometry_config.ticks_per_wheel_rev = 1.0;  // set from the first reading
+  odometry_config.gyro_weight = scenario.odometry_gyro_weight;
+  std::optional<Odometry> odometry;
+  const FeedbackSource feedback =
+      scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
+      : scenario.robot.backend == BackendType::kBullet ? FeedbackSource::kOdometry
+                                                       : FeedbackSource::kGroundTruth;
   auto fail = [&](RunStatus status, std::string why) {
     result.status = status;
     result.reason = std::move(why);
@@ -87,7 +113,20 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
     row.t_s = t_s;
     row.true_pose = plant.GroundTruthPose();
     row.robot_twist = plant.GroundTruthTwist();
-    row.feedback_pose = sensors.has_reported_pose ? sensors.reported_pose : row.true_pose;
+    row.telemetry = plant.Telemetry();
+    if (!odometry && sensors.ticks_per_wheel_rev > 0.0) {
+      odometry_config.ticks_per_wheel_rev = sensors.ticks_per_wheel_rev;
+      odometry.emplace(odometry_config, scenario.robot.initial_pose);
+    }
+    if (odometry) {
+      odometry->Update(sensors.encoder_ticks, sensors.gyro_angle_rad);
+      row.odometry_pose = odometry->pose();
+    }
+    if (feedback == FeedbackSource::kOdometry && !odometry) {
+      fail(RunStatus::kFailed, "controller.feedback is odometry but the robot has no encoders");
+      break;
+    }
+    row.feedback_pose = feedback == FeedbackSource::kOdometry ? row.odometry_pose : row.true_pose;
     row.reference = reference.Sample(t_s);
     row.control = controller.Update(row.feedback_pose, row.reference);
     const bool finite = Finite(row.control);

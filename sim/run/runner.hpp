@@ -20,6 +20,8 @@ struct LogRow {
   double t_s = 0.0;
   Pose2 true_pose;          ///< ground truth at t_k (recorder only)
   Pose2 feedback_pose;      ///< the pose the controller was given
+  Pose2 odometry_pose;      ///< encoders + gyro dead reckoning at t_k
+  PlantTelemetry telemetry; ///< torques and slip at t_k (recorder only)
   ReferenceSample reference;
   ControlOutput control;
   Twist2 robot_twist;       ///< true body velocity at t_k (before this period's command)

@@ -35,14 +35,48 @@ struct RobotModel {
   double body_width_m = 0.381;          ///< body width (without the wheels)
   double body_height_m = 0.217;         ///< body height above the floor
   double encoder_ticks_per_wheel_rev = 76600;  ///< quadrature counts per wheel revolution
+
+  // masses (the chassis gets mass_kg less the wheels and the caster)
+  double wheel_mass_kg = 0.5;   ///< one drive wheel with its tyre
+  double caster_mass_kg = 0.2;  ///< the caster wheel and fork
+
+  // contact with the floor (dimensionless coefficients, floor coefficient 1)
+  double wheel_friction = 0.9;           ///< drive tyre, along its rolling direction
+  double wheel_lateral_friction = 0.9;   ///< drive tyre, along the axle
+  double wheel_rolling_friction_m = 0.001;  ///< rolling-resistance lever arm of a drive wheel
+  double caster_friction = 0.5;          ///< caster tyre
+  double caster_rolling_friction_m = 0.001;  ///< rolling-resistance lever arm of the caster
+
+  // drive train, per wheel: DC motor, gearbox and the firmware's velocity loop
+  double gear_ratio = 38.3;                      ///< motor turns per wheel turn
+  double battery_voltage_v = 12.0;               ///< supply, the limit of the motor voltage
+  double motor_torque_constant_nm_per_a = 0.025; ///< k_t (= back-EMF constant in V s/rad)
+  double motor_resistance_ohm = 2.3;             ///< winding resistance
+  double motor_current_limit_a = 5.2;            ///< driver current limit
+  double motor_rotor_inertia_kgm2 = 6e-6;        ///< rotor, seen at the wheel times gear_ratio^2
+  double drive_viscous_friction_nm_per_radps = 0.005;  ///< at the wheel
+  double drive_coulomb_friction_nm = 0.05;             ///< at the wheel
+  double velocity_loop_kp_v_per_radps = 5.0;     ///< firmware PI, volts per wheel rad/s of error
+  double velocity_loop_ki_v_per_rad = 50.0;      ///< firmware PI integral gain
+  double trans_accel_mps2 = 0.3;                 ///< firmware ramp of the translational set-point
+  double rot_accel_radps2 = 1.745;               ///< firmware ramp of the rotational set-point
 };
 
-enum class BackendType { kKinematic };
+enum class BackendType { kKinematic, kBullet };
+
+/// Simulated sensor settings (the Bullet backend; the kinematic one is ideal).
+struct SensorSpec {
+  double gyro_rate_hz = 100.0;        ///< gyro sample rate (physics_rate_hz a whole multiple)
+  double gyro_noise_std_radps = 0.0;  ///< white noise per sample
+  double gyro_bias_radps = 0.0;       ///< constant bias
+};
 
 struct RobotSpec {
   BackendType backend = BackendType::kKinematic;
   std::filesystem::path model_file;  ///< absolute path of the model YAML
   RobotModel model;                  ///< loaded from model_file
+  bool firmware_accel_limits = false;  ///< ramp set-points at trans/rot_accel (Bullet backend)
+  SensorSpec sensors;
   Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
 };
 
@@ -56,6 +90,13 @@ struct ReferenceSpec {
   PlannerLimits limits;                       ///< waypoints
   std::filesystem::path file;                 ///< csv: absolute path
   std::vector<ReferenceSample> table;         ///< csv: the rows read from `file`
+};
+
+/// What the controller is given as the robot's pose.
+enum class FeedbackSource {
+  kDefault,      ///< ground truth on the kinematic backend, odometry on the Bullet one
+  kGroundTruth,  ///< the simulator's true pose (not possible on a real robot)
+  kOdometry,     ///< encoders fused with the gyro (controller/odometry.hpp)
 };
 
 struct OutputSpec {
@@ -73,6 +114,8 @@ struct Scenario {
   ReferenceSpec reference;
   FormationConfig formation;
   ControllerConfig controller;
+  FeedbackSource feedback = FeedbackSource::kDefault;  ///< controller.feedback
+  double odometry_gyro_weight = 1.0;  ///< controller.odometry.gyro_weight, in [0, 1]
   MetricsConfig metrics;
   OutputSpec output;
 };

@@ -264,9 +264,13 @@ std::optional<ResolvedPath> ReadPath(const MapReader& map, std::string_view key,
 struct ModelField {
   std::string_view key;
   double& (*field)(RobotModel&);
+  Bound bound = Bound::kPositive;
 };
 
-constexpr std::array<ModelField, 14> kModelFields = {{
+#define TB_MODEL_FIELD(name, bound) \
+  {#name, [](RobotModel& m) -> double& { return m.name; }, Bound::bound}
+
+constexpr ModelField kModelFields[] = {
     {"mass_kg", [](RobotModel& m) -> double& { return m.mass_kg; }},
     {"wheel_radius_m", [](RobotModel& m) -> double& { return m.geometry.wheel_radius_m; }},
     {"track_m", [](RobotModel& m) -> double& { return m.geometry.track_m; }},
@@ -283,7 +287,27 @@ constexpr std::array<ModelField, 14> kModelFields = {{
     {"body_height_m", [](RobotModel& m) -> double& { return m.body_height_m; }},
     {"encoder_ticks_per_wheel_rev",
      [](RobotModel& m) -> double& { return m.encoder_ticks_per_wheel_rev; }},
-}};
+    TB_MODEL_FIELD(wheel_mass_kg, kPositive),
+    TB_MODEL_FIELD(caster_mass_kg, kPositive),
+    TB_MODEL_FIELD(wheel_friction, kPositive),
+    TB_MODEL_FIELD(wheel_lateral_friction, kPositive),
+    TB_MODEL_FIELD(wheel_rolling_friction_m, kNonNegative),
+    TB_MODEL_FIELD(caster_friction, kPositive),
+    TB_MODEL_FIELD(caster_rolling_friction_m, kNonNegative),
+    TB_MODEL_FIELD(gear_ratio, kPositive),
+    TB_MODEL_FIELD(battery_voltage_v, kPositive),
+    TB_MODEL_FIELD(motor_torque_constant_nm_per_a, kPositive),
+    TB_MODEL_FIELD(motor_resistance_ohm, kPositive),
+    TB_MODEL_FIELD(motor_current_limit_a, kPositive),
+    TB_MODEL_FIELD(motor_rotor_inertia_kgm2, kNonNegative),
+    TB_MODEL_FIELD(drive_viscous_friction_nm_per_radps, kNonNegative),
+    TB_MODEL_FIELD(drive_coulomb_friction_nm, kNonNegative),
+    TB_MODEL_FIELD(velocity_loop_kp_v_per_radps, kPositive),
+    TB_MODEL_FIELD(velocity_loop_ki_v_per_rad, kNonNegative),
+    TB_MODEL_FIELD(trans_accel_mps2, kPositive),
+    TB_MODEL_FIELD(rot_accel_radps2, kPositive),
+};
+#undef TB_MODEL_FIELD
 
 void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
   std::vector<std::string_view> known = {"name"};
@@ -294,7 +318,7 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
     if (const auto name = AsString(errors, *node, "name")) model.name = *name;
   }
   for (const ModelField& field : kModelFields) {
-    if (const auto value = RequireNumber(map, field.key, Bound::kPositive)) {
+    if (const auto value = RequireNumber(map, field.key, field.bound)) {
       field.field(model) = *value;
     }
   }
@@ -303,9 +327,26 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file, RobotSpec& out) {
   ErrorList& errors = robot.errors();
   if (const TreeNode* node = robot.Require("backend")) {
-    if (const auto backend = AsEnum<BackendType>(errors, *node, robot.Path("backend"),
-                                                 {{"kinematic", BackendType::kKinematic}})) {
+    if (const auto backend = AsEnum<BackendType>(
+            errors, *node, robot.Path("backend"),
+            {{"kinematic", BackendType::kKinematic}, {"bullet", BackendType::kBullet}})) {
       out.backend = *backend;
+    }
+  }
+  if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
+    if (const auto on = AsEnum<bool>(errors, *node, robot.Path("firmware_accel_limits"),
+                                     {{"true", true}, {"false", false}})) {
+      out.firmware_accel_limits = *on;
+    }
+  }
+  if (const TreeNode* node = robot.Get("sensors")) {
+    const MapReader sensors(errors, *node, robot.Path("sensors"),
+                            {"gyro_rate_hz", "gyro_noise_std_radps", "gyro_bias_radps"});
+    if (sensors.ok()) {
+      ReadNumber(sensors, "gyro_rate_hz", out.sensors.gyro_rate_hz, Bound::kPositive);
+      ReadNumber(sensors, "gyro_noise_std_radps", out.sensors.gyro_noise_std_radps,
+                 Bound::kNonNegative);
+      ReadNumber(sensors, "gyro_bias_radps", out.sensors.gyro_bias_radps);
     }
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
@@ -532,6 +573,29 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
   }
 }
 
+// what the controller is given as the pose, and how the odometry fuses the gyro
+void ReadFeedback(const MapReader& ctl, Scenario& out) {
+  ErrorList& errors = ctl.errors();
+  if (const TreeNode* node = ctl.Get("feedback")) {
+    if (const auto feedback = AsEnum<FeedbackSource>(
+            errors, *node, ctl.Path("feedback"),
+            {{"odometry", FeedbackSource::kOdometry},
+             {"ground_truth", FeedbackSource::kGroundTruth}})) {
+      out.feedback = *feedback;
+    }
+  }
+  if (const TreeNode* node = ctl.Get("odometry")) {
+    const MapReader odometry(errors, *node, ctl.Path("odometry"), {"gyro_weight"});
+    if (odometry.ok() && ReadNumber(odometry, "gyro_weight", out.odometry_gyro_weight,
+                                    Bound::kNonNegative) &&
+        out.odometry_gyro_weight > 1.0) {
+      const TreeNode* w = odometry.Get("gyro_weight");
+      errors.Add(w->source, odometry.Path("gyro_weight"),
+                 fmt::format("must be in [0, 1] (got {})", Describe(*w)));
+    }
+  }
+}
+
 void ReadScenario(const TreeNode& root, const std::filesystem::path& file, ErrorList& errors,
                   Scenario& out) {
   const MapReader top(errors, root, "",
@@ -565,7 +629,8 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
 
   // the robot and its model file
   if (const TreeNode* node = top.Require("robot")) {
-    const MapReader robot(errors, *node, "robot", {"backend", "model", "initial_pose"});
+    const MapReader robot(errors, *node, "robot",
+                          {"backend", "model", "initial_pose", "firmware_accel_limits", "sensors"});
     if (robot.ok()) ReadRobot(robot, file, out.robot);
   }
 
@@ -595,10 +660,12 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
   if (const TreeNode* node = top.Require("controller")) {
     const MapReader ctl(
         errors, *node, "controller",
-        {"type", "period_s", "d_m", "ke", "k", "K", "boundary_layer", "integral_init", "limits"});
+        {"type", "period_s", "d_m", "ke", "k", "K", "boundary_layer", "integral_init", "limits",
+         "feedback", "odometry"});
     if (ctl.ok()) {
       const std::size_t before = errors.errors().size();
       ReadController(ctl, out.controller);
+      ReadFeedback(ctl, out);
       period_node = ctl.Get("period_s");
       period_ok = period_node == nullptr ||
                   std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),

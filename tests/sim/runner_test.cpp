@@ -141,3 +141,66 @@ TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
 
 }  // namespace
 }  // namespace twistbench
+
+namespace twistbench {
+namespace {
+
+// the paper's scenario on the Bullet robot with odometry feedback: inertia, the velocity loops
+// and the encoders' quantisation add to the kinematic run's errors (2.7 cm / 0.043 rad max);
+// observed on Bullet 3.9 cm / 0.066 rad max, 6 mm / 0.020 rad RMS, so 8 cm and 0.12 rad bound
+// the max and 1.5 cm / 0.04 rad the RMS with about a twofold margin
+TEST(BulletRunTest, StsmcTracksPaperPathOnBullet) {
+  LoadResult loaded =
+      LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_bullet.yaml");
+  ASSERT_TRUE(loaded.scenario.has_value());
+  const RunResult r = RunScenario(*loaded.scenario);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
+  EXPECT_LT(MaxAbsAfter(r, 0, 10.0), 0.08);
+  EXPECT_LT(MaxAbsAfter(r, 1, 10.0), 0.12);
+  EXPECT_LT(r.metrics.channel[0].rms, 0.015);
+  EXPECT_LT(r.metrics.channel[1].rms, 0.04);
+  // the feedback is the odometry, and it stays within 5 cm of the truth over the ~30 m path
+  double odometry_error = 0.0;
+  for (const LogRow& row : r.rows) {
+    EXPECT_EQ(row.feedback_pose.x_m, row.odometry_pose.x_m);
+    odometry_error = std::max(odometry_error, std::hypot(row.odometry_pose.x_m - row.true_pose.x_m,
+                                                         row.odometry_pose.y_m - row.true_pose.y_m));
+  }
+  EXPECT_LT(odometry_error, 0.05);
+  EXPECT_GT(odometry_error, 0.0);  // real sensors: quantised ticks and a sampled gyro
+}
+
+TEST(BulletRunTest, TwoRunsGiveIdenticalLogs) {
+  const Scenario sc = Load(kProfile, {"robot.backend=bullet", "duration_s=20"});
+  EXPECT_EQ(FormatLogCsv(RunScenario(sc)), FormatLogCsv(RunScenario(sc)));
+}
+
+// at low speed inertia and slip hardly matter: the Bullet robot follows the kinematic one's
+// trajectory closely (0.15 m/s, the step_turn profile slowed down). Both get ground-truth
+// feedback so that the comparison is of the plants alone (with odometry, the wheels' slip in
+// the hard start-up would add its ~5 cm of dead-reckoning error for good). The start itself
+// differs by design: the kinematic robot takes the first 0.9 m/s command at once, the Bullet one
+// spins its wheels and needs ~0.3 s (10 cm apart at 0.2 s); from 5 s on they agree within
+// 1.1 cm (measured), so 3 cm.
+TEST(BulletRunTest, LowSpeedTrajectoryStaysCloseToKinematic) {
+  const std::vector<std::string> slow = {"reference.knots[0][1]=0.15", "reference.knots[1][1]=0.15",
+                                         "reference.knots[2][1]=0.15", "reference.knots[3][1]=0.15",
+                                         "reference.knots[4][1]=0.15", "duration_s=40"};
+  std::vector<std::string> bullet = slow;
+  bullet.push_back("robot.backend=bullet");
+  bullet.push_back("controller.feedback=ground_truth");
+  const RunResult kin = RunScenario(Load(kProfile, slow));
+  const RunResult phys = RunScenario(Load(kProfile, bullet));
+  ASSERT_EQ(kin.rows.size(), phys.rows.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < kin.rows.size(); ++k) {
+    if (kin.rows[k].t_s < 5.0) continue;
+    worst = std::max(worst, std::hypot(kin.rows[k].true_pose.x_m - phys.rows[k].true_pose.x_m,
+                                       kin.rows[k].true_pose.y_m - phys.rows[k].true_pose.y_m));
+  }
+  std::printf("[ measured ] max distance kinematic-bullet = %.4f m\n", worst);
+  EXPECT_LT(worst, 0.03);
+}
+
+}  // namespace
+}  // namespace twistbench

@@ -1,0 +1,344 @@
+#include "sim/bullet/bullet_robot.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <btBulletDynamicsCommon.h>
+#pragma GCC diagnostic pop
+
+#include "controller/check.hpp"
+#include "sim/bullet/drive_train.hpp"
+
+namespace twistbench {
+
+namespace {
+
+constexpr int kRight = 0;
+constexpr int kLeft = 1;
+// fixed solver settings: iterations of the sequential-impulse solver per step
+constexpr int kSolverIterations = 10;
+// collision margins, m: small against the 22.5 mm half-width of a tyre
+constexpr double kMargin = 0.001;
+
+btVector3 V(double x, double y, double z) { return btVector3(x, y, z); }
+
+// streams of the scenario seed, one per consumer, so adding one never shifts another
+std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+struct BulletRobot::Impl {
+  BulletRobotConfig config;
+  double dt_s = 1e-3;
+
+  // the world (declaration order is construction order; destruction runs in reverse)
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+
+  std::unique_ptr<btCollisionShape> ground_shape;
+  std::unique_ptr<btBoxShape> body_box;
+  std::unique_ptr<btCompoundShape> chassis_shape;
+  std::unique_ptr<btCollisionShape> wheel_shape;
+  std::unique_ptr<btSphereShape> caster_shape;
+  std::unique_ptr<btRigidBody> ground, chassis, caster;
+  std::array<std::unique_ptr<btRigidBody>, 2> wheels;
+  std::array<std::unique_ptr<btHingeConstraint>, 2> hinges;
+  std::unique_ptr<btPoint2PointConstraint> caster_joint;
+
+  // axle centre in the chassis (centre-of-mass) frame
+  btVector3 axle_in_chassis;
+
+  // drive train and its set-points
+  std::array<WheelDrive, 2> drives;
+  WheelSpeeds command;   // as written through the HAL
+  Twist2 ramped;         // firmware set-point after the acceleration ramps
+  std::array<double, 2> net_torque_nm{};
+
+  // sensors
+  std::array<double, 2> wheel_angle_rad{};  // unwrapped hinge angles
+  std::array<double, 2> last_hinge_rad{};
+  int gyro_every_steps = 10;
+  long step_count = 0;
+  double gyro_sample_radps = 0.0;
+  double gyro_angle_rad = 0.0;
+  std::mt19937_64 gyro_rng;
+  std::normal_distribution<double> unit_normal{0.0, 1.0};
+  double last_read_t_s = 0.0;
+  std::array<std::int64_t, 2> last_read_ticks{};
+  bool has_read = false;
+
+  explicit Impl(const BulletRobotConfig& c)
+      : config(c), drives{WheelDrive(c.model), WheelDrive(c.model)},
+        gyro_rng(StreamSeed(c.seed, 1)) {
+    dt_s = 1.0 / c.physics_rate_hz;
+    gyro_every_steps =
+        std::max(1, static_cast<int>(std::lround(c.physics_rate_hz / c.sensors.gyro_rate_hz)));
+    Build();
+  }
+
+  ~Impl() {
+    // constraints before bodies, bodies before the world
+    world.removeConstraint(caster_joint.get());
+    for (auto& h : hinges) world.removeConstraint(h.get());
+    for (btRigidBody* b : {ground.get(), chassis.get(), caster.get(), wheels[0].get(),
+                           wheels[1].get()}) {
+      delete b->getMotionState();
+      world.removeRigidBody(b);
+    }
+  }
+
+  std::unique_ptr<btRigidBody> MakeBody(double mass, btCollisionShape* shape,
+                                        const btTransform& X_W, const btVector3& inertia) {
+    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_W), shape,
+                                                  inertia);
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setActivationState(DISABLE_DEACTIVATION);  // no sleeping
+    world.addRigidBody(body.get());
+    return body;
+  }
+
+  void Build() {
+    const RobotModel& m = config.model;
+    world.setGravity(V(0, 0, -9.81));
+    world.getSolverInfo().m_numIterations = kSolverIterations;
+    world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+
+    // ground: a plane with friction 1, so a pair's coefficient is the other body's
+    ground_shape = std::make_unique<btStaticPlaneShape>(V(0, 0, 1), 0.0);
+    ground = MakeBody(0.0, ground_shape.get(), btTransform::getIdentity(), V(0, 0, 0));
+    ground->setFriction(1.0);
+    ground->setRollingFriction(0.0);
+
+    // robot frame R: origin at the axle centre on the floor, x forward, z up
+    const btTransform X_WR(btQuaternion(V(0, 0, 1), config.initial_pose.theta_rad),
+                           V(config.initial_pose.x_m, config.initial_pose.y_m, 0.0));
+    const double r = m.geometry.wheel_radius_m;
+
+    // chassis: a box of the body's size, its centre at the centre of mass; the footprint runs
+    // 0.210 m ahead and 0.301 m behind the axle (ARIA p3dx.p), so its centre sits 0.0455 m behind
+    const double chassis_mass = m.mass_kg - 2.0 * m.wheel_mass_kg - m.caster_mass_kg;
+    TB_DEMAND(chassis_mass > 0.0);
+    const btVector3 com_in_R(-m.com_behind_axle_m, 0.0, m.com_height_m);
+    const btVector3 box_centre_in_R(0.210 - 0.5 * m.body_length_m, 0.0, m.com_height_m);
+    body_box = std::make_unique<btBoxShape>(
+        V(0.5 * m.body_length_m, 0.5 * m.body_width_m, 0.5 * m.body_height_m));
+    body_box->setMargin(kMargin);
+    chassis_shape = std::make_unique<btCompoundShape>();
+    chassis_shape->addChildShape(btTransform(btQuaternion::getIdentity(), box_centre_in_R - com_in_R),
+                                 body_box.get());
+    btVector3 chassis_inertia;
+    body_box->calculateLocalInertia(chassis_mass, chassis_inertia);  // uniform box about the COM
+    chassis = MakeBody(chassis_mass, chassis_shape.get(),
+                       X_WR * btTransform(btQuaternion::getIdentity(), com_in_R), chassis_inertia);
+    axle_in_chassis = V(0, 0, r) - com_in_R;
+
+    // drive wheels: contact at the tyre's mid-plane (see docs/bullet.md), mass and inertia of
+    // a solid disc of the tyre's radius and width, plus the motor rotor seen through the gear
+    wheel_shape = std::make_unique<btSphereShape>(r);
+    const double disc_radial =
+        m.wheel_mass_kg * (3 * r * r + m.wheel_width_m * m.wheel_width_m) / 12;
+    const double axial = 0.5 * m.wheel_mass_kg * r * r +
+                         m.motor_rotor_inertia_kgm2 * m.gear_ratio * m.gear_ratio;
+    btVector3 wheel_inertia(disc_radial, axial, disc_radial);
+    for (int i : {kRight, kLeft}) {
+      const double y = (i == kRight ? -0.5 : 0.5) * m.geometry.track_m;
+      wheels[i] = MakeBody(m.wheel_mass_kg, wheel_shape.get(),
+                           X_WR * btTransform(btQuaternion::getIdentity(), V(0, y, r)),
+                           wheel_inertia);
+      wheels[i]->setFriction(m.wheel_friction);
+      wheels[i]->setRollingFriction(m.wheel_rolling_friction_m);
+      if (m.wheel_lateral_friction != m.wheel_friction) {
+        // friction along the wheel's local y (the axle) scaled against the rolling direction
+        wheels[i]->setAnisotropicFriction(V(1.0, m.wheel_lateral_friction / m.wheel_friction, 1.0),
+                                          btCollisionObject::CF_ANISOTROPIC_FRICTION);
+      }
+      // hinge about the axle (y in both frames); the pair does not collide
+      hinges[i] = std::make_unique<btHingeConstraint>(*chassis, *wheels[i],
+                                                      axle_in_chassis + V(0, y, 0), V(0, 0, 0),
+                                                      V(0, 1, 0), V(0, 1, 0));
+      world.addConstraint(hinges[i].get(), true);
+    }
+
+    // caster: a ball on a ball joint where the caster wheel touches the floor (swivel plus
+    // trail behind the axle); it rolls and turns freely in every direction, as a swivel caster
+    // does once it has swung round (docs/bullet.md)
+    const double rc = m.caster_wheel_radius_m;
+    const btVector3 caster_in_R(-(m.caster_swivel_behind_axle_m + m.caster_trail_m), 0.0, rc);
+    caster_shape = std::make_unique<btSphereShape>(rc);
+    btVector3 caster_inertia;
+    caster_shape->calculateLocalInertia(m.caster_mass_kg, caster_inertia);
+    caster = MakeBody(m.caster_mass_kg, caster_shape.get(),
+                      X_WR * btTransform(btQuaternion::getIdentity(), caster_in_R), caster_inertia);
+    caster->setFriction(m.caster_friction);
+    caster->setRollingFriction(m.caster_rolling_friction_m);
+    caster_joint = std::make_unique<btPoint2PointConstraint>(*chassis, *caster,
+                                                             caster_in_R - com_in_R, V(0, 0, 0));
+    world.addConstraint(caster_joint.get(), true);
+
+    for (int i : {kRight, kLeft}) last_hinge_rad[i] = HingeAngle(i);
+  }
+
+  // wheel rotation relative to the chassis, positive rolling forward
+  double HingeAngle(int i) const { return -hinges[i]->getHingeAngle(); }
+
+  // world direction of the axle (the chassis's y)
+  btVector3 AxleDir() const { return chassis->getWorldTransform().getBasis().getColumn(1); }
+
+  // wheel spin relative to the chassis about the axle, positive rolling forward
+  double WheelSpeed(int i) const {
+    const btVector3 rel = wheels[i]->getAngularVelocity() - chassis->getAngularVelocity();
+    return rel.dot(AxleDir());
+  }
+
+  // firmware set-points: the written wheel speeds, ramped at the acceleration limits if asked
+  WheelSpeeds SetPoints() {
+    if (!config.firmware_accel_limits) return command;
+    const Twist2 target = TwistFromWheelSpeeds(command, config.model.geometry);
+    const double dv = config.model.trans_accel_mps2 * dt_s;
+    const double dw = config.model.rot_accel_radps2 * dt_s;
+    ramped.v_mps += std::clamp(target.v_mps - ramped.v_mps, -dv, dv);
+    ramped.w_radps += std::clamp(target.w_radps - ramped.w_radps, -dw, dw);
+    return WheelSpeedsFromTwist(ramped, config.model.geometry);
+  }
+
+  void ApplyDrive() {
+    const WheelSpeeds set = SetPoints();
+    const btVector3 axle = AxleDir();
+    // a wheel rolls forward turning about +y (the top moves to +x); the motor pushes the
+    // wheel one way and the chassis the other
+    for (int i : {kRight, kLeft}) {
+      const double target = i == kRight ? set.right_radps : set.left_radps;
+      net_torque_nm[i] = drives[i].Step(target, WheelSpeed(i), dt_s);
+      wheels[i]->applyTorque(net_torque_nm[i] * axle);
+      chassis->applyTorque(-net_torque_nm[i] * axle);
+    }
+  }
+
+  void UpdateSensors() {
+    // wheel angles from the hinge, unwrapped
+    for (int i : {kRight, kLeft}) {
+      const double a = HingeAngle(i);
+      wheel_angle_rad[i] += WrapAngle(a - last_hinge_rad[i]);
+      last_hinge_rad[i] = a;
+    }
+    // the gyro samples the chassis's body-z rate at its own rate
+    ++step_count;
+    if (step_count % gyro_every_steps == 0) {
+      const btVector3 w_body = chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
+      const SensorSpec& s = config.sensors;
+      const double noise = s.gyro_noise_std_radps > 0.0
+                               ? s.gyro_noise_std_radps * unit_normal(gyro_rng)
+                               : 0.0;
+      gyro_sample_radps = w_body.z() + s.gyro_bias_radps + noise;
+      gyro_angle_rad += gyro_sample_radps * dt_s * gyro_every_steps;
+    }
+  }
+
+  std::int64_t Ticks(int i) const {
+    return static_cast<std::int64_t>(std::floor(
+        wheel_angle_rad[i] * config.model.encoder_ticks_per_wheel_rev / (2.0 * std::numbers::pi)));
+  }
+
+  btVector3 AxlePosition() const { return chassis->getWorldTransform() * axle_in_chassis; }
+};
+
+BulletRobot::BulletRobot(const BulletRobotConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+
+BulletRobot::~BulletRobot() = default;
+
+void BulletRobot::Step(double dt_s) {
+  TB_DEMAND(std::abs(dt_s - impl_->dt_s) <= 1e-12 * impl_->dt_s);
+  impl_->ApplyDrive();
+  impl_->world.stepSimulation(impl_->dt_s, 0, impl_->dt_s);
+  impl_->UpdateSensors();
+}
+
+void BulletRobot::StepBulletOnly(double dt_s) {
+  impl_->world.stepSimulation(dt_s, 0, dt_s);
+}
+
+Pose2 BulletRobot::GroundTruthPose() const {
+  const btVector3 p = impl_->AxlePosition();
+  const btMatrix3x3& basis = impl_->chassis->getWorldTransform().getBasis();
+  return Pose2{p.x(), p.y(), std::atan2(basis[1][0], basis[0][0])};
+}
+
+Twist2 BulletRobot::GroundTruthTwist() const {
+  const btRigidBody& c = *impl_->chassis;
+  const btVector3 forward = c.getWorldTransform().getBasis().getColumn(0);
+  const btVector3 axle_offset = impl_->AxlePosition() - c.getCenterOfMassPosition();
+  const btVector3 v_axle = c.getVelocityInLocalPoint(axle_offset);
+  return Twist2{v_axle.dot(forward), c.getAngularVelocity().z()};
+}
+
+PlantTelemetry BulletRobot::Telemetry() const {
+  PlantTelemetry t;
+  const btVector3 axle = impl_->AxleDir();
+  const btVector3 forward = impl_->chassis->getWorldTransform().getBasis().getColumn(0);
+  const double r = impl_->config.model.geometry.wheel_radius_m;
+  for (int i : {kRight, kLeft}) {
+    const btRigidBody& w = *impl_->wheels[i];
+    t.motor_torque_nm[i] = impl_->drives[i].motor_torque_nm();
+    // the tyre's surface speed against the ground speed of the wheel centre
+    const double v_x = w.getLinearVelocity().dot(forward);
+    const double surface = w.getAngularVelocity().dot(axle) * r;
+    const double scale = std::max({std::abs(surface), std::abs(v_x), 1e-3});
+    t.slip_ratio[i] = (surface - v_x) / scale;
+    t.lateral_slip_mps[i] = w.getLinearVelocity().dot(axle);
+  }
+  return t;
+}
+
+HalStatus BulletRobot::DoDeactivate() {
+  impl_->command = {};
+  impl_->ramped = {};
+  return HalStatus::Ok();
+}
+
+SensorState BulletRobot::DoRead(double t_s) {
+  Impl& m = *impl_;
+  SensorState s;
+  s.t_s = t_s;
+  s.ticks_per_wheel_rev = m.config.model.encoder_ticks_per_wheel_rev;
+  s.encoder_ticks = {m.Ticks(kRight), m.Ticks(kLeft)};
+  // wheel speeds estimated from the ticks since the last read
+  if (m.has_read && t_s > m.last_read_t_s) {
+    const double rad_per_tick = 2.0 * std::numbers::pi / s.ticks_per_wheel_rev;
+    const double dt = t_s - m.last_read_t_s;
+    s.wheel_speeds.right_radps =
+        static_cast<double>(s.encoder_ticks[0] - m.last_read_ticks[0]) * rad_per_tick / dt;
+    s.wheel_speeds.left_radps =
+        static_cast<double>(s.encoder_ticks[1] - m.last_read_ticks[1]) * rad_per_tick / dt;
+  }
+  m.has_read = true;
+  m.last_read_t_s = t_s;
+  m.last_read_ticks = s.encoder_ticks;
+  s.gyro_z_radps = m.gyro_sample_radps;
+  s.gyro_angle_rad = m.gyro_angle_rad;
+  return s;
+}
+
+HalStatus BulletRobot::DoWrite(double /*t_s*/, const WheelSpeeds& command) {
+  if (!std::isfinite(command.right_radps) || !std::isfinite(command.left_radps)) {
+    return HalStatus::Error("write: non-finite wheel command");
+  }
+  impl_->command = command;
+  return HalStatus::Ok();
+}
+
+}  // namespace twistbench

@@ -1,0 +1,52 @@
+#pragma once
+/// The Pioneer 3-DX as a Bullet rigid-body system behind the HAL: chassis with its mass, inertia
+/// and centre-of-mass offset, two drive wheels on hinges driven by the drive train
+/// (sim/bullet/drive_train.hpp), a caster that turns freely, friction per contact pair from the
+/// model file, quantised encoders and a z gyro. No Bullet type appears in this header.
+
+#include <cstdint>
+#include <memory>
+
+#include "sim/hal/robot_hardware.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace twistbench {
+
+/// Everything the Bullet robot is built from.
+struct BulletRobotConfig {
+  RobotModel model;                    ///< physical parameters
+  Pose2 initial_pose;                  ///< axle centre on the floor at t = 0
+  double physics_rate_hz = 1000.0;     ///< the fixed step is 1 / physics_rate_hz
+  bool firmware_accel_limits = false;  ///< ramp set-points at the model's trans/rot accel
+  SensorSpec sensors;                  ///< gyro rate, noise, bias
+  std::uint64_t seed = 0;              ///< randomness of the sensors
+};
+
+class BulletRobot final : public RobotHardware, public SimulatedPlant {
+ public:
+  /// Builds the world. Preconditions: a validated model, physics_rate_hz > 0.
+  explicit BulletRobot(const BulletRobotConfig& config);
+  ~BulletRobot() override;
+
+  /// Drive train, then one fixed Bullet step of dt_s (which must be 1 / physics_rate_hz),
+  /// then the sensors.
+  void Step(double dt_s) override;
+  Pose2 GroundTruthPose() const override;
+  Twist2 GroundTruthTwist() const override;
+  PlantTelemetry Telemetry() const override;
+
+  /// One bare Bullet step of the same world, with no drive train and no sensors (for the
+  /// benchmark that sets our closed loop against raw Bullet).
+  void StepBulletOnly(double dt_s);
+
+ protected:
+  HalStatus DoDeactivate() override;
+  SensorState DoRead(double t_s) override;
+  HalStatus DoWrite(double t_s, const WheelSpeeds& command) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace twistbench

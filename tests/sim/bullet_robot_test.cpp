@@ -1,0 +1,204 @@
+#include "sim/bullet/bullet_robot.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/bullet/drive_train.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+// prints a measured figure beside the test's verdict, so the margins can be read off a run
+void Measured(const char* what, double value) { std::printf("[ measured ] %s = %.6g\n", what, value); }
+
+// the bundled model file, loaded through a minimal scenario
+RobotModel PioneerModel() {
+  LoadResult r = LoadScenarioFromString(
+      "name: m\nduration_s: 1\nrobot: {backend: bullet, model: ../models/pioneer3dx.yaml}\n"
+      "reference: {type: velocity_profile, knots: [[0, 0, 0]]}\ncontroller: {type: stsmc}\n",
+      std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/inline.yaml");
+  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+  return r.scenario->robot.model;
+}
+
+class BulletRobotTest : public ::testing::Test {
+ protected:
+  void SetUp() override { Make(); }
+  void Make() {
+    config_.model = PioneerModel();
+    robot_ = std::make_unique<BulletRobot>(config_);
+    ASSERT_TRUE(robot_->Configure().ok);
+    ASSERT_TRUE(robot_->Activate().ok);
+  }
+  // holds a body twist for `seconds` at 1 kHz, recording the pose every 10 ms and the largest
+  // |motor torque|
+  void Drive(const Twist2& twist, double seconds) {
+    robot_->Write(0.0, WheelSpeedsFromTwist(twist, config_.model.geometry));
+    const auto steps = static_cast<long>(std::llround(seconds * 1000.0));
+    for (long k = 0; k < steps; ++k) {
+      robot_->Step(1e-3);
+      const PlantTelemetry t = robot_->Telemetry();
+      peak_torque_ = std::max(
+          {peak_torque_, std::abs(t.motor_torque_nm[0]), std::abs(t.motor_torque_nm[1])});
+      if (k % 10 == 0) trail_.push_back(robot_->GroundTruthPose());
+    }
+  }
+  // heading turned so far, unwrapped, from the (noise-free, bias-free) gyro
+  double Yaw() { return robot_->Read(0.0).gyro_angle_rad; }
+  double MaxTorque() const { return WheelDrive(config_.model).max_torque_nm(); }
+
+  BulletRobotConfig config_;
+  std::unique_ptr<BulletRobot> robot_;
+  std::vector<Pose2> trail_;
+  double peak_torque_ = 0.0;
+};
+
+// 3 m less the ~0.1 s the velocity loop takes to reach the set-point (~15 mm): 2 %
+TEST_F(BulletRobotTest, StraightCoversItsDistance) {
+  Drive({0.3, 0.0}, 10.0);
+  const Pose2 p = robot_->GroundTruthPose();
+  Measured("straight distance error, %", 100.0 * (std::hypot(p.x_m, p.y_m) - 3.0) / 3.0);
+  Measured("straight lateral drift, m", p.y_m);
+  EXPECT_NEAR(std::hypot(p.x_m, p.y_m), 3.0, 0.02 * 3.0);
+  // heading is open loop here (each wheel has its own velocity loop): the solver's small
+  // asymmetries drift it by ~0.3 deg, 1.5 cm over the 3 m (measured); 1 % of the distance
+  EXPECT_NEAR(p.y_m, 0.0, 0.03);
+  EXPECT_LE(peak_torque_, MaxTorque() + 1e-12);
+}
+
+TEST_F(BulletRobotTest, SpinInPlaceTurnsItsAngle) {
+  const double w = 0.5;
+  Drive({0.0, w}, 4.0 * M_PI / w);
+  Measured("spin yaw error, %", 100.0 * (Yaw() - 4.0 * M_PI) / (4.0 * M_PI));
+  EXPECT_NEAR(Yaw(), 4.0 * M_PI, 0.03 * 4.0 * M_PI);
+  // in place: the axle centre wanders by less than 2 cm
+  const Pose2 p = robot_->GroundTruthPose();
+  EXPECT_LT(std::hypot(p.x_m, p.y_m), 0.02);
+}
+
+// the drive saturates: 2 m/s asked, the top speed (~1.2 m/s, models/pioneer3dx.yaml) obtained,
+// with the motors at their torque limit on the way and never above it
+TEST_F(BulletRobotTest, FastCommandSaturatesAtTopSpeed) {
+  Drive({2.0, 0.0}, 6.0);
+  const Twist2 v = robot_->GroundTruthTwist();
+  Measured("top speed, m/s", v.v_mps);
+  EXPECT_GT(v.v_mps, 1.1);
+  EXPECT_LT(v.v_mps, 1.25);
+  EXPECT_LE(peak_torque_, MaxTorque() + 1e-12);
+  EXPECT_GT(peak_torque_, 0.95 * MaxTorque());
+}
+
+TEST_F(BulletRobotTest, ZeroCommandStaysPut) {
+  const Pose2 start = robot_->GroundTruthPose();
+  Drive({0.0, 0.0}, 30.0);
+  const Pose2 end = robot_->GroundTruthPose();
+  Measured("creep in 30 s at rest, m", std::hypot(end.x_m - start.x_m, end.y_m - start.y_m));
+  EXPECT_LT(std::hypot(end.x_m - start.x_m, end.y_m - start.y_m), 1e-3);
+  EXPECT_LT(std::abs(end.theta_rad - start.theta_rad), 1e-3);
+}
+
+// constant (v, w) traces a circle of radius v / w: after the first second, every recorded point
+// lies within 2 % of the radius from the circle's centre (a polygon or a drifting spiral would not)
+TEST_F(BulletRobotTest, ConstantTwistTracesACircle) {
+  const double v = 0.3, w = 0.5, radius = v / w;
+  Drive({v, w}, 1.0);
+  trail_.clear();
+  Drive({v, w}, 2.0 * M_PI / w);  // one full turn
+  double cx = 0.0, cy = 0.0;
+  for (const Pose2& p : trail_) {
+    cx += p.x_m;
+    cy += p.y_m;
+  }
+  cx /= static_cast<double>(trail_.size());
+  cy /= static_cast<double>(trail_.size());
+  double lo = INFINITY, hi = 0.0;
+  for (const Pose2& p : trail_) {
+    const double r = std::hypot(p.x_m - cx, p.y_m - cy);
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+    EXPECT_NEAR(r, radius, 0.02 * radius);
+  }
+  Measured("circle radius error (min), %", 100.0 * (lo - radius) / radius);
+  Measured("circle radius error (max), %", 100.0 * (hi - radius) / radius);
+  // the centre is to the left of the start, as for the ideal unicycle: (0, radius)
+  EXPECT_NEAR(cx, 0.0, 0.03);
+  EXPECT_NEAR(cy, radius, 0.03);
+}
+
+// the caster never blocks a turn: after driving forward, backward, then spinning either way, the
+// yaw rate reaches the command within half a second
+TEST_F(BulletRobotTest, CasterNeverBlocksATurn) {
+  Drive({0.4, 0.0}, 2.0);
+  Drive({-0.3, 0.0}, 2.0);
+  for (const double w : {1.0, -1.0, 2.0}) {
+    Drive({0.0, w}, 0.5);
+    EXPECT_NEAR(robot_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
+    Drive({0.0, w}, 1.0);
+    EXPECT_NEAR(robot_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
+  }
+}
+
+// quantised ticks: integers that follow the wheel angle to within one tick, forward positive
+TEST_F(BulletRobotTest, EncodersCountForwardInWholeTicks) {
+  Drive({0.3, 0.0}, 2.0);
+  const SensorState s = robot_->Read(2.0);
+  const double expected = 0.3 * 2.0 / config_.model.geometry.wheel_radius_m /
+                          (2.0 * M_PI) * config_.model.encoder_ticks_per_wheel_rev;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(s.encoder_ticks[i], 0);
+    EXPECT_NEAR(static_cast<double>(s.encoder_ticks[i]), expected, 0.02 * expected);
+  }
+  // wheel speeds from ticks between two reads
+  Drive({0.3, 0.0}, 0.1);
+  const SensorState s2 = robot_->Read(2.1);
+  EXPECT_NEAR(s2.wheel_speeds.right_radps, 0.3 / config_.model.geometry.wheel_radius_m, 0.05);
+}
+
+// a gyro bias shows up in the integrated angle as bias * time; noise is seeded
+TEST_F(BulletRobotTest, GyroBiasAndSeededNoise) {
+  config_.sensors.gyro_bias_radps = 0.01;
+  Make();
+  Drive({0.0, 0.0}, 10.0);
+  EXPECT_NEAR(Yaw(), 0.1, 1e-3);
+
+  auto noisy_angle = [&](std::uint64_t seed) {
+    config_.sensors.gyro_bias_radps = 0.0;
+    config_.sensors.gyro_noise_std_radps = 0.01;
+    config_.seed = seed;
+    Make();
+    Drive({0.0, 0.0}, 1.0);
+    return Yaw();
+  };
+  const double a = noisy_angle(1), b = noisy_angle(1), c = noisy_angle(2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(a, 0.0);
+}
+
+TEST_F(BulletRobotTest, TwoWorldsStepIdentically) {
+  Drive({0.4, 0.3}, 5.0);
+  const Pose2 a = robot_->GroundTruthPose();
+  Make();
+  Drive({0.4, 0.3}, 5.0);
+  const Pose2 b = robot_->GroundTruthPose();
+  EXPECT_EQ(a.x_m, b.x_m);
+  EXPECT_EQ(a.y_m, b.y_m);
+  EXPECT_EQ(a.theta_rad, b.theta_rad);
+}
+
+TEST_F(BulletRobotTest, InitialPoseIsWhereTheAxleStands) {
+  config_.initial_pose = {1.5, -2.0, 2.5};
+  Make();
+  Drive({0.0, 0.0}, 0.5);
+  const Pose2 p = robot_->GroundTruthPose();
+  EXPECT_NEAR(p.x_m, 1.5, 1e-3);
+  EXPECT_NEAR(p.y_m, -2.0, 1e-3);
+  EXPECT_NEAR(p.theta_rad, 2.5, 1e-3);
+}
+
+}  // namespace
+}  // namespace twistbench
