@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/tracking_controller.hpp"
+#include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -83,6 +84,47 @@ void BM_PaperPathKinematicRun(benchmark::State& state) {
       simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
+
+const tb::Scenario& PaperBulletScenario() {
+  static const tb::Scenario scenario = [] {
+    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath(), {"robot.backend=bullet"});
+    if (!r.scenario) std::exit(2);
+    return *r.scenario;
+  }();
+  return scenario;
+}
+
+// a raw Bullet step of the robot's world: no drive train, no sensors, no controller (the robot
+// is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either way)
+void BM_BulletRawStep(benchmark::State& state) {
+  const tb::Scenario& sc = PaperBulletScenario();
+  tb::Backend backend = tb::MakeBackend(sc);
+  auto& robot = static_cast<tb::BulletRobot&>(*backend.robot);
+  robot.Configure();
+  robot.Activate();
+  robot.Write(0.0, tb::WheelSpeedsFromTwist({0.5, 0.0}, sc.robot.model.geometry));
+  for (int k = 0; k < 1000; ++k) robot.Step(1e-3);
+  for (auto _ : state) robot.StepBulletOnly(1e-3);
+}
+BENCHMARK(BM_BulletRawStep);
+
+// the whole paper_path run on the Bullet robot (closed loop, odometry feedback, 1 kHz physics,
+// no file output): its cost per physics step sets against BM_BulletRawStep
+void BM_PaperPathBulletRun(benchmark::State& state) {
+  const tb::Scenario& sc = PaperBulletScenario();
+  const auto reference = tb::MakeReference(sc.reference);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    tb::Backend backend = tb::MakeBackend(sc);
+    tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
+    benchmark::DoNotOptimize(r.metrics);
+    simulated_s += sc.duration_s;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["ns_per_physics_step"] = benchmark::Counter(
+      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PaperPathBulletRun)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

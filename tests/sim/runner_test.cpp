@@ -147,7 +147,7 @@ namespace {
 
 // the paper's scenario on the Bullet robot with odometry feedback: inertia, the velocity loops
 // and the encoders' quantisation add to the kinematic run's errors (2.7 cm / 0.043 rad max);
-// observed on Bullet 3.9 cm / 0.066 rad max, 6 mm / 0.020 rad RMS, so 8 cm and 0.12 rad bound
+// observed on Bullet 4.0 cm / 0.066 rad max, 6.3 mm / 0.022 rad RMS, so 8 cm and 0.12 rad bound
 // the max and 1.5 cm / 0.04 rad the RMS with about a twofold margin
 TEST(BulletRunTest, StsmcTracksPaperPathOnBullet) {
   LoadResult loaded =

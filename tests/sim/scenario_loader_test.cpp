@@ -532,3 +532,51 @@ TEST(ScenarioLoaderTest, SetUnknownKeyReportedAgainstSet) {
 
 }  // namespace
 }  // namespace twistbench
+
+namespace twistbench {
+namespace {
+
+// the Bullet backend's keys: sensors, firmware ramps, feedback and the odometry's gyro weight
+TEST(ScenarioLoaderBulletTest, LoadsBulletRobotKeys) {
+  std::string yaml = std::string(kHead);
+  yaml.replace(yaml.find("kinematic"), 9, "bullet");
+  yaml += "  firmware_accel_limits: true\n"
+          "  sensors: {gyro_rate_hz: 200, gyro_noise_std_radps: 0.001, gyro_bias_radps: -0.002}\n";
+  yaml += std::string(kWaypoints) +
+          "controller:\n  type: stsmc\n  feedback: ground_truth\n  odometry: {gyro_weight: 0.25}\n";
+  const LoadResult r = Load(yaml);
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front().Format();
+  const Scenario& s = *r.scenario;
+  EXPECT_EQ(s.robot.backend, BackendType::kBullet);
+  EXPECT_TRUE(s.robot.firmware_accel_limits);
+  EXPECT_EQ(s.robot.sensors.gyro_rate_hz, 200.0);
+  EXPECT_EQ(s.robot.sensors.gyro_noise_std_radps, 0.001);
+  EXPECT_EQ(s.robot.sensors.gyro_bias_radps, -0.002);
+  EXPECT_EQ(s.feedback, FeedbackSource::kGroundTruth);
+  EXPECT_EQ(s.odometry_gyro_weight, 0.25);
+  EXPECT_EQ(s.robot.model.gear_ratio, 38.3);
+  EXPECT_EQ(s.robot.model.motor_rotor_inertia_kgm2, 6e-6);
+}
+
+TEST(ScenarioLoaderBulletTest, FeedbackAndOdometryErrors) {
+  const LoadResult r = Load(WithController("  feedback: gps\n  odometry: {gyro_weight: 1.5}\n"));
+  EXPECT_EQ(Messages(r),
+            (std::vector<std::string>{
+                At(11, 13, "controller.feedback: must be one of odometry, ground_truth (got gps)"),
+                At(12, 27, "controller.odometry.gyro_weight: must be in [0, 1] (got 1.5)")}));
+}
+
+TEST(ScenarioLoaderBulletTest, SensorErrors) {
+  const LoadResult r = LoadScenarioFromString(
+      std::string(kHead) + "  sensors: {gyro_rate_hz: 0, gyro_noise_std_radps: -1, gyro_bais_radps: 0}\n" +
+          std::string(kWaypoints).substr(0) + "controller:\n  type: stsmc\n",
+      kFile);
+  EXPECT_EQ(Messages(r),
+            (std::vector<std::string>{
+                At(6, 27, "robot.sensors.gyro_rate_hz: must be > 0 (got 0)"),
+                At(6, 52, "robot.sensors.gyro_noise_std_radps: must be >= 0 (got -1)"),
+                At(6, 56, "robot.sensors.gyro_bais_radps: unknown key (did you mean \"gyro_bias_radps\"?)")}));
+}
+
+}  // namespace
+}  // namespace twistbench
