@@ -1,3 +1,6 @@
+# The paper's experiment on the Bullet rigid-body Pioneer 3-DX (docs/bullet.md): inertia, wheel
+# and caster friction, DC motors behind the firmware's velocity loops, and odometry from quantised
+# encoders and the gyro as feedback, where paper_path.yaml has the ideal unicycle.
 # The paper's experiment (Section IV): STSMC with the paper's gains tracking a planned path with
 # several sharp turns, like its Fig. 2 (about 10 m x 6 m, v_max 0.5 m/s), keeping Lh_d = 0.3 m and
 # phi_d = -135 deg to the virtual robot. Controller period 0.1 s as on the real robot.
