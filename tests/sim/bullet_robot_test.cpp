@@ -190,6 +190,48 @@ TEST_F(BulletRobotTest, TwoWorldsStepIdentically) {
   EXPECT_EQ(a.theta_rad, b.theta_rad);
 }
 
+// with the firmware's ramps a 0.6 m/s step command takes v / a = 2 s at 0.3 m/s^2: the speed
+// at 1 s is half of it (within the velocity loop's ~50 ms lag: 0.3 m/s^2 x 0.05 s), and 0.6 m/s
+// is reached by 2.5 s; without the ramps the wheels spin up in a fraction of a second
+TEST_F(BulletRobotTest, FirmwareRampsLimitTheAcceleration) {
+  config_.firmware_accel_limits = true;
+  Make();
+  Drive({0.6, 0.0}, 1.0);
+  Measured("speed after 1 s of ramp, m/s", robot_->GroundTruthTwist().v_mps);
+  EXPECT_NEAR(robot_->GroundTruthTwist().v_mps, 0.3, 0.02);
+  Drive({0.6, 0.0}, 1.5);
+  EXPECT_NEAR(robot_->GroundTruthTwist().v_mps, 0.6, 0.01);
+  config_.firmware_accel_limits = false;
+  Make();
+  Drive({0.6, 0.0}, 1.0);
+  EXPECT_NEAR(robot_->GroundTruthTwist().v_mps, 0.6, 0.01);
+}
+
+// lower lateral friction (Bullet's anisotropic friction along the axle) lets the wheels slide
+// sideways more in a fast turn
+TEST_F(BulletRobotTest, LateralFrictionGovernsSideSlip) {
+  auto peak_side_slip = [&](double lateral) {
+    config_.model.wheel_lateral_friction = lateral;
+    robot_ = std::make_unique<BulletRobot>(config_);
+    robot_->Configure();
+    robot_->Activate();
+    robot_->Write(0.0, WheelSpeedsFromTwist({1.0, 3.0}, config_.model.geometry));
+    double peak = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      robot_->Step(1e-3);
+      const PlantTelemetry t = robot_->Telemetry();
+      peak = std::max({peak, std::abs(t.lateral_slip_mps[0]), std::abs(t.lateral_slip_mps[1])});
+    }
+    return peak;
+  };
+  config_.model = PioneerModel();
+  const double grippy = peak_side_slip(0.9);
+  const double slippery = peak_side_slip(0.1);
+  Measured("peak lateral slip, lateral friction 0.9, m/s", grippy);
+  Measured("peak lateral slip, lateral friction 0.1, m/s", slippery);
+  EXPECT_GT(slippery, 3.0 * grippy);
+}
+
 TEST_F(BulletRobotTest, InitialPoseIsWhereTheAxleStands) {
   config_.initial_pose = {1.5, -2.0, 2.5};
   Make();
