@@ -12,6 +12,8 @@ target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
                       PRIVATE twistbench_warnings)
 
 add_library(twistbench_sim_scenario STATIC
+  scenario/disturbance.cpp
+  scenario/disturbance_loader.cpp
   scenario/make_reference.cpp
   scenario/reference_csv.cpp
   scenario/scenario_loader.cpp

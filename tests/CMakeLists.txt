@@ -18,6 +18,7 @@ gtest_discover_tests(twistbench_controller_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(twistbench_sim_tests
   sim/scenario_loader_test.cpp
+  sim/disturbance_loader_test.cpp
   sim/kinematic_robot_test.cpp
   sim/runner_test.cpp
   sim/bullet_robot_test.cpp

@@ -14,6 +14,7 @@
 #include "controller/reference.hpp"
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
+#include "sim/scenario/disturbance.hpp"
 
 namespace twistbench {
 
@@ -117,6 +118,8 @@ struct Scenario {
   FeedbackSource feedback = FeedbackSource::kDefault;  ///< controller.feedback
   double odometry_gyro_weight = 1.0;  ///< controller.odometry.gyro_weight, in [0, 1]
   MetricsConfig metrics;
+  std::vector<DisturbanceSpec> disturbances;  ///< in file order
+  ParameterErrors parameter_errors;
   OutputSpec output;
 };
 
