@@ -26,6 +26,7 @@ target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller
 
 add_library(twistbench_sim_run STATIC
   run/atomic_file.cpp
+  run/disturbed_robot.cpp
   run/runner.cpp
   run/recorder.cpp
 )

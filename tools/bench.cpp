@@ -99,7 +99,7 @@ const tb::Scenario& PaperBulletScenario() {
 void BM_BulletRawStep(benchmark::State& state) {
   const tb::Scenario& sc = PaperBulletScenario();
   tb::Backend backend = tb::MakeBackend(sc);
-  auto& robot = static_cast<tb::BulletRobot&>(*backend.robot);
+  auto& robot = static_cast<tb::BulletRobot&>(*backend.inner);
   robot.Configure();
   robot.Activate();
   robot.Write(0.0, tb::WheelSpeedsFromTwist({0.5, 0.0}, sc.robot.model.geometry));

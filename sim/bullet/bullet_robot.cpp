@@ -15,6 +15,7 @@
 
 #include "controller/check.hpp"
 #include "sim/bullet/drive_train.hpp"
+#include "sim/scenario/random_stream.hpp"
 
 namespace twistbench {
 
@@ -29,12 +30,21 @@ constexpr double kMargin = 0.001;
 
 btVector3 V(double x, double y, double z) { return btVector3(x, y, z); }
 
-// streams of the scenario seed, one per consumer, so adding one never shifts another
-std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+bool Selects(WheelSelect select, int wheel) {
+  return select == WheelSelect::kBoth || (select == WheelSelect::kRight) == (wheel == kRight);
+}
+
+// even-odd rule
+bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
 }
 
 }  // namespace
@@ -77,22 +87,57 @@ struct BulletRobot::Impl {
   double gyro_sample_radps = 0.0;
   double gyro_angle_rad = 0.0;
   std::mt19937_64 gyro_rng;
-  std::normal_distribution<double> unit_normal{0.0, 1.0};
   double last_read_t_s = 0.0;
   std::array<std::int64_t, 2> last_read_ticks{};
   bool has_read = false;
 
+  // physics disturbances and their state
+  struct Entry {
+    DisturbanceSpec spec;
+    std::mt19937_64 rng;
+    Eigen::Vector3d filtered = Eigen::Vector3d::Zero();  // random profile's low-pass state
+    bool fired = false;                                   // impulse applied
+    // payload
+    std::unique_ptr<btBoxShape> shape;
+    std::unique_ptr<btRigidBody> body;
+    std::unique_ptr<btFixedConstraint> joint;
+  };
+  std::vector<Entry> entries;
+  std::vector<std::unique_ptr<btCollisionShape>> terrain_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> terrain;
+  btVector3 com_in_R;                       // chassis centre of mass in the robot frame
+  std::array<double, 3> friction_now{};     // wheels R, L and caster: current coefficient
+  std::array<double, 3> lateral_now{};
+
   explicit Impl(const BulletRobotConfig& c)
       : config(c), drives{WheelDrive(c.model), WheelDrive(c.model)},
-        gyro_rng(StreamSeed(c.seed, 1)) {
+        gyro_rng(StreamSeed(c.seed, kGyroNoiseStream)) {
     dt_s = 1.0 / c.physics_rate_hz;
     gyro_every_steps =
         std::max(1, static_cast<int>(std::lround(c.physics_rate_hz / c.sensors.gyro_rate_hz)));
     Build();
+    for (const DisturbanceSpec& spec : c.disturbances) {
+      if (!IsPhysicsOnly(spec.type) || IsNoOp(spec)) continue;
+      Entry& e = entries.emplace_back();
+      e.spec = spec;
+      e.rng.seed(StreamSeed(c.seed, spec.stream));
+    }
+    BuildTerrain();
   }
 
   ~Impl() {
     // constraints before bodies, bodies before the world
+    for (Entry& e : entries) {
+      if (e.joint) world.removeConstraint(e.joint.get());
+      if (e.body) {
+        delete e.body->getMotionState();
+        world.removeRigidBody(e.body.get());
+      }
+    }
+    for (auto& b : terrain) {
+      delete b->getMotionState();
+      world.removeRigidBody(b.get());
+    }
     world.removeConstraint(caster_joint.get());
     for (auto& h : hinges) world.removeConstraint(h.get());
     for (btRigidBody* b : {ground.get(), chassis.get(), caster.get(), wheels[0].get(),
@@ -133,7 +178,7 @@ struct BulletRobot::Impl {
     // 0.210 m ahead and 0.301 m behind the axle (ARIA p3dx.p), so its centre sits 0.0455 m behind
     const double chassis_mass = m.mass_kg - 2.0 * m.wheel_mass_kg - m.caster_mass_kg;
     TB_DEMAND(chassis_mass > 0.0);
-    const btVector3 com_in_R(-m.com_behind_axle_m, 0.0, m.com_height_m);
+    com_in_R = V(-m.com_behind_axle_m, 0.0, m.com_height_m);
     const btVector3 box_centre_in_R(0.210 - 0.5 * m.body_length_m, 0.0, m.com_height_m);
     body_box = std::make_unique<btBoxShape>(
         V(0.5 * m.body_length_m, 0.5 * m.body_width_m, 0.5 * m.body_height_m));
@@ -143,6 +188,7 @@ struct BulletRobot::Impl {
                                  body_box.get());
     btVector3 chassis_inertia;
     body_box->calculateLocalInertia(chassis_mass, chassis_inertia);  // uniform box about the COM
+    chassis_inertia *= config.chassis_inertia_scale;
     chassis = MakeBody(chassis_mass, chassis_shape.get(),
                        X_WR * btTransform(btQuaternion::getIdentity(), com_in_R), chassis_inertia);
     axle_in_chassis = V(0, 0, r) - com_in_R;
@@ -191,6 +237,186 @@ struct BulletRobot::Impl {
     world.addConstraint(caster_joint.get(), true);
 
     for (int i : {kRight, kLeft}) last_hinge_rad[i] = HingeAngle(i);
+    friction_now = {m.wheel_friction, m.wheel_friction, m.caster_friction};
+    lateral_now = {m.wheel_lateral_friction, m.wheel_lateral_friction, m.caster_friction};
+  }
+
+  // ramps and bumps: static bodies on the floor, friction 1 like the floor
+  void BuildTerrain() {
+    for (const Entry& e : entries) {
+      const DisturbanceSpec& s = e.spec;
+      if (s.type != DisturbanceType::kRamp && s.type != DisturbanceType::kBump) continue;
+      const btTransform X_W(btQuaternion(V(0, 0, 1), s.pose.theta_rad),
+                            V(s.pose.x_m, s.pose.y_m, 0.0));
+      std::unique_ptr<btCollisionShape> shape;
+      btTransform X_WS = X_W;
+      if (s.type == DisturbanceType::kBump) {
+        auto box = std::make_unique<btBoxShape>(V(0.5 * s.length_m, 0.5 * s.width_m, 0.5 * s.height_m));
+        box->setMargin(kMargin);
+        X_WS = X_W * btTransform(btQuaternion::getIdentity(), V(0, 0, 0.5 * s.height_m));
+        shape = std::move(box);
+      } else {
+        // slope up, flat top, slope down: a convex prism along x
+        auto hull = std::make_unique<btConvexHullShape>();
+        const double foot = 0.5 * s.length_m + s.run_m, top = 0.5 * s.length_m;
+        for (double y : {-0.5 * s.width_m, 0.5 * s.width_m}) {
+          hull->addPoint(V(-foot, y, 0.0), false);
+          hull->addPoint(V(foot, y, 0.0), false);
+          hull->addPoint(V(-top, y, s.height_m), false);
+          hull->addPoint(V(top, y, s.height_m), false);
+        }
+        hull->recalcLocalAabb();
+        hull->setMargin(kMargin);
+        shape = std::move(hull);
+      }
+      auto body = MakeBody(0.0, shape.get(), X_WS, V(0, 0, 0));
+      body->setFriction(1.0);
+      terrain_shapes.push_back(std::move(shape));
+      terrain.push_back(std::move(body));
+    }
+  }
+
+  // forces, torques, payloads and friction patches, before each step at time t
+  void ApplyDisturbances(double t, std::array<DriveFaults, 2>& faults) {
+    const btTransform& X_WC = chassis->getWorldTransform();
+    std::array<double, 3> friction = {config.model.wheel_friction, config.model.wheel_friction,
+                                      config.model.caster_friction};
+    std::array<double, 3> lateral = {config.model.wheel_lateral_friction,
+                                     config.model.wheel_lateral_friction,
+                                     config.model.caster_friction};
+    for (Entry& e : entries) {
+      const DisturbanceSpec& s = e.spec;
+      switch (s.type) {
+        case DisturbanceType::kForce:
+        case DisturbanceType::kTorque: {
+          const bool impulse = s.profile == Profile::kImpulse;
+          if (impulse ? (e.fired || t < s.start_s) : !s.InWindow(t)) break;
+          Eigen::Vector3d v = s.vector;
+          if (s.profile == Profile::kSine) {
+            v *= std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t - s.start_s) + s.phase_rad);
+          } else if (s.profile == Profile::kRandom) {
+            // first-order low-pass of white noise, stationary standard deviation `vector`
+            const double a = std::exp(-2.0 * std::numbers::pi * s.cutoff_hz * dt_s);
+            const double b = std::sqrt(1.0 - a * a);
+            for (int k = 0; k < 3; ++k) {
+              e.filtered[k] = a * e.filtered[k] + b * s.vector[k] * StandardNormal(e.rng);
+            }
+            v = e.filtered;
+          }
+          btVector3 w = V(v.x(), v.y(), v.z());
+          if (s.frame == DisturbanceFrame::kBody) w = X_WC.getBasis() * w;
+          if (s.type == DisturbanceType::kTorque) {
+            if (impulse) {
+              chassis->applyTorqueImpulse(w);
+            } else {
+              chassis->applyTorque(w);
+            }
+          } else {
+            const btVector3 p_C = V(s.point_m.x(), s.point_m.y(), s.point_m.z()) - com_in_R;
+            const btVector3 r_W = X_WC.getBasis() * p_C;
+            if (impulse) {
+              chassis->applyImpulse(w, r_W);
+            } else {
+              chassis->applyForce(w, r_W);
+            }
+          }
+          e.fired = e.fired || impulse;
+          break;
+        }
+        case DisturbanceType::kPayload:
+          UpdatePayload(e, s.InWindow(t));
+          break;
+        case DisturbanceType::kFrictionPatch: {
+          if (!s.InWindow(t)) break;
+          const std::array<const btRigidBody*, 3> parts = {wheels[kRight].get(), wheels[kLeft].get(),
+                                                           caster.get()};
+          for (int i = 0; i < 3; ++i) {
+            const btVector3& p = parts[i]->getCenterOfMassPosition();
+            if (InsidePolygon(s.polygon_m, p.x(), p.y())) {
+              friction[i] = s.friction;
+              lateral[i] = std::isnan(s.lateral_friction) ? s.friction : s.lateral_friction;
+            }
+          }
+          break;
+        }
+        case DisturbanceType::kMotorTorqueScale:
+        case DisturbanceType::kMotorFailure:
+        case DisturbanceType::kMotorDeadZone:
+        case DisturbanceType::kBacklash:
+          if (!s.InWindow(t)) break;
+          for (int i : {kRight, kLeft}) {
+            if (!Selects(s.wheel, i)) continue;
+            if (s.type == DisturbanceType::kMotorTorqueScale) faults[i].current_scale *= s.scale;
+            if (s.type == DisturbanceType::kMotorFailure) faults[i].failed = true;
+            if (s.type == DisturbanceType::kMotorDeadZone) {
+              faults[i].dead_zone_v = std::max(faults[i].dead_zone_v, s.dead_zone_v);
+            }
+            if (s.type == DisturbanceType::kBacklash) faults[i].backlash_rad += s.backlash_rad;
+          }
+          break;
+        default:
+          break;
+      }
+    }
+    SetFriction(friction, lateral);
+  }
+
+  // a payload is a body fixed to the chassis while its window lasts; it touches nothing
+  void UpdatePayload(Entry& e, bool on) {
+    if (on == static_cast<bool>(e.joint)) return;
+    if (!on) {
+      world.removeConstraint(e.joint.get());
+      delete e.body->getMotionState();
+      world.removeRigidBody(e.body.get());
+      e.joint.reset();
+      e.body.reset();
+      return;
+    }
+    const DisturbanceSpec& s = e.spec;
+    const double side = 0.1;  // m, a compact load
+    e.shape = std::make_unique<btBoxShape>(V(0.5 * side, 0.5 * side, 0.5 * side));
+    btVector3 inertia;
+    e.shape->calculateLocalInertia(s.mass_kg, inertia);
+    const btTransform X_CP(btQuaternion::getIdentity(),
+                           V(s.offset_m.x(), s.offset_m.y(), s.offset_m.z()) - com_in_R);
+    const btTransform X_WP = chassis->getWorldTransform() * X_CP;
+    btRigidBody::btRigidBodyConstructionInfo info(s.mass_kg, new btDefaultMotionState(X_WP),
+                                                  e.shape.get(), inertia);
+    e.body = std::make_unique<btRigidBody>(info);
+    e.body->setActivationState(DISABLE_DEACTIVATION);
+    e.body->setLinearVelocity(chassis->getVelocityInLocalPoint(X_WP.getOrigin() -
+                                                               chassis->getCenterOfMassPosition()));
+    e.body->setAngularVelocity(chassis->getAngularVelocity());
+    world.addRigidBody(e.body.get(), 0, 0);  // no collision group: it touches nothing
+    e.joint = std::make_unique<btFixedConstraint>(*chassis, *e.body, X_CP, btTransform::getIdentity());
+    world.addConstraint(e.joint.get(), true);
+  }
+
+  // sets the wheels' and the caster's friction, and that of their existing contact points
+  void SetFriction(const std::array<double, 3>& friction, const std::array<double, 3>& lateral) {
+    if (friction == friction_now && lateral == lateral_now) return;
+    const std::array<btRigidBody*, 3> parts = {wheels[kRight].get(), wheels[kLeft].get(),
+                                               caster.get()};
+    for (int i = 0; i < 3; ++i) {
+      if (friction[i] == friction_now[i] && lateral[i] == lateral_now[i]) continue;
+      parts[i]->setFriction(friction[i]);
+      if (i < 2) {
+        parts[i]->setAnisotropicFriction(V(1.0, lateral[i] / friction[i], 1.0),
+                                         lateral[i] != friction[i]
+                                             ? btCollisionObject::CF_ANISOTROPIC_FRICTION
+                                             : btCollisionObject::CF_ANISOTROPIC_FRICTION_DISABLED);
+      }
+      for (int k = 0; k < dispatcher.getNumManifolds(); ++k) {
+        btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(k);
+        if (manifold->getBody0() != parts[i] && manifold->getBody1() != parts[i]) continue;
+        for (int j = 0; j < manifold->getNumContacts(); ++j) {
+          manifold->getContactPoint(j).m_combinedFriction =
+              friction[i] * (manifold->getBody0() == parts[i] ? manifold->getBody1() : manifold->getBody0())->getFriction();
+        }
+      }
+    }
+    friction_now = friction;
+    lateral_now = lateral;
   }
 
   // wheel rotation relative to the chassis, positive rolling forward
@@ -216,14 +442,14 @@ struct BulletRobot::Impl {
     return WheelSpeedsFromTwist(ramped, config.model.geometry);
   }
 
-  void ApplyDrive() {
+  void ApplyDrive(const std::array<DriveFaults, 2>& faults) {
     const WheelSpeeds set = SetPoints();
     const btVector3 axle = AxleDir();
     // a wheel rolls forward turning about +y (the top moves to +x); the motor pushes the
     // wheel one way and the chassis the other
     for (int i : {kRight, kLeft}) {
       const double target = i == kRight ? set.right_radps : set.left_radps;
-      net_torque_nm[i] = drives[i].Step(target, WheelSpeed(i), dt_s);
+      net_torque_nm[i] = drives[i].Step(target, WheelSpeed(i), dt_s, faults[i]);
       wheels[i]->applyTorque(net_torque_nm[i] * axle);
       chassis->applyTorque(-net_torque_nm[i] * axle);
     }
@@ -242,7 +468,7 @@ struct BulletRobot::Impl {
       const btVector3 w_body = chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
       const SensorSpec& s = config.sensors;
       const double noise = s.gyro_noise_std_radps > 0.0
-                               ? s.gyro_noise_std_radps * unit_normal(gyro_rng)
+                               ? s.gyro_noise_std_radps * StandardNormal(gyro_rng)
                                : 0.0;
       gyro_sample_radps = w_body.z() + s.gyro_bias_radps + noise;
       gyro_angle_rad += gyro_sample_radps * dt_s * gyro_every_steps;
@@ -263,7 +489,11 @@ BulletRobot::~BulletRobot() = default;
 
 void BulletRobot::Step(double dt_s) {
   TB_DEMAND(std::abs(dt_s - impl_->dt_s) <= 1e-12 * impl_->dt_s);
-  impl_->ApplyDrive();
+  std::array<DriveFaults, 2> faults{};
+  if (!impl_->entries.empty()) {
+    impl_->ApplyDisturbances(static_cast<double>(impl_->step_count) * impl_->dt_s, faults);
+  }
+  impl_->ApplyDrive(faults);
   impl_->world.stepSimulation(impl_->dt_s, 0, impl_->dt_s);
   impl_->UpdateSensors();
 }

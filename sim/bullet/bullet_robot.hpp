@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "sim/hal/robot_hardware.hpp"
 #include "sim/scenario/scenario.hpp"
@@ -19,7 +20,11 @@ struct BulletRobotConfig {
   double physics_rate_hz = 1000.0;     ///< the fixed step is 1 / physics_rate_hz
   bool firmware_accel_limits = false;  ///< ramp set-points at the model's trans/rot accel
   SensorSpec sensors;                  ///< gyro rate, noise, bias
-  std::uint64_t seed = 0;              ///< randomness of the sensors
+  std::uint64_t seed = 0;              ///< randomness of the sensors and disturbances
+  /// The scenario's disturbances; this robot applies the physics ones (forces, terrain,
+  /// payload, motor faults) and ignores the rest.
+  std::vector<DisturbanceSpec> disturbances;
+  double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia
 };
 
 class BulletRobot final : public RobotHardware, public SimulatedPlant {

@@ -7,6 +7,14 @@
 
 namespace twistbench {
 
+/// Faults of one drive train, as scheduled by the scenario's disturbances.
+struct DriveFaults {
+  double current_scale = 1.0;  ///< factor on the driver's current (torque) limit
+  bool failed = false;         ///< the motor gives no torque: the wheel runs free
+  double dead_zone_v = 0.0;    ///< |voltage| below this gives no current
+  double backlash_rad = 0.0;   ///< total gear play at the wheel
+};
+
 class WheelDrive {
  public:
   /// Takes the drive-train parameters of `model`.
@@ -15,7 +23,8 @@ class WheelDrive {
   /// Advances the velocity loop by dt_s for a set-point and a measured wheel speed (both at the
   /// wheel, rad/s) and returns the net torque on the wheel about its axle, N m (motor torque
   /// less gearbox friction).
-  double Step(double setpoint_radps, double wheel_speed_radps, double dt_s);
+  double Step(double setpoint_radps, double wheel_speed_radps, double dt_s,
+              const DriveFaults& faults = DriveFaults{});
 
   /// Forgets the loop's integral.
   void Reset() { integral_ = 0.0; }
@@ -28,7 +37,12 @@ class WheelDrive {
  private:
   double gear_ratio_, battery_v_, kt_, resistance_ohm_, current_limit_a_;
   double viscous_, coulomb_, kp_, ki_;
+  double rotor_inertia_at_wheel_;  // rotor inertia times gear_ratio^2, kg m^2
   double integral_ = 0.0;  // of the speed error, rad
+  // backlash: where the motor side sits in the play (at the wheel, relative to the wheel), and
+  // its speed while it crosses the play
+  double gap_rad_ = 0.0;
+  double gap_speed_radps_ = 0.0;
   double motor_torque_nm_ = 0.0;
   double voltage_v_ = 0.0;
 };

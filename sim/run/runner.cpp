@@ -21,30 +21,50 @@ const char* RunStatusName(RunStatus status) {
   return "?";
 }
 
+RobotModel PlantModel(const Scenario& scenario) {
+  RobotModel m = scenario.robot.model;
+  const ParameterErrors& e = scenario.parameter_errors;
+  if (e.wheel_radius) m.geometry.wheel_radius_m = e.wheel_radius->Apply(m.geometry.wheel_radius_m);
+  if (e.track) m.geometry.track_m = e.track->Apply(m.geometry.track_m);
+  if (e.mass) m.mass_kg = e.mass->Apply(m.mass_kg);
+  return m;
+}
+
 Backend MakeBackend(const Scenario& scenario) {
   Backend b;
+  const RobotModel plant_model = PlantModel(scenario);
   switch (scenario.robot.backend) {
     case BackendType::kKinematic: {
-      auto robot = std::make_unique<KinematicRobot>(scenario.robot.model.geometry,
+      auto robot = std::make_unique<KinematicRobot>(plant_model.geometry,
                                                     scenario.robot.initial_pose);
-      b.plant = robot.get();
-      b.robot = std::move(robot);
+      b.inner_plant = robot.get();
+      b.inner = std::move(robot);
       break;
     }
     case BackendType::kBullet: {
       BulletRobotConfig config;
-      config.model = scenario.robot.model;
+      config.model = plant_model;
       config.initial_pose = scenario.robot.initial_pose;
       config.physics_rate_hz = scenario.physics_rate_hz;
       config.firmware_accel_limits = scenario.robot.firmware_accel_limits;
       config.sensors = scenario.robot.sensors;
       config.seed = scenario.seed;
+      config.disturbances = scenario.disturbances;
+      if (scenario.parameter_errors.inertia) {
+        config.chassis_inertia_scale = scenario.parameter_errors.inertia->Apply(1.0);
+      }
       auto robot = std::make_unique<BulletRobot>(config);
-      b.plant = robot.get();
-      b.robot = std::move(robot);
+      b.inner_plant = robot.get();
+      b.inner = std::move(robot);
       break;
     }
   }
+  // the command and sensor paths' disturbances, in front of any backend
+  b.disturbed = std::make_unique<DisturbedRobot>(
+      *b.inner, *b.inner_plant, scenario.disturbances, scenario.robot.model.geometry,
+      scenario.controller.period_s, 1.0 / scenario.physics_rate_hz, scenario.seed);
+  b.robot = b.disturbed.get();
+  b.plant = b.disturbed.get();
   return b;
 }
 
@@ -59,11 +79,28 @@ bool Finite(const ControlOutput& c) {
 PeriodRecord ToRecord(const LogRow& row) {
   PeriodRecord r;
   r.t_s = row.t_s;
-  r.e = {row.control.error.e(0), row.control.error.e(1)};
+  r.e = {row.true_error.e(0), row.true_error.e(1)};
   r.s = row.control.s;
   r.command = row.control.command;
   r.saturated = row.control.saturated;
   return r;
+}
+
+// the disturbances acting in the period starting at t: in their window (an impulse: fired in
+// it; terrain: always) and not of zero magnitude
+std::string ActiveDisturbances(const std::vector<DisturbanceSpec>& specs, double t, double period) {
+  std::string out;
+  for (const DisturbanceSpec& d : specs) {
+    if (IsNoOp(d)) continue;
+    const bool impulse = (d.type == DisturbanceType::kForce || d.type == DisturbanceType::kTorque) &&
+                         d.profile == Profile::kImpulse;
+    const bool on = d.type == DisturbanceType::kRamp || d.type == DisturbanceType::kBump ||
+                    (impulse ? (d.start_s >= t && d.start_s < t + period) : d.InWindow(t));
+    if (!on) continue;
+    if (!out.empty()) out += '+';
+    out += std::to_string(d.index);
+  }
+  return out;
 }
 
 }  // namespace
@@ -80,6 +117,11 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
 
   TrackingController controller(scenario.controller, scenario.formation,
                                 scenario.robot.model.geometry);
+  // what is measured: the true pose's errors, with the true offset d of the controlled point
+  const double true_d_m = scenario.parameter_errors.d
+                              ? scenario.parameter_errors.d->Apply(scenario.controller.d_m)
+                              : scenario.controller.d_m;
+  ErrorModel truth(scenario.formation, true_d_m);
   // the odometry starts from the known initial pose, as ARIA's does
   OdometryConfig odometry_config;
   odometry_config.geometry = scenario.robot.model.geometry;
@@ -129,8 +171,10 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
     row.feedback_pose = feedback == FeedbackSource::kOdometry ? row.odometry_pose : row.true_pose;
     row.reference = reference.Sample(t_s);
     row.control = controller.Update(row.feedback_pose, row.reference);
-    const bool finite = Finite(row.control);
-    const double lh_e = row.control.error.e(0);
+    row.true_error = truth.Evaluate(row.true_pose, row.reference);
+    row.active = ActiveDisturbances(scenario.disturbances, t_s, period_s);
+    const bool finite = Finite(row.control) && row.true_error.e.allFinite();
+    const double lh_e = row.true_error.e(0);
     result.rows.push_back(row);
     if (!finite) {
       fail(RunStatus::kFailed, "non-finite error or command at t = " + std::to_string(t_s) + " s");
@@ -155,6 +199,10 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   records.reserve(result.rows.size());
   for (const LogRow& row : result.rows) records.push_back(ToRecord(row));
   result.metrics = ComputeMetrics(records, scenario.metrics, period_s);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    records[k].e = {result.rows[k].control.error.e(0), result.rows[k].control.error.e(1)};
+  }
+  result.feedback_metrics = ComputeMetrics(records, scenario.metrics, period_s);
   return result;
 }
 

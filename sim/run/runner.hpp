@@ -4,12 +4,14 @@
 
 #include <memory>
 #include <string>
+#include <string>
 #include <vector>
 
 #include "controller/metrics.hpp"
 #include "controller/reference.hpp"
 #include "controller/tracking_controller.hpp"
 #include "sim/hal/robot_hardware.hpp"
+#include "sim/run/disturbed_robot.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
@@ -21,6 +23,8 @@ struct LogRow {
   Pose2 true_pose;          ///< ground truth at t_k (recorder only)
   Pose2 feedback_pose;      ///< the pose the controller was given
   Pose2 odometry_pose;      ///< encoders + gyro dead reckoning at t_k
+  TrackingError true_error; ///< the errors of the true pose (with the true d): what is measured
+  std::string active;       ///< indices of the disturbances acting at t_k, joined by '+' 
   PlantTelemetry telemetry; ///< torques and slip at t_k (recorder only)
   ReferenceSample reference;
   ControlOutput control;
@@ -37,7 +41,8 @@ struct RunResult {
   RunStatus status = RunStatus::kOk;
   std::string reason;         ///< why, when not ok
   std::vector<LogRow> rows;   ///< every period that was computed
-  RunMetrics metrics;
+  RunMetrics metrics;           ///< from the true errors (what is measured)
+  RunMetrics feedback_metrics;  ///< the same from the errors the controller saw (its feedback)
 };
 
 /// Runs the closed loop over `robot` (which must also be `plant`, or the plant behind it).
@@ -48,11 +53,18 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
 /// Builds the scenario's reference and backend, and runs it.
 RunResult RunScenario(const Scenario& scenario);
 
-/// The scenario's robot backend, as a HAL robot that is also a simulated plant.
+/// The scenario's robot: the backend (with the plant's parameter errors applied) seen through
+/// its disturbances, as a HAL robot that is also a simulated plant.
 struct Backend {
-  std::unique_ptr<RobotHardware> robot;
-  SimulatedPlant* plant = nullptr;  ///< the same object seen as a plant
+  std::unique_ptr<RobotHardware> inner;        ///< the backend itself
+  SimulatedPlant* inner_plant = nullptr;       ///< the same object seen as a plant
+  std::unique_ptr<DisturbedRobot> disturbed;   ///< the backend behind its disturbances
+  RobotHardware* robot = nullptr;              ///< what the runner talks to
+  SimulatedPlant* plant = nullptr;             ///< what the runner steps
 };
 Backend MakeBackend(const Scenario& scenario);
+
+/// The plant's model: the believed one (the model file) with `parameter_errors` applied.
+RobotModel PlantModel(const Scenario& scenario);
 
 }  // namespace twistbench

@@ -11,6 +11,8 @@
 #include <tuple>
 #include <utility>
 
+#include "sim/scenario/disturbance_loader.hpp"
+#include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/reference_csv.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
@@ -23,199 +25,25 @@ std::string ConfigError::Format() const {
 
 namespace {
 
+using scenario_internal::AsEnum;
+using scenario_internal::AsNumber;
+using scenario_internal::AsNumberList;
+using scenario_internal::AsSeed;
+using scenario_internal::AsString;
+using scenario_internal::Bound;
+using scenario_internal::Choices;
 using scenario_internal::Describe;
 using scenario_internal::ErrorList;
 using scenario_internal::IndexPath;
+using scenario_internal::Items;
 using scenario_internal::JoinPath;
-using scenario_internal::NumberParse;
+using scenario_internal::MapReader;
+using scenario_internal::ReadNumber;
+using scenario_internal::ReadNumbers;
+using scenario_internal::RequireNumber;
 using scenario_internal::Source;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
-
-// the range a number must lie in
-enum class Bound { kAny, kPositive, kNonNegative };
-
-template <typename T>
-using Choices = std::initializer_list<std::pair<std::string_view, T>>;
-
-std::string Items(std::size_t n) { return fmt::format("{} item{}", n, n == 1 ? "" : "s"); }
-
-// a map of the schema: checks its type and its keys, then hands out values
-class MapReader {
- public:
-  // reports a node that is not a map and every key not in `known` (nearest known key
-  // suggested when within edit distance 2)
-  MapReader(ErrorList& errors, const TreeNode& node, std::string path,
-            const std::vector<std::string_view>& known)
-      : errors_(errors), node_(node), path_(std::move(path)) {
-    if (node_.kind != Kind::kMap) {
-      errors_.Add(node_.source, path_, fmt::format("expected a map (got {})", Describe(node_)));
-      return;
-    }
-    for (std::size_t i = 0; i < node_.keys.size(); ++i) {
-      const std::string& key = node_.keys[i];
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string_view nearest;
-      std::size_t best = 3;
-      for (const std::string_view candidate : known) {
-        const std::size_t d = scenario_internal::EditDistance(key, candidate);
-        if (d < best) best = d, nearest = candidate;
-      }
-      errors_.Add(node_.key_sources[i], Path(key),
-                  nearest.empty() ? std::string("unknown key")
-                                  : fmt::format("unknown key (did you mean \"{}\"?)", nearest));
-    }
-  }
-
-  bool ok() const { return node_.kind == Kind::kMap; }
-  const TreeNode& node() const { return node_; }
-  ErrorList& errors() const { return errors_; }
-  std::string Path(std::string_view key) const { return JoinPath(path_, key); }
-
-  // the value of `key`, or nullptr when absent
-  const TreeNode* Get(std::string_view key) const { return ok() ? node_.Find(key) : nullptr; }
-
-  // the value of `key`; reports it missing (at this map) when absent
-  const TreeNode* Require(std::string_view key) const {
-    if (!ok()) return nullptr;
-    const TreeNode* value = node_.Find(key);
-    if (value == nullptr) errors_.Add(node_.source, Path(key), "missing required key");
-    return value;
-  }
-
- private:
-  ErrorList& errors_;
-  const TreeNode& node_;
-  std::string path_;
-};
-
-// a finite number in `bound`
-std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
-                               Bound bound = Bound::kAny) {
-  double value = 0.0;
-  const NumberParse parsed = (node.kind == Kind::kScalar && node.plain)
-                                 ? scenario_internal::ParseNumber(node.text, value)
-                                 : NumberParse::kNotANumber;
-  if (parsed == NumberParse::kNotANumber) {
-    errors.Add(node.source, path, fmt::format("expected a number (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  if (parsed == NumberParse::kNotFinite) {
-    errors.Add(node.source, path, fmt::format("must be finite (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  if (bound == Bound::kPositive && !(value > 0.0)) {
-    errors.Add(node.source, path, fmt::format("must be > 0 (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  if (bound == Bound::kNonNegative && !(value >= 0.0)) {
-    errors.Add(node.source, path, fmt::format("must be >= 0 (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  return value;
-}
-
-// an optional number: `out` keeps its default when absent; false when present and invalid
-bool ReadNumber(const MapReader& map, std::string_view key, double& out,
-                Bound bound = Bound::kAny) {
-  const TreeNode* node = map.Get(key);
-  if (node == nullptr) return true;
-  const auto value = AsNumber(map.errors(), *node, map.Path(key), bound);
-  if (value) out = *value;
-  return value.has_value();
-}
-
-// a required number
-std::optional<double> RequireNumber(const MapReader& map, std::string_view key, Bound bound) {
-  const TreeNode* node = map.Require(key);
-  if (node == nullptr) return std::nullopt;
-  return AsNumber(map.errors(), *node, map.Path(key), bound);
-}
-
-// a list of exactly n numbers, each in `bound`
-std::optional<std::vector<double>> AsNumberList(ErrorList& errors, const TreeNode& node,
-                                                const std::string& path, std::size_t n,
-                                                Bound bound) {
-  if (node.kind != Kind::kList) {
-    errors.Add(node.source, path,
-               fmt::format("expected a list of {} numbers (got {})", n, Describe(node)));
-    return std::nullopt;
-  }
-  if (node.children.size() != n) {
-    errors.Add(
-        node.source, path,
-        fmt::format("expected a list of {} numbers (got {})", n, Items(node.children.size())));
-    return std::nullopt;
-  }
-  std::vector<double> values;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto value = AsNumber(errors, node.children[i], IndexPath(path, i), bound);
-    if (value) values.push_back(*value);
-  }
-  if (values.size() != n) return std::nullopt;
-  return values;
-}
-
-// an optional fixed-size list of numbers; false when present and invalid
-template <std::size_t N>
-bool ReadNumbers(const MapReader& map, std::string_view key, std::array<double, N>& out,
-                 Bound bound) {
-  const TreeNode* node = map.Get(key);
-  if (node == nullptr) return true;
-  const auto values = AsNumberList(map.errors(), *node, map.Path(key), N, bound);
-  if (!values) return false;
-  std::copy(values->begin(), values->end(), out.begin());
-  return true;
-}
-
-// any scalar, as text
-std::optional<std::string> AsString(ErrorList& errors, const TreeNode& node,
-                                    const std::string& path) {
-  if (node.kind != Kind::kScalar) {
-    errors.Add(node.source, path, fmt::format("expected a string (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  return node.text;
-}
-
-// one of `choices`, by name
-template <typename T>
-std::optional<T> AsEnum(ErrorList& errors, const TreeNode& node, const std::string& path,
-                        Choices<T> choices) {
-  if (node.kind == Kind::kScalar) {
-    for (const auto& [name, value] : choices) {
-      if (node.text == name) return value;
-    }
-  }
-  std::string names;
-  for (const auto& choice : choices) {
-    names += names.empty() ? "" : ", ";
-    names += choice.first;
-  }
-  errors.Add(node.source, path, fmt::format("must be one of {} (got {})", names, Describe(node)));
-  return std::nullopt;
-}
-
-// a uint64 written in decimal
-std::optional<std::uint64_t> AsSeed(ErrorList& errors, const TreeNode& node,
-                                    const std::string& path) {
-  const std::string_view text = node.text;
-  const bool digits =
-      node.kind == Kind::kScalar && node.plain && !text.empty() &&
-      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (!digits) {
-    errors.Add(node.source, path,
-               fmt::format("expected a whole number >= 0 (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  std::uint64_t value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) {
-    errors.Add(node.source, path, fmt::format("must be below 2^64 (got {})", Describe(node)));
-    return std::nullopt;
-  }
-  return value;
-}
 
 // a pose map {x_m, y_m, theta_deg}, each key optional
 void ReadPose(const MapReader& parent, std::string_view key, Pose2& out) {
@@ -600,7 +428,8 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
                   Scenario& out) {
   const MapReader top(errors, root, "",
                       {"name", "duration_s", "seed", "physics_rate_hz", "divergence_Lh_e_m",
-                       "robot", "reference", "formation", "controller", "metrics", "output"});
+                       "robot", "reference", "formation", "controller", "metrics", "output",
+                       "disturbances", "parameter_errors"});
   if (!top.ok()) return;
 
   // the run
@@ -618,20 +447,31 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
       }
     }
   }
-  if (const auto duration = RequireNumber(top, "duration_s", Bound::kPositive)) {
-    out.duration_s = *duration;
-  }
+  const auto duration = RequireNumber(top, "duration_s", Bound::kPositive);
+  if (duration) out.duration_s = *duration;
   if (const TreeNode* node = top.Get("seed")) {
     if (const auto seed = AsSeed(errors, *node, "seed")) out.seed = *seed;
   }
   const bool rate_ok = ReadNumber(top, "physics_rate_hz", out.physics_rate_hz, Bound::kPositive);
   ReadNumber(top, "divergence_Lh_e_m", out.divergence_Lh_e_m, Bound::kPositive);
 
+  // true when no error since `before` is at `path`
+  const auto clean = [&](std::size_t before, std::string_view path) {
+    return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
+                        errors.errors().end(),
+                        [&](const ConfigError& e) { return e.key_path == path; });
+  };
+
   // the robot and its model file
+  bool backend_ok = false;
   if (const TreeNode* node = top.Require("robot")) {
     const MapReader robot(errors, *node, "robot",
                           {"backend", "model", "initial_pose", "firmware_accel_limits", "sensors"});
-    if (robot.ok()) ReadRobot(robot, file, out.robot);
+    if (robot.ok()) {
+      const std::size_t before = errors.errors().size();
+      ReadRobot(robot, file, out.robot);
+      backend_ok = robot.Get("backend") != nullptr && clean(before, "robot.backend");
+    }
   }
 
   // the reference
@@ -690,6 +530,20 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
                                out.controller.period_s, Describe(*rate)));
       }
     }
+  }
+
+  // disturbances and parameter errors, checked against the robot, the run and the controller
+  scenario_internal::DisturbanceContext context;
+  if (backend_ok) context.backend = out.robot.backend;
+  context.duration_s = duration;
+  if (period_ok) context.period_s = out.controller.period_s;
+  context.model = out.robot.model;
+  context.d_m = out.controller.d_m;
+  if (const TreeNode* node = top.Get("disturbances")) {
+    scenario_internal::ReadDisturbances(*node, context, errors, out.disturbances);
+  }
+  if (const TreeNode* node = top.Get("parameter_errors")) {
+    scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 
   // metrics

@@ -43,7 +43,7 @@ controller: {type: stsmc}
 double MaxAbsAfter(const RunResult& r, int channel, double t0) {
   double m = 0.0;
   for (const LogRow& row : r.rows) {
-    if (row.t_s >= t0) m = std::max(m, std::abs(row.control.error.e(channel)));
+    if (row.t_s >= t0) m = std::max(m, std::abs(row.true_error.e(channel)));
   }
   return m;
 }
@@ -145,20 +145,30 @@ TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
 namespace twistbench {
 namespace {
 
-// the paper's scenario on the Bullet robot with odometry feedback: inertia, the velocity loops
-// and the encoders' quantisation add to the kinematic run's errors (2.7 cm / 0.043 rad max);
-// observed on Bullet 4.0 cm / 0.066 rad max, 6.3 mm / 0.022 rad RMS, so 8 cm and 0.12 rad bound
-// the max and 1.5 cm / 0.04 rad the RMS with about a twofold margin
+// the paper's scenario on the Bullet robot with odometry feedback. As the controller sees it
+// (through the odometry) inertia, the velocity loops and the encoders' quantisation add to the
+// kinematic run's errors (2.7 cm / 0.043 rad max): observed 4.0 cm / 0.066 rad max, bounded by
+// 8 cm / 0.12 rad. The true errors also carry the odometry's drift (~3 cm from the wheels' slip
+// in the hard start-up, 4.5 cm at most): observed true RMS 2.4 cm / 0.089 rad, max 7.6 cm /
+// 0.19 rad, bounded by 4 cm / 0.15 rad RMS and 15 cm / 0.3 rad max (about a twofold margin)
 TEST(BulletRunTest, StsmcTracksPaperPathOnBullet) {
   LoadResult loaded =
       LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_bullet.yaml");
   ASSERT_TRUE(loaded.scenario.has_value());
   const RunResult r = RunScenario(*loaded.scenario);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
-  EXPECT_LT(MaxAbsAfter(r, 0, 10.0), 0.08);
-  EXPECT_LT(MaxAbsAfter(r, 1, 10.0), 0.12);
-  EXPECT_LT(r.metrics.channel[0].rms, 0.015);
-  EXPECT_LT(r.metrics.channel[1].rms, 0.04);
+  double seen_lh = 0.0, seen_phi = 0.0;
+  for (const LogRow& row : r.rows) {
+    if (row.t_s < 10.0) continue;
+    seen_lh = std::max(seen_lh, std::abs(row.control.error.e(0)));
+    seen_phi = std::max(seen_phi, std::abs(row.control.error.e(1)));
+  }
+  EXPECT_LT(seen_lh, 0.08);
+  EXPECT_LT(seen_phi, 0.12);
+  EXPECT_LT(r.metrics.channel[0].rms, 0.04);
+  EXPECT_LT(r.metrics.channel[1].rms, 0.15);
+  EXPECT_LT(MaxAbsAfter(r, 0, 10.0), 0.15);
+  EXPECT_LT(MaxAbsAfter(r, 1, 10.0), 0.3);
   // the feedback is the odometry, and it stays within 5 cm of the truth over the ~30 m path
   double odometry_error = 0.0;
   for (const LogRow& row : r.rows) {
