@@ -22,6 +22,7 @@ add_executable(twistbench_sim_tests
   sim/kinematic_robot_test.cpp
   sim/runner_test.cpp
   sim/bullet_robot_test.cpp
+  sim/disturbance_test.cpp
   sim/drive_train_test.cpp
 )
 target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

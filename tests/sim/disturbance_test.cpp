@@ -1,0 +1,321 @@
+// Disturbances and parameter errors change the run in the expected direction and by a plausible
+// amount; a zero-magnitude disturbance changes nothing.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/run/disturbed_robot.hpp"
+#include "sim/run/recorder.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+// straight along +x at 0.3 m/s from the formation point: the robot starts where it should be
+const char* kStraight = R"(
+name: straight
+duration_s: 20
+robot: {backend: bullet, model: ../models/pioneer3dx.yaml,
+        initial_pose: {x_m: -0.412132, y_m: -0.212132, theta_deg: 0}}
+reference:
+  type: velocity_profile
+  knots: [[0, 0.3, 0]]
+controller: {type: stsmc}
+)";
+
+Scenario Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  LoadResult r = LoadScenarioFromString(
+      yaml, std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_inline.yaml", overrides);
+  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+  return r.scenario.value();
+}
+
+DisturbanceSpec Spec(DisturbanceType type, double start_s = 0.0, double duration_s = INFINITY) {
+  DisturbanceSpec d;
+  d.type = type;
+  d.start_s = start_s;
+  d.duration_s = duration_s;
+  return d;
+}
+
+const LogRow& At(const RunResult& r, double t) {
+  return r.rows.at(static_cast<std::size_t>(std::llround(t / 0.1)));
+}
+
+void Measured(const char* what, double value) { std::printf("[ measured ] %s = %.6g\n", what, value); }
+
+// a 100 N push along +y for 0.2 s: more than the tyres' and the caster's lateral friction
+// (0.9 x 88 N at most), so the robot slides sideways before the controller brings it back (a
+// 40 N push moves it by 2 mm only: the tyres hold)
+TEST(DisturbanceTest, PushTowardsPlusYMovesTheRobotTowardsPlusY) {
+  Scenario sc = Load(kStraight);
+  const RunResult calm = RunScenario(sc);
+  DisturbanceSpec push = Spec(DisturbanceType::kForce, 5.0, 0.2);
+  push.profile = Profile::kPulse;
+  push.vector = {0.0, 100.0, 0.0};
+  push.point_m = {-0.06, 0.0, 0.16};  // at the centre of mass
+  sc.disturbances.push_back(push);
+  const RunResult pushed = RunScenario(sc);
+  const double dy = At(pushed, 5.5).true_pose.y_m - At(calm, 5.5).true_pose.y_m;
+  Measured("y displacement 0.3 s after the push, m", dy);
+  EXPECT_GT(dy, 0.02);
+  EXPECT_LT(dy, 0.5);
+  EXPECT_EQ(At(pushed, 5.0).active, "0");
+  EXPECT_EQ(At(pushed, 6.0).active, "");
+}
+
+// an impulse of the same size acts the same way, once
+TEST(DisturbanceTest, ImpulseMovesTheRobotOnce) {
+  Scenario sc = Load(kStraight);
+  const RunResult calm = RunScenario(sc);
+  DisturbanceSpec kick = Spec(DisturbanceType::kForce, 5.0);
+  kick.profile = Profile::kImpulse;
+  kick.vector = {0.0, -10.0, 0.0};
+  kick.point_m = {-0.06, 0.0, 0.16};
+  sc.disturbances.push_back(kick);
+  const RunResult kicked = RunScenario(sc);
+  EXPECT_LT(At(kicked, 5.5).true_pose.y_m - At(calm, 5.5).true_pose.y_m, -0.005);
+  int active = 0;
+  for (const LogRow& row : kicked.rows) active += row.active.empty() ? 0 : 1;
+  EXPECT_EQ(active, 1);
+}
+
+// a low-friction patch on the path raises the wheels' side slip: a sine on w makes the tyres
+// work, and the mean lateral slip speed over the periods with the robot on the patch (x in
+// [1, 3]) grows
+TEST(DisturbanceTest, LowFrictionPatchRaisesSlip) {
+  auto side_slip_on_patch = [](const RunResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (const LogRow& row : r.rows) {
+      if (row.true_pose.x_m < 1.2 || row.true_pose.x_m > 2.8) continue;
+      sum += std::abs(row.telemetry.lateral_slip_mps[0]) + std::abs(row.telemetry.lateral_slip_mps[1]);
+      ++n;
+    }
+    return sum / std::max(n, 1);
+  };
+  Scenario sc = Load(kStraight);
+  DisturbanceSpec wiggle = Spec(DisturbanceType::kVelocityInput, 2.0);
+  wiggle.w_amplitude_radps = 1.5;
+  wiggle.frequency_hz = 1.0;
+  sc.disturbances.push_back(wiggle);
+  const RunResult grip = RunScenario(sc);
+  DisturbanceSpec ice = Spec(DisturbanceType::kFrictionPatch);
+  ice.polygon_m = {{1.0, -2.0}, {3.0, -2.0}, {3.0, 2.0}, {1.0, 2.0}};
+  ice.friction = 0.05;
+  ice.index = 1;
+  sc.disturbances.push_back(ice);
+  const RunResult slide = RunScenario(sc);
+  Measured("mean side slip on grip, m/s", side_slip_on_patch(grip));
+  Measured("mean side slip on the patch, m/s", side_slip_on_patch(slide));
+  EXPECT_GT(side_slip_on_patch(slide), 3.0 * side_slip_on_patch(grip));
+}
+
+// 10 kg more on a 9 kg robot: accelerating at 1 m/s^2 takes about twice the torque (9 N of
+// inertial force, 0.44 N m per wheel, against 19 N and 0.93 N m, plus friction)
+TEST(DisturbanceTest, PayloadRaisesWheelTorques) {
+  auto mean_torque_accelerating = [](const RunResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (const LogRow& row : r.rows) {
+      if (row.t_s < 1.1 || row.t_s > 1.5) continue;
+      sum += row.telemetry.motor_torque_nm[0] + row.telemetry.motor_torque_nm[1];
+      ++n;
+    }
+    return sum / n;
+  };
+  std::string yaml = kStraight;
+  yaml.replace(yaml.find("[[0, 0.3, 0]]"), 13, "[[0, 0, 0], [1, 0, 0], [1.5, 0.5, 0], [3, 0.5, 0]]");
+  yaml.replace(yaml.find("x_m: -0.412132"), 14, "x_m: -0.412132");
+  Scenario sc = Load(yaml, {"controller.feedback=ground_truth", "duration_s=3"});
+  const RunResult light = RunScenario(sc);
+  DisturbanceSpec load = Spec(DisturbanceType::kPayload, 0.0);
+  load.mass_kg = 10.0;
+  load.offset_m = {-0.05, 0.0, 0.3};
+  sc.disturbances.push_back(load);
+  const RunResult heavy = RunScenario(sc);
+  Measured("mean torque accelerating, no payload, N m", mean_torque_accelerating(light));
+  Measured("mean torque accelerating, 10 kg payload, N m", mean_torque_accelerating(heavy));
+  EXPECT_GT(mean_torque_accelerating(heavy), 1.5 * mean_torque_accelerating(light));
+  EXPECT_EQ(heavy.status, RunStatus::kOk);
+}
+
+// the plant's wheels are 5 % larger than the odometry believes: every tick carries 5 % more
+// distance than counted, so the true distance is 1.05 times the odometry's (geometry, exact for
+// rolling without slip: the kinematic backend)
+TEST(DisturbanceTest, WheelRadiusErrorGivesTheOdometryDriftGeometryPredicts) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "controller.feedback=odometry"});
+  sc.parameter_errors.wheel_radius = ParameterError{true, 0.05};
+  const RunResult r = RunScenario(sc);
+  const LogRow& first = r.rows.front();
+  const LogRow& last = r.rows.back();
+  const double true_dist = last.true_pose.x_m - first.true_pose.x_m;
+  const double odom_dist = last.odometry_pose.x_m - first.odometry_pose.x_m;
+  Measured("true / odometry distance", true_dist / odom_dist);
+  EXPECT_NEAR(true_dist / odom_dist, 1.05, 1e-3);
+}
+
+// commands that arrive 3 periods late make the tracking worse
+TEST(DisturbanceTest, CommandDelayRaisesTheTrackingError) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "reference.knots[0][2]=0.3",
+                                 "robot.initial_pose.x_m=-0.8"});
+  const RunResult prompt = RunScenario(sc);
+  DisturbanceSpec delay = Spec(DisturbanceType::kCommandDelay);
+  delay.delay_periods = 3;
+  delay.jitter_s = 0.05;
+  sc.disturbances.push_back(delay);
+  const RunResult late = RunScenario(sc);
+  Measured("IAE of Lh_e, prompt", prompt.metrics.channel[0].iae);
+  Measured("IAE of Lh_e, 0.3 s late", late.metrics.channel[0].iae);
+  EXPECT_GT(late.metrics.channel[0].iae, 1.2 * prompt.metrics.channel[0].iae);
+}
+
+// a dropped command leaves the previous one in force; with every command dropped the robot
+// never moves
+TEST(DisturbanceTest, DroppedCommandsNeverArrive) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=3"});
+  DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);
+  drop.probability = 1.0;
+  sc.disturbances.push_back(drop);
+  const RunResult r = RunScenario(sc);
+  EXPECT_EQ(r.rows.back().true_pose.x_m, r.rows.front().true_pose.x_m);
+}
+
+// on the kinematic backend a bias on v moves the robot ahead of where it is told to be
+TEST(DisturbanceTest, VelocityInputBiasOnKinematic) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"});
+  DisturbanceSpec bias = Spec(DisturbanceType::kVelocityInput, 5.0, 1.0);
+  bias.v_bias_mps = 0.1;
+  sc.disturbances.push_back(bias);
+  const RunResult calm = RunScenario(Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"}));
+  const RunResult biased = RunScenario(sc);
+  // 0.1 m/s for 1 s: 10 cm ahead at 6 s, less what the controller has taken back by then
+  const double ahead = At(biased, 6.0).true_pose.x_m - At(calm, 6.0).true_pose.x_m;
+  Measured("ahead after a 1 s bias of 0.1 m/s, m", ahead);
+  EXPECT_GT(ahead, 0.03);
+  EXPECT_LT(ahead, 0.1);
+}
+
+// a failed left motor: the left wheel gets no torque, the robot swerves left and the tracking
+// error grows beyond the undisturbed run's
+TEST(DisturbanceTest, MotorFailureSwervesTheRobot) {
+  Scenario sc = Load(kStraight);
+  const RunResult healthy = RunScenario(sc);
+  DisturbanceSpec fail = Spec(DisturbanceType::kMotorFailure, 5.0);
+  fail.wheel = WheelSelect::kLeft;
+  sc.disturbances.push_back(fail);
+  const RunResult broken = RunScenario(sc);
+  EXPECT_GT(broken.metrics.channel[0].iae, 3.0 * healthy.metrics.channel[0].iae);
+  for (const LogRow& row : broken.rows) {
+    if (row.t_s > 5.05) {
+      EXPECT_EQ(row.telemetry.motor_torque_nm[1], 0.0) << row.t_s;
+    }
+  }
+}
+
+// gyro bias: the odometry's heading drifts by bias * time (gyro weight 1)
+TEST(DisturbanceTest, GyroBiasTurnsTheOdometry) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=10"});
+  DisturbanceSpec bias = Spec(DisturbanceType::kGyroBias);
+  bias.bias_radps = 0.01;
+  sc.disturbances.push_back(bias);
+  const RunResult r = RunScenario(sc);
+  const LogRow& last = r.rows.back();
+  EXPECT_NEAR(last.odometry_pose.theta_rad - last.true_pose.theta_rad, 0.1, 2e-3);
+}
+
+// a ramp across the path is solid ground: climbing its 1:10 slope takes more drive torque
+// (9 kg x 9.81 x 0.1 = 8.8 N, about 0.4 N m per wheel when the drive wheels carry the climb)
+// while the drive wheels are on the slope (x from 0.95 to 1.75 m)
+TEST(DisturbanceTest, RampIsSolidGround) {
+  auto mean_torque_on_slope = [](const RunResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (const LogRow& row : r.rows) {
+      if (row.true_pose.x_m < 1.05 || row.true_pose.x_m > 1.65) continue;
+      sum += row.telemetry.motor_torque_nm[0] + row.telemetry.motor_torque_nm[1];
+      ++n;
+    }
+    return sum / std::max(n, 1);
+  };
+  Scenario sc = Load(kStraight, {"controller.feedback=ground_truth"});
+  const RunResult flat = RunScenario(sc);
+  DisturbanceSpec ramp = Spec(DisturbanceType::kRamp);
+  ramp.pose = {2.0, 0.0, 0.0};
+  ramp.width_m = 3.0;
+  ramp.height_m = 0.08;
+  ramp.run_m = 0.8;
+  ramp.length_m = 0.5;
+  sc.disturbances.push_back(ramp);
+  const RunResult hill = RunScenario(sc);
+  ASSERT_EQ(hill.status, RunStatus::kOk) << hill.reason;
+  Measured("mean torque (both wheels) flat, N m", mean_torque_on_slope(flat));
+  Measured("mean torque (both wheels) on the slope, N m", mean_torque_on_slope(hill));
+  EXPECT_GT(mean_torque_on_slope(hill), mean_torque_on_slope(flat) + 0.4);
+}
+
+// zero-magnitude entries leave the log byte-identical to none
+TEST(DisturbanceTest, ZeroMagnitudeLeavesTheLogByteIdentical) {
+  Scenario sc = Load(kStraight, {"duration_s=8"});
+  const std::string none = FormatLogCsv(RunScenario(sc));
+  DisturbanceSpec force = Spec(DisturbanceType::kForce, 1.0, 2.0);  // zero vector
+  DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);        // probability 0
+  DisturbanceSpec input = Spec(DisturbanceType::kVelocityInput);     // all zeros
+  DisturbanceSpec scale = Spec(DisturbanceType::kMotorTorqueScale);  // scale 1
+  DisturbanceSpec slip = Spec(DisturbanceType::kEncoderSlip);        // fraction 0
+  for (DisturbanceSpec* d : {&force, &drop, &input, &scale, &slip}) sc.disturbances.push_back(*d);
+  EXPECT_EQ(FormatLogCsv(RunScenario(sc)), none);
+}
+
+// the same seed gives the same random force; another seed another
+TEST(DisturbanceTest, RandomForceIsSeeded) {
+  Scenario sc = Load(kStraight, {"duration_s=6"});
+  DisturbanceSpec wind = Spec(DisturbanceType::kForce, 1.0);
+  wind.profile = Profile::kRandom;
+  wind.vector = {5.0, 5.0, 0.0};
+  wind.cutoff_hz = 2.0;
+  wind.stream = 12345;
+  sc.disturbances.push_back(wind);
+  const std::string a = FormatLogCsv(RunScenario(sc));
+  EXPECT_EQ(a, FormatLogCsv(RunScenario(sc)));
+  sc.seed = 2;
+  EXPECT_NE(a, FormatLogCsv(RunScenario(sc)));
+}
+
+// each entry draws from its own stream: another noisy entry on the other wheel does not change
+// this one's draws
+TEST(DisturbanceTest, StreamsAreIndependentOfOtherEntries) {
+  auto right_ticks = [](bool with_left_noise) {
+    KinematicRobot inner(DriveGeometry{}, Pose2{});
+    std::vector<DisturbanceSpec> specs;
+    DisturbanceSpec right = Spec(DisturbanceType::kEncoderNoise);
+    right.wheel = WheelSelect::kRight;
+    right.std_ticks = 100.0;
+    right.stream = 7;
+    specs.push_back(right);
+    if (with_left_noise) {
+      DisturbanceSpec left = right;
+      left.wheel = WheelSelect::kLeft;
+      left.stream = 8;
+      specs.insert(specs.begin(), left);
+    }
+    DisturbedRobot robot(inner, inner, specs, DriveGeometry{}, 0.1, 1e-3, 42);
+    robot.Configure();
+    robot.Activate();
+    robot.Write(0.0, {1.0, 1.0});
+    std::vector<std::int64_t> ticks;
+    for (int k = 0; k < 20; ++k) {
+      for (int j = 0; j < 100; ++j) robot.Step(1e-3);
+      ticks.push_back(robot.Read(0.1 * (k + 1)).encoder_ticks[0]);
+    }
+    return ticks;
+  };
+  EXPECT_EQ(right_ticks(false), right_ticks(true));
+}
+
+}  // namespace
+}  // namespace twistbench
