@@ -42,6 +42,7 @@ set(TWISTBENCH_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(controller)
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(TWISTBENCH_BUILD_TESTS)

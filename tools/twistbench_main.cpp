@@ -36,7 +36,7 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
              law[static_cast<int>(sc.controller.type)], sc.robot.backend == tb::BackendType::kBullet ? "bullet" : "kinematic", m.periods,
              sc.controller.period_s, tb::RunStatusName(r.status),
              r.reason.empty() ? "" : " (" + r.reason + ")");
-  fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("after t >= {} s", sc.metrics.transient_s),
+  fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("true errors, t >= {} s", sc.metrics.transient_s),
              "Lh_e [m]", "phi_e [rad]");
   auto line = [](const char* label, double a, double b, int digits) {
     fmt::print("  {:<30}{:>14}{:>14}\n", label, Fixed(a, digits), Fixed(b, digits));
@@ -48,6 +48,10 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
   line("settling time of e [s]", m.channel[0].settling_time_s, m.channel[1].settling_time_s, 1);
   line("sign changes of s [1/s]", m.channel[0].s_sign_changes_per_s,
        m.channel[1].s_sign_changes_per_s, 3);
+  const tb::RunMetrics& fb = r.feedback_metrics;
+  if (fb.channel[0].rms != m.channel[0].rms || fb.channel[1].rms != m.channel[1].rms) {
+    line("RMS as the controller saw it", fb.channel[0].rms, fb.channel[1].rms, 5);
+  }
   fmt::print("  chattering: TV of v_cmd {:.4f} m/s per s, TV of w_cmd {:.4f} rad/s per s\n",
              m.tv_v_mps_per_s, m.tv_w_radps_per_s);
   fmt::print("  effort: RMS v_cmd {:.3f} m/s, RMS w_cmd {:.3f} rad/s; peak |v| {:.3f} m/s, "

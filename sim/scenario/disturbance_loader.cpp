@@ -20,14 +20,22 @@ using Kind = TreeNode::Kind;
 constexpr double kMinPolygonArea_m2 = 1e-6;
 
 constexpr DisturbanceType kAllTypes[] = {
-    DisturbanceType::kForce,          DisturbanceType::kTorque,
-    DisturbanceType::kFrictionPatch,  DisturbanceType::kRamp,
-    DisturbanceType::kBump,           DisturbanceType::kPayload,
-    DisturbanceType::kMotorTorqueScale, DisturbanceType::kMotorFailure,
-    DisturbanceType::kMotorDeadZone,  DisturbanceType::kBacklash,
-    DisturbanceType::kCommandDelay,   DisturbanceType::kCommandDrop,
-    DisturbanceType::kVelocityInput,  DisturbanceType::kEncoderNoise,
-    DisturbanceType::kEncoderSlip,    DisturbanceType::kGyroBias,
+    DisturbanceType::kForce,
+    DisturbanceType::kTorque,
+    DisturbanceType::kFrictionPatch,
+    DisturbanceType::kRamp,
+    DisturbanceType::kBump,
+    DisturbanceType::kPayload,
+    DisturbanceType::kMotorTorqueScale,
+    DisturbanceType::kMotorFailure,
+    DisturbanceType::kMotorDeadZone,
+    DisturbanceType::kBacklash,
+    DisturbanceType::kCommandDelay,
+    DisturbanceType::kCommandDrop,
+    DisturbanceType::kVelocityInput,
+    DisturbanceType::kEncoderNoise,
+    DisturbanceType::kEncoderSlip,
+    DisturbanceType::kGyroBias,
     DisturbanceType::kGyroDrift,
 };
 
@@ -40,10 +48,10 @@ bool IsStatic(DisturbanceType type) {
 std::vector<std::string_view> TypeKeys(DisturbanceType type) {
   switch (type) {
     case DisturbanceType::kForce:
-      return {"start_s",  "duration_s",   "profile",   "frame",        "force_n",
+      return {"start_s",    "duration_s", "profile",      "frame",     "force_n",
               "impulse_ns", "point_m",    "frequency_hz", "phase_deg", "cutoff_hz"};
     case DisturbanceType::kTorque:
-      return {"start_s",   "duration_s",   "profile",   "frame",    "torque_nm",
+      return {"start_s",     "duration_s",   "profile",   "frame",    "torque_nm",
               "impulse_nms", "frequency_hz", "phase_deg", "cutoff_hz"};
     case DisturbanceType::kFrictionPatch:
       return {"start_s", "duration_s", "polygon_m", "friction", "lateral_friction"};
@@ -130,16 +138,16 @@ void ReadVector(const MapReader& map, std::string_view key, bool required,
 }
 
 // a required number in [lo, hi] (or [lo, hi) when `open_hi`)
-void RequireInRange(const MapReader& map, std::string_view key, double lo, double hi,
-                    bool open_hi, double& out) {
+void RequireInRange(const MapReader& map, std::string_view key, double lo, double hi, bool open_hi,
+                    double& out) {
   const TreeNode* node = map.Require(key);
   if (node == nullptr) return;
   const auto value = AsNumber(map.errors(), *node, map.Path(key));
   if (!value) return;
   if (!(*value >= lo && (open_hi ? *value < hi : *value <= hi))) {
-    map.errors().Add(node->source, map.Path(key),
-                     fmt::format("must be in [{}, {}{} (got {})", lo, hi, open_hi ? ")" : "]",
-                                 Describe(*node)));
+    map.errors().Add(
+        node->source, map.Path(key),
+        fmt::format("must be in [{}, {}{} (got {})", lo, hi, open_hi ? ")" : "]", Describe(*node)));
     return;
   }
   out = *value;
@@ -196,10 +204,9 @@ void ReadForceOrTorque(const MapReader& map, const DisturbanceContext& context, 
   }
   // keys of another profile
   if (profile) {
-    for (const std::string_view key : {vector_key, impulse_key, std::string_view("duration_s"),
-                                       std::string_view("frequency_hz"),
-                                       std::string_view("phase_deg"),
-                                       std::string_view("cutoff_hz")}) {
+    for (const std::string_view key :
+         {vector_key, impulse_key, std::string_view("duration_s"), std::string_view("frequency_hz"),
+          std::string_view("phase_deg"), std::string_view("cutoff_hz")}) {
       if (map.Get(key) == nullptr ||
           ProfileUses(*profile, key, key == impulse_key, key == vector_key)) {
         continue;
@@ -213,8 +220,7 @@ void ReadForceOrTorque(const MapReader& map, const DisturbanceContext& context, 
   const bool impulse = profile == Profile::kImpulse;
   ReadWindow(map, context, !impulse, spec);
   if (profile == Profile::kPulse && map.Get("duration_s") == nullptr) {
-    errors.Add(map.node().source, map.Path("duration_s"),
-               "missing required key for profile pulse");
+    errors.Add(map.node().source, map.Path("duration_s"), "missing required key for profile pulse");
   }
 
   // the vector: an impulse, or a force or torque (a standard deviation when random)
@@ -328,8 +334,7 @@ void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& pat
   const double area = std::abs(twice_area) / 2.0;
   if (area < kMinPolygonArea_m2) {
     errors.Add(node.source, path,
-               fmt::format("region is degenerate: its area is below {} m^2 (got {} m^2)",
-                           kMinPolygonArea_m2, area));
+               fmt::format("region is degenerate: its area is below 1e-6 m^2 (got {} m^2)", area));
   }
 }
 
@@ -345,8 +350,7 @@ void ReadWheel(const MapReader& map, DisturbanceSpec& spec) {
 }
 
 // the parameters of each type (the window and `wheel` included)
-void ReadTypeKeys(const MapReader& map, const DisturbanceContext& context,
-                  DisturbanceSpec& spec) {
+void ReadTypeKeys(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
   ErrorList& errors = map.errors();
   if (spec.type == DisturbanceType::kForce || spec.type == DisturbanceType::kTorque) {
     ReadForceOrTorque(map, context, spec.type == DisturbanceType::kForce, spec);
@@ -423,11 +427,11 @@ void ReadTypeKeys(const MapReader& map, const DisturbanceContext& context,
         }
       }
       if (const TreeNode* node = map.Get("jitter_s")) {
-        if (ReadNumber(map, "jitter_s", spec.jitter_s, Bound::kNonNegative) &&
-            context.period_s && spec.jitter_s >= *context.period_s) {
+        if (ReadNumber(map, "jitter_s", spec.jitter_s, Bound::kNonNegative) && context.period_s &&
+            spec.jitter_s >= *context.period_s) {
           errors.Add(node->source, map.Path("jitter_s"),
-                     fmt::format("must be < controller.period_s = {} s (got {})",
-                                 *context.period_s, Describe(*node)));
+                     fmt::format("must be < controller.period_s = {} s (got {})", *context.period_s,
+                                 Describe(*node)));
         }
       }
       break;
@@ -484,25 +488,25 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
   // the type: without a valid one nothing more is known about the keys
   const TreeNode* type_node = map.Require("type");
   if (type_node == nullptr) return;
-  const auto type = AsEnum<DisturbanceType>(
-      errors, *type_node, map.Path("type"),
-      {{"force", DisturbanceType::kForce},
-       {"torque", DisturbanceType::kTorque},
-       {"friction_patch", DisturbanceType::kFrictionPatch},
-       {"ramp", DisturbanceType::kRamp},
-       {"bump", DisturbanceType::kBump},
-       {"payload", DisturbanceType::kPayload},
-       {"motor_torque_scale", DisturbanceType::kMotorTorqueScale},
-       {"motor_failure", DisturbanceType::kMotorFailure},
-       {"motor_dead_zone", DisturbanceType::kMotorDeadZone},
-       {"backlash", DisturbanceType::kBacklash},
-       {"command_delay", DisturbanceType::kCommandDelay},
-       {"command_drop", DisturbanceType::kCommandDrop},
-       {"velocity_input", DisturbanceType::kVelocityInput},
-       {"encoder_noise", DisturbanceType::kEncoderNoise},
-       {"encoder_slip", DisturbanceType::kEncoderSlip},
-       {"gyro_bias", DisturbanceType::kGyroBias},
-       {"gyro_drift", DisturbanceType::kGyroDrift}});
+  const auto type =
+      AsEnum<DisturbanceType>(errors, *type_node, map.Path("type"),
+                              {{"force", DisturbanceType::kForce},
+                               {"torque", DisturbanceType::kTorque},
+                               {"friction_patch", DisturbanceType::kFrictionPatch},
+                               {"ramp", DisturbanceType::kRamp},
+                               {"bump", DisturbanceType::kBump},
+                               {"payload", DisturbanceType::kPayload},
+                               {"motor_torque_scale", DisturbanceType::kMotorTorqueScale},
+                               {"motor_failure", DisturbanceType::kMotorFailure},
+                               {"motor_dead_zone", DisturbanceType::kMotorDeadZone},
+                               {"backlash", DisturbanceType::kBacklash},
+                               {"command_delay", DisturbanceType::kCommandDelay},
+                               {"command_drop", DisturbanceType::kCommandDrop},
+                               {"velocity_input", DisturbanceType::kVelocityInput},
+                               {"encoder_noise", DisturbanceType::kEncoderNoise},
+                               {"encoder_slip", DisturbanceType::kEncoderSlip},
+                               {"gyro_bias", DisturbanceType::kGyroBias},
+                               {"gyro_drift", DisturbanceType::kGyroDrift}});
   if (!type) return;
   spec.type = *type;
 
@@ -553,8 +557,8 @@ void ReadDisturbances(const TreeNode& node, const DisturbanceContext& context, E
   }
 }
 
-void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context,
-                         ErrorList& errors, ParameterErrors& out) {
+void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context, ErrorList& errors,
+                         ParameterErrors& out) {
   const MapReader map(errors, node, "parameter_errors",
                       {"wheel_radius", "track", "mass", "inertia", "d"});
   if (!map.ok()) return;

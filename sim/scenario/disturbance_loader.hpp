@@ -32,7 +32,7 @@ void ReadDisturbances(const TreeNode& node, const DisturbanceContext& context, E
                       std::vector<DisturbanceSpec>& out);
 
 /// Reads `parameter_errors:` (a map of parameter name to {relative} or {absolute_<unit>}).
-void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context,
-                         ErrorList& errors, ParameterErrors& out);
+void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context, ErrorList& errors,
+                         ParameterErrors& out);
 
 }  // namespace twistbench::scenario_internal

@@ -78,8 +78,8 @@ class MapReader {
 };
 
 /// a finite number in `bound`
-inline std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
-                               Bound bound = Bound::kAny) {
+inline std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node,
+                                      const std::string& path, Bound bound = Bound::kAny) {
   double value = 0.0;
   const NumberParse parsed = (node.kind == TreeNode::Kind::kScalar && node.plain)
                                  ? scenario_internal::ParseNumber(node.text, value)
@@ -105,7 +105,7 @@ inline std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node, c
 
 /// an optional number: `out` keeps its default when absent; false when present and invalid
 inline bool ReadNumber(const MapReader& map, std::string_view key, double& out,
-                Bound bound = Bound::kAny) {
+                       Bound bound = Bound::kAny) {
   const TreeNode* node = map.Get(key);
   if (node == nullptr) return true;
   const auto value = AsNumber(map.errors(), *node, map.Path(key), bound);
@@ -114,7 +114,8 @@ inline bool ReadNumber(const MapReader& map, std::string_view key, double& out,
 }
 
 /// a required number
-inline std::optional<double> RequireNumber(const MapReader& map, std::string_view key, Bound bound) {
+inline std::optional<double> RequireNumber(const MapReader& map, std::string_view key,
+                                           Bound bound) {
   const TreeNode* node = map.Require(key);
   if (node == nullptr) return std::nullopt;
   return AsNumber(map.errors(), *node, map.Path(key), bound);
@@ -122,8 +123,8 @@ inline std::optional<double> RequireNumber(const MapReader& map, std::string_vie
 
 /// a list of exactly n numbers, each in `bound`
 inline std::optional<std::vector<double>> AsNumberList(ErrorList& errors, const TreeNode& node,
-                                                const std::string& path, std::size_t n,
-                                                Bound bound) {
+                                                       const std::string& path, std::size_t n,
+                                                       Bound bound) {
   if (node.kind != TreeNode::Kind::kList) {
     errors.Add(node.source, path,
                fmt::format("expected a list of {} numbers (got {})", n, Describe(node)));
@@ -158,7 +159,7 @@ bool ReadNumbers(const MapReader& map, std::string_view key, std::array<double, 
 
 /// any scalar, as text
 inline std::optional<std::string> AsString(ErrorList& errors, const TreeNode& node,
-                                    const std::string& path) {
+                                           const std::string& path) {
   if (node.kind != TreeNode::Kind::kScalar) {
     errors.Add(node.source, path, fmt::format("expected a string (got {})", Describe(node)));
     return std::nullopt;
@@ -186,7 +187,7 @@ std::optional<T> AsEnum(ErrorList& errors, const TreeNode& node, const std::stri
 
 /// a uint64 written in decimal
 inline std::optional<std::uint64_t> AsSeed(ErrorList& errors, const TreeNode& node,
-                                    const std::string& path) {
+                                           const std::string& path) {
   const std::string_view text = node.text;
   const bool digits =
       node.kind == TreeNode::Kind::kScalar && node.plain && !text.empty() &&

@@ -1,1 +1,703 @@
+#include "sim/scenario/disturbance_loader.hpp"
+
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/scenario/disturbance.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+#include "sim/scenario/yaml_tree.hpp"
+
+namespace twistbench {
+namespace {
+
+const std::string kSourceDir = TWISTBENCH_SOURCE_DIR;
+const std::string kData = kSourceDir + "/tests/data";
+// inline fixtures are named as if they lived in tests/data, so ../../models resolves
+const std::string kFile = kData + "/inline.yaml";
+
+// "kFile:line:col: rest"
+std::string At(int line, int column, std::string_view rest) {
+  return kFile + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+         std::string(rest);
+}
+
+std::vector<std::string> Messages(const LoadResult& result) {
+  std::vector<std::string> messages;
+  for (const ConfigError& error : result.errors) messages.push_back(error.Format());
+  return messages;
+}
+
+// a valid 60 s scenario on `backend` (lines 1-10) followed by `tail` from line 11
+std::string WithTail(std::string_view backend, std::string_view tail) {
+  return "name: t\n"
+         "duration_s: 60\n"
+         "robot:\n"
+         "  backend: " +
+         std::string(backend) +
+         "\n"
+         "  model: ../../models/pioneer3dx.yaml\n"
+         "reference:\n"
+         "  type: waypoints\n"
+         "  waypoints_m: [[0, 0], [1, 0]]\n"
+         "controller:\n"
+         "  type: stsmc\n" +
+         std::string(tail);
+}
+
+// one disturbance entry written at line 12, column 5
+std::string WithEntry(std::string_view backend, std::string_view entry) {
+  return WithTail(backend, "disturbances:\n  - " + std::string(entry) + "\n");
+}
+
+LoadResult Load(std::string_view yaml) { return LoadScenarioFromString(yaml, kFile); }
+
+// every type, one entry each (lines 12-31 of WithTail(bullet, ...))
+constexpr std::string_view kEveryType =
+    "disturbances:\n"
+    "  - {type: force, start_s: 20, duration_s: 0.2, profile: pulse, frame: world, force_n: [0, "
+    "40, 0], point_m: [0, 0, 0.16]}\n"
+    "  - {type: force, start_s: 20, profile: impulse, impulse_ns: [0, 8, 0]}\n"
+    "  - {type: force, profile: sine, force_n: [5, 0, 0], frequency_hz: 0.5, phase_deg: 90}\n"
+    "  - {type: force, profile: random, force_n: [3, 3, 0], cutoff_hz: 2}\n"
+    "  - {type: torque, profile: constant, torque_nm: [0, 0, 0.5], frame: body}\n"
+    "  - {type: friction_patch, polygon_m: [[2, -1], [4, -1], [4, 1], [2, 1]], friction: 0.2, "
+    "lateral_friction: 0.3}\n"
+    "  - {type: ramp, at_m: [5, 0], heading_deg: 90, width_m: 2, height_m: 0.05, run_m: 1, top_m: "
+    "1.5}\n"
+    "  - {type: bump, at_m: [6, 2], heading_deg: -90, length_m: 0.05, width_m: 1, height_m: 0.01}\n"
+    "  - {type: payload, start_s: 10, mass_kg: 5, offset_m: [-0.1, 0, 0.25]}\n"
+    "  - {type: motor_torque_scale, wheel: right, scale: 0.5}\n"
+    "  - {type: motor_failure, wheel: left, start_s: 30}\n"
+    "  - {type: motor_dead_zone, wheel: both, dead_zone_v: 0.5}\n"
+    "  - {type: backlash, wheel: both, backlash_deg: 2}\n"
+    "  - {type: command_delay, periods: 2, jitter_s: 0.02}\n"
+    "  - {type: command_drop, probability: 0.1}\n"
+    "  - {type: velocity_input, v_bias_mps: 0.05, w_bias_radps: 0.02, v_amplitude_mps: 0, "
+    "w_amplitude_radps: 0.1, frequency_hz: 0.2, phase_deg: 45}\n"
+    "  - {type: encoder_noise, wheel: both, std_ticks: 50}\n"
+    "  - {type: encoder_slip, wheel: right, fraction: 0.05}\n"
+    "  - {type: gyro_bias, bias_radps: 0.001}\n"
+    "  - {type: gyro_drift, drift_radps_per_s: 1e-5}\n";
+
+TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
+  const LoadResult result = Load(WithTail("bullet", kEveryType));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const std::vector<DisturbanceSpec>& d = result.scenario->disturbances;
+  ASSERT_EQ(d.size(), 20u);
+  // degrees become radians exactly as DegToRad computes them; 1e-15 is a few ulps of pi/2
+  constexpr double kTol = 1e-15;
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i].index, static_cast<int>(i));
+
+  // a pulse: window, frame, vector, point
+  EXPECT_EQ(d[0].type, DisturbanceType::kForce);
+  EXPECT_EQ(d[0].profile, Profile::kPulse);
+  EXPECT_EQ(d[0].start_s, 20.0);
+  EXPECT_EQ(d[0].duration_s, 0.2);
+  EXPECT_EQ(d[0].frame, DisturbanceFrame::kWorld);
+  EXPECT_EQ(d[0].vector, Eigen::Vector3d(0, 40, 0));
+  EXPECT_EQ(d[0].point_m, Eigen::Vector3d(0, 0, 0.16));
+  // an impulse: its vector, no duration
+  EXPECT_EQ(d[1].profile, Profile::kImpulse);
+  EXPECT_EQ(d[1].vector, Eigen::Vector3d(0, 8, 0));
+  EXPECT_TRUE(std::isinf(d[1].duration_s));
+  // sine: defaults for the window and the point
+  EXPECT_EQ(d[2].profile, Profile::kSine);
+  EXPECT_EQ(d[2].start_s, 0.0);
+  EXPECT_TRUE(std::isinf(d[2].duration_s));
+  EXPECT_EQ(d[2].point_m, Eigen::Vector3d::Zero());
+  EXPECT_EQ(d[2].frequency_hz, 0.5);
+  EXPECT_NEAR(d[2].phase_rad, std::numbers::pi / 2, kTol);
+  EXPECT_EQ(d[3].profile, Profile::kRandom);
+  EXPECT_EQ(d[3].vector, Eigen::Vector3d(3, 3, 0));
+  EXPECT_EQ(d[3].cutoff_hz, 2.0);
+  EXPECT_EQ(d[2].cutoff_hz, DisturbanceSpec{}.cutoff_hz);
+  EXPECT_EQ(d[4].type, DisturbanceType::kTorque);
+  EXPECT_EQ(d[4].profile, Profile::kConstant);
+  EXPECT_EQ(d[4].frame, DisturbanceFrame::kBody);
+  EXPECT_EQ(d[4].vector, Eigen::Vector3d(0, 0, 0.5));
+
+  // terrain
+  EXPECT_EQ(d[5].type, DisturbanceType::kFrictionPatch);
+  ASSERT_EQ(d[5].polygon_m.size(), 4u);
+  EXPECT_EQ(d[5].polygon_m[1], Eigen::Vector2d(4, -1));
+  EXPECT_EQ(d[5].friction, 0.2);
+  EXPECT_EQ(d[5].lateral_friction, 0.3);
+  EXPECT_EQ(d[6].type, DisturbanceType::kRamp);
+  EXPECT_EQ(d[6].pose.x_m, 5.0);
+  EXPECT_EQ(d[6].pose.y_m, 0.0);
+  EXPECT_NEAR(d[6].pose.theta_rad, std::numbers::pi / 2, kTol);
+  EXPECT_EQ(d[6].width_m, 2.0);
+  EXPECT_EQ(d[6].height_m, 0.05);
+  EXPECT_EQ(d[6].run_m, 1.0);
+  EXPECT_EQ(d[6].length_m, 1.5);  // top_m
+  EXPECT_EQ(d[6].start_s, 0.0);
+  EXPECT_TRUE(std::isinf(d[6].duration_s));
+  EXPECT_EQ(d[7].type, DisturbanceType::kBump);
+  EXPECT_EQ(d[7].pose.x_m, 6.0);
+  EXPECT_EQ(d[7].pose.y_m, 2.0);
+  EXPECT_NEAR(d[7].pose.theta_rad, -std::numbers::pi / 2, kTol);
+  EXPECT_EQ(d[7].length_m, 0.05);
+  EXPECT_EQ(d[7].width_m, 1.0);
+  EXPECT_EQ(d[7].height_m, 0.01);
+
+  // payload
+  EXPECT_EQ(d[8].type, DisturbanceType::kPayload);
+  EXPECT_EQ(d[8].start_s, 10.0);
+  EXPECT_EQ(d[8].mass_kg, 5.0);
+  EXPECT_EQ(d[8].offset_m, Eigen::Vector3d(-0.1, 0, 0.25));
+
+  // actuators
+  EXPECT_EQ(d[9].type, DisturbanceType::kMotorTorqueScale);
+  EXPECT_EQ(d[9].wheel, WheelSelect::kRight);
+  EXPECT_EQ(d[9].scale, 0.5);
+  EXPECT_EQ(d[10].type, DisturbanceType::kMotorFailure);
+  EXPECT_EQ(d[10].wheel, WheelSelect::kLeft);
+  EXPECT_EQ(d[10].start_s, 30.0);
+  EXPECT_EQ(d[11].type, DisturbanceType::kMotorDeadZone);
+  EXPECT_EQ(d[11].wheel, WheelSelect::kBoth);
+  EXPECT_EQ(d[11].dead_zone_v, 0.5);
+  EXPECT_EQ(d[12].type, DisturbanceType::kBacklash);
+  EXPECT_EQ(d[12].backlash_rad, DegToRad(2.0));
+  EXPECT_EQ(d[13].type, DisturbanceType::kCommandDelay);
+  EXPECT_EQ(d[13].delay_periods, 2);
+  EXPECT_EQ(d[13].jitter_s, 0.02);
+  EXPECT_EQ(d[14].type, DisturbanceType::kCommandDrop);
+  EXPECT_EQ(d[14].probability, 0.1);
+  EXPECT_EQ(d[15].type, DisturbanceType::kVelocityInput);
+  EXPECT_EQ(d[15].v_bias_mps, 0.05);
+  EXPECT_EQ(d[15].w_bias_radps, 0.02);
+  EXPECT_EQ(d[15].v_amplitude_mps, 0.0);
+  EXPECT_EQ(d[15].w_amplitude_radps, 0.1);
+  EXPECT_EQ(d[15].frequency_hz, 0.2);
+  EXPECT_NEAR(d[15].phase_rad, std::numbers::pi / 4, kTol);
+
+  // sensors
+  EXPECT_EQ(d[16].type, DisturbanceType::kEncoderNoise);
+  EXPECT_EQ(d[16].std_ticks, 50.0);
+  EXPECT_EQ(d[17].type, DisturbanceType::kEncoderSlip);
+  EXPECT_EQ(d[17].wheel, WheelSelect::kRight);
+  EXPECT_EQ(d[17].slip_fraction, 0.05);
+  EXPECT_EQ(d[18].type, DisturbanceType::kGyroBias);
+  EXPECT_EQ(d[18].bias_radps, 0.001);
+  EXPECT_EQ(d[19].type, DisturbanceType::kGyroDrift);
+  EXPECT_EQ(d[19].drift_radps_per_s, 1e-5);
+}
+
+TEST(DisturbanceLoaderTest, DefaultsAreTheStructDefaults) {
+  const LoadResult result = Load(
+      WithTail("bullet",
+               "disturbances:\n"
+               "  - {type: force, force_n: [1, 0, 0]}\n"
+               "  - {type: motor_failure}\n"
+               "  - {type: friction_patch, polygon_m: [[0, 0], [1, 0], [0, 1]], friction: 0.5}\n"
+               "  - {type: ramp, at_m: [1, 2], width_m: 1, height_m: 0.02, run_m: 0.5}\n"
+               "  - {type: command_delay, periods: 1}\n"
+               "  - {type: velocity_input}\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const std::vector<DisturbanceSpec>& d = result.scenario->disturbances;
+  ASSERT_EQ(d.size(), 6u);
+  const DisturbanceSpec defaults;
+  EXPECT_EQ(d[0].profile, Profile::kConstant);
+  EXPECT_EQ(d[0].frame, DisturbanceFrame::kWorld);
+  EXPECT_EQ(d[0].start_s, 0.0);
+  EXPECT_TRUE(std::isinf(d[0].duration_s));
+  EXPECT_EQ(d[0].point_m, Eigen::Vector3d::Zero());
+  EXPECT_EQ(d[1].wheel, WheelSelect::kBoth);
+  EXPECT_TRUE(std::isnan(d[2].lateral_friction));  // NaN: the same as friction
+  EXPECT_EQ(d[3].pose.theta_rad, 0.0);
+  EXPECT_EQ(d[3].length_m, 0.0);  // no flat top
+  EXPECT_EQ(d[4].jitter_s, 0.0);
+  EXPECT_EQ(d[5].v_bias_mps, defaults.v_bias_mps);
+  EXPECT_EQ(d[5].frequency_hz, defaults.frequency_hz);
+  EXPECT_TRUE(IsNoOp(d[5]));
+}
+
+TEST(DisturbanceLoaderTest, StreamIsTheHashOfTheEntryText) {
+  const LoadResult all = Load(WithTail("bullet", kEveryType));
+  ASSERT_TRUE(all.errors.empty()) << all.errors.front().Format();
+  const std::vector<DisturbanceSpec>& d = all.scenario->disturbances;
+
+  // FNV-1a of the entry as EmitYaml writes it (the reference values of FNV-1a 64)
+  EXPECT_EQ(scenario_internal::Fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(scenario_internal::Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  scenario_internal::ErrorList errors;
+  const auto entry =
+      scenario_internal::ParseYaml("{type: command_drop, probability: 0.1}", "x", errors);
+  ASSERT_TRUE(entry.has_value());
+  EXPECT_EQ(d[14].stream, scenario_internal::Fnv1a64(scenario_internal::EmitYaml(*entry)));
+
+  // every entry its own stream
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    for (std::size_t j = i + 1; j < d.size(); ++j) EXPECT_NE(d[i].stream, d[j].stream) << i << j;
+  }
+
+  // removing entries 0-12 leaves the others' streams as they were (their index changes)
+  std::string tail(kEveryType);
+  for (int i = 0; i < 13; ++i) {
+    const std::size_t start = tail.find("  - ");
+    tail.erase(start, tail.find('\n', start) - start + 1);
+  }
+  const LoadResult fewer = Load(WithTail("bullet", tail));
+  ASSERT_TRUE(fewer.errors.empty()) << fewer.errors.front().Format();
+  const std::vector<DisturbanceSpec>& f = fewer.scenario->disturbances;
+  ASSERT_EQ(f.size(), 7u);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f[i].stream, d[i + 13].stream);
+    EXPECT_EQ(f[i].index, static_cast<int>(i));
+  }
+
+  // flow or block style is the same text
+  const LoadResult block = Load(WithTail("bullet",
+                                         "disturbances:\n"
+                                         "  - type: command_drop\n"
+                                         "    probability: 0.1\n"));
+  ASSERT_TRUE(block.errors.empty()) << block.errors.front().Format();
+  EXPECT_EQ(block.scenario->disturbances[0].stream, d[14].stream);
+}
+
+TEST(DisturbanceLoaderTest, StreamKeyOverridesTheHash) {
+  const LoadResult result =
+      Load(WithTail("kinematic",
+                    "disturbances:\n"
+                    "  - {type: command_drop, probability: 0.1, stream: 7}\n"
+                    "  - {type: encoder_noise, std_ticks: 5, stream: 18446744073709551615}\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  EXPECT_EQ(result.scenario->disturbances[0].stream, 7u);
+  EXPECT_EQ(result.scenario->disturbances[1].stream, 18446744073709551615ULL);
+}
+
+TEST(DisturbanceLoaderTest, IdenticalEntriesGetDistinctStreams) {
+  // two identical winds must not blow in step; the first keeps the plain hash
+  const LoadResult one = Load(WithTail("bullet",
+                                       "disturbances:\n"
+                                       "  - {type: force, profile: random, force_n: [3, 3, 0]}\n"));
+  const LoadResult two = Load(WithTail("bullet",
+                                       "disturbances:\n"
+                                       "  - {type: force, profile: random, force_n: [3, 3, 0]}\n"
+                                       "  - {type: force, profile: random, force_n: [3, 3, 0]}\n"));
+  ASSERT_TRUE(one.errors.empty() && two.errors.empty());
+  EXPECT_EQ(two.scenario->disturbances[0].stream, one.scenario->disturbances[0].stream);
+  EXPECT_NE(two.scenario->disturbances[1].stream, two.scenario->disturbances[0].stream);
+}
+
+TEST(DisturbanceLoaderTest, LoadsParameterErrors) {
+  const LoadResult result = Load(WithTail("bullet",
+                                          "parameter_errors:\n"
+                                          "  wheel_radius: {relative: 0.05}\n"
+                                          "  track: {absolute_m: 0.01}\n"
+                                          "  mass: {absolute_kg: -2}\n"
+                                          "  inertia: {relative: 0.3}\n"
+                                          "  d: {relative: -0.1}\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  const ParameterErrors& p = result.scenario->parameter_errors;
+  ASSERT_TRUE(p.wheel_radius && p.track && p.mass && p.inertia && p.d);
+  EXPECT_TRUE(p.wheel_radius->relative);
+  EXPECT_EQ(p.wheel_radius->value, 0.05);
+  EXPECT_FALSE(p.track->relative);
+  EXPECT_EQ(p.track->value, 0.01);
+  EXPECT_FALSE(p.mass->relative);
+  EXPECT_EQ(p.mass->value, -2.0);
+  EXPECT_TRUE(p.inertia->relative);
+  EXPECT_EQ(p.inertia->value, 0.3);
+  EXPECT_TRUE(p.d->relative);
+  EXPECT_EQ(p.d->value, -0.1);
+  EXPECT_EQ(p.wheel_radius->Apply(0.1), 0.1 * 1.05);
+  EXPECT_EQ(p.track->Apply(0.33), 0.33 + 0.01);
+}
+
+TEST(DisturbanceLoaderTest, NoSectionsMeansNoDisturbances) {
+  const LoadResult result = Load(WithTail("kinematic", "disturbances: []\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  EXPECT_TRUE(result.scenario->disturbances.empty());
+  const ParameterErrors& p = result.scenario->parameter_errors;
+  EXPECT_FALSE(p.wheel_radius || p.track || p.mass || p.inertia || p.d);
+}
+
+TEST(DisturbanceLoaderTest, SensorAndCommandEntriesLoadOnKinematic) {
+  const LoadResult result = Load(WithTail("kinematic",
+                                          "disturbances:\n"
+                                          "  - {type: command_delay, periods: 1}\n"
+                                          "  - {type: command_drop, probability: 0.5}\n"
+                                          "  - {type: velocity_input, v_bias_mps: 0.1}\n"
+                                          "  - {type: encoder_noise, std_ticks: 1}\n"
+                                          "  - {type: encoder_slip, fraction: 0.1}\n"
+                                          "  - {type: gyro_bias, bias_radps: 0.01}\n"
+                                          "  - {type: gyro_drift, drift_radps_per_s: 0.001}\n"
+                                          "parameter_errors:\n"
+                                          "  wheel_radius: {absolute_m: 0.002}\n"
+                                          "  track: {relative: 0.1}\n"
+                                          "  d: {absolute_m: 0.05}\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  EXPECT_EQ(result.scenario->disturbances.size(), 7u);
+}
+
+// one bad entry (at line 12) and the whole message it gets
+struct ErrorCase {
+  const char* name;
+  const char* backend;
+  const char* yaml;
+  int line;
+  int column;
+  const char* message;
+};
+
+constexpr ErrorCase kEntryErrors[] = {
+    {"UnknownTypeListsTheChoices", "bullet", "{type: wind}", 12, 12,
+     "disturbances[0].type: must be one of force, torque, friction_patch, ramp, bump, payload, "
+     "motor_torque_scale, motor_failure, motor_dead_zone, backlash, command_delay, command_drop, "
+     "velocity_input, encoder_noise, encoder_slip, gyro_bias, gyro_drift (got wind)"},
+    {"MissingType", "bullet", "{start_s: 1}", 12, 5, "disturbances[0].type: missing required key"},
+    {"EntryMustBeAMap", "bullet", "force", 12, 5, "disturbances[0]: expected a map (got force)"},
+    {"NegativeDuration", "bullet", "{type: gyro_bias, duration_s: -1, bias_radps: 0.1}", 12, 35,
+     "disturbances[0].duration_s: must be > 0 (got -1)"},
+    {"ZeroDuration", "bullet", "{type: gyro_bias, duration_s: 0, bias_radps: 0.1}", 12, 35,
+     "disturbances[0].duration_s: must be > 0 (got 0)"},
+    {"NegativeStart", "bullet", "{type: gyro_bias, start_s: -1, bias_radps: 0.1}", 12, 32,
+     "disturbances[0].start_s: must be >= 0 (got -1)"},
+    {"StartAfterTheRun", "bullet", "{type: gyro_bias, start_s: 70, bias_radps: 0.1}", 12, 32,
+     "disturbances[0].start_s: starts after the run ends at 60 s (got 70)"},
+    {"StartAtTheEndOfTheRun", "bullet", "{type: gyro_bias, start_s: 60, bias_radps: 0.1}", 12, 32,
+     "disturbances[0].start_s: starts after the run ends at 60 s (got 60)"},
+    {"PulseNeedsDuration", "bullet", "{type: force, profile: pulse, force_n: [0, 40, 0]}", 12, 5,
+     "disturbances[0].duration_s: missing required key for profile pulse"},
+    {"ImpulseHasNoDuration", "bullet",
+     "{type: force, profile: impulse, duration_s: 0.2, impulse_ns: [0, 8, 0]}", 12, 37,
+     "disturbances[0].duration_s: not used by profile impulse, which acts once at start_s"},
+    {"ImpulseTakesNoForce", "bullet",
+     "{type: force, profile: impulse, force_n: [0, 8, 0], impulse_ns: [0, 8, 0]}", 12, 37,
+     "disturbances[0].force_n: not used by profile impulse"},
+    {"ForceNeedsItsVector", "bullet", "{type: force, profile: constant}", 12, 5,
+     "disturbances[0].force_n: missing required key"},
+    {"FrequencyOnlyForSine", "bullet",
+     "{type: force, profile: constant, force_n: [1, 0, 0], frequency_hz: 1}", 12, 58,
+     "disturbances[0].frequency_hz: not used by profile constant"},
+    {"SineNeedsFrequency", "bullet", "{type: torque, profile: sine, torque_nm: [0, 0, 1]}", 12, 5,
+     "disturbances[0].frequency_hz: missing required key"},
+    {"RandomForceIsAStandardDeviation", "bullet",
+     "{type: force, profile: random, force_n: [-3, 3, 0]}", 12, 46,
+     "disturbances[0].force_n[0]: must be >= 0 (got -3)"},
+    {"BadProfile", "bullet", "{type: force, profile: step, force_n: [1, 0, 0]}", 12, 28,
+     "disturbances[0].profile: must be one of impulse, pulse, constant, sine, random (got step)"},
+    {"BadFrame", "bullet", "{type: torque, frame: robot, torque_nm: [0, 0, 1]}", 12, 27,
+     "disturbances[0].frame: must be one of world, body (got robot)"},
+    {"TorqueHasNoPoint", "bullet", "{type: torque, torque_nm: [0, 0, 1], point_m: [0, 0, 0]}", 12,
+     42, "disturbances[0].point_m: not used by type torque"},
+    {"KeyOfAnotherType", "bullet", "{type: gyro_bias, bias_radps: 0.1, wheel: left}", 12, 40,
+     "disturbances[0].wheel: not used by type gyro_bias"},
+    {"RampIsStatic", "bullet",
+     "{type: ramp, start_s: 5, at_m: [5, 0], width_m: 2, height_m: 0.05, run_m: 1}", 12, 18,
+     "disturbances[0].start_s: terrain geometry is there for the whole run (got 5)"},
+    {"BumpIsStatic", "bullet",
+     "{type: bump, duration_s: 5, at_m: [5, 0], length_m: 0.05, width_m: 1, height_m: 0.01}", 12,
+     18, "disturbances[0].duration_s: terrain geometry is there for the whole run (got 5)"},
+    {"BumpHeightPositive", "bullet",
+     "{type: bump, at_m: [5, 0], length_m: 0.05, width_m: 1, height_m: 0}", 12, 70,
+     "disturbances[0].height_m: must be > 0 (got 0)"},
+    {"RampWidthPositive", "bullet",
+     "{type: ramp, at_m: [5, 0], width_m: -2, height_m: 0.05, run_m: 1}", 12, 41,
+     "disturbances[0].width_m: must be > 0 (got -2)"},
+    {"PolygonNeedsThreePoints", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0]], friction: 0.2}", 12, 39,
+     "disturbances[0].polygon_m: expected at least 3 points (got 2 items)"},
+    {"PolygonWithoutArea", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [2, 0]], friction: 0.2}", 12, 39,
+     "disturbances[0].polygon_m: region is degenerate: its area is below 1e-6 m^2 (got 0 m^2)"},
+    {"PolygonMustNotCrossItself", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 1], [1, 0], [0, 1]], friction: 0.2}", 12, 39,
+     "disturbances[0].polygon_m: must not intersect itself (got edge 0-1 meeting edge 2-3)"},
+    {"PolygonPointsDistinct", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 0], [0, 1]], friction: 0.2}", 12, 56,
+     "disturbances[0].polygon_m[2]: consecutive points must be distinct (got [1, 0] twice)"},
+    {"FrictionPositive", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [0, 1]], friction: 0}", 12, 75,
+     "disturbances[0].friction: must be > 0 (got 0)"},
+    {"PayloadMassPositive", "bullet", "{type: payload, mass_kg: 0}", 12, 30,
+     "disturbances[0].mass_kg: must be > 0 (got 0)"},
+    {"ScaleNotNegative", "bullet", "{type: motor_torque_scale, wheel: right, scale: -0.5}", 12, 53,
+     "disturbances[0].scale: must be >= 0 (got -0.5)"},
+    {"BadWheel", "bullet", "{type: motor_failure, wheel: front}", 12, 34,
+     "disturbances[0].wheel: must be one of right, left, both (got front)"},
+    {"DeadZoneNotNegative", "bullet", "{type: motor_dead_zone, dead_zone_v: -1}", 12, 42,
+     "disturbances[0].dead_zone_v: must be >= 0 (got -1)"},
+    {"PeriodsWholeNumber", "bullet", "{type: command_delay, periods: 1.5}", 12, 36,
+     "disturbances[0].periods: expected a whole number >= 0 (got 1.5)"},
+    {"JitterBelowControllerPeriod", "bullet", "{type: command_delay, periods: 0, jitter_s: 0.1}",
+     12, 49, "disturbances[0].jitter_s: must be < controller.period_s = 0.1 s (got 0.1)"},
+    {"ProbabilityAboveOne", "kinematic", "{type: command_drop, probability: 1.5}", 12, 39,
+     "disturbances[0].probability: must be in [0, 1] (got 1.5)"},
+    {"ProbabilityBelowZero", "kinematic", "{type: command_drop, probability: -0.1}", 12, 39,
+     "disturbances[0].probability: must be in [0, 1] (got -0.1)"},
+    {"SlipFractionBelowOne", "kinematic", "{type: encoder_slip, fraction: 1}", 12, 36,
+     "disturbances[0].fraction: must be in [0, 1) (got 1)"},
+    {"EncoderNoiseNotNegative", "kinematic", "{type: encoder_noise, std_ticks: -5}", 12, 38,
+     "disturbances[0].std_ticks: must be >= 0 (got -5)"},
+    {"AmplitudeNeedsFrequency", "kinematic", "{type: velocity_input, w_amplitude_radps: 0.1}", 12,
+     5, "disturbances[0].frequency_hz: missing required key when an amplitude is not 0"},
+    {"PhysicsOnlyOnKinematic", "kinematic", "{type: force, force_n: [0, 40, 0]}", 12, 12,
+     "disturbances[0].type: needs robot.backend: bullet (got kinematic)"},
+    {"MotorFaultOnKinematic", "kinematic", "{type: motor_failure, wheel: left}", 12, 12,
+     "disturbances[0].type: needs robot.backend: bullet (got kinematic)"},
+    {"StreamWholeNumber", "bullet", "{type: gyro_bias, bias_radps: 0.1, stream: -3}", 12, 48,
+     "disturbances[0].stream: expected a whole number >= 0 (got -3)"},
+};
+
+TEST(DisturbanceLoaderTest, EachBadEntryGetsItsMessage) {
+  for (const ErrorCase& c : kEntryErrors) {
+    SCOPED_TRACE(c.name);
+    const LoadResult result = Load(WithEntry(c.backend, c.yaml));
+    EXPECT_FALSE(result.scenario.has_value());
+    EXPECT_EQ(Messages(result), std::vector<std::string>{At(c.line, c.column, c.message)});
+  }
+}
+
+constexpr ErrorCase kParameterErrors[] = {
+    {"BothRelativeAndAbsolute", "bullet", "wheel_radius: {relative: 0.05, absolute_m: 0.002}", 12,
+     17, "parameter_errors.wheel_radius: expected exactly one of relative, absolute_m (got both)"},
+    {"NeitherRelativeNorAbsolute", "bullet", "track: {}", 12, 10,
+     "parameter_errors.track: expected exactly one of relative, absolute_m (got neither)"},
+    {"RelativeAtMinusOne", "bullet", "d: {relative: -1}", 12, 17,
+     "parameter_errors.d.relative: must be > -1 so that the plant value stays positive (got -1)"},
+    {"AbsoluteBeyondBelievedValue", "bullet", "track: {absolute_m: -0.5}", 12, 23,
+     "parameter_errors.track.absolute_m: must be > -0.33 so that the plant value stays positive "
+     "(got -0.5)"},
+    {"MassAbsoluteInKilograms", "bullet", "mass: {relative: 0.1, absolute_m: 1}", 12, 25,
+     "parameter_errors.mass.absolute_m: unknown key (did you mean \"absolute_kg\"?)"},
+    {"InertiaRelativeOnly", "bullet", "inertia: {}", 12, 12,
+     "parameter_errors.inertia.relative: missing required key"},
+    {"MassOnKinematic", "kinematic", "mass: {relative: 0.2}", 12, 3,
+     "parameter_errors.mass: needs robot.backend: bullet (got kinematic)"},
+    {"InertiaOnKinematic", "kinematic", "inertia: {relative: 0.3}", 12, 3,
+     "parameter_errors.inertia: needs robot.backend: bullet (got kinematic)"},
+    {"UnknownParameter", "bullet", "wheel_radus: {relative: 0.05}", 12, 3,
+     "parameter_errors.wheel_radus: unknown key (did you mean \"wheel_radius\"?)"},
+};
+
+TEST(DisturbanceLoaderTest, EachBadParameterErrorGetsItsMessage) {
+  for (const ErrorCase& c : kParameterErrors) {
+    SCOPED_TRACE(c.name);
+    const LoadResult result =
+        Load(WithTail(c.backend, "parameter_errors:\n  " + std::string(c.yaml) + "\n"));
+    EXPECT_FALSE(result.scenario.has_value());
+    EXPECT_EQ(Messages(result), std::vector<std::string>{At(c.line, c.column, c.message)});
+  }
+}
+
+TEST(DisturbanceLoaderTest, SectionsMustHaveTheirShape) {
+  EXPECT_EQ(Messages(Load(WithTail("bullet", "disturbances: {type: force}\n"))),
+            std::vector<std::string>{
+                At(11, 15, "disturbances: expected a list of disturbances (got a map)")});
+  EXPECT_EQ(Messages(Load(WithTail("bullet", "disturbances:\n"))),
+            std::vector<std::string>{
+                At(11, 1, "disturbances: expected a list of disturbances (got nothing)")});
+  EXPECT_EQ(Messages(Load(WithTail("bullet", "parameter_errors: [1]\n"))),
+            std::vector<std::string>{At(11, 19, "parameter_errors: expected a map (got a list)")});
+}
+
+TEST(DisturbanceLoaderTest, UnknownKeySuggestsNearestKey) {
+  EXPECT_EQ(Messages(Load(WithEntry("bullet", "{type: gyro_bias, bias_rdps: 0.1}"))),
+            (std::vector<std::string>{
+                At(12, 5, "disturbances[0].bias_radps: missing required key"),
+                At(12, 23, "disturbances[0].bias_rdps: unknown key (did you mean \"bias_radps\"?)"),
+            }));
+}
+
+TEST(DisturbanceLoaderTest, ChecksAgainstAnInvalidRestAreSkipped) {
+  // with no valid backend, duration or period the checks on them are not made
+  const std::string yaml =
+      "name: t\n"
+      "duration_s: -5\n"
+      "robot:\n"
+      "  backend: unicycle\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "reference:\n"
+      "  type: waypoints\n"
+      "  waypoints_m: [[0, 0], [1, 0]]\n"
+      "controller:\n"
+      "  type: stsmc\n"
+      "  period_s: 0\n"
+      "disturbances:\n"
+      "  - {type: force, start_s: 100, force_n: [1, 0, 0]}\n"
+      "  - {type: command_delay, periods: 1, jitter_s: 5}\n";
+  EXPECT_EQ(Messages(Load(yaml)),
+            (std::vector<std::string>{
+                At(2, 13, "duration_s: must be > 0 (got -5)"),
+                At(4, 12, "robot.backend: must be one of kinematic, bullet (got unicycle)"),
+                At(11, 13, "controller.period_s: must be > 0 (got 0)"),
+            }));
+}
+
+TEST(DisturbanceLoaderTest, ReportsEveryErrorInFileOrder) {
+  const std::string yaml = WithTail("kinematic",
+                                    "disturbances:\n"
+                                    "  - {type: command_drop, probability: 2}\n"
+                                    "  - type: ramp\n"
+                                    "    at_m: [1, 0]\n"
+                                    "    width_m: 1\n"
+                                    "    height_m: -0.1\n"
+                                    "    run_m: 1\n"
+                                    "  - {type: gyro_bias, bias_radps: 0.1, start_s: 61}\n"
+                                    "parameter_errors:\n"
+                                    "  inertia: {relative: -2}\n");
+  EXPECT_EQ(Messages(Load(yaml)),
+            (std::vector<std::string>{
+                At(12, 39, "disturbances[0].probability: must be in [0, 1] (got 2)"),
+                At(13, 11, "disturbances[1].type: needs robot.backend: bullet (got kinematic)"),
+                At(16, 15, "disturbances[1].height_m: must be > 0 (got -0.1)"),
+                At(18, 49, "disturbances[2].start_s: starts after the run ends at 60 s (got 61)"),
+                At(20, 3, "parameter_errors.inertia: needs robot.backend: bullet (got kinematic)"),
+                At(20, 23,
+                   "parameter_errors.inertia.relative: must be > -1 so that the plant value stays "
+                   "positive (got -2)"),
+            }));
+}
+
+TEST(DisturbanceLoaderTest, SetOverridesReachEntries) {
+  const LoadResult result =
+      LoadScenarioFromString(WithEntry("kinematic", "{type: command_drop, probability: 0.1}"),
+                             kFile, {"disturbances[0].probability=3"});
+  EXPECT_EQ(Messages(result),
+            std::vector<std::string>{
+                "--set:1:29: disturbances[0].probability: must be in [0, 1] (got 3)"});
+}
+
+TEST(DisturbanceLoaderTest, BundledSuiteLoads) {
+  const std::filesystem::path dir = kSourceDir + "/scenarios/disturbances";
+  std::vector<std::filesystem::path> files;
+  for (const auto& item : std::filesystem::directory_iterator(dir)) {
+    if (item.path().extension() == ".yaml") files.push_back(item.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 9u);
+  std::vector<std::string> names;
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const LoadResult result = LoadScenario(file);
+    ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+    const Scenario& s = *result.scenario;
+    EXPECT_EQ(s.robot.backend, BackendType::kBullet);
+    EXPECT_EQ(s.output.dir, std::filesystem::path(kSourceDir + "/runs/" + s.name));
+    const ParameterErrors& p = s.parameter_errors;
+    const bool any_error = p.wheel_radius || p.track || p.mass || p.inertia || p.d;
+    EXPECT_TRUE(!s.disturbances.empty() || any_error);
+    for (const DisturbanceSpec& spec : s.disturbances) EXPECT_FALSE(IsNoOp(spec));
+    EXPECT_EQ(std::count(names.begin(), names.end(), s.name), 0);
+    names.push_back(s.name);
+  }
+}
+
+TEST(DisturbanceLoaderTest, TypeNamesArePhysicsOnlyAsDocumented) {
+  struct Row {
+    DisturbanceType type;
+    const char* name;
+    bool physics_only;
+  };
+  constexpr Row kRows[] = {
+      {DisturbanceType::kForce, "force", true},
+      {DisturbanceType::kTorque, "torque", true},
+      {DisturbanceType::kFrictionPatch, "friction_patch", true},
+      {DisturbanceType::kRamp, "ramp", true},
+      {DisturbanceType::kBump, "bump", true},
+      {DisturbanceType::kPayload, "payload", true},
+      {DisturbanceType::kMotorTorqueScale, "motor_torque_scale", true},
+      {DisturbanceType::kMotorFailure, "motor_failure", true},
+      {DisturbanceType::kMotorDeadZone, "motor_dead_zone", true},
+      {DisturbanceType::kBacklash, "backlash", true},
+      {DisturbanceType::kCommandDelay, "command_delay", false},
+      {DisturbanceType::kCommandDrop, "command_drop", false},
+      {DisturbanceType::kVelocityInput, "velocity_input", false},
+      {DisturbanceType::kEncoderNoise, "encoder_noise", false},
+      {DisturbanceType::kEncoderSlip, "encoder_slip", false},
+      {DisturbanceType::kGyroBias, "gyro_bias", false},
+      {DisturbanceType::kGyroDrift, "gyro_drift", false},
+  };
+  for (const Row& row : kRows) {
+    EXPECT_STREQ(DisturbanceTypeName(row.type), row.name);
+    EXPECT_EQ(IsPhysicsOnly(row.type), row.physics_only) << row.name;
+  }
+}
+
+// a spec of `type` with one field set by `set`
+template <typename Set>
+DisturbanceSpec Spec(DisturbanceType type, Set set) {
+  DisturbanceSpec spec;
+  spec.type = type;
+  set(spec);
+  return spec;
+}
+
+TEST(DisturbanceLoaderTest, IsNoOpOnlyWithoutMagnitude) {
+  using T = DisturbanceType;
+  const auto none = [](DisturbanceSpec&) {};
+  // zero magnitude: no effect
+  EXPECT_TRUE(IsNoOp(Spec(T::kForce, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kForce, [](DisturbanceSpec& s) { s.profile = Profile::kImpulse; })));
+  EXPECT_TRUE(IsNoOp(Spec(T::kTorque, [](DisturbanceSpec& s) { s.profile = Profile::kRandom; })));
+  EXPECT_TRUE(IsNoOp(Spec(T::kMotorTorqueScale, none)));  // scale 1
+  EXPECT_TRUE(IsNoOp(Spec(T::kMotorDeadZone, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kBacklash, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kCommandDelay, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kCommandDrop, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.frequency_hz = 1; })));
+  EXPECT_TRUE(IsNoOp(Spec(T::kEncoderNoise, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kEncoderSlip, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kGyroBias, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kGyroDrift, none)));
+  // always an effect, whatever the values (a zero payload mass is refused by validation)
+  EXPECT_FALSE(IsNoOp(Spec(T::kFrictionPatch, none)));
+  EXPECT_FALSE(IsNoOp(Spec(T::kRamp, none)));
+  EXPECT_FALSE(IsNoOp(Spec(T::kBump, none)));
+  EXPECT_FALSE(IsNoOp(Spec(T::kPayload, none)));
+  EXPECT_FALSE(IsNoOp(Spec(T::kMotorFailure, none)));
+  // any magnitude: an effect
+  EXPECT_FALSE(IsNoOp(Spec(T::kForce, [](DisturbanceSpec& s) { s.vector.z() = -1e-9; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kTorque, [](DisturbanceSpec& s) { s.vector.x() = 1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kMotorTorqueScale, [](DisturbanceSpec& s) { s.scale = 0; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kMotorDeadZone, [](DisturbanceSpec& s) { s.dead_zone_v = 0.1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kBacklash, [](DisturbanceSpec& s) { s.backlash_rad = 0.01; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDelay, [](DisturbanceSpec& s) { s.delay_periods = 1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDelay, [](DisturbanceSpec& s) { s.jitter_s = 0.01; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDrop, [](DisturbanceSpec& s) { s.probability = 0.1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.v_bias_mps = -0.1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.w_bias_radps = 0.1; })));
+  EXPECT_FALSE(
+      IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.v_amplitude_mps = 0.1; })));
+  EXPECT_FALSE(
+      IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.w_amplitude_radps = 0.1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kEncoderNoise, [](DisturbanceSpec& s) { s.std_ticks = 1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kEncoderSlip, [](DisturbanceSpec& s) { s.slip_fraction = 0.1; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kGyroBias, [](DisturbanceSpec& s) { s.bias_radps = -1e-6; })));
+  EXPECT_FALSE(IsNoOp(Spec(T::kGyroDrift, [](DisturbanceSpec& s) { s.drift_radps_per_s = 1e-9; })));
+}
+
+TEST(DisturbanceLoaderTest, ZeroMagnitudeEntriesLoadAsNoOps) {
+  // what a "zero disturbance" run writes must load, and be a no-op
+  const LoadResult result =
+      Load(WithTail("bullet",
+                    "disturbances:\n"
+                    "  - {type: force, profile: pulse, duration_s: 1, force_n: [0, 0, 0]}\n"
+                    "  - {type: torque, profile: random, torque_nm: [0, 0, 0]}\n"
+                    "  - {type: motor_torque_scale, scale: 1}\n"
+                    "  - {type: motor_dead_zone, dead_zone_v: 0}\n"
+                    "  - {type: backlash, backlash_deg: 0}\n"
+                    "  - {type: command_delay, periods: 0, jitter_s: 0}\n"
+                    "  - {type: command_drop, probability: 0}\n"
+                    "  - {type: encoder_noise, std_ticks: 0}\n"
+                    "  - {type: encoder_slip, fraction: 0}\n"
+                    "  - {type: gyro_bias, bias_radps: 0}\n"
+                    "  - {type: gyro_drift, drift_radps_per_s: 0}\n"));
+  ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
+  ASSERT_EQ(result.scenario->disturbances.size(), 11u);
+  for (const DisturbanceSpec& spec : result.scenario->disturbances) {
+    EXPECT_TRUE(IsNoOp(spec)) << DisturbanceTypeName(spec.type);
+  }
+}
+
+}  // namespace
+}  // namespace twistbench
