@@ -75,10 +75,12 @@ SensorState DisturbedRobot::DoRead(double t_s) {
     const double delta = has_read_ ? static_cast<double>(s.encoder_ticks[i] - last_in_ticks_[i]) : 0.0;
     if (!has_read_) counted_ticks_[i] = static_cast<double>(s.encoder_ticks[i]);
     double kept = 1.0;
-    for (const Entry& e : entries_) {
-      if (e.spec.type == DisturbanceType::kEncoderSlip && e.spec.InWindow(t_s) &&
-          Selects(e.spec.wheel, i)) {
-        kept *= 1.0 - e.spec.slip_fraction;
+    for (Entry& e : entries_) {
+      if (!e.spec.InWindow(t_s) || !Selects(e.spec.wheel, i)) continue;
+      if (e.spec.type == DisturbanceType::kEncoderSlip) kept *= 1.0 - e.spec.slip_fraction;
+      // odometry noise: each increment off by a random share, so the error grows with distance
+      if (e.spec.type == DisturbanceType::kOdometryNoise) {
+        kept *= 1.0 + e.spec.std_fraction * StandardNormal(e.rng);
       }
     }
     counted_ticks_[i] += delta * kept;

@@ -34,6 +34,8 @@ const char* DisturbanceTypeName(DisturbanceType type) {
       return "encoder_noise";
     case DisturbanceType::kEncoderSlip:
       return "encoder_slip";
+    case DisturbanceType::kOdometryNoise:
+      return "odometry_noise";
     case DisturbanceType::kGyroBias:
       return "gyro_bias";
     case DisturbanceType::kGyroDrift:
@@ -60,6 +62,7 @@ bool IsPhysicsOnly(DisturbanceType type) {
     case DisturbanceType::kVelocityInput:
     case DisturbanceType::kEncoderNoise:
     case DisturbanceType::kEncoderSlip:
+    case DisturbanceType::kOdometryNoise:
     case DisturbanceType::kGyroBias:
     case DisturbanceType::kGyroDrift:
       return false;
@@ -97,6 +100,8 @@ bool IsNoOp(const DisturbanceSpec& spec) {
       return spec.std_ticks == 0.0;
     case DisturbanceType::kEncoderSlip:
       return spec.slip_fraction == 0.0;
+    case DisturbanceType::kOdometryNoise:
+      return spec.std_fraction == 0.0;
     case DisturbanceType::kGyroBias:
       return spec.bias_radps == 0.0;
     case DisturbanceType::kGyroDrift:

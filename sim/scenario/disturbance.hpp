@@ -37,6 +37,7 @@ enum class DisturbanceType {
   // sensors (any backend)
   kEncoderNoise,  ///< white noise on the tick counts at each read
   kEncoderSlip,   ///< a fraction of a wheel's rotation is not counted
+  kOdometryNoise, ///< each counted increment off by a random share: error growing with distance
   kGyroBias,      ///< a constant gyro bias
   kGyroDrift,     ///< a gyro bias growing linearly with time
 };
@@ -100,6 +101,7 @@ struct DisturbanceSpec {
   // sensors
   double std_ticks = 0.0;          ///< encoder_noise: standard deviation per read
   double slip_fraction = 0.0;      ///< encoder_slip: share of rotation not counted, [0, 1)
+  double std_fraction = 0.0;       ///< odometry_noise: standard deviation of each increment's share
   double bias_radps = 0.0;         ///< gyro_bias
   double drift_radps_per_s = 0.0;  ///< gyro_drift: bias = drift * (t - start_s)
 

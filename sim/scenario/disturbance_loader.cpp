@@ -35,6 +35,7 @@ constexpr DisturbanceType kAllTypes[] = {
     DisturbanceType::kVelocityInput,
     DisturbanceType::kEncoderNoise,
     DisturbanceType::kEncoderSlip,
+    DisturbanceType::kOdometryNoise,
     DisturbanceType::kGyroBias,
     DisturbanceType::kGyroDrift,
 };
@@ -80,6 +81,8 @@ std::vector<std::string_view> TypeKeys(DisturbanceType type) {
       return {"start_s", "duration_s", "wheel", "std_ticks"};
     case DisturbanceType::kEncoderSlip:
       return {"start_s", "duration_s", "wheel", "fraction"};
+    case DisturbanceType::kOdometryNoise:
+      return {"start_s", "duration_s", "wheel", "std_fraction"};
     case DisturbanceType::kGyroBias:
       return {"start_s", "duration_s", "bias_radps"};
     case DisturbanceType::kGyroDrift:
@@ -458,6 +461,9 @@ void ReadTypeKeys(const MapReader& map, const DisturbanceContext& context, Distu
     case DisturbanceType::kEncoderSlip:
       RequireInRange(map, "fraction", 0.0, 1.0, true, spec.slip_fraction);
       break;
+    case DisturbanceType::kOdometryNoise:
+      non_negative("std_fraction", spec.std_fraction);
+      break;
     case DisturbanceType::kGyroBias:
       any("bias_radps", spec.bias_radps);
       break;
@@ -505,6 +511,7 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
                                {"velocity_input", DisturbanceType::kVelocityInput},
                                {"encoder_noise", DisturbanceType::kEncoderNoise},
                                {"encoder_slip", DisturbanceType::kEncoderSlip},
+                               {"odometry_noise", DisturbanceType::kOdometryNoise},
                                {"gyro_bias", DisturbanceType::kGyroBias},
                                {"gyro_drift", DisturbanceType::kGyroDrift}});
   if (!type) return;

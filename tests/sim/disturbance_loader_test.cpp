@@ -352,7 +352,7 @@ constexpr ErrorCase kEntryErrors[] = {
     {"UnknownTypeListsTheChoices", "bullet", "{type: wind}", 12, 12,
      "disturbances[0].type: must be one of force, torque, friction_patch, ramp, bump, payload, "
      "motor_torque_scale, motor_failure, motor_dead_zone, backlash, command_delay, command_drop, "
-     "velocity_input, encoder_noise, encoder_slip, gyro_bias, gyro_drift (got wind)"},
+     "velocity_input, encoder_noise, encoder_slip, odometry_noise, gyro_bias, gyro_drift (got wind)"},
     {"MissingType", "bullet", "{start_s: 1}", 12, 5, "disturbances[0].type: missing required key"},
     {"EntryMustBeAMap", "bullet", "force", 12, 5, "disturbances[0]: expected a map (got force)"},
     {"NegativeDuration", "bullet", "{type: gyro_bias, duration_s: -1, bias_radps: 0.1}", 12, 35,
@@ -614,6 +614,7 @@ TEST(DisturbanceLoaderTest, TypeNamesArePhysicsOnlyAsDocumented) {
       {DisturbanceType::kVelocityInput, "velocity_input", false},
       {DisturbanceType::kEncoderNoise, "encoder_noise", false},
       {DisturbanceType::kEncoderSlip, "encoder_slip", false},
+      {DisturbanceType::kOdometryNoise, "odometry_noise", false},
       {DisturbanceType::kGyroBias, "gyro_bias", false},
       {DisturbanceType::kGyroDrift, "gyro_drift", false},
   };
@@ -647,6 +648,8 @@ TEST(DisturbanceLoaderTest, IsNoOpOnlyWithoutMagnitude) {
   EXPECT_TRUE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.frequency_hz = 1; })));
   EXPECT_TRUE(IsNoOp(Spec(T::kEncoderNoise, none)));
   EXPECT_TRUE(IsNoOp(Spec(T::kEncoderSlip, none)));
+  EXPECT_TRUE(IsNoOp(Spec(T::kOdometryNoise, none)));
+  EXPECT_FALSE(IsNoOp(Spec(T::kOdometryNoise, [](DisturbanceSpec& s) { s.std_fraction = 0.01; })));
   EXPECT_TRUE(IsNoOp(Spec(T::kGyroBias, none)));
   EXPECT_TRUE(IsNoOp(Spec(T::kGyroDrift, none)));
   // always an effect, whatever the values (a zero payload mass is refused by validation)

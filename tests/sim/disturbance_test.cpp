@@ -258,6 +258,87 @@ TEST(DisturbanceTest, RampIsSolidGround) {
   EXPECT_GT(mean_torque_on_slope(hill), mean_torque_on_slope(flat) + 0.4);
 }
 
+// encoder slip on one wheel: the odometry under-reads that wheel by the slip fraction; encoder
+// noise perturbs the reading without accumulating; odometry noise accumulates with distance
+TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
+  auto ticks_after = [](std::vector<DisturbanceSpec> specs) {
+    KinematicRobot inner(DriveGeometry{}, Pose2{});
+    DisturbedRobot robot(inner, inner, std::move(specs), DriveGeometry{}, 0.1, 1e-3, 1);
+    robot.Configure();
+    robot.Activate();
+    robot.Write(0.0, {2.0, 2.0});
+    std::array<std::int64_t, 2> ticks{};
+    for (int k = 0; k <= 50; ++k) {
+      ticks = robot.Read(0.1 * k).encoder_ticks;
+      for (int j = 0; j < 100; ++j) robot.Step(1e-3);
+    }
+    return ticks;  // after 5 s at 2 rad/s: 10 rad, 1e7 ticks of 1e-6 rad
+  };
+  const auto clean = ticks_after({});
+  EXPECT_NEAR(static_cast<double>(clean[0]), 1e7, 10.0);
+  DisturbanceSpec slip = Spec(DisturbanceType::kEncoderSlip);
+  slip.wheel = WheelSelect::kRight;
+  slip.slip_fraction = 0.05;
+  const auto slipped = ticks_after({slip});
+  EXPECT_NEAR(static_cast<double>(slipped[0]), 0.95e7, 10.0);
+  EXPECT_EQ(slipped[1], clean[1]);
+  DisturbanceSpec noise = Spec(DisturbanceType::kEncoderNoise);
+  noise.std_ticks = 100.0;
+  const auto noisy = ticks_after({noise});
+  EXPECT_NE(noisy[0], clean[0]);
+  EXPECT_NEAR(static_cast<double>(noisy[0]), static_cast<double>(clean[0]), 500.0);  // 5 sigma
+  DisturbanceSpec odo = Spec(DisturbanceType::kOdometryNoise);
+  odo.std_fraction = 0.05;
+  const auto drifted = ticks_after({odo});
+  // 50 increments of 2e5 ticks, each off by 5 %: a random walk of ~0.05 x 2e5 x sqrt(50) = 7e4
+  EXPECT_GT(std::abs(static_cast<double>(drifted[0] - clean[0])), 1000.0);
+  EXPECT_LT(std::abs(static_cast<double>(drifted[0] - clean[0])), 5 * 7.1e4);
+}
+
+// gyro drift: the bias grows linearly, so the heading error grows with the square of time
+TEST(DisturbanceTest, GyroDriftGrowsQuadratically) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=10",
+                                 "controller.feedback=ground_truth"});
+  DisturbanceSpec drift = Spec(DisturbanceType::kGyroDrift);
+  drift.drift_radps_per_s = 0.002;
+  sc.disturbances.push_back(drift);
+  const RunResult r = RunScenario(sc);
+  // heading error = drift t^2 / 2 = 0.1 rad at 10 s (the ground-truth loop keeps the truth on track)
+  const LogRow& last = r.rows.back();
+  EXPECT_NEAR(last.odometry_pose.theta_rad - last.true_pose.theta_rad, 0.1, 2e-3);
+}
+
+// backlash and a dead zone make the velocity loop's job harder: the tracking gets worse
+TEST(DisturbanceTest, BacklashAndDeadZoneDegradeTracking) {
+  Scenario sc = Load(kStraight, {"reference.knots[0][2]=0.3", "controller.feedback=ground_truth",
+                                 "duration_s=12"});
+  const RunResult clean = RunScenario(sc);
+  DisturbanceSpec play = Spec(DisturbanceType::kBacklash);
+  play.backlash_rad = DegToRad(5.0);
+  DisturbanceSpec dead = Spec(DisturbanceType::kMotorDeadZone);
+  dead.dead_zone_v = 2.0;
+  dead.index = 1;
+  sc.disturbances = {play, dead};
+  const RunResult sloppy = RunScenario(sc);
+  ASSERT_EQ(sloppy.status, RunStatus::kOk) << sloppy.reason;
+  Measured("IAE of phi_e, clean", clean.metrics.channel[1].iae);
+  Measured("IAE of phi_e, 5 deg backlash + 2 V dead zone", sloppy.metrics.channel[1].iae);
+  EXPECT_GT(sloppy.metrics.channel[1].iae, 1.1 * clean.metrics.channel[1].iae);
+}
+
+// a d error: the controller steers its believed point d = 0.2 m onto the formation, the true
+// point sits 0.05 m further ahead, so the measured Lh_e settles where the geometry puts it
+TEST(DisturbanceTest, DErrorShowsInTheTrueError) {
+  Scenario sc = Load(kStraight, {"robot.backend=kinematic"});
+  sc.parameter_errors.d = ParameterError{false, 0.05};
+  const RunResult r = RunScenario(sc);
+  const LogRow& last = r.rows.back();
+  EXPECT_NEAR(last.control.error.e(0), 0.0, 1e-3);  // the controller's view: on target
+  // the true point is 0.05 m ahead along x of the believed one, which sits at 0.3 m and -135 deg
+  const double lx = 0.3 * std::cos(DegToRad(-135.0)) + 0.05, ly = 0.3 * std::sin(DegToRad(-135.0));
+  EXPECT_NEAR(last.true_error.e(0), std::hypot(lx, ly) - 0.3, 2e-3);
+}
+
 // zero-magnitude entries leave the log byte-identical to none
 TEST(DisturbanceTest, ZeroMagnitudeLeavesTheLogByteIdentical) {
   Scenario sc = Load(kStraight, {"duration_s=8"});
