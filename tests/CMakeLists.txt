@@ -42,3 +42,21 @@ target_compile_definitions(twistbench_cli_tests PRIVATE
 add_dependencies(twistbench_cli_tests twistbench)
 gtest_discover_tests(twistbench_cli_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# the renderer: meshes, cameras, PNG files, off-screen pictures checked pixel by pixel, and the
+# plot script run as the CLI runs it
+add_executable(twistbench_render_tests
+  render/camera_test.cpp
+  render/polygon_test.cpp
+  render/mesh_test.cpp
+  render/image_test.cpp
+  render/renderer_test.cpp
+  render/plot_run_test.cpp
+)
+target_include_directories(twistbench_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(twistbench_render_tests PRIVATE twistbench::render GTest::gtest_main
+                      twistbench_warnings)
+target_compile_definitions(twistbench_render_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(twistbench_render_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

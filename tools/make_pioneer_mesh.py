@@ -7,7 +7,8 @@ Output: <out-dir>/pioneer3dx.obj and pioneer3dx.mtl. Standard library only (any 
 
 Frame: the robot frame R of sim/bullet/bullet_robot.cpp: x forward, y left, z up, origin at the
 axle centre on the floor; metres. One OBJ object (an assimp node) per part:
-  chassis      lower body (red, with wheel wells), sonar rings, top plate (black)
+  chassis      lower body (red, with wheel wells), sonar rings, top plate (black) with a light
+               triangle pointing forward
   wheel_right  tyre + hub, centre (0, -track/2, wheel_radius), axis along y
   wheel_left   tyre + hub, centre (0, +track/2, wheel_radius)
   caster       caster wheel + fork, contact point (-(swivel + trail), 0, 0)
@@ -30,6 +31,7 @@ MATERIALS = {
     # name: (diffuse rgb, specular rgb, shininess)
     "body_red": ((0.70, 0.06, 0.05), (0.25, 0.25, 0.25), 40.0),
     "top_plate": ((0.10, 0.10, 0.11), (0.20, 0.20, 0.20), 20.0),
+    "top_marking": ((0.78, 0.78, 0.74), (0.10, 0.10, 0.10), 10.0),
     "sonar": ((0.78, 0.60, 0.18), (0.40, 0.40, 0.30), 60.0),
     "tyre": ((0.07, 0.07, 0.07), (0.05, 0.05, 0.05), 8.0),
     "hub": ((0.72, 0.72, 0.70), (0.50, 0.50, 0.50), 60.0),
@@ -223,9 +225,13 @@ def build(m):
     narrow_half_width = half_track - 0.5 * w - well_clearance
     well_half_length = r + 0.012
     front_chamfer, rear_chamfer = 0.06, 0.045
-    body, plate, sonar = Part("body_red"), Part("top_plate"), Part("sonar")
+    body, plate, sonar, marking = Part("body_red"), Part("top_plate"), Part("sonar"), Part("top_marking")
+    marking_t = 0.001
     extrude(plate, chamfered_rect(-rear, front, -half_width, half_width, front_chamfer, rear_chamfer),
-            z_body_top, z_top)
+            z_body_top, z_top - marking_t)
+    # a light triangle on the top plate pointing forward, so the heading shows from above
+    extrude(marking, [(0.05, -0.06), (0.17, 0.0), (0.05, 0.06)], z_top - marking_t, z_top,
+            bottom=False)
     box(body, -rear + 0.01, front - 0.01, -narrow_half_width, narrow_half_width, z_bottom, z_body_top)
     z_sonar0 = z_bottom + 0.45 * (z_body_top - z_bottom)
     z_sonar1 = z_bottom + 0.85 * (z_body_top - z_bottom)
@@ -237,7 +243,7 @@ def build(m):
         extrude(sonar, outline, z_sonar0, z_sonar1, top=False, bottom=False)
         extrude(body, outline, z_sonar1, z_body_top, bottom=False)
 
-    parts = {"chassis": [body, sonar, plate]}
+    parts = {"chassis": [body, sonar, plate, marking]}
 
     # drive wheels
     for name, y in (("wheel_right", -half_track), ("wheel_left", half_track)):

@@ -10,6 +10,7 @@ packages=(
   cmake make g++ pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev libbullet-dev
+  libosmesa6-dev libassimp-dev libpng-dev python3-matplotlib python3-numpy
 )
 
 # install only what is missing, so a ready machine needs no network and no root
