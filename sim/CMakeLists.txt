@@ -44,3 +44,13 @@ add_library(twistbench_sim_bullet STATIC
 add_library(twistbench::sim_bullet ALIAS twistbench_sim_bullet)
 target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_hal twistbench::sim_scenario
                       PRIVATE PkgConfig::BULLET twistbench_warnings)
+
+# studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare
+add_library(twistbench_sim_study STATIC
+  study/batch.cpp
+  study/compare.cpp
+  study/study.cpp
+)
+add_library(twistbench::sim_study ALIAS twistbench_sim_study)
+target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
+                      PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads twistbench_warnings)

@@ -11,6 +11,7 @@
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "study_commands.hpp"
 
 namespace tb = twistbench;
 
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Print no summary");
 
+  const auto study_commands = tb::cli::AddStudyCommands(app);
+
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   CLI::App* bench = app.add_subcommand(
       "bench", "Run the Google Benchmark cases (extra flags go to Google Benchmark)");
@@ -115,6 +118,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet);
+  if (auto code = tb::cli::RunStudyCommands(*study_commands)) return *code;
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   if (bench->parsed()) return RunBenchmarks(bench->remaining());
 #endif

@@ -1,0 +1,338 @@
+#include "sim/study/compare.hpp"
+
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "sim/run/atomic_file.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_tree.hpp"
+#include "sim/study/batch.hpp"
+
+namespace twistbench {
+
+namespace {
+
+using scenario_internal::ErrorList;
+using scenario_internal::MapReader;
+using scenario_internal::TreeNode;
+
+// a tiny recursive-descent reader over one check
+class CheckParser {
+ public:
+  explicit CheckParser(const std::string& s) : s_(s) {}
+  std::optional<Check> Parse(std::string& why, std::size_t& offset) {
+    Check c;
+    c.text = s_;
+    if (!Term(c.lhs)) return Fail(why, offset);
+    Skip();
+    for (const char* op : {"<=", ">=", "==", "<", ">"}) {
+      if (s_.compare(i_, std::string(op).size(), op) == 0) {
+        c.op = op;
+        i_ += c.op.size();
+        break;
+      }
+    }
+    if (c.op.empty()) {
+      why_ = "expected one of <=, <, >=, >, ==";
+      return Fail(why, offset);
+    }
+    if (!Term(c.rhs)) return Fail(why, offset);
+    Skip();
+    if (i_ != s_.size()) {
+      why_ = "unexpected text after the check";
+      return Fail(why, offset);
+    }
+    return c;
+  }
+
+ private:
+  std::optional<Check> Fail(std::string& why, std::size_t& offset) {
+    why = why_;
+    offset = i_;
+    return std::nullopt;
+  }
+  void Skip() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool Factor(CheckTerm& t, bool divide) {
+    Skip();
+    if (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
+                           s_[i_] == '-' || s_[i_] == '+')) {
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(s_.substr(i_), &used);
+      } catch (...) {
+        why_ = "expected a number or controller.metric";
+        return false;
+      }
+      i_ += used;
+      t.number = divide ? t.number / x : t.number * x;
+      return true;
+    }
+    const std::size_t start = i_;
+    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' ||
+                              s_[i_] == '.')) {
+      ++i_;
+    }
+    const std::string word = s_.substr(start, i_ - start);
+    const std::size_t dot = word.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == word.size()) {
+      i_ = start;
+      why_ = "expected a number or controller.metric";
+      return false;
+    }
+    t.metrics.emplace_back(word.substr(0, dot), word.substr(dot + 1));
+    t.divide.push_back(divide);
+    return true;
+  }
+  bool Term(CheckTerm& t) {
+    if (!Factor(t, false)) return false;
+    for (;;) {
+      Skip();
+      if (i_ < s_.size() && (s_[i_] == '*' || s_[i_] == '/')) {
+        const bool divide = s_[i_] == '/';
+        ++i_;
+        if (!Factor(t, divide)) return false;
+      } else {
+        return true;
+      }
+    }
+  }
+  const std::string& s_;
+  std::size_t i_ = 0;
+  std::string why_;
+};
+
+std::optional<double> Value(const CheckTerm& t, const ControllerMetrics& metrics) {
+  double v = t.number;
+  for (std::size_t k = 0; k < t.metrics.size(); ++k) {
+    const auto c = metrics.find(t.metrics[k].first);
+    if (c == metrics.end()) return std::nullopt;
+    const auto m = c->second.find(t.metrics[k].second);
+    if (m == c->second.end() || !std::isfinite(m->second)) return std::nullopt;
+    v = t.divide[k] ? v / m->second : v * m->second;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::optional<Check> ParseCheck(const std::string& text, std::string& why, std::size_t& offset) {
+  return CheckParser(text).Parse(why, offset);
+}
+
+bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double& lhs, double& rhs) {
+  const auto l = Value(check.lhs, metrics), r = Value(check.rhs, metrics);
+  lhs = l.value_or(NAN);
+  rhs = r.value_or(NAN);
+  if (!l || !r) return false;
+  if (check.op == "<=") return *l <= *r;
+  if (check.op == "<") return *l < *r;
+  if (check.op == ">=") return *l >= *r;
+  if (check.op == ">") return *l > *r;
+  return *l == *r;
+}
+
+CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
+  CompareLoadResult result;
+  ErrorList errors;
+  std::string why;
+  const auto text = scenario_internal::ReadTextFile(file, why);
+  if (!text) {
+    errors.Add({file.string(), 1, 1}, "", fmt::format("cannot read file: {}", why));
+    result.errors = std::move(errors.errors());
+    return result;
+  }
+  CompareSuite suite;
+  suite.file = std::filesystem::absolute(file).lexically_normal();
+  std::vector<std::string> metric_names;
+  for (const auto& [name, value] : MetricTable(RunMetrics{})) metric_names.push_back(name);
+  if (const auto tree = scenario_internal::ParseYaml(*text, file.string(), errors)) {
+    const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks"});
+    auto list = [&](const char* key, auto item) {
+      const TreeNode* node = top.Require(key);
+      if (node == nullptr) return;
+      if (node->kind != TreeNode::Kind::kList || node->children.empty()) {
+        errors.Add(node->source, key, fmt::format("expected a non-empty list (got {})",
+                                                  scenario_internal::Describe(*node)));
+        return;
+      }
+      for (std::size_t i = 0; i < node->children.size(); ++i) {
+        item(node->children[i], scenario_internal::IndexPath(key, i));
+      }
+    };
+    if (top.ok()) {
+      if (const TreeNode* node = top.Require("name")) {
+        if (auto n = scenario_internal::AsString(errors, *node, "name")) suite.name = *n;
+      }
+      list("scenarios", [&](const TreeNode& n, const std::string& path) {
+        auto name = scenario_internal::AsString(errors, n, path);
+        if (!name) return;
+        const std::filesystem::path p =
+            (std::filesystem::path(*name).is_absolute() ? std::filesystem::path(*name)
+                                                        : file.parent_path() / *name)
+                .lexically_normal();
+        LoadResult loaded = LoadScenario(p);
+        if (!loaded.scenario) {
+          errors.Add(n.source, path, fmt::format("the scenario does not load: {} (got {})",
+                                                 loaded.errors.front().Format(), n.text));
+          return;
+        }
+        suite.scenarios.push_back(std::filesystem::absolute(p).lexically_normal());
+      });
+      list("controllers", [&](const TreeNode& n, const std::string& path) {
+        auto c = scenario_internal::AsEnum<std::string>(
+            errors, n, path, {{"stsmc", "stsmc"}, {"smc", "smc"}, {"smc_bl", "smc_bl"}, {"fl", "fl"}});
+        if (c) suite.controllers.push_back(*c);
+      });
+      if (const TreeNode* node = top.Get("controllers");
+          node && node->kind == TreeNode::Kind::kList && node->children.size() == 1) {
+        errors.Add(node->source, "controllers", "expected two or more controllers (got 1 item)");
+      }
+      if (const TreeNode* node = top.Get("overrides")) {
+        if (node->kind == TreeNode::Kind::kList) {
+          for (std::size_t i = 0; i < node->children.size(); ++i) {
+            auto o = scenario_internal::AsString(errors, node->children[i],
+                                                 scenario_internal::IndexPath("overrides", i));
+            if (o) suite.overrides.push_back(*o);
+          }
+        } else {
+          errors.Add(node->source, "overrides", fmt::format("expected a list (got {})",
+                                                            scenario_internal::Describe(*node)));
+        }
+      }
+      list("checks", [&](const TreeNode& n, const std::string& path) {
+        auto s = scenario_internal::AsString(errors, n, path);
+        if (!s) return;
+        std::string why_check;
+        std::size_t offset = 0;
+        auto check = ParseCheck(*s, why_check, offset);
+        // the column of the problem inside the string (a quoted string starts one later)
+        scenario_internal::Source at = n.source;
+        at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+        if (!check) {
+          errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
+          return;
+        }
+        for (const CheckTerm* t : {&check->lhs, &check->rhs}) {
+          for (const auto& [controller, metric] : t->metrics) {
+            const std::size_t where = s->find(controller + "." + metric);
+            scenario_internal::Source m = n.source;
+            m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
+            if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
+                suite.controllers.end()) {
+              errors.Add(m, path, fmt::format("controller {} is not in controllers (got {})",
+                                              controller, *s));
+            }
+            if (std::find(metric_names.begin(), metric_names.end(), metric) == metric_names.end()) {
+              errors.Add(m, path, fmt::format("unknown metric {}; the metrics are {} (got {})", metric,
+                                              fmt::join(metric_names, ", "), *s));
+            }
+          }
+        }
+        suite.checks.push_back(std::move(*check));
+      });
+    }
+  }
+  // the overrides must give a valid scenario with every controller
+  if (errors.empty()) {
+    for (const auto& p : suite.scenarios) {
+      for (const std::string& c : suite.controllers) {
+        std::vector<std::string> o = suite.overrides;
+        o.push_back("controller.type=" + c);
+        LoadResult loaded = LoadScenario(p, o);
+        for (const ConfigError& e : loaded.errors) errors.errors().push_back(e);
+      }
+    }
+  }
+  result.errors = std::move(errors.errors());
+  if (result.errors.empty()) result.suite = std::move(suite);
+  return result;
+}
+
+int RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs) {
+  // every (scenario, controller) on the workers
+  struct Job {
+    std::size_t scenario;
+    std::string controller;
+    RunResult result;
+  };
+  std::vector<Job> work;
+  for (std::size_t s = 0; s < suite.scenarios.size(); ++s) {
+    for (const std::string& c : suite.controllers) work.push_back(Job{s, c, {}});
+  }
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < work.size(); i = next++) {
+      std::vector<std::string> o = suite.overrides;
+      o.push_back("controller.type=" + work[i].controller);
+      LoadResult loaded = LoadScenario(suite.scenarios[work[i].scenario], o);
+      work[i].result = RunScenario(*loaded.scenario);
+    }
+  };
+  const int n = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+
+  // the side-by-side table, then the verdict
+  std::string md = fmt::format("# compare: {}\n\n", suite.name);
+  const std::vector<std::string> rows = {
+      "reaching_time_s1_s", "reaching_time_s2_s", "settling_time_Lh_e_s", "settling_time_phi_e_s",
+      "rms_Lh_e_m",         "max_Lh_e_m",         "rms_phi_e_rad",        "max_phi_e_rad",
+      "chattering_v_mps2",  "chattering_w_radps2", "sign_changes_s2_per_s", "effort_v_mps",
+      "effort_w_radps",     "saturated_fraction"};
+  bool all_pass = true;
+  std::string verdict = "## Verdict\n\n| check | scenario | left | right | result |\n|---|---|---|---|---|\n";
+  for (std::size_t s = 0; s < suite.scenarios.size(); ++s) {
+    ControllerMetrics metrics;
+    std::string status_line;
+    for (const Job& j : work) {
+      if (j.scenario != s) continue;
+      for (const auto& [name, value] : MetricTable(j.result.metrics)) metrics[j.controller][name] = value;
+      if (j.result.status != RunStatus::kOk) {
+        status_line += fmt::format("{} {} ({}); ", j.controller, RunStatusName(j.result.status), j.result.reason);
+        metrics.erase(j.controller);  // a run that did not finish fails every check that uses it
+      }
+    }
+    const std::string name = suite.scenarios[s].lexically_relative(suite.file.parent_path()).string();
+    md += fmt::format("## {}\n\n{}| metric |", name, status_line.empty() ? "" : "Not ok: " + status_line + "\n\n");
+    for (const std::string& c : suite.controllers) md += " " + c + " |";
+    md += "\n|---|";
+    for (std::size_t i = 0; i < suite.controllers.size(); ++i) md += "---|";
+    md += "\n";
+    for (const std::string& r : rows) {
+      md += "| " + r + " |";
+      for (const std::string& c : suite.controllers) {
+        const auto it = metrics.find(c);
+        md += it == metrics.end() ? " - |" : fmt::format(" {:.4g} |", it->second.at(r));
+      }
+      md += "\n";
+    }
+    md += "\n";
+    for (const Check& check : suite.checks) {
+      double l = 0.0, r = 0.0;
+      const bool pass = EvaluateCheck(check, metrics, l, r);
+      all_pass = all_pass && pass;
+      verdict += fmt::format("| `{}` | {} | {:.4g} | {:.4g} | {} |\n", check.text, name, l, r,
+                             pass ? "pass" : "**FAIL**");
+    }
+  }
+  md += verdict + fmt::format("\n{}\n", all_pass ? "All checks pass." : "Some checks FAIL.");
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (std::string err = WriteFileAtomically(out_dir / "compare.md", md); !err.empty()) {
+    fmt::print(stderr, "twistbench compare: {}\n", err);
+  }
+  fmt::print("{}", md);
+  return all_pass ? 0 : 1;
+}
+
+}  // namespace twistbench

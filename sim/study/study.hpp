@@ -1,0 +1,70 @@
+#pragma once
+/// Studies: many runs of one or more base scenarios over sweeps (a grid over key paths),
+/// Monte-Carlo samples and a list of controllers. A run is its base scenario with `--set`
+/// overrides, so every run is validated exactly as `twistbench run` validates a scenario.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+
+enum class Distribution { kUniform, kNormal, kLogUniform };
+
+/// One axis of the sweep grid: a key path and the values it takes (YAML scalars, as text).
+struct SweepAxis {
+  std::string key;                  ///< e.g. "parameter_errors.wheel_radius.relative"
+  std::vector<std::string> values;  ///< e.g. {"-0.05", "0", "0.05"}
+};
+
+/// One Monte-Carlo parameter.
+struct McParameter {
+  std::string key;
+  Distribution distribution = Distribution::kUniform;
+  double a = 0.0;  ///< uniform, log_uniform: min; normal: mean
+  double b = 0.0;  ///< uniform, log_uniform: max; normal: standard deviation
+};
+
+struct StudySpec {
+  std::filesystem::path file;                 ///< the study file
+  std::string name;                           ///< [A-Za-z0-9_.-]+
+  std::uint64_t seed = 0;                     ///< seeds every run and every sample
+  std::vector<std::filesystem::path> bases;   ///< base scenarios (absolute)
+  std::vector<std::string> controllers;       ///< controller.type values; empty: the bases' own
+  std::vector<SweepAxis> sweeps;              ///< the grid, first axis slowest
+  int samples = 1;                            ///< Monte-Carlo samples per grid point
+  std::vector<McParameter> monte_carlo;       ///< drawn per sample
+  std::vector<std::string> overrides;         ///< "key=value" for every run
+};
+
+/// One run of a study.
+struct RunSpec {
+  int id = 0;              ///< position in the enumeration (base, grid point, sample, controller)
+  int base = 0;            ///< index into StudySpec::bases
+  std::string controller;  ///< "" when the base's own
+  int sample = 0;          ///< Monte-Carlo sample
+  std::vector<std::string> parameter_values;  ///< the sweep values, then the sampled values
+  std::uint64_t seed = 0;  ///< the scenario seed of the run
+  std::vector<std::string> overrides;  ///< everything set on the base, in order
+};
+
+struct StudyLoadResult {
+  std::optional<StudySpec> study;
+  std::vector<ConfigError> errors;
+};
+
+/// Loads and validates a study file (the same message format as scenarios).
+StudyLoadResult LoadStudy(const std::filesystem::path& file);
+
+/// Every run, in id order. The seed of a run and its sampled values depend on the study seed,
+/// the base, the grid point and the sample, not on the controller: every controller meets the
+/// same sampled plant and the same random disturbances.
+std::vector<RunSpec> EnumerateRuns(const StudySpec& study);
+
+/// The parameter column names: the sweep keys, then the Monte-Carlo keys.
+std::vector<std::string> ParameterNames(const StudySpec& study);
+
+}  // namespace twistbench
