@@ -33,6 +33,14 @@ target_compile_definitions(twistbench_sim_tests PRIVATE
 gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+add_executable(twistbench_study_tests study/batch_test.cpp)
+target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
+                      twistbench_warnings)
+target_compile_definitions(twistbench_study_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(twistbench_study_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # the CLI, run as a user runs it: exit codes, messages, files
 add_executable(twistbench_cli_tests tools/cli_test.cpp)
 target_link_libraries(twistbench_cli_tests PRIVATE GTest::gtest_main twistbench_warnings)

@@ -1,0 +1,252 @@
+// Studies as a user runs them: the same results whatever -j and however sharded, nothing lost or
+// duplicated after a kill, failures recorded, bad files reported with file:line:col.
+#include "sim/study/batch.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/study/compare.hpp"
+
+namespace twistbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class StudyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("twistbench_study_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // a study file in the scenarios/studies folder's place, so relative bases resolve
+  StudySpec Study(const std::string& body) {
+    const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "studies" /
+                          ("test_" + std::string(::testing::UnitTest::GetInstance()
+                                                     ->current_test_info()
+                                                     ->name()) + ".yaml");
+    std::ofstream(file) << body;
+    StudyLoadResult r = LoadStudy(file);
+    fs::remove(file);
+    for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+    return r.study.value();
+  }
+  fs::path dir_;
+};
+
+// 2 controllers x 3 sweep values x 2 samples = 12 short kinematic runs
+const char* kSmall = R"(
+name: small
+base: ../paper_path.yaml
+seed: 5
+controllers: [stsmc, smc]
+overrides: [duration_s=12]
+sweeps:
+  - {key: "controller.ke[0]", values: [0.8, 1.25, 2.0]}
+monte_carlo:
+  samples: 2
+  parameters:
+    - {key: robot.initial_pose.x_m, distribution: uniform, min: -1.0, max: -0.5}
+    - {key: robot.initial_pose.theta_deg, distribution: normal, mean: 0, std: 10}
+)";
+
+TEST_F(StudyTest, EnumeratesEveryCombinationWithSharedSamples) {
+  const StudySpec s = Study(kSmall);
+  const auto runs = EnumerateRuns(s);
+  ASSERT_EQ(runs.size(), 12u);
+  // the two controllers of a sample meet the same sampled plant and seed
+  EXPECT_EQ(runs[0].parameter_values, runs[1].parameter_values);
+  EXPECT_EQ(runs[0].seed, runs[1].seed);
+  EXPECT_NE(runs[0].parameter_values, runs[2].parameter_values);
+  EXPECT_EQ(runs[0].controller, "stsmc");
+  EXPECT_EQ(runs[1].controller, "smc");
+  // uniform draws stay in their range
+  for (const RunSpec& r : runs) {
+    const double x = std::stod(r.parameter_values[1]);
+    EXPECT_GE(x, -1.0);
+    EXPECT_LT(x, -0.5);
+  }
+}
+
+TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
+  const StudySpec s = Study(kSmall);
+  BatchOptions one{1, 0, 1, false, dir_ / "j1", true};
+  BatchOptions two{2, 0, 1, false, dir_ / "j2", true};
+  ASSERT_EQ(RunBatch(s, one), 0);
+  ASSERT_EQ(RunBatch(s, two), 0);
+  const std::string a = ReadFile(dir_ / "j1" / "results.csv");
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 13);
+  EXPECT_EQ(a, ReadFile(dir_ / "j2" / "results.csv"));
+  EXPECT_EQ(ReadFile(dir_ / "j1" / "summary.json"), ReadFile(dir_ / "j2" / "summary.json"));
+  EXPECT_NE(ReadFile(dir_ / "j1" / "summary.md").find("| stsmc | all | 6 | 100 % |"), std::string::npos)
+      << ReadFile(dir_ / "j1" / "summary.md");
+}
+
+TEST_F(StudyTest, ShardsMergedEqualTheUnshardedRun) {
+  const StudySpec s = Study(kSmall);
+  ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, false, dir_ / "all", true}), 0);
+  std::vector<fs::path> shards;
+  for (int i = 0; i < 3; ++i) {
+    shards.push_back(dir_ / ("shard" + std::to_string(i)));
+    ASSERT_EQ(RunBatch(s, BatchOptions{1, i, 3, false, shards.back(), true}), 0);
+  }
+  ASSERT_EQ(MergeShards(s, dir_ / "merged", shards), 0);
+  for (const char* f : {"results.csv", "summary.json", "summary.md"}) {
+    EXPECT_EQ(ReadFile(dir_ / "merged" / f), ReadFile(dir_ / "all" / f)) << f;
+  }
+  // a missing shard is refused
+  shards.pop_back();
+  EXPECT_EQ(MergeShards(s, dir_ / "incomplete", shards), 2);
+}
+
+// kill -9 in the middle, then --resume: every run exactly once, the same results as a clean run
+TEST_F(StudyTest, ResumeAfterKillLosesAndDuplicatesNothing) {
+  const StudySpec s = Study(std::string(kSmall) );
+  ASSERT_EQ(RunBatch(s, BatchOptions{1, 0, 1, false, dir_ / "clean", true}), 0);
+  const fs::path out = dir_ / "killed";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    RunBatch(s, BatchOptions{1, 0, 1, false, out, true});
+    _exit(0);
+  }
+  // wait until a few runs are in the journal, then kill
+  const fs::path journal = out / "journal.csv";
+  for (int k = 0; k < 2000; ++k) {
+    if (fs::exists(journal)) {
+      const std::string j = ReadFile(journal);
+      if (std::count(j.begin(), j.end(), '\n') >= 4) break;
+    }
+    usleep(2000);
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_FALSE(fs::exists(out / "results.csv"));
+  // a half-written last line, as a kill during a write leaves it
+  std::ofstream(journal, std::ios::app) << "11,../paper_path.yaml,smc,1,2.0";
+  // without --resume the journal is not touched
+  EXPECT_EQ(RunBatch(s, BatchOptions{1, 0, 1, false, out, true}), 2);
+  ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, true, out, true}), 0);
+  EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
+  const std::string j = ReadFile(journal);
+  EXPECT_EQ(std::count(j.begin(), j.end(), '\n'), 13);  // header + 12 runs, none twice
+}
+
+// a run that diverges is recorded as such and the rest complete; the batch exits 1
+TEST_F(StudyTest, DivergingRunIsRecordedAndTheRestComplete) {
+  const StudySpec s = Study(R"(
+name: diverging
+base: ../paper_path.yaml
+controllers: [stsmc]
+overrides: [duration_s=10]
+sweeps:
+  - {key: divergence_Lh_e_m, values: [0.1, 50]}
+)");
+  EXPECT_EQ(RunBatch(s, BatchOptions{2, 0, 1, false, dir_ / "d", true}), 1);
+  const std::string csv = ReadFile(dir_ / "d" / "results.csv");
+  EXPECT_NE(csv.find(",diverged,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",ok,"), std::string::npos) << csv;
+  EXPECT_NE(ReadFile(dir_ / "d" / "summary.md").find("50 %"), std::string::npos);
+}
+
+TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
+  const fs::path file = dir_ / "bad.yaml";
+  std::ofstream(file) << "name: bad\n"
+                         "base: nowhere.yaml\n"
+                         "controllers: [stsmc, pid]\n"
+                         "sweeps:\n"
+                         "  - {key: \"controller.k[0]\", valus: [1]}\n"
+                         "monte_carlo: {samples: 2.5, parameters: [{key: seed, distribution: "
+                         "uniform, min: 2, max: 1}]}\n";
+  const StudyLoadResult r = LoadStudy(file);
+  std::vector<std::string> messages;
+  for (const ConfigError& e : r.errors) messages.push_back(e.Format());
+  const std::string f = file.string();
+  ASSERT_EQ(messages.size(), 6u) << ::testing::PrintToString(messages);
+  EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
+  EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of stsmc, smc, smc_bl, fl (got pid)");
+  EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
+  EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
+  EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
+  EXPECT_EQ(messages[5], f + ":6:90: monte_carlo.parameters[0].max: must be > min = 2 (got 1)");
+}
+
+TEST_F(StudyTest, InvalidRunsAreRefusedBeforeAnythingIsWritten) {
+  const StudySpec s = Study(R"(
+name: invalid
+base: ../paper_path.yaml
+sweeps:
+  - {key: controller.period_s, values: [0.1, -1]}
+)");
+  EXPECT_EQ(RunBatch(s, BatchOptions{1, 0, 1, false, dir_ / "x", true}), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
+// compare's verdict on known metrics
+TEST(CompareCheckTest, VerdictOnKnownMetrics) {
+  std::string why;
+  std::size_t at = 0;
+  const auto check = ParseCheck("stsmc.chattering_w_radps2 <= 0.5 * smc.chattering_w_radps2", why, at);
+  ASSERT_TRUE(check.has_value()) << why;
+  ControllerMetrics m;
+  m["stsmc"]["chattering_w_radps2"] = 0.4;
+  m["smc"]["chattering_w_radps2"] = 1.0;
+  double l = 0, r = 0;
+  EXPECT_TRUE(EvaluateCheck(*check, m, l, r));
+  EXPECT_EQ(l, 0.4);
+  EXPECT_EQ(r, 0.5);
+  m["stsmc"]["chattering_w_radps2"] = 0.6;
+  EXPECT_FALSE(EvaluateCheck(*check, m, l, r));
+  // a missing or non-finite value fails
+  m.erase("smc");
+  EXPECT_FALSE(EvaluateCheck(*check, m, l, r));
+  const auto simple = ParseCheck("stsmc.rms_Lh_e_m < 0.02", why, at);
+  ASSERT_TRUE(simple.has_value());
+  m["stsmc"]["rms_Lh_e_m"] = 0.01;
+  EXPECT_TRUE(EvaluateCheck(*simple, m, l, r));
+  m["stsmc"]["rms_Lh_e_m"] = NAN;
+  EXPECT_FALSE(EvaluateCheck(*simple, m, l, r));
+  const auto ratio = ParseCheck("smc.rms_Lh_e_m / stsmc.rms_Lh_e_m >= 2", why, at);
+  ASSERT_TRUE(ratio.has_value());
+  m["stsmc"]["rms_Lh_e_m"] = 0.01;
+  m["smc"]["rms_Lh_e_m"] = 0.03;
+  EXPECT_TRUE(EvaluateCheck(*ratio, m, l, r));
+  EXPECT_DOUBLE_EQ(l, 3.0);
+}
+
+TEST(CompareCheckTest, SyntaxErrorsPointAtTheProblem) {
+  std::string why;
+  std::size_t at = 0;
+  EXPECT_FALSE(ParseCheck("stsmc.rms_Lh_e_m =< 1", why, at).has_value());
+  EXPECT_EQ(why, "expected one of <=, <, >=, >, ==");
+  EXPECT_EQ(at, 17u);
+  EXPECT_FALSE(ParseCheck("stsmc <= 1", why, at).has_value());
+  EXPECT_EQ(why, "expected a number or controller.metric");
+  EXPECT_EQ(at, 0u);
+  EXPECT_FALSE(ParseCheck("stsmc.rms_Lh_e_m <= 1 extra", why, at).has_value());
+  EXPECT_EQ(why, "unexpected text after the check");
+}
+
+}  // namespace
+}  // namespace twistbench
