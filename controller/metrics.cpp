@@ -50,7 +50,12 @@ RunMetrics ComputeMetrics(const std::vector<PeriodRecord>& records, const Metric
     return r.t_s >= config.transient_s - 1e-12;
   });
   const auto n = static_cast<double>(records.end() - first);
-  if (n == 0) return m;
+  if (n == 0) {
+    // nothing after the transient: the window's figures are undefined, not zero
+    for (ChannelMetrics& c : m.channel) c.rms = c.iae = c.max_abs = c.s_sign_changes_per_s = NAN;
+    m.tv_v_mps_per_s = m.tv_w_radps_per_s = m.effort_v = m.effort_w = NAN;
+    return m;
+  }
   const double window_s = n * period_s;
   std::array<double, 2> sum_sq{}, sum_abs{}, max_abs{}, sign_changes{};
   std::array<double, 2> last_sign{};

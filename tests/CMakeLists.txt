@@ -41,6 +41,11 @@ target_compile_definitions(twistbench_study_tests PRIVATE
 gtest_discover_tests(twistbench_study_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+# the project's own CI comparison of STSMC against SMC: fails when a check of the suite fails
+add_test(NAME CompareCiSuite
+         COMMAND twistbench compare ${PROJECT_SOURCE_DIR}/scenarios/ci/suite.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_ci)
+
 # the CLI, run as a user runs it: exit codes, messages, files
 add_executable(twistbench_cli_tests tools/cli_test.cpp)
 target_link_libraries(twistbench_cli_tests PRIVATE GTest::gtest_main twistbench_warnings)

@@ -49,6 +49,16 @@ TEST(MetricsTest, ChatteringCountsTotalVariationAndSignChanges) {
   EXPECT_DOUBLE_EQ(m.peak_v_mps, 0.3);
 }
 
+TEST(MetricsTest, EmptyWindowIsUndefinedNotZero) {
+  auto r = Records(5, 0.1);
+  MetricsConfig config;
+  config.transient_s = 10.0;  // after the last record
+  const RunMetrics m = ComputeMetrics(r, config, 0.1);
+  EXPECT_TRUE(std::isnan(m.channel[0].rms));
+  EXPECT_TRUE(std::isnan(m.tv_w_radps_per_s));
+  EXPECT_EQ(m.periods, 5);
+}
+
 TEST(MetricsTest, SaturatedFraction) {
   auto r = Records(4, 0.1);
   r[1].saturated = r[2].saturated = true;

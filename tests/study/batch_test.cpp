@@ -235,6 +235,23 @@ TEST(CompareCheckTest, VerdictOnKnownMetrics) {
   EXPECT_DOUBLE_EQ(l, 3.0);
 }
 
+// a suite whose check cannot hold exits 1, one whose checks hold exits 0; compare.md is written
+TEST_F(StudyTest, CompareExitsOneWhenACheckFails) {
+  auto suite = [&](const std::string& check) {
+    const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_suite.yaml";
+    std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
+                           "overrides: [duration_s=20, metrics.transient_s=5]\nchecks:\n  - " << check << "\n";
+    CompareLoadResult r = LoadCompareSuite(file);
+    fs::remove(file);
+    for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+    return r.suite.value();
+  };
+  EXPECT_EQ(RunCompare(suite("stsmc.chattering_w_radps2 <= 0.5 * smc.chattering_w_radps2"), dir_ / "a", 2), 0);
+  EXPECT_EQ(RunCompare(suite("smc.chattering_w_radps2 <= stsmc.chattering_w_radps2"), dir_ / "b", 2), 1);
+  EXPECT_NE(ReadFile(dir_ / "b" / "compare.md").find("**FAIL**"), std::string::npos);
+  EXPECT_NE(ReadFile(dir_ / "a" / "compare.md").find("All checks pass."), std::string::npos);
+}
+
 TEST(CompareCheckTest, SyntaxErrorsPointAtTheProblem) {
   std::string why;
   std::size_t at = 0;

@@ -1,0 +1,16 @@
+# The project's own CI comparison: STSMC against conventional SMC on the paper's path (ideal
+# unicycle and Bullet robot) and on a velocity profile with steps in w. `twistbench compare`
+# exits 1 when a check fails on any scenario; tests/CMakeLists.txt runs it under ctest.
+name: ci
+scenarios:
+  - ../paper_path.yaml
+  - ../paper_path_bullet.yaml
+  - ../step_turn.yaml
+controllers: [stsmc, smc]
+checks:
+  # the paper's claim: super twisting removes the chattering of the sign law
+  - stsmc.chattering_w_radps2 <= 0.5 * smc.chattering_w_radps2
+  - stsmc.chattering_v_mps2 <= 0.5 * smc.chattering_v_mps2
+  # and tracks: true formation error, after each scenario's transient
+  - stsmc.rms_Lh_e_m <= 0.05
+  - stsmc.rms_phi_e_rad <= 0.15
