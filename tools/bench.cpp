@@ -1,7 +1,10 @@
 // `twistbench bench`: Google Benchmark cases for the controller and the closed loop.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "sim/study/batch.hpp"
 
 namespace tb = twistbench;
 
@@ -125,6 +129,44 @@ void BM_PaperPathBulletRun(benchmark::State& state) {
       simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperPathBulletRun)->Unit(benchmark::kMillisecond);
+
+// a 200-run Monte-Carlo study of paper_path (initial pose sampled) on the kinematic (0) or the
+// Bullet (1) backend with 1 or 2 workers; the parallel efficiency is runs_per_s at -j2 over
+// twice that at -j1, from one `twistbench bench` invocation
+void BM_Study200(benchmark::State& state) {
+  const bool bullet = state.range(0) == 1;
+  const int jobs = static_cast<int>(state.range(1));
+  tb::StudySpec study;
+  study.name = "bench";
+  study.file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/studies/bench.yaml";
+  study.bases = {std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml"};
+  study.samples = 200;
+  study.monte_carlo = {{"robot.initial_pose.x_m", tb::Distribution::kUniform, -1.0, -0.4}};
+  if (bullet) study.overrides = {"robot.backend=bullet"};
+  int runs = 0;
+  for (auto _ : state) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("twistbench_bench_study_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    tb::BatchOptions options;
+    options.jobs = jobs;
+    options.out_dir = dir;
+    options.quiet = true;
+    if (tb::RunBatch(study, options) != 0) state.SkipWithError("the study failed");
+    std::filesystem::remove_all(dir);
+    runs += 200;
+  }
+  state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Study200)
+    ->ArgNames({"bullet", "jobs"})
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 

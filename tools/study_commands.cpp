@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "plots.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 
@@ -13,6 +14,17 @@ namespace twistbench::cli {
 
 namespace {
 constexpr int kBadInput = 2;
+
+// a finished study's plots (tools/plot_study.py); a missing matplotlib is not a failure
+void PlotStudy(const std::filesystem::path& dir) {
+  const plots::PlotResult r =
+      plots::PlotRun(std::filesystem::path(TWISTBENCH_SOURCE_DIR) / "tools" / "plot_study.py", dir);
+  if (r.ok) {
+    fmt::print(stderr, "twistbench: plots in {}\n", r.dir.string());
+  } else {
+    fmt::print(stderr, "twistbench: no plots: {}\n", r.why);
+  }
+}
 
 void PrintErrors(const std::vector<ConfigError>& errors, const std::string& file) {
   for (const ConfigError& e : errors) fmt::print(stderr, "{}\n", e.Format());
@@ -65,7 +77,9 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     const StudySpec& study = *loaded.study;
     if (c.merge->parsed()) {
       std::vector<std::filesystem::path> dirs(c.shard_dirs.begin(), c.shard_dirs.end());
-      return MergeShards(study, c.out_dir, dirs);
+      const int code = MergeShards(study, c.out_dir, dirs);
+      if (code == 0) PlotStudy(c.out_dir);
+      return code;
     }
     BatchOptions options;
     options.jobs = c.jobs;
@@ -84,7 +98,10 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
       options.shard_index = i;
       options.shard_count = n;
     }
-    return RunBatch(study, options);
+    const int code = RunBatch(study, options);
+    // a whole study (not a shard) gets its plots; shards are plotted once merged
+    if ((code == 0 || code == 1) && options.shard_count == 1) PlotStudy(options.out_dir);
+    return code;
   }
   if (c.compare->parsed()) {
     CompareLoadResult loaded = LoadCompareSuite(c.suite_file);

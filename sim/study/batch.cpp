@@ -203,7 +203,12 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     int runs = 0, ok = 0;
     std::vector<std::vector<double>> values;
   };
-  std::map<std::pair<std::string, std::vector<std::string>>, Group> groups;
+  // groups in controller order, then in the sweep's own order of values
+  auto value_index = [&](std::size_t axis, const std::string& v) {
+    const auto& values = study.sweeps[axis].values;
+    return static_cast<int>(std::find(values.begin(), values.end(), v) - values.begin());
+  };
+  std::map<std::pair<std::string, std::vector<int>>, Group> groups;
   int failures = 0;
   for (const auto& [id, line] : rows) {
     const std::vector<std::string> f = SplitCsvLine(line);
@@ -211,12 +216,15 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     const bool ok = f[4 + n_params + 1] == "ok";
     failures += ok ? 0 : 1;
     std::vector<std::string> point(f.begin() + 4, f.begin() + 4 + static_cast<long>(n_sweep));
-    std::vector<std::pair<std::string, std::vector<std::string>>> keys = {{controller, {}}};
-    if (n_sweep > 0) keys.emplace_back(controller, point);
-    for (const auto& key : keys) {
+    std::vector<int> point_index;
+    for (std::size_t i = 0; i < n_sweep; ++i) point_index.push_back(value_index(i, point[i]));
+    std::vector<std::pair<std::pair<std::string, std::vector<int>>, std::vector<std::string>>> keys =
+        {{{controller, {}}, {}}};
+    if (n_sweep > 0) keys.push_back({{controller, point_index}, point});
+    for (const auto& [key, values] : keys) {
       Group& g = groups[key];
       g.controller = controller;
-      g.point = key.second;
+      g.point = values;
       g.values.resize(metrics.size());
       ++g.runs;
       if (!ok) continue;

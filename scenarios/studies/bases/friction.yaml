@@ -1,0 +1,33 @@
+# paper_path on the Bullet robot: the base of scenarios/studies/friction.yaml
+name: study_base_friction
+duration_s: 75
+seed: 1
+physics_rate_hz: 1000
+robot:
+  backend: bullet
+  model: ../../../models/pioneer3dx.yaml
+  # starts off the formation point (-0.41, -0.21, 0 deg) so the reaching phase shows
+  initial_pose: {x_m: -0.8, y_m: -0.5, theta_deg: 20}
+reference:
+  type: waypoints
+  waypoints_m: [[0, 0], [3, 0], [4, 2.5], [7, 2.5], [10, 0.5], [10, 5], [6, 6], [2, 5.5], [0, 3]]
+  v_max_mps: 0.5
+  a_max_mps2: 0.3
+  w_max_radps: 1.0
+formation: {Lh_d_m: 0.3, phi_d_deg: -135}
+controller:
+  type: stsmc
+  period_s: 0.1
+  d_m: 0.2
+  ke: [1.25, 0.35]
+  k: [0.05, 0.1, 0.004, 0.005]
+  integral_init: zero
+  # the Pioneer's wheel speed at its ~1.2 m/s top speed (models/pioneer3dx.yaml)
+  limits: {wheel_max_radps: 12.3}
+metrics:
+  transient_s: 10
+output:
+  dir: ../../../runs/study_base_friction
+disturbances:
+  # the whole floor of the path, its friction swept by friction.yaml
+  - {type: friction_patch, polygon_m: [[-3, -3], [13, -3], [13, 9], [-3, 9]], friction: 0.9}
