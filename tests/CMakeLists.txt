@@ -48,7 +48,9 @@ add_test(NAME CompareCiSuite
 
 # the CLI, run as a user runs it: exit codes, messages, files
 add_executable(twistbench_cli_tests tools/cli_test.cpp)
-target_link_libraries(twistbench_cli_tests PRIVATE GTest::gtest_main twistbench_warnings)
+target_include_directories(twistbench_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(twistbench_cli_tests PRIVATE twistbench::render GTest::gtest_main
+                      twistbench_warnings)
 target_compile_definitions(twistbench_cli_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TWISTBENCH_CLI="$<TARGET_FILE:twistbench>")
@@ -73,3 +75,25 @@ target_compile_definitions(twistbench_render_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(twistbench_render_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# tools/: the `snapshots:` key and the snapshot scene builder (the CLI's own sources)
+add_executable(twistbench_tools_tests
+  tools/snapshots_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/snapshots.cpp
+)
+target_include_directories(twistbench_tools_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(twistbench_tools_tests PRIVATE twistbench::sim_run twistbench::render
+                      fmt::fmt GTest::gtest_main twistbench_warnings)
+target_compile_definitions(twistbench_tools_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(twistbench_tools_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# sharded studies on real engines: a private single-node Slurm cluster (munged, slurmctld,
+# slurmd) runs cluster_smoke.yaml as a job array, GNU parallel runs it in shards, and both merges
+# must equal the unsharded run byte for byte (docs/cluster.md). Exit 77: the machine cannot run
+# the daemons (not root, no packages), printed by the script.
+add_test(NAME SlurmShardsMergeEqualUnsharded
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm/test_slurm.sh $<TARGET_FILE:twistbench>)
+set_tests_properties(SlurmShardsMergeEqualUnsharded PROPERTIES
+                     TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS cluster)

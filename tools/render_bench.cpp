@@ -6,8 +6,13 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "render/renderer.hpp"
+#include "sim/run/recorder.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+#include "snapshots.hpp"
 
 namespace tbr = twistbench::render;
 
@@ -94,5 +99,54 @@ void BM_LoadPioneerMesh(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LoadPioneerMesh)->Unit(benchmark::kMillisecond);
+
+// a whole `twistbench run` of scenarios/paper_path.yaml (kinematic backend, 75 s) with its
+// outputs written, without plots; range(0) = every_s: 0 takes no snapshots, 1 takes one every
+// second (76 top views at 640x360, the renderer made in the run as the CLI does)
+void BM_PaperPathSnapshots(benchmark::State& state) {
+  const int every_s = static_cast<int>(state.range(0));
+  std::vector<std::string> sets;
+  if (every_s > 0) {
+    sets = {"snapshots.every_s=" + std::to_string(every_s), "snapshots.size_px[0]=640",
+            "snapshots.size_px[1]=360"};
+  }
+  const twistbench::LoadResult loaded = twistbench::LoadScenario(
+      std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml", sets);
+  if (!loaded.errors.empty()) {
+    state.SkipWithError(loaded.errors.front().Format().c_str());
+    return;
+  }
+  const twistbench::Scenario& sc = *loaded.scenario;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("twistbench_snapshot_bench_" + std::to_string(getpid()));
+  std::size_t images = 0;
+  for (auto _ : state) {
+    const twistbench::RunResult result = twistbench::RunScenario(sc);
+    if (std::string e = twistbench::WriteRunOutputs(dir, sc, loaded.effective_yaml, result);
+        !e.empty()) {
+      state.SkipWithError(e.c_str());
+      break;
+    }
+    if (sc.snapshots) {
+      tbr::Renderer renderer;
+      const twistbench::snapshots::SnapshotsResult shots = twistbench::snapshots::WriteSnapshots(
+          sc, twistbench::snapshots::TrackFromRun(result), dir, renderer);
+      if (!shots.error.empty()) {
+        state.SkipWithError(shots.error.c_str());
+        break;
+      }
+      images = shots.files.size();
+    }
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["snapshots"] = static_cast<double>(images);
+}
+BENCHMARK(BM_PaperPathSnapshots)
+    ->ArgName("every_s")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The `twistbench` command line: run, bench.
+// The `twistbench` command line: run, render, batch, merge, compare, bench.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,9 +8,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "plots.hpp"
+#include "render/renderer.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "snapshots.hpp"
 #include "study_commands.hpp"
 
 namespace tb = twistbench;
@@ -62,8 +65,60 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
              std::filesystem::proximate(dir).string());
 }
 
+// tools/plot_run.py in the source tree, or why there is none
+std::filesystem::path PlotScript(std::string& why) {
+#ifdef TWISTBENCH_SOURCE_DIR
+  why.clear();
+  return std::filesystem::path(TWISTBENCH_SOURCE_DIR) / "tools" / "plot_run.py";
+#else
+  why = "this twistbench was built without TWISTBENCH_SOURCE_DIR, so it cannot find plot_run.py";
+  return {};
+#endif
+}
+
+// the run's snapshots (after its outputs, from its rows): never changes the run's exit code
+void TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
+                   const std::filesystem::path& dir, bool quiet) {
+  if (!sc.snapshots) return;
+  tb::render::Renderer renderer;
+  const tb::snapshots::SnapshotsResult shots =
+      tb::snapshots::WriteSnapshots(sc, tb::snapshots::TrackFromRun(result), dir, renderer);
+  for (const std::string& skipped : shots.skipped) {
+    fmt::print(stderr, "twistbench: no snapshot at {}\n", skipped);
+  }
+  if (!shots.error.empty()) {
+    fmt::print(stderr, "no snapshots: {}\n", shots.error);
+    if (shots.files.empty()) return;
+  }
+  if (!quiet) {
+    fmt::print("  snapshots: {}/ ({} image{}, camera {}, {}x{})\n",
+               std::filesystem::proximate(dir / "snapshots").string(), shots.files.size(),
+               shots.files.size() == 1 ? "" : "s", tb::snapshots::CameraName(sc.snapshots->camera),
+               sc.snapshots->width_px, sc.snapshots->height_px);
+  }
+}
+
+// the run's plots (tools/plot_run.py): never changes the run's exit code
+void MakePlots(const std::filesystem::path& dir, bool quiet) {
+  std::string why;
+  const std::filesystem::path script = PlotScript(why);
+  tb::plots::PlotResult plots;
+  if (why.empty()) {
+    plots = tb::plots::PlotRun(script, dir);
+    why = plots.why;
+  }
+  if (!plots.ok) {
+    fmt::print(stderr, "no plots: {}\n", why);
+    return;
+  }
+  if (!quiet) {
+    fmt::print("  plots: {}/ ({} files)\n", std::filesystem::proximate(plots.dir).string(),
+               plots.files);
+  }
+}
+
 int Run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
-        bool quiet) {
+        bool quiet, bool no_plots) {
   tb::LoadResult loaded = tb::LoadScenario(file, sets);
   if (!loaded.errors.empty()) {
     for (const tb::ConfigError& e : loaded.errors) fmt::print(stderr, "{}\n", e.Format());
@@ -81,7 +136,75 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
     return kExitRunFailed;
   }
   if (!quiet) PrintSummary(sc, result, dir);
+  TakeSnapshots(sc, result, dir, quiet);
+  if (!no_plots) MakePlots(dir, quiet);
   return result.status == tb::RunStatus::kOk ? kExitOk : kExitRunFailed;
+}
+
+struct RenderArgs {
+  std::string run_dir;
+  double at_s = 0.0;
+  std::string camera;      // empty: the scenario's snapshot camera, else top
+  std::vector<int> size;   // empty: the scenario's snapshot size, else 1280 x 720
+  std::string out;         // empty: RUN_DIR/snapshots/t..._CAMERA.png
+};
+
+// re-renders a finished run at one time from RUN_DIR/scenario.yaml and RUN_DIR/log.csv
+int Render(const RenderArgs& args) {
+  namespace fs = std::filesystem;
+  const fs::path dir(args.run_dir);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    fmt::print(stderr, "twistbench render: {}: no such run folder\n", args.run_dir);
+    return kExitBadInput;
+  }
+  for (const char* name : {"scenario.yaml", "log.csv"}) {
+    if (!fs::is_regular_file(dir / name, ec)) {
+      fmt::print(stderr, "twistbench render: {}: no such file (not a finished run?)\n",
+                 (dir / name).string());
+      return kExitBadInput;
+    }
+  }
+  tb::LoadResult loaded = tb::LoadScenario(dir / "scenario.yaml");
+  if (!loaded.errors.empty()) {
+    for (const tb::ConfigError& e : loaded.errors) fmt::print(stderr, "{}\n", e.Format());
+    fmt::print(stderr, "twistbench render: {} error{} in {}\n", loaded.errors.size(),
+               loaded.errors.size() == 1 ? "" : "s", (dir / "scenario.yaml").string());
+    return kExitBadInput;
+  }
+  const tb::Scenario& sc = *loaded.scenario;
+  const tb::snapshots::TrackReadResult track = tb::snapshots::ReadTrack(dir / "log.csv");
+  if (!track.ok()) {
+    fmt::print(stderr, "twistbench render: {}\n", track.error);
+    return kExitBadInput;
+  }
+  const std::optional<std::size_t> row =
+      tb::snapshots::NearestRow(track.rows, args.at_s, sc.controller.period_s);
+  if (!row) {
+    fmt::print(stderr, "twistbench render: --at {} is outside the log ({} .. {} s)\n", args.at_s,
+               track.rows.front().t_s, track.rows.back().t_s);
+    return kExitBadInput;
+  }
+  // the view: the scenario's snapshot settings, with the command line's on top
+  tb::SnapshotSpec view = sc.snapshots.value_or(tb::SnapshotSpec{});
+  if (args.camera == "top") view.camera = tb::SnapshotCamera::kTop;
+  if (args.camera == "chase") view.camera = tb::SnapshotCamera::kChase;
+  if (args.size.size() == 2) view.width_px = args.size[0], view.height_px = args.size[1];
+  const fs::path png = !args.out.empty() ? fs::path(args.out)
+                                         : dir / "snapshots" /
+                                               tb::snapshots::SnapshotFileName(args.at_s,
+                                                                               view.camera);
+  tb::render::Renderer renderer;
+  const std::string error =
+      tb::snapshots::RenderSnapshot(sc, tb::snapshots::DesiredPath(sc), track.rows, args.at_s,
+                                    view, png, renderer);
+  if (!error.empty()) {
+    fmt::print(stderr, "twistbench render: {}\n", error);
+    return kExitRunFailed;
+  }
+  fmt::print("wrote {} (t = {} s, camera {}, {}x{})\n", png.string(), track.rows[*row].t_s,
+             tb::snapshots::CameraName(view.camera), view.width_px, view.height_px);
+  return kExitOk;
 }
 
 }  // namespace
@@ -96,11 +219,29 @@ int main(int argc, char** argv) {
   std::string scenario_file, out_dir;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool no_plots = false;
   run->add_option("SCENARIO", scenario_file, "Scenario YAML file")->required();
   run->add_option("--out", out_dir, "Output folder (default: the scenario's output.dir, else runs/NAME)");
   run->add_option("--set", sets, "Override a scalar: key.path=value (repeatable)")
       ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Print no summary");
+  run->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py on the run's folder");
+
+  CLI::App* render = app.add_subcommand(
+      "render", "Re-render a finished run at one time from RUN_DIR/scenario.yaml and log.csv");
+  RenderArgs render_args;
+  render->add_option("RUN_DIR", render_args.run_dir, "A run's output folder")->required();
+  render->add_option("--at", render_args.at_s, "Time of the snapshot, s (the nearest period)")
+      ->required();
+  render->add_option("--camera", render_args.camera,
+                     "top or chase (default: the scenario's snapshots.camera, else top)")
+      ->check(CLI::IsMember({"top", "chase"}));
+  render->add_option("--size", render_args.size,
+                     "Image width and height in pixels (default: the scenario's, else 1280 720)")
+      ->expected(2)
+      ->check(CLI::Range(16, 8192));
+  render->add_option("--out", render_args.out,
+                     "PNG file (default RUN_DIR/snapshots/tTTT.Ts_CAMERA.png)");
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
 
@@ -117,7 +258,8 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet);
+  if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet, no_plots);
+  if (render->parsed()) return Render(render_args);
   if (auto code = tb::cli::RunStudyCommands(*study_commands)) return *code;
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   if (bench->parsed()) return RunBenchmarks(bench->remaining());

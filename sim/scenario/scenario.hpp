@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +102,26 @@ enum class FeedbackSource {
   kOdometry,     ///< encoders fused with the gyro (controller/odometry.hpp)
 };
 
+/// Where a snapshot's camera is.
+enum class SnapshotCamera {
+  kTop,    ///< top-down orthographic, framing the whole desired path and the scenario's terrain
+  kChase,  ///< behind and above the robot's true pose, looking along its heading
+  kFree,   ///< a fixed perspective camera at eye_m looking at target_m
+};
+
+/// `snapshots:` off-screen pictures of the run, rendered after it from the recorded rows (the
+/// run never depends on them). Exactly one of times_s and every_s is given.
+struct SnapshotSpec {
+  std::vector<double> times_s;  ///< each in [0, duration_s]; the nearest period's row is drawn
+  double every_s = 0.0;         ///< > 0: at 0, every_s, 2 every_s, ... <= duration_s; 0: times_s
+  SnapshotCamera camera = SnapshotCamera::kTop;
+  Eigen::Vector3d eye_m = Eigen::Vector3d::Zero();     ///< free camera: position in W
+  Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  ///< free camera: point at the centre, W
+  double fov_rad = 0.7853981633974483;                 ///< free camera: vertical field of view
+  int width_px = 1280;                                 ///< image width, 16 .. 8192
+  int height_px = 720;                                 ///< image height, 16 .. 8192
+};
+
 struct OutputSpec {
   std::filesystem::path dir;  ///< output directory (absolute when given in the file)
 };
@@ -121,6 +143,7 @@ struct Scenario {
   std::vector<DisturbanceSpec> disturbances;  ///< in file order
   ParameterErrors parameter_errors;
   OutputSpec output;
+  std::optional<SnapshotSpec> snapshots;  ///< none: no snapshots
 };
 
 /// Builds the reference trajectory of a loaded scenario.

@@ -424,12 +424,121 @@ void ReadFeedback(const MapReader& ctl, Scenario& out) {
   }
 }
 
+// a whole number in [lo, hi]
+std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
+                                 int lo, int hi) {
+  const auto value = AsNumber(errors, node, path);
+  if (!value) return std::nullopt;
+  if (*value != std::floor(*value) || *value < lo || *value > hi) {
+    errors.Add(node.source, path,
+               fmt::format("must be a whole number in [{}, {}] (got {})", lo, hi, Describe(node)));
+    return std::nullopt;
+  }
+  return static_cast<int>(*value);
+}
+
+// snapshots {times_s | every_s, camera, size_px}; times checked against the run's duration
+// when it is valid
+void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, ErrorList& errors,
+                   SnapshotSpec& out) {
+  const MapReader map(errors, node, "snapshots", {"times_s", "every_s", "camera", "size_px"});
+  if (!map.ok()) return;
+  const TreeNode* times = map.Get("times_s");
+  const TreeNode* every = map.Get("every_s");
+  if (times != nullptr && every != nullptr) {
+    errors.Add(every->source, map.Path("every_s"),
+               fmt::format("give times_s or every_s, not both (got every_s: {} with times_s)",
+                           Describe(*every)));
+  } else if (times == nullptr && every == nullptr) {
+    errors.Add(node.source, "snapshots", "expected times_s or every_s (got neither)");
+  }
+  if (times != nullptr) {
+    const std::string path = map.Path("times_s");
+    if (times->kind != Kind::kList) {
+      errors.Add(times->source, path,
+                 fmt::format("expected a list of times (got {})", Describe(*times)));
+    } else if (times->children.empty()) {
+      errors.Add(times->source, path, "expected at least one time (got an empty list)");
+    }
+    for (std::size_t i = 0; times->kind == Kind::kList && i < times->children.size(); ++i) {
+      const TreeNode& item = times->children[i];
+      const auto t = AsNumber(errors, item, IndexPath(path, i));
+      if (!t) continue;
+      if (*t < 0.0 || (duration_s && *t > *duration_s)) {
+        errors.Add(item.source, IndexPath(path, i),
+                   duration_s ? fmt::format("must be in [0, duration_s = {}] (got {})",
+                                            *duration_s, Describe(item))
+                              : fmt::format("must be >= 0 (got {})", Describe(item)));
+        continue;
+      }
+      out.times_s.push_back(*t);
+    }
+  }
+  ReadNumber(map, "every_s", out.every_s, Bound::kPositive);
+  if (const TreeNode* camera = map.Get("camera")) {
+    const std::string path = map.Path("camera");
+    if (camera->kind == Kind::kMap) {
+      out.camera = SnapshotCamera::kFree;
+      const MapReader free(errors, *camera, path, {"eye_m", "target_m", "fov_deg"});
+      std::optional<std::vector<double>> eye, target;
+      if (const TreeNode* n = free.Require("eye_m")) {
+        eye = AsNumberList(errors, *n, free.Path("eye_m"), 3, Bound::kAny);
+      }
+      if (const TreeNode* n = free.Require("target_m")) {
+        target = AsNumberList(errors, *n, free.Path("target_m"), 3, Bound::kAny);
+      }
+      if (eye) out.eye_m = Eigen::Vector3d((*eye)[0], (*eye)[1], (*eye)[2]);
+      if (target) out.target_m = Eigen::Vector3d((*target)[0], (*target)[1], (*target)[2]);
+      if (eye && target && out.eye_m == out.target_m) {
+        const TreeNode* n = free.Get("target_m");
+        errors.Add(n->source, free.Path("target_m"),
+                   fmt::format("must differ from eye_m (got [{}, {}, {}] for both)",
+                               n->children[0].text, n->children[1].text, n->children[2].text));
+      }
+      double fov_deg = RadToDeg(out.fov_rad);
+      if (free.Get("fov_deg") != nullptr && ReadNumber(free, "fov_deg", fov_deg)) {
+        if (fov_deg > 0.0 && fov_deg < 180.0) {
+          out.fov_rad = DegToRad(fov_deg);
+        } else {
+          const TreeNode* n = free.Get("fov_deg");
+          errors.Add(n->source, free.Path("fov_deg"),
+                     fmt::format("must be in (0, 180) (got {})", Describe(*n)));
+        }
+      }
+    } else if (camera->kind == Kind::kScalar) {
+      if (const auto preset = AsEnum<SnapshotCamera>(
+              errors, *camera, path,
+              {{"top", SnapshotCamera::kTop}, {"chase", SnapshotCamera::kChase}})) {
+        out.camera = *preset;
+      }
+    } else {
+      errors.Add(camera->source, path,
+                 fmt::format("expected top, chase or a map {{eye_m, target_m, fov_deg}} (got {})",
+                             Describe(*camera)));
+    }
+  }
+  if (const TreeNode* size = map.Get("size_px")) {
+    const std::string path = map.Path("size_px");
+    if (size->kind != Kind::kList || size->children.size() != 2) {
+      errors.Add(size->source, path,
+                 fmt::format("expected a list of 2 numbers [width, height] (got {})",
+                             size->kind == Kind::kList ? Items(size->children.size())
+                                                       : Describe(*size)));
+    } else {
+      const auto w = AsWholeNumber(errors, size->children[0], IndexPath(path, 0), 16, 8192);
+      const auto h = AsWholeNumber(errors, size->children[1], IndexPath(path, 1), 16, 8192);
+      if (w) out.width_px = *w;
+      if (h) out.height_px = *h;
+    }
+  }
+}
+
 void ReadScenario(const TreeNode& root, const std::filesystem::path& file, ErrorList& errors,
                   Scenario& out) {
   const MapReader top(errors, root, "",
                       {"name", "duration_s", "seed", "physics_rate_hz", "divergence_Lh_e_m",
                        "robot", "reference", "formation", "controller", "metrics", "output",
-                       "disturbances", "parameter_errors"});
+                       "disturbances", "parameter_errors", "snapshots"});
   if (!top.ok()) return;
 
   // the run
@@ -557,6 +666,12 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
     }
   }
 
+  // snapshots
+  if (const TreeNode* node = top.Get("snapshots")) {
+    out.snapshots.emplace();
+    ReadSnapshots(*node, duration, errors, *out.snapshots);
+  }
+
   // output
   if (const TreeNode* node = top.Get("output")) {
     const MapReader output(errors, *node, "output", {"dir"});
@@ -577,12 +692,15 @@ std::vector<std::string> Texts(const std::array<double, N>& values) {
 scenario_internal::ListDefaults MakeListDefaults() {
   const ControllerConfig controller;
   const MetricsConfig metrics;
+  const SnapshotSpec snapshots;
   return {{"controller.ke", Texts(controller.ke)},
           {"controller.k", Texts(controller.k)},
           {"controller.K", Texts(controller.smc_gain)},
           {"controller.boundary_layer", Texts(controller.boundary_layer)},
           {"metrics.settling_band", Texts(metrics.settling_band)},
-          {"metrics.reaching_band", Texts(metrics.reaching_band)}};
+          {"metrics.reaching_band", Texts(metrics.reaching_band)},
+          {"snapshots.size_px",
+           {std::to_string(snapshots.width_px), std::to_string(snapshots.height_px)}}};
 }
 
 // replaces the scalar at a key path of maps, if it is there

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "render/image.hpp"
+
 namespace fs = std::filesystem;
+namespace tbr = twistbench::render;
 
 namespace {
 
@@ -82,6 +85,13 @@ TEST_F(CliTest, PaperScenarioRunsAndWritesOutputs) {
   EXPECT_NE(metrics.find("\"status\": \"ok\""), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("\"controller\": \"stsmc\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "scenario.yaml"));
+  // the paper's figures, reported in the summary
+  EXPECT_NE(r.output.find("plots: "), std::string::npos) << r.output;
+  for (const char* plot : {"trajectory.png", "error_Lh.png", "error_phi.png", "velocity_v.png",
+                           "velocity_w.png", "sliding_s.png", "sliding_sigma.png"}) {
+    ASSERT_TRUE(fs::exists(out / "plots" / plot)) << plot << "\n" << r.output;
+    EXPECT_GT(fs::file_size(out / "plots" / plot), 1000u) << plot;
+  }
   // no temporary files left behind
   for (const auto& entry : fs::directory_iterator(out)) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
@@ -89,8 +99,8 @@ TEST_F(CliTest, PaperScenarioRunsAndWritesOutputs) {
 }
 
 TEST_F(CliTest, TwoRunsGiveByteIdenticalLogs) {
-  ASSERT_EQ(RunCli("run -q " + kPaper + " --out " + (dir_ / "a").string()).exit_code, 0);
-  ASSERT_EQ(RunCli("run -q " + kPaper + " --out " + (dir_ / "b").string()).exit_code, 0);
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper + " --out " + (dir_ / "a").string()).exit_code, 0);
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper + " --out " + (dir_ / "b").string()).exit_code, 0);
   const std::string a = ReadFile(dir_ / "a" / "log.csv");
   EXPECT_GT(a.size(), 10000u);
   EXPECT_EQ(a, ReadFile(dir_ / "b" / "log.csv"));
@@ -98,7 +108,7 @@ TEST_F(CliTest, TwoRunsGiveByteIdenticalLogs) {
 }
 
 TEST_F(CliTest, SetOverridesAScalar) {
-  const CliResult r = RunCli("run -q " + kPaper + " --out " + (dir_ / "smc").string() +
+  const CliResult r = RunCli("run -q --no-plots " + kPaper + " --out " + (dir_ / "smc").string() +
                              " --set controller.type=smc --set duration_s=5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string metrics = ReadFile(dir_ / "smc" / "metrics.json");
@@ -136,13 +146,186 @@ TEST_F(CliTest, BadInputExitsTwoAndCreatesNoOutput) {
 TEST_F(CliTest, DivergingRunExitsOneAndKeepsItsLog) {
   const fs::path out = dir_ / "div";
   // the reference runs at 2 m/s, the robot is capped at 0.1 m/s: Lh_e grows past 1 m
-  const CliResult r = RunCli("run " + kPaper + " --out " + out.string() +
+  const CliResult r = RunCli("run --no-plots " + kPaper + " --out " + out.string() +
                              " --set divergence_Lh_e_m=1 --set controller.limits.v_max_mps=0.1"
                              " --set reference.v_max_mps=2 --set reference.a_max_mps2=2");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("status diverged"), std::string::npos) << r.output;
   EXPECT_NE(ReadFile(out / "metrics.json").find("\"status\": \"diverged\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "log.csv"));
+}
+
+// --- snapshots, `twistbench render`, plots ---
+
+const std::string kPush =
+    std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/disturbances/push.yaml";
+// the push (100 N along +y at t = 30 s on the Bullet robot), snapshots at 0 and 30 s, 320x240
+const std::string kPushWithSnapshots =
+    kPush + " --set duration_s=31 --set snapshots.every_s=30 --set snapshots.camera=chase"
+            " --set snapshots.size_px[0]=320 --set snapshots.size_px[1]=240";
+
+// a copy of `src` with `from` replaced by `to` (once), written to `dst`
+void WriteEdited(const fs::path& src, const fs::path& dst, const std::string& from,
+                 const std::string& to) {
+  std::string text = ReadFile(src);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  std::ofstream(dst, std::ios::binary) << text;
+}
+
+// the share of pixels that differ from the top-left one (a blank image has none)
+double NonUniformShare(const tbr::Image& image) {
+  const auto first = image.At(0, 0);
+  int differing = 0;
+  for (int y = 0; y < image.height_px; ++y) {
+    for (int x = 0; x < image.width_px; ++x) differing += image.At(x, y) != first ? 1 : 0;
+  }
+  return static_cast<double>(differing) / (image.width_px * image.height_px);
+}
+
+TEST_F(CliTest, SnapshotsArePngsOfTheRequestedSizeNamedWithTimeAndCamera) {
+  const fs::path out = dir_ / "push";
+  const CliResult r = RunCli("run --no-plots " + kPushWithSnapshots + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("snapshots: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(2 images, camera chase, 320x240)"), std::string::npos) << r.output;
+  for (const char* name : {"t000.0s_chase.png", "t030.0s_chase.png"}) {
+    const tbr::PngReadResult png = tbr::ReadPng(out / "snapshots" / name);
+    ASSERT_TRUE(png.ok()) << name << ": " << png.error;
+    EXPECT_EQ(png.image.width_px, 320);
+    EXPECT_EQ(png.image.height_px, 240);
+    // ground, grid, paths and the robot: far from one colour
+    EXPECT_GT(NonUniformShare(png.image), 0.5) << name;
+  }
+  // nothing else in the folder (no temporary files)
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "snapshots"), fs::directory_iterator()),
+            2);
+}
+
+TEST_F(CliTest, SnapshotsNeverChangeTheLog) {
+  const std::string run = "run -q --no-plots " + kPaper + " --set duration_s=10";
+  ASSERT_EQ(RunCli(run + " --out " + (dir_ / "none").string()).exit_code, 0);
+  const CliResult r = RunCli(run + " --out " + (dir_ / "shots").string() +
+                             " --set snapshots.every_s=2 --set snapshots.size_px[0]=160"
+                             " --set snapshots.size_px[1]=120");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "shots" / "snapshots"),
+                          fs::directory_iterator()),
+            6);  // 0, 2, ..., 10 s
+  const std::string log = ReadFile(dir_ / "none" / "log.csv");
+  EXPECT_GT(log.size(), 10000u);
+  EXPECT_EQ(log, ReadFile(dir_ / "shots" / "log.csv"));
+  EXPECT_EQ(ReadFile(dir_ / "none" / "metrics.json"), ReadFile(dir_ / "shots" / "metrics.json"));
+}
+
+TEST_F(CliTest, RenderReproducesTheInRunSnapshotPixelForPixel) {
+  const fs::path out = dir_ / "push";
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPushWithSnapshots + " --out " + out.string())
+                .exit_code,
+            0);
+  // the push acts at 30 s: its arrow is in both images
+  for (const char* at : {"30", "0"}) {
+    const fs::path again = dir_ / ("again_" + std::string(at) + ".png");
+    const CliResult r = RunCli("render " + out.string() + " --at " + at +
+                               " --camera chase --size 320 240 --out " + again.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const tbr::PngReadResult a = tbr::ReadPng(
+        out / "snapshots" / (std::string(at) == "30" ? "t030.0s_chase.png" : "t000.0s_chase.png"));
+    const tbr::PngReadResult b = tbr::ReadPng(again);
+    ASSERT_TRUE(a.ok() && b.ok()) << a.error << b.error;
+    EXPECT_EQ(a.image.width_px, b.image.width_px);
+    EXPECT_EQ(a.image.height_px, b.image.height_px);
+    EXPECT_TRUE(a.image.rgba == b.image.rgba) << "t = " << at << " s differs";
+  }
+  // without options: the scenario's camera and size, into RUN_DIR/snapshots/
+  fs::remove(out / "snapshots" / "t030.0s_chase.png");
+  const CliResult d = RunCli("render " + out.string() + " --at 30");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const tbr::PngReadResult c = tbr::ReadPng(out / "snapshots" / "t030.0s_chase.png");
+  ASSERT_TRUE(c.ok()) << c.error;
+  EXPECT_EQ(c.image.width_px, 320);
+  // a top view of a run that took no snapshots, at the default size
+  const CliResult top = RunCli("render " + out.string() + " --at 12.34 --camera top --out " +
+                               (dir_ / "top.png").string());
+  ASSERT_EQ(top.exit_code, 0) << top.output;
+  EXPECT_NE(top.output.find("(t = 12.3 s, camera top, 320x240)"), std::string::npos)
+      << top.output;
+}
+
+TEST_F(CliTest, RenderRejectsBadInputWithExitTwo) {
+  const CliResult none = RunCli("render " + (dir_ / "nope").string() + " --at 1");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("twistbench render: " + (dir_ / "nope").string() +
+                             ": no such run folder"),
+            std::string::npos)
+      << none.output;
+  const fs::path out = dir_ / "short";
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper + " --set duration_s=2 --out " + out.string())
+                .exit_code,
+            0);
+  const CliResult late = RunCli("render " + out.string() + " --at 2.2");
+  EXPECT_EQ(late.exit_code, 2);
+  EXPECT_NE(late.output.find("twistbench render: --at 2.2 is outside the log (0 .. 2 s)"),
+            std::string::npos)
+      << late.output;
+  EXPECT_EQ(RunCli("render " + out.string() + " --at 1 --camera side").exit_code, 2);
+  EXPECT_EQ(RunCli("render " + out.string() + " --at 1 --size 8 8").exit_code, 2);
+  EXPECT_EQ(RunCli("render " + out.string()).exit_code, 2);  // --at is required
+  fs::remove(out / "log.csv");
+  const CliResult nolog = RunCli("render " + out.string() + " --at 1");
+  EXPECT_EQ(nolog.exit_code, 2);
+  EXPECT_NE(nolog.output.find((out / "log.csv").string() + ": no such file (not a finished run?)"),
+            std::string::npos)
+      << nolog.output;
+}
+
+TEST_F(CliTest, RunWithoutAMeshSaysWhyAndSucceeds) {
+  // a model folder without pioneer3dx.obj
+  fs::create_directories(dir_ / "models");
+  fs::copy_file(fs::path(TWISTBENCH_SOURCE_DIR) / "models" / "pioneer3dx.yaml",
+                dir_ / "models" / "pioneer3dx.yaml");
+  const fs::path scenario = dir_ / "scenario.yaml";
+  WriteEdited(kPaper, scenario, "../models/pioneer3dx.yaml",
+              (dir_ / "models" / "pioneer3dx.yaml").string());
+  const CliResult r = RunCli("run -q --no-plots " + scenario.string() +
+                             " --set duration_s=1 --set snapshots.every_s=1 --out " +
+                             (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no snapshots: render: mesh " +
+                          (dir_ / "models" / "pioneer3dx.obj").string() + ": no such file"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "log.csv"));
+}
+
+TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
+  // a Python that has no matplotlib, as plot_run.py reports it (exit 3)
+  const fs::path python = dir_ / "python3";
+  std::ofstream(python) << "#!/bin/sh\n"
+                           "echo 'plot_run.py: no plots: matplotlib is not available to "
+                           "/usr/bin/python3 (No module named matplotlib)' >&2\n"
+                           "exit 3\n";
+  fs::permissions(python, fs::perms::owner_all);
+  setenv("TWISTBENCH_PLOT_PYTHON", python.c_str(), 1);
+  const CliResult r = RunCli("run -q " + kPaper + " --set duration_s=1 --out " +
+                             (dir_ / "out").string());
+  unsetenv("TWISTBENCH_PLOT_PYTHON");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no plots: matplotlib is not available to /usr/bin/python3 (No "
+                          "module named matplotlib)\n"),
+            std::string::npos)
+      << r.output;
+  // no interpreter at all
+  setenv("TWISTBENCH_PLOT_PYTHON", (dir_ / "no_python").c_str(), 1);
+  const CliResult n = RunCli("run -q " + kPaper + " --set duration_s=1 --out " +
+                             (dir_ / "out2").string());
+  unsetenv("TWISTBENCH_PLOT_PYTHON");
+  EXPECT_EQ(n.exit_code, 0) << n.output;
+  EXPECT_NE(n.output.find("no plots: cannot run " + (dir_ / "no_python").string() +
+                          ": No such file or directory"),
+            std::string::npos)
+      << n.output;
 }
 
 }  // namespace

@@ -1,0 +1,26 @@
+#pragma once
+/// Plots of a finished run: tools/plot_run.py (matplotlib) run as a child process, without a
+/// shell. A missing plotting library is not an error of the run.
+
+#include <filesystem>
+#include <string>
+
+namespace twistbench::plots {
+
+/// What the plot script did.
+struct PlotResult {
+  bool ok = false;              ///< plots written into `dir`
+  std::filesystem::path dir;    ///< RUN_DIR/plots
+  int files = 0;                ///< PNG files in `dir` when ok
+  std::string why;              ///< when not ok: e.g. "matplotlib is not available to ..."
+};
+
+/// The interpreter: $TWISTBENCH_PLOT_PYTHON when set (tests use it), else /usr/bin/python3.
+std::string PlotPython();
+
+/// Runs `python script run_dir` (posix_spawn, no shell), its output captured. Exit 0: ok; exit
+/// 3 (no matplotlib): `why` is the script's reason after its "no plots: "; any other failure:
+/// `why` says how it failed, with the script's last message.
+PlotResult PlotRun(const std::filesystem::path& script, const std::filesystem::path& run_dir);
+
+}  // namespace twistbench::plots

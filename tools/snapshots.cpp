@@ -1,0 +1,421 @@
+#include "snapshots.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace twistbench::snapshots {
+
+namespace fs = std::filesystem;
+namespace tbr = twistbench::render;
+
+namespace {
+
+// colours of the flat layers and the solids
+constexpr tbr::Rgba kDesiredColour{0.12f, 0.12f, 0.12f, 1.0f};
+constexpr tbr::Rgba kTrueColour{0.10f, 0.35f, 0.90f, 1.0f};
+constexpr tbr::Rgba kOdometryColour{0.95f, 0.55f, 0.10f, 1.0f};
+constexpr tbr::Rgba kSlipperyColour{0.55f, 0.78f, 0.95f, 0.6f};
+constexpr tbr::Rgba kGrippyColour{0.85f, 0.70f, 0.30f, 0.6f};
+constexpr tbr::Rgba kSlopeColour{0.60f, 0.60f, 0.66f, 0.7f};
+constexpr tbr::Rgba kObstacleColour{0.55f, 0.55f, 0.60f, 1.0f};
+constexpr tbr::Rgba kPushColour{1.0f, 0.45f, 0.0f, 1.0f};
+constexpr double kPushArrowLength_m = 0.5;
+constexpr double kDesiredDash_m = 0.10;   // dash (and gap) of the desired path
+constexpr double kOdometryDash_m = 0.06;  // dash (and gap) of the odometry trail
+constexpr double kTopMargin_m = 0.8;  // around the run in a top view: the robot and 0.5 m
+constexpr double kPushArrowStandoff_m = 0.3;  // tip this far from the point: outside the body
+
+tbr::PlanarPose Planar(const Pose2& p) { return tbr::PlanarPose{p.x_m, p.y_m, p.theta_rad}; }
+
+Eigen::Vector2d Rotate(double theta_rad, const Eigen::Vector2d& v) {
+  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
+  return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
+// the corners of a rectangle centred at `centre`, its x along `yaw_rad`
+std::vector<Eigen::Vector2d> Rectangle(const Eigen::Vector2d& centre, double yaw_rad,
+                                       double length_m, double width_m) {
+  std::vector<Eigen::Vector2d> corners;
+  for (const auto& [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+    corners.push_back(centre +
+                      Rotate(yaw_rad, Eigen::Vector2d(0.5 * sx * length_m, 0.5 * sy * width_m)));
+  }
+  return corners;
+}
+
+// true when entry `index` is in the '+'-joined list `active`
+bool IsActive(const std::string& active, int index) {
+  const std::string me = std::to_string(index);
+  std::size_t from = 0;
+  while (from <= active.size()) {
+    const std::size_t to = std::min(active.find('+', from), active.size());
+    if (to > from && active.compare(from, to - from, me) == 0) return true;
+    from = to + 1;
+  }
+  return false;
+}
+
+// the terrain of the scenario: friction patches as regions, ramps as a flat top with two
+// slope footprints, bumps as boxes
+void AddTerrain(const Scenario& scenario, tbr::Scene& scene) {
+  for (const DisturbanceSpec& d : scenario.disturbances) {
+    const Eigen::Vector2d centre(d.pose.x_m, d.pose.y_m);
+    const double yaw = d.pose.theta_rad;
+    switch (d.type) {
+      case DisturbanceType::kFrictionPatch:
+        scene.regions.push_back(
+            {d.polygon_m, d.friction < scenario.robot.model.wheel_friction ? kSlipperyColour
+                                                                            : kGrippyColour});
+        break;
+      case DisturbanceType::kRamp: {
+        const double offset = 0.5 * (d.length_m + d.run_m);
+        for (const double side : {1.0, -1.0}) {
+          scene.regions.push_back(
+              {Rectangle(centre + Rotate(yaw, Eigen::Vector2d(side * offset, 0.0)), yaw, d.run_m,
+                         d.width_m),
+               kSlopeColour});
+        }
+        if (d.length_m > 0.0) {
+          scene.obstacles.push_back(
+              {centre, Eigen::Vector3d(d.length_m, d.width_m, d.height_m), yaw, kObstacleColour});
+        }
+        break;
+      }
+      case DisturbanceType::kBump:
+        scene.obstacles.push_back(
+            {centre, Eigen::Vector3d(d.length_m, d.width_m, d.height_m), yaw, kObstacleColour});
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+// an arrow for each force acting in the row's period, pointing at the point of application
+// and stopping short of it, so that its head shows beside the robot
+void AddPushes(const Scenario& scenario, const TrackRow& row, tbr::Scene& scene) {
+  if (row.active.empty()) return;
+  const Pose2& pose = row.true_pose;
+  for (const DisturbanceSpec& d : scenario.disturbances) {
+    if (d.type != DisturbanceType::kForce || !IsActive(row.active, d.index)) continue;
+    Eigen::Vector3d direction = d.vector;
+    if (d.frame == DisturbanceFrame::kBody) {
+      direction.head<2>() = Rotate(pose.theta_rad, d.vector.head<2>());
+    }
+    // a sine pushes either way; a random force is drawn along its standard deviations
+    if (d.profile == Profile::kSine) {
+      const double phase = 2.0 * std::numbers::pi * d.frequency_hz * (row.t_s - d.start_s) + d.phase_rad;
+      if (std::sin(phase) < 0.0) direction = -direction;
+    }
+    if (!(direction.norm() > 0.0)) continue;
+    direction.normalize();
+    const Eigen::Vector2d point_xy =
+        Eigen::Vector2d(pose.x_m, pose.y_m) + Rotate(pose.theta_rad, d.point_m.head<2>());
+    const Eigen::Vector3d tip = Eigen::Vector3d(point_xy.x(), point_xy.y(),
+                                                std::max(d.point_m.z(), 0.05)) -
+                                kPushArrowStandoff_m * direction;
+    tbr::Arrow arrow;
+    arrow.origin_m = tip - kPushArrowLength_m * direction;
+    arrow.direction = direction;
+    arrow.length_m = kPushArrowLength_m;
+    arrow.shaft_radius_m = 0.02;
+    arrow.colour = kPushColour;
+    scene.arrows.push_back(arrow);
+  }
+}
+
+// `line` cut into dashes of `dash_m` with gaps of the same length along its arc length, each a
+// solid polyline (GL's line stipple depends on the frames drawn before; dashes in metres do not)
+void AddDashed(const tbr::Polyline& line, double dash_m, std::vector<tbr::Polyline>& out) {
+  const std::vector<Eigen::Vector2d>& p = line.points_m;
+  if (p.size() < 2) return;
+  tbr::Polyline piece{{}, line.colour, line.width_px, false};
+  double s = 0.0;  // arc length from the start of the current dash-gap period
+  bool on = true;
+  piece.points_m.push_back(p[0]);
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    Eigen::Vector2d from = p[i - 1];
+    double left = (p[i] - from).norm();
+    const Eigen::Vector2d along = left > 0.0 ? Eigen::Vector2d((p[i] - from) / left) : Eigen::Vector2d::Zero();
+    // switch between dash and gap wherever the period ends within this segment
+    while (left > 0.0 && s + left >= dash_m) {
+      const double step = dash_m - s;
+      from += step * along;
+      left -= step;
+      s = 0.0;
+      if (on) {
+        piece.points_m.push_back(from);
+        out.push_back(piece);
+      }
+      piece.points_m.assign(1, from);
+      on = !on;
+    }
+    s += left;
+    if (on) piece.points_m.push_back(p[i]);
+  }
+  if (on && piece.points_m.size() >= 2) out.push_back(piece);
+}
+
+// a field of log.csv as a double (shortest round-trip text: the recorded value exactly)
+bool ParseDouble(std::string_view text, double& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+std::vector<std::string_view> SplitCsv(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', from);
+    fields.push_back(line.substr(from, comma == std::string_view::npos ? comma : comma - from));
+    if (comma == std::string_view::npos) break;
+    from = comma + 1;
+  }
+  return fields;
+}
+
+}  // namespace
+
+std::vector<TrackRow> TrackFromRun(const RunResult& result) {
+  std::vector<TrackRow> rows;
+  rows.reserve(result.rows.size());
+  for (const LogRow& r : result.rows) {
+    rows.push_back({r.t_s, r.true_pose, r.odometry_pose, r.reference.pose, r.active});
+  }
+  return rows;
+}
+
+TrackReadResult ReadTrack(const fs::path& log_csv) {
+  TrackReadResult result;
+  std::ifstream in(log_csv, std::ios::binary);
+  if (!in) {
+    std::error_code ec;
+    result.error = fmt::format("{}: {}", log_csv.string(),
+                               fs::exists(log_csv, ec) ? "cannot be read" : "no such file");
+    return result;
+  }
+  std::string line;
+  if (!std::getline(in, line)) {
+    result.error = fmt::format("{}: empty file", log_csv.string());
+    return result;
+  }
+  // the columns by name
+  std::map<std::string, std::size_t, std::less<>> index;
+  const std::vector<std::string_view> header = SplitCsv(line);
+  for (std::size_t i = 0; i < header.size(); ++i) index.emplace(std::string(header[i]), i);
+  constexpr const char* kPoseColumns[] = {"t_s",      "x_m",      "y_m",           "theta_rad",
+                                          "x_odom_m", "y_odom_m", "theta_odom_rad", "xd_m",
+                                          "yd_m",     "thetad_rad"};
+  std::vector<std::size_t> columns;
+  std::string missing;
+  for (const char* name : kPoseColumns) {
+    const auto it = index.find(name);
+    if (it == index.end()) {
+      missing += missing.empty() ? name : std::string(", ") + name;
+    } else {
+      columns.push_back(it->second);
+    }
+  }
+  const auto active = index.find("active_disturbances");
+  if (active == index.end()) missing += missing.empty() ? "active_disturbances" : ", active_disturbances";
+  if (!missing.empty()) {
+    result.error = fmt::format("{}:1: missing columns {}", log_csv.string(), missing);
+    return result;
+  }
+  // one row per line; blank lines are skipped
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string_view> fields = SplitCsv(line);
+    if (fields.size() != header.size()) {
+      result.error = fmt::format("{}:{}: expected {} fields (got {})", log_csv.string(), line_no,
+                                 header.size(), fields.size());
+      return result;
+    }
+    double v[std::size(kPoseColumns)];
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (!ParseDouble(fields[columns[c]], v[c])) {
+        result.error = fmt::format("{}:{}: {}: not a number (got {})", log_csv.string(), line_no,
+                                   kPoseColumns[c], fields[columns[c]]);
+        return result;
+      }
+    }
+    result.rows.push_back({v[0], Pose2{v[1], v[2], v[3]}, Pose2{v[4], v[5], v[6]},
+                           Pose2{v[7], v[8], v[9]}, std::string(fields[active->second])});
+  }
+  if (result.rows.empty()) result.error = fmt::format("{}: no rows", log_csv.string());
+  return result;
+}
+
+fs::path MeshPath(const Scenario& scenario) {
+  return scenario.robot.model_file.parent_path() / "pioneer3dx.obj";
+}
+
+std::vector<Eigen::Vector2d> DesiredPath(const Scenario& scenario, double step_s) {
+  const std::unique_ptr<Reference> reference = MakeReference(scenario.reference);
+  std::vector<Eigen::Vector2d> path;
+  const auto n = static_cast<long>(std::floor(scenario.duration_s / step_s + 1e-9));
+  for (long k = 0; k <= n; ++k) {
+    const Pose2 p = reference->Sample(static_cast<double>(k) * step_s).pose;
+    path.emplace_back(p.x_m, p.y_m);
+  }
+  return path;
+}
+
+std::vector<double> SnapshotTimes(const SnapshotSpec& spec, double duration_s) {
+  if (!(spec.every_s > 0.0)) return spec.times_s;
+  std::vector<double> times;
+  const auto n = static_cast<long>(std::floor(duration_s / spec.every_s + 1e-9));
+  for (long k = 0; k <= n; ++k) times.push_back(static_cast<double>(k) * spec.every_s);
+  return times;
+}
+
+std::optional<std::size_t> NearestRow(const std::vector<TrackRow>& rows, double t_s,
+                                      double period_s) {
+  if (rows.empty() || !std::isfinite(t_s)) return std::nullopt;
+  const double slack = 0.5 * period_s + 1e-9;
+  if (t_s < rows.front().t_s - slack || t_s > rows.back().t_s + slack) return std::nullopt;
+  // the first row at or after t, against the one before it
+  const auto after = std::lower_bound(rows.begin(), rows.end(), t_s,
+                                      [](const TrackRow& r, double t) { return r.t_s < t; });
+  if (after == rows.end()) return rows.size() - 1;
+  const auto i = static_cast<std::size_t>(after - rows.begin());
+  if (i > 0 && t_s - rows[i - 1].t_s <= after->t_s - t_s) return i - 1;
+  return i;
+}
+
+const char* CameraName(SnapshotCamera camera) {
+  switch (camera) {
+    case SnapshotCamera::kTop:
+      return "top";
+    case SnapshotCamera::kChase:
+      return "chase";
+    case SnapshotCamera::kFree:
+      return "free";
+  }
+  return "?";
+}
+
+std::string SnapshotFileName(double t_s, SnapshotCamera camera) {
+  return fmt::format("t{:05.1f}s_{}.png", t_s, CameraName(camera));
+}
+
+tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
+                      const std::vector<TrackRow>& rows, std::size_t row,
+                      const SnapshotSpec& view, const fs::path& mesh) {
+  tbr::Scene scene;
+  scene.width_px = view.width_px;
+  scene.height_px = view.height_px;
+
+  // terrain under the paths
+  AddTerrain(scenario, scene);
+
+  // the desired path over the whole run, the trails up to this row
+  tbr::Polyline desired_line{desired, kDesiredColour, 2.0f, false};
+  tbr::Polyline true_line{{}, kTrueColour, 2.5f, false};
+  tbr::Polyline odometry_line{{}, kOdometryColour, 1.5f, false};
+  for (std::size_t k = 0; k <= row && k < rows.size(); ++k) {
+    true_line.points_m.emplace_back(rows[k].true_pose.x_m, rows[k].true_pose.y_m);
+    odometry_line.points_m.emplace_back(rows[k].odometry_pose.x_m, rows[k].odometry_pose.y_m);
+  }
+  AddDashed(desired_line, kDesiredDash_m, scene.polylines);
+  AddDashed(odometry_line, kOdometryDash_m, scene.polylines);
+  scene.polylines.push_back(true_line);
+
+  // the robot, then the virtual robot as a ghost
+  const TrackRow& now = rows.at(row);
+  scene.robots.push_back({Planar(now.true_pose), mesh.string()});
+  tbr::RobotInstance ghost{Planar(now.reference_pose), mesh.string()};
+  ghost.ghost = true;
+  scene.robots.push_back(ghost);
+
+  AddPushes(scenario, now, scene);
+
+  // the camera; a top view frames the whole run (every row of both trails)
+  switch (view.camera) {
+    case SnapshotCamera::kTop: {
+      // the terrain, the desired path and every pose of the run, with room for the robot
+      tbr::Scene fixed;
+      fixed.regions = scene.regions;
+      fixed.obstacles = scene.obstacles;
+      fixed.polylines = {desired_line};
+      Eigen::AlignedBox2d bounds = tbr::ContentBounds(fixed);
+      for (const TrackRow& r : rows) {
+        for (const Pose2* p : {&r.true_pose, &r.odometry_pose, &r.reference_pose}) {
+          bounds.extend(Eigen::Vector2d(p->x_m, p->y_m));
+        }
+      }
+      scene.camera = tbr::TopDownCamera(
+          bounds, kTopMargin_m,
+          static_cast<double>(view.width_px) / static_cast<double>(view.height_px));
+      break;
+    }
+    case SnapshotCamera::kChase:
+      scene.camera = tbr::ChaseCamera(Planar(now.true_pose));
+      break;
+    case SnapshotCamera::kFree:
+      scene.camera = tbr::FreeCamera(view.eye_m, view.target_m, Eigen::Vector3d::UnitZ(),
+                                     view.fov_rad * 180.0 / std::numbers::pi);
+      break;
+  }
+  return scene;
+}
+
+std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
+                           const std::vector<TrackRow>& rows, double t_s,
+                           const SnapshotSpec& view, const fs::path& png_path,
+                           tbr::Renderer& renderer) {
+  const std::optional<std::size_t> row = NearestRow(rows, t_s, scenario.controller.period_s);
+  if (!row) {
+    if (rows.empty()) return "the log has no rows";
+    return fmt::format("t = {} s is outside the log ({} .. {} s)", t_s, rows.front().t_s,
+                       rows.back().t_s);
+  }
+  const tbr::Scene scene = BuildScene(scenario, desired, rows, *row, view, MeshPath(scenario));
+  std::error_code ec;
+  if (!png_path.parent_path().empty()) fs::create_directories(png_path.parent_path(), ec);
+  if (ec) return fmt::format("cannot create {}: {}", png_path.parent_path().string(), ec.message());
+  // llvmpipe draws thin lines slightly differently in a context's very first frame: that frame
+  // is drawn and dropped, so an image depends on its scene alone and `twistbench render`
+  // reproduces a run's snapshot pixel for pixel
+  if (renderer.gl_description().empty()) {
+    if (std::string error = renderer.Render(scene).error; !error.empty()) return error;
+  }
+  return renderer.RenderToPng(scene, png_path).error;
+}
+
+SnapshotsResult WriteSnapshots(const Scenario& scenario, const std::vector<TrackRow>& rows,
+                               const fs::path& run_dir, tbr::Renderer& renderer) {
+  SnapshotsResult result;
+  if (!scenario.snapshots) return result;
+  const SnapshotSpec& spec = *scenario.snapshots;
+  const std::vector<Eigen::Vector2d> desired = DesiredPath(scenario);
+  const fs::path dir = run_dir / "snapshots";
+  for (const double t : SnapshotTimes(spec, scenario.duration_s)) {
+    // a run that ended early has no rows for the later times
+    if (!rows.empty() && !NearestRow(rows, t, scenario.controller.period_s)) {
+      result.skipped.push_back(fmt::format("t = {} s (the run ended at {} s)", t, rows.back().t_s));
+      continue;
+    }
+    const fs::path file = dir / SnapshotFileName(t, spec.camera);
+    if (std::string error = RenderSnapshot(scenario, desired, rows, t, spec, file, renderer);
+        !error.empty()) {
+      result.error = std::move(error);
+      return result;
+    }
+    result.files.push_back(file);
+  }
+  return result;
+}
+
+}  // namespace twistbench::snapshots
