@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/check.hpp"
+#include "controller/quadrature.hpp"
 #include "controller/reference.hpp"
 
 namespace twistbench {
@@ -16,13 +17,6 @@ namespace {
 // error of order (|w| h)^10 relative, i.e. round-off for any realistic yaw rate
 constexpr double kTableStep_s = 0.01;
 
-// 5-point Gauss-Legendre rule on [0, 1]
-constexpr std::array<double, 5> kGaussNodes = {0.5 - 0.4530899229693320, 0.5 - 0.2692346550528416,
-                                               0.5, 0.5 + 0.2692346550528416,
-                                               0.5 + 0.4530899229693320};
-constexpr std::array<double, 5> kGaussWeights = {0.1184634425365418, 0.2393143352496832,
-                                                 0.2844444444444444, 0.2393143352496832,
-                                                 0.1184634425365418};
 
 // v and w affine in time on [t0, next knot): v = v0 + dv (t - t0), w = w0 + dw (t - t0)
 struct Segment {

@@ -10,18 +10,12 @@
 #include <vector>
 
 #include "controller/check.hpp"
+#include "controller/quadrature.hpp"
 #include "controller/reference.hpp"
 
 namespace twistbench {
 namespace {
 
-// 5-point Gauss-Legendre rule on [0, 1]
-constexpr std::array<double, 5> kGaussNodes = {0.5 - 0.4530899229693320, 0.5 - 0.2692346550528416,
-                                               0.5, 0.5 + 0.2692346550528416,
-                                               0.5 + 0.4530899229693320};
-constexpr std::array<double, 5> kGaussWeights = {0.1184634425365418, 0.2393143352496832,
-                                                 0.2844444444444444, 0.2393143352496832,
-                                                 0.1184634425365418};
 
 // longest piece of parameter one Gauss-Legendre rule integrates the arc length over; the speed
 // |dp/du| of a chord-length spline varies on the scale of its spans (metres), so the rule is

@@ -26,16 +26,37 @@ std::string PaperScenarioPath() {
   return std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml";
 }
 
-const tb::Scenario& PaperScenario() {
-  static const tb::Scenario scenario = [] {
-    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath());
+// the bundled paper scenario on the kinematic robot, or on the Bullet one
+const tb::Scenario& PaperScenario(bool bullet = false) {
+  static const auto load = [](bool on_bullet) {
+    std::vector<std::string> overrides;
+    if (on_bullet) overrides.push_back("robot.backend=bullet");
+    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath(), overrides);
     if (!r.scenario) {
       for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.Format().c_str());
       std::exit(2);
     }
     return *r.scenario;
-  }();
-  return scenario;
+  };
+  static const tb::Scenario kinematic = load(false);
+  static const tb::Scenario on_bullet = load(true);
+  return bullet ? on_bullet : kinematic;
+}
+
+// the whole closed-loop run of `sc` without file output, with its real-time counters
+void RunWholeScenario(benchmark::State& state, const tb::Scenario& sc) {
+  const auto reference = tb::MakeReference(sc.reference);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    tb::Backend backend = tb::MakeBackend(sc);
+    tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
+    benchmark::DoNotOptimize(r.metrics);
+    simulated_s += sc.duration_s;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  // wall time per physics step of the whole loop, to set beside the bare plant's step
+  state.counters["ns_per_physics_step"] = benchmark::Counter(
+      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // one controller update on a state that changes every call
@@ -72,36 +93,13 @@ void BM_KinematicPlantStep(benchmark::State& state) {
 BENCHMARK(BM_KinematicPlantStep);
 
 // the whole paper_path run (closed loop, kinematic backend, 1 kHz physics), without file output
-void BM_PaperPathKinematicRun(benchmark::State& state) {
-  const tb::Scenario& sc = PaperScenario();
-  const auto reference = tb::MakeReference(sc.reference);
-  double simulated_s = 0.0;
-  for (auto _ : state) {
-    tb::Backend backend = tb::MakeBackend(sc);
-    tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
-    benchmark::DoNotOptimize(r.metrics);
-    simulated_s += sc.duration_s;
-  }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
-  // wall time per physics step of the whole loop, to set beside BM_KinematicPlantStep
-  state.counters["ns_per_physics_step"] = benchmark::Counter(
-      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
+void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
-
-const tb::Scenario& PaperBulletScenario() {
-  static const tb::Scenario scenario = [] {
-    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath(), {"robot.backend=bullet"});
-    if (!r.scenario) std::exit(2);
-    return *r.scenario;
-  }();
-  return scenario;
-}
 
 // a raw Bullet step of the robot's world: no drive train, no sensors, no controller (the robot
 // is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either way)
 void BM_BulletRawStep(benchmark::State& state) {
-  const tb::Scenario& sc = PaperBulletScenario();
+  const tb::Scenario& sc = PaperScenario(true);
   tb::Backend backend = tb::MakeBackend(sc);
   auto& robot = static_cast<tb::BulletRobot&>(*backend.inner);
   robot.Configure();
@@ -114,20 +112,7 @@ BENCHMARK(BM_BulletRawStep);
 
 // the whole paper_path run on the Bullet robot (closed loop, odometry feedback, 1 kHz physics,
 // no file output): its cost per physics step sets against BM_BulletRawStep
-void BM_PaperPathBulletRun(benchmark::State& state) {
-  const tb::Scenario& sc = PaperBulletScenario();
-  const auto reference = tb::MakeReference(sc.reference);
-  double simulated_s = 0.0;
-  for (auto _ : state) {
-    tb::Backend backend = tb::MakeBackend(sc);
-    tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
-    benchmark::DoNotOptimize(r.metrics);
-    simulated_s += sc.duration_s;
-  }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
-  state.counters["ns_per_physics_step"] = benchmark::Counter(
-      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
+void BM_PaperPathBulletRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario(true)); }
 BENCHMARK(BM_PaperPathBulletRun)->Unit(benchmark::kMillisecond);
 
 // a 200-run Monte-Carlo study of paper_path (initial pose sampled) on the kinematic (0) or the

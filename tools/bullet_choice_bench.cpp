@@ -4,17 +4,7 @@
 #include <benchmark/benchmark.h>
 
 // bullet's headers come in through -isystem; the guard keeps them quiet if that ever changes
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <btBulletDynamicsCommon.h>
-#pragma GCC diagnostic pop
+#include "sim/bullet/bullet_headers.hpp"
 
 #include <algorithm>
 #include <array>

@@ -5,13 +5,7 @@
 #include <cmath>
 #include <random>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#include <btBulletDynamicsCommon.h>
-#pragma GCC diagnostic pop
+#include "sim/bullet/bullet_headers.hpp"
 
 #include "controller/check.hpp"
 #include "sim/bullet/drive_train.hpp"

@@ -167,6 +167,17 @@ inline std::optional<std::string> AsString(ErrorList& errors, const TreeNode& no
   return node.text;
 }
 
+/// a non-empty list, each item handed to `item(node, path)`
+template <typename F>
+void ForEachItem(ErrorList& errors, const TreeNode& node, const std::string& path, F item) {
+  if (node.kind != TreeNode::Kind::kList || node.children.empty()) {
+    errors.Add(node.source, path,
+               fmt::format("expected a non-empty list (got {})", Describe(node)));
+    return;
+  }
+  for (std::size_t i = 0; i < node.children.size(); ++i) item(node.children[i], IndexPath(path, i));
+}
+
 /// one of `choices`, by name
 template <typename T>
 std::optional<T> AsEnum(ErrorList& errors, const TreeNode& node, const std::string& path,

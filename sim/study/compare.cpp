@@ -157,15 +157,8 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   if (const auto tree = scenario_internal::ParseYaml(*text, file.string(), errors)) {
     const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks"});
     auto list = [&](const char* key, auto item) {
-      const TreeNode* node = top.Require(key);
-      if (node == nullptr) return;
-      if (node->kind != TreeNode::Kind::kList || node->children.empty()) {
-        errors.Add(node->source, key, fmt::format("expected a non-empty list (got {})",
-                                                  scenario_internal::Describe(*node)));
-        return;
-      }
-      for (std::size_t i = 0; i < node->children.size(); ++i) {
-        item(node->children[i], scenario_internal::IndexPath(key, i));
+      if (const TreeNode* node = top.Require(key)) {
+        scenario_internal::ForEachItem(errors, *node, key, item);
       }
     };
     if (top.ok()) {

@@ -15,22 +15,10 @@ namespace {
 
 using scenario_internal::Bound;
 using scenario_internal::ErrorList;
+using scenario_internal::ForEachItem;
 using scenario_internal::MapReader;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
-
-// a non-empty list, each item handed to `item`
-template <typename F>
-void ForEachItem(ErrorList& errors, const TreeNode& node, const std::string& path, F item) {
-  if (node.kind != Kind::kList || node.children.empty()) {
-    errors.Add(node.source, path,
-               fmt::format("expected a non-empty list (got {})", scenario_internal::Describe(node)));
-    return;
-  }
-  for (std::size_t i = 0; i < node.children.size(); ++i) {
-    item(node.children[i], scenario_internal::IndexPath(path, i));
-  }
-}
 
 // "a.b[2].c" style key path of a scalar the study sets
 bool ValidKeyPath(const std::string& key) {

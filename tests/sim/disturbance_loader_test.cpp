@@ -11,28 +11,18 @@
 #include <vector>
 
 #include "sim/scenario/disturbance.hpp"
+#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 namespace {
 
-const std::string kSourceDir = TWISTBENCH_SOURCE_DIR;
-const std::string kData = kSourceDir + "/tests/data";
-// inline fixtures are named as if they lived in tests/data, so ../../models resolves
-const std::string kFile = kData + "/inline.yaml";
-
-// "kFile:line:col: rest"
-std::string At(int line, int column, std::string_view rest) {
-  return kFile + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-         std::string(rest);
-}
-
-std::vector<std::string> Messages(const LoadResult& result) {
-  std::vector<std::string> messages;
-  for (const ConfigError& error : result.errors) messages.push_back(error.Format());
-  return messages;
-}
+using testing::At;
+using testing::kData;
+using testing::kSourceDir;
+using testing::Messages;
+const std::string& kFile = testing::kInlineFile;
 
 // a valid 60 s scenario on `backend` (lines 1-10) followed by `tail` from line 11
 std::string WithTail(std::string_view backend, std::string_view tail) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim/run/recorder.hpp"
+#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::snapshots {
@@ -19,20 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kSourceDir = TWISTBENCH_SOURCE_DIR;
-// inline fixtures are named as if they lived in tests/data, so ../../models resolves
-const std::string kFile = kSourceDir + "/tests/data/inline.yaml";
-
-std::string At(int line, int column, std::string_view rest) {
-  return kFile + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-         std::string(rest);
-}
-
-std::vector<std::string> Messages(const LoadResult& result) {
-  std::vector<std::string> messages;
-  for (const ConfigError& error : result.errors) messages.push_back(error.Format());
-  return messages;
-}
+using twistbench::testing::At;
+using twistbench::testing::kSourceDir;
+using twistbench::testing::Messages;
+const std::string& kFile = twistbench::testing::kInlineFile;
 
 // lines 1-6: a valid 10 s scenario; `tail` starts at line 7
 LoadResult Load(std::string_view tail, const std::vector<std::string>& overrides = {}) {
