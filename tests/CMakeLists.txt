@@ -81,7 +81,7 @@ add_executable(twistbench_tools_tests
   tools/snapshots_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/snapshots.cpp
 )
-target_include_directories(twistbench_tools_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(twistbench_tools_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twistbench_tools_tests PRIVATE twistbench::sim_run twistbench::render
                       fmt::fmt GTest::gtest_main twistbench_warnings)
 target_compile_definitions(twistbench_tools_tests PRIVATE
