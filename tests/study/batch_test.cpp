@@ -153,6 +153,39 @@ TEST_F(StudyTest, ResumeAfterKillLosesAndDuplicatesNothing) {
   EXPECT_EQ(std::count(j.begin(), j.end(), '\n'), 13);  // header + 12 runs, none twice
 }
 
+// Ctrl-C (SIGINT) stops cleanly: the runs in progress finish, the journal keeps them, the exit
+// code is 130, and --resume completes the study to the same results
+TEST_F(StudyTest, InterruptStopsCleanlyAndKeepsWhatFinished) {
+  const StudySpec s = Study(kSmall);
+  ASSERT_EQ(RunBatch(s, BatchOptions{1, 0, 1, false, dir_ / "clean", true}), 0);
+  const fs::path out = dir_ / "interrupted";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(RunBatch(s, BatchOptions{1, 0, 1, false, out, true}));
+  const fs::path journal = out / "journal.csv";
+  for (int k = 0; k < 2000; ++k) {
+    if (fs::exists(journal)) {
+      const std::string j = ReadFile(journal);
+      if (std::count(j.begin(), j.end(), '\n') >= 3) break;
+    }
+    usleep(2000);
+  }
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string j = ReadFile(journal);
+  if (WEXITSTATUS(status) == 130) {
+    EXPECT_LT(std::count(j.begin(), j.end(), '\n'), 13);
+    EXPECT_FALSE(fs::exists(out / "results.csv"));
+  } else {
+    EXPECT_EQ(WEXITSTATUS(status), 0);  // it had just finished: nothing to interrupt
+  }
+  EXPECT_EQ(j.back(), '\n');  // only whole lines
+  ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, true, out, true}), 0);
+  EXPECT_EQ(ReadFile(out / "results.csv"), ReadFile(dir_ / "clean" / "results.csv"));
+}
+
 // a run that diverges is recorded as such and the rest complete; the batch exits 1
 TEST_F(StudyTest, DivergingRunIsRecordedAndTheRestComplete) {
   const StudySpec s = Study(R"(
