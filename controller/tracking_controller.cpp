@@ -7,6 +7,20 @@
 
 namespace twistbench {
 
+const char* ControllerTypeName(ControllerType type) {
+  switch (type) {
+    case ControllerType::kStsmc:
+      return "stsmc";
+    case ControllerType::kSmc:
+      return "smc";
+    case ControllerType::kSmcBoundaryLayer:
+      return "smc_bl";
+    case ControllerType::kFeedbackLinearization:
+      return "fl";
+  }
+  return "?";
+}
+
 TrackingController::TrackingController(const ControllerConfig& config,
                                        const FormationConfig& formation,
                                        const DriveGeometry& geometry)

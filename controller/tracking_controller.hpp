@@ -18,6 +18,9 @@ enum class ControllerType {
   kFeedbackLinearization,  ///< u1 = 0
 };
 
+/// The name of a law as scenarios write it: "stsmc", "smc", "smc_bl", "fl".
+const char* ControllerTypeName(ControllerType type);
+
 /// How the integral in s (eq. 14) starts.
 enum class IntegralInit {
   kZero,                ///< integral(0) = 0, so s(0) = e(0) (the paper)

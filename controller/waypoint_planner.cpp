@@ -146,7 +146,7 @@ Plan BuildPlan(const PathSpline& spline, const PlannerLimits& limits) {
 
   // uniform arc-length samples
   const double length = spline.ArcLength(0.0, spline.end());
-  const auto intervals = static_cast<std::size_t>(std::max(1.0, std::ceil(length / limits.ds_m)));
+  const auto intervals = static_cast<std::size_t>(std::max(2.0, std::ceil(length / limits.ds_m)));
   const std::size_t n = intervals + 1;
   const double ds = length / static_cast<double>(intervals);
   plan.ds_m = ds;

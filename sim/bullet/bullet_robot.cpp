@@ -24,10 +24,6 @@ constexpr double kMargin = 0.001;
 
 btVector3 V(double x, double y, double z) { return btVector3(x, y, z); }
 
-bool Selects(WheelSelect select, int wheel) {
-  return select == WheelSelect::kBoth || (select == WheelSelect::kRight) == (wheel == kRight);
-}
-
 // even-odd rule
 bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
   bool inside = false;

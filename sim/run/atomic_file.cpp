@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -19,8 +20,11 @@ std::string Why(const std::string& what, const std::filesystem::path& p) {
 }  // namespace
 
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
+  // unique per process and per call, so two writers of one path never share a temporary
+  static std::atomic<unsigned long> counter{0};
   const std::filesystem::path tmp =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), getpid());
+      path.parent_path() /
+      fmt::format(".{}.{}.{}.tmp", path.filename().string(), getpid(), counter++);
   // write the whole content to the temporary file and flush it to disk
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return Why("cannot create", tmp);
@@ -38,8 +42,10 @@ std::string WriteFileAtomically(const std::filesystem::path& path, std::string_v
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    std::string err = Why("cannot flush", tmp);
+  const bool synced = ::fsync(fd) == 0;
+  const std::string sync_error = synced ? std::string() : Why("cannot flush", tmp);
+  if (::close(fd) != 0 || !synced) {
+    std::string err = synced ? Why("cannot close", tmp) : sync_error;
     ::unlink(tmp.c_str());
     return err;
   }

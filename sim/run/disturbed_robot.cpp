@@ -6,13 +6,6 @@
 
 namespace twistbench {
 
-namespace {
-
-bool Selects(WheelSelect select, int wheel) {
-  return select == WheelSelect::kBoth || (select == WheelSelect::kRight) == (wheel == 0);
-}
-
-}  // namespace
 
 DisturbedRobot::DisturbedRobot(RobotHardware& robot, SimulatedPlant& plant,
                                std::vector<DisturbanceSpec> specs, const DriveGeometry& geometry,
@@ -108,18 +101,19 @@ SensorState DisturbedRobot::DoRead(double t_s) {
 }
 
 HalStatus DisturbedRobot::DoWrite(double t_s, const WheelSpeeds& command) {
-  // dropped commands never arrive; delayed ones wait in the queue
+  // every entry in its window draws, whatever the others drew (each its own stream); then a
+  // dropped command never arrives and a delayed one waits in the queue
   double delay_s = 0.0;
+  bool dropped = false;
   for (Entry& e : entries_) {
     const DisturbanceSpec& d = e.spec;
     if (!d.InWindow(t_s)) continue;
-    if (d.type == DisturbanceType::kCommandDrop && Uniform01(e.rng) < d.probability) {
-      return HalStatus::Ok();
-    }
+    if (d.type == DisturbanceType::kCommandDrop) dropped |= Uniform01(e.rng) < d.probability;
     if (d.type == DisturbanceType::kCommandDelay) {
       delay_s += d.delay_periods * period_s_ + d.jitter_s * Uniform01(e.rng);
     }
   }
+  if (dropped) return HalStatus::Ok();
   if (delay_s <= 0.0 && queue_.empty()) {
     held_ = command;
     return Forward();

@@ -12,20 +12,6 @@ namespace twistbench {
 
 namespace {
 
-const char* ControllerTypeName(ControllerType type) {
-  switch (type) {
-    case ControllerType::kStsmc:
-      return "stsmc";
-    case ControllerType::kSmc:
-      return "smc";
-    case ControllerType::kSmcBoundaryLayer:
-      return "smc_bl";
-    case ControllerType::kFeedbackLinearization:
-      return "fl";
-  }
-  return "?";
-}
-
 // NaN and inf are not JSON: null
 nlohmann::ordered_json Number(double x) {
   if (!std::isfinite(x)) return nullptr;

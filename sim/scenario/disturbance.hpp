@@ -111,6 +111,11 @@ struct DisturbanceSpec {
   bool InWindow(double t_s) const { return t_s >= start_s && t_s < end_s(); }
 };
 
+/// True when `select` covers wheel `wheel` (0 right, 1 left).
+inline bool Selects(WheelSelect select, int wheel) {
+  return select == WheelSelect::kBoth || (select == WheelSelect::kRight) == (wheel == 0);
+}
+
 /// The name of a type as written in YAML ("force", "friction_patch", ...).
 const char* DisturbanceTypeName(DisturbanceType type);
 

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -88,15 +89,53 @@ std::string Row(const StudySpec& study, const RunSpec& run, const std::string& s
   std::string row = fmt::format("{},{},{},{}", run.id, Field(BaseName(study, run.base)),
                                 run.controller.empty() ? "base" : run.controller, run.sample);
   for (const std::string& v : run.parameter_values) row.append(",").append(Field(v));
-  row += fmt::format(",{},{},{}", run.seed, status, Field(reason));
+  std::string one_line = reason;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  row += fmt::format(",{},{},{}", run.seed, status, Field(one_line));
   const auto table = MetricTable(metrics ? *metrics : RunMetrics{});
   for (const auto& [name, value] : table) row.append(",").append(metrics ? Num(value) : "nan");
   return row;
 }
 
+// the part of a row that says which run it is: id, base, controller, sample, parameters, seed
+std::vector<std::string> RowIdentity(const std::string& line, std::size_t n_params) {
+  std::vector<std::string> fields = SplitCsvLine(line);
+  fields.resize(std::min(fields.size(), 4 + n_params + 1));
+  return fields;
+}
+
+// a row read back from a journal or a shard: it must be a run of this study (of `shard`), as
+// EnumerateRuns() gives it; `why` says what is wrong
+bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const std::string& line,
+              int shard_index, int shard_count, int& id, std::string& why) {
+  const std::string first = line.substr(0, line.find(','));
+  if (first.empty() || first.find_first_not_of("0123456789") != std::string::npos ||
+      first.size() > 9) {
+    why = fmt::format("a line does not start with a run id (got {})", line.substr(0, 40));
+    return false;
+  }
+  id = std::stoi(first);
+  if (id >= static_cast<int>(runs.size()) || id % shard_count != shard_index) {
+    why = fmt::format("run {} is not a run of this study{}", id,
+                      shard_count > 1 ? fmt::format(" shard {}/{}", shard_index, shard_count) : "");
+    return false;
+  }
+  const std::size_t n_params = ParameterNames(study).size();
+  const std::vector<std::string> expected =
+      RowIdentity(Row(study, runs[id], "", "", nullptr), n_params);
+  if (RowIdentity(line, n_params) != expected) {
+    why = fmt::format("run {} was made by another version of the study (its base, controller, "
+                      "parameters or seed differ)", id);
+    return false;
+  }
+  return true;
+}
+
 // the journal: the header, then one line per finished run, each written whole and synced
 class Journal {
  public:
+  explicit Journal(std::function<bool(const std::string&, int&, std::string&)> check)
+      : check_(std::move(check)) {}
   bool Open(const std::filesystem::path& path, const std::string& header, bool resume,
             std::map<int, std::string>& done, std::string& why) {
     path_ = path;
@@ -121,7 +160,11 @@ class Journal {
           }
           continue;
         }
-        const int id = std::stoi(line.substr(0, line.find(',')));
+        int id = 0;
+        if (!check_(line, id, why)) {
+          why = path.string() + ": " + why;
+          return false;
+        }
         if (!done.emplace(id, line).second) {
           why = fmt::format("{} holds run {} twice", path.string(), id);
           return false;
@@ -149,6 +192,7 @@ class Journal {
   }
 
  private:
+  std::function<bool(const std::string&, int&, std::string&)> check_;
   std::filesystem::path path_;
   int fd_ = -1;
   std::mutex mutex_;
@@ -208,7 +252,11 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     const auto& values = study.sweeps[axis].values;
     return static_cast<int>(std::find(values.begin(), values.end(), v) - values.begin());
   };
-  std::map<std::pair<std::string, std::vector<int>>, Group> groups;
+  auto controller_index = [&](const std::string& c) {
+    const auto& list = study.controllers;
+    return static_cast<int>(std::find(list.begin(), list.end(), c) - list.begin());
+  };
+  std::map<std::pair<int, std::vector<int>>, Group> groups;
   int failures = 0;
   for (const auto& [id, line] : rows) {
     const std::vector<std::string> f = SplitCsvLine(line);
@@ -218,9 +266,10 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     std::vector<std::string> point(f.begin() + 4, f.begin() + 4 + static_cast<long>(n_sweep));
     std::vector<int> point_index;
     for (std::size_t i = 0; i < n_sweep; ++i) point_index.push_back(value_index(i, point[i]));
-    std::vector<std::pair<std::pair<std::string, std::vector<int>>, std::vector<std::string>>> keys =
-        {{{controller, {}}, {}}};
-    if (n_sweep > 0) keys.push_back({{controller, point_index}, point});
+    const int c = controller_index(controller);
+    std::vector<std::pair<std::pair<int, std::vector<int>>, std::vector<std::string>>> keys =
+        {{{c, {}}, {}}};
+    if (n_sweep > 0) keys.push_back({{c, point_index}, point});
     for (const auto& [key, values] : keys) {
       Group& g = groups[key];
       g.controller = controller;
@@ -343,7 +392,9 @@ int RunBatch(const StudySpec& study, const BatchOptions& options) {
     fmt::print(stderr, "twistbench: cannot create {}: {}\n", options.out_dir.string(), ec.message());
     return 2;
   }
-  Journal journal;
+  Journal journal([&](const std::string& line, int& id, std::string& reason) {
+    return CheckRow(study, all, line, options.shard_index, options.shard_count, id, reason);
+  });
   std::map<int, std::string> done;
   std::string why;
   if (!journal.Open(options.out_dir / "journal.csv", Header(study), options.resume, done, why)) {
@@ -436,6 +487,7 @@ int RunBatch(const StudySpec& study, const BatchOptions& options) {
 int MergeShards(const StudySpec& study, const std::filesystem::path& out_dir,
                 const std::vector<std::filesystem::path>& shard_dirs) {
   const std::string header = Header(study);
+  const std::vector<RunSpec> runs = EnumerateRuns(study);
   std::map<int, std::string> rows;
   for (const std::filesystem::path& dir : shard_dirs) {
     std::ifstream in(dir / "results.csv");
@@ -450,14 +502,19 @@ int MergeShards(const StudySpec& study, const std::filesystem::path& out_dir,
       return 2;
     }
     while (std::getline(in, line)) {
-      const int id = std::stoi(line.substr(0, line.find(',')));
+      int id = 0;
+      std::string why;
+      if (!CheckRow(study, runs, line, 0, 1, id, why)) {
+        fmt::print(stderr, "twistbench merge: {}: {}\n", dir.string(), why);
+        return 2;
+      }
       if (!rows.emplace(id, line).second) {
         fmt::print(stderr, "twistbench merge: run {} is in more than one shard\n", id);
         return 2;
       }
     }
   }
-  const std::size_t total = EnumerateRuns(study).size();
+  const std::size_t total = runs.size();
   for (std::size_t id = 0; id < total; ++id) {
     if (!rows.count(static_cast<int>(id))) {
       fmt::print(stderr, "twistbench merge: run {} is missing\n", id);
@@ -466,7 +523,9 @@ int MergeShards(const StudySpec& study, const std::filesystem::path& out_dir,
   }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  return Finish(study, out_dir, rows) ? 0 : 1;
+  // as an unsharded run: 1 when a run failed or diverged (they are recorded), else 0
+  const std::optional<int> failures = Finish(study, out_dir, rows);
+  return failures && *failures == 0 ? 0 : 1;
 }
 
 }  // namespace twistbench

@@ -266,8 +266,19 @@ int RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, 
     for (std::size_t i = next++; i < work.size(); i = next++) {
       std::vector<std::string> o = suite.overrides;
       o.push_back("controller.type=" + work[i].controller);
-      LoadResult loaded = LoadScenario(suite.scenarios[work[i].scenario], o);
-      work[i].result = RunScenario(*loaded.scenario);
+      // a run that cannot load or throws is recorded as failed, and fails every check using it
+      try {
+        LoadResult loaded = LoadScenario(suite.scenarios[work[i].scenario], o);
+        if (loaded.scenario) {
+          work[i].result = RunScenario(*loaded.scenario);
+        } else {
+          work[i].result.status = RunStatus::kFailed;
+          work[i].result.reason = loaded.errors.front().Format();
+        }
+      } catch (const std::exception& e) {
+        work[i].result.status = RunStatus::kFailed;
+        work[i].result.reason = fmt::format("exception: {}", e.what());
+      }
     }
   };
   const int n = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

@@ -249,9 +249,8 @@ std::vector<RunSpec> EnumerateRuns(const StudySpec& study) {
       }
       for (int sample = 0; sample < study.samples; ++sample) {
         // the sample's draws and seed: the same for every controller
-        const std::uint64_t group = (static_cast<std::uint64_t>(b) << 40) ^
-                                    (static_cast<std::uint64_t>(point) << 20) ^
-                                    static_cast<std::uint64_t>(sample);
+        const std::uint64_t group =
+            StreamSeed(StreamSeed(StreamSeed(0, b), point), static_cast<std::uint64_t>(sample));
         std::mt19937_64 rng(Mix(study.seed, 0x4D43 /* "MC" */, group));
         std::vector<std::string> sampled;
         for (const McParameter& p : study.monte_carlo) {

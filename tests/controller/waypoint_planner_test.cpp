@@ -196,6 +196,15 @@ TEST(WaypointPlannerTest, SparseCornerIsFilledInIntoASlowTurn) {
   EXPECT_GT(arc.v_mps[arc_corner], 0.6 * Limits().v_max_mps);
 }
 
+// a path no longer than one sample spacing still plans (two intervals at least), at rest at
+// both ends
+TEST(WaypointPlannerTest, PathShorterThanTheSpacingStillPlans) {
+  const auto ref = PlanWaypoints({{0.0, 0.0}, {0.004, 0.0}}, Limits());
+  EXPECT_GT(ref->EndTime(), 0.0);
+  EXPECT_NEAR(ref->Sample(ref->EndTime()).pose.x_m, 0.004, 1e-12);
+  EXPECT_EQ(ref->Sample(ref->EndTime()).v_mps, 0.0);
+}
+
 // x' = v cos(theta), y' = v sin(theta), theta' = w by central differences with h = 1e-6 s:
 // where the acceleration jumps (at the samples) the truncation is up to h |jump of x''| / 2 <=
 // 1e-6 * 2 a_max * (1 + kappa_max v) ~ 1e-6; round-off 1e-16 * 5 m / h ~ 1e-9; so 1e-5

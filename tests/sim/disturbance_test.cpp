@@ -398,5 +398,27 @@ TEST(DisturbanceTest, StreamsAreIndependentOfOtherEntries) {
   EXPECT_EQ(right_ticks(false), right_ticks(true));
 }
 
+// the command path too: a drop entry's draws never shift a delay entry's jitter, in either order
+TEST(DisturbanceTest, CommandStreamsAreIndependentOfOrder) {
+  auto trajectory = [](bool drop_first) {
+    Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=5"});
+    DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);
+    drop.probability = 0.3;
+    drop.stream = 1;
+    DisturbanceSpec delay = Spec(DisturbanceType::kCommandDelay);
+    delay.delay_periods = 1;
+    delay.jitter_s = 0.02;
+    delay.stream = 2;
+    sc.disturbances = drop_first ? std::vector<DisturbanceSpec>{drop, delay}
+                                 : std::vector<DisturbanceSpec>{delay, drop};
+    sc.disturbances[0].index = 0;
+    sc.disturbances[1].index = 1;
+    std::vector<double> x;
+    for (const LogRow& row : RunScenario(sc).rows) x.push_back(row.true_pose.x_m);
+    return x;
+  };
+  EXPECT_EQ(trajectory(true), trajectory(false));
+}
+
 }  // namespace
 }  // namespace twistbench

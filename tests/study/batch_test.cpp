@@ -101,6 +101,31 @@ TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
       << ReadFile(dir_ / "j1" / "summary.md");
 }
 
+// the Bullet robot in parallel workers: one world per run, the same bytes whatever -j
+TEST_F(StudyTest, BulletResultsDoNotDependOnTheNumberOfWorkers) {
+  const StudySpec s = Study(R"(
+name: bullet_small
+base: ../paper_path_bullet.yaml
+controllers: [stsmc, smc]
+overrides: [duration_s=6]
+sweeps:
+  - {key: "controller.ke[0]", values: [1.0, 1.5]}
+)");
+  ASSERT_EQ(RunBatch(s, BatchOptions{1, 0, 1, false, dir_ / "j1", true}), 0);
+  ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, false, dir_ / "j2", true}), 0);
+  EXPECT_EQ(ReadFile(dir_ / "j1" / "results.csv"), ReadFile(dir_ / "j2" / "results.csv"));
+}
+
+// resume refuses a journal of another version of the study (here: another seed)
+TEST_F(StudyTest, ResumeRefusesAnotherStudysJournal) {
+  StudySpec s = Study(kSmall);
+  ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, false, dir_ / "a", true}), 0);
+  s.seed = 6;
+  EXPECT_EQ(RunBatch(s, BatchOptions{2, 0, 1, true, dir_ / "a", true}), 2);
+  // and merge refuses a shard of it
+  EXPECT_EQ(MergeShards(s, dir_ / "m", {dir_ / "a"}), 2);
+}
+
 TEST_F(StudyTest, ShardsMergedEqualTheUnshardedRun) {
   const StudySpec s = Study(kSmall);
   ASSERT_EQ(RunBatch(s, BatchOptions{2, 0, 1, false, dir_ / "all", true}), 0);
