@@ -54,3 +54,17 @@ add_library(twistbench_sim_study STATIC
 add_library(twistbench::sim_study ALIAS twistbench_sim_study)
 target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
                       PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads twistbench_warnings)
+
+# ARCOS, the Pioneer's protocol: packets, the robot side (`twistbench serve`) and the client
+# HAL backend (`robot.backend: arcos`); POSIX sockets, no threads of its own
+add_library(twistbench_sim_arcos STATIC
+  arcos/arcos_robot.cpp
+  arcos/arcos_server.cpp
+  arcos/firmware.cpp
+  arcos/packet.cpp
+  arcos/sip.cpp
+)
+add_library(twistbench::sim_arcos ALIAS twistbench_sim_arcos)
+target_link_libraries(twistbench_sim_arcos PUBLIC twistbench::sim_hal Threads::Threads
+                      PRIVATE twistbench_warnings)
+target_link_libraries(twistbench_sim_run PUBLIC twistbench::sim_arcos)

@@ -97,3 +97,22 @@ add_test(NAME SlurmShardsMergeEqualUnsharded
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm/test_slurm.sh $<TARGET_FILE:twistbench>)
 set_tests_properties(SlurmShardsMergeEqualUnsharded PROPERTIES
                      TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS cluster)
+
+# ARCOS: packets against hand-worked bytes, the receiver under noise, the robot side over real
+# loopback sockets (scripted client, fuzzing), the arcos backend against the server
+add_executable(twistbench_arcos_tests
+  arcos/packet_test.cpp
+  arcos/firmware_test.cpp
+  arcos/arcos_server_test.cpp
+  arcos/arcos_scenario_test.cpp
+  arcos/arcos_robot_test.cpp
+)
+target_include_directories(twistbench_arcos_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(twistbench_arcos_tests PRIVATE twistbench::sim_arcos twistbench::sim_run
+                      GTest::gtest_main twistbench_warnings)
+target_compile_definitions(twistbench_arcos_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TWISTBENCH_CLI="$<TARGET_FILE:twistbench>")
+add_dependencies(twistbench_arcos_tests twistbench)
+gtest_discover_tests(twistbench_arcos_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

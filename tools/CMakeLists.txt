@@ -1,5 +1,6 @@
 # the `twistbench` command line
-add_executable(twistbench twistbench_main.cpp study_commands.cpp snapshots.cpp plots.cpp)
+add_executable(twistbench twistbench_main.cpp study_commands.cpp serve_command.cpp snapshots.cpp
+               plots.cpp)
 target_link_libraries(twistbench PRIVATE twistbench::sim_run twistbench::sim_study
                       twistbench::render CLI11::CLI11 fmt::fmt twistbench_warnings)
 target_compile_definitions(twistbench PRIVATE TWISTBENCH_VERSION="${PROJECT_VERSION}"

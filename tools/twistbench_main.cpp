@@ -15,6 +15,7 @@
 #include "sim/scenario/scenario_loader.hpp"
 #include "snapshots.hpp"
 #include "study_commands.hpp"
+#include "serve_command.hpp"
 
 namespace tb = twistbench;
 
@@ -35,9 +36,10 @@ std::string Fixed(double x, int digits) {
 
 void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::filesystem::path& dir) {
   const tb::RunMetrics& m = r.metrics;
-  const char* law[] = {"stsmc", "smc", "smc_bl", "fl"};
   fmt::print("{} ({}, {} backend): {} periods of {} s, status {}{}\n", sc.name,
-             law[static_cast<int>(sc.controller.type)], sc.robot.backend == tb::BackendType::kBullet ? "bullet" : "kinematic", m.periods,
+             tb::ControllerTypeName(sc.controller.type), sc.robot.backend == tb::BackendType::kBullet  ? "bullet"
+             : sc.robot.backend == tb::BackendType::kArcos ? "arcos"
+                                                           : "kinematic", m.periods,
              sc.controller.period_s, tb::RunStatusName(r.status),
              r.reason.empty() ? "" : " (" + r.reason + ")");
   fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("true errors, t >= {} s", sc.metrics.transient_s),
@@ -130,7 +132,14 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
   const std::filesystem::path dir = !out.empty()                 ? std::filesystem::path(out)
                                     : !sc.output.dir.empty()     ? sc.output.dir
                                                                  : std::filesystem::path("runs") / sc.name;
-  const tb::RunResult result = tb::RunScenario(sc);
+  // the loop does not throw; building it may (out of memory): a failed run, not a crash
+  tb::RunResult result;
+  try {
+    result = tb::RunScenario(sc);
+  } catch (const std::exception& e) {
+    result.status = tb::RunStatus::kFailed;
+    result.reason = fmt::format("exception: {}", e.what());
+  }
   if (std::string err = tb::WriteRunOutputs(dir, sc, loaded.effective_yaml, result); !err.empty()) {
     fmt::print(stderr, "twistbench: {}\n", err);
     return kExitRunFailed;
@@ -244,6 +253,7 @@ int main(int argc, char** argv) {
                      "PNG file (default RUN_DIR/snapshots/tTTT.Ts_CAMERA.png)");
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
+  const auto serve_command = tb::cli::AddServeCommand(app);
 
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   CLI::App* bench = app.add_subcommand(
@@ -261,6 +271,7 @@ int main(int argc, char** argv) {
   if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet, no_plots);
   if (render->parsed()) return Render(render_args);
   if (auto code = tb::cli::RunStudyCommands(*study_commands)) return *code;
+  if (auto code = tb::cli::RunServeCommand(*serve_command)) return *code;
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   if (bench->parsed()) return RunBenchmarks(bench->remaining());
 #endif

@@ -1,9 +1,14 @@
 #include "sim/run/runner.hpp"
 
+#include <chrono>
 #include <cmath>
+
+#include <fmt/format.h>
 #include <optional>
+#include <thread>
 
 #include "controller/odometry.hpp"
+#include "sim/arcos/arcos_robot.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 
@@ -58,6 +63,21 @@ Backend MakeBackend(const Scenario& scenario) {
       b.inner = std::move(robot);
       break;
     }
+    case BackendType::kArcos: {
+      // a robot with its own world: no plant, no injected disturbances (the loader refuses them)
+      arcos::ArcosRobotConfig config;
+      config.host = scenario.robot.arcos.host;
+      config.port = scenario.robot.arcos.port;
+      config.timeout_s = scenario.robot.arcos.timeout_s;
+      config.command = scenario.robot.arcos.command == ArcosCommand::kVel2
+                           ? arcos::DriveCommand::kVel2
+                           : arcos::DriveCommand::kVelRvel;
+      config.geometry = scenario.robot.model.geometry;
+      config.initial_pose = scenario.robot.initial_pose;
+      b.inner = std::make_unique<arcos::ArcosRobot>(config);
+      b.robot = b.inner.get();
+      return b;
+    }
   }
   // the command and sensor paths' disturbances, in front of any backend
   b.disturbed = std::make_unique<DisturbedRobot>(
@@ -107,12 +127,27 @@ std::string ActiveDisturbances(const std::vector<DisturbanceSpec>& specs, double
 
 RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
                         RobotHardware& robot, SimulatedPlant& plant) {
+  return RunClosedLoop(scenario, reference, robot, &plant);
+}
+
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
+                        RobotHardware& robot, SimulatedPlant* plant) {
   RunResult result;
   const double period_s = scenario.controller.period_s;
   const double dt_s = 1.0 / scenario.physics_rate_hz;
   const auto steps_per_period = static_cast<int>(std::llround(period_s * scenario.physics_rate_hz));
   // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
-  const auto last_period = static_cast<long>(std::floor(scenario.duration_s / period_s + 1e-9));
+  // a run keeps every period in memory: beyond kMaxPeriods (about 6 GB of rows) it is refused
+  constexpr double kMaxPeriods = 1e7;
+  const double periods = std::floor(scenario.duration_s / period_s + 1e-9);
+  if (!(periods <= kMaxPeriods)) {
+    result.status = RunStatus::kFailed;
+    result.reason = fmt::format("duration_s / controller.period_s = {} periods, more than the {} a "
+                                "run may keep",
+                                periods, kMaxPeriods);
+    return result;
+  }
+  const auto last_period = static_cast<long>(periods);
   result.rows.reserve(static_cast<std::size_t>(last_period + 1));
 
   TrackingController controller(scenario.controller, scenario.formation,
@@ -128,8 +163,10 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   odometry_config.ticks_per_wheel_rev = 1.0;  // set from the first reading
   odometry_config.gyro_weight = scenario.odometry_gyro_weight;
   std::optional<Odometry> odometry;
+  // without a plant (a real robot) the robot's reported pose stands in for the ground truth
   const FeedbackSource feedback =
       scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
+      : plant == nullptr                             ? FeedbackSource::kGroundTruth
       : scenario.robot.backend == BackendType::kBullet ? FeedbackSource::kOdometry
                                                        : FeedbackSource::kGroundTruth;
   auto fail = [&](RunStatus status, std::string why) {
@@ -147,15 +184,27 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
     return result;
   }
 
+  const auto wall0 = std::chrono::steady_clock::now();
   for (long k = 0; k <= last_period; ++k) {
     const double t_s = static_cast<double>(k) * period_s;
+    // a real robot keeps its own time: pace the periods to the wall clock (times its speed)
+    if (plant == nullptr) {
+      std::this_thread::sleep_until(
+          wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(t_s / scenario.robot.arcos.speed)));
+    }
     // read -> feedback -> controller -> write, through the HAL only
     const SensorState sensors = robot.Read(t_s);
     LogRow row;
     row.t_s = t_s;
-    row.true_pose = plant.GroundTruthPose();
-    row.robot_twist = plant.GroundTruthTwist();
-    row.telemetry = plant.Telemetry();
+    if (plant != nullptr) {
+      row.true_pose = plant->GroundTruthPose();
+      row.robot_twist = plant->GroundTruthTwist();
+      row.telemetry = plant->Telemetry();
+    } else {
+      row.true_pose = sensors.reported_pose;
+      row.robot_twist = TwistFromWheelSpeeds(sensors.wheel_speeds, scenario.robot.model.geometry);
+    }
     if (!odometry && sensors.ticks_per_wheel_rev > 0.0) {
       odometry_config.ticks_per_wheel_rev = sensors.ticks_per_wheel_rev;
       odometry.emplace(odometry_config, scenario.robot.initial_pose);
@@ -189,9 +238,9 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
       fail(RunStatus::kFailed, "robot write: " + st.message);
       break;
     }
-    if (k == last_period) break;
+    if (k == last_period || plant == nullptr) continue;
     // zero-order hold over the period
-    for (int j = 0; j < steps_per_period; ++j) plant.Step(dt_s);
+    for (int j = 0; j < steps_per_period; ++j) plant->Step(dt_s);
   }
   robot.Deactivate();
 
@@ -209,7 +258,7 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
 RunResult RunScenario(const Scenario& scenario) {
   const std::unique_ptr<Reference> reference = MakeReference(scenario.reference);
   Backend backend = MakeBackend(scenario);
-  return RunClosedLoop(scenario, *reference, *backend.robot, *backend.plant);
+  return RunClosedLoop(scenario, *reference, *backend.robot, backend.plant);
 }
 
 }  // namespace twistbench

@@ -50,6 +50,12 @@ struct RunResult {
 RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
                         RobotHardware& robot, SimulatedPlant& plant);
 
+/// The same; with plant == nullptr (a real robot, the arcos backend) the periods are paced to
+/// the wall clock instead of stepping a plant, and the robot's reported pose is logged as the
+/// true pose (and is the ground-truth feedback).
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
+                        RobotHardware& robot, SimulatedPlant* plant);
+
 /// Builds the scenario's reference and backend, and runs it.
 RunResult RunScenario(const Scenario& scenario);
 
@@ -60,7 +66,7 @@ struct Backend {
   SimulatedPlant* inner_plant = nullptr;       ///< the same object seen as a plant
   std::unique_ptr<DisturbedRobot> disturbed;   ///< the backend behind its disturbances
   RobotHardware* robot = nullptr;              ///< what the runner talks to
-  SimulatedPlant* plant = nullptr;             ///< what the runner steps
+  SimulatedPlant* plant = nullptr;             ///< what the runner steps (none on arcos)
 };
 Backend MakeBackend(const Scenario& scenario);
 

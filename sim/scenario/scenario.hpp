@@ -65,7 +65,27 @@ struct RobotModel {
   double rot_accel_radps2 = 1.745;               ///< firmware ramp of the rotational set-point
 };
 
-enum class BackendType { kKinematic, kBullet };
+enum class BackendType {
+  kKinematic,
+  kBullet,
+  kArcos,  ///< a robot (or MobileSim, or `twistbench serve`) over ARCOS: no simulated plant
+};
+
+/// How the arcos backend sends the wheel speeds.
+enum class ArcosCommand {
+  kVelRvel,  ///< VEL (1 mm/s) + RVEL (1 deg/s)
+  kVel2,     ///< VEL2, each wheel in 20 mm/s steps
+};
+
+/// `robot.arcos:` where the ARCOS robot is (robot.backend: arcos).
+struct ArcosSpec {
+  std::string host = "127.0.0.1";  ///< host name or address
+  int port = 8101;                 ///< TCP port, 1 .. 65535
+  double timeout_s = 2.0;          ///< no handshake reply or SIP for this long fails the run
+  ArcosCommand command = ArcosCommand::kVelRvel;
+  double speed = 1.0;  ///< robot seconds per wall-clock second: 1 for a real robot; match
+                       ///< `twistbench serve --speed` for a simulator run faster
+};
 
 /// Simulated sensor settings (the Bullet backend; the kinematic one is ideal).
 struct SensorSpec {
@@ -81,6 +101,7 @@ struct RobotSpec {
   bool firmware_accel_limits = false;  ///< ramp set-points at trans/rot_accel (Bullet backend)
   SensorSpec sensors;
   Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
+  ArcosSpec arcos;                   ///< robot.backend: arcos only
 };
 
 enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv };

@@ -152,15 +152,67 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
   }
 }
 
+std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
+                                 int lo, int hi);
+
+// robot.arcos {host, port, timeout_s, command}: only with robot.backend: arcos, required there
+void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known,
+               ArcosSpec& out) {
+  ErrorList& errors = robot.errors();
+  const TreeNode* node = robot.Get("arcos");
+  if (node == nullptr) {
+    if (backend_is_arcos) errors.Add(robot.node().source, robot.Path("arcos"),
+                                     "missing required key (robot.backend is arcos)");
+    return;
+  }
+  if (!backend_is_arcos) {
+    if (backend_known) {
+      errors.Add(node->source, robot.Path("arcos"),
+                 fmt::format("only with robot.backend: arcos (got {})", Describe(*node)));
+    }
+    return;
+  }
+  const MapReader arcos(errors, *node, robot.Path("arcos"),
+                        {"host", "port", "timeout_s", "command", "speed"});
+  if (!arcos.ok()) return;
+  if (const TreeNode* host = arcos.Get("host")) {
+    if (const auto text = AsString(errors, *host, arcos.Path("host"))) {
+      if (text->empty()) {
+        errors.Add(host->source, arcos.Path("host"), "must not be empty (got \"\")");
+      } else {
+        out.host = *text;
+      }
+    }
+  }
+  if (const TreeNode* port = arcos.Get("port")) {
+    if (const auto value = AsWholeNumber(errors, *port, arcos.Path("port"), 1, 65535)) {
+      out.port = *value;
+    }
+  }
+  ReadNumber(arcos, "timeout_s", out.timeout_s, Bound::kPositive);
+  ReadNumber(arcos, "speed", out.speed, Bound::kPositive);
+  if (const TreeNode* command = arcos.Get("command")) {
+    if (const auto value = AsEnum<ArcosCommand>(
+            errors, *command, arcos.Path("command"),
+            {{"vel_rvel", ArcosCommand::kVelRvel}, {"vel2", ArcosCommand::kVel2}})) {
+      out.command = *value;
+    }
+  }
+}
+
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file, RobotSpec& out) {
   ErrorList& errors = robot.errors();
+  bool backend_known = false;
   if (const TreeNode* node = robot.Require("backend")) {
     if (const auto backend = AsEnum<BackendType>(
             errors, *node, robot.Path("backend"),
-            {{"kinematic", BackendType::kKinematic}, {"bullet", BackendType::kBullet}})) {
+            {{"kinematic", BackendType::kKinematic}, {"bullet", BackendType::kBullet},
+             {"arcos", BackendType::kArcos}})) {
       out.backend = *backend;
+      backend_known = true;
     }
   }
+  ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, backend_known, out.arcos);
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
     if (const auto on = AsEnum<bool>(errors, *node, robot.Path("firmware_accel_limits"),
                                      {{"true", true}, {"false", false}})) {
@@ -575,7 +627,8 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
   bool backend_ok = false;
   if (const TreeNode* node = top.Require("robot")) {
     const MapReader robot(errors, *node, "robot",
-                          {"backend", "model", "initial_pose", "firmware_accel_limits", "sensors"});
+                          {"backend", "model", "initial_pose", "firmware_accel_limits", "sensors",
+                           "arcos"});
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
       ReadRobot(robot, file, out.robot);
@@ -648,10 +701,19 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
   if (period_ok) context.period_s = out.controller.period_s;
   context.model = out.robot.model;
   context.d_m = out.controller.d_m;
-  if (const TreeNode* node = top.Get("disturbances")) {
+  // a real robot (arcos) has its own world: nothing is injected into it
+  const bool on_arcos = backend_ok && out.robot.backend == BackendType::kArcos;
+  for (const char* key : {"disturbances", "parameter_errors"}) {
+    const TreeNode* node = top.Get(key);
+    if (on_arcos && node != nullptr) {
+      errors.Add(node->source, key,
+                 fmt::format("not supported with robot.backend: arcos (got {})", Describe(*node)));
+    }
+  }
+  if (const TreeNode* node = top.Get("disturbances"); node != nullptr && !on_arcos) {
     scenario_internal::ReadDisturbances(*node, context, errors, out.disturbances);
   }
-  if (const TreeNode* node = top.Get("parameter_errors")) {
+  if (const TreeNode* node = top.Get("parameter_errors"); node != nullptr && !on_arcos) {
     scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 

@@ -1,0 +1,76 @@
+#pragma once
+/// The `arcos` HAL backend: the client side of ARCOS over TCP (MobileSim, `twistbench serve`,
+/// or a Pioneer behind a serial-to-TCP bridge). Configure() connects and does the handshake
+/// (SYNC0/1/2, OPEN, ENABLE), Activate() waits for the first SIP, Write() sends the wheel
+/// speeds as VEL + RVEL (or VEL2), Read() drains the socket and returns the latest SIP's pose
+/// and wheel speeds, Deactivate() sends STOP and CLOSE. No threads: the socket is read at Read().
+
+#include <chrono>
+#include <string>
+
+#include "sim/arcos/packet.hpp"
+#include "sim/arcos/sip.hpp"
+#include "sim/hal/robot_hardware.hpp"
+
+namespace twistbench::arcos {
+
+/// How wheel speeds go on the wire.
+enum class DriveCommand {
+  kVelRvel,  ///< VEL (1 mm/s) and RVEL (1 deg/s)
+  kVel2,     ///< VEL2, each wheel in Vel2Divisor (20 mm/s) steps
+};
+
+struct ArcosRobotConfig {
+  std::string host = "127.0.0.1";  ///< name or address of the robot (or simulator)
+  int port = 8101;                 ///< TCP port
+  double timeout_s = 2.0;          ///< no answer (handshake reply, SIP) for this long: error
+  DriveCommand command = DriveCommand::kVelRvel;
+  int vel2_divisor_mm_s = 20;  ///< VEL2 byte units
+  DriveGeometry geometry;      ///< wheel radius (wheel speeds) and track (VEL+RVEL)
+  Pose2 initial_pose;          ///< the robot's pose at the first SIP (odometry is relative)
+};
+
+class ArcosRobot final : public RobotHardware {
+ public:
+  explicit ArcosRobot(ArcosRobotConfig config) : config_(std::move(config)) {}
+  ~ArcosRobot() override;
+
+  /// The SYNC2 reply's robot name, class and subclass (after Configure()).
+  const std::string& robot_name() const { return name_; }
+  const std::string& robot_class() const { return class_; }
+  const std::string& robot_subclass() const { return subclass_; }
+  long sips_received() const { return sips_; }
+  const ReceiverStats& wire_stats() const { return receiver_.stats(); }
+
+ protected:
+  HalStatus DoConfigure() override;
+  HalStatus DoActivate() override;
+  HalStatus DoDeactivate() override;
+  SensorState DoRead(double t_s) override;
+  HalStatus DoWrite(double t_s, const WheelSpeeds& command) override;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string Where() const;
+  HalStatus Send(const Bytes& bytes);
+  // reads what is there (waiting up to wait_s for something); false on a closed socket
+  bool Pump(double wait_s);
+  void TakeSip(const Sip& sip);
+  // sends `command` until a packet with that first byte arrives (or the timeout)
+  HalStatus Exchange(std::uint8_t command, Bytes& reply);
+  void CloseSocket();
+
+  ArcosRobotConfig config_;
+  int fd_ = -1;
+  PacketReceiver receiver_;
+  std::string name_, class_, subclass_;
+  long sips_ = 0;
+  bool has_sip_ = false;
+  Sip first_, last_;
+  double x_mm_ = 0.0, y_mm_ = 0.0;  // unwrapped odometry
+  Clock::time_point last_sip_time_;
+  Bytes pending_reply_;  // a non-SIP packet read while pumping
+  bool has_pending_reply_ = false;
+};
+
+}  // namespace twistbench::arcos

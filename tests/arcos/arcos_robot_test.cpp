@@ -1,0 +1,253 @@
+// The arcos HAL backend (client side): against the in-process server over loopback, against
+// nothing (a clear error), and driving `twistbench serve` started as a child process while
+// tracking paper_path close to the in-process run. Loopback only; every wait is bounded.
+#include "sim/arcos/arcos_robot.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "sim/arcos/arcos_server.hpp"
+#include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench::arcos {
+namespace {
+
+const std::string kSourceDir = TWISTBENCH_SOURCE_DIR;
+
+// a kinematic robot at `start` served in a thread on a free loopback port
+struct InProcessServer {
+  explicit InProcessServer(const Pose2& start) : robot(DriveGeometry{}, start) {
+    ServerConfig config;
+    config.port = 0;
+    config.speed = 4.0;
+    config.log = [](const std::string&) {};
+    server = std::make_unique<ArcosServer>(config, robot, robot);
+    ok = server->Listen().ok;
+    thread = std::thread([this] {
+      server->Serve(
+          [this](const ServerSample& sample) {
+            std::lock_guard lock(mutex);
+            latest = sample.true_pose;
+          },
+          &stop);
+    });
+  }
+  // the simulation's pose at the latest SIP time (the plant is the server thread's)
+  Pose2 Truth() {
+    std::lock_guard lock(mutex);
+    return latest;
+  }
+  ~InProcessServer() {
+    stop = true;
+    thread.join();
+  }
+  KinematicRobot robot;
+  std::unique_ptr<ArcosServer> server;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  std::mutex mutex;
+  Pose2 latest;
+  bool ok = false;
+};
+
+ArcosRobotConfig ClientConfig(int port, const Pose2& initial) {
+  ArcosRobotConfig c;
+  c.port = port;
+  c.timeout_s = 1.0;
+  c.initial_pose = initial;
+  return c;
+}
+
+// drives `command` for wall_s seconds, writing every 25 ms; the last reading
+SensorState DriveFor(ArcosRobot& robot, const WheelSpeeds& command, double wall_s) {
+  SensorState last;
+  const auto end =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wall_s * 1000));
+  while (std::chrono::steady_clock::now() < end) {
+    EXPECT_TRUE(robot.Write(0, command).ok);
+    last = robot.Read(0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  return last;
+}
+
+TEST(ArcosRobotTest, HandshakesDrivesAndReportsThePose) {
+  const Pose2 start{1.0, -2.0, 0.5};
+  InProcessServer served(start);
+  ASSERT_TRUE(served.ok);
+  Pose2 from = start;
+  for (const DriveCommand mode : {DriveCommand::kVelRvel, DriveCommand::kVel2}) {
+    // each session's odometry starts where the robot stands (the last one stopped it)
+    ArcosRobotConfig config = ClientConfig(served.server->port(), from);
+    config.command = mode;
+    ArcosRobot robot(config);
+    ASSERT_TRUE(robot.Configure().ok);
+    EXPECT_EQ(robot.robot_class(), "Pioneer");
+    EXPECT_EQ(robot.robot_subclass(), "p3dx-sh");
+    ASSERT_TRUE(robot.Activate().ok);
+    // 0.4 m/s straight (VEL2: exactly 20 steps of 20 mm/s per wheel)
+    const double w = 0.4 / DriveGeometry{}.wheel_radius_m;
+    const SensorState s = DriveFor(robot, {w, w}, 0.5);
+    ASSERT_TRUE(s.has_reported_pose);
+    EXPECT_NEAR(s.wheel_speeds.left_radps, w, 1e-3 / DriveGeometry{}.wheel_radius_m);
+    // the reported pose is the simulation's, up to one SIP of motion (0.04 m) and 1 mm
+    const Pose2 truth = served.Truth();
+    EXPECT_NEAR(s.reported_pose.x_m, truth.x_m, 0.05);
+    EXPECT_NEAR(s.reported_pose.y_m, truth.y_m, 0.05);
+    EXPECT_NEAR(s.reported_pose.theta_rad, truth.theta_rad, 2e-3);
+    // moving along the heading 0.5 rad
+    EXPECT_GT(std::hypot(truth.x_m - from.x_m, truth.y_m - from.y_m), 0.3);
+    EXPECT_NEAR(std::atan2(truth.y_m - from.y_m, truth.x_m - from.x_m), 0.5, 1e-2);
+    EXPECT_TRUE(robot.Deactivate().ok);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    from = served.Truth();
+  }
+}
+
+TEST(ArcosRobotTest, NoAnswerIsAClearError) {
+  // a port that listens but never speaks ARCOS
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  ASSERT_EQ(listen(fd, 1), 0);
+  socklen_t len = sizeof(addr);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const int port = ntohs(addr.sin_port);
+  ArcosRobotConfig config = ClientConfig(port, {});
+  config.timeout_s = 0.5;
+  ArcosRobot silent(config);
+  const HalStatus st = silent.Configure();
+  EXPECT_FALSE(st.ok);
+  EXPECT_EQ(st.message,
+            "no answer from 127.0.0.1:" + std::to_string(port) + " to SYNC0 within 0.5 s");
+  close(fd);
+
+  // nothing listening at all: the run fails with the reason
+  LoadResult loaded =
+      LoadScenario(kSourceDir + "/tests/arcos/paper_path_arcos.yaml",
+                   {"robot.arcos.port=" + std::to_string(port), "robot.arcos.timeout_s=0.5"});
+  ASSERT_TRUE(loaded.errors.empty()) << loaded.errors.front().Format();
+  const RunResult run = RunScenario(*loaded.scenario);
+  EXPECT_EQ(run.status, RunStatus::kFailed);
+  EXPECT_EQ(run.reason, "robot configure: cannot connect to 127.0.0.1:" + std::to_string(port) +
+                            ": Connection refused");
+}
+
+// `twistbench serve SCENARIO --port 0 --speed S --out DIR` as a child; its port from stdout
+class ServeProcess {
+ public:
+  ServeProcess(const std::string& scenario, double speed, const std::string& set,
+               const std::string& out) {
+    int pipe_fds[2];
+    if (pipe(pipe_fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(pipe_fds[1], STDOUT_FILENO);
+      close(pipe_fds[0]);
+      const std::string speed_text = std::to_string(speed);
+      execl(TWISTBENCH_CLI, TWISTBENCH_CLI, "serve", scenario.c_str(), "--port", "0", "--speed",
+            speed_text.c_str(), "--set", set.c_str(), "--out", out.c_str(), "-q",
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(pipe_fds[1]);
+    // the "listening on 127.0.0.1:PORT" line, within 10 s
+    std::string text;
+    const std::regex listening("listening on 127\\.0\\.0\\.1:([0-9]+)");
+    std::smatch m;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < deadline && !std::regex_search(text, m, listening)) {
+      pollfd p{pipe_fds[0], POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      char buf[256];
+      const ssize_t n = read(pipe_fds[0], buf, sizeof(buf));
+      if (n <= 0) break;
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+    if (std::regex_search(text, m, listening)) port_ = std::stoi(m[1]);
+    close(pipe_fds[0]);
+  }
+  // the child's exit code, waiting up to timeout_s (then SIGTERM to it, by its pid)
+  int Wait(double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+    int status = 0;
+    while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, &status, 0);
+      pid_ = -1;
+    }
+    return -2;
+  }
+  ~ServeProcess() { Wait(0.0); }
+  int port() const { return port_; }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
+};
+
+TEST(ArcosRobotTest, TracksPaperPathThroughServeCloseToTheInProcessRun) {
+  // paper_path's first 30 s at 2.5x real time: 12 s of wall clock
+  constexpr double kSpeed = 2.5;
+  const std::string duration = "duration_s=30";
+  const std::string out = ::testing::TempDir() + "arcos_serve_paper_path";
+  ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kSpeed, duration, out);
+  ASSERT_GT(serve.port(), 0);
+  LoadResult arcos = LoadScenario(kSourceDir + "/tests/arcos/paper_path_arcos.yaml",
+                                  {duration, "robot.arcos.port=" + std::to_string(serve.port()),
+                                   "robot.arcos.speed=" + std::to_string(kSpeed)});
+  ASSERT_TRUE(arcos.errors.empty()) << arcos.errors.front().Format();
+  const RunResult over_wire = RunScenario(*arcos.scenario);
+  EXPECT_EQ(serve.Wait(10.0), 0);
+  ASSERT_EQ(over_wire.status, RunStatus::kOk) << over_wire.reason;
+
+  LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml", {duration});
+  ASSERT_TRUE(local.errors.empty());
+  const RunResult in_process = RunScenario(*local.scenario);
+  ASSERT_EQ(in_process.status, RunStatus::kOk);
+  ASSERT_EQ(over_wire.rows.size(), in_process.rows.size());
+  // bounds: the wire adds up to one SIP period (0.1 s) of feedback delay, 1 mm/s and 1 deg/s
+  // command quantisation, and wall-clock jitter (both sides pace to it, here at 2.5x on a loaded
+  // machine). Measured on the full path at 5x, idle: RMS Lh_e 4.7 mm vs 4.6 mm in process; under
+  // ctest -j2 at 5x up to 14 mm vs 10 mm. Margins: 10 mm RMS, 50 mm max, 0.03 rad RMS and
+  // 0.15 rad max above the in-process run.
+  const RunMetrics& a = over_wire.metrics;
+  const RunMetrics& b = in_process.metrics;
+  EXPECT_LT(a.channel[0].rms, b.channel[0].rms + 0.01);
+  EXPECT_LT(a.channel[0].max_abs, b.channel[0].max_abs + 0.05);
+  EXPECT_LT(a.channel[1].rms, b.channel[1].rms + 0.03);
+  EXPECT_LT(a.channel[1].max_abs, b.channel[1].max_abs + 0.15);
+  // and the serve recorded the run
+  EXPECT_TRUE(std::filesystem::exists(out + "/log.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/metrics.json"));
+}
+
+}  // namespace
+}  // namespace twistbench::arcos

@@ -1,0 +1,75 @@
+// `robot.backend: arcos` and `robot.arcos:` in the strict loader: whole messages, file:line:col.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <string_view>
+
+#include "common/config_fixtures.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+using testing::At;
+using testing::Messages;
+
+LoadResult Load(std::string_view robot_lines, std::string_view tail = "") {
+  // lines 1-3, the robot's own lines from line 4
+  std::string yaml = "name: t\nduration_s: 10\nrobot:\n";
+  yaml += robot_lines;
+  yaml +=
+      "reference:\n  type: waypoints\n  waypoints_m: [[0, 0], [1, 0]]\n"
+      "controller:\n  type: stsmc\n";
+  yaml += tail;
+  return LoadScenarioFromString(yaml, testing::kInlineFile);
+}
+
+TEST(ArcosScenarioTest, LoadsTheArcosBackend) {
+  const LoadResult r = Load(
+      "  backend: arcos\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "  arcos: {host: robot.local, port: 10001, timeout_s: 0.5, command: vel2, speed: 4}\n");
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front().Format();
+  const RobotSpec& robot = r.scenario->robot;
+  EXPECT_EQ(robot.backend, BackendType::kArcos);
+  EXPECT_EQ(robot.arcos.host, "robot.local");
+  EXPECT_EQ(robot.arcos.port, 10001);
+  EXPECT_EQ(robot.arcos.timeout_s, 0.5);
+  EXPECT_EQ(robot.arcos.command, ArcosCommand::kVel2);
+  EXPECT_EQ(robot.arcos.speed, 4.0);
+}
+
+TEST(ArcosScenarioTest, ReportsBadArcosSettings) {
+  const LoadResult r = Load(
+      "  backend: arcos\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "  arcos: {port: 70000, timeout_s: 0, command: vel3, hots: x}\n");
+  EXPECT_EQ(Messages(r),
+            (std::vector<std::string>{
+                At(6, 17, "robot.arcos.port: must be a whole number in [1, 65535] (got 70000)"),
+                At(6, 35, "robot.arcos.timeout_s: must be > 0 (got 0)"),
+                At(6, 47, "robot.arcos.command: must be one of vel_rvel, vel2 (got vel3)"),
+                At(6, 53, "robot.arcos.hots: unknown key (did you mean \"host\"?)")}));
+}
+
+TEST(ArcosScenarioTest, ArcosNeedsItsMapAndOnlyWithItsBackend) {
+  EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n")),
+            std::vector<std::string>{
+                At(4, 3, "robot.arcos: missing required key (robot.backend is arcos)")});
+  EXPECT_EQ(Messages(Load("  backend: kinematic\n  model: ../../models/pioneer3dx.yaml\n"
+                          "  arcos: {port: 1}\n")),
+            std::vector<std::string>{
+                At(6, 10, "robot.arcos: only with robot.backend: arcos (got a map)")});
+}
+
+TEST(ArcosScenarioTest, RefusesDisturbancesOnARealRobot) {
+  const LoadResult r =
+      Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n",
+           "disturbances:\n  - {type: command_delay, delay_s: 0.1}\n");
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].key_path, "disturbances");
+  EXPECT_NE(r.errors[0].message.find("not supported with robot.backend: arcos"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace twistbench

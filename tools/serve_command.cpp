@@ -1,0 +1,177 @@
+#include "serve_command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "controller/error_model.hpp"
+#include "sim/arcos/arcos_server.hpp"
+#include "sim/run/recorder.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench::cli {
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int /*signal*/) { g_stop.store(true); }
+
+}  // namespace
+
+struct ServeCommand {
+  CLI::App* serve = nullptr;
+  std::string scenario_file, out_dir, bind = "127.0.0.1";
+  std::vector<std::string> sets;
+  int port = 8101;
+  double speed = 1.0;
+  bool quiet = false;
+};
+
+std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
+  auto c = std::make_shared<ServeCommand>();
+  c->serve = app.add_subcommand(
+      "serve", "Serve the scenario's simulated robot over ARCOS (TCP) for ARIA programs");
+  c->serve->add_option("SCENARIO", c->scenario_file, "Scenario YAML file (kinematic or bullet)")
+      ->required();
+  c->serve->add_option("--port", c->port, "TCP port (0: any free port; default 8101)")
+      ->check(CLI::Range(0, 65535));
+  c->serve->add_option("--bind", c->bind, "Address to listen on (default 127.0.0.1)");
+  c->serve->add_option("--speed", c->speed, "Simulated seconds per wall-clock second (default 1)")
+      ->check(CLI::PositiveNumber);
+  c->serve->add_option("--out", c->out_dir, "Output folder (default runs/serve_NAME)");
+  c->serve->add_option("--set", c->sets, "Override a scalar: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  c->serve->add_flag("-q,--quiet", c->quiet, "Print no summary");
+  return c;
+}
+
+std::optional<int> RunServeCommand(const ServeCommand& c) {
+  if (!c.serve->parsed()) return std::nullopt;
+  LoadResult loaded = LoadScenario(c.scenario_file, c.sets);
+  if (!loaded.errors.empty()) {
+    for (const ConfigError& e : loaded.errors) fmt::print(stderr, "{}\n", e.Format());
+    fmt::print(stderr, "twistbench: {} error{} in {}; nothing was run\n", loaded.errors.size(),
+               loaded.errors.size() == 1 ? "" : "s", c.scenario_file);
+    return kExitBadInput;
+  }
+  const Scenario& sc = *loaded.scenario;
+  if (sc.robot.backend == BackendType::kArcos) {
+    fmt::print(stderr,
+               "twistbench serve: {}: robot.backend is arcos; serve needs a simulated "
+               "robot (kinematic or bullet)\n",
+               c.scenario_file);
+    return kExitBadInput;
+  }
+  const std::filesystem::path dir = !c.out_dir.empty()
+                                        ? std::filesystem::path(c.out_dir)
+                                        : std::filesystem::path("runs") / ("serve_" + sc.name);
+
+  // the world: the scenario's backend with its disturbances, behind the ARCOS firmware
+  Backend backend = MakeBackend(sc);
+  arcos::ServerConfig config;
+  config.bind_address = c.bind;
+  config.port = c.port;
+  config.speed = c.speed;
+  config.duration_s = sc.duration_s;
+  config.physics_dt_s = 1.0 / sc.physics_rate_hz;
+  const RobotModel& model = sc.robot.model;
+  config.firmware.geometry = model.geometry;
+  // the ramps: the kinematic backend has none of its own, so the firmware ramps at the model's
+  // accelerations when robot.firmware_accel_limits asks for them; the Bullet backend ramps
+  // itself then. Otherwise set-points apply at once until the client sends SETA/SETRA.
+  const bool firmware_ramps =
+      sc.robot.firmware_accel_limits && sc.robot.backend == BackendType::kKinematic;
+  const double unlimited = std::numeric_limits<double>::infinity();
+  config.firmware.trans_accel_mps2 = config.firmware.trans_decel_mps2 =
+      firmware_ramps ? model.trans_accel_mps2 : unlimited;
+  config.firmware.rot_accel_radps2 = config.firmware.rot_decel_radps2 =
+      firmware_ramps ? model.rot_accel_radps2 : unlimited;
+  // the caps: the model's top wheel speed, straight and turning on the spot
+  config.firmware.trans_vel_max_mps = model.max_wheel_speed_radps * model.geometry.wheel_radius_m;
+  config.firmware.rot_vel_max_radps =
+      std::min(2.0 * config.firmware.trans_vel_max_mps / model.geometry.track_m,
+               config.firmware.abs_rot_vel_max_radps);
+  config.firmware.robot_name = sc.name;
+  arcos::ArcosServer server(config, *backend.robot, *backend.plant);
+  if (HalStatus st = server.Listen(); !st.ok) {
+    fmt::print(stderr, "twistbench serve: {}\n", st.message);
+    return kExitBadInput;
+  }
+  std::printf("twistbench serve: listening on %s:%d (ARCOS, %g x real time, %g s from OPEN)\n",
+              c.bind.c_str(), server.port(), c.speed, sc.duration_s);
+  std::fflush(stdout);
+
+  // the record: one row per SIP, measured against the scenario's reference as any run
+  const std::unique_ptr<Reference> reference = MakeReference(sc.reference);
+  const double true_d_m =
+      sc.parameter_errors.d ? sc.parameter_errors.d->Apply(sc.controller.d_m) : sc.controller.d_m;
+  ErrorModel truth(sc.formation, true_d_m);
+  RunResult result;
+  const auto on_sample = [&](const arcos::ServerSample& s) {
+    LogRow row;
+    row.t_s = s.t_s;
+    row.true_pose = s.true_pose;
+    row.feedback_pose = s.reported_pose;
+    row.odometry_pose = s.reported_pose;
+    row.telemetry = s.telemetry;
+    row.robot_twist = s.true_twist;
+    row.reference = reference->Sample(s.t_s);
+    row.true_error = truth.Evaluate(s.true_pose, row.reference);
+    row.control.error = row.true_error;
+    row.control.command_unsaturated = s.setpoint;
+    row.control.command = s.commanded;
+    row.control.wheels = s.wheels;
+    result.rows.push_back(row);
+  };
+  g_stop = false;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const HalStatus served = server.Serve(on_sample, &g_stop);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!served.ok) {
+    result.status = RunStatus::kFailed;
+    result.reason = served.message;
+  } else if (result.rows.empty()) {
+    result.status = RunStatus::kFailed;
+    result.reason = "no client opened the connection";
+  }
+  std::vector<PeriodRecord> records;
+  for (const LogRow& row : result.rows) {
+    records.push_back(
+        {row.t_s, {row.true_error.e(0), row.true_error.e(1)}, {}, row.control.command, false});
+  }
+  result.metrics = ComputeMetrics(records, sc.metrics, config.sip_period_s);
+  result.feedback_metrics = result.metrics;
+  if (std::string err = WriteRunOutputs(dir, sc, loaded.effective_yaml, result); !err.empty()) {
+    fmt::print(stderr, "twistbench: {}\n", err);
+    return kExitRunFailed;
+  }
+  const arcos::ServerStats& st = server.stats();
+  if (!c.quiet) {
+    fmt::print(
+        "twistbench serve: {}{}; {} SIPs, {} session(s), {} refused; dropped: {} bad "
+        "checksums, {} bad counts, {} truncated, {} stray bytes; {} unknown commands, {} "
+        "watchdog stops\n  log: {}\n",
+        RunStatusName(result.status),
+        result.status == RunStatus::kOk ? "" : " (" + result.reason + ")", st.sips_sent,
+        st.sessions, st.refused_clients, st.wire.bad_checksums, st.wire.bad_counts,
+        st.wire.truncated, st.wire.skipped_bytes, st.firmware.unknown_commands,
+        st.firmware.watchdog_stops, (dir / "log.csv").string());
+  }
+  return result.status == RunStatus::kOk ? kExitOk : kExitRunFailed;
+}
+
+}  // namespace twistbench::cli
