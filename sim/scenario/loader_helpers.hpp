@@ -9,6 +9,7 @@
 #include <array>
 #include <charconv>
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -165,6 +166,17 @@ inline std::optional<std::string> AsString(ErrorList& errors, const TreeNode& no
     return std::nullopt;
   }
   return node.text;
+}
+
+/// a YAML file as a tree; an unreadable or malformed file is reported at its 1:1 or parse mark
+inline std::optional<TreeNode> LoadYamlFile(const std::filesystem::path& file, ErrorList& errors) {
+  std::string why;
+  const auto text = ReadTextFile(file, why);
+  if (!text) {
+    errors.Add({file.string(), 1, 1}, "", fmt::format("cannot read file: {}", why));
+    return std::nullopt;
+  }
+  return ParseYaml(*text, file.string(), errors);
 }
 
 /// a non-empty list, each item handed to `item(node, path)`

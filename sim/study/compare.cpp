@@ -143,18 +143,11 @@ bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double&
 CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   CompareLoadResult result;
   ErrorList errors;
-  std::string why;
-  const auto text = scenario_internal::ReadTextFile(file, why);
-  if (!text) {
-    errors.Add({file.string(), 1, 1}, "", fmt::format("cannot read file: {}", why));
-    result.errors = std::move(errors.errors());
-    return result;
-  }
   CompareSuite suite;
   suite.file = std::filesystem::absolute(file).lexically_normal();
   std::vector<std::string> metric_names;
   for (const auto& [name, value] : MetricTable(RunMetrics{})) metric_names.push_back(name);
-  if (const auto tree = scenario_internal::ParseYaml(*text, file.string(), errors)) {
+  if (const auto tree = scenario_internal::LoadYamlFile(file, errors)) {
     const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks"});
     auto list = [&](const char* key, auto item) {
       if (const TreeNode* node = top.Require(key)) {

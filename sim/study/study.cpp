@@ -57,14 +57,7 @@ std::string Text(double x) { return fmt::format("{}", x); }
 StudyLoadResult LoadStudy(const std::filesystem::path& file) {
   StudyLoadResult result;
   ErrorList errors;
-  std::string why;
-  const auto text = scenario_internal::ReadTextFile(file, why);
-  if (!text) {
-    errors.Add({file.string(), 1, 1}, "", fmt::format("cannot read file: {}", why));
-    result.errors = std::move(errors.errors());
-    return result;
-  }
-  const auto tree = scenario_internal::ParseYaml(*text, file.string(), errors);
+  const auto tree = scenario_internal::LoadYamlFile(file, errors);
   StudySpec study;
   study.file = std::filesystem::absolute(file).lexically_normal();
   if (tree) {
