@@ -108,7 +108,7 @@ add_executable(twistbench_arcos_tests
   arcos/arcos_robot_test.cpp
 )
 target_include_directories(twistbench_arcos_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_arcos_tests PRIVATE twistbench::sim_arcos twistbench::sim_run
+target_link_libraries(twistbench_arcos_tests PRIVATE twistbench::sim_arcos twistbench::sim_run util
                       GTest::gtest_main twistbench_warnings)
 target_compile_definitions(twistbench_arcos_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <termios.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -40,7 +41,59 @@ ArcosRobot::~ArcosRobot() {
   CloseSocket();
 }
 
-std::string ArcosRobot::Where() const { return config_.host + ":" + std::to_string(config_.port); }
+std::string ArcosRobot::Where() const {
+  return config_.device.empty() ? config_.host + ":" + std::to_string(config_.port) : config_.device;
+}
+
+namespace {
+
+speed_t BaudConstant(int baud) {
+  switch (baud) {
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+  }
+  return B0;
+}
+
+}  // namespace
+
+HalStatus ArcosRobot::OpenSerial() {
+  // raw 8N1 at the configured speed, no modem control, non-blocking like the socket
+  const speed_t speed = BaudConstant(config_.baud);
+  if (speed == B0) {
+    return HalStatus::Error("unsupported baud rate " + std::to_string(config_.baud) + " for " +
+                            Where());
+  }
+  fd_ = ::open(config_.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) return HalStatus::Error("cannot open " + Where() + ": " + std::strerror(errno));
+  termios tio{};
+  if (tcgetattr(fd_, &tio) != 0) {
+    const std::string why = std::strerror(errno);
+    CloseSocket();
+    return HalStatus::Error(Where() + " is not a serial port: " + why);
+  }
+  cfmakeraw(&tio);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | CRTSCTS);
+  cfsetispeed(&tio, speed);
+  cfsetospeed(&tio, speed);
+  if (tcsetattr(fd_, TCSANOW, &tio) != 0) {
+    const std::string why = std::strerror(errno);
+    CloseSocket();
+    return HalStatus::Error("cannot set up " + Where() + ": " + why);
+  }
+  tcflush(fd_, TCIOFLUSH);
+  serial_ = true;
+  return HalStatus::Ok();
+}
 
 void ArcosRobot::CloseSocket() {
   if (fd_ >= 0) close(fd_);
@@ -49,7 +102,8 @@ void ArcosRobot::CloseSocket() {
 
 HalStatus ArcosRobot::Send(const Bytes& bytes) {
   if (fd_ < 0) return HalStatus::Error("not connected to " + Where());
-  const ssize_t n = send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  const ssize_t n = serial_ ? ::write(fd_, bytes.data(), bytes.size())
+                            : send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
   if (n != static_cast<ssize_t>(bytes.size())) {
     return HalStatus::Error("cannot send to " + Where() + ": " +
                             (n < 0 ? std::strerror(errno) : "short write"));
@@ -79,7 +133,8 @@ bool ArcosRobot::Pump(double wait_s) {
   std::uint8_t chunk[4096];
   // bounded: at most 64 chunks, the rest at the next call
   for (int i = 0; i < 64; ++i) {
-    const ssize_t n = recv(fd_, chunk, sizeof(chunk), MSG_DONTWAIT);
+    const ssize_t n = serial_ ? ::read(fd_, chunk, sizeof(chunk))
+                              : recv(fd_, chunk, sizeof(chunk), MSG_DONTWAIT);
     if (n == 0) return false;
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) break;
@@ -123,6 +178,10 @@ HalStatus ArcosRobot::Exchange(std::uint8_t command, Bytes& reply) {
 }
 
 HalStatus ArcosRobot::DoConfigure() {
+  if (!config_.device.empty()) {
+    if (HalStatus st = OpenSerial(); !st.ok) return st;
+    return Handshake();
+  }
   // resolve and connect, with the timeout
   addrinfo hints{};
   hints.ai_family = AF_INET;
@@ -156,7 +215,10 @@ HalStatus ArcosRobot::DoConfigure() {
   }
   const int one = 1;
   setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+  return Handshake();
+}
 
+HalStatus ArcosRobot::Handshake() {
   // SYNC0, SYNC1, SYNC2 (its reply names the robot), then OPEN and ENABLE
   Bytes reply;
   for (std::uint8_t sync : {kSync0, kSync1, kSync2}) {

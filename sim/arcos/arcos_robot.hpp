@@ -23,6 +23,8 @@ enum class DriveCommand {
 struct ArcosRobotConfig {
   std::string host = "127.0.0.1";  ///< name or address of the robot (or simulator)
   int port = 8101;                 ///< TCP port
+  std::string device;              ///< a serial port (e.g. /dev/ttyUSB0): used instead of TCP
+  int baud = 9600;                 ///< serial speed: 9600, 19200, 38400, 57600 or 115200
   double timeout_s = 2.0;          ///< no answer (handshake reply, SIP) for this long: error
   DriveCommand command = DriveCommand::kVelRvel;
   int vel2_divisor_mm_s = 20;  ///< VEL2 byte units
@@ -59,6 +61,9 @@ class ArcosRobot final : public RobotHardware {
   // sends `command` until a packet with that first byte arrives (or the timeout)
   HalStatus Exchange(std::uint8_t command, Bytes& reply);
   void CloseSocket();
+  HalStatus OpenSerial();  // the serial port instead of TCP
+  HalStatus Handshake();   // SYNC0-2, OPEN, ENABLE, the first SIP
+  bool serial_ = false;
 
   ArcosRobotConfig config_;
   int fd_ = -1;

@@ -68,6 +68,8 @@ Backend MakeBackend(const Scenario& scenario) {
       arcos::ArcosRobotConfig config;
       config.host = scenario.robot.arcos.host;
       config.port = scenario.robot.arcos.port;
+      config.device = scenario.robot.arcos.device;
+      config.baud = scenario.robot.arcos.baud;
       config.timeout_s = scenario.robot.arcos.timeout_s;
       config.command = scenario.robot.arcos.command == ArcosCommand::kVel2
                            ? arcos::DriveCommand::kVel2

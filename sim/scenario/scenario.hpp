@@ -81,6 +81,8 @@ enum class ArcosCommand {
 struct ArcosSpec {
   std::string host = "127.0.0.1";  ///< host name or address
   int port = 8101;                 ///< TCP port, 1 .. 65535
+  std::string device;              ///< a serial port (the robot's own link) instead of TCP
+  int baud = 9600;                 ///< serial speed: 9600, 19200, 38400, 57600, 115200
   double timeout_s = 2.0;          ///< no handshake reply or SIP for this long fails the run
   ArcosCommand command = ArcosCommand::kVelRvel;
   double speed = 1.0;  ///< robot seconds per wall-clock second: 1 for a real robot; match

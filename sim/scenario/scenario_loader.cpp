@@ -155,7 +155,8 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
 std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
                                  int lo, int hi);
 
-// robot.arcos {host, port, timeout_s, command}: only with robot.backend: arcos, required there
+// robot.arcos {host, port | device, baud, timeout_s, command, speed}: only with robot.backend:
+// arcos, required there
 void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known,
                ArcosSpec& out) {
   ErrorList& errors = robot.errors();
@@ -173,8 +174,39 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known
     return;
   }
   const MapReader arcos(errors, *node, robot.Path("arcos"),
-                        {"host", "port", "timeout_s", "command", "speed"});
+                        {"host", "port", "device", "baud", "timeout_s", "command", "speed"});
   if (!arcos.ok()) return;
+  // a serial port instead of TCP
+  if (const TreeNode* device = arcos.Get("device")) {
+    if (const auto text = AsString(errors, *device, arcos.Path("device"))) {
+      if (text->empty()) {
+        errors.Add(device->source, arcos.Path("device"), "must not be empty (got \"\")");
+      } else {
+        out.device = *text;
+      }
+    }
+    for (const char* tcp : {"host", "port"}) {
+      if (const TreeNode* n = arcos.Get(tcp)) {
+        errors.Add(n->source, arcos.Path(tcp),
+                   fmt::format("not used with a serial device (got {})", Describe(*n)));
+      }
+    }
+  }
+  if (const TreeNode* baud = arcos.Get("baud")) {
+    if (arcos.Get("device") == nullptr) {
+      errors.Add(baud->source, arcos.Path("baud"),
+                 fmt::format("only with a serial device (got {})", Describe(*baud)));
+    } else if (const auto value = AsWholeNumber(errors, *baud, arcos.Path("baud"), 1, 1000000)) {
+      if (*value != 9600 && *value != 19200 && *value != 38400 && *value != 57600 &&
+          *value != 115200) {
+        errors.Add(baud->source, arcos.Path("baud"),
+                   fmt::format("must be one of 9600, 19200, 38400, 57600, 115200 (got {})",
+                               Describe(*baud)));
+      } else {
+        out.baud = *value;
+      }
+    }
+  }
   if (const TreeNode* host = arcos.Get("host")) {
     if (const auto text = AsString(errors, *host, arcos.Path("host"))) {
       if (text->empty()) {

@@ -11,6 +11,8 @@
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <pty.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -22,6 +24,8 @@
 #include <thread>
 
 #include "sim/arcos/arcos_server.hpp"
+#include "sim/arcos/firmware.hpp"
+#include "sim/arcos/sip.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -119,6 +123,91 @@ TEST(ArcosRobotTest, HandshakesDrivesAndReportsThePose) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     from = served.Truth();
   }
+}
+
+// the serial link, as on the robot itself: a pseudo-terminal stands for the port; on its other
+// side a thread plays the robot's firmware (handshake, commands, a SIP every 100 ms)
+TEST(ArcosRobotTest, DrivesARobotOverASerialPort) {
+  int master = -1, slave = -1;
+  char name[256] = {0};
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  termios raw{};
+  tcgetattr(master, &raw);
+  cfmakeraw(&raw);
+  tcsetattr(master, TCSANOW, &raw);
+  std::atomic<bool> stop{false};
+  std::atomic<int> commands_seen{0};
+  std::atomic<double> v_seen{0.0};
+  std::thread robot_side([&] {
+    FirmwareConfig fc;
+    Firmware firmware(fc);
+    PacketReceiver receiver;
+    double t = 0.0;
+    int x_mm = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!stop && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{master, POLLIN, 0};
+      if (poll(&p, 1, 10) > 0) {
+        std::uint8_t buf[512];
+        const ssize_t n = read(master, buf, sizeof buf);
+        if (n > 0) receiver.Feed(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+      }
+      while (auto payload = receiver.Next()) {
+        ++commands_seen;
+        for (const Bytes& packet : firmware.Handle(*payload, t, 0.0)) {
+          ASSERT_EQ(write(master, packet.data(), packet.size()), static_cast<ssize_t>(packet.size()));
+        }
+      }
+      // every 100 ms: move by the firmware's velocity and report it
+      const double now = t + 0.01;
+      if (static_cast<int>(now / 0.1) != static_cast<int>(t / 0.1) && firmware.open()) {
+        const Twist2 v = firmware.Update(now, 0.1, 0.0);
+        v_seen = v.v_mps;
+        x_mm += static_cast<int>(std::lround(v.v_mps * 100.0));
+        Sip sip = firmware.SipTemplate();
+        sip.x_mm = x_mm;
+        const Bytes packet = EncodePacket(BuildSipPayload(sip));
+        ASSERT_EQ(write(master, packet.data(), packet.size()), static_cast<ssize_t>(packet.size()));
+      }
+      t = now;
+    }
+  });
+  ArcosRobotConfig config;
+  config.device = name;
+  config.baud = 115200;
+  config.timeout_s = 2.0;
+  ArcosRobot robot(config);
+  // the robot thread is stopped and joined however this test ends
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join{stop, robot_side};
+  const HalStatus configured = robot.Configure();
+  ASSERT_TRUE(configured.ok) << configured.message;
+  const HalStatus activated = robot.Activate();
+  ASSERT_TRUE(activated.ok) << activated.message;
+  EXPECT_EQ(robot.robot_class(), "Pioneer");
+  // forward at 0.2 m/s: the firmware sees the commands and the reported pose moves ahead
+  const SensorState s = DriveFor(robot, WheelSpeedsFromTwist({0.2, 0.0}, DriveGeometry{}), 1.5);
+  EXPECT_GT(commands_seen.load(), 10);
+  EXPECT_GT(v_seen.load(), 0.1);
+  EXPECT_GT(s.reported_pose.x_m, 0.01);
+  robot.Deactivate();
+  stop = true;
+  robot_side.join();
+  close(slave);
+  close(master);
+  // a path that is not a serial port is a clear error
+  ArcosRobotConfig bad;
+  bad.device = "/dev/null";
+  ArcosRobot not_serial(bad);
+  const HalStatus st = not_serial.Configure();
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.message.find("/dev/null is not a serial port"), std::string::npos) << st.message;
 }
 
 TEST(ArcosRobotTest, NoAnswerIsAClearError) {

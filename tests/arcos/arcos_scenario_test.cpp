@@ -39,6 +39,27 @@ TEST(ArcosScenarioTest, LoadsTheArcosBackend) {
   EXPECT_EQ(robot.arcos.speed, 4.0);
 }
 
+// a serial port instead of TCP: device and baud, exclusive with host and port
+TEST(ArcosScenarioTest, LoadsASerialDevice) {
+  const LoadResult r = Load(
+      "  backend: arcos\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "  arcos: {device: /dev/ttyUSB0, baud: 115200}\n");
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front().Format();
+  EXPECT_EQ(r.scenario->robot.arcos.device, "/dev/ttyUSB0");
+  EXPECT_EQ(r.scenario->robot.arcos.baud, 115200);
+  EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n"
+                          "  arcos: {device: /dev/ttyS0, baud: 1234, host: x}\n")),
+            (std::vector<std::string>{
+                At(6, 37, "robot.arcos.baud: must be one of 9600, 19200, 38400, 57600, 115200 "
+                          "(got 1234)"),
+                At(6, 49, "robot.arcos.host: not used with a serial device (got x)")}));
+  EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n"
+                          "  arcos: {baud: 9600}\n")),
+            std::vector<std::string>{
+                At(6, 17, "robot.arcos.baud: only with a serial device (got 9600)")});
+}
+
 TEST(ArcosScenarioTest, ReportsBadArcosSettings) {
   const LoadResult r = Load(
       "  backend: arcos\n"
