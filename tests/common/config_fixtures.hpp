@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::testing {
@@ -19,6 +21,15 @@ inline const std::string kInlineFile = kData + "/inline.yaml";
 inline std::string At(int line, int column, std::string_view rest) {
   return kInlineFile + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
          std::string(rest);
+}
+
+/// A scenario text loaded as if it were a file in scenarios/ (so `../models/...` resolves); any
+/// error fails the calling test.
+inline Scenario LoadAsBundledScenario(const std::string& yaml,
+                                      const std::vector<std::string>& overrides = {}) {
+  LoadResult r = LoadScenarioFromString(yaml, kSourceDir + "/scenarios/test_inline.yaml", overrides);
+  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+  return r.scenario.value();
 }
 
 /// Every error of a load, formatted.

@@ -10,6 +10,7 @@
 #include "sim/run/disturbed_robot.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
+#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -28,10 +29,7 @@ controller: {type: stsmc}
 )";
 
 Scenario Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  LoadResult r = LoadScenarioFromString(
-      yaml, std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_inline.yaml", overrides);
-  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
-  return r.scenario.value();
+  return testing::LoadAsBundledScenario(yaml, overrides);
 }
 
 DisturbanceSpec Spec(DisturbanceType type, double start_s = 0.0, double duration_s = INFINITY) {

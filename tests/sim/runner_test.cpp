@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/run/recorder.hpp"
+#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -13,10 +14,7 @@ namespace {
 
 // a scenario text, loaded as if it were a file in scenarios/ (so the model path resolves)
 Scenario Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  LoadResult r = LoadScenarioFromString(
-      yaml, std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_inline.yaml", overrides);
-  for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
-  return r.scenario.value();
+  return testing::LoadAsBundledScenario(yaml, overrides);
 }
 
 // straight 10 s, then a left arc, then straight: the virtual robot starts at the origin
