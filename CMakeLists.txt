@@ -4,6 +4,7 @@ project(twistbench VERSION 0.1.0 LANGUAGES CXX)
 option(TWISTBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TWISTBENCH_BUILD_BENCHMARKS "Build Google Benchmark cases into `twistbench bench`" ON)
 option(TWISTBENCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(TWISTBENCH_FUZZ "Build the fuzz targets as libFuzzer binaries (Clang; tools/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +37,13 @@ if(TWISTBENCH_SANITIZE)
                          -fno-omit-frame-pointer)
   target_link_options(twistbench_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(TWISTBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TWISTBENCH_FUZZ needs Clang (libFuzzer): CXX=clang++-14")
+  endif()
+  # coverage for libFuzzer in every target of ours; the fuzz binaries add its main
+  target_compile_options(twistbench_warnings INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # the folder a source tree's includes are relative to ("controller/types.hpp")
 set(TWISTBENCH_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
@@ -49,7 +57,7 @@ add_subdirectory(tools)
 # the installable package: libraries, headers, the CLI, models, scenarios, plot scripts and
 # twistbench-config.cmake, so that find_package(twistbench) gives twistbench::sim_run and the rest
 set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet
-    sim_arcos sim_run sim_study render)
+    sim_arcos sim_run sim_study sim_outputs render)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})
   list(APPEND TWISTBENCH_LIBRARY_TARGETS twistbench_${lib})

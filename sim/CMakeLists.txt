@@ -1,6 +1,6 @@
 # durable file output (all-or-nothing writes), for the runs, the studies and the renderer; no
 # sim types, so render/ may use it too
-add_library(twistbench_sim_io STATIC io/atomic_file.cpp)
+add_library(twistbench_sim_io STATIC io/atomic_file.cpp io/csv.cpp)
 add_library(twistbench::sim_io ALIAS twistbench_sim_io)
 target_include_directories(twistbench_sim_io PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
@@ -42,7 +42,7 @@ add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
 target_include_directories(twistbench_sim_scenario PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller twistbench::sim_firmware
-                      PRIVATE yaml-cpp fmt::fmt twistbench_warnings)
+                      PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)
 
 add_library(twistbench_sim_run STATIC
   run/backends.cpp
@@ -91,3 +91,14 @@ target_link_libraries(twistbench_sim_arcos PUBLIC twistbench::sim_hal twistbench
                       Threads::Threads
                       PRIVATE twistbench_warnings)
 target_link_libraries(twistbench_sim_run PUBLIC twistbench::sim_arcos)
+
+# a run's pictures: snapshot scenes built from its recorded rows and drawn by render/ (which
+# never sees sim types: the arrow points from here to it), and the plot scripts run as child
+# processes. The only sim library that sees render/.
+add_library(twistbench_sim_outputs STATIC
+  outputs/plots.cpp
+  outputs/snapshots.cpp
+)
+add_library(twistbench::sim_outputs ALIAS twistbench_sim_outputs)
+target_link_libraries(twistbench_sim_outputs PUBLIC twistbench::sim_run twistbench::render
+                      PRIVATE twistbench::sim_io fmt::fmt twistbench_warnings)

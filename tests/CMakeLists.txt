@@ -22,6 +22,7 @@ add_executable(twistbench_sim_tests
   sim/kinematic_robot_test.cpp
   sim/firmware_robot_test.cpp
   sim/golden_test.cpp
+  sim/io_test.cpp
   sim/validation_test.cpp
   sim/runner_test.cpp
   sim/bullet_robot_test.cpp
@@ -79,17 +80,14 @@ target_compile_definitions(twistbench_render_tests PRIVATE
 gtest_discover_tests(twistbench_render_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# tools/: the `snapshots:` key and the snapshot scene builder (the CLI's own sources)
-add_executable(twistbench_tools_tests
-  tools/snapshots_test.cpp
-  ${PROJECT_SOURCE_DIR}/tools/snapshots.cpp
-)
-target_include_directories(twistbench_tools_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_tools_tests PRIVATE twistbench::sim_run twistbench::render
+# sim/outputs: the `snapshots:` key, the snapshot scene builder and log.csv read back
+add_executable(twistbench_outputs_tests outputs/snapshots_test.cpp)
+target_include_directories(twistbench_outputs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(twistbench_outputs_tests PRIVATE twistbench::sim_outputs
                       fmt::fmt GTest::gtest_main twistbench_warnings)
-target_compile_definitions(twistbench_tools_tests PRIVATE
+target_compile_definitions(twistbench_outputs_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(twistbench_tools_tests DISCOVERY_TIMEOUT 60
+gtest_discover_tests(twistbench_outputs_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # sharded studies on real engines: a private single-node Slurm cluster (munged, slurmctld,
@@ -130,3 +128,6 @@ set_tests_properties(ConsumerProjectFindsTheInstalledPackage PROPERTIES TIMEOUT 
 # docs/metrics.md's tables are generated from the code's tables: fails when they are stale
 add_test(NAME GeneratedDocsAreCurrent
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/generate_docs.py $<TARGET_FILE:twistbench> --check)
+
+# fuzz targets, replayed on their seeds and regression inputs
+add_subdirectory(fuzz)

@@ -12,7 +12,7 @@
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "snapshots.hpp"
+#include "sim/outputs/snapshots.hpp"
 
 namespace tbr = twistbench::render;
 

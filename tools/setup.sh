@@ -13,22 +13,8 @@ packages=(
   libosmesa6-dev libassimp-dev libpng-dev python3-matplotlib python3-numpy
 )
 
-# install only what is missing, so a ready machine needs no network and no root
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "twistbench setup: installing ${missing[*]}"
-  sudo_cmd=()
-  if [ "$(id -u)" -ne 0 ]; then
-    command -v sudo >/dev/null || { echo "twistbench setup: need root to install ${missing[*]}" >&2; exit 1; }
-    sudo_cmd=(sudo)
-  fi
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -qq
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+source "$TWISTBENCH_ROOT/tools/packages.sh"
+twistbench_install "${packages[@]}"
 
 cmake -S "$TWISTBENCH_ROOT" -B "$TWISTBENCH_BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$TWISTBENCH_BUILD" -j2

@@ -13,7 +13,7 @@
 
 #include <fmt/format.h>
 
-#include "plots.hpp"
+#include "sim/outputs/plots.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 

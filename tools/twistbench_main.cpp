@@ -9,12 +9,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "plots.hpp"
+#include "sim/outputs/plots.hpp"
 #include "render/renderer.hpp"
+#include "sim/io/atomic_file.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "snapshots.hpp"
+#include "sim/outputs/snapshots.hpp"
 #include "cli_checks.hpp"
 #include "study_commands.hpp"
 #include "serve_command.hpp"
@@ -124,6 +125,12 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
   const std::filesystem::path dir = !out.empty()                 ? std::filesystem::path(out)
                                     : !sc.output.dir.empty()     ? sc.output.dir
                                                                  : std::filesystem::path("runs") / sc.name;
+  // the folder is replaced as a whole by the run's outputs: refuse one that is not a run's
+  // before running, not after
+  if (std::string why = tb::CheckReplaceableFolder(dir, tb::RunFolderEntries()); !why.empty()) {
+    fmt::print(stderr, "twistbench: {}: {}\n", out.empty() ? "output.dir" : "--out", why);
+    return kExitBadInput;
+  }
   // the loop does not throw; building it may (out of memory): a failed run, not a crash
   tb::RunResult result;
   try {

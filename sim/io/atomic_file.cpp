@@ -1,10 +1,14 @@
 #include "sim/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE
+#include <stdlib.h>  // mkdtemp
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -17,7 +21,87 @@ std::string Why(const std::string& what, const std::filesystem::path& p) {
   return what + " " + p.string() + ": " + std::strerror(errno);
 }
 
+void SyncFolder(const std::filesystem::path& dir) {
+  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+// the folder as an absolute path without a trailing separator ("runs/a/" -> "/cwd/runs/a")
+std::filesystem::path FolderPath(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal();
+  if (!p.has_filename() && p.has_parent_path() && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
 }  // namespace
+
+std::string CheckReplaceableFolder(const std::filesystem::path& dir,
+                                   const std::vector<std::string>& replaceable) {
+  namespace fs = std::filesystem;
+  const fs::path path = FolderPath(dir);
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(st)) return {};
+  if (!fs::is_directory(st)) {
+    return fmt::format("{} exists and is not a folder: refusing to replace it", dir.string());
+  }
+  if (path == path.root_path()) return fmt::format("{} is the root folder", dir.string());
+  const fs::path here = FolderPath(fs::current_path(ec));
+  const auto [a, b] = std::mismatch(path.begin(), path.end(), here.begin(), here.end());
+  if (a == path.end()) {
+    return fmt::format("{} is the current folder or holds it: choose another", dir.string());
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(path, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(replaceable.begin(), replaceable.end(), name) == replaceable.end()) {
+      return fmt::format("{} holds {}, which no earlier output there would: refusing to replace "
+                         "the folder; choose another",
+                         dir.string(), (entry.path().filename()).string());
+    }
+  }
+  if (ec) return fmt::format("cannot read {}: {}", dir.string(), ec.message());
+  return {};
+}
+
+std::string WriteFolderAtomically(const std::filesystem::path& dir,
+                                  const std::vector<NamedContent>& files,
+                                  const std::vector<std::string>& replaceable) {
+  namespace fs = std::filesystem;
+  if (std::string why = CheckReplaceableFolder(dir, replaceable); !why.empty()) return why;
+  const fs::path path = FolderPath(dir);
+  const fs::path parent = path.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) return fmt::format("cannot create {}: {}", parent.string(), ec.message());
+  // the new set, whole and on disk, in a folder of its own beside dir
+  std::string pattern = (parent / ("." + path.filename().string() + ".new-XXXXXX")).string();
+  if (::mkdtemp(pattern.data()) == nullptr) return Why("cannot create a folder beside", path);
+  const fs::path fresh = pattern;
+  const auto give_up = [&](std::string why) {
+    fs::remove_all(fresh, ec);
+    return why;
+  };
+  if (::chmod(fresh.c_str(), 0755) != 0) return give_up(Why("cannot set the mode of", fresh));
+  for (const auto& [name, content] : files) {
+    if (std::string err = WriteFileAtomically(fresh / name, content); !err.empty()) {
+      return give_up(err);
+    }
+  }
+  // in dir's place in one step: a rename onto nothing, else an exchange with the old folder
+  if (::rename(fresh.c_str(), path.c_str()) != 0) {
+    if (errno != EEXIST && errno != ENOTEMPTY) return give_up(Why("cannot rename to", path));
+    if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, path.c_str(), RENAME_EXCHANGE) != 0) {
+      return give_up(Why("cannot replace", path));
+    }
+    fs::remove_all(fresh, ec);  // now the old set
+  }
+  SyncFolder(parent);
+  return {};
+}
 
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
   // a rename replaces whatever has the name: never a device, a FIFO, a socket or a folder
@@ -62,12 +146,7 @@ std::string WriteFileAtomically(const std::filesystem::path& path, std::string_v
     ::unlink(tmp.c_str());
     return err;
   }
-  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  SyncFolder(path.parent_path());
   return {};
 }
 

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace twistbench {
 
@@ -12,5 +14,23 @@ namespace twistbench {
 /// a folder, a symbolic link) is refused, never replaced. Returns an empty string on success,
 /// else what went wrong.
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
+
+/// A file of a set: its name in the folder and its content.
+using NamedContent = std::pair<std::string, std::string>;
+
+/// Empty when `dir` may be replaced by a new set of files: it does not exist, or it is a folder
+/// (not the current one, nor one holding it) whose every entry is named in `replaceable` (the
+/// files and subfolders an earlier set of the same kind has). Else why not.
+std::string CheckReplaceableFolder(const std::filesystem::path& dir,
+                                   const std::vector<std::string>& replaceable);
+
+/// Writes `files` into a fresh folder beside `dir`, flushed to disk, then puts that folder in
+/// `dir`'s place in one step (a rename, or an atomic exchange with an existing `dir`, whose old
+/// contents are then removed), so that a reader finds in `dir` the whole old set or the whole
+/// new one, never a mix. Refuses as CheckReplaceableFolder() does. Returns an empty string on
+/// success, else what went wrong (and `dir` is as it was).
+std::string WriteFolderAtomically(const std::filesystem::path& dir,
+                                  const std::vector<NamedContent>& files,
+                                  const std::vector<std::string>& replaceable);
 
 }  // namespace twistbench

@@ -134,17 +134,19 @@ std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result)
   return j.dump(2) + "\n";
 }
 
+const std::vector<std::string>& RunFolderEntries() {
+  static const std::vector<std::string> names = {"scenario.yaml", "log.csv", "metrics.json",
+                                                 "snapshots", "plots"};
+  return names;
+}
+
 std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
                             const std::string& effective_yaml, const RunResult& result) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return "cannot create " + dir.string() + ": " + ec.message();
-  // the log first, metrics last: a metrics.json always has its log beside it
-  if (std::string err = WriteFileAtomically(dir / "scenario.yaml", effective_yaml); !err.empty())
-    return err;
-  if (std::string err = WriteFileAtomically(dir / "log.csv", FormatLogCsv(result)); !err.empty())
-    return err;
-  return WriteFileAtomically(dir / "metrics.json", FormatMetricsJson(scenario, result));
+  return WriteFolderAtomically(dir,
+                               {{"scenario.yaml", effective_yaml},
+                                {"log.csv", FormatLogCsv(result)},
+                                {"metrics.json", FormatMetricsJson(scenario, result)}},
+                               RunFolderEntries());
 }
 
 }  // namespace twistbench

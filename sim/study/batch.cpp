@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/io/atomic_file.hpp"
+#include "sim/io/csv.hpp"
 #include "sim/run/runner.hpp"
 
 namespace twistbench {
@@ -32,38 +33,7 @@ namespace twistbench {
 namespace {
 
 
-// a CSV field, quoted when it must be
-std::string Field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
+using csv::Quote;
 
 std::string Num(double x) { return std::isfinite(x) ? fmt::format("{}", x) : "nan"; }
 
@@ -75,7 +45,7 @@ std::vector<std::string> MetricNames() {
 
 std::string Header(const StudySpec& study) {
   std::string h = "run_id,base,controller,sample";
-  for (const std::string& p : ParameterNames(study)) h.append(",").append(Field(p));
+  for (const std::string& p : ParameterNames(study)) h.append(",").append(Quote(p));
   h += ",seed,status,reason";
   for (const std::string& m : MetricNames()) h.append(",").append(m);
   return h;
@@ -88,12 +58,12 @@ std::string BaseName(const StudySpec& study, int base) {
 // one results row (without the newline)
 std::string Row(const StudySpec& study, const RunSpec& run, const std::string& status,
                 const std::string& reason, const RunMetrics* metrics) {
-  std::string row = fmt::format("{},{},{},{}", run.id, Field(BaseName(study, run.base)),
+  std::string row = fmt::format("{},{},{},{}", run.id, Quote(BaseName(study, run.base)),
                                 run.controller.empty() ? "base" : run.controller, run.sample);
-  for (const std::string& v : run.parameter_values) row.append(",").append(Field(v));
+  for (const std::string& v : run.parameter_values) row.append(",").append(Quote(v));
   std::string one_line = reason;
   std::replace(one_line.begin(), one_line.end(), '\n', ' ');
-  row += fmt::format(",{},{},{}", run.seed, status, Field(one_line));
+  row += fmt::format(",{},{},{}", run.seed, status, Quote(one_line));
   const auto table = MetricValues(metrics ? *metrics : RunMetrics{});
   for (const auto& [name, value] : table) row.append(",").append(metrics ? Num(value) : "nan");
   return row;
@@ -101,7 +71,7 @@ std::string Row(const StudySpec& study, const RunSpec& run, const std::string& s
 
 // the part of a row that says which run it is: id, base, controller, sample, parameters, seed
 std::vector<std::string> RowIdentity(const std::string& line, std::size_t n_params) {
-  std::vector<std::string> fields = SplitCsvLine(line);
+  std::vector<std::string> fields = csv::SplitLineTexts(line);
   fields.resize(std::min(fields.size(), 4 + n_params + 1));
   return fields;
 }
@@ -131,7 +101,7 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
     return false;
   }
   // the rest of the row as a run writes it: every field, a status, metrics that are numbers
-  const std::vector<std::string> fields = SplitCsvLine(line);
+  const std::vector<std::string> fields = csv::SplitLineTexts(line);
   const std::vector<std::string> names = MetricNames();
   const std::size_t first_metric = 4 + n_params + 3;  // after seed, status, reason
   if (fields.size() != first_metric + names.size()) {
@@ -199,7 +169,9 @@ class FolderLock {
 // the journal: the header, then one line per finished run, each written whole and synced
 class Journal {
  public:
-  explicit Journal(std::function<bool(const std::string&, int&, std::string&)> check)
+  // `check` reads the whole lines already there into `done`
+  using Check = std::function<bool(std::string_view, std::map<int, std::string>&, std::string&)>;
+  explicit Journal(Check check)
       : check_(std::move(check)) {}
   bool Open(const std::filesystem::path& path, const std::string& header, bool resume,
             std::map<int, std::string>& done, std::string& why) {
@@ -213,29 +185,10 @@ class Journal {
       std::ifstream in(path, std::ios::binary);
       std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-      std::istringstream lines(text.substr(0, keep));
-      std::string line;
-      bool first = true;
-      while (std::getline(lines, line)) {
-        if (first) {
-          first = false;
-          if (line != header) {
-            why = path.string() + " was written by another study (its header differs)";
-            return false;
-          }
-          continue;
-        }
-        int id = 0;
-        if (!check_(line, id, why)) {
-          why = path.string() + ": " + why;
-          return false;
-        }
-        if (!done.emplace(id, line).second) {
-          why = fmt::format("{} holds run {} twice", path.string(), id);
-          return false;
-        }
+      if (!check_(std::string_view(text).substr(0, keep), done, why)) {
+        why = path.string() + ": " + why;
+        return false;
       }
-      if (keep == 0) text.clear();
       if (std::filesystem::file_size(path) != keep) std::filesystem::resize_file(path, keep);
     }
     fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
@@ -257,7 +210,7 @@ class Journal {
   }
 
  private:
-  std::function<bool(const std::string&, int&, std::string&)> check_;
+  Check check_;
   std::filesystem::path path_;
   int fd_ = -1;
   std::mutex mutex_;
@@ -301,7 +254,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     return std::nullopt;
   }
   // groups: per controller, and per controller and sweep point
-  const std::vector<std::string> columns = SplitCsvLine(header);
+  const std::vector<std::string> columns = csv::SplitLineTexts(header);
   const std::vector<std::string> metrics = MetricNames();
   const std::size_t n_params = ParameterNames(study).size();
   const std::size_t n_sweep = study.sweeps.size();
@@ -324,7 +277,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
   std::map<std::pair<int, std::vector<int>>, Group> groups;
   int failures = 0;
   for (const auto& [id, line] : rows) {
-    const std::vector<std::string> f = SplitCsvLine(line);
+    const std::vector<std::string> f = csv::SplitLineTexts(line);
     const std::string& controller = f[2];
     const bool ok = f[4 + n_params + 1] == "ok";
     failures += ok ? 0 : 1;
@@ -427,6 +380,33 @@ std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& m) {
   return values;
 }
 
+bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::string_view text,
+              int shard_index, int shard_count, std::map<int, std::string>& rows,
+              std::string& why) {
+  if (text.empty()) return true;  // not even a header yet
+  const std::string header = Header(study);
+  bool ok = true;
+  csv::ForEachLine(text, [&](int number, std::string_view line) {
+    if (number == 1) {
+      if (line != header) {
+        why = "was written by another study (its header differs)";
+        ok = false;
+      }
+      return ok;
+    }
+    int id = 0;
+    if (!CheckRow(study, runs, std::string(line), shard_index, shard_count, id, why)) {
+      why = fmt::format("line {}: {}", number, why);
+      ok = false;
+    } else if (!rows.emplace(id, std::string(line)).second) {
+      why = fmt::format("line {}: run {} is there twice", number, id);
+      ok = false;
+    }
+    return ok;
+  });
+  return ok;
+}
+
 StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   StudyResult out;
   const std::vector<RunSpec> all = EnumerateRuns(study);
@@ -465,8 +445,8 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   FolderLock lock;
   std::string why;
   if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
-  Journal journal([&](const std::string& line, int& id, std::string& reason) {
-    return CheckRow(study, all, line, options.shard_index, options.shard_count, id, reason);
+  Journal journal([&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
+    return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);
   });
   std::map<int, std::string> done;
   if (!journal.Open(options.out_dir / "journal.csv", Header(study), options.resume, done, why)) {
@@ -509,7 +489,7 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
     const bool ok = status == "ok";
     const std::string line =
         Row(study, r, status, reason, ok || !result.rows.empty() ? &result.metrics : nullptr);
-    std::lock_guard<std::mutex> lock(rows_mutex);
+    std::lock_guard<std::mutex> guard(rows_mutex);
     if (!journal.Append(line)) write_error = true;
     done.emplace(r.id, line);
     progress.failed += ok ? 0 : 1;
@@ -542,22 +522,16 @@ StudyResult MergeShards(const StudySpec& study, const std::filesystem::path& out
   const std::vector<RunSpec> runs = EnumerateRuns(study);
   std::map<int, std::string> rows;
   for (const std::filesystem::path& dir : shard_dirs) {
-    std::ifstream in(dir / "results.csv");
-    if (!in) {
-      return bad(fmt::format("no results.csv in {}", dir.string()));
+    std::ifstream in(dir / "results.csv", std::ios::binary);
+    if (!in) return bad(fmt::format("no results.csv in {}", dir.string()));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string why;
+    std::map<int, std::string> shard;
+    if (!ReadRows(study, runs, text, 0, 1, shard, why)) {
+      return bad(fmt::format("{}: {}", (dir / "results.csv").string(), why));
     }
-    std::string line;
-    std::getline(in, line);
-    if (line != header) {
-      return bad(fmt::format("{} was written by another study", dir.string()));
-    }
-    while (std::getline(in, line)) {
-      int id = 0;
-      std::string why;
-      if (!CheckRow(study, runs, line, 0, 1, id, why)) {
-        return bad(fmt::format("{}: {}", dir.string(), why));
-      }
-      if (!rows.emplace(id, line).second) {
+    for (auto& [id, line] : shard) {
+      if (!rows.emplace(id, std::move(line)).second) {
         return bad(fmt::format("run {} is in more than one shard", id));
       }
     }

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <string_view>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +63,15 @@ struct BatchOptions {
 /// results.csv (rows by id), summary.json and summary.md. Every run is validated first (bad
 /// input: nothing written).
 StudyResult RunBatch(const StudySpec& study, const BatchOptions& options);
+
+/// Reads the rows of a journal.csv or a shard's results.csv (`text`, whole lines): the first
+/// line must be the study's header and every other line a whole row of a run of this study (of
+/// shard `shard_index`/`shard_count`) as a run writes it, each run once. Adds the rows to `rows`
+/// by run id; false with `why` ("line 7: run 3 has 12 fields, ...") at the first bad line. An
+/// empty text has no rows. `batch --resume` and `merge` read through it.
+bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::string_view text,
+              int shard_index, int shard_count, std::map<int, std::string>& rows,
+              std::string& why);
 
 /// Combines the results of shard folders into `out_dir` exactly as an unsharded run writes
 /// them; bad input when a run is missing, found twice or of another study.

@@ -1,5 +1,5 @@
-// The `snapshots:` scenario key and the scene builder of tools/snapshots.cpp.
-#include "tools/snapshots.hpp"
+// The `snapshots:` scenario key and the scene builder of sim/outputs/snapshots.cpp.
+#include "sim/outputs/snapshots.hpp"
 
 #include <gtest/gtest.h>
 
@@ -263,6 +263,33 @@ TEST(SnapshotsTest, LogCsvGivesBackTheRecordedRowsExactly) {
                 ":1: missing columns y_m, theta_rad, x_odom_m, y_odom_m, theta_odom_rad, xd_m, "
                 "yd_m, thetad_rad, active_disturbances");
   EXPECT_EQ(ReadTrack(dir / "none.csv").error, (dir / "none.csv").string() + ": no such file");
+  fs::remove_all(dir);
+}
+
+// a log.csv edited by hand or cut short: the first bad value is named by line, column and key
+TEST(SnapshotsTest, LogCsvWithABadValueOrTimesGoingBackIsRefusedAtItsPlace) {
+  const fs::path dir = fs::temp_directory_path() / "twistbench_snapshots_bad_track";
+  fs::create_directories(dir);
+  const std::string header =
+      "t_s,x_m,y_m,theta_rad,x_odom_m,y_odom_m,theta_odom_rad,xd_m,yd_m,thetad_rad,"
+      "active_disturbances\n";
+  const auto read = [&](const std::string& rows) {
+    std::ofstream(dir / "log.csv", std::ios::binary) << header << rows;
+    return ReadTrack(dir / "log.csv").error;
+  };
+  const std::string log = (dir / "log.csv").string();
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,0,\n0.1,0,0,0,0,0,0,0,0,0,0+2\n"), "");
+  // nan parses as a double; it is still no place to draw the robot at
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,0,\n0.1,0,nan,0,0,0,0,0,0,0,\n"),
+            log + ":3:7: y_m: expected a finite number (got nan)");
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,0,\n0.1,0,0,0,0,0,0,0,0,1e999,\n"),
+            log + ":3:21: thetad_rad: expected a finite number (got 1e999)");
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,,\n"), log + ":2:19: thetad_rad: expected a finite number (got nothing)");
+  // times that go back (rows sorted the wrong way) are named, not reported as "0 .. 75 s"
+  EXPECT_EQ(read("0.2,0,0,0,0,0,0,0,0,0,\n0.1,0,0,0,0,0,0,0,0,0,\n"),
+            log + ":3:1: t_s: times must increase from row to row (got 0.1 after 0.2)");
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,0,1+x\n"),
+            log + ":2:21: active_disturbances: expected indices joined by + (got 1+x)");
   fs::remove_all(dir);
 }
 

@@ -1,4 +1,4 @@
-#include "snapshots.hpp"
+#include "sim/outputs/snapshots.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -10,6 +10,9 @@
 #include <system_error>
 
 #include <fmt/format.h>
+
+#include "sim/io/csv.hpp"
+#include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench::snapshots {
 
@@ -164,18 +167,6 @@ bool ParseDouble(std::string_view text, double& value) {
   return ec == std::errc() && ptr == end;
 }
 
-std::vector<std::string_view> SplitCsv(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t from = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', from);
-    fields.push_back(line.substr(from, comma == std::string_view::npos ? comma : comma - from));
-    if (comma == std::string_view::npos) break;
-    from = comma + 1;
-  }
-  return fields;
-}
-
 }  // namespace
 
 std::vector<TrackRow> TrackFromRun(const RunResult& result) {
@@ -203,8 +194,8 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
   }
   // the columns by name
   std::map<std::string, std::size_t, std::less<>> index;
-  const std::vector<std::string_view> header = SplitCsv(line);
-  for (std::size_t i = 0; i < header.size(); ++i) index.emplace(std::string(header[i]), i);
+  const std::vector<std::string> header = csv::SplitLineTexts(line);
+  for (std::size_t i = 0; i < header.size(); ++i) index.emplace(header[i], i);
   constexpr const char* kPoseColumns[] = {"t_s",      "x_m",      "y_m",           "theta_rad",
                                           "x_odom_m", "y_odom_m", "theta_odom_rad", "xd_m",
                                           "yd_m",     "thetad_rad"};
@@ -229,7 +220,7 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    const std::vector<std::string_view> fields = SplitCsv(line);
+    const std::vector<csv::Field> fields = csv::SplitLine(line);
     if (fields.size() != header.size()) {
       result.error = fmt::format("{}:{}: expected {} fields (got {})", log_csv.string(), line_no,
                                  header.size(), fields.size());
@@ -237,23 +228,34 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
     }
     double v[std::size(kPoseColumns)];
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (!ParseDouble(fields[columns[c]], v[c])) {
-        result.error = fmt::format("{}:{}: {}: not a number (got {})", log_csv.string(), line_no,
-                                   kPoseColumns[c], fields[columns[c]]);
+      const csv::Field& field = fields[columns[c]];
+      if (!ParseDouble(field.text, v[c]) || !std::isfinite(v[c])) {
+        result.error = fmt::format("{}:{}:{}: {}: expected a finite number (got {})",
+                                   log_csv.string(), line_no, field.column, kPoseColumns[c],
+                                   field.text.empty() ? std::string("nothing")
+                                                      : scenario_internal::Excerpt(field.text));
         return result;
       }
     }
+    if (!result.rows.empty() && !(v[0] > result.rows.back().t_s)) {
+      result.error = fmt::format("{}:{}:{}: t_s: times must increase from row to row (got {} "
+                                 "after {})",
+                                 log_csv.string(), line_no, fields[columns[0]].column, v[0],
+                                 result.rows.back().t_s);
+      return result;
+    }
     // active_disturbances: indices joined by '+'
     std::vector<int> acting;
-    const std::string_view joined = fields[active->second];
+    const std::string_view joined = fields[active->second].text;
     for (std::size_t from = 0; from < joined.size();) {
       const std::size_t to = std::min(joined.find('+', from), joined.size());
       int entry = 0;
       const auto [end, err] = std::from_chars(joined.data() + from, joined.data() + to, entry);
       if (err != std::errc() || end != joined.data() + to) {
-        result.error = fmt::format("{}:{}: active_disturbances: expected indices joined by + "
+        result.error = fmt::format("{}:{}:{}: active_disturbances: expected indices joined by + "
                                    "(got {})",
-                                   log_csv.string(), line_no, joined);
+                                   log_csv.string(), line_no, fields[active->second].column,
+                                   scenario_internal::Excerpt(joined));
         return result;
       }
       acting.push_back(entry);

@@ -1,4 +1,4 @@
-#include "plots.hpp"
+#include "sim/outputs/plots.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
