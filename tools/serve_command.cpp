@@ -3,10 +3,14 @@
 #include "stop_signal.hpp"
 
 #include <fmt/format.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -14,6 +18,7 @@
 
 #include "controller/error_model.hpp"
 #include "sim/arcos/arcos_server.hpp"
+#include "sim/io/atomic_file.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -26,6 +31,53 @@ constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
+// "" when a file can be made in `folder`, else why not (as root, access() would say yes to a
+// read-only place, so it is tried)
+std::string CannotWriteIn(const std::filesystem::path& folder) {
+  std::string probe = (folder / ".twistbench_serve_probe_XXXXXX").string();
+  const int fd = mkstemp(probe.data());
+  if (fd < 0) return fmt::format("cannot write in {}: {}", folder.string(), std::strerror(errno));
+  close(fd);
+  unlink(probe.c_str());
+  return "";
+}
+
+// what makes `dir` unusable as the record's folder, naming the path, or "": checked before
+// serving, since the record is written only when the session ends and a bad --out would lose
+// all of it. The record is written as a run's outputs are (WriteRunOutputs: a fresh folder
+// beside `dir` takes its place), so the same folders are refused as for `run --out`.
+std::string UnusableOutDir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // the folder itself, or the nearest folder above it that exists (the ones between are made)
+  fs::path existing = dir;
+  fs::file_status st = fs::status(existing, ec);
+  while (st.type() == fs::file_type::not_found && existing != ".") {
+    const fs::path parent = existing.parent_path();
+    existing = parent.empty() || parent == existing ? fs::path(".") : parent;
+    st = fs::status(existing, ec);
+  }
+  if (st.type() == fs::file_type::none || st.type() == fs::file_type::not_found) {
+    return fmt::format("cannot reach {}: {}", existing.string(), ec.message());
+  }
+  if (existing != dir) {
+    if (!fs::is_directory(st)) {
+      return fmt::format("cannot create {}: {} is not a folder", dir.string(), existing.string());
+    }
+    if (std::string why = CannotWriteIn(existing); !why.empty()) {
+      return fmt::format("cannot create {}: {}", dir.string(), why);
+    }
+    return "";
+  }
+  // an existing path: a run's folder (or an empty one), in a folder that takes a new one
+  if (std::string why = CheckReplaceableFolder(dir, RunFolderEntries()); !why.empty()) return why;
+  fs::path path = fs::absolute(dir, ec).lexically_normal();
+  if (!path.has_filename() && path.has_parent_path()) path = path.parent_path();
+  for (const fs::path& folder : {path, path.parent_path()}) {
+    if (std::string why = CannotWriteIn(folder); !why.empty()) return why;
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -35,6 +87,9 @@ struct ServeCommand {
   std::vector<std::string> sets;
   int port = 8101;
   double speed = 1.0;
+  double handshake_timeout_s = 10.0;
+  double idle_timeout_s = 30.0;
+  long max_rows = arcos::kMaxRecordSamples;
   bool quiet = false;
 };
 
@@ -49,8 +104,25 @@ std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
   c->serve->add_option("--bind", c->bind, "Address to listen on (default 127.0.0.1)");
   c->serve->add_option("--speed", c->speed, "Simulated seconds per wall-clock second (default 1)")
       ->check(FinitePositive());
-  c->serve->add_option("--out", c->out_dir, "Output folder (default runs/serve_NAME)")
+  c->serve
+      ->add_option("--out", c->out_dir,
+                   "Output folder (default runs/serve_NAME), checked before serving")
       ->check(NonEmptyPath());
+  c->serve
+      ->add_option("--handshake-timeout-s", c->handshake_timeout_s,
+                   "Close a connection not open (SYNC0/1/2, OPEN) this many wall-clock seconds "
+                   "after it connected or sent CLOSE (default 10)")
+      ->check(FinitePositive());
+  c->serve
+      ->add_option("--idle-timeout-s", c->idle_timeout_s,
+                   "Close a client that sends no packet (not even PULSE) for this many "
+                   "wall-clock seconds (default 30)")
+      ->check(FinitePositive());
+  c->serve
+      ->add_option("--max-rows", c->max_rows,
+                   "Most rows the record keeps, one per SIP (default and at most 1000000); the "
+                   "serve ends there and writes them")
+      ->check(CLI::Range(1L, arcos::kMaxRecordSamples));
   c->serve->add_option("--set", c->sets, "Override a scalar: key.path=value (repeatable)")
       ->allow_extra_args(false);
   c->serve->add_flag("-q,--quiet", c->quiet, "Print no summary");
@@ -77,6 +149,11 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   const std::filesystem::path dir = !c.out_dir.empty()
                                         ? std::filesystem::path(c.out_dir)
                                         : std::filesystem::path("runs") / ("serve_" + sc.name);
+  if (std::string why = UnusableOutDir(dir); !why.empty()) {
+    fmt::print(stderr, "twistbench serve: --out{}: {}; nothing was served\n",
+               c.out_dir.empty() ? " (not given)" : "", why);
+    return kExitBadInput;
+  }
 
   // the world: the scenario's backend with its disturbances, behind the ARCOS firmware
   Backend backend = MakeBackend(sc, /*with_firmware=*/false);
@@ -86,6 +163,9 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   config.speed = c.speed;
   config.duration_s = sc.duration_s;
   config.physics_dt_s = 1.0 / sc.physics_rate_hz;
+  config.handshake_timeout_s = c.handshake_timeout_s;
+  config.idle_timeout_s = c.idle_timeout_s;
+  config.max_samples = c.max_rows;
   const RobotModel& model = sc.robot.model;
   config.firmware.geometry = model.geometry;
   // the firmware's ramps and caps are the ARCOS firmware's here, so the backend is built
@@ -152,6 +232,13 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
     result.status = RunStatus::kLost;
     result.reason = lost_reason;
   }
+  if (server.stats().record_full) {
+    const std::string cut =
+        fmt::format("the record reached --max-rows = {} at t = {:g} s of duration_s = {:g} s",
+                    c.max_rows, result.rows.back().t_s, sc.duration_s);
+    fmt::print(stderr, "twistbench serve: {}; serve ended, writing what was recorded\n", cut);
+    if (result.reason.empty()) result.reason = cut;
+  }
   std::vector<PeriodRecord> records;
   for (const LogRow& row : result.rows) {
     records.push_back(
@@ -166,14 +253,14 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   const arcos::ServerStats& st = server.stats();
   if (!c.quiet) {
     fmt::print(
-        "twistbench serve: {}{}; {} SIPs, {} session(s), {} refused; dropped: {} bad "
-        "checksums, {} bad counts, {} truncated, {} stray bytes; {} unknown commands, {} "
-        "watchdog stops\n  log: {}\n",
+        "twistbench serve: {}{}; {} SIPs, {} session(s), {} refused, {} handshake and {} idle "
+        "timeouts; dropped: {} bad checksums, {} bad counts, {} truncated, {} stray bytes; {} "
+        "unknown commands, {} watchdog stops\n  log: {}\n",
         RunStatusName(result.status),
         result.status == RunStatus::kOk ? "" : " (" + result.reason + ")", st.sips_sent,
-        st.sessions, st.refused_clients, st.wire.bad_checksums, st.wire.bad_counts,
-        st.wire.truncated, st.wire.skipped_bytes, st.firmware.unknown_commands,
-        st.firmware.watchdog_stops, (dir / "log.csv").string());
+        st.sessions, st.refused_clients, st.handshake_timeouts, st.idle_timeouts,
+        st.wire.bad_checksums, st.wire.bad_counts, st.wire.truncated, st.wire.skipped_bytes,
+        st.firmware.unknown_commands, st.firmware.watchdog_stops, (dir / "log.csv").string());
   }
   return result.status == RunStatus::kOk ? kExitOk : kExitRunFailed;
 }

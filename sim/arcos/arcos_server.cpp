@@ -31,6 +31,13 @@ int ToUnits(double theta_rad) {
   return std::clamp(static_cast<int>(std::lround(u)), -2048, 2047);
 }
 
+// "0.3 s"
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g s", s);
+  return text;
+}
+
 int Mm(double m) { return static_cast<int>(std::lround(m * 1000.0)); }
 
 std::string Peer(int fd) {
@@ -99,9 +106,30 @@ void ArcosServer::Accept() {
     const int one = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
     client_fd_ = fd;
+    peer_ = Peer(fd);
+    not_open_since_ = last_packet_ = Clock::now();
     ++stats_.sessions;
     receiver_.Reset();
-    Log("client connected from " + Peer(fd));
+    Log("client connected from " + peer_);
+  }
+}
+
+void ArcosServer::CheckTimeouts() {
+  if (client_fd_ < 0) return;
+  const auto now = Clock::now();
+  const auto seconds = [&](Clock::time_point since) {
+    return std::chrono::duration<double>(now - since).count();
+  };
+  // a connection that never opens (or stays closed after CLOSE) would hold the one slot
+  if (!firmware_.open() && seconds(not_open_since_) > config_.handshake_timeout_s) {
+    ++stats_.handshake_timeouts;
+    return DropClient(peer_ + " did not complete the handshake within " +
+                      Seconds(config_.handshake_timeout_s));
+  }
+  // a silent client: ARIA sends at least a PULSE about every second
+  if (seconds(last_packet_) > config_.idle_timeout_s) {
+    ++stats_.idle_timeouts;
+    DropClient(peer_ + " sent nothing for " + Seconds(config_.idle_timeout_s));
   }
 }
 
@@ -140,6 +168,7 @@ void ArcosServer::ReadClient(double t_s) {
     }
     receiver_.Feed(std::span<const std::uint8_t>(chunk, static_cast<std::size_t>(n)));
     while (auto payload = receiver_.Next()) {
+      last_packet_ = Clock::now();
       const bool was_open = firmware_.open();
       for (const Bytes& reply : firmware_.Handle(*payload, t_s, ReportedPose().theta_rad)) {
         Send(reply);
@@ -147,6 +176,7 @@ void ArcosServer::ReadClient(double t_s) {
       if (firmware_.TakeOdometryReset()) X_WO_ = plant_.GroundTruthPose();
       if (!was_open && firmware_.open()) Log("connection open");
       if (was_open && !firmware_.open()) {
+        not_open_since_ = last_packet_;
         Log("client sent CLOSE; robot stopped");
       }
       if (client_fd_ < 0) return;
@@ -201,8 +231,13 @@ HalStatus ArcosServer::Serve(const std::function<void(const ServerSample&)>& on_
       Send(EncodePacket(BuildSipPayload(sip)));
       ++stats_.sips_sent;
     }
-    if (on_sample && k <= last_cycle) on_sample(sample);
+    if (k <= last_cycle) {
+      ++stats_.samples;
+      if (on_sample) on_sample(sample);
+    }
   };
+  // the record is at its cap while more of it was due: the serve ends here
+  const auto record_full = [&] { return stats_.samples >= config_.max_samples && k < last_cycle; };
   const long end_cycle = last_cycle + std::max(0L, std::lround(config_.linger_s / cycle_s));
 
   while (stop == nullptr || !stop->load()) {
@@ -220,12 +255,14 @@ HalStatus ArcosServer::Serve(const std::function<void(const ServerSample&)>& on_
     // the current client first, so one that just left is not taken for a second client
     ReadClient(started ? sim_t() : 0.0);
     Accept();
+    CheckTimeouts();
     if (!started && firmware_.open()) {
       started = true;
       wall0 = Clock::now();
       report();
     }
     if (!started) continue;
+    if (record_full()) break;
     // catch up with the wall clock, one firmware cycle at a time (at most 1 s of it per pass)
     const double target_s =
         config_.speed * std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -240,9 +277,12 @@ HalStatus ArcosServer::Serve(const std::function<void(const ServerSample&)>& on_
       for (long j = 0; j < steps_per_cycle; ++j) plant_.Step(config_.physics_dt_s);
       ++k;
       if (k % cycles_per_sip == 0) report();
+      if (record_full()) break;
     }
     if (!status.ok || k >= end_cycle || (k >= last_cycle && !firmware_.open())) break;
+    if (record_full()) break;
   }
+  stats_.record_full = record_full();
   robot_.Deactivate();
   DropClient("session ended");
   stats_.firmware = firmware_.stats();

@@ -3,9 +3,13 @@
 /// robot side of ARCOS on a TCP socket, paced to wall-clock time times `speed`. One client at a
 /// time; a second is refused with a log line. The world's clock starts at the first OPEN; the
 /// record ends when duration_s of simulated time has passed, the serve when the client then
-/// closes (at most linger_s later), or at once when `stop` is set.
+/// closes (at most linger_s later), at once when the record holds max_samples samples, or at
+/// once when `stop` is set. A connection that does not complete the handshake within
+/// handshake_timeout_s, or sends no packet for idle_timeout_s, is closed as a disconnect is, so
+/// it never holds the one client slot for long.
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -14,6 +18,10 @@
 #include "sim/hal/robot_hardware.hpp"
 
 namespace twistbench::arcos {
+
+/// The most samples a serve records (the same bound as a run's periods: about 600 MB of rows;
+/// about 28 hours of simulated time at a SIP every 100 ms).
+inline constexpr long kMaxRecordSamples = 1'000'000;
 
 struct ServerConfig {
   std::string bind_address = "127.0.0.1";  ///< numeric IPv4 address to listen on
@@ -24,6 +32,14 @@ struct ServerConfig {
   double sip_period_s = 0.1;               ///< a SIP every this much simulated time
   double linger_s = 5.0;                   ///< after duration_s: served (not recorded) until
                                            ///< the client closes, at most this long
+  /// wall-clock s, > 0: a connection not open (SYNC0/1/2 and OPEN) this long after it
+  /// connected, or after its CLOSE, is closed
+  double handshake_timeout_s = 10.0;
+  /// wall-clock s, > 0: a client that sends no well-formed packet (not even PULSE) for this
+  /// long is closed, as a disconnect is
+  double idle_timeout_s = 30.0;
+  /// on_sample calls at most, in [1, kMaxRecordSamples]: the serve ends after the last one
+  long max_samples = kMaxRecordSamples;
   FirmwareConfig firmware;  ///< its limits.cycle_s paces the ramps and HAL writes (rounded
                             ///< to a whole number of physics steps)
   std::function<void(const std::string&)> log;  ///< log lines (default: stderr)
@@ -43,11 +59,15 @@ struct ServerSample {
 };
 
 struct ServerStats {
-  ReceiverStats wire;        ///< summed over every session
-  FirmwareStats firmware;    ///< the last session's (watchdog and unknown counts summed)
-  long sessions = 0;         ///< clients that connected
-  long refused_clients = 0;  ///< second clients turned away
-  long sips_sent = 0;
+  ReceiverStats wire;           ///< summed over every session
+  FirmwareStats firmware;       ///< the last session's (watchdog and unknown counts summed)
+  long sessions = 0;            ///< clients that connected
+  long refused_clients = 0;     ///< second clients turned away
+  long handshake_timeouts = 0;  ///< clients closed for not opening within handshake_timeout_s
+  long idle_timeouts = 0;       ///< clients closed for sending nothing for idle_timeout_s
+  long sips_sent = 0;           ///< SIPs sent to clients
+  long samples = 0;             ///< on_sample calls
+  bool record_full = false;     ///< the serve ended because samples reached max_samples
 };
 
 class ArcosServer {
@@ -63,8 +83,9 @@ class ArcosServer {
   /// The port listened on (after Listen()).
   int port() const { return port_; }
 
-  /// Serves until duration_s of simulated time has passed since the first OPEN, or `stop`
-  /// becomes true. Calls on_sample at every SIP time once the clock runs.
+  /// Serves until duration_s of simulated time has passed since the first OPEN, max_samples
+  /// samples are recorded, or `stop` becomes true. Calls on_sample at every SIP time once the
+  /// clock runs.
   HalStatus Serve(const std::function<void(const ServerSample&)>& on_sample,
                   const std::atomic<bool>* stop = nullptr);
 
@@ -77,6 +98,7 @@ class ArcosServer {
   void ReadClient(double t_s);
   void Send(const Bytes& bytes);
   void DropClient(const std::string& why);
+  void CheckTimeouts();
   Pose2 ReportedPose() const;
 
   ServerConfig config_;
@@ -85,6 +107,9 @@ class ArcosServer {
   int listen_fd_ = -1;
   int client_fd_ = -1;
   int port_ = 0;
+  std::string peer_;                                      // the client's address, for the log
+  std::chrono::steady_clock::time_point not_open_since_;  // connected or CLOSEd, not yet OPEN
+  std::chrono::steady_clock::time_point last_packet_;     // last well-formed packet received
   PacketReceiver receiver_;
   Firmware firmware_;
   Pose2 X_WO_;  // odometry origin in W (SETO moves it)

@@ -1,12 +1,15 @@
 // The robot side over a real loopback socket: a scripted client does the handshake, drives with
 // VEL/RVEL and VEL2 and reads SIPs that must match the simulation; a second client is refused;
-// fuzzed byte streams never crash the server. Every loop is bounded in count and time.
+// fuzzed byte streams never crash the server; a connection that never opens or falls silent is
+// closed after its timeout; the record stops at its cap. Every loop is bounded in count and time.
 #include "sim/arcos/arcos_server.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -23,14 +26,18 @@ namespace {
 
 using testing::LoopbackClient;
 
-// a kinematic robot served on a free loopback port, in a thread, until stopped
+// a kinematic robot served on a free loopback port, in a thread, until stopped (or until its
+// Serve() returns by itself); `tweak` changes the config before the server is made
 class ServedRobot {
  public:
-  explicit ServedRobot(double speed, double duration_s = 60.0) : robot_(DriveGeometry{}, Pose2{}) {
+  explicit ServedRobot(double speed, double duration_s = 60.0,
+                       const std::function<void(ServerConfig&)>& tweak = {})
+      : robot_(DriveGeometry{}, Pose2{}) {
     ServerConfig config;
     config.port = 0;
     config.speed = speed;
     config.duration_s = duration_s;
+    if (tweak) tweak(config);
     config.log = [this](const std::string& line) {
       std::lock_guard lock(mutex_);
       log_.push_back(line);
@@ -44,6 +51,7 @@ class ServedRobot {
             samples_.push_back(s);
           },
           &stop_);
+      finished_ = true;
     });
   }
   ~ServedRobot() { Stop(); }
@@ -52,6 +60,15 @@ class ServedRobot {
     if (thread_.joinable()) thread_.join();
   }
   bool ok() const { return ok_; }
+  // Serve() has returned
+  bool finished() const { return finished_; }
+  // whether some log line contains `text`
+  bool Logged(const std::string& text) {
+    std::lock_guard lock(mutex_);
+    return std::any_of(log_.begin(), log_.end(), [&](const std::string& line) {
+      return line.find(text) != std::string::npos;
+    });
+  }
   int port() const { return server_->port(); }
   const ArcosServer& server() const { return *server_; }
   std::vector<ServerSample> samples() {
@@ -67,6 +84,7 @@ class ServedRobot {
   KinematicRobot robot_;
   std::unique_ptr<ArcosServer> server_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> finished_{false};
   std::thread thread_;
   std::mutex mutex_;
   std::vector<ServerSample> samples_;
@@ -240,6 +258,146 @@ TEST(ArcosServerTest, FuzzedByteStreamsNeverCrashTheServer) {
   const ServerStats& stats = served.server().stats();
   EXPECT_GT(stats.wire.bad_checksums + stats.wire.bad_counts + stats.wire.truncated, 0);
   EXPECT_GT(stats.firmware.unknown_commands, 0);
+}
+
+// seconds since `t0`
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// waits up to timeout_s for the server to close `c`, reading (and dropping) what it sends
+bool ClosedWithin(LoopbackClient& c, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!c.closed() && Since(t0) < timeout_s) c.Next(0.05);
+  return c.closed();
+}
+
+// a connection that never completes the handshake (here: SYNC0 and nothing after) holds the
+// one slot only until the handshake timeout; then the real client is accepted and served
+TEST(ArcosServerTest, AConnectionThatNeverOpensIsClosedAfterTheHandshakeTimeout) {
+  ServedRobot served(/*speed=*/5.0, 60.0,
+                     [](ServerConfig& config) { config.handshake_timeout_s = 0.3; });
+  ASSERT_TRUE(served.ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  LoopbackClient stuck(served.port());
+  ASSERT_TRUE(stuck.connected());
+  stuck.Send(EncodeCommand(kSync0));
+  ASSERT_TRUE(stuck.Next(2.0));  // the echo: the server has it as its client
+  // while it holds the slot, a real client is refused
+  LoopbackClient early(served.port());
+  EXPECT_TRUE(ClosedWithin(early, 2.0));
+  EXPECT_FALSE(stuck.closed());
+  // the timeout runs from the accept, after our connect: never before 0.3 s; the upper bound
+  // is the timeout plus scheduling on a loaded machine
+  ASSERT_TRUE(ClosedWithin(stuck, 3.0));
+  const double held_s = Since(t0);
+  EXPECT_GE(held_s, 0.3);
+  EXPECT_LT(held_s, 3.0);
+  EXPECT_TRUE(served.Logged("did not complete the handshake within 0.3 s"));
+  // the slot is free: the real client opens and gets SIPs
+  LoopbackClient real(served.port());
+  ASSERT_TRUE(Handshake(real));
+  EXPECT_FALSE(Drive(real, {EncodeCommand(kPulse)}, 0.2).empty());
+  real.Close();
+  served.Stop();
+  EXPECT_EQ(served.server().stats().handshake_timeouts, 1);
+  EXPECT_EQ(served.server().stats().refused_clients, 1);
+  EXPECT_EQ(served.server().stats().sessions, 2);
+}
+
+// after CLOSE a client is back in the handshake: staying connected without opening again is
+// the same as never opening
+TEST(ArcosServerTest, AClientThatSentCloseAndStaysIsClosedAfterTheHandshakeTimeout) {
+  ServedRobot served(/*speed=*/5.0, 60.0,
+                     [](ServerConfig& config) { config.handshake_timeout_s = 0.3; });
+  ASSERT_TRUE(served.ok());
+  LoopbackClient c(served.port());
+  // longer than the timeout with the connection open: an open client is not timed out
+  ASSERT_TRUE(Handshake(c));
+  EXPECT_FALSE(Drive(c, {EncodeCommand(kPulse)}, 0.6).empty());
+  EXPECT_FALSE(c.closed());
+  const auto t0 = std::chrono::steady_clock::now();
+  c.Send(EncodeCommand(kClose));
+  ASSERT_TRUE(ClosedWithin(c, 3.0));
+  EXPECT_GE(Since(t0), 0.3);  // the timeout runs from the CLOSE's arrival, after t0
+  served.Stop();
+  EXPECT_EQ(served.server().stats().handshake_timeouts, 1);
+}
+
+// a client that sends nothing (no PULSE) is closed after the idle timeout, as a disconnect:
+// the robot stops and the record goes on; stray bytes are not packets and do not count, and a
+// client that pulses is never closed
+TEST(ArcosServerTest, AClientThatSendsNoPacketsIsClosedAfterTheIdleTimeout) {
+  ServedRobot served(/*speed=*/5.0, 60.0,
+                     [](ServerConfig& config) { config.idle_timeout_s = 0.3; });
+  ASSERT_TRUE(served.ok());
+  {
+    // pulsing every 50 ms for 0.8 s, more than twice the timeout: still served
+    LoopbackClient pulsing(served.port());
+    ASSERT_TRUE(Handshake(pulsing));
+    EXPECT_FALSE(Drive(pulsing, {EncodeCommand(kPulse)}, 0.8).empty());
+    EXPECT_FALSE(pulsing.closed());
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // its disconnect is read
+  LoopbackClient c(served.port());
+  ASSERT_TRUE(Handshake(c));
+  // the last packet: the timeout runs from its arrival, after t0
+  const auto t0 = std::chrono::steady_clock::now();
+  c.Send(EncodeIntCommand(kVel, 200));
+  // bytes that are no packet, every 50 ms
+  while (!c.closed() && Since(t0) < 3.0) {
+    c.Send(Bytes{0x01, 0x02, 0x03});
+    c.Next(0.05);
+  }
+  ASSERT_TRUE(c.closed());
+  const double idle_s = Since(t0);
+  EXPECT_GE(idle_s, 0.3);
+  EXPECT_LT(idle_s, 3.0);
+  EXPECT_TRUE(served.Logged("sent nothing for 0.3 s; robot stopped"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  served.Stop();
+  EXPECT_EQ(served.server().stats().idle_timeouts, 1);
+  // the record went on after the drop, with the robot stopped
+  const auto samples = served.samples();
+  ASSERT_FALSE(samples.empty());
+  EXPECT_FALSE(samples.back().client_open);
+  EXPECT_EQ(samples.back().commanded.v_mps, 0.0);
+}
+
+// at max_samples the serve ends by itself, with exactly that many samples; a record whose
+// duration gives exactly max_samples is complete, not cut
+TEST(ArcosServerTest, TheRecordEndsAtMaxSamples) {
+  // at 1e6 x real time the server is always behind: every pass of its loop catches up by its
+  // most, 1 s of simulated time or ten SIPs, so the cap must cut inside a pass
+  ServedRobot served(/*speed=*/1e6, 60.0, [](ServerConfig& config) { config.max_samples = 5; });
+  ASSERT_TRUE(served.ok());
+  LoopbackClient c(served.port());
+  ASSERT_TRUE(Handshake(c));
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!served.finished() && Since(t0) < 3.0) Drive(c, {EncodeCommand(kPulse)}, 0.05);
+  ASSERT_TRUE(served.finished());
+  EXPECT_TRUE(ClosedWithin(c, 1.0));
+  served.Stop();
+  const auto samples = served.samples();
+  ASSERT_EQ(samples.size(), 5u);
+  EXPECT_NEAR(samples.back().t_s, 0.4, 1e-9);
+  EXPECT_TRUE(served.server().stats().record_full);
+
+  // 0.4 s of duration: 5 samples (0, 0.1, .., 0.4 s), all of the record
+  ServedRobot exact(/*speed=*/5.0, 0.4, [](ServerConfig& config) { config.max_samples = 5; });
+  ASSERT_TRUE(exact.ok());
+  LoopbackClient e(exact.port());
+  ASSERT_TRUE(Handshake(e));
+  Drive(e, {EncodeCommand(kPulse)}, 0.3);
+  e.Send(EncodeCommand(kClose));
+  const auto t1 = std::chrono::steady_clock::now();
+  while (!exact.finished() && Since(t1) < 3.0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(exact.finished());
+  exact.Stop();
+  EXPECT_EQ(exact.samples().size(), 5u);
+  EXPECT_FALSE(exact.server().stats().record_full);
 }
 
 }  // namespace

@@ -445,4 +445,343 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
       << n.output;
 }
 
+// --- `twistbench serve` hardened (issue 12): a handshake timeout, an idle timeout, a cap on the
+// record, and an unusable --out found before serving. Real serve processes on free loopback
+// ports, driven by a raw socket speaking ARCOS bytes worked by hand; every wait is bounded.
+
+}  // namespace
+
+// what the serve tests below need beyond the includes at the top of the file
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+
+#include <chrono>
+#include <optional>
+#include <vector>
+
+namespace {
+
+using Bytes = std::vector<unsigned char>;
+using SteadyClock = std::chrono::steady_clock;
+
+double SecondsSince(SteadyClock::time_point t0) {
+  return std::chrono::duration<double>(SteadyClock::now() - t0).count();
+}
+
+// an ARCOS packet with a one-byte payload c: the checksum is 00 c (docs/arcos.md: SYNC0 is
+// FA FB 03 00 00 00). SYNC0 and PULSE are command 0, SYNC1 and OPEN 1, SYNC2 and CLOSE 2.
+Bytes OneByteCommand(unsigned char c) { return {0xFA, 0xFB, 0x03, c, 0x00, c}; }
+const Bytes kPulsePacket = OneByteCommand(0);
+const Bytes kOpenPacket = OneByteCommand(1);
+const Bytes kClosePacket = OneByteCommand(2);
+
+// a raw loopback TCP client of `twistbench serve`
+class RawArcosClient {
+ public:
+  explicit RawArcosClient(int port) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
+    const int one = 1;
+    setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+  }
+  ~RawArcosClient() { close(fd_); }
+  RawArcosClient(const RawArcosClient&) = delete;
+  RawArcosClient& operator=(const RawArcosClient&) = delete;
+
+  bool connected() const { return connected_; }
+  bool closed() const { return closed_; }
+  bool Send(const Bytes& b) {
+    return send(fd_, b.data(), b.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(b.size());
+  }
+  // the next packet's payload (without its checksum) within timeout_s; nullopt on timeout or
+  // when the server closed the connection
+  std::optional<Bytes> NextPacket(double timeout_s) {
+    const auto t0 = SteadyClock::now();
+    while (true) {
+      // drop anything before a header
+      while (buffer_.size() >= 2 && !(buffer_[0] == 0xFA && buffer_[1] == 0xFB)) {
+        buffer_.erase(buffer_.begin());
+      }
+      if (buffer_.size() >= 3 && buffer_.size() >= 3u + buffer_[2] && buffer_[2] >= 2) {
+        Bytes payload(buffer_.begin() + 3, buffer_.begin() + 3 + buffer_[2] - 2);
+        buffer_.erase(buffer_.begin(), buffer_.begin() + 3 + buffer_[2]);
+        return payload;
+      }
+      const double left_s = timeout_s - SecondsSince(t0);
+      if (closed_ || left_s <= 0) return std::nullopt;
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, static_cast<int>(left_s * 1000) + 1) <= 0) continue;
+      unsigned char chunk[4096];
+      const ssize_t n = recv(fd_, chunk, sizeof chunk, 0);
+      if (n <= 0) {
+        closed_ = true;
+        return std::nullopt;
+      }
+      buffer_.insert(buffer_.end(), chunk, chunk + n);
+    }
+  }
+  // SYNC0, SYNC1, SYNC2, each reply awaited, then OPEN and the first SIP (type 0x32 or 0x33)
+  bool Open() {
+    for (const int sync : {0, 1, 2}) {
+      Send(OneByteCommand(static_cast<unsigned char>(sync)));
+      const std::optional<Bytes> reply = NextPacket(2.0);
+      if (!reply || reply->empty() || (*reply)[0] != sync) return false;
+    }
+    Send(kOpenPacket);
+    for (int i = 0; i < 20; ++i) {
+      const std::optional<Bytes> p = NextPacket(0.1);
+      if (p && !p->empty() && ((*p)[0] == 0x32 || (*p)[0] == 0x33)) return true;
+    }
+    return false;
+  }
+  // waits up to timeout_s for the server to close the connection, dropping what it sends
+  bool ClosedWithin(double timeout_s) {
+    const auto t0 = SteadyClock::now();
+    while (!closed_ && SecondsSince(t0) < timeout_s) NextPacket(0.05);
+    return closed_;
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false;
+  bool closed_ = false;
+  Bytes buffer_;
+};
+
+// `twistbench serve ARGS` as a child, stdout and stderr into `output`; its port from the
+// "listening on 127.0.0.1:PORT" line (0 if none within 10 s)
+class ServeChild {
+ public:
+  ServeChild(const std::vector<std::string>& args, const fs::path& output) : output_(output) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      std::vector<char*> argv = {const_cast<char*>(TWISTBENCH_CLI), const_cast<char*>("serve")};
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(TWISTBENCH_CLI, argv.data());
+      _exit(127);
+    }
+    const std::string marker = "listening on 127.0.0.1:";
+    const auto t0 = SteadyClock::now();
+    while (pid_ > 0 && SecondsSince(t0) < 10.0) {
+      const std::string text = ReadFile(output_);
+      if (const std::size_t at = text.find(marker); at != std::string::npos) {
+        port_ = std::atoi(text.c_str() + at + marker.size());
+        break;
+      }
+      usleep(10000);
+    }
+  }
+  ~ServeChild() { Wait(0.0); }
+  ServeChild(const ServeChild&) = delete;
+  ServeChild& operator=(const ServeChild&) = delete;
+
+  int port() const { return port_; }
+  std::string output() const { return ReadFile(output_); }
+  // its exit code within timeout_s; -2 when it had to be killed (SIGKILL to its pid)
+  int Wait(double timeout_s) {
+    const auto t0 = SteadyClock::now();
+    int status = 0;
+    while (pid_ > 0) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      if (SecondsSince(t0) >= timeout_s) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+        pid_ = -1;
+        return -2;
+      }
+      usleep(10000);
+    }
+    return -2;
+  }
+
+ private:
+  fs::path output_;
+  pid_t pid_ = -1;
+  int port_ = 0;
+};
+
+// `twistbench ARGS` killed after timeout_s (then exit code 137): a serve that wrongly starts
+// serving cannot hang the test
+CliResult RunCliWithin(int timeout_s, const std::string& args) {
+  CliResult r;
+  const std::string cmd = "timeout -s KILL " + std::to_string(timeout_s) + " " +
+                          std::string(TWISTBENCH_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::size_t LineCount(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// --out is checked before serving: a path under a file, an existing file, a folder that is
+// not a run's (it would be replaced as a whole, as by `run --out`), a folder nothing can be
+// written in; each exits 2 naming --out, and nothing is served or touched. Bad timeout and cap
+// values are usage errors.
+TEST_F(CliTest, ServeRefusesAnUnusableOutBeforeServing) {
+  std::ofstream(dir_ / "file") << "x";
+  fs::create_directories(dir_ / "notes");
+  std::ofstream(dir_ / "notes" / "notes.txt") << "mine";
+  std::vector<std::pair<fs::path, std::string>> cases = {
+      {dir_ / "file",
+       (dir_ / "file").string() + " exists and is not a folder: refusing to replace it"},
+      {dir_ / "file" / "out", "cannot create " + (dir_ / "file" / "out").string() + ": " +
+                                  (dir_ / "file").string() + " is not a folder"},
+      {dir_ / "notes",
+       (dir_ / "notes").string() +
+           " holds notes.txt, which no earlier output there would: refusing to replace the "
+           "folder; choose another"},
+  };
+  // /proc takes no new files, even from root (who may write in any folder of mode 0500)
+  if (fs::is_directory("/proc")) {
+    cases.push_back(
+        {"/proc/twistbench_out", "cannot create /proc/twistbench_out: cannot write in /proc: "});
+  }
+  for (const auto& [out, why] : cases) {
+    const CliResult r = RunCliWithin(10, "serve " + kPaper + " --port 0 --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << out << "\n" << r.output;
+    EXPECT_NE(r.output.find("twistbench serve: --out: " + why), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("; nothing was served\n"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("listening on"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(ReadFile(dir_ / "file"), "x");
+  EXPECT_EQ(ReadFile(dir_ / "notes" / "notes.txt"), "mine");
+  for (const char* bad :
+       {"--handshake-timeout-s 0", "--handshake-timeout-s nan", "--idle-timeout-s -1",
+        "--idle-timeout-s inf", "--max-rows 0", "--max-rows 1000001"}) {
+    const CliResult r = RunCliWithin(
+        10, "serve " + kPaper + " --port 0 " + bad + " --out " + (dir_ / "ok").string());
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_EQ(r.output.find("listening on"), std::string::npos) << r.output;
+  }
+}
+
+// a connection that never sends the handshake holds the one client slot (another client is
+// turned away) only until --handshake-timeout-s; then the real client is served and recorded
+TEST_F(CliTest, ServeClosesAConnectionThatNeverHandshakesAndServesTheRealClient) {
+  const fs::path out = dir_ / "served";
+  ServeChild serve({kPaper, "--port", "0", "--speed", "4", "--handshake-timeout-s", "0.3", "--set",
+                    "duration_s=1", "--set", "metrics.transient_s=0", "--out", out.string()},
+                   dir_ / "serve.txt");
+  ASSERT_GT(serve.port(), 0) << serve.output();
+  const auto t0 = SteadyClock::now();
+  RawArcosClient stuck(serve.port());
+  ASSERT_TRUE(stuck.connected());
+  {
+    RawArcosClient early(serve.port());
+    EXPECT_TRUE(early.ClosedWithin(2.0));
+  }
+  // never before the timeout (it runs from the accept, after our connect); the upper bound is
+  // the timeout plus scheduling on a loaded machine
+  ASSERT_TRUE(stuck.ClosedWithin(3.0)) << serve.output();
+  const double held_s = SecondsSince(t0);
+  EXPECT_GE(held_s, 0.3);
+  EXPECT_LT(held_s, 3.0);
+  RawArcosClient real(serve.port());
+  ASSERT_TRUE(real.Open()) << serve.output();
+  // PULSE every 50 ms past the record's 1 s of simulated time (0.25 s of wall clock), then CLOSE
+  const auto t1 = SteadyClock::now();
+  while (SecondsSince(t1) < 0.5) {
+    real.Send(kPulsePacket);
+    real.NextPacket(0.05);
+  }
+  real.Send(kClosePacket);
+  EXPECT_EQ(serve.Wait(10.0), 0) << serve.output();
+  const std::string text = serve.output();
+  EXPECT_NE(text.find("refused a second client from 127.0.0.1:"), std::string::npos) << text;
+  EXPECT_NE(text.find(" did not complete the handshake within 0.3 s; robot stopped\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("2 session(s), 1 refused, 1 handshake and 0 idle timeouts;"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(LineCount(ReadFile(out / "log.csv")), 1u + 11u);  // header, 0 .. 1 s every 0.1 s
+  EXPECT_NE(ReadFile(out / "metrics.json").find("\"status\": \"ok\""), std::string::npos);
+}
+
+// a client that pulses is served past --idle-timeout-s; once it sends nothing, not even PULSE,
+// it is closed after the timeout as a disconnect is; the record runs on to duration_s (6 s of
+// simulated time, 1.5 s of wall clock) and is written
+TEST_F(CliTest, ServeDropsASilentClientAndWritesTheRecord) {
+  const fs::path out = dir_ / "new" / "folders" / "served";  // made at the end, not before
+  ServeChild serve({kPaper, "--port", "0", "--speed", "4", "--idle-timeout-s", "0.3", "--set",
+                    "duration_s=6", "--set", "metrics.transient_s=0", "--out", out.string()},
+                   dir_ / "serve.txt");
+  ASSERT_GT(serve.port(), 0) << serve.output();
+  RawArcosClient c(serve.port());
+  ASSERT_TRUE(c.Open()) << serve.output();
+  // PULSE every 50 ms for 0.6 s, twice the timeout: still served
+  const auto t1 = SteadyClock::now();
+  while (SecondsSince(t1) < 0.6) {
+    c.Send(kPulsePacket);
+    c.NextPacket(0.05);
+  }
+  EXPECT_FALSE(c.closed());
+  const auto t0 = SteadyClock::now();  // before the last packet
+  c.Send(kPulsePacket);
+  ASSERT_TRUE(c.ClosedWithin(3.0)) << serve.output();
+  const double silent_s = SecondsSince(t0);
+  EXPECT_GE(silent_s, 0.3);
+  EXPECT_LT(silent_s, 3.0);
+  EXPECT_EQ(serve.Wait(10.0), 0) << serve.output();
+  const std::string text = serve.output();
+  EXPECT_NE(text.find(" sent nothing for 0.3 s; robot stopped\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("1 session(s), 0 refused, 0 handshake and 1 idle timeouts;"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(LineCount(ReadFile(out / "log.csv")), 1u + 61u);  // header, 0 .. 6 s every 0.1 s
+  EXPECT_NE(ReadFile(out / "metrics.json").find("\"status\": \"ok\""), std::string::npos);
+}
+
+// the record stops at --max-rows: the serve ends at once with one line saying so, closes the
+// client and writes the rows it has (60 s of simulated time would take 15 s of wall clock)
+TEST_F(CliTest, ServeEndsAtMaxRowsAndWritesWhatItRecorded) {
+  const fs::path out = dir_ / "served";
+  ServeChild serve({kPaper, "--port", "0", "--speed", "4", "--max-rows", "5", "--set",
+                    "duration_s=60", "--set", "metrics.transient_s=0", "--out", out.string()},
+                   dir_ / "serve.txt");
+  ASSERT_GT(serve.port(), 0) << serve.output();
+  RawArcosClient c(serve.port());
+  ASSERT_TRUE(c.Open()) << serve.output();
+  const auto t0 = SteadyClock::now();
+  while (!c.closed() && SecondsSince(t0) < 5.0) {
+    c.Send(kPulsePacket);
+    c.NextPacket(0.05);
+  }
+  EXPECT_TRUE(c.closed());
+  EXPECT_EQ(serve.Wait(5.0), 0) << serve.output();
+  const std::string text = serve.output();
+  const std::string line =
+      "twistbench serve: the record reached --max-rows = 5 at t = 0.4 s of duration_s = 60 s; "
+      "serve ended, writing what was recorded\n";
+  EXPECT_NE(text.find(line), std::string::npos) << text;
+  EXPECT_EQ(text.find(line), text.rfind(line)) << text;      // once
+  EXPECT_EQ(LineCount(ReadFile(out / "log.csv")), 1u + 5u);  // header, 0 .. 0.4 s
+  EXPECT_NE(ReadFile(out / "metrics.json")
+                .find("\"reason\": \"the record reached --max-rows = 5 at t = 0.4 s of "
+                      "duration_s = 60 s\""),
+            std::string::npos);
+}
+
 }  // namespace
