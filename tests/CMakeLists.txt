@@ -37,7 +37,7 @@ target_compile_definitions(twistbench_sim_tests PRIVATE
 gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-add_executable(twistbench_study_tests study/batch_test.cpp)
+add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp)
 target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_study_tests PRIVATE

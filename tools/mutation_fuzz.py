@@ -5,7 +5,7 @@ It knows nothing of twistbench's code: it takes the bundled scenarios and studie
 mutates them (numbers made huge, tiny, negative, zero, NaN or not numbers; lines deleted,
 doubled, swapped or cut; indentation and brackets broken; keys renamed), writes each mutant into
 a scratch copy of the bundled tree (so relative paths still resolve) and runs the command a user
-would run on it (`run`, `batch` or `compare`), with a time limit.
+would run on it (`run`, `batch` on one shard in 16, or `compare`), with a time limit.
 
 A case passes when the command exits 0, 1 or 2 within the limit and prints no sanitizer report,
 no "terminate called" and no "Assertion". Anything else (a signal, another exit code, a hang
@@ -106,7 +106,9 @@ def mutate(text, rng):
 def command_for(cli, path, out):
     rel = str(path)
     if "/studies/" in rel:
-        return [cli, "batch", rel, "--out", str(out), "-q"]
+        # one shard in 16 of the runs: the study is still loaded and enumerated whole, and a
+        # case stays within minutes when a mutant asks for hundreds of Bullet runs
+        return [cli, "batch", rel, "--out", str(out), "-q", "--shard", "0/16"]
     if "/ci/" in rel:
         return [cli, "compare", rel, "--out", str(out)]
     return [cli, "run", rel, "--out", str(out), "--no-plots", "-q"]

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -260,5 +261,30 @@ inline std::optional<std::uint64_t> AsSeed(ErrorList& errors, const TreeNode& no
   }
   return value;
 }
+
+/// LoadScenarioFromString with overrides written in a file rather than on the command line (a
+/// study's sweep values, sampled values and controllers): what is wrong with one is reported
+/// where it was written. `LoadScenarioFromString(yaml, file, overrides)` is this with override i
+/// placed at "--set", line i + 1.
+LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml,
+                                           const std::filesystem::path& file,
+                                           const std::vector<PlacedOverride>& overrides);
+
+/// A robot model file as read and parsed once.
+struct ParsedModel {
+  std::optional<TreeNode> tree;     ///< nullopt when unreadable or malformed
+  std::string why;                  ///< when unreadable: why ("no such file")
+  std::vector<ConfigError> errors;  ///< what parsing it reported
+};
+
+/// Model files by path, for many loads that name the same few (a study's runs). Not
+/// thread-safe: one per loop.
+using ModelCache = std::map<std::string, ParsedModel, std::less<>>;
+
+/// LoadScenarioWithPlacedOverrides of a scenario already parsed without error (`tree`, parsed
+/// from `file`), each model file parsed once through `models`; for checking many variants of a
+/// scenario quickly (a study's runs): no effective_yaml.
+LoadResult CheckParsedScenario(TreeNode tree, const std::filesystem::path& file,
+                               const std::vector<PlacedOverride>& overrides, ModelCache& models);
 
 }  // namespace twistbench::scenario_internal

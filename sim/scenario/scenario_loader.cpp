@@ -286,7 +286,8 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
   ReadNumber(map, "rot_vel_max_radps", l.rot_vel_max_radps, Bound::kPositive);
 }
 
-void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file, RobotSpec& out) {
+void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file,
+               scenario_internal::ModelCache* models, RobotSpec& out) {
   ErrorList& errors = robot.errors();
   bool backend_known = false;
   if (const TreeNode* node = robot.Require("backend")) {
@@ -326,14 +327,29 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
     out.model_file = model->absolute;
-    std::string why;
-    const auto text = scenario_internal::ReadTextFile(model->absolute, why);
-    if (!text) {
+    // read and parsed once per cache (a study's runs share their model)
+    const std::string key = model->absolute.string() + '\n' + model->display;
+    const auto cached =
+        models != nullptr ? models->find(key) : scenario_internal::ModelCache::iterator{};
+    scenario_internal::ParsedModel fresh;
+    if (models == nullptr || cached == models->end()) {
+      ErrorList parse_errors;
+      if (const auto text = scenario_internal::ReadTextFile(model->absolute, fresh.why)) {
+        fresh.tree = scenario_internal::ParseYaml(*text, model->display, parse_errors);
+      }
+      fresh.errors = std::move(parse_errors.errors());
+    }
+    const scenario_internal::ParsedModel& parsed =
+        models == nullptr           ? fresh
+        : cached != models->end()   ? cached->second
+                                    : models->emplace(key, std::move(fresh)).first->second;
+    for (const ConfigError& e : parsed.errors) errors.errors().push_back(e);
+    if (!parsed.why.empty()) {
       errors.Add(robot.Get("model")->source, robot.Path("model"),
-                 fmt::format("cannot read {}: {} (got {})", model->display, why,
+                 fmt::format("cannot read {}: {} (got {})", model->display, parsed.why,
                              Describe(*robot.Get("model"))));
-    } else if (const auto tree = scenario_internal::ParseYaml(*text, model->display, errors)) {
-      ReadModel(*tree, errors, out.model);
+    } else if (parsed.tree) {
+      ReadModel(*parsed.tree, errors, out.model);
     }
   }
   ReadPose(robot, "initial_pose", out.initial_pose);
@@ -701,8 +717,8 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
   }
 }
 
-void ReadScenario(const TreeNode& root, const std::filesystem::path& file, ErrorList& errors,
-                  Scenario& out) {
+void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
+                  scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
   const MapReader top(errors, root, "",
                       {"name", "duration_s", "seed", "physics_rate_hz", "divergence_Lh_e_m",
                        "limits", "robot", "reference", "formation", "controller", "metrics", "output",
@@ -755,7 +771,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file, Error
                            "sensors", "arcos"});
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
-      ReadRobot(robot, file, out.robot);
+      ReadRobot(robot, file, models, out.robot);
       backend_ok = robot.Get("backend") != nullptr && clean(before, "robot.backend");
     }
   }
@@ -964,33 +980,71 @@ void SortErrors(std::vector<ConfigError>& errors, const std::string& scenario_fi
 
 LoadResult LoadScenarioFromString(std::string_view yaml, const std::filesystem::path& file,
                                   const std::vector<std::string>& overrides) {
+  // the i-th override is line i of "--set"; its value starts after the '='
+  std::vector<scenario_internal::PlacedOverride> placed;
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    const Source at{"--set", static_cast<int>(i) + 1, 1};
+    Source value_at = at;
+    if (const std::size_t eq = overrides[i].find('='); eq != std::string::npos) {
+      value_at.column = static_cast<int>(eq) + 2;
+    }
+    placed.push_back({overrides[i], at, value_at});
+  }
+  return scenario_internal::LoadScenarioWithPlacedOverrides(yaml, file, placed);
+}
+
+namespace scenario_internal {
+
+namespace {
+
+// a parsed scenario with its overrides applied, validated; `errors` holds the parse's
+void LoadTree(TreeNode& tree, const std::filesystem::path& file,
+              const std::vector<PlacedOverride>& overrides, ModelCache* models, bool emit,
+              ErrorList& errors, LoadResult& result) {
+  // overrides go into the tree before anything is validated
+  const ListDefaults list_defaults = MakeListDefaults();
+  for (const PlacedOverride& o : overrides) ApplyPlacedOverride(o, list_defaults, tree, errors);
+  Scenario scenario;
+  scenario.file = std::filesystem::absolute(file).lexically_normal();
+  ReadScenario(tree, file, models, errors, scenario);
+  if (errors.empty()) {
+    // the record names its files by absolute path, so it loads again from anywhere
+    SetScalar(tree, {"robot", "model"}, scenario.robot.model_file.string());
+    if (scenario.reference.type == ReferenceType::kCsv) {
+      SetScalar(tree, {"reference", "file"}, scenario.reference.file.string());
+    }
+    result.scenario = std::move(scenario);
+  }
+  if (emit) result.effective_yaml = EmitYaml(tree);
+}
+
+}  // namespace
+
+LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml,
+                                           const std::filesystem::path& file,
+                                           const std::vector<PlacedOverride>& overrides) {
   LoadResult result;
   ErrorList errors;
   const std::string file_name = file.string();
-  if (auto tree = scenario_internal::ParseYaml(yaml, file_name, errors)) {
-    // overrides go into the tree before anything is validated
-    const scenario_internal::ListDefaults list_defaults = MakeListDefaults();
-    for (std::size_t i = 0; i < overrides.size(); ++i) {
-      scenario_internal::ApplyOverride(overrides[i], static_cast<int>(i) + 1, list_defaults, *tree,
-                                       errors);
-    }
-    Scenario scenario;
-    scenario.file = std::filesystem::absolute(file).lexically_normal();
-    ReadScenario(*tree, file, errors, scenario);
-    if (errors.empty()) {
-      // the record names its files by absolute path, so it loads again from anywhere
-      SetScalar(*tree, {"robot", "model"}, scenario.robot.model_file.string());
-      if (scenario.reference.type == ReferenceType::kCsv) {
-        SetScalar(*tree, {"reference", "file"}, scenario.reference.file.string());
-      }
-      result.scenario = std::move(scenario);
-    }
-    result.effective_yaml = scenario_internal::EmitYaml(*tree);
+  if (auto tree = ParseYaml(yaml, file_name, errors)) {
+    LoadTree(*tree, file, overrides, nullptr, true, errors, result);
   }
   result.errors = std::move(errors.errors());
   SortErrors(result.errors, file_name);
   return result;
 }
+
+LoadResult CheckParsedScenario(TreeNode tree, const std::filesystem::path& file,
+                               const std::vector<PlacedOverride>& overrides, ModelCache& models) {
+  LoadResult result;
+  ErrorList errors;
+  LoadTree(tree, file, overrides, &models, false, errors, result);
+  result.errors = std::move(errors.errors());
+  SortErrors(result.errors, file.string());
+  return result;
+}
+
+}  // namespace scenario_internal
 
 LoadResult LoadScenario(const std::filesystem::path& file,
                         const std::vector<std::string>& overrides) {

@@ -295,6 +295,41 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
                    TreeNode& root, ErrorList& errors) {
   const Source at_path{std::string(kSetFile), position, 1};
   const std::size_t eq = override_text.find('=');
+  // the value starts after the '='
+  Source at_value = at_path;
+  if (eq != std::string_view::npos) at_value.column = static_cast<int>(eq) + 2;
+  ApplyPlacedOverride(PlacedOverride{std::string(override_text), at_path, at_value},
+                      list_defaults, root, errors);
+}
+
+std::optional<std::string> CanonicalKeyPath(std::string_view path) {
+  const auto steps = ParseKeyPath(path);
+  if (!steps) return std::nullopt;
+  std::string out;
+  for (const PathStep& step : *steps) {
+    out = JoinPath(out, step.key);
+    for (const std::size_t index : step.indexes) out = IndexPath(out, index);
+  }
+  return out;
+}
+
+PlacedOverride PlaceOverrideString(const TreeNode& item) {
+  PlacedOverride placed{item.text, item.source, item.source};
+  // a quoted string starts one column after its quote
+  if (!item.plain) ++placed.key_at.column;
+  placed.value_at = placed.key_at;
+  if (const std::size_t eq = item.text.find('='); eq != std::string::npos) {
+    placed.value_at.column += static_cast<int>(eq) + 1;
+  }
+  return placed;
+}
+
+void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_defaults,
+                         TreeNode& root, ErrorList& errors) {
+  const std::string_view override_text = placed.text;
+  const Source& at_path = placed.key_at;
+  const Source& at_value = placed.value_at;
+  const std::size_t eq = override_text.find('=');
   if (eq == std::string_view::npos) {
     errors.Add(at_path, "",
                fmt::format("malformed override, expected key.path=value (got {})", override_text));
@@ -302,7 +337,6 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
   }
   const std::string_view path_text = override_text.substr(0, eq);
   const std::string_view value_text = override_text.substr(eq + 1);
-  const Source at_value{std::string(kSetFile), position, static_cast<int>(eq) + 2};
   const auto steps = ParseKeyPath(path_text);
   if (!steps) {
     errors.Add(at_path, "", fmt::format("malformed key path (got {})", path_text));
@@ -331,30 +365,45 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
     return;
   }
 
-  // walk down a copy, creating missing map keys; the tree changes only if all goes well
-  TreeNode updated = root;
-  TreeNode* node = &updated;
-  std::string walked;
-  for (const PathStep& step : *steps) {
-    if (node->kind == TreeNode::Kind::kNull) {
-      node->kind = TreeNode::Kind::kMap;
-      node->source = at_path;
+  // walk down a copy of the top-level entry the path is in (not of the whole tree: a study
+  // applies thousands of overrides), creating missing map keys; the tree changes only if all
+  // goes well
+  const PathStep& first = steps->front();
+  if (root.kind != TreeNode::Kind::kMap && root.kind != TreeNode::Kind::kNull) {
+    errors.Add(at_path, std::string(path_text),
+               fmt::format("is not a map, cannot set {} in it (got {})", first.key,
+                           Describe(root)));
+    return;
+  }
+  TreeNode* const existing = root.Find(first.key);
+  TreeNode entry = existing != nullptr
+                       ? *existing
+                       : TreeNode{TreeNode::Kind::kNull, at_path, {}, true, {}, {}, {}};
+  TreeNode* node = &entry;
+  std::string walked = first.key;
+  for (std::size_t s = 0; s < steps->size(); ++s) {
+    const PathStep& step = (*steps)[s];
+    if (s > 0) {
+      if (node->kind == TreeNode::Kind::kNull) {
+        node->kind = TreeNode::Kind::kMap;
+        node->source = at_path;
+      }
+      if (node->kind != TreeNode::Kind::kMap) {
+        errors.Add(at_path, walked,
+                   fmt::format("is not a map, cannot set {} in it (got {})", step.key,
+                               Describe(*node)));
+        return;
+      }
+      walked = JoinPath(walked, step.key);
+      TreeNode* child = node->Find(step.key);
+      if (child == nullptr) {
+        node->keys.push_back(step.key);
+        node->key_sources.push_back(at_path);
+        node->children.push_back(TreeNode{TreeNode::Kind::kNull, at_path, {}, true, {}, {}, {}});
+        child = &node->children.back();
+      }
+      node = child;
     }
-    if (node->kind != TreeNode::Kind::kMap) {
-      errors.Add(
-          at_path, walked.empty() ? std::string(path_text) : walked,
-          fmt::format("is not a map, cannot set {} in it (got {})", step.key, Describe(*node)));
-      return;
-    }
-    walked = JoinPath(walked, step.key);
-    TreeNode* child = node->Find(step.key);
-    if (child == nullptr) {
-      node->keys.push_back(step.key);
-      node->key_sources.push_back(at_path);
-      node->children.push_back(TreeNode{TreeNode::Kind::kNull, at_path, {}, true, {}, {}, {}});
-      child = &node->children.back();
-    }
-    node = child;
     for (const std::size_t index : step.indexes) {
       // an absent list with a default starts as that default
       if (const auto defaults = list_defaults.find(walked);
@@ -389,7 +438,17 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
     return;
   }
   *node = std::move(value);
-  root = std::move(updated);
+  if (existing != nullptr) {
+    *existing = std::move(entry);
+    return;
+  }
+  if (root.kind == TreeNode::Kind::kNull) {
+    root.kind = TreeNode::Kind::kMap;
+    root.source = at_path;
+  }
+  root.keys.push_back(first.key);
+  root.key_sources.push_back(at_path);
+  root.children.push_back(std::move(entry));
 }
 
 std::string EmitYaml(const TreeNode& root) {

@@ -92,6 +92,28 @@ using ListDefaults = std::map<std::string, std::vector<std::string>, std::less<>
 void ApplyOverride(std::string_view override_text, int position, const ListDefaults& list_defaults,
                    TreeNode& root, ErrorList& errors);
 
+/// One override "key.path=value" written in a file (a study's sweep value, overrides entry or
+/// controllers item): the keys it creates remember `key_at`, the value it sets `value_at`, so
+/// that whatever the loader finds wrong with it is reported where it was written.
+struct PlacedOverride {
+  std::string text;  ///< "key.path=value", parsed exactly as a --set override
+  Source key_at;     ///< where the key path was written
+  Source value_at;   ///< where the value was written
+};
+
+/// An override written in a file as a string scalar "key.path=value" (an item of a study's or a
+/// suite's `overrides`): the key placed at the string's first character (after a quote), the
+/// value after the '='.
+PlacedOverride PlaceOverrideString(const TreeNode& item);
+
+/// Same as ApplyOverride, with the override's own sources.
+void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_defaults,
+                         TreeNode& root, ErrorList& errors);
+
+/// The key path in one spelling ("a.b[2].c"; "[02]" becomes "[2]"), or nullopt when it is not
+/// a key path: map keys of any characters but '.', '[' and ']', each followed by any indexes.
+std::optional<std::string> CanonicalKeyPath(std::string_view path);
+
 /// The tree as YAML text (lists of scalars in flow style).
 std::string EmitYaml(const TreeNode& root);
 

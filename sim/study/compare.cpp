@@ -6,7 +6,9 @@
 #include <cctype>
 #include <cmath>
 #include <mutex>
+#include <set>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -146,6 +148,8 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   CompareLoadResult result;
   ErrorList errors;
   CompareSuite suite;
+  std::vector<scenario_internal::Source> scenario_sources, controller_sources;
+  std::vector<scenario_internal::PlacedOverride> placed_overrides;
   suite.file = std::filesystem::absolute(file).lexically_normal();
   std::vector<std::string> metric_names;
   for (const auto& [name, value] : MetricValues(RunMetrics{})) metric_names.push_back(name);
@@ -173,11 +177,33 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
                                                  loaded.errors.front().Format(), n.text));
           return;
         }
-        suite.scenarios.push_back(std::filesystem::absolute(p).lexically_normal());
+        const std::filesystem::path absolute = std::filesystem::absolute(p).lexically_normal();
+        for (std::size_t i = 0; i < suite.scenarios.size(); ++i) {
+          if (suite.scenarios[i] == absolute) {
+            errors.Add(n.source, path,
+                       fmt::format("duplicate of scenarios[{}] at {}:{} (got {})", i,
+                                   scenario_sources[i].line, scenario_sources[i].column,
+                                   scenario_internal::Describe(n)));
+            return;
+          }
+        }
+        suite.scenarios.push_back(absolute);
+        scenario_sources.push_back(n.source);
       });
       list("controllers", [&](const TreeNode& n, const std::string& path) {
         auto c = scenario_internal::AsControlLaw(errors, n, path);
-        if (c) suite.controllers.push_back(*c);
+        if (!c) return;
+        for (std::size_t i = 0; i < suite.controllers.size(); ++i) {
+          if (suite.controllers[i] == *c) {
+            errors.Add(n.source, path,
+                       fmt::format("duplicate of controllers[{}] at {}:{} (got {})", i,
+                                   controller_sources[i].line, controller_sources[i].column,
+                                   scenario_internal::Describe(n)));
+            return;
+          }
+        }
+        suite.controllers.push_back(*c);
+        controller_sources.push_back(n.source);
       });
       if (const TreeNode* node = top.Get("controllers");
           node && node->kind == TreeNode::Kind::kList && node->children.size() == 1) {
@@ -188,7 +214,9 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
           for (std::size_t i = 0; i < node->children.size(); ++i) {
             auto o = scenario_internal::AsString(errors, node->children[i],
                                                  scenario_internal::IndexPath("overrides", i));
-            if (o) suite.overrides.push_back(*o);
+            if (!o) continue;
+            suite.overrides.push_back(*o);
+            placed_overrides.push_back(scenario_internal::PlaceOverrideString(node->children[i]));
           }
         } else {
           errors.Add(node->source, "overrides", fmt::format("expected a list (got {})",
@@ -240,14 +268,33 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
       });
     }
   }
-  // the overrides must give a valid scenario with every controller
+  // the overrides must give a valid scenario with every controller: each problem once, where
+  // the suite wrote it (or where the scenario has it, with the controller named)
   if (errors.empty()) {
+    std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
     for (const auto& p : suite.scenarios) {
-      for (const std::string& c : suite.controllers) {
-        std::vector<std::string> o = suite.overrides;
-        o.push_back("controller.type=" + c);
-        LoadResult loaded = LoadScenario(p, o);
-        for (const ConfigError& e : loaded.errors) errors.errors().push_back(e);
+      std::string why;
+      const auto text = scenario_internal::ReadTextFile(p, why);
+      if (!text) {
+        errors.Add({file.string(), 1, 1}, "scenarios",
+                   fmt::format("cannot read {}: {}", p.string(), why));
+        continue;
+      }
+      for (std::size_t c = 0; c < suite.controllers.size(); ++c) {
+        std::vector<scenario_internal::PlacedOverride> o = placed_overrides;
+        o.push_back({"controller.type=" + suite.controllers[c], controller_sources[c],
+                     controller_sources[c]});
+        LoadResult loaded = scenario_internal::LoadScenarioWithPlacedOverrides(*text, p, o);
+        for (ConfigError& e : loaded.errors) {
+          // once per place, key and what is wrong, whatever the value
+          const std::string what = e.message.substr(0, e.message.rfind(" (got "));
+          if (!seen.emplace(e.file, e.line, e.column, e.key_path, what).second) continue;
+          if (e.file != file.string()) {
+            e.message += fmt::format("; with controller {} of {}", suite.controllers[c],
+                                     file.string());
+          }
+          errors.errors().push_back(std::move(e));
+        }
       }
     }
   }

@@ -1,10 +1,18 @@
 #include "sim/study/study.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <random>
+#include <set>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include "controller/check.hpp"
 #include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/random_stream.hpp"
 #include "sim/scenario/yaml_tree.hpp"
@@ -17,8 +25,28 @@ using scenario_internal::Bound;
 using scenario_internal::ErrorList;
 using scenario_internal::ForEachItem;
 using scenario_internal::MapReader;
+using scenario_internal::PlacedOverride;
+using scenario_internal::Source;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
+
+// where each of a study's values was written, parallel to the lists of its StudySpec (complete
+// when the file has no error)
+struct StudySources {
+  Source seed;                                    // the seed's value, or the file's start
+  std::vector<Source> bases;                      // each base
+  std::vector<Source> controllers;                // each controllers item
+  std::vector<Source> sweep_keys;                 // each sweeps[i].key
+  std::vector<std::string> sweep_key_texts;       // each sweeps[i].key as written
+  std::vector<std::vector<Source>> sweep_values;  // each sweeps[i].values[j]
+  std::vector<Source> mc_keys;                    // each monte_carlo.parameters[i].key
+  std::vector<std::string> mc_key_texts;          // each monte_carlo.parameters[i].key as written
+  std::vector<Source> mc_items;                   // each parameter: where its draws are reported
+  std::vector<PlacedOverride> overrides;          // each overrides item
+};
+
+// "at 5:11" of a source in the same file
+std::string At(const Source& source) { return fmt::format("{}:{}", source.line, source.column); }
 
 // "a.b[2].c" style key path of a scalar the study sets
 bool ValidKeyPath(const std::string& key) {
@@ -36,14 +64,43 @@ std::optional<std::string> ReadKey(ErrorList& errors, const MapReader& map) {
   const TreeNode* node = map.Require("key");
   if (node == nullptr) return std::nullopt;
   auto key = scenario_internal::AsString(errors, *node, map.Path("key"));
-  if (key && !ValidKeyPath(*key)) {
+  if (!key) return std::nullopt;
+  // one spelling of each key ("k[01]" is "k[1]"), so that a key set twice is seen
+  const auto canonical = scenario_internal::CanonicalKeyPath(*key);
+  if (!ValidKeyPath(*key) || !canonical) {
     errors.Add(node->source, map.Path("key"),
                fmt::format("expected a key path such as controller.k[1] (got {})",
                            scenario_internal::Describe(*node)));
     return std::nullopt;
   }
-  return key;
+  return canonical;
 }
+
+// the number a sweep value is, or nullopt when it is not a number
+std::optional<double> NumberOf(const std::string& text) {
+  double x = 0.0;
+  if (scenario_internal::ParseNumber(text, x) != scenario_internal::NumberParse::kOk) {
+    return std::nullopt;
+  }
+  return x;
+}
+
+// the values of one sweep so far, to find one given twice: the same number however written
+// (1, 1.0, 1e0), or the same text; each maps to its index
+struct SeenValues {
+  std::map<double, std::size_t> numbers;
+  std::map<std::string, std::size_t, std::less<>> texts;
+
+  // the index of the value equal to `text`, or adds it as `index`
+  std::optional<std::size_t> FindOrAdd(const std::string& text, std::size_t index) {
+    if (const auto x = NumberOf(text)) {
+      const auto [it, added] = numbers.emplace(*x, index);
+      return added ? std::nullopt : std::optional(it->second);
+    }
+    const auto [it, added] = texts.emplace(text, index);
+    return added ? std::nullopt : std::optional(it->second);
+  }
+};
 
 // the mixing of ids into seeds: splitmix64 steps
 std::uint64_t Mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
@@ -52,6 +109,273 @@ std::uint64_t Mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
 
 std::string Text(double x) { return fmt::format("{}", x); }
 
+// where a run's values come from: indexes into the study's lists
+struct RunIndex {
+  std::vector<std::size_t> values;  // per sweep axis, the index of its value
+  std::size_t controller = 0;       // into StudySpec::controllers (when there are any)
+};
+
+// every run, in id order, handed to `visit(RunSpec&&, const RunIndex&)`. The seed of a run and
+// its sampled values depend on the study seed, the base, the grid point and the sample, not on
+// the controller
+template <typename F>
+void ForEachRun(const StudySpec& study, F visit) {
+  // the grid points, first axis slowest
+  std::size_t points = 1;
+  for (const SweepAxis& a : study.sweeps) points *= a.values.size();
+  const std::vector<std::string> controllers =
+      study.controllers.empty() ? std::vector<std::string>{""} : study.controllers;
+  int id = 0;
+  RunIndex index;
+  index.values.resize(study.sweeps.size());
+  for (std::size_t b = 0; b < study.bases.size(); ++b) {
+    for (std::size_t point = 0; point < points; ++point) {
+      std::vector<std::string> grid_values, grid_overrides;
+      std::size_t rest = point;
+      for (std::size_t i = study.sweeps.size(); i-- > 0;) {
+        const SweepAxis& a = study.sweeps[i];
+        index.values[i] = rest % a.values.size();
+        const std::string& v = a.values[index.values[i]];
+        rest /= a.values.size();
+        grid_values.insert(grid_values.begin(), v);
+        grid_overrides.insert(grid_overrides.begin(), a.key + "=" + v);
+      }
+      for (int sample = 0; sample < study.samples; ++sample) {
+        // the sample's draws and seed: the same for every controller
+        const std::uint64_t group =
+            StreamSeed(StreamSeed(StreamSeed(0, b), point), static_cast<std::uint64_t>(sample));
+        std::mt19937_64 rng(Mix(study.seed, 0x4D43 /* "MC" */, group));
+        std::vector<std::string> sampled;
+        for (const McParameter& p : study.monte_carlo) {
+          double x = 0.0;
+          switch (p.distribution) {
+            case Distribution::kUniform:
+              x = p.a + (p.b - p.a) * Uniform01(rng);
+              break;
+            case Distribution::kNormal:
+              x = p.a + p.b * StandardNormal(rng);
+              break;
+            case Distribution::kLogUniform:
+              x = std::exp(std::log(p.a) + (std::log(p.b) - std::log(p.a)) * Uniform01(rng));
+              break;
+          }
+          sampled.push_back(Text(x));
+        }
+        const std::uint64_t seed = Mix(study.seed, 0x5345 /* "SE" */, group);
+        for (std::size_t c = 0; c < controllers.size(); ++c) {
+          const std::string& controller = controllers[c];
+          index.controller = c;
+          RunSpec r;
+          r.id = id++;
+          r.base = static_cast<int>(b);
+          r.controller = controller;
+          r.sample = sample;
+          r.parameter_values = grid_values;
+          r.parameter_values.insert(r.parameter_values.end(), sampled.begin(), sampled.end());
+          r.seed = seed;
+          r.overrides = study.overrides;
+          r.overrides.insert(r.overrides.end(), grid_overrides.begin(), grid_overrides.end());
+          for (std::size_t i = 0; i < study.monte_carlo.size(); ++i) {
+            r.overrides.push_back(study.monte_carlo[i].key + "=" + sampled[i]);
+          }
+          if (!controller.empty()) r.overrides.push_back("controller.type=" + controller);
+          r.overrides.push_back("seed=" + std::to_string(seed));
+          visit(std::move(r), std::as_const(index));
+        }
+      }
+    }
+  }
+}
+
+// a key set twice (two sweeps, a sweep and a draw, an override and a sweep) gives duplicate,
+// wrongly labelled columns or an override that never applies; so does a key the study sets for
+// every run itself (the seed, the controller of a controllers list): each key is set once
+void CheckKeysSetOnce(const TreeNode& top, const StudySpec& study, const StudySources& sources,
+                      ErrorList& errors) {
+  struct Setter {
+    std::string key;
+    std::string path;
+    Source at;
+  };
+  std::map<std::string, Setter, std::less<>> seen;  // by key
+  const auto add = [&](const std::string& key, const std::string& path, const Source& at,
+                       const std::string& got) {
+    if (key.empty()) return;  // already reported
+    if (key == "seed") {
+      errors.Add(at, path,
+                 fmt::format("every run's seed comes from the study's seed (got {})", got));
+      return;
+    }
+    if (const TreeNode* controllers = top.Find("controllers");
+        key == "controller.type" && controllers != nullptr) {
+      errors.Add(at, path,
+                 fmt::format("every run's controller comes from controllers at {} (got {})",
+                             At(controllers->source), got));
+      return;
+    }
+    const auto [first, added] = seen.emplace(key, Setter{key, path, at});
+    if (added) return;
+    // within one list a duplicate, across two lists the same key set twice
+    const Setter& was = first->second;
+    const bool same_list =
+        was.path.substr(0, was.path.find('[')) == path.substr(0, path.find('['));
+    errors.Add(at, path,
+               fmt::format("{} {} at {} (got {})", same_list ? "duplicate of" : "also set by",
+                           was.path, At(was.at), got));
+  };
+  // in the order a run applies them: overrides, sweeps, then draws
+  for (std::size_t i = 0; i < study.overrides.size(); ++i) {
+    const std::string& text = study.overrides[i];
+    const auto key = scenario_internal::CanonicalKeyPath(text.substr(0, text.find('=')));
+    if (key) {
+      add(*key, scenario_internal::IndexPath("overrides", i), sources.overrides[i].key_at, text);
+    }
+  }
+  for (std::size_t i = 0; i < study.sweeps.size(); ++i) {
+    add(study.sweeps[i].key, scenario_internal::IndexPath("sweeps", i) + ".key",
+        sources.sweep_keys[i], sources.sweep_key_texts[i]);
+  }
+  for (std::size_t i = 0; i < study.monte_carlo.size(); ++i) {
+    add(study.monte_carlo[i].key,
+        scenario_internal::IndexPath("monte_carlo.parameters", i) + ".key", sources.mc_keys[i],
+        sources.mc_key_texts[i]);
+  }
+}
+
+// what is wrong, without the value seen: "must be > 0" of "must be > 0 (got -1)"
+std::string WithoutGot(const std::string& message) {
+  return message.substr(0, message.rfind(" (got "));
+}
+
+// runs a study may have: each is loaded before anything runs (about 0.1 ms each here) and
+// RunBatch keeps every run's scenario in memory (docs/limits.md)
+constexpr double kMaxStudyRuns = 100'000;
+
+// the runs of the study, bases x grid points x samples x controllers, within kMaxStudyRuns;
+// past it, reported at the list that takes the count over
+void CheckRunCount(const TreeNode& top, const StudySpec& study, ErrorList& errors) {
+  struct Factor {
+    const TreeNode* node;
+    std::string path;
+    double n;
+  };
+  std::vector<Factor> factors;
+  const TreeNode* bases = top.Find("bases");
+  factors.push_back({bases != nullptr ? bases : top.Find("base"),
+                     bases != nullptr ? "bases" : "base", static_cast<double>(study.bases.size())});
+  if (const TreeNode* node = top.Find("controllers")) {
+    factors.push_back({node, "controllers", static_cast<double>(study.controllers.size())});
+  }
+  if (const TreeNode* sweeps = top.Find("sweeps")) {
+    for (std::size_t i = 0; i < study.sweeps.size(); ++i) {
+      factors.push_back({sweeps->children[i].Find("values"),
+                         scenario_internal::IndexPath("sweeps", i) + ".values",
+                         static_cast<double>(study.sweeps[i].values.size())});
+    }
+  }
+  if (const TreeNode* mc = top.Find("monte_carlo")) {
+    factors.push_back(
+        {mc->Find("samples"), "monte_carlo.samples", static_cast<double>(study.samples)});
+  }
+  double runs = 1.0;
+  std::vector<std::string> names, counts;
+  for (const Factor& f : factors) {
+    runs *= f.n;
+    names.push_back(f.path);
+    counts.push_back(fmt::format("{:g}", f.n));
+    if (runs > kMaxStudyRuns && f.node != nullptr) {
+      errors.Add(f.node->source, f.path,
+                 fmt::format("{} = {} = {:g} runs or more, more than the {:g} a study may have",
+                             fmt::join(names, " x "), fmt::join(counts, " x "), runs,
+                             kMaxStudyRuns));
+      return;
+    }
+  }
+}
+
+// "message (got X, context)": the context inside the message's final "(got ...)", or after it
+std::string WithinGot(const std::string& message, const std::string& context) {
+  if (message.size() > 1 && message.back() == ')' && message.rfind(" (got ") != std::string::npos) {
+    return fmt::format("{}, {})", message.substr(0, message.size() - 1), context);
+  }
+  return fmt::format("{} ({})", message, context);
+}
+
+// every run of the study loads. What the loader finds wrong with a run is reported once, where
+// the study wrote the value at fault (a sweep value, an override, a controller; a drawn value
+// at its parameter, with the sample), or where the base has it, with the run's values named
+void ValidateRuns(const std::filesystem::path& file, const StudySpec& study,
+                  const StudySources& sources, ErrorList& errors) {
+  const std::string study_file = file.string();
+  // each base and model parsed once (they loaded cleanly a moment ago)
+  std::vector<TreeNode> trees;
+  for (std::size_t b = 0; b < study.bases.size(); ++b) {
+    ErrorList base_errors;
+    auto tree = scenario_internal::LoadYamlFile(study.bases[b], base_errors);
+    if (!tree || !base_errors.empty()) {
+      errors.Add(sources.bases[b],
+                 study.bases.size() == 1 ? "base" : scenario_internal::IndexPath("bases", b),
+                 fmt::format("the base scenario changed while loading (got {})",
+                             study.bases[b].string()));
+      return;
+    }
+    trees.push_back(std::move(*tree));
+  }
+  scenario_internal::ModelCache models;
+  std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
+  std::vector<ConfigError> found;
+  ForEachRun(study, [&](RunSpec&& r, const RunIndex& index) {
+    // the run's overrides (RunSpec::overrides, in its order), each placed where it was written
+    std::vector<PlacedOverride> placed = sources.overrides;
+    std::size_t next = placed.size();
+    for (std::size_t i = 0; i < study.sweeps.size(); ++i) {
+      placed.push_back(
+          {r.overrides[next++], sources.sweep_keys[i], sources.sweep_values[i][index.values[i]]});
+    }
+    for (std::size_t i = 0; i < study.monte_carlo.size(); ++i) {
+      placed.push_back({r.overrides[next++], sources.mc_keys[i], sources.mc_items[i]});
+    }
+    if (!r.controller.empty()) {
+      const Source& at = sources.controllers[index.controller];
+      placed.push_back({r.overrides[next++], at, at});
+    }
+    placed.push_back({r.overrides[next++], sources.seed, sources.seed});
+    TB_DEMAND(next == r.overrides.size());
+
+    const auto b = static_cast<std::size_t>(r.base);
+    LoadResult loaded =
+        scenario_internal::CheckParsedScenario(trees[b], study.bases[b], placed, models);
+    for (ConfigError& e : loaded.errors) {
+      // once per place, key and what is wrong, whatever the value (a drawn value differs from
+      // sample to sample); the first run that meets it is named
+      const bool in_study = e.file == study_file;
+      if (!seen.emplace(e.file, e.line, e.column, e.key_path, WithoutGot(e.message)).second) {
+        continue;
+      }
+      if (in_study) {
+        for (const Source& item : sources.mc_items) {
+          if (item.line == e.line && item.column == e.column) {
+            e.message = WithinGot(e.message, fmt::format("drawn for sample {}", r.sample));
+          }
+        }
+      } else {
+        std::vector<std::string> values(r.overrides.begin(), r.overrides.end() - 1);
+        e.message = fmt::format("{}; in run {} of {}{}{}", e.message, r.id, study_file,
+                                values.empty() ? "" : ": ", fmt::join(values, ", "));
+      }
+      found.push_back(std::move(e));
+    }
+  });
+  // the study's own lines first, in file order
+  std::stable_sort(found.begin(), found.end(), [&](const ConfigError& a, const ConfigError& b) {
+    const auto rank = [&](const ConfigError& e) {
+      return e.file == study_file ? std::tuple(0, e.line, e.column) : std::tuple(1, 0, 0);
+    };
+    return rank(a) < rank(b);
+  });
+  for (ConfigError& e : found) errors.errors().push_back(std::move(e));
+}
+
 }  // namespace
 
 StudyLoadResult LoadStudy(const std::filesystem::path& file) {
@@ -59,8 +383,10 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
   ErrorList errors;
   const auto tree = scenario_internal::LoadYamlFile(file, errors);
   StudySpec study;
+  StudySources sources;
   study.file = std::filesystem::absolute(file).lexically_normal();
   if (tree) {
+    sources.seed = tree->source;
     const MapReader top(errors, *tree, "",
                         {"name", "seed", "base", "bases", "controllers", "sweeps", "monte_carlo",
                          "overrides"});
@@ -82,6 +408,7 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       }
       if (const TreeNode* node = top.Get("seed")) {
         if (auto seed = scenario_internal::AsSeed(errors, *node, "seed")) study.seed = *seed;
+        sources.seed = node->source;
       }
       // the base scenarios, relative to the study file, each loading cleanly
       auto add_base = [&](const TreeNode& node, const std::string& path) {
@@ -97,7 +424,18 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                                  base.errors.front().Format(), node.text));
           return;
         }
-        study.bases.push_back(std::filesystem::absolute(p).lexically_normal());
+        const std::filesystem::path absolute = std::filesystem::absolute(p).lexically_normal();
+        // the same base twice would run every one of its runs twice
+        for (std::size_t i = 0; i < study.bases.size(); ++i) {
+          if (study.bases[i] == absolute) {
+            errors.Add(node.source, path,
+                       fmt::format("duplicate of bases[{}] at {} (got {})", i, At(sources.bases[i]),
+                                   scenario_internal::Describe(node)));
+            return;
+          }
+        }
+        study.bases.push_back(absolute);
+        sources.bases.push_back(node.source);
       };
       const TreeNode* base = top.Get("base");
       const TreeNode* bases = top.Get("bases");
@@ -114,7 +452,17 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       if (const TreeNode* node = top.Get("controllers")) {
         ForEachItem(errors, *node, "controllers", [&](const TreeNode& item, const std::string& path) {
           auto type = scenario_internal::AsControlLaw(errors, item, path);
-          if (type) study.controllers.push_back(*type);
+          if (!type) return;
+          const auto first = std::find(study.controllers.begin(), study.controllers.end(), *type);
+          if (first != study.controllers.end()) {
+            const auto i = static_cast<std::size_t>(first - study.controllers.begin());
+            errors.Add(item.source, path,
+                       fmt::format("duplicate of controllers[{}] at {} (got {})", i,
+                                   At(sources.controllers[i]), scenario_internal::Describe(item)));
+            return;
+          }
+          study.controllers.push_back(*type);
+          sources.controllers.push_back(item.source);
         });
       }
       // sweeps: [{key, values: [...]}, ...]
@@ -123,6 +471,9 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
           const MapReader axis(errors, item, path, {"key", "values"});
           if (!axis.ok()) return;
           SweepAxis out;
+          std::vector<Source> value_sources;
+          std::vector<std::string> value_paths;
+          SeenValues seen;
           if (auto key = ReadKey(errors, axis)) out.key = *key;
           if (const TreeNode* values = axis.Require("values")) {
             ForEachItem(errors, *values, axis.Path("values"),
@@ -133,9 +484,23 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                                                    scenario_internal::Describe(v)));
                             return;
                           }
+                          // a value twice would run each of its runs twice
+                          if (const auto i = seen.FindOrAdd(v.text, out.values.size())) {
+                            errors.Add(v.source, vpath,
+                                       fmt::format("duplicate of {} at {} (got {})",
+                                                   value_paths[*i], At(value_sources[*i]),
+                                                   scenario_internal::Describe(v)));
+                            return;
+                          }
                           out.values.push_back(v.text);
+                          value_sources.push_back(v.source);
+                          value_paths.push_back(vpath);
                         });
           }
+          const TreeNode* key = axis.Get("key");
+          sources.sweep_keys.push_back(key != nullptr ? key->source : item.source);
+          sources.sweep_key_texts.push_back(key != nullptr ? key->text : "");
+          sources.sweep_values.push_back(std::move(value_sources));
           study.sweeps.push_back(std::move(out));
         });
       }
@@ -190,6 +555,10 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                               out.a = *lo, out.b = *hi;
                             }
                           }
+                          const TreeNode* key = p.Get("key");
+                          sources.mc_keys.push_back(key != nullptr ? key->source : item.source);
+                          sources.mc_key_texts.push_back(key != nullptr ? key->text : "");
+                          sources.mc_items.push_back(item.source);
                           study.monte_carlo.push_back(out);
                         });
           }
@@ -203,11 +572,16 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
             errors.Add(item.source, path, fmt::format("expected key.path=value (got {})", *o));
           } else if (o) {
             study.overrides.push_back(*o);
+            sources.overrides.push_back(scenario_internal::PlaceOverrideString(item));
           }
         });
       }
+      CheckKeysSetOnce(*tree, study, sources, errors);
+      if (errors.empty()) CheckRunCount(*tree, study, errors);
     }
   }
+  // every run loads, each problem reported once where the study wrote it
+  if (errors.empty()) ValidateRuns(file, study, sources, errors);
   result.errors = std::move(errors.errors());
   if (result.errors.empty()) result.study = std::move(study);
   return result;
@@ -222,65 +596,7 @@ std::vector<std::string> ParameterNames(const StudySpec& study) {
 
 std::vector<RunSpec> EnumerateRuns(const StudySpec& study) {
   std::vector<RunSpec> runs;
-  // the grid points, first axis slowest
-  std::size_t points = 1;
-  for (const SweepAxis& a : study.sweeps) points *= a.values.size();
-  const std::vector<std::string> controllers =
-      study.controllers.empty() ? std::vector<std::string>{""} : study.controllers;
-  for (std::size_t b = 0; b < study.bases.size(); ++b) {
-    for (std::size_t point = 0; point < points; ++point) {
-      std::vector<std::string> grid_values, grid_overrides;
-      std::size_t rest = point;
-      for (std::size_t i = study.sweeps.size(); i-- > 0;) {
-        const SweepAxis& a = study.sweeps[i];
-        const std::string& v = a.values[rest % a.values.size()];
-        rest /= a.values.size();
-        grid_values.insert(grid_values.begin(), v);
-        grid_overrides.insert(grid_overrides.begin(), a.key + "=" + v);
-      }
-      for (int sample = 0; sample < study.samples; ++sample) {
-        // the sample's draws and seed: the same for every controller
-        const std::uint64_t group =
-            StreamSeed(StreamSeed(StreamSeed(0, b), point), static_cast<std::uint64_t>(sample));
-        std::mt19937_64 rng(Mix(study.seed, 0x4D43 /* "MC" */, group));
-        std::vector<std::string> sampled;
-        for (const McParameter& p : study.monte_carlo) {
-          double x = 0.0;
-          switch (p.distribution) {
-            case Distribution::kUniform:
-              x = p.a + (p.b - p.a) * Uniform01(rng);
-              break;
-            case Distribution::kNormal:
-              x = p.a + p.b * StandardNormal(rng);
-              break;
-            case Distribution::kLogUniform:
-              x = std::exp(std::log(p.a) + (std::log(p.b) - std::log(p.a)) * Uniform01(rng));
-              break;
-          }
-          sampled.push_back(Text(x));
-        }
-        const std::uint64_t seed = Mix(study.seed, 0x5345 /* "SE" */, group);
-        for (const std::string& controller : controllers) {
-          RunSpec r;
-          r.id = static_cast<int>(runs.size());
-          r.base = static_cast<int>(b);
-          r.controller = controller;
-          r.sample = sample;
-          r.parameter_values = grid_values;
-          r.parameter_values.insert(r.parameter_values.end(), sampled.begin(), sampled.end());
-          r.seed = seed;
-          r.overrides = study.overrides;
-          r.overrides.insert(r.overrides.end(), grid_overrides.begin(), grid_overrides.end());
-          for (std::size_t i = 0; i < study.monte_carlo.size(); ++i) {
-            r.overrides.push_back(study.monte_carlo[i].key + "=" + sampled[i]);
-          }
-          if (!controller.empty()) r.overrides.push_back("controller.type=" + controller);
-          r.overrides.push_back("seed=" + std::to_string(seed));
-          runs.push_back(std::move(r));
-        }
-      }
-    }
-  }
+  ForEachRun(study, [&](RunSpec&& r, const RunIndex&) { runs.push_back(std::move(r)); });
   return runs;
 }
 

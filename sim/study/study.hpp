@@ -56,7 +56,13 @@ struct StudyLoadResult {
   std::vector<ConfigError> errors;
 };
 
-/// Loads and validates a study file (the same message format as scenarios).
+/// Loads and validates a study file (the same message format as scenarios), then loads every run
+/// as RunBatch will: whatever is wrong with a run is reported once, at the study's own
+/// file:line:col (the sweep value, override, controller or Monte-Carlo parameter at fault; an
+/// error the base reports names the run's values). Refused as well: a key set twice (two
+/// sweeps, a sweep and a draw, an override and a sweep), a sweep or draw of `seed` (or of
+/// `controller.type` beside `controllers`), a value twice in one sweep (1 and 1.0 are the same),
+/// a controller or a base twice; each message names the first occurrence and its line:col.
 StudyLoadResult LoadStudy(const std::filesystem::path& file);
 
 /// Every run, in id order. The seed of a run and its sampled values depend on the study seed,

@@ -298,22 +298,27 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   std::vector<std::string> messages;
   for (const ConfigError& e : r.errors) messages.push_back(e.Format());
   const std::string f = file.string();
-  ASSERT_EQ(messages.size(), 6u) << ::testing::PrintToString(messages);
+  ASSERT_EQ(messages.size(), 7u) << ::testing::PrintToString(messages);
   EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
   EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of stsmc, smc, smc_bl, fl (got pid)");
   EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
   EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
   EXPECT_EQ(messages[5], f + ":6:90: monte_carlo.parameters[0].max: must be > min = 2 (got 1)");
+  EXPECT_EQ(messages[6], f + ":6:48: monte_carlo.parameters[0].key: every run's seed comes from "
+                             "the study's seed (got seed)");
 }
 
+// LoadStudy refuses such a study (tests/study/study_test.cpp); RunBatch checks again whatever
+// it is given, here a spec changed after loading
 TEST_F(StudyTest, InvalidRunsAreRefusedBeforeAnythingIsWritten) {
-  const StudySpec s = Study(R"(
+  StudySpec s = Study(R"(
 name: invalid
 base: ../paper_path.yaml
 sweeps:
-  - {key: controller.period_s, values: [0.1, -1]}
+  - {key: controller.period_s, values: [0.1, 0.2]}
 )");
+  s.sweeps[0].values[1] = "-1";
   EXPECT_EQ(RunBatchCode(s, Options(1, 0, 1, false, dir_ / "x")), 2);
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
