@@ -1,16 +1,25 @@
 // The `twistbench` CLI as a user runs it: exit codes, messages and files.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -336,6 +345,32 @@ TEST_F(CliTest, SnapshotsNeverChangeTheLog) {
   EXPECT_EQ(ReadFile(dir_ / "none" / "metrics.json"), ReadFile(dir_ / "shots" / "metrics.json"));
 }
 
+// a run into an earlier run's folder replaces it as a set: the earlier run's snapshots go with
+// it; a folder that is not a run's is refused before anything runs, and kept as it was
+TEST_F(CliTest, ARunReplacesAnEarlierRunsFolderWholeAndNothingElse) {
+  const std::string run = "run -q --no-plots " + kPaper + " --set duration_s=4 --set metrics.transient_s=0";
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(RunCli(run + " --set snapshots.every_s=2 --set snapshots.size_px[0]=32"
+                         " --set snapshots.size_px[1]=24 --out " + out.string()).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "snapshots" / "t002.0s_top.png"));
+  ASSERT_EQ(RunCli(run + " --set controller.type=smc --out " + out.string()).exit_code, 0);
+  EXPECT_FALSE(fs::exists(out / "snapshots"));  // not the earlier run's images beside this log
+  EXPECT_NE(ReadFile(out / "scenario.yaml").find("smc"), std::string::npos);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"run"});  // no temporary folder left beside it
+
+  const fs::path mine = dir_ / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep";
+  const CliResult r = RunCli(run + " --out " + mine.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // refused before the run (after it: a write error, 1)
+  EXPECT_NE(r.output.find("--out: " + mine.string() + " holds notes.txt"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(ReadFile(mine / "notes.txt"), "keep");
+  EXPECT_FALSE(fs::exists(mine / "log.csv"));
+}
+
 TEST_F(CliTest, RenderReproducesTheInRunSnapshotPixelForPixel) {
   const fs::path out = dir_ / "push";
   ASSERT_EQ(RunCli("run -q --no-plots " + kPushWithSnapshots + " --out " + out.string())
@@ -449,21 +484,6 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
 // record, and an unusable --out found before serving. Real serve processes on free loopback
 // ports, driven by a raw socket speaking ARCOS bytes worked by hand; every wait is bounded.
 
-}  // namespace
-
-// what the serve tests below need beyond the includes at the top of the file
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <poll.h>
-#include <sys/socket.h>
-
-#include <chrono>
-#include <optional>
-#include <vector>
-
-namespace {
 
 using Bytes = std::vector<unsigned char>;
 using SteadyClock = std::chrono::steady_clock;
