@@ -17,7 +17,7 @@ cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
 mutations=(
   "controller/laws/stsmc.cpp|return -k_[0] * Sign(s) * std::sqrt(std::abs(s)) - k_[1] * s + sigma_[i];|return 0.0 * sigma_[i];|twistbench_controller_tests|ControlLawTest.SuperTwistingIsEquationsTwelveAndThirteen|law->Output(1, s)"
   "controller/laws/stsmc.cpp|return -k_[0] * Sign(s) * std::sqrt(std::abs(s)) - k_[1] * s + sigma_[i];|return -k_[0] * s - k_[1] * s + sigma_[i];|twistbench_controller_tests|ControlLawTest.SuperTwistingIsEquationsTwelveAndThirteen|law->Output(1, s)"
-  "controller/odometry.cpp|r * (d_right - d_left) / config_.geometry.track_m;|r * (d_right - d_left) / (1.02 * config_.geometry.track_m);|twistbench_sim_tests|BulletRunTest.StsmcTracksPaperPathOnBullet|odometry_error"
+  "controller/odometry.cpp|const double ds = 0.5 * r * (d_right + d_left);|const double ds = 0.51 * r * (d_right + d_left);|twistbench_sim_tests|BulletRunTest.StsmcTracksPaperPathOnBullet|odometry_error"
   "sim/bullet/bullet_robot.cpp|caster->setRollingFriction(m.caster_rolling_friction_m);|caster->setRollingFriction(m.caster_rolling_friction_m); caster->setAngularFactor(btVector3(0, 0, 0));|twistbench_sim_tests|BulletRobotTest.CasterNeverBlocksATurn|sum / 1000.0"
   "sim/bullet/drive_train.cpp|std::clamp((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a,|std::max((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a - 0.0 *|twistbench_sim_tests|WheelDriveTest.TorqueSaturatesAtTheCurrentLimit|38.3 * 0.025 * 2.0"
 )

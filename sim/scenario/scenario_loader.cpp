@@ -29,6 +29,8 @@ namespace {
 constexpr double kMaxPeriods = 1e6;        // rows kept in memory: about 600 MB
 constexpr double kMaxPhysicsSteps = 2e8;   // about 30 min of the Bullet robot on this machine
 constexpr int kMaxSnapshots = 10000;
+// samples of a planned path (its length over reference.ds_m): planning 1e6 takes about 15 s
+constexpr double kMaxPathSamples = 5e5;
 
 }  // namespace
 
@@ -514,6 +516,20 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     // 0.1 mm .. 1 m: finer asks the planner for more samples than a path needs
     ReadNumberIn(ref, "ds_m", out.limits.ds_m, 1e-4, 1.0);
     ReadNumber(ref, "leg_spacing_m", out.limits.leg_spacing_m, Bound::kPositive);
+    // the plan's size: the polyline's length (the spline's is about as long) over ds_m
+    double length_m = 0.0;
+    for (std::size_t i = 1; i < out.waypoints_m.size(); ++i) {
+      length_m += (out.waypoints_m[i] - out.waypoints_m[i - 1]).norm();
+    }
+    if (const double samples = length_m / out.limits.ds_m; samples > kMaxPathSamples) {
+      const TreeNode* at = ref.Get("ds_m") != nullptr ? ref.Get("ds_m") : ref.Get("waypoints_m");
+      if (at != nullptr) {
+        errors.Add(at->source, ref.Path(ref.Get("ds_m") != nullptr ? "ds_m" : "waypoints_m"),
+                   fmt::format("the path is {:.6g} m long: {:.3g} samples of ds_m = {:g} m, more "
+                               "than the {:g} a plan may have (raise ds_m)",
+                               length_m, samples, out.limits.ds_m, kMaxPathSamples));
+      }
+    }
   }
   if (used(ReferenceType::kCsv)) {
     const bool csv = is_type_known && *type == ReferenceType::kCsv;

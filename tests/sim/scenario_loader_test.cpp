@@ -715,6 +715,14 @@ TEST(ScenarioLoaderLimitsTest, WorkIsBoundedAtLoadTime) {
   EXPECT_NE(one("reference.waypoints_m[1][0]=1e308")
                 .find("reference.waypoints_m[1]: each coordinate must be in [-1e+06, 1e+06] m"),
             std::string::npos);
+  // a 1000 km leg at 0.1 mm: 1e10 samples of a plan (bad_alloc, or minutes) refused at load
+  const std::vector<std::string> path =
+      Messages(Load(WithController(""), {"reference.waypoints_m[1][0]=1e6", "reference.ds_m=1e-4"}));
+  ASSERT_EQ(path.size(), 1u);
+  EXPECT_NE(path[0].find("--set:2:16: reference.ds_m: the path is "), std::string::npos) << path[0];
+  EXPECT_NE(path[0].find("more than the 500000 a plan may have (raise ds_m)"), std::string::npos)
+      << path[0];
+  EXPECT_EQ(Messages(Load(WithController(""), {"reference.waypoints_m[1][0]=1e3"})).size(), 0u);
   // 1e5 s at 10 kHz: 1e9 steps
   const std::vector<std::string> steps =
       Messages(Load(WithController(""), {"duration_s=1e5", "physics_rate_hz=10000"}));
