@@ -6,7 +6,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 work="${TWISTBENCH_MUTANTS_DIR:-/tmp/twistbench-mutants}"
-rm -rf "$work/src"
+# a fresh build each time: the archive's files carry the commit's times, which make would take
+# for older than the objects of an earlier run
+rm -rf "$work/src" "$work/build"
 mkdir -p "$work/src"
 git -C "$root" archive HEAD | tar -x -C "$work/src"
 cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
@@ -43,6 +45,7 @@ EOF
   status=$?
   set -e
   mv "$path.orig" "$path"
+  touch "$path"  # newer than the mutant's object, so the next build recompiles it
   if [ $status -ne 0 ] && grep -qF -- "$guard" <<<"$output"; then
     echo "killed:   $filter fails at '$guard' when $file has: $after"
   else
