@@ -5,6 +5,8 @@ option(TWISTBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TWISTBENCH_BUILD_BENCHMARKS "Build Google Benchmark cases into `twistbench bench`" ON)
 option(TWISTBENCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(TWISTBENCH_FUZZ "Build the fuzz targets as libFuzzer binaries (Clang; tools/fuzz.sh)" OFF)
+option(TWISTBENCH_BUILD_PYTHON
+       "Build `import twistbench` with pybind11 for /usr/bin/python3 (not with the sanitizers)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -84,4 +86,9 @@ install(DIRECTORY models scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/twistben
 if(TWISTBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# the Python module (python/, docs/python.md); after the tests so that it registers its own
+if(TWISTBENCH_BUILD_PYTHON AND NOT TWISTBENCH_SANITIZE AND NOT TWISTBENCH_FUZZ)
+  add_subdirectory(python)
 endif()

@@ -37,7 +37,9 @@ target_compile_definitions(twistbench_sim_tests PRIVATE
 gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp)
+# studies, and compare's reports for CI systems (JUnit XML and markdown from a report made by
+# hand, the files written and the paths refused)
+add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp study/compare_test.cpp)
 target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_study_tests PRIVATE
@@ -131,3 +133,12 @@ add_test(NAME GeneratedDocsAreCurrent
 
 # fuzz targets, replayed on their seeds and regression inputs
 add_subdirectory(fuzz)
+
+# `compare --junit --markdown` read as CI systems read them: xml.etree parses the XML of a
+# passing, a failing and a lost suite (tests/data/compare, about a second in all) and checks its
+# counts against compare's verdict and exit code (docs/ci.md)
+add_test(NAME CompareJunitXmlCountsMatchTheVerdict
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_junit_test.py
+                 $<TARGET_FILE:twistbench> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/compare_junit)
+set_tests_properties(CompareJunitXmlCountsMatchTheVerdict PROPERTIES TIMEOUT 120)

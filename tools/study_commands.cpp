@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/io/atomic_file.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
@@ -71,6 +72,33 @@ void PrintProgress(const BatchProgress& p) {
   }
 }
 
+// what makes --junit or --markdown unusable, naming the option, or "": two options naming one
+// file, or compare.md, would leave one of them overwritten by the other
+std::string ReportFileProblem(const CompareReportFiles& files, const std::filesystem::path& out) {
+  const std::pair<const char*, std::filesystem::path> options[] = {{"--junit", files.junit},
+                                                                   {"--markdown", files.markdown}};
+  std::error_code ec;
+  const auto same = [&](const std::filesystem::path& a, const std::filesystem::path& b) {
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(a, ec), ec) ==
+           std::filesystem::weakly_canonical(std::filesystem::absolute(b, ec), ec);
+  };
+  for (const auto& [option, path] : options) {
+    if (path.empty()) continue;
+    if (std::string why = CheckWritableFile(path); !why.empty()) {
+      return fmt::format("{}: {}", option, why);
+    }
+    if (same(path, out / "compare.md")) {
+      return fmt::format("{}: {} is the compare.md of --out; choose another file", option,
+                         path.string());
+    }
+  }
+  if (!files.junit.empty() && !files.markdown.empty() && same(files.junit, files.markdown)) {
+    return fmt::format("--junit and --markdown name one file ({}); choose two",
+                       files.junit.string());
+  }
+  return {};
+}
+
 void PrintErrors(const std::vector<ConfigError>& errors, const std::string& file) {
   for (const ConfigError& e : errors) fmt::print(stderr, "{}\n", e.Format());
   fmt::print(stderr, "twistbench: {} error{} in {}; nothing was run\n", errors.size(),
@@ -86,7 +114,7 @@ struct StudyCommands {
   int jobs = 0;
   bool resume = false, quiet = false;
   std::vector<std::string> shard_dirs;
-  std::string suite_file, compare_out;
+  std::string suite_file, compare_out, junit, markdown;
 };
 
 std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
@@ -110,6 +138,16 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   c->compare->add_option("SUITE", c->suite_file, "Suite YAML file")->required();
   c->compare->add_option("-j,--jobs", c->jobs, "Workers (default: every core)");
   c->compare->add_option("--out", c->compare_out, "Output folder (default: runs/compare/NAME)")
+      ->check(NonEmptyPath());
+  c->compare->add_option("--junit", c->junit,
+                         "Also write JUnit XML (a testsuite per scenario, a testcase per run and "
+                         "per check) to FILE")
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
+  c->compare->add_option("--markdown", c->markdown,
+                         "Also write the side-by-side table and verdict (compare.md) to FILE, "
+                         "for a pull request or a job summary")
+      ->type_name("FILE")
       ->check(NonEmptyPath());
   return c;
 }
@@ -171,6 +209,12 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     const std::filesystem::path out = c.compare_out.empty()
                                           ? std::filesystem::path("runs") / "compare" / loaded.suite->name
                                           : std::filesystem::path(c.compare_out);
+    // the CI files are written after every run: refuse a path they cannot go to before running
+    const CompareReportFiles files{c.junit, c.markdown};
+    if (std::string why = ReportFileProblem(files, out); !why.empty()) {
+      fmt::print(stderr, "twistbench compare: {}; nothing was run\n", why);
+      return kBadInput;
+    }
     CompareResult result;
     {
       const StopOnSignal signals;
@@ -178,6 +222,12 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     }
     fmt::print("{}", result.markdown);
     PrintMessages(result.messages, "compare");
+    if (result.outcome == StudyOutcome::kCancelled) return ExitCode(result.outcome);
+    const std::vector<std::string> errors = WriteCompareReportFiles(result.report, files);
+    PrintMessages(errors, "compare");
+    if (!errors.empty()) return ExitCode(StudyOutcome::kWriteError);
+    if (!c.junit.empty()) fmt::print(stderr, "twistbench compare: JUnit XML in {}\n", c.junit);
+    if (!c.markdown.empty()) fmt::print(stderr, "twistbench compare: markdown in {}\n", c.markdown);
     return ExitCode(result.outcome);
   }
   return std::nullopt;

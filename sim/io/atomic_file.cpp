@@ -103,6 +103,56 @@ std::string WriteFolderAtomically(const std::filesystem::path& dir,
   return {};
 }
 
+std::string CheckWritableFile(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return "the file name is empty";
+  const std::string name = path.filename().string();
+  if (name.empty() || name == "." || name == "..") {
+    return fmt::format("{} names a folder, not a file", path.string());
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    return fmt::format("{} exists and is not a regular file: refusing to replace it",
+                       path.string());
+  }
+  // the nearest existing path above it: a folder (those between are made) that takes a file
+  fs::path folder = path.parent_path();
+  fs::file_status fst = fs::status(folder.empty() ? fs::path(".") : folder, ec);
+  while (!folder.empty() && fst.type() == fs::file_type::not_found) {
+    const fs::path up = folder.parent_path();
+    folder = up == folder ? fs::path() : up;
+    fst = fs::status(folder.empty() ? fs::path(".") : folder, ec);
+  }
+  const fs::path shown = folder.empty() ? fs::path(".") : folder;
+  if (fst.type() == fs::file_type::none || fst.type() == fs::file_type::not_found) {
+    return fmt::format("cannot write {}: cannot reach {}: {}", path.string(), shown.string(),
+                       ec.message());
+  }
+  if (!fs::is_directory(fst)) {
+    return fmt::format("cannot write {}: {} is not a folder", path.string(), shown.string());
+  }
+  // as root, access() says yes to a read-only place, so a file is made there and removed
+  std::string probe = (shown / ".twistbench_probe_XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    return fmt::format("cannot write {}: cannot make a file in {}: {}", path.string(),
+                       shown.string(), std::strerror(errno));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return {};
+}
+
+std::string CreateFolderAbove(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.parent_path();
+  if (folder.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) return fmt::format("cannot create {}: {}", folder.string(), ec.message());
+  return {};
+}
+
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
   // a rename replaces whatever has the name: never a device, a FIFO, a socket or a folder
   std::error_code ec;

@@ -15,6 +15,16 @@ namespace twistbench {
 /// else what went wrong.
 std::string WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 
+/// Empty when WriteFileAtomically(path, ...) can be expected to succeed once the missing folders
+/// above `path` are made (as CreateFolderAbove() does): `path` is not empty and names a file,
+/// not a folder ("a/" or "."); it is not an existing folder, device, FIFO or symbolic link; the
+/// nearest existing path above it is a folder in which a file can be made. Else why not,
+/// naming the path. Checked before a long computation whose result goes to `path`.
+std::string CheckWritableFile(const std::filesystem::path& path);
+
+/// Makes the missing folders above `path`. Returns an empty string on success, else why not.
+std::string CreateFolderAbove(const std::filesystem::path& path);
+
 /// A file of a set: its name in the folder and its content.
 using NamedContent = std::pair<std::string, std::string>;
 

@@ -2,8 +2,10 @@
 
 #include "sim/study/pool.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <set>
@@ -11,6 +13,7 @@
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/run/runner.hpp"
@@ -305,18 +308,22 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
 
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
   CompareResult result;
   // every (scenario, controller) on the workers
   struct Job {
     std::size_t scenario;
     std::string controller;
     RunResult result;
+    double wall_time_s = 0.0;
   };
   std::vector<Job> work;
   for (std::size_t s = 0; s < suite.scenarios.size(); ++s) {
     for (const std::string& c : suite.controllers) work.push_back(Job{s, c, {}});
   }
   ParallelFor(work.size(), jobs, cancel, [&](std::size_t i) {
+    const Clock::time_point t0 = Clock::now();
     std::vector<std::string> o = suite.overrides;
     o.push_back("controller.type=" + work[i].controller);
     // a run that cannot load or throws is recorded as failed, and fails every check using it
@@ -332,6 +339,7 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
       work[i].result.status = RunStatus::kFailed;
       work[i].result.reason = fmt::format("exception: {}", e.what());
     }
+    work[i].wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   });
   if (cancel != nullptr && cancel->load()) {
     result.outcome = StudyOutcome::kCancelled;
@@ -339,65 +347,391 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     return result;
   }
 
-  // the side-by-side table, then the verdict
-  std::string md = fmt::format("# compare: {}\n\n", suite.name);
-  const std::vector<std::string> rows = {
-      "reaching_time_s1_s", "reaching_time_s2_s", "settling_time_Lh_e_s", "settling_time_phi_e_s",
-      "rms_Lh_e_m",         "max_Lh_e_m",         "rms_phi_e_rad",        "max_phi_e_rad",
-      "tv_v_cmd_mps_per_s", "tv_w_cmd_radps_per_s", "sign_changes_s2_per_s", "rms_v_cmd_mps",
-      "rms_w_cmd_radps",    "saturated_fraction"};
-  bool all_pass = true;
-  std::string verdict = "## Verdict\n\n| check | scenario | left | right | result |\n|---|---|---|---|---|\n";
+  // per scenario: its runs, the metrics of those that ended ok, each check
+  CompareReport& report = result.report;
+  report.suite = suite.name;
+  report.controllers = suite.controllers;
   for (std::size_t s = 0; s < suite.scenarios.size(); ++s) {
-    ControllerMetrics metrics;
-    std::string status_line;
+    CompareScenarioResult sr;
+    sr.name = suite.scenarios[s].lexically_relative(suite.file.parent_path()).string();
     for (const Job& j : work) {
       if (j.scenario != s) continue;
-      for (const auto& [name, value] : MetricValues(j.result.metrics)) metrics[j.controller][name] = value;
-      if (j.result.status != RunStatus::kOk) {
-        status_line += fmt::format("{} {} ({}); ", j.controller, RunStatusName(j.result.status), j.result.reason);
-        metrics.erase(j.controller);  // a run that did not finish fails every check that uses it
+      sr.runs.push_back(CompareRun{j.controller, j.result.status, j.result.reason, j.wall_time_s});
+      // a run that did not finish fails every check that uses it
+      if (j.result.status != RunStatus::kOk) continue;
+      for (const auto& [name, value] : MetricValues(j.result.metrics)) {
+        sr.metrics[j.controller][name] = value;
       }
-    }
-    const std::string name = suite.scenarios[s].lexically_relative(suite.file.parent_path()).string();
-    md += fmt::format("## {}\n\n{}| metric |", name, status_line.empty() ? "" : "Not ok: " + status_line + "\n\n");
-    for (const std::string& c : suite.controllers) md += " " + c + " |";
-    md += "\n|---|";
-    for (std::size_t i = 0; i < suite.controllers.size(); ++i) md += "---|";
-    md += "\n";
-    for (const std::string& r : rows) {
-      md += "| " + r + " |";
-      for (const std::string& c : suite.controllers) {
-        const auto it = metrics.find(c);
-        md += it == metrics.end() ? " - |" : fmt::format(" {:.4g} |", it->second.at(r));
-      }
-      md += "\n";
-    }
-    md += "\n";
-    // a run that lost the robot, diverged or failed fails the comparison, checks or not
-    if (!status_line.empty()) {
-      all_pass = false;
-      verdict += fmt::format("| every run ok | {} | - | - | **FAIL** ({}) |\n", name,
-                             status_line.substr(0, status_line.size() - 2));
     }
     for (const Check& check : suite.checks) {
-      double l = 0.0, r = 0.0;
-      const bool pass = EvaluateCheck(check, metrics, l, r);
-      all_pass = all_pass && pass;
-      verdict += fmt::format("| `{}` | {} | {:.4g} | {:.4g} | {} |\n", check.text, name, l, r,
-                             pass ? "pass" : "**FAIL**");
+      CompareCheckResult cr;
+      cr.text = check.text;
+      cr.op = check.op;
+      cr.pass = EvaluateCheck(check, sr.metrics, cr.lhs, cr.rhs);
+      for (const CheckTerm* t : {&check.lhs, &check.rhs}) {
+        for (const auto& [controller, metric] : t->metrics) {
+          if (std::find(cr.metrics.begin(), cr.metrics.end(), metric) == cr.metrics.end()) {
+            cr.metrics.push_back(metric);
+          }
+          const bool ok = sr.metrics.count(controller) != 0;
+          if (!ok && std::find(cr.not_ok.begin(), cr.not_ok.end(), controller) == cr.not_ok.end()) {
+            cr.not_ok.push_back(controller);
+          }
+        }
+      }
+      sr.checks.push_back(std::move(cr));
     }
+    report.scenarios.push_back(std::move(sr));
   }
-  md += verdict + fmt::format("\n{}\n", all_pass ? "All checks pass." : "Some checks FAIL.");
+  report.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+
+  result.markdown = CompareMarkdown(report);
+  result.outcome = ComparePasses(report) ? StudyOutcome::kOk : StudyOutcome::kRunsFailed;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  result.markdown = md;
-  result.outcome = all_pass ? StudyOutcome::kOk : StudyOutcome::kRunsFailed;
-  if (std::string err = WriteFileAtomically(out_dir / "compare.md", md); !err.empty()) {
+  if (std::string err = WriteFileAtomically(out_dir / "compare.md", result.markdown);
+      !err.empty()) {
     result.outcome = StudyOutcome::kWriteError;
     result.messages.push_back(err);
   }
   return result;
+}
+
+bool ComparePasses(const CompareReport& report) {
+  for (const CompareScenarioResult& s : report.scenarios) {
+    for (const CompareRun& r : s.runs) {
+      if (r.status != RunStatus::kOk) return false;
+    }
+    for (const CompareCheckResult& c : s.checks) {
+      if (!c.pass) return false;
+    }
+  }
+  return true;
+}
+
+namespace {
+
+// the rows of compare.md's side-by-side table
+const std::vector<std::string>& TableRows() {
+  static const std::vector<std::string> rows = {"reaching_time_s1_s",
+                                                "reaching_time_s2_s",
+                                                "settling_time_Lh_e_s",
+                                                "settling_time_phi_e_s",
+                                                "rms_Lh_e_m",
+                                                "max_Lh_e_m",
+                                                "rms_phi_e_rad",
+                                                "max_phi_e_rad",
+                                                "tv_v_cmd_mps_per_s",
+                                                "tv_w_cmd_radps_per_s",
+                                                "sign_changes_s2_per_s",
+                                                "rms_v_cmd_mps",
+                                                "rms_w_cmd_radps",
+                                                "saturated_fraction"};
+  return rows;
+}
+
+const CompareRun* FindRun(const CompareScenarioResult& s, const std::string& controller) {
+  for (const CompareRun& r : s.runs) {
+    if (r.controller == controller) return &r;
+  }
+  return nullptr;
+}
+
+// "stsmc lost (why); smc failed (why)" for the runs that did not end ok, else ""
+std::string NotOkRuns(const CompareScenarioResult& s) {
+  std::string text;
+  for (const CompareRun& r : s.runs) {
+    if (r.status == RunStatus::kOk) continue;
+    if (!text.empty()) text += "; ";
+    text += fmt::format("{} {} ({})", r.controller, RunStatusName(r.status), r.reason);
+  }
+  return text;
+}
+
+// a controller's values of the metrics a check names, or its run's status when it did not end ok
+std::string ControllerValues(const CompareScenarioResult& s, const CompareCheckResult& c,
+                             const std::string& controller, const char* format,
+                             const char* separator) {
+  const auto m = s.metrics.find(controller);
+  if (m == s.metrics.end()) {
+    const CompareRun* run = FindRun(s, controller);
+    return run != nullptr ? RunStatusName(run->status) : "-";
+  }
+  std::string text;
+  for (const std::string& metric : c.metrics) {
+    if (!text.empty()) text += separator;
+    const auto v = m->second.find(metric);
+    text += v == m->second.end() ? std::string("-") : fmt::format(fmt::runtime(format), v->second);
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string MarkdownCell(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    switch (ch) {
+      case '|':
+        out += "\\|";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '\r':
+        if (i + 1 < text.size() && text[i + 1] == '\n') break;  // one space for CR LF
+        out += ' ';
+        break;
+      case '\n':
+        out += ' ';
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
+std::string CompareMarkdown(const CompareReport& report) {
+  std::string md = fmt::format("# compare: {}\n\n", MarkdownCell(report.suite));
+  const std::string heads = [&] {
+    std::string h;
+    for (const std::string& c : report.controllers) h += fmt::format(" {} |", MarkdownCell(c));
+    return h;
+  }();
+  const std::string rules = [&] {
+    std::string r;
+    for (std::size_t i = 0; i < report.controllers.size(); ++i) r += "---|";
+    return r;
+  }();
+  // per scenario, the side-by-side table of the metrics
+  for (const CompareScenarioResult& s : report.scenarios) {
+    const std::string not_ok = NotOkRuns(s);
+    md += fmt::format("## {}\n\n", MarkdownCell(s.name));
+    if (!not_ok.empty()) md += fmt::format("Not ok: {}\n\n", MarkdownCell(not_ok));
+    md += fmt::format("| metric |{}\n|---|{}\n", heads, rules);
+    for (const std::string& r : TableRows()) {
+      md += "| " + r + " |";
+      for (const std::string& c : report.controllers) {
+        const auto it = s.metrics.find(c);
+        const auto v = it == s.metrics.end() ? std::map<std::string, double>::const_iterator()
+                                             : it->second.find(r);
+        md += it == s.metrics.end() || v == it->second.end() ? " - |"
+                                                             : fmt::format(" {:.4g} |", v->second);
+      }
+      md += "\n";
+    }
+    md += "\n";
+  }
+  // the verdict: every run ok, then each check, per scenario
+  md += fmt::format(
+      "## Verdict\n\n| check | scenario |{} left | right | result |\n|---|---|{}---|---|---|\n",
+      heads, rules);
+  for (const CompareScenarioResult& s : report.scenarios) {
+    const std::string not_ok = NotOkRuns(s);
+    md += fmt::format("| every run ok | {} |", MarkdownCell(s.name));
+    for (const std::string& c : report.controllers) {
+      const CompareRun* run = FindRun(s, c);
+      md += fmt::format(" {} |", run != nullptr ? RunStatusName(run->status) : "-");
+    }
+    md += not_ok.empty() ? std::string(" - | - | pass |\n")
+                         : fmt::format(" - | - | **FAIL** ({}) |\n", MarkdownCell(not_ok));
+    for (const CompareCheckResult& c : s.checks) {
+      md += fmt::format("| `{}` | {} |", c.text, MarkdownCell(s.name));
+      for (const std::string& controller : report.controllers) {
+        md +=
+            fmt::format(" {} |", MarkdownCell(ControllerValues(s, c, controller, "{:.4g}", ", ")));
+      }
+      md += fmt::format(" {:.4g} | {:.4g} | {} |\n", c.lhs, c.rhs, c.pass ? "pass" : "**FAIL**");
+    }
+  }
+  md += fmt::format("\n{}\n", ComparePasses(report) ? "All checks pass." : "Some checks FAIL.");
+  return md;
+}
+
+std::string XmlEscape(std::string_view text, bool attribute) {
+  static constexpr const char* kReplacement = "\xEF\xBF\xBD";  // U+FFFD
+  std::string out;
+  out.reserve(text.size());
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char b = byte(i);
+    if (b < 0x80) {
+      switch (b) {
+        case '&':
+          out += "&amp;";
+          break;
+        case '<':
+          out += "&lt;";
+          break;
+        case '>':
+          out += "&gt;";
+          break;
+        case '"':
+          out += "&quot;";
+          break;
+        case '\'':
+          out += "&apos;";
+          break;
+        case '\t':
+          out += attribute ? "&#9;" : "\t";
+          break;
+        case '\n':
+          out += attribute ? "&#10;" : "\n";
+          break;
+        case '\r':
+          out += "&#13;";
+          break;  // a literal one would be read as a line break
+        default:
+          if (b < 0x20) {
+            out += kReplacement;  // no C0 control but these three exists in XML 1.0
+          } else {
+            out += static_cast<char>(b);
+          }
+      }
+      ++i;
+      continue;
+    }
+    // a UTF-8 sequence: its length from the lead byte, then continuation bytes, no overlong
+    // form, no surrogate, nothing above U+10FFFF
+    const std::size_t n = b >= 0xC2 && b <= 0xDF   ? 2
+                          : b >= 0xE0 && b <= 0xEF ? 3
+                          : b >= 0xF0 && b <= 0xF4 ? 4
+                                                   : 0;
+    char32_t cp = n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
+    bool valid = n != 0 && i + n <= text.size();
+    for (std::size_t k = 1; valid && k < n; ++k) {
+      const unsigned char c = byte(i + k);
+      valid = (c & 0xC0) == 0x80;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    if (valid) {
+      valid = !(n == 3 && cp < 0x800) && !(n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) &&
+              !(cp >= 0xD800 && cp <= 0xDFFF) && cp != 0xFFFE && cp != 0xFFFF;
+    }
+    if (valid) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      out += kReplacement;
+      ++i;  // resynchronise on the next byte
+    }
+  }
+  return out;
+}
+
+std::string CompareJunitXml(const CompareReport& report) {
+  const auto attr = [](std::string_view v) { return XmlEscape(v, true); };
+  const auto text = [](std::string_view v) { return XmlEscape(v, false); };
+  std::string suites;
+  std::size_t all_tests = 0, all_failures = 0, all_errors = 0;
+  for (const CompareScenarioResult& s : report.scenarios) {
+    // the class: the suite and the scenario's path without .yaml and leading ../
+    std::string scenario = std::filesystem::path(s.name).replace_extension().generic_string();
+    while (scenario.rfind("../", 0) == 0) scenario.erase(0, 3);
+    std::replace(scenario.begin(), scenario.end(), '/', '.');
+    const std::string classname = report.suite + "." + scenario;
+    std::string cases;
+    std::size_t failures = 0, errors = 0;
+    double time_s = 0.0;
+    // a testcase per run: lost or diverged is the controller's failure, failed an error
+    for (const CompareRun& r : s.runs) {
+      time_s += r.wall_time_s;
+      cases += fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"{:.3f}\"",
+                           attr("run " + r.controller), attr(classname), r.wall_time_s);
+      if (r.status == RunStatus::kOk) {
+        cases += "/>\n";
+        continue;
+      }
+      const bool error = r.status == RunStatus::kFailed;
+      (error ? errors : failures) += 1;
+      const std::string what =
+          fmt::format("{} {}: {}", r.controller, RunStatusName(r.status), r.reason);
+      cases +=
+          fmt::format(">\n      <{0} message=\"{1}\" type=\"{2}\">{3}</{0}>\n    </testcase>\n",
+                      error ? "error" : "failure", attr(what), RunStatusName(r.status),
+                      text(fmt::format("scenario: {}\n{}\n", s.name, what)));
+    }
+    // a testcase per check: every controller's value of its metrics, and both sides
+    for (const CompareCheckResult& c : s.checks) {
+      cases += fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"0.000\"",
+                           attr(c.text), attr(classname));
+      if (c.pass) {
+        cases += "/>\n";
+        continue;
+      }
+      // the message, one line as CI pages show it, to 6 digits; the body with every digit
+      const auto values = [&](const char* format) {
+        std::string v;
+        for (const std::string& controller : report.controllers) {
+          if (!v.empty()) v += ", ";
+          v += controller + " " + ControllerValues(s, c, controller, format, " / ");
+        }
+        return v;
+      };
+      const std::string metrics = fmt::format("{}", fmt::join(c.metrics, " / "));
+      std::string why, why_exact;
+      if (c.not_ok.empty()) {
+        why = fmt::format("{:.6g} {} {:.6g} does not hold", c.lhs, c.op, c.rhs);
+        why_exact = fmt::format("{} {} {} does not hold", c.lhs, c.op, c.rhs);
+      } else {
+        why = fmt::format("not evaluated: the run{} of {} did not end ok",
+                          c.not_ok.size() == 1 ? "" : "s", fmt::join(c.not_ok, " and "));
+        why_exact = "not evaluated:";
+        for (const std::string& controller : c.not_ok) {
+          const CompareRun* run = FindRun(s, controller);
+          if (run == nullptr) continue;
+          why_exact +=
+              fmt::format("\n  {} {} ({})", controller, RunStatusName(run->status), run->reason);
+        }
+      }
+      const std::string message = fmt::format("{}; {}: {}", why, metrics, values("{:.6g}"));
+      const std::string body = fmt::format(
+          "check: {}\nscenario: {}\n{}: {}\nleft side: {}\nright side (the threshold): {}\n{}\n",
+          c.text, s.name, metrics, values("{}"), c.lhs, c.rhs, why_exact);
+      const bool error = !c.not_ok.empty();
+      (error ? errors : failures) += 1;
+      cases += fmt::format(
+          ">\n      <{0} message=\"{1}\" type=\"{2}\">{3}</{0}>\n    </testcase>\n",
+          error ? "error" : "failure", attr(message), error ? "run not ok" : "check", text(body));
+    }
+    const std::size_t tests = s.runs.size() + s.checks.size();
+    suites += fmt::format(
+        "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"0\" "
+        "time=\"{:.3f}\">\n{}  </testsuite>\n",
+        attr(report.suite + ": " + s.name), tests, failures, errors, time_s, cases);
+    all_tests += tests;
+    all_failures += failures;
+    all_errors += errors;
+  }
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"{}\" tests=\"{}\" "
+      "failures=\"{}\" errors=\"{}\" time=\"{:.3f}\">\n{}</testsuites>\n",
+      attr("twistbench compare " + report.suite), all_tests, all_failures, all_errors,
+      report.wall_time_s, suites);
+}
+
+std::vector<std::string> WriteCompareReportFiles(const CompareReport& report,
+                                                 const CompareReportFiles& files) {
+  std::vector<std::string> errors;
+  const auto write = [&](const std::filesystem::path& path, const std::string& content) {
+    if (path.empty()) return;
+    std::string err = CreateFolderAbove(path);
+    if (err.empty()) err = WriteFileAtomically(path, content);
+    if (!err.empty()) errors.push_back(std::move(err));
+  };
+  write(files.junit, CompareJunitXml(report));
+  write(files.markdown, CompareMarkdown(report));
+  return errors;
 }
 
 }  // namespace twistbench

@@ -8,8 +8,10 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 #include "sim/study/batch.hpp"
@@ -54,14 +56,85 @@ struct CompareLoadResult {
 
 CompareLoadResult LoadCompareSuite(const std::filesystem::path& file);
 
+/// One run of a suite: one scenario with one controller.
+struct CompareRun {
+  std::string controller;            ///< the controller's name, as in the suite
+  RunStatus status = RunStatus::kOk;  ///< how the run ended
+  std::string reason;                ///< why, when not ok
+  double wall_time_s = 0.0;          ///< wall-clock time of the run, s
+};
+
+/// One check on one scenario.
+struct CompareCheckResult {
+  std::string text;                  ///< the check as written in the suite
+  std::string op;                    ///< "<=", "<", ">=", ">", "=="
+  double lhs = 0.0, rhs = 0.0;       ///< its two sides; NaN where a value is missing
+  bool pass = false;                 ///< it holds (false when a value is missing or not finite)
+  std::vector<std::string> metrics;  ///< the metrics it names, each once, in order
+  std::vector<std::string> not_ok;   ///< the controllers it names whose run did not end ok
+};
+
+/// A scenario of the suite with every controller, and its checks.
+struct CompareScenarioResult {
+  std::string name;                        ///< the scenario's path from the suite's folder
+  std::vector<CompareRun> runs;            ///< one per controller, in the suite's order
+  ControllerMetrics metrics;               ///< of the runs that ended ok
+  std::vector<CompareCheckResult> checks;  ///< one per check, in the suite's order
+};
+
+/// Everything a comparison found, in the suite's order: what compare.md, JUnit XML and the
+/// markdown table are written from.
+struct CompareReport {
+  std::string suite;                             ///< the suite's name
+  std::vector<std::string> controllers;          ///< the suite's controllers
+  std::vector<CompareScenarioResult> scenarios;  ///< one per scenario
+  double wall_time_s = 0.0;                      ///< wall-clock time of the whole comparison, s
+};
+
+/// True when every run ended ok and every check holds: compare's verdict.
+bool ComparePasses(const CompareReport& report);
+
 struct CompareResult {
   StudyOutcome outcome = StudyOutcome::kOk;  ///< ok: every run ok and every check holds
   std::string markdown;                      ///< compare.md: the side-by-side table and verdict
+  CompareReport report;                      ///< what was found (empty when cancelled)
   std::vector<std::string> messages;
 };
 
 /// Runs the suite on `jobs` workers (0: every core) and writes compare.md into `out_dir`.
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel = nullptr);
+
+/// compare.md: per scenario the side-by-side table of the controllers' metrics, then the
+/// verdict, a row per scenario (every run ok) and per check and scenario, with each
+/// controller's value of the metrics the check names, its two sides and pass or **FAIL**.
+/// GitHub-flavoured markdown, for a pull-request comment or a job summary.
+std::string CompareMarkdown(const CompareReport& report);
+
+/// JUnit XML of the report: <testsuites> for the suite, a <testsuite> per scenario, in it a
+/// <testcase> per run ("run CONTROLLER": a <failure> when it diverged or lost the robot, an
+/// <error> when it failed) and per check (a <failure> when it does not hold, carrying every
+/// controller's value of the metrics it names and both sides; an <error> when a run it names
+/// did not end ok). Times in seconds: a run's wall-clock time, a scenario's the sum of its runs.
+std::string CompareJunitXml(const CompareReport& report);
+
+/// `text` as XML character data (`attribute`: as an attribute value, in double quotes): & < >
+/// " ' escaped (and tab, newline, carriage return in an attribute); a byte that is not valid
+/// UTF-8 and a character XML 1.0 cannot carry (C0 controls, U+FFFE, U+FFFF) become U+FFFD.
+std::string XmlEscape(std::string_view text, bool attribute);
+
+/// `text` as one cell of a markdown table: | escaped, & < > as entities, line breaks as spaces.
+std::string MarkdownCell(std::string_view text);
+
+/// The files compare writes for CI systems besides compare.md; an empty path: not written.
+struct CompareReportFiles {
+  std::filesystem::path junit;     ///< CompareJunitXml()
+  std::filesystem::path markdown;  ///< CompareMarkdown(), as compare.md
+};
+
+/// Writes the report's files, each atomically (missing folders above them are made). Returns
+/// what went wrong, a message per file that could not be written.
+std::vector<std::string> WriteCompareReportFiles(const CompareReport& report,
+                                                 const CompareReportFiles& files);
 
 }  // namespace twistbench

@@ -387,7 +387,7 @@ TEST_F(StudyTest, LostRunsFailCompareAndStudies) {
   ASSERT_TRUE(r.suite.has_value());
   EXPECT_EQ(CompareCode(*r.suite, dir_ / "c", 2), 1);
   const std::string md = ReadFile(dir_ / "c" / "compare.md");
-  EXPECT_NE(md.find("| every run ok | ../step_turn.yaml | - | - | **FAIL** (stsmc lost"),
+  EXPECT_NE(md.find("| every run ok | ../step_turn.yaml | lost | lost | - | - | **FAIL** (stsmc lost"),
             std::string::npos)
       << md;
 

@@ -804,4 +804,68 @@ TEST_F(CliTest, ServeEndsAtMaxRowsAndWritesWhatItRecorded) {
             std::string::npos);
 }
 
+
+// compare --junit and --markdown: a path no file can be written to is refused with exit 2
+// before anything runs (no --out folder appears), naming the option; so are two options naming
+// one file, and the compare.md of --out
+TEST_F(CliTest, CompareRefusesUnusableReportFilesBeforeRunning) {
+  const std::string suite = std::string(TWISTBENCH_SOURCE_DIR) + "/tests/data/compare/pass.yaml";
+  const fs::path out = dir_ / "out";
+  std::ofstream(dir_ / "file") << "x";
+  const std::string base = "compare " + suite + " --out " + out.string() + " ";
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {"--junit ''", "--junit: must not be empty"},
+      {"--markdown ''", "--markdown: must not be empty"},
+      {"--junit " + dir_.string(),
+       "twistbench compare: --junit: " + dir_.string() +
+           " exists and is not a regular file: refusing to replace it; nothing was run\n"},
+      {"--markdown " + (dir_ / "file" / "t.md").string(),
+       "twistbench compare: --markdown: cannot write " + (dir_ / "file" / "t.md").string() + ": " +
+           (dir_ / "file").string() + " is not a folder; nothing was run\n"},
+      {"--junit " + (dir_ / "r").string() + "/",
+       "twistbench compare: --junit: " + (dir_ / "r").string() +
+           "/ names a folder, not a file; nothing was run\n"},
+      {"--junit " + (dir_ / "a.txt").string() + " --markdown " + (dir_ / "." / "a.txt").string(),
+       "twistbench compare: --junit and --markdown name one file (" + (dir_ / "a.txt").string() +
+           "); choose two; nothing was run\n"},
+      {"--markdown " + (out / "compare.md").string(),
+       "twistbench compare: --markdown: " + (out / "compare.md").string() +
+           " is the compare.md of --out; choose another file; nothing was run\n"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = RunCli(base + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "a.txt"));
+}
+
+// compare writes the files it is given, making the folders above them, says where they are, and
+// keeps its exit code: 1 for a suite with a check that cannot hold
+TEST_F(CliTest, CompareWritesJunitAndMarkdownFiles) {
+  const std::string suite = std::string(TWISTBENCH_SOURCE_DIR) + "/tests/data/compare/fail.yaml";
+  const fs::path junit = dir_ / "reports" / "junit.xml", md = dir_ / "summary.md";
+  const CliResult r = RunCli("compare " + suite + " -j2 --out " + (dir_ / "out").string() +
+                             " --junit " + junit.string() + " --markdown " + md.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("twistbench compare: JUnit XML in " + junit.string() + "\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("twistbench compare: markdown in " + md.string() + "\n"),
+            std::string::npos)
+      << r.output;
+  const std::string xml = ReadFile(junit);
+  EXPECT_EQ(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"twistbench "
+                      "compare fast_fail\" tests=\"10\" failures=\"2\" errors=\"0\" time=\"",
+                      0),
+            0u)
+      << xml;
+  EXPECT_EQ(ReadFile(md), ReadFile(dir_ / "out" / "compare.md"));
+  EXPECT_NE(ReadFile(md).find("| `stsmc.rms_Lh_e_m < 0` |"), std::string::npos);
+}
+
 }  // namespace

@@ -1,0 +1,46 @@
+# `import twistbench`: the library (load, run, batch, compare) as a Python module, built with
+# pybind11 for Debian's /usr/bin/python3 (docs/python.md). The module lands in
+# ${CMAKE_BINARY_DIR}/python (PYTHONPATH=build/python) and `cmake --install` puts it in
+# ${TWISTBENCH_PYTHON_INSTALL_DIR} under the prefix.
+
+# Debian's interpreter, not whatever `python3` is first on PATH (a pyenv one has no numpy,
+# pybind11 or pandas from Debian)
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "TWISTBENCH_BUILD_PYTHON needs Python 3 headers and pybind11 (Debian: "
+          "apt-get install python3-dev pybind11-dev python3-pybind11; tools/setup.sh installs "
+          "them), or configure with -DTWISTBENCH_BUILD_PYTHON=OFF")
+endif()
+
+# the static libraries end up in a shared object: position-independent code
+foreach(lib controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet sim_arcos
+            sim_run sim_study)
+  set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
+endforeach()
+
+pybind11_add_module(twistbench_python MODULE NO_EXTRAS twistbench_module.cpp)
+set_target_properties(twistbench_python PROPERTIES
+  OUTPUT_NAME twistbench
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_link_libraries(twistbench_python PRIVATE twistbench::sim_study twistbench::sim_run
+                      twistbench::sim_io fmt::fmt twistbench_warnings)
+
+set(TWISTBENCH_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where `cmake --install` puts the module, relative to the prefix")
+install(TARGETS twistbench_python LIBRARY DESTINATION ${TWISTBENCH_PYTHON_INSTALL_DIR})
+
+# the pytest suite (tests/python), run by ctest with the interpreter the module is built for
+if(TWISTBENCH_BUILD_TESTS)
+  add_test(NAME PythonModuleTests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(PythonModuleTests PROPERTIES
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TWISTBENCH_CLI=$<TARGET_FILE:twistbench>;TWISTBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};TWISTBENCH_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

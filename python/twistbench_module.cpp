@@ -1,0 +1,595 @@
+/// `import twistbench`: the library as a Python module (docs/python.md). Loading, one run, a
+/// study's batch and a comparison, with the same validation, the same columns and metric names
+/// and the same files as the CLI. C++ runs without the GIL; a batch or a comparison stops
+/// cleanly on Ctrl-C (KeyboardInterrupt) through its cancel flag.
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "controller/metrics.hpp"
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/csv.hpp"
+#include "sim/run/recorder.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+#include "sim/study/batch.hpp"
+#include "sim/study/compare.hpp"
+#include "sim/study/study.hpp"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+namespace tb = twistbench;
+
+namespace {
+
+// twistbench.ScenarioError, made at import (a ValueError with .errors and .file)
+PyObject* g_scenario_error = nullptr;
+
+// raises ScenarioError: args[0] every line joined by newlines, .errors the lines
+[[noreturn]] void RaiseConfigErrors(const std::vector<tb::ConfigError>& errors,
+                                    const std::string& file) {
+  std::vector<std::string> lines;
+  for (const tb::ConfigError& e : errors) lines.push_back(e.Format());
+  py::object type = py::reinterpret_borrow<py::object>(g_scenario_error);
+  py::object exc = type(py::str(fmt::format("{}", fmt::join(lines, "\n"))));
+  exc.attr("errors") = py::cast(lines);
+  exc.attr("file") = py::str(file);
+  PyErr_SetObject(g_scenario_error, exc.ptr());
+  throw py::error_already_set();
+}
+
+// a path argument: str or os.PathLike
+fs::path ToPath(const py::handle& value) {
+  return fs::path(py::str(py::module_::import("os").attr("fspath")(value)).cast<std::string>());
+}
+
+// one override value as --set writes it: YAML scalars, lists in flow style
+std::string OverrideValue(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
+  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    std::vector<std::string> items;
+    for (const py::handle& item : value) items.push_back(OverrideValue(item));
+    return fmt::format("[{}]", fmt::join(items, ", "));
+  }
+  return py::str(value).cast<std::string>();
+}
+
+// overrides: None, {"key.path": value}, or ["key.path=value", ...]
+std::vector<std::string> ToOverrides(const py::handle& overrides) {
+  std::vector<std::string> out;
+  if (overrides.is_none()) return out;
+  if (py::isinstance<py::dict>(overrides)) {
+    for (const auto& [key, value] : overrides.cast<py::dict>()) {
+      out.push_back(py::str(key).cast<std::string>() + "=" + OverrideValue(value));
+    }
+    return out;
+  }
+  if (py::isinstance<py::str>(overrides)) {
+    throw py::type_error("overrides: a dict or a list of \"key=value\" strings, not a str");
+  }
+  for (const py::handle& item : overrides) out.push_back(py::str(item).cast<std::string>());
+  return out;
+}
+
+const char* BackendName(tb::BackendType type) {
+  switch (type) {
+    case tb::BackendType::kKinematic: return "kinematic";
+    case tb::BackendType::kBullet: return "bullet";
+    case tb::BackendType::kArcos: return "arcos";
+  }
+  return "?";
+}
+
+const char* OutcomeName(tb::StudyOutcome outcome) {
+  switch (outcome) {
+    case tb::StudyOutcome::kOk: return "ok";
+    case tb::StudyOutcome::kRunsFailed: return "runs_failed";
+    case tb::StudyOutcome::kBadInput: return "bad_input";
+    case tb::StudyOutcome::kCancelled: return "cancelled";
+    case tb::StudyOutcome::kWriteError: return "write_error";
+  }
+  return "?";
+}
+
+/// A loaded, valid scenario (twistbench.Scenario).
+struct PyScenario {
+  tb::Scenario scenario;
+  std::string effective_yaml;          ///< the scenario after overrides, as scenario.yaml has it
+  fs::path file;                       ///< as the caller named it
+  std::vector<std::string> overrides;  ///< "key=value", as applied
+};
+
+PyScenario Load(const fs::path& file, const std::vector<std::string>& overrides) {
+  tb::LoadResult loaded = tb::LoadScenario(file, overrides);
+  if (!loaded.errors.empty()) RaiseConfigErrors(loaded.errors, file.string());
+  return PyScenario{std::move(*loaded.scenario), std::move(loaded.effective_yaml), file, overrides};
+}
+
+/// One finished run (twistbench.Result).
+struct PyResult {
+  std::shared_ptr<const PyScenario> scenario;
+  std::shared_ptr<const tb::RunResult> run;
+  py::dict log;  ///< column name -> numpy array (active_disturbances: list of str)
+  std::optional<fs::path> out;
+};
+
+py::dict MakeLog(const tb::RunResult& run) {
+  py::dict log;
+  const auto n = static_cast<py::ssize_t>(run.rows.size());
+  for (const tb::LogColumn& column : tb::LogColumns()) {
+    if (column.get == nullptr) {
+      // the text column, as log.csv writes it: indices joined by +
+      py::list texts;
+      for (const tb::LogRow& row : run.rows) texts.append(fmt::format("{}", fmt::join(row.active, "+")));
+      log[column.name] = texts;
+      continue;
+    }
+    py::array_t<double> values(n);
+    auto view = values.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) view(i) = column.get(run.rows[static_cast<std::size_t>(i)]);
+    log[column.name] = values;
+  }
+  return log;
+}
+
+py::dict MetricsDict(const tb::RunMetrics& metrics, bool errors_only) {
+  py::dict out;
+  for (const tb::MetricInfo& info : tb::MetricTable()) {
+    if (!errors_only || info.of_errors) out[info.name] = info.get(metrics);
+  }
+  return out;
+}
+
+// runs `work` on a thread of its own without the GIL while this thread watches for Python's
+// signals (Ctrl-C) and for an exception left in `py_error` by a callback: either sets `cancel`
+// and is raised once `work` has returned
+class Interruptible {
+ public:
+  std::atomic<bool> cancel{false};
+
+  // called with the GIL held (a callback): keeps the first Python exception and cancels
+  void Fail(py::error_already_set&& error) {
+    if (!py_error_) py_error_.emplace(std::move(error));
+    cancel = true;
+  }
+
+  void Run(const std::function<void()>& work) {
+    std::exception_ptr cpp_error;
+    {
+      py::gil_scoped_release release;
+      std::mutex mutex;
+      std::condition_variable finished_cv;
+      bool finished = false;
+      std::thread worker([&] {
+        try {
+          work();
+        } catch (...) {
+          cpp_error = std::current_exception();
+        }
+        std::lock_guard<std::mutex> guard(mutex);
+        finished = true;
+        finished_cv.notify_all();
+      });
+      std::unique_lock<std::mutex> lock(mutex);
+      while (!finished) {
+        finished_cv.wait_for(lock, std::chrono::milliseconds(50));
+        if (finished) break;
+        lock.unlock();
+        {
+          // the signal handlers run on the main thread only, and only here while C++ runs
+          py::gil_scoped_acquire acquire;
+          if (!py_error_ && PyErr_CheckSignals() != 0) Fail(py::error_already_set());
+        }
+        lock.lock();
+      }
+      lock.unlock();
+      worker.join();
+    }
+    if (py_error_) {
+      py::error_already_set error = std::move(*py_error_);
+      py_error_.reset();
+      throw error;
+    }
+    if (cpp_error) std::rethrow_exception(cpp_error);
+  }
+
+ private:
+  std::optional<py::error_already_set> py_error_;  // touched with the GIL held only
+};
+
+// the fields of results.csv: numbers as int or float, empty numbers as NaN, the rest as str
+py::object Field(const std::string& text, bool integer) {
+  if (integer) {
+    unsigned long long u = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), u);
+    if (ec == std::errc() && p == text.data() + text.size() && !text.empty()) return py::int_(u);
+    long long i = 0;
+    auto [q, ec2] = std::from_chars(text.data(), text.data() + text.size(), i);
+    if (ec2 == std::errc() && q == text.data() + text.size() && !text.empty()) return py::int_(i);
+  }
+  double x = 0.0;
+  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (ec == std::errc() && p == text.data() + text.size() && !text.empty()) return py::float_(x);
+  return py::str(text);
+}
+
+// results.csv as {"columns": {name: [values]}, "rows": [{name: value}]}
+std::pair<py::dict, py::list> ReadResults(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> lines;
+  tb::csv::ForEachLine(all, [&](int number, std::string_view line) {
+    if (line.empty()) return true;
+    if (number == 1) {
+      header = tb::csv::SplitLineTexts(line);
+    } else {
+      lines.push_back(tb::csv::SplitLineTexts(line));
+    }
+    return true;
+  });
+  const std::vector<std::string> text_columns = {"base", "controller", "status", "reason"};
+  const std::vector<std::string> int_columns = {"run_id", "sample", "seed"};
+  py::dict columns;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& name = header[c];
+    const bool is_text = std::find(text_columns.begin(), text_columns.end(), name) != text_columns.end();
+    const bool is_int = std::find(int_columns.begin(), int_columns.end(), name) != int_columns.end();
+    // a column is numeric when every non-empty field of it is a number
+    bool numeric = !is_text;
+    for (const auto& fields : lines) {
+      if (!numeric) break;
+      const std::string& f = c < fields.size() ? fields[c] : std::string();
+      if (!f.empty() && py::isinstance<py::str>(Field(f, is_int))) numeric = false;
+    }
+    py::list values;
+    for (const auto& fields : lines) {
+      const std::string f = c < fields.size() ? fields[c] : std::string();
+      if (!numeric) {
+        values.append(py::str(f));
+      } else if (f.empty()) {
+        values.append(py::float_(std::nan("")));
+      } else {
+        values.append(Field(f, is_int));
+      }
+    }
+    columns[py::str(name)] = values;
+  }
+  py::list rows;
+  for (std::size_t r = 0; r < lines.size(); ++r) {
+    py::dict row;
+    for (const auto& [name, values] : columns) row[name] = values.cast<py::list>()[r];
+    rows.append(row);
+  }
+  return {columns, rows};
+}
+
+/// A finished batch (twistbench.BatchResult).
+struct PyBatchResult {
+  std::string study;
+  std::string outcome;
+  std::vector<std::string> messages;
+  std::size_t runs = 0, done = 0;
+  int failed = 0;
+  fs::path out;
+  py::dict columns;
+  py::list rows;
+};
+
+PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
+             const py::object& out) {
+  std::shared_ptr<PyScenario> scenario;
+  const std::vector<std::string> extra = ToOverrides(overrides);
+  if (py::isinstance<PyScenario>(scenario_or_path)) {
+    const PyScenario& given = scenario_or_path.cast<const PyScenario&>();
+    if (extra.empty()) {
+      scenario = std::make_shared<PyScenario>(given);
+    } else {
+      std::vector<std::string> all = given.overrides;
+      all.insert(all.end(), extra.begin(), extra.end());
+      scenario = std::make_shared<PyScenario>(Load(given.file, all));
+    }
+  } else {
+    scenario = std::make_shared<PyScenario>(Load(ToPath(scenario_or_path), extra));
+  }
+  std::optional<fs::path> dir;
+  if (!out.is_none()) {
+    dir = ToPath(out);
+    // the folder is replaced as a whole: refuse one that is not a run's before running
+    if (std::string why = tb::CheckReplaceableFolder(*dir, tb::RunFolderEntries()); !why.empty()) {
+      throw py::value_error(fmt::format("out: {}", why));
+    }
+  }
+  auto run = std::make_shared<tb::RunResult>();
+  std::string write_error;
+  {
+    py::gil_scoped_release release;
+    // the loop does not throw; building it may: a failed run, as the CLI records it
+    try {
+      *run = tb::RunScenario(scenario->scenario);
+    } catch (const std::exception& e) {
+      run->status = tb::RunStatus::kFailed;
+      run->reason = fmt::format("exception: {}", e.what());
+    }
+    if (dir) write_error = tb::WriteRunOutputs(*dir, scenario->scenario, scenario->effective_yaml, *run);
+  }
+  if (!write_error.empty()) {
+    PyErr_SetString(PyExc_OSError, write_error.c_str());
+    throw py::error_already_set();
+  }
+  PyResult result{scenario, run, MakeLog(*run), dir};
+  return result;
+}
+
+PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& out,
+                    const py::object& progress, bool resume) {
+  const fs::path file = ToPath(study_path);
+  tb::StudyLoadResult loaded = tb::LoadStudy(file);
+  if (!loaded.study) RaiseConfigErrors(loaded.errors, file.string());
+  const tb::StudySpec& study = *loaded.study;
+  tb::BatchOptions options;
+  options.jobs = jobs;
+  options.resume = resume;
+  options.out_dir = out.is_none() ? fs::path("runs") / "studies" / study.name : ToPath(out);
+  Interruptible watch;
+  options.cancel = &watch.cancel;
+  if (!progress.is_none()) {
+    options.progress = [&](const tb::BatchProgress& p) {
+      py::gil_scoped_acquire acquire;
+      if (watch.cancel) return;
+      try {
+        py::dict info;
+        info["finished"] = p.finished;
+        info["failed"] = p.failed;
+        info["total"] = p.total;
+        info["eta_s"] = p.eta_s;
+        info["last"] = p.last;
+        progress(info);
+      } catch (py::error_already_set& e) {
+        watch.Fail(std::move(e));
+      }
+    };
+  }
+  tb::StudyResult result;
+  try {
+    watch.Run([&] { result = tb::RunBatch(study, options); });
+  } catch (py::error_already_set& e) {
+    // Ctrl-C: the KeyboardInterrupt says what the CLI says (what is kept, how to resume)
+    if (!e.matches(PyExc_KeyboardInterrupt) || result.outcome != tb::StudyOutcome::kCancelled) throw;
+    const std::string text = fmt::format("{}", fmt::join(result.messages, "\n"));
+    PyErr_SetString(PyExc_KeyboardInterrupt, text.c_str());
+    throw py::error_already_set();
+  }
+  PyBatchResult r;
+  r.study = study.name;
+  r.outcome = OutcomeName(result.outcome);
+  r.messages = result.messages;
+  r.runs = result.runs;
+  r.done = result.done;
+  r.failed = result.failed;
+  r.out = options.out_dir;
+  const std::string joined = fmt::format("{}", fmt::join(result.messages, "\n"));
+  if (result.outcome == tb::StudyOutcome::kBadInput) throw py::value_error(joined);
+  if (result.outcome == tb::StudyOutcome::kWriteError) {
+    PyErr_SetString(PyExc_OSError, joined.c_str());
+    throw py::error_already_set();
+  }
+  if (result.outcome == tb::StudyOutcome::kCancelled) {
+    // cancelled by nobody but us: only a signal or a callback's exception sets the flag
+    PyErr_SetString(PyExc_KeyboardInterrupt, joined.c_str());
+    throw py::error_already_set();
+  }
+  std::tie(r.columns, r.rows) = ReadResults(options.out_dir / "results.csv");
+  return r;
+}
+
+py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) {
+  const fs::path file = ToPath(suite_path);
+  tb::CompareLoadResult loaded = tb::LoadCompareSuite(file);
+  if (!loaded.suite) RaiseConfigErrors(loaded.errors, file.string());
+  const fs::path dir =
+      out.is_none() ? fs::path("runs") / "compare" / loaded.suite->name : ToPath(out);
+  Interruptible watch;
+  tb::CompareResult result;
+  watch.Run([&] { result = tb::RunCompare(*loaded.suite, dir, jobs, &watch.cancel); });
+  const std::string joined = fmt::format("{}", fmt::join(result.messages, "\n"));
+  if (result.outcome == tb::StudyOutcome::kCancelled) {
+    PyErr_SetString(PyExc_KeyboardInterrupt, joined.c_str());
+    throw py::error_already_set();
+  }
+  if (result.outcome == tb::StudyOutcome::kBadInput) throw py::value_error(joined);
+  const tb::CompareReport& report = result.report;
+  py::list scenarios, checks;
+  for (const tb::CompareScenarioResult& s : report.scenarios) {
+    py::list runs, scenario_checks;
+    for (const tb::CompareRun& run : s.runs) {
+      py::dict d;
+      d["controller"] = run.controller;
+      d["status"] = tb::RunStatusName(run.status);
+      d["reason"] = run.reason;
+      d["wall_time_s"] = run.wall_time_s;
+      runs.append(d);
+    }
+    for (const tb::CompareCheckResult& c : s.checks) {
+      py::dict d;
+      d["scenario"] = s.name;
+      d["check"] = c.text;
+      d["op"] = c.op;
+      d["lhs"] = c.lhs;
+      d["rhs"] = c.rhs;
+      d["passed"] = c.pass;
+      d["metrics"] = c.metrics;
+      d["not_ok"] = c.not_ok;
+      scenario_checks.append(d);
+      checks.append(d);
+    }
+    py::dict d;
+    d["name"] = s.name;
+    d["runs"] = runs;
+    d["metrics"] = s.metrics;
+    d["checks"] = scenario_checks;
+    scenarios.append(d);
+  }
+  py::dict verdict;
+  verdict["suite"] = report.suite;
+  verdict["passed"] = result.outcome == tb::StudyOutcome::kOk;
+  verdict["outcome"] = OutcomeName(result.outcome);
+  verdict["controllers"] = report.controllers;
+  verdict["scenarios"] = scenarios;
+  verdict["checks"] = checks;
+  verdict["markdown"] = result.markdown;
+  verdict["messages"] = result.messages;
+  verdict["out"] = dir;
+  verdict["wall_time_s"] = report.wall_time_s;
+  return verdict;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(twistbench, m) {
+  m.doc() =
+      "twistbench: Pioneer 3-DX trajectory tracking (STSMC, SMC, ...) as a library: "
+      "load_scenario, run, batch, compare. See docs/python.md.";
+  py::module_::import("numpy");
+
+  g_scenario_error = PyErr_NewExceptionWithDoc(
+      "twistbench.ScenarioError",
+      "A scenario, study or suite file (or an override) is not valid: args[0] holds every "
+      "problem, one `file:line:col: key.path: what is wrong` line each; .errors the lines, "
+      ".file the file.",
+      PyExc_ValueError, nullptr);
+  m.attr("ScenarioError") = py::handle(g_scenario_error);
+
+  py::class_<PyScenario, std::shared_ptr<PyScenario>>(m, "Scenario",
+                                                      "A loaded, valid scenario (load_scenario)")
+      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario.name; })
+      .def_property_readonly("file", [](const PyScenario& s) { return s.file; },
+                             "the file as it was named")
+      .def_property_readonly("duration_s", [](const PyScenario& s) { return s.scenario.duration_s; })
+      .def_property_readonly("seed", [](const PyScenario& s) { return s.scenario.seed; })
+      .def_property_readonly("controller", [](const PyScenario& s) { return s.scenario.controller.type; },
+                             "controller.type: stsmc, smc, smc_bl, fl")
+      .def_property_readonly("period_s", [](const PyScenario& s) { return s.scenario.controller.period_s; })
+      .def_property_readonly("physics_rate_hz", [](const PyScenario& s) { return s.scenario.physics_rate_hz; })
+      .def_property_readonly("backend", [](const PyScenario& s) { return BackendName(s.scenario.robot.backend); },
+                             "robot.backend: kinematic, bullet, arcos")
+      .def_property_readonly("transient_s", [](const PyScenario& s) { return s.scenario.metrics.transient_s; })
+      .def_property_readonly("disturbances", [](const PyScenario& s) { return s.scenario.disturbances.size(); },
+                             "how many disturbances the scenario schedules")
+      .def_property_readonly("overrides", [](const PyScenario& s) { return s.overrides; },
+                             "the overrides applied, as \"key=value\"")
+      .def_property_readonly("effective_yaml", [](const PyScenario& s) { return s.effective_yaml; },
+                             "the scenario after overrides, as scenario.yaml records it")
+      .def("__repr__", [](const PyScenario& s) {
+        return fmt::format("<twistbench.Scenario {} ({}, {} backend, {} s)>", s.scenario.name,
+                           s.scenario.controller.type, BackendName(s.scenario.robot.backend),
+                           s.scenario.duration_s);
+      });
+
+  py::class_<PyResult>(m, "Result", "One finished run (run)")
+      .def_property_readonly("scenario", [](const PyResult& r) { return std::const_pointer_cast<PyScenario>(r.scenario); })
+      .def_property_readonly("status", [](const PyResult& r) { return tb::RunStatusName(r.run->status); },
+                             "ok, failed, diverged or lost")
+      .def_property_readonly("reason", [](const PyResult& r) { return r.run->reason; }, "why, when not ok")
+      .def_property_readonly("ok", [](const PyResult& r) { return r.run->status == tb::RunStatus::kOk; })
+      .def_readonly("log", &PyResult::log,
+                    "log.csv's columns by name: numpy float arrays (active_disturbances: str)")
+      .def_property_readonly("metrics", [](const PyResult& r) { return MetricsDict(r.run->metrics, false); },
+                             "the true errors' metrics under metrics.json's names (NaN: never reached)")
+      .def_property_readonly("feedback_metrics",
+                             [](const PyResult& r) { return MetricsDict(r.run->feedback_metrics, true); },
+                             "the error metrics as the controller saw them (metrics.json's feedback_view)")
+      .def_property_readonly("metrics_json",
+                             [](const PyResult& r) { return tb::FormatMetricsJson(r.scenario->scenario, *r.run); },
+                             "metrics.json's text")
+      .def_property_readonly("log_csv", [](const PyResult& r) { return tb::FormatLogCsv(*r.run); },
+                             "log.csv's text")
+      .def_property_readonly("out", [](const PyResult& r) { return r.out; }, "the folder written, or None")
+      .def("to_pandas", [](const PyResult& r) {
+        return py::module_::import("pandas").attr("DataFrame")(r.log);
+      }, "the log as a pandas.DataFrame (needs pandas)")
+      .def("__repr__", [](const PyResult& r) {
+        return fmt::format("<twistbench.Result {} {}: {} periods>", r.scenario->scenario.name,
+                           tb::RunStatusName(r.run->status), r.run->rows.size());
+      });
+
+  py::class_<PyBatchResult>(m, "BatchResult", "A finished study (batch): results.csv and more")
+      .def_readonly("study", &PyBatchResult::study)
+      .def_readonly("outcome", &PyBatchResult::outcome, "ok or runs_failed")
+      .def_readonly("messages", &PyBatchResult::messages)
+      .def_readonly("runs", &PyBatchResult::runs)
+      .def_readonly("done", &PyBatchResult::done)
+      .def_readonly("failed", &PyBatchResult::failed, "runs that did not end ok")
+      .def_readonly("out", &PyBatchResult::out, "the study's folder")
+      .def_readonly("columns", &PyBatchResult::columns, "results.csv by column: lists")
+      .def_readonly("rows", &PyBatchResult::rows, "results.csv by row: dicts")
+      .def("to_pandas", [](const PyBatchResult& r) {
+        return py::module_::import("pandas").attr("DataFrame")(r.columns);
+      }, "results.csv as a pandas.DataFrame (needs pandas)")
+      .def("__len__", [](const PyBatchResult& r) { return py::len(r.rows); })
+      .def("__repr__", [](const PyBatchResult& r) {
+        return fmt::format("<twistbench.BatchResult {} {}: {} runs, {} failed>", r.study, r.outcome,
+                           r.done, r.failed);
+      });
+
+  m.def("load_scenario",
+        [](const py::object& path, const py::object& overrides) {
+          return std::make_shared<PyScenario>(Load(ToPath(path), ToOverrides(overrides)));
+        },
+        py::arg("path"), py::arg("overrides") = py::none(),
+        "Loads and validates a scenario. overrides: {\"key.path\": value} or [\"key.path=value\"], "
+        "as --set. Raises ScenarioError with every problem found.");
+  m.def("run", &Run, py::arg("scenario"), py::arg("overrides") = py::none(),
+        py::arg("out") = py::none(),
+        "Runs a scenario (a Scenario or a path) and returns its Result. out=DIR writes log.csv, "
+        "metrics.json and scenario.yaml as `twistbench run --out DIR` does (no plots).");
+  m.def("batch", &Batch, py::arg("study"), py::kw_only(), py::arg("jobs") = 0,
+        py::arg("out") = py::none(), py::arg("progress") = py::none(), py::arg("resume") = false,
+        "Runs a study as `twistbench batch` does (out: runs/studies/NAME by default; jobs 0: "
+        "every core) and returns its BatchResult. progress(dict) is called after each run. "
+        "Ctrl-C or an exception in progress stops it after the runs in progress (KeyboardInterrupt, "
+        "or that exception); resume=True continues from journal.csv.");
+  m.def("compare", &Compare, py::arg("suite"), py::kw_only(), py::arg("out") = py::none(),
+        py::arg("jobs") = 0,
+        "Runs a compare suite as `twistbench compare` does (out: runs/compare/NAME by default) and "
+        "returns the verdict as a dict: passed, outcome, checks, scenarios, markdown.");
+  m.def("log_columns", [] {
+    py::list out;
+    for (const tb::LogColumn& c : tb::LogColumns()) out.append(py::make_tuple(c.name, c.unit, c.doc));
+    return out;
+  }, "log.csv's columns as (name, unit, doc)");
+  m.def("metric_names", [] {
+    std::vector<std::string> out;
+    for (const tb::MetricInfo& info : tb::MetricTable()) out.emplace_back(info.name);
+    return out;
+  }, "every metric's name, as metrics.json and results.csv write them");
+  m.attr("__version__") = "0.1.0";
+}

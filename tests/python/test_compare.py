@@ -1,0 +1,43 @@
+"""twistbench.compare: the verdict and its checks, as `twistbench compare` finds them."""
+import math
+
+import pytest
+
+import twistbench
+from conftest import DATA, run_cli
+
+
+def test_a_passing_suite(tmp_path):
+    v = twistbench.compare(DATA / "compare_small.yaml", out=tmp_path)
+    assert v["passed"] and v["outcome"] == "ok"
+    assert v["suite"] == "python_small"
+    assert v["controllers"] == ["stsmc", "smc"]
+    assert [s["name"] for s in v["scenarios"]] == ["../../../scenarios/paper_path.yaml",
+                                                  "../../../scenarios/step_turn.yaml"]
+    assert len(v["checks"]) == 4 and all(c["passed"] for c in v["checks"])
+    for s in v["scenarios"]:
+        assert [r["status"] for r in s["runs"]] == ["ok", "ok"]
+        assert math.isfinite(s["metrics"]["stsmc"]["rms_Lh_e_m"])
+    check = v["checks"][0]
+    assert check["check"] == "stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s"
+    assert check["lhs"] <= check["rhs"]
+    assert (tmp_path / "compare.md").read_text() == v["markdown"]
+
+
+def test_a_failing_check_fails_the_verdict_as_in_the_cli(tmp_path):
+    v = twistbench.compare(DATA / "compare_fail.yaml", out=tmp_path / "py")
+    assert not v["passed"] and v["outcome"] == "runs_failed"
+    assert [c["passed"] for c in v["checks"]] == [True, False, True, False]
+    failed = v["checks"][1]
+    assert failed["check"] == "stsmc.rms_Lh_e_m < 0" and failed["rhs"] == 0
+    done = run_cli("compare", DATA / "compare_fail.yaml", "--out", tmp_path / "cli", check=False)
+    assert done.returncode == 1
+    assert (tmp_path / "cli" / "compare.md").read_text() != ""
+
+
+def test_a_bad_suite_raises_scenario_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nscenarios: []\ncontrollers: [stsmc]\nchecks: [nonsense]\n")
+    with pytest.raises(twistbench.ScenarioError) as caught:
+        twistbench.compare(bad, out=tmp_path / "out")
+    assert caught.value.errors
