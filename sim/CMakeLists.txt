@@ -30,9 +30,31 @@ add_library(twistbench::sim_kinematic ALIAS twistbench_sim_kinematic)
 target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
                       PRIVATE twistbench_warnings)
 
+# the scenario: YAML -> plain structs; one file per disturbance type under disturbances/
+# (their kinds gathered in disturbance.cpp)
 add_library(twistbench_sim_scenario STATIC
   scenario/disturbance.cpp
   scenario/disturbance_loader.cpp
+  scenario/disturbances/backlash.cpp
+  scenario/disturbances/bump.cpp
+  scenario/disturbances/command_delay.cpp
+  scenario/disturbances/command_drop.cpp
+  scenario/disturbances/encoder_noise.cpp
+  scenario/disturbances/encoder_slip.cpp
+  scenario/disturbances/force.cpp
+  scenario/disturbances/friction_patch.cpp
+  scenario/disturbances/gyro_bias.cpp
+  scenario/disturbances/gyro_drift.cpp
+  scenario/disturbances/motor_dead_zone.cpp
+  scenario/disturbances/motor_failure.cpp
+  scenario/disturbances/motor_torque_scale.cpp
+  scenario/disturbances/odometry_noise.cpp
+  scenario/disturbances/payload.cpp
+  scenario/disturbances/ramp.cpp
+  scenario/disturbances/reading.cpp
+  scenario/disturbances/torque.cpp
+  scenario/disturbances/velocity_input.cpp
+  scenario/disturbances/wrench.cpp
   scenario/make_reference.cpp
   scenario/reference_csv.cpp
   scenario/scenario_loader.cpp

@@ -19,6 +19,7 @@ gtest_discover_tests(twistbench_controller_tests DISCOVERY_TIMEOUT 60)
 add_executable(twistbench_sim_tests
   sim/scenario_loader_test.cpp
   sim/disturbance_loader_test.cpp
+  sim/disturbance_kind_test.cpp
   sim/kinematic_robot_test.cpp
   sim/firmware_robot_test.cpp
   sim/golden_test.cpp

@@ -9,6 +9,7 @@
 
 #include "controller/check.hpp"
 #include "sim/bullet/drive_train.hpp"
+#include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench {
@@ -23,19 +24,6 @@ constexpr int kSolverIterations = 10;
 constexpr double kMargin = 0.001;
 
 btVector3 V(double x, double y, double z) { return btVector3(x, y, z); }
-
-// even-odd rule
-bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
 
 }  // namespace
 
@@ -83,9 +71,8 @@ struct BulletRobot::Impl {
   // physics disturbances and their state
   struct Entry {
     DisturbanceSpec spec;
-    std::mt19937_64 rng;
-    Eigen::Vector3d filtered = Eigen::Vector3d::Zero();  // random profile's low-pass state
-    bool fired = false;                                   // impulse applied
+    const DisturbanceKind* kind = nullptr;  // its physics hooks
+    PhysicsState state;
     // payload
     std::unique_ptr<btBoxShape> shape;
     std::unique_ptr<btRigidBody> body;
@@ -109,7 +96,8 @@ struct BulletRobot::Impl {
       if (!IsPhysicsOnly(spec.type) || IsNoOp(spec)) continue;
       Entry& e = entries.emplace_back();
       e.spec = spec;
-      e.rng.seed(StreamSeed(c.seed, spec.stream));
+      e.kind = &KindOf(spec.type);
+      e.state.rng.seed(StreamSeed(c.seed, spec.stream));
     }
     BuildTerrain();
   }
@@ -242,122 +230,126 @@ struct BulletRobot::Impl {
     lateral_now = {m.wheel_lateral_friction, m.wheel_lateral_friction, m.caster_friction};
   }
 
-  // ramps and bumps: static bodies on the floor, friction 1 like the floor
-  void BuildTerrain() {
-    for (const Entry& e : entries) {
-      const DisturbanceSpec& s = e.spec;
-      if (s.type != DisturbanceType::kRamp && s.type != DisturbanceType::kBump) continue;
-      const btTransform X_W(btQuaternion(V(0, 0, 1), s.pose.theta_rad),
-                            V(s.pose.x_m, s.pose.y_m, 0.0));
-      std::unique_ptr<btCollisionShape> shape;
-      btTransform X_WS = X_W;
-      if (s.type == DisturbanceType::kBump) {
-        auto box = std::make_unique<btBoxShape>(V(0.5 * s.length_m, 0.5 * s.width_m, 0.5 * s.height_m));
-        box->setMargin(kMargin);
-        X_WS = X_W * btTransform(btQuaternion::getIdentity(), V(0, 0, 0.5 * s.height_m));
-        shape = std::move(box);
+  // one entry's view of the robot for its physics hooks; `friction`, `lateral` and `faults`
+  // are this step's, set by the hooks (none while building)
+  class EntryPhysics final : public DisturbancePhysics {
+   public:
+    EntryPhysics(Impl& impl, Entry& entry, std::array<double, 3>* friction,
+                 std::array<double, 3>* lateral, std::array<DriveFaults, 2>* faults)
+        : impl_(impl), entry_(entry), friction_(friction), lateral_(lateral), faults_(faults) {}
+
+    double dt_s() const override { return impl_.dt_s; }
+
+    void PushChassis(const Eigen::Vector3d& vector, DisturbanceFrame frame,
+                     const Eigen::Vector3d& point_R, bool impulse) override {
+      const btTransform& X_WC = impl_.chassis->getWorldTransform();
+      const btVector3 w = InWorld(vector, frame);
+      const btVector3 p_C = V(point_R.x(), point_R.y(), point_R.z()) - impl_.com_in_R;
+      const btVector3 r_W = X_WC.getBasis() * p_C;
+      if (impulse) {
+        impl_.chassis->applyImpulse(w, r_W);
       } else {
-        // slope up, flat top, slope down: a convex prism along x
-        auto hull = std::make_unique<btConvexHullShape>();
-        const double foot = 0.5 * s.length_m + s.run_m, top = 0.5 * s.length_m;
-        for (double y : {-0.5 * s.width_m, 0.5 * s.width_m}) {
-          hull->addPoint(V(-foot, y, 0.0), false);
-          hull->addPoint(V(foot, y, 0.0), false);
-          hull->addPoint(V(-top, y, s.height_m), false);
-          hull->addPoint(V(top, y, s.height_m), false);
-        }
-        hull->recalcLocalAabb();
-        hull->setMargin(kMargin);
-        shape = std::move(hull);
+        impl_.chassis->applyForce(w, r_W);
       }
-      auto body = MakeBody(0.0, shape.get(), X_WS, V(0, 0, 0));
-      body->setFriction(1.0);
-      terrain_shapes.push_back(std::move(shape));
-      terrain.push_back(std::move(body));
+    }
+
+    void TwistChassis(const Eigen::Vector3d& vector, DisturbanceFrame frame,
+                      bool impulse) override {
+      const btVector3 w = InWorld(vector, frame);
+      if (impulse) {
+        impl_.chassis->applyTorqueImpulse(w);
+      } else {
+        impl_.chassis->applyTorque(w);
+      }
+    }
+
+    Eigen::Vector2d PartXY(int part) const override {
+      const btVector3& p = Part(part)->getCenterOfMassPosition();
+      return Eigen::Vector2d(p.x(), p.y());
+    }
+
+    void SetFriction(int part, double friction, double lateral) override {
+      TB_DEMAND(friction_ != nullptr && part >= 0 && part < 3);
+      (*friction_)[part] = friction;
+      (*lateral_)[part] = lateral;
+    }
+
+    DriveFaults& Faults(int wheel) override {
+      TB_DEMAND(faults_ != nullptr && (wheel == kRight || wheel == kLeft));
+      return (*faults_)[wheel];
+    }
+
+    void HoldPayload(bool on) override { impl_.UpdatePayload(entry_, on); }
+
+    void AddStaticBox(const Pose2& pose, const Eigen::Vector3d& size_m) override {
+      auto box =
+          std::make_unique<btBoxShape>(V(0.5 * size_m.x(), 0.5 * size_m.y(), 0.5 * size_m.z()));
+      box->setMargin(kMargin);
+      const btTransform X_WS =
+          OnFloor(pose) * btTransform(btQuaternion::getIdentity(), V(0, 0, 0.5 * size_m.z()));
+      impl_.AddTerrain(std::move(box), X_WS);
+    }
+
+    void AddStaticHull(const Pose2& pose, const std::vector<Eigen::Vector3d>& points_m) override {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& p : points_m) hull->addPoint(V(p.x(), p.y(), p.z()), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(kMargin);
+      impl_.AddTerrain(std::move(hull), OnFloor(pose));
+    }
+
+   private:
+    // a vector in W, from W or the chassis frame
+    btVector3 InWorld(const Eigen::Vector3d& v, DisturbanceFrame frame) const {
+      btVector3 w = V(v.x(), v.y(), v.z());
+      if (frame == DisturbanceFrame::kBody) w = impl_.chassis->getWorldTransform().getBasis() * w;
+      return w;
+    }
+    // the frame on the floor at `pose`
+    static btTransform OnFloor(const Pose2& pose) {
+      return btTransform(btQuaternion(V(0, 0, 1), pose.theta_rad), V(pose.x_m, pose.y_m, 0.0));
+    }
+    const btRigidBody* Part(int part) const {
+      TB_DEMAND(part >= 0 && part < 3);
+      return part == 2 ? impl_.caster.get() : impl_.wheels[part].get();
+    }
+
+    Impl& impl_;
+    Entry& entry_;
+    std::array<double, 3>* friction_;
+    std::array<double, 3>* lateral_;
+    std::array<DriveFaults, 2>* faults_;
+  };
+
+  // a static body on the floor, friction 1 like the floor
+  void AddTerrain(std::unique_ptr<btCollisionShape> shape, const btTransform& X_WS) {
+    auto body = MakeBody(0.0, shape.get(), X_WS, V(0, 0, 0));
+    body->setFriction(1.0);
+    terrain_shapes.push_back(std::move(shape));
+    terrain.push_back(std::move(body));
+  }
+
+  // the entries' static bodies (ramps, bumps), once
+  void BuildTerrain() {
+    for (Entry& e : entries) {
+      if (e.kind->build == nullptr) continue;
+      EntryPhysics physics(*this, e, nullptr, nullptr, nullptr);
+      e.kind->build(e.spec, physics);
     }
   }
 
-  // forces, torques, payloads and friction patches, before each step at time t
+  // the entries' physics hooks (forces, torques, payloads, friction patches, motor faults),
+  // before each step at time t
   void ApplyDisturbances(double t, std::array<DriveFaults, 2>& faults) {
-    const btTransform& X_WC = chassis->getWorldTransform();
     std::array<double, 3> friction = {config.model.wheel_friction, config.model.wheel_friction,
                                       config.model.caster_friction};
     std::array<double, 3> lateral = {config.model.wheel_lateral_friction,
                                      config.model.wheel_lateral_friction,
                                      config.model.caster_friction};
     for (Entry& e : entries) {
-      const DisturbanceSpec& s = e.spec;
-      switch (s.type) {
-        case DisturbanceType::kForce:
-        case DisturbanceType::kTorque: {
-          const bool impulse = s.profile == Profile::kImpulse;
-          if (impulse ? (e.fired || t < s.start_s) : !s.InWindow(t)) break;
-          Eigen::Vector3d v = s.vector;
-          if (s.profile == Profile::kSine) {
-            v *= std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t - s.start_s) + s.phase_rad);
-          } else if (s.profile == Profile::kRandom) {
-            // first-order low-pass of white noise, stationary standard deviation `vector`
-            const double a = std::exp(-2.0 * std::numbers::pi * s.cutoff_hz * dt_s);
-            const double b = std::sqrt(1.0 - a * a);
-            for (int k = 0; k < 3; ++k) {
-              e.filtered[k] = a * e.filtered[k] + b * s.vector[k] * StandardNormal(e.rng);
-            }
-            v = e.filtered;
-          }
-          btVector3 w = V(v.x(), v.y(), v.z());
-          if (s.frame == DisturbanceFrame::kBody) w = X_WC.getBasis() * w;
-          if (s.type == DisturbanceType::kTorque) {
-            if (impulse) {
-              chassis->applyTorqueImpulse(w);
-            } else {
-              chassis->applyTorque(w);
-            }
-          } else {
-            const btVector3 p_C = V(s.point_m.x(), s.point_m.y(), s.point_m.z()) - com_in_R;
-            const btVector3 r_W = X_WC.getBasis() * p_C;
-            if (impulse) {
-              chassis->applyImpulse(w, r_W);
-            } else {
-              chassis->applyForce(w, r_W);
-            }
-          }
-          e.fired = e.fired || impulse;
-          break;
-        }
-        case DisturbanceType::kPayload:
-          UpdatePayload(e, s.InWindow(t));
-          break;
-        case DisturbanceType::kFrictionPatch: {
-          if (!s.InWindow(t)) break;
-          const std::array<const btRigidBody*, 3> parts = {wheels[kRight].get(), wheels[kLeft].get(),
-                                                           caster.get()};
-          for (int i = 0; i < 3; ++i) {
-            const btVector3& p = parts[i]->getCenterOfMassPosition();
-            if (InsidePolygon(s.polygon_m, p.x(), p.y())) {
-              friction[i] = s.friction;
-              lateral[i] = std::isnan(s.lateral_friction) ? s.friction : s.lateral_friction;
-            }
-          }
-          break;
-        }
-        case DisturbanceType::kMotorTorqueScale:
-        case DisturbanceType::kMotorFailure:
-        case DisturbanceType::kMotorDeadZone:
-        case DisturbanceType::kBacklash:
-          if (!s.InWindow(t)) break;
-          for (int i : {kRight, kLeft}) {
-            if (!Selects(s.wheel, i)) continue;
-            if (s.type == DisturbanceType::kMotorTorqueScale) faults[i].current_scale *= s.scale;
-            if (s.type == DisturbanceType::kMotorFailure) faults[i].failed = true;
-            if (s.type == DisturbanceType::kMotorDeadZone) {
-              faults[i].dead_zone_v = std::max(faults[i].dead_zone_v, s.dead_zone_v);
-            }
-            if (s.type == DisturbanceType::kBacklash) faults[i].backlash_rad += s.backlash_rad;
-          }
-          break;
-        default:
-          break;
-      }
+      if (e.kind->physics == nullptr) continue;
+      EntryPhysics physics(*this, e, &friction, &lateral, &faults);
+      e.kind->physics(e.spec, t, e.state, physics);
     }
     SetFriction(friction, lateral);
   }

@@ -22,8 +22,9 @@ struct BulletRobotConfig {
   double physics_rate_hz = 1000.0;     ///< the fixed step is 1 / physics_rate_hz
   SensorSpec sensors;                  ///< gyro rate, noise, bias
   std::uint64_t seed = 0;              ///< randomness of the sensors and disturbances
-  /// The scenario's disturbances; this robot applies the physics ones (forces, terrain,
-  /// payload, motor faults) and ignores the rest.
+  /// The scenario's disturbances; this robot runs the physics hooks of the physics ones
+  /// (forces, terrain, payload, motor faults: sim/scenario/disturbance_kind.hpp) and ignores
+  /// the rest.
   std::vector<DisturbanceSpec> disturbances;
   double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia
 };

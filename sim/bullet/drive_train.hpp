@@ -3,17 +3,10 @@
 /// gearbox. Pure computation (no Bullet): the torque saturates at the driver's current limit and
 /// falls with speed through the back-EMF against the battery voltage.
 
+#include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
-
-/// Faults of one drive train, as scheduled by the scenario's disturbances.
-struct DriveFaults {
-  double current_scale = 1.0;  ///< factor on the driver's current (torque) limit
-  bool failed = false;         ///< the motor gives no torque: the wheel runs free
-  double dead_zone_v = 0.0;    ///< |voltage| below this gives no current
-  double backlash_rad = 0.0;   ///< total gear play at the wheel
-};
 
 class WheelDrive {
  public:

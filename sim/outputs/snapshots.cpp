@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "sim/io/csv.hpp"
+#include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench::snapshots {
@@ -38,85 +39,58 @@ constexpr double kPushArrowStandoff_m = 0.3;  // tip this far from the point: ou
 
 tbr::PlanarPose Planar(const Pose2& p) { return tbr::PlanarPose{p.x_m, p.y_m, p.theta_rad}; }
 
-Eigen::Vector2d Rotate(double theta_rad, const Eigen::Vector2d& v) {
-  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
-  return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
-}
-
-// the corners of a rectangle centred at `centre`, its x along `yaw_rad`
-std::vector<Eigen::Vector2d> Rectangle(const Eigen::Vector2d& centre, double yaw_rad,
-                                       double length_m, double width_m) {
-  std::vector<Eigen::Vector2d> corners;
-  for (const auto& [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
-    corners.push_back(centre +
-                      Rotate(yaw_rad, Eigen::Vector2d(0.5 * sx * length_m, 0.5 * sy * width_m)));
-  }
-  return corners;
-}
-
 // true when entry `index` acted in the row
 bool IsActive(const std::vector<int>& active, int index) {
   return std::find(active.begin(), active.end(), index) != active.end();
 }
 
-// the terrain of the scenario: friction patches as regions, ramps as a flat top with two
-// slope footprints, bumps as boxes
+// the colour of a region on the floor
+tbr::Rgba RegionColour(RegionStyle style) {
+  switch (style) {
+    case RegionStyle::kSlippery:
+      return kSlipperyColour;
+    case RegionStyle::kGrippy:
+      return kGrippyColour;
+    case RegionStyle::kSlope:
+      return kSlopeColour;
+  }
+  return kSlopeColour;
+}
+
+// the terrain of the scenario, as each type marks it (friction patches as regions, ramps as a
+// flat top with two slope footprints, bumps as boxes)
 void AddTerrain(const Scenario& scenario, tbr::Scene& scene) {
+  TerrainMarks marks;
   for (const DisturbanceSpec& d : scenario.disturbances) {
-    const Eigen::Vector2d centre(d.pose.x_m, d.pose.y_m);
-    const double yaw = d.pose.theta_rad;
-    switch (d.type) {
-      case DisturbanceType::kFrictionPatch:
-        scene.regions.push_back(
-            {d.polygon_m, d.friction < scenario.robot.model.wheel_friction ? kSlipperyColour
-                                                                            : kGrippyColour});
-        break;
-      case DisturbanceType::kRamp: {
-        const double offset = 0.5 * (d.length_m + d.run_m);
-        for (const double side : {1.0, -1.0}) {
-          scene.regions.push_back(
-              {Rectangle(centre + Rotate(yaw, Eigen::Vector2d(side * offset, 0.0)), yaw, d.run_m,
-                         d.width_m),
-               kSlopeColour});
-        }
-        if (d.length_m > 0.0) {
-          scene.obstacles.push_back(
-              {centre, Eigen::Vector3d(d.length_m, d.width_m, d.height_m), yaw, kObstacleColour});
-        }
-        break;
-      }
-      case DisturbanceType::kBump:
-        scene.obstacles.push_back(
-            {centre, Eigen::Vector3d(d.length_m, d.width_m, d.height_m), yaw, kObstacleColour});
-        break;
-      default:
-        break;
+    const DisturbanceKind& kind = KindOf(d.type);
+    if (kind.terrain_marks != nullptr) {
+      kind.terrain_marks(d, scenario.robot.model.wheel_friction, marks);
     }
+  }
+  for (TerrainMarks::Region& region : marks.regions) {
+    scene.regions.push_back({std::move(region.polygon_m), RegionColour(region.style)});
+  }
+  for (const TerrainMarks::Box& box : marks.obstacles) {
+    scene.obstacles.push_back({box.centre_m, box.size_m, box.yaw_rad, kObstacleColour});
   }
 }
 
-// an arrow for each force acting in the row's period, pointing at the point of application
+// an arrow for each push acting in the row's period, pointing at the point of application
 // and stopping short of it, so that its head shows beside the robot
 void AddPushes(const Scenario& scenario, const TrackRow& row, tbr::Scene& scene) {
   if (row.active.empty()) return;
   const Pose2& pose = row.true_pose;
   for (const DisturbanceSpec& d : scenario.disturbances) {
-    if (d.type != DisturbanceType::kForce || !IsActive(row.active, d.index)) continue;
-    Eigen::Vector3d direction = d.vector;
-    if (d.frame == DisturbanceFrame::kBody) {
-      direction.head<2>() = Rotate(pose.theta_rad, d.vector.head<2>());
-    }
-    // a sine pushes either way; a random force is drawn along its standard deviations
-    if (d.profile == Profile::kSine) {
-      const double phase = 2.0 * std::numbers::pi * d.frequency_hz * (row.t_s - d.start_s) + d.phase_rad;
-      if (std::sin(phase) < 0.0) direction = -direction;
-    }
+    const DisturbanceKind& kind = KindOf(d.type);
+    if (kind.push == nullptr || !IsActive(row.active, d.index)) continue;
+    const PushMark push = kind.push(d, pose, row.t_s);
+    Eigen::Vector3d direction = push.direction_W;
     if (!(direction.norm() > 0.0)) continue;
     direction.normalize();
     const Eigen::Vector2d point_xy =
-        Eigen::Vector2d(pose.x_m, pose.y_m) + Rotate(pose.theta_rad, d.point_m.head<2>());
+        Eigen::Vector2d(pose.x_m, pose.y_m) + Rotated(pose.theta_rad, push.point_R.head<2>());
     const Eigen::Vector3d tip = Eigen::Vector3d(point_xy.x(), point_xy.y(),
-                                                std::max(d.point_m.z(), 0.05)) -
+                                                std::max(push.point_R.z(), 0.05)) -
                                 kPushArrowStandoff_m * direction;
     tbr::Arrow arrow;
     arrow.origin_m = tip - kPushArrowLength_m * direction;

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
+#include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench {
-
 
 DisturbedRobot::DisturbedRobot(RobotHardware& robot, SimulatedPlant& plant,
                                std::vector<DisturbanceSpec> specs, const DriveGeometry& geometry,
@@ -13,23 +13,20 @@ DisturbedRobot::DisturbedRobot(RobotHardware& robot, SimulatedPlant& plant,
     : robot_(robot), plant_(plant), geometry_(geometry), period_s_(period_s), dt_s_(dt_s) {
   for (DisturbanceSpec& spec : specs) {
     if (IsPhysicsOnly(spec.type) || IsNoOp(spec)) continue;
-    has_velocity_input_ = has_velocity_input_ || spec.type == DisturbanceType::kVelocityInput;
-    entries_.push_back(Entry{spec, std::mt19937_64(StreamSeed(seed, spec.stream))});
+    const DisturbanceKind& kind = KindOf(spec.type);
+    has_velocity_input_ = has_velocity_input_ || kind.twist != nullptr;
+    entries_.push_back(Entry{spec, &kind, std::mt19937_64(StreamSeed(seed, spec.stream))});
   }
 }
 
 HalStatus DisturbedRobot::Forward() {
   WheelSpeeds out = held_;
   if (has_velocity_input_) {
-    // bias plus sinusoid on the commanded v and w, while in the window
+    // the velocity inputs on the commanded v and w, while in their windows
     const double t = Now();
     Twist2 twist = TwistFromWheelSpeeds(held_, geometry_);
     for (const Entry& e : entries_) {
-      const DisturbanceSpec& s = e.spec;
-      if (s.type != DisturbanceType::kVelocityInput || !s.InWindow(t)) continue;
-      const double wave = std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t - s.start_s) + s.phase_rad);
-      twist.v_mps += s.v_bias_mps + s.v_amplitude_mps * wave;
-      twist.w_radps += s.w_bias_radps + s.w_amplitude_radps * wave;
+      if (e.kind->twist != nullptr && e.spec.InWindow(t)) e.kind->twist(e.spec, t, twist);
     }
     out = WheelSpeedsFromTwist(twist, geometry_);
   }
@@ -49,11 +46,8 @@ void DisturbedRobot::Step(double dt_s) {
   // the gyro's extra bias and drift, integrated as the gyro integrates
   const double t = Now();
   for (const Entry& e : entries_) {
-    const DisturbanceSpec& s = e.spec;
-    if (!s.InWindow(t)) continue;
-    if (s.type == DisturbanceType::kGyroBias) gyro_extra_rad_ += s.bias_radps * dt_s;
-    if (s.type == DisturbanceType::kGyroDrift) {
-      gyro_extra_rad_ += s.drift_radps_per_s * (t - s.start_s) * dt_s;
+    if (e.kind->gyro_angle != nullptr && e.spec.InWindow(t)) {
+      gyro_extra_rad_ += e.kind->gyro_angle(e.spec, t, dt_s);
     }
   }
   plant_.Step(dt_s);
@@ -63,18 +57,17 @@ void DisturbedRobot::Step(double dt_s) {
 HalStatus DisturbedRobot::DoRead(double t_s, SensorState& s) {
   const HalStatus status = robot_.Read(t_s, s);
   if (!status.ok || entries_.empty()) return status;
-  // encoder slip: a share of each wheel's rotation since the last read goes uncounted
+  // encoder slip and odometry noise: each wheel's rotation since the last read counted by a
+  // factor (a random one for odometry noise, so that the error grows with distance)
   for (int i = 0; i < 2; ++i) {
     const double delta = has_read_ ? static_cast<double>(s.encoder_ticks[i] - last_in_ticks_[i]) : 0.0;
     if (!has_read_) counted_ticks_[i] = static_cast<double>(s.encoder_ticks[i]);
     double kept = 1.0;
     for (Entry& e : entries_) {
-      if (!e.spec.InWindow(t_s) || !Selects(e.spec.wheel, i)) continue;
-      if (e.spec.type == DisturbanceType::kEncoderSlip) kept *= 1.0 - e.spec.slip_fraction;
-      // odometry noise: each increment off by a random share, so the error grows with distance
-      if (e.spec.type == DisturbanceType::kOdometryNoise) {
-        kept *= 1.0 + e.spec.std_fraction * StandardNormal(e.rng);
+      if (e.kind->count_factor == nullptr || !e.spec.InWindow(t_s) || !Selects(e.spec.wheel, i)) {
+        continue;
       }
+      kept *= e.kind->count_factor(e.spec, e.rng);
     }
     counted_ticks_[i] += delta * kept;
     last_in_ticks_[i] = s.encoder_ticks[i];
@@ -83,16 +76,8 @@ HalStatus DisturbedRobot::DoRead(double t_s, SensorState& s) {
   // encoder noise on the reading (it does not accumulate), gyro bias and drift
   std::array<double, 2> ticks = counted_ticks_;
   for (Entry& e : entries_) {
-    const DisturbanceSpec& d = e.spec;
-    if (!d.InWindow(t_s)) continue;
-    if (d.type == DisturbanceType::kEncoderNoise) {
-      for (int i = 0; i < 2; ++i) {
-        if (Selects(d.wheel, i)) ticks[i] += d.std_ticks * StandardNormal(e.rng);
-      }
-    } else if (d.type == DisturbanceType::kGyroBias) {
-      s.gyro_z_radps += d.bias_radps;
-    } else if (d.type == DisturbanceType::kGyroDrift) {
-      s.gyro_z_radps += d.drift_radps_per_s * (t_s - d.start_s);
+    if (e.kind->reading != nullptr && e.spec.InWindow(t_s)) {
+      e.kind->reading(e.spec, t_s, e.rng, ticks, s.gyro_z_radps);
     }
   }
   for (int i = 0; i < 2; ++i) s.encoder_ticks[i] = static_cast<std::int64_t>(std::floor(ticks[i]));
@@ -103,17 +88,14 @@ HalStatus DisturbedRobot::DoRead(double t_s, SensorState& s) {
 HalStatus DisturbedRobot::DoWrite(double t_s, const WheelSpeeds& command) {
   // every entry in its window draws, whatever the others drew (each its own stream); then a
   // dropped command never arrives and a delayed one waits in the queue
-  double delay_s = 0.0;
-  bool dropped = false;
+  CommandFate fate;
   for (Entry& e : entries_) {
-    const DisturbanceSpec& d = e.spec;
-    if (!d.InWindow(t_s)) continue;
-    if (d.type == DisturbanceType::kCommandDrop) dropped |= Uniform01(e.rng) < d.probability;
-    if (d.type == DisturbanceType::kCommandDelay) {
-      delay_s += d.delay_periods * period_s_ + d.jitter_s * Uniform01(e.rng);
+    if (e.kind->command != nullptr && e.spec.InWindow(t_s)) {
+      e.kind->command(e.spec, period_s_, e.rng, fate);
     }
   }
-  if (dropped) return HalStatus::Ok();
+  if (fate.dropped) return HalStatus::Ok();
+  const double delay_s = fate.delay_s;
   if (delay_s <= 0.0 && queue_.empty()) {
     held_ = command;
     return Forward();

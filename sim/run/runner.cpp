@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "controller/odometry.hpp"
+#include "sim/scenario/disturbance_kind.hpp"
 
 namespace twistbench {
 
@@ -62,10 +63,9 @@ std::vector<int> ActiveDisturbances(const std::vector<DisturbanceSpec>& specs, d
   std::vector<int> out;
   for (const DisturbanceSpec& d : specs) {
     if (IsNoOp(d)) continue;
-    const bool impulse = (d.type == DisturbanceType::kForce || d.type == DisturbanceType::kTorque) &&
-                         d.profile == Profile::kImpulse;
-    const bool on = d.type == DisturbanceType::kRamp || d.type == DisturbanceType::kBump ||
-                    (impulse ? (d.start_s >= t && d.start_s < t + period) : d.InWindow(t));
+    const DisturbanceKind& kind = KindOf(d.type);
+    const bool on = kind.active != nullptr ? kind.active(d, t, period)
+                                           : kind.window == WindowKeys::kTerrain || d.InWindow(t);
     if (on) out.push_back(d.index);
   }
   return out;

@@ -1,8 +1,10 @@
 #pragma once
 /// Scenario disturbances and parameter errors, as plain structs (SI units, radians). Loaded from
-/// a scenario's `disturbances:` list and `parameter_errors:` map (docs/disturbances.md); applied
-/// behind the HAL by sim/run/disturbed_robot.hpp (command and sensor paths, any backend) and by
-/// the Bullet robot (physics).
+/// a scenario's `disturbances:` list and `parameter_errors:` map (docs/disturbances.md). What
+/// each type reads and does is its `DisturbanceKind`, one file per type in
+/// sim/scenario/disturbances/ (sim/scenario/disturbance_kind.hpp); its hooks are applied behind
+/// the HAL by sim/run/disturbed_robot.hpp (command and sensor paths, any backend), and the
+/// physics of the bullet-only types by the Bullet robot.
 
 #include <cmath>
 #include <cstdint>
@@ -54,7 +56,8 @@ enum class Profile {
 enum class DisturbanceFrame { kWorld, kBody };
 enum class WheelSelect { kRight, kLeft, kBoth };
 
-/// One entry of `disturbances:`. Only the fields of its type are meaningful.
+/// One entry of `disturbances:`. Only the fields of its type are meaningful (its kind's reader
+/// fills them).
 struct DisturbanceSpec {
   DisturbanceType type = DisturbanceType::kForce;
   int index = 0;               ///< position in the list, for messages and the log

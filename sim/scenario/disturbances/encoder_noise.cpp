@@ -1,0 +1,40 @@
+// encoder_noise: white noise on the tick counts at each read (any backend)
+
+#include "sim/scenario/disturbances/kinds.hpp"
+#include "sim/scenario/disturbances/reading.hpp"
+#include "sim/scenario/random_stream.hpp"
+
+namespace twistbench::disturbances {
+namespace {
+
+using namespace scenario_internal;
+
+void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
+  RequireInto(map, "std_ticks", Bound::kNonNegative, spec.std_ticks);
+}
+
+bool IsNoOp(const DisturbanceSpec& spec) { return spec.std_ticks == 0.0; }
+
+// on the reading only: it does not accumulate
+void Reading(const DisturbanceSpec& d, double, std::mt19937_64& rng, std::array<double, 2>& ticks,
+             double&) {
+  for (int i = 0; i < 2; ++i) {
+    if (Selects(d.wheel, i)) ticks[i] += d.std_ticks * StandardNormal(rng);
+  }
+}
+
+}  // namespace
+
+const DisturbanceKind& EncoderNoiseKind() {
+  static const DisturbanceKind kind{
+      .type = DisturbanceType::kEncoderNoise,
+      .name = "encoder_noise",
+      .keys = {"start_s", "duration_s", "wheel", "std_ticks"},
+      .read = Read,
+      .is_no_op = IsNoOp,
+      .reading = Reading,
+  };
+  return kind;
+}
+
+}  // namespace twistbench::disturbances

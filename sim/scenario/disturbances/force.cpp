@@ -1,0 +1,56 @@
+// force: a force at a point of the chassis (bullet)
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/scenario/disturbances/kinds.hpp"
+#include "sim/scenario/disturbances/wrench.hpp"
+
+namespace twistbench::disturbances {
+namespace {
+
+using namespace scenario_internal;
+
+void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
+  ReadWrench(map, context, true, spec);
+}
+
+// an arrow along the force; a sine pushes either way; a random force is drawn along its
+// standard deviations
+PushMark Push(const DisturbanceSpec& d, const Pose2& pose, double t_s) {
+  Eigen::Vector3d direction = d.vector;
+  if (d.frame == DisturbanceFrame::kBody) {
+    direction.head<2>() = Rotated(pose.theta_rad, d.vector.head<2>());
+  }
+  if (d.profile == Profile::kSine) {
+    const double phase = 2.0 * std::numbers::pi * d.frequency_hz * (t_s - d.start_s) + d.phase_rad;
+    if (std::sin(phase) < 0.0) direction = -direction;
+  }
+  return PushMark{direction, d.point_m};
+}
+
+void Physics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
+             DisturbancePhysics& physics) {
+  WrenchPhysics(spec, t_s, state, physics, true);
+}
+
+}  // namespace
+
+const DisturbanceKind& ForceKind() {
+  static const DisturbanceKind kind{
+      .type = DisturbanceType::kForce,
+      .name = "force",
+      .keys = {"start_s", "duration_s", "profile", "frame", "force_n", "impulse_ns", "point_m",
+               "frequency_hz", "phase_deg", "cutoff_hz"},
+      .physics_only = true,
+      .window = WindowKeys::kByProfile,
+      .read = Read,
+      .is_no_op = WrenchIsNoOp,
+      .active = WrenchActive,
+      .physics = Physics,
+      .push = Push,
+  };
+  return kind;
+}
+
+}  // namespace twistbench::disturbances

@@ -1,0 +1,67 @@
+// friction_patch: a polygon of floor with its own friction (bullet)
+
+#include <cmath>
+
+#include "sim/scenario/disturbances/kinds.hpp"
+#include "sim/scenario/disturbances/reading.hpp"
+
+namespace twistbench::disturbances {
+namespace {
+
+using namespace scenario_internal;
+
+void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
+  if (const TreeNode* node = map.Require("polygon_m")) {
+    ReadPolygon(map.errors(), *node, map.Path("polygon_m"), spec.polygon_m);
+  }
+  RequireInto(map, "friction", Bound::kPositive, spec.friction);
+  ReadNumber(map, "lateral_friction", spec.lateral_friction, Bound::kPositive);
+}
+
+// slippery below the model's wheel friction, grippy otherwise
+void Marks(const DisturbanceSpec& d, double wheel_friction, TerrainMarks& marks) {
+  marks.regions.push_back(
+      {d.polygon_m, d.friction < wheel_friction ? RegionStyle::kSlippery : RegionStyle::kGrippy});
+}
+
+// even-odd rule
+bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+// a wheel or the caster whose centre is inside the polygon gets the patch's friction
+void Physics(const DisturbanceSpec& s, double t_s, PhysicsState&, DisturbancePhysics& physics) {
+  if (!s.InWindow(t_s)) return;
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector2d p = physics.PartXY(part);
+    if (InsidePolygon(s.polygon_m, p.x(), p.y())) {
+      physics.SetFriction(part, s.friction,
+                          std::isnan(s.lateral_friction) ? s.friction : s.lateral_friction);
+    }
+  }
+}
+
+}  // namespace
+
+const DisturbanceKind& FrictionPatchKind() {
+  static const DisturbanceKind kind{
+      .type = DisturbanceType::kFrictionPatch,
+      .name = "friction_patch",
+      .keys = {"start_s", "duration_s", "polygon_m", "friction", "lateral_friction"},
+      .physics_only = true,
+      .read = Read,
+      .physics = Physics,
+      .terrain_marks = Marks,
+  };
+  return kind;
+}
+
+}  // namespace twistbench::disturbances

@@ -1,0 +1,39 @@
+// gyro_bias: a constant gyro bias (any backend)
+
+#include "sim/scenario/disturbances/kinds.hpp"
+#include "sim/scenario/disturbances/reading.hpp"
+
+namespace twistbench::disturbances {
+namespace {
+
+using namespace scenario_internal;
+
+void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
+  RequireInto(map, "bias_radps", Bound::kAny, spec.bias_radps);
+}
+
+bool IsNoOp(const DisturbanceSpec& spec) { return spec.bias_radps == 0.0; }
+
+void Reading(const DisturbanceSpec& d, double, std::mt19937_64&, std::array<double, 2>&,
+             double& gyro_z_radps) {
+  gyro_z_radps += d.bias_radps;
+}
+
+double GyroAngle(const DisturbanceSpec& d, double, double dt_s) { return d.bias_radps * dt_s; }
+
+}  // namespace
+
+const DisturbanceKind& GyroBiasKind() {
+  static const DisturbanceKind kind{
+      .type = DisturbanceType::kGyroBias,
+      .name = "gyro_bias",
+      .keys = {"start_s", "duration_s", "bias_radps"},
+      .read = Read,
+      .is_no_op = IsNoOp,
+      .reading = Reading,
+      .gyro_angle = GyroAngle,
+  };
+  return kind;
+}
+
+}  // namespace twistbench::disturbances

@@ -1,0 +1,41 @@
+// motor_dead_zone: motor voltages below a threshold give no torque (bullet)
+
+#include <algorithm>
+
+#include "sim/scenario/disturbances/kinds.hpp"
+#include "sim/scenario/disturbances/reading.hpp"
+
+namespace twistbench::disturbances {
+namespace {
+
+using namespace scenario_internal;
+
+void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
+  RequireInto(map, "dead_zone_v", Bound::kNonNegative, spec.dead_zone_v);
+}
+
+bool IsNoOp(const DisturbanceSpec& spec) { return spec.dead_zone_v == 0.0; }
+
+// the widest dead zone wins
+void Physics(const DisturbanceSpec& s, double t_s, PhysicsState&, DisturbancePhysics& physics) {
+  FaultSelectedWheels(s, t_s, physics, [&](DriveFaults& f) {
+    f.dead_zone_v = std::max(f.dead_zone_v, s.dead_zone_v);
+  });
+}
+
+}  // namespace
+
+const DisturbanceKind& MotorDeadZoneKind() {
+  static const DisturbanceKind kind{
+      .type = DisturbanceType::kMotorDeadZone,
+      .name = "motor_dead_zone",
+      .keys = {"start_s", "duration_s", "wheel", "dead_zone_v"},
+      .physics_only = true,
+      .read = Read,
+      .is_no_op = IsNoOp,
+      .physics = Physics,
+  };
+  return kind;
+}
+
+}  // namespace twistbench::disturbances

@@ -1,0 +1,53 @@
+#pragma once
+/// Internal to sim/scenario: the helpers the disturbance types' readers share (strict, every
+/// problem reported at its file:line:col, as the rest of the scenario loader).
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sim/scenario/disturbance.hpp"
+#include "sim/scenario/disturbance_loader.hpp"
+#include "sim/scenario/loader_helpers.hpp"
+
+namespace twistbench::scenario_internal {
+
+/// Reports `key` of the map, where it is written, with `message`.
+void AtKey(const MapReader& map, std::string_view key, const std::string& message);
+
+/// A list of N numbers into `out`; reported missing when `required` and absent.
+template <int N>
+void ReadVector(const MapReader& map, std::string_view key, bool required,
+                Eigen::Matrix<double, N, 1>& out, Bound bound = Bound::kAny) {
+  const TreeNode* node = required ? map.Require(key) : map.Get(key);
+  if (node == nullptr) return;
+  const auto values =
+      AsNumberList(map.errors(), *node, map.Path(key), static_cast<std::size_t>(N), bound);
+  if (!values) return;
+  for (int i = 0; i < N; ++i) out[i] = (*values)[static_cast<std::size_t>(i)];
+}
+
+/// A required number in [lo, hi] (or [lo, hi) when `open_hi`) into `out`.
+void RequireInRange(const MapReader& map, std::string_view key, double lo, double hi, bool open_hi,
+                    double& out);
+
+/// A required number with `bound` into `out`.
+void RequireInto(const MapReader& map, std::string_view key, Bound bound, double& out);
+
+/// An optional angle, in degrees on input, into `out_rad` (radians).
+void ReadDegrees(const MapReader& map, std::string_view key, double& out_rad);
+
+/// `start_s` in [0, duration of the run), and `duration_s` > 0 when `with_duration`.
+void ReadWindow(const MapReader& map, const DisturbanceContext& context, bool with_duration,
+                DisturbanceSpec& spec);
+
+/// A polygon [[x, y], ...] into `out`: at least 3 points, consecutive ones distinct, simple,
+/// with an area of at least 1e-6 m^2.
+void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& path,
+                 std::vector<Eigen::Vector2d>& out);
+
+/// Static terrain's placement: `at_m` (required) and `heading_deg` into `spec.pose`.
+void ReadPlacement(const MapReader& map, DisturbanceSpec& spec);
+
+}  // namespace twistbench::scenario_internal

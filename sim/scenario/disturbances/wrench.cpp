@@ -1,0 +1,142 @@
+#include "sim/scenario/disturbances/wrench.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "sim/scenario/disturbances/reading.hpp"
+#include "sim/scenario/random_stream.hpp"
+
+namespace twistbench::scenario_internal {
+namespace {
+
+// the name of a profile as written in YAML
+const char* ProfileName(Profile profile) {
+  switch (profile) {
+    case Profile::kImpulse:
+      return "impulse";
+    case Profile::kPulse:
+      return "pulse";
+    case Profile::kConstant:
+      return "constant";
+    case Profile::kSine:
+      return "sine";
+    case Profile::kRandom:
+      return "random";
+  }
+  return "";
+}
+
+// the keys each profile of a force or torque uses among the profile-dependent ones
+bool ProfileUses(Profile profile, std::string_view key, bool impulse_key, bool vector_key) {
+  if (impulse_key) return profile == Profile::kImpulse;
+  if (vector_key) return profile != Profile::kImpulse;
+  if (key == "duration_s") return profile != Profile::kImpulse;
+  if (key == "frequency_hz" || key == "phase_deg") return profile == Profile::kSine;
+  if (key == "cutoff_hz") return profile == Profile::kRandom;
+  return true;
+}
+
+}  // namespace
+
+void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is_force,
+                DisturbanceSpec& spec) {
+  ErrorList& errors = map.errors();
+  const std::string_view vector_key = is_force ? "force_n" : "torque_nm";
+  const std::string_view impulse_key = is_force ? "impulse_ns" : "impulse_nms";
+  std::optional<Profile> profile = Profile::kConstant;
+  if (const TreeNode* node = map.Get("profile")) {
+    profile = AsEnum<Profile>(errors, *node, map.Path("profile"),
+                              {{"impulse", Profile::kImpulse},
+                               {"pulse", Profile::kPulse},
+                               {"constant", Profile::kConstant},
+                               {"sine", Profile::kSine},
+                               {"random", Profile::kRandom}});
+    if (profile) spec.profile = *profile;
+  }
+  // keys of another profile
+  if (profile) {
+    for (const std::string_view key :
+         {vector_key, impulse_key, std::string_view("duration_s"), std::string_view("frequency_hz"),
+          std::string_view("phase_deg"), std::string_view("cutoff_hz")}) {
+      if (map.Get(key) == nullptr ||
+          ProfileUses(*profile, key, key == impulse_key, key == vector_key)) {
+        continue;
+      }
+      AtKey(map, key,
+            key == "duration_s"
+                ? std::string("not used by profile impulse, which acts once at start_s")
+                : fmt::format("not used by profile {}", ProfileName(*profile)));
+    }
+  }
+  const bool impulse = profile == Profile::kImpulse;
+  ReadWindow(map, context, !impulse, spec);
+  if (profile == Profile::kPulse && map.Get("duration_s") == nullptr) {
+    errors.Add(map.node().source, map.Path("duration_s"), "missing required key for profile pulse");
+  }
+
+  // the vector: an impulse, or a force or torque (a standard deviation when random)
+  if (!profile) {
+    ReadVector(map, vector_key, false, spec.vector);
+    ReadVector(map, impulse_key, false, spec.vector);
+  } else {
+    ReadVector(map, impulse ? impulse_key : vector_key, true, spec.vector,
+               profile == Profile::kRandom ? Bound::kNonNegative : Bound::kAny);
+  }
+  if (const TreeNode* node = map.Get("frame")) {
+    if (const auto frame = AsEnum<DisturbanceFrame>(
+            errors, *node, map.Path("frame"),
+            {{"world", DisturbanceFrame::kWorld}, {"body", DisturbanceFrame::kBody}})) {
+      spec.frame = *frame;
+    }
+  }
+  if (is_force) ReadVector(map, "point_m", false, spec.point_m);
+
+  // profile parameters
+  if (profile == Profile::kSine) {
+    if (const auto f = RequireNumber(map, "frequency_hz", Bound::kPositive)) spec.frequency_hz = *f;
+  } else if (!profile) {
+    ReadNumber(map, "frequency_hz", spec.frequency_hz, Bound::kPositive);
+  }
+  if (!profile || profile == Profile::kSine) ReadDegrees(map, "phase_deg", spec.phase_rad);
+  if (!profile || profile == Profile::kRandom) {
+    ReadNumber(map, "cutoff_hz", spec.cutoff_hz, Bound::kPositive);
+  }
+}
+
+bool WrenchIsNoOp(const DisturbanceSpec& spec) { return spec.vector == Eigen::Vector3d::Zero(); }
+
+bool WrenchActive(const DisturbanceSpec& spec, double t_s, double period_s) {
+  if (spec.profile != Profile::kImpulse) return spec.InWindow(t_s);
+  return spec.start_s >= t_s && spec.start_s < t_s + period_s;
+}
+
+void WrenchPhysics(const DisturbanceSpec& s, double t_s, PhysicsState& state,
+                   DisturbancePhysics& physics, bool is_force) {
+  const bool impulse = s.profile == Profile::kImpulse;
+  if (impulse ? (state.fired || t_s < s.start_s) : !s.InWindow(t_s)) return;
+  Eigen::Vector3d v = s.vector;
+  if (s.profile == Profile::kSine) {
+    v *= std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t_s - s.start_s) + s.phase_rad);
+  } else if (s.profile == Profile::kRandom) {
+    // first-order low-pass of white noise, stationary standard deviation `vector`
+    const double a = std::exp(-2.0 * std::numbers::pi * s.cutoff_hz * physics.dt_s());
+    const double b = std::sqrt(1.0 - a * a);
+    for (int k = 0; k < 3; ++k) {
+      state.filtered[k] = a * state.filtered[k] + b * s.vector[k] * StandardNormal(state.rng);
+    }
+    v = state.filtered;
+  }
+  if (is_force) {
+    physics.PushChassis(v, s.frame, s.point_m, impulse);
+  } else {
+    physics.TwistChassis(v, s.frame, impulse);
+  }
+  state.fired = state.fired || impulse;
+}
+
+}  // namespace twistbench::scenario_internal
