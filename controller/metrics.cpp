@@ -20,6 +20,24 @@ double FirstTimeStayingWithin(const std::vector<PeriodRecord>& records, double b
   return t;
 }
 
+// the first t_k at which |value| enters the band and then stays in it for dwell_s (every sample
+// up to t_k + dwell_s inside; a run that ends inside before dwell_s has passed does not count);
+// NaN if no entry lasts
+template <typename Get>
+double FirstEntryStaying(const std::vector<PeriodRecord>& records, double band, double dwell_s,
+                         Get get) {
+  std::size_t entry = records.size();  // the start of the current stay inside, if any
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!(std::abs(get(records[k])) <= band)) {
+      entry = records.size();
+      continue;
+    }
+    if (entry == records.size()) entry = k;
+    if (records[k].t_s - records[entry].t_s >= dwell_s - 1e-9) return records[entry].t_s;
+  }
+  return NAN;
+}
+
 }  // namespace
 
 RunMetrics ComputeMetrics(const std::vector<PeriodRecord>& records, const MetricsConfig& config,
@@ -40,10 +58,14 @@ RunMetrics ComputeMetrics(const std::vector<PeriodRecord>& records, const Metric
   }
   m.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(records.size());
   for (int i = 0; i < 2; ++i) {
-    m.channel[i].reaching_time_s = FirstTimeStayingWithin(
-        records, config.reaching_band[i], [i](const PeriodRecord& r) { return r.s[i]; });
-    m.channel[i].settling_time_s = FirstTimeStayingWithin(
-        records, config.settling_band[i], [i](const PeriodRecord& r) { return r.e[i]; });
+    const auto s = [i](const PeriodRecord& r) { return r.s[i]; };
+    const auto e = [i](const PeriodRecord& r) { return r.e[i]; };
+    m.channel[i].reaching_time_s =
+        FirstEntryStaying(records, config.reaching_band[i], config.dwell_s, s);
+    m.channel[i].settling_time_s =
+        FirstEntryStaying(records, config.settling_band[i], config.dwell_s, e);
+    m.channel[i].s_last_exit_s = FirstTimeStayingWithin(records, config.reaching_band[i], s);
+    m.channel[i].e_last_exit_s = FirstTimeStayingWithin(records, config.settling_band[i], e);
   }
 
   // steady-window figures: t >= transient_s
@@ -115,18 +137,32 @@ constexpr MetricInfo kMetrics[] = {
     {"iae_phi_e_rad_s", "rad s", kWindow, "`sum(|phi_e|) Ts`", true,
      [](const RunMetrics& m) { return m.channel[1].iae; }},
     {"reaching_time_s1_s", "s", kWholeRun,
-     "first `t_k` after which `|s1|` stays within `reaching_band[0]` to the end; `null` if the "
-     "last period is outside. A sampled sign law zig-zags about `s = 0` with amplitude about "
-     "`K Ts`, so the band must be larger than that (default 0.02, twice `K Ts` for `K = 0.1`)", false,
+     "the reaching phase: the first `t_k` at which `|s1|` enters `reaching_band[0]` and then "
+     "stays inside for `dwell_s` (default 2 s); `null` if no entry lasts. A sampled sign law "
+     "zig-zags about `s = 0` with amplitude about `K Ts`, so the band must be larger than that "
+     "(default 0.02, twice `K Ts` for `K = 0.1`)", false,
      [](const RunMetrics& m) { return m.channel[0].reaching_time_s; }},
     {"reaching_time_s2_s", "s", kWholeRun, "the same for `s2` and `reaching_band[1]`", false,
      [](const RunMetrics& m) { return m.channel[1].reaching_time_s; }},
     {"settling_time_Lh_e_s", "s", kWholeRun,
-     "first `t_k` after which `|Lh_e|` stays within `settling_band[0]` (default 0.02 m)", true,
+     "the first `t_k` at which `|Lh_e|` enters `settling_band[0]` (default 0.02 m) and then stays "
+     "inside for `dwell_s`; `null` if no entry lasts", true,
      [](const RunMetrics& m) { return m.channel[0].settling_time_s; }},
     {"settling_time_phi_e_s", "s", kWholeRun,
      "the same for `|phi_e|` and `settling_band[1]` (default 2 deg)", true,
      [](const RunMetrics& m) { return m.channel[1].settling_time_s; }},
+    {"last_exit_s1_s", "s", kWholeRun,
+     "the first `t_k` after which `|s1|` stays within `reaching_band[0]` to the end of the run "
+     "(its last exit from the band); `null` if the last period is outside. On a path with "
+     "corners this is the last corner, not the reaching phase", false,
+     [](const RunMetrics& m) { return m.channel[0].s_last_exit_s; }},
+    {"last_exit_s2_s", "s", kWholeRun, "the same for `s2` and `reaching_band[1]`", false,
+     [](const RunMetrics& m) { return m.channel[1].s_last_exit_s; }},
+    {"last_exit_Lh_e_s", "s", kWholeRun,
+     "the first `t_k` after which `|Lh_e|` stays within `settling_band[0]` to the end", true,
+     [](const RunMetrics& m) { return m.channel[0].e_last_exit_s; }},
+    {"last_exit_phi_e_s", "s", kWholeRun, "the same for `|phi_e|` and `settling_band[1]`", true,
+     [](const RunMetrics& m) { return m.channel[1].e_last_exit_s; }},
     {"sign_changes_s1_per_s", "1/s", kWindow,
      "sign changes of `s1` (exact zeros skipped: `+, 0, -` counts once) per second", false,
      [](const RunMetrics& m) { return m.channel[0].s_sign_changes_per_s; }},

@@ -26,6 +26,9 @@ struct MetricsConfig {
   double transient_s = 0.0;                        ///< RMS, IAE, max use t >= transient_s
   std::array<double, 2> settling_band = {0.02, DegToRad(2.0)};  ///< |e_i| band [m, rad]
   std::array<double, 2> reaching_band = {0.02, 0.02};           ///< |s_i| band
+  /// how long s (e) must stay in its band after entering it for the entry to count as reached
+  /// (settled): 20 of the paper's periods, several times as long as s takes to cross its band
+  double dwell_s = 2.0;
 };
 
 /// Metrics of one error channel.
@@ -33,8 +36,10 @@ struct ChannelMetrics {
   double rms = 0.0;               ///< sqrt(mean e^2) over t >= transient
   double iae = 0.0;               ///< sum |e| Ts over t >= transient
   double max_abs = 0.0;           ///< max |e| over t >= transient
-  double reaching_time_s = NAN;   ///< first t after which |s| stays in its band (NaN: never)
-  double settling_time_s = NAN;   ///< first t after which |e| stays in its band (NaN: never)
+  double reaching_time_s = NAN;   ///< first entry of |s| into its band that stays dwell_s
+  double settling_time_s = NAN;   ///< first entry of |e| into its band that stays dwell_s
+  double s_last_exit_s = NAN;     ///< first t after which |s| stays in its band to the end
+  double e_last_exit_s = NAN;     ///< first t after which |e| stays in its band to the end
   double s_sign_changes_per_s = 0.0;  ///< sign changes of s per second
 };
 

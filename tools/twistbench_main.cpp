@@ -55,6 +55,7 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
   line("IAE [unit s]", m.channel[0].iae, m.channel[1].iae, 5);
   line("reaching time of s [s]", m.channel[0].reaching_time_s, m.channel[1].reaching_time_s, 1);
   line("settling time of e [s]", m.channel[0].settling_time_s, m.channel[1].settling_time_s, 1);
+  line("last exit of s [s]", m.channel[0].s_last_exit_s, m.channel[1].s_last_exit_s, 1);
   line("sign changes of s [1/s]", m.channel[0].s_sign_changes_per_s,
        m.channel[1].s_sign_changes_per_s, 3);
   const tb::RunMetrics& fb = r.feedback_metrics;

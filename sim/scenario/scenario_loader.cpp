@@ -918,7 +918,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   // metrics
   if (const TreeNode* node = top.Get("metrics")) {
     const MapReader metrics(errors, *node, "metrics",
-                            {"transient_s", "settling_band", "reaching_band"});
+                            {"transient_s", "settling_band", "reaching_band", "dwell_s"});
     if (metrics.ok()) {
       // a transient as long as the run leaves no window to measure
       if (ReadNumber(metrics, "transient_s", out.metrics.transient_s, Bound::kNonNegative) &&
@@ -930,6 +930,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
       }
       ReadNumbers(metrics, "settling_band", out.metrics.settling_band, Bound::kPositive);
       ReadNumbers(metrics, "reaching_band", out.metrics.reaching_band, Bound::kPositive);
+      ReadNumber(metrics, "dwell_s", out.metrics.dwell_s, Bound::kNonNegative);
     }
   }
 

@@ -25,13 +25,36 @@ TEST(MetricsTest, ErrorStatisticsAfterTransient) {
   EXPECT_EQ(m.periods, 10);
 }
 
-TEST(MetricsTest, ReachingTimeIsWhenSStaysInBand) {
-  auto r = Records(6, 1.0);
-  const double s[] = {1.0, 0.01, 0.5, 0.01, -0.01, 0.0};
-  for (int k = 0; k < 6; ++k) r[k].s = {s[k], 1.0};
-  const RunMetrics m = ComputeMetrics(r, MetricsConfig{}, 1.0);
-  EXPECT_DOUBLE_EQ(m.channel[0].reaching_time_s, 3.0);  // left the band at t = 2
-  EXPECT_TRUE(std::isnan(m.channel[1].reaching_time_s));  // never inside
+// the reaching phase: the first entry into the band that lasts dwell_s; a later excursion (a
+// corner) moves the last exit, not the reaching time
+TEST(MetricsTest, ReachingTimeIsTheFirstEntryThatLastsTheDwell) {
+  auto r = Records(10, 1.0);
+  const double s0[] = {1.0, 0.01, 0.5, 0.01, -0.01, 0.0, 0.3, 0.01, 0.01, 0.01};
+  const double s1[] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.01, -0.01};
+  for (int k = 0; k < 10; ++k) r[k].s = {s0[k], s1[k]};
+  MetricsConfig config;  // dwell 2 s, band 0.02
+  RunMetrics m = ComputeMetrics(r, config, 1.0);
+  EXPECT_DOUBLE_EQ(m.channel[0].reaching_time_s, 3.0);  // t = 1 left at t = 2; 3, 4, 5 stay
+  EXPECT_DOUBLE_EQ(m.channel[0].s_last_exit_s, 7.0);    // back out at t = 6
+  EXPECT_TRUE(std::isnan(m.channel[1].reaching_time_s));  // inside for 1 s when the run ends
+  EXPECT_DOUBLE_EQ(m.channel[1].s_last_exit_s, 8.0);
+  config.dwell_s = 0.0;  // the first sample inside
+  m = ComputeMetrics(r, config, 1.0);
+  EXPECT_DOUBLE_EQ(m.channel[0].reaching_time_s, 1.0);
+  EXPECT_DOUBLE_EQ(m.channel[1].reaching_time_s, 8.0);
+  config.dwell_s = 1.0;
+  EXPECT_DOUBLE_EQ(ComputeMetrics(r, config, 1.0).channel[1].reaching_time_s, 8.0);
+}
+
+// settling is the same rule on e, with the settling band
+TEST(MetricsTest, SettlingTimeIsTheFirstEntryOfEThatLastsTheDwell) {
+  auto r = Records(8, 0.5);
+  const double e0[] = {0.3, 0.01, 0.01, 0.01, 0.01, 0.01, 0.05, 0.0};
+  for (int k = 0; k < 8; ++k) r[k].e = {e0[k], 0.0};
+  const RunMetrics m = ComputeMetrics(r, MetricsConfig{}, 0.5);
+  EXPECT_DOUBLE_EQ(m.channel[0].settling_time_s, 0.5);  // 0.5 .. 2.5 s inside
+  EXPECT_DOUBLE_EQ(m.channel[0].e_last_exit_s, 3.5);
+  EXPECT_DOUBLE_EQ(m.channel[1].settling_time_s, 0.0);
 }
 
 TEST(MetricsTest, ChatteringCountsTotalVariationAndSignChanges) {

@@ -31,4 +31,5 @@ metrics:
   transient_s: 5
   settling_band: [0.01, 0.02]
   reaching_band: [0.03, 0.04]
+  dwell_s: 1.5
 output: {dir: runs/full}

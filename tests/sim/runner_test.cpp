@@ -338,6 +338,7 @@ std::vector<KeyCase> KeyCases() {
       K("metrics.transient_s", {"metrics.transient_s=1"}, Effect::kMetrics, {}),
       K("metrics.settling_band", {"metrics.settling_band[0]=5"}, Effect::kMetrics, {}),
       K("metrics.reaching_band", {"metrics.reaching_band[0]=5"}, Effect::kMetrics, {}),
+      K("metrics.dwell_s", {"metrics.reaching_band[0]=5", "metrics.dwell_s=0.5"}, Effect::kMetrics, {}),
       K("output.dir", {"output.dir=/tmp/elsewhere"}, Effect::kRecord, {}),
       K("snapshots.times_s", {"snapshots.times_s[0]=1.5"}, Effect::kRecord, {}, "snapshots: {times_s: [1]}\n"),
       K("snapshots.every_s", {"snapshots.every_s=1"}, Effect::kRecord, {}),

@@ -109,6 +109,7 @@ TEST(ScenarioLoaderTest, LoadsFullScenarioFile) {
   EXPECT_EQ(s.metrics.transient_s, 5.0);
   EXPECT_EQ(s.metrics.settling_band, (std::array<double, 2>{0.01, 0.02}));
   EXPECT_EQ(s.metrics.reaching_band, (std::array<double, 2>{0.03, 0.04}));
+  EXPECT_EQ(s.metrics.dwell_s, 1.5);
   EXPECT_EQ(s.output.dir, std::filesystem::path(kData + "/runs/full"));
   EXPECT_NE(result.effective_yaml.find("name: full_scenario-1.0"), std::string::npos);
 }
