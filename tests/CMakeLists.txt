@@ -56,7 +56,7 @@ add_test(NAME CompareCiSuite
 # the CLI, run as a user runs it: exit codes, messages, files
 add_executable(twistbench_cli_tests tools/cli_test.cpp)
 target_include_directories(twistbench_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(twistbench_cli_tests PRIVATE twistbench::render GTest::gtest_main
+target_link_libraries(twistbench_cli_tests PRIVATE twistbench::render twistbench::sim_arcos GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_cli_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

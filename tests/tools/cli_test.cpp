@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include "render/image.hpp"
+#include "tests/arcos/loopback_client.hpp"
 
 namespace fs = std::filesystem;
 namespace tbr = twistbench::render;
@@ -499,82 +500,30 @@ const Bytes kPulsePacket = OneByteCommand(0);
 const Bytes kOpenPacket = OneByteCommand(1);
 const Bytes kClosePacket = OneByteCommand(2);
 
-// a raw loopback TCP client of `twistbench serve`
-class RawArcosClient {
- public:
-  explicit RawArcosClient(int port) {
-    fd_ = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
-    const int one = 1;
-    setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
-  }
-  ~RawArcosClient() { close(fd_); }
-  RawArcosClient(const RawArcosClient&) = delete;
-  RawArcosClient& operator=(const RawArcosClient&) = delete;
+using twistbench::arcos::testing::LoopbackClient;
 
-  bool connected() const { return connected_; }
-  bool closed() const { return closed_; }
-  bool Send(const Bytes& b) {
-    return send(fd_, b.data(), b.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(b.size());
+// SYNC0, SYNC1, SYNC2 sent by hand, each reply awaited, then OPEN and the first SIP (type 0x32
+// or 0x33)
+bool OpenSession(LoopbackClient& c) {
+  for (const int sync : {0, 1, 2}) {
+    c.Send(OneByteCommand(static_cast<unsigned char>(sync)));
+    const std::optional<Bytes> reply = c.Next(2.0);
+    if (!reply || reply->empty() || (*reply)[0] != sync) return false;
   }
-  // the next packet's payload (without its checksum) within timeout_s; nullopt on timeout or
-  // when the server closed the connection
-  std::optional<Bytes> NextPacket(double timeout_s) {
-    const auto t0 = SteadyClock::now();
-    while (true) {
-      // drop anything before a header
-      while (buffer_.size() >= 2 && !(buffer_[0] == 0xFA && buffer_[1] == 0xFB)) {
-        buffer_.erase(buffer_.begin());
-      }
-      if (buffer_.size() >= 3 && buffer_.size() >= 3u + buffer_[2] && buffer_[2] >= 2) {
-        Bytes payload(buffer_.begin() + 3, buffer_.begin() + 3 + buffer_[2] - 2);
-        buffer_.erase(buffer_.begin(), buffer_.begin() + 3 + buffer_[2]);
-        return payload;
-      }
-      const double left_s = timeout_s - SecondsSince(t0);
-      if (closed_ || left_s <= 0) return std::nullopt;
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, static_cast<int>(left_s * 1000) + 1) <= 0) continue;
-      unsigned char chunk[4096];
-      const ssize_t n = recv(fd_, chunk, sizeof chunk, 0);
-      if (n <= 0) {
-        closed_ = true;
-        return std::nullopt;
-      }
-      buffer_.insert(buffer_.end(), chunk, chunk + n);
-    }
+  c.Send(kOpenPacket);
+  for (int i = 0; i < 20; ++i) {
+    const std::optional<Bytes> p = c.Next(0.1);
+    if (p && !p->empty() && ((*p)[0] == 0x32 || (*p)[0] == 0x33)) return true;
   }
-  // SYNC0, SYNC1, SYNC2, each reply awaited, then OPEN and the first SIP (type 0x32 or 0x33)
-  bool Open() {
-    for (const int sync : {0, 1, 2}) {
-      Send(OneByteCommand(static_cast<unsigned char>(sync)));
-      const std::optional<Bytes> reply = NextPacket(2.0);
-      if (!reply || reply->empty() || (*reply)[0] != sync) return false;
-    }
-    Send(kOpenPacket);
-    for (int i = 0; i < 20; ++i) {
-      const std::optional<Bytes> p = NextPacket(0.1);
-      if (p && !p->empty() && ((*p)[0] == 0x32 || (*p)[0] == 0x33)) return true;
-    }
-    return false;
-  }
-  // waits up to timeout_s for the server to close the connection, dropping what it sends
-  bool ClosedWithin(double timeout_s) {
-    const auto t0 = SteadyClock::now();
-    while (!closed_ && SecondsSince(t0) < timeout_s) NextPacket(0.05);
-    return closed_;
-  }
+  return false;
+}
 
- private:
-  int fd_ = -1;
-  bool connected_ = false;
-  bool closed_ = false;
-  Bytes buffer_;
-};
+// waits up to timeout_s for the server to close the connection, dropping what it sends
+bool ClosedWithin(LoopbackClient& c, double timeout_s) {
+  const auto t0 = SteadyClock::now();
+  while (!c.closed() && SecondsSince(t0) < timeout_s) c.Next(0.05);
+  return c.closed();
+}
 
 // `twistbench serve ARGS` as a child, stdout and stderr into `output`; its port from the
 // "listening on 127.0.0.1:PORT" line (0 if none within 10 s)
@@ -706,25 +655,25 @@ TEST_F(CliTest, ServeClosesAConnectionThatNeverHandshakesAndServesTheRealClient)
                    dir_ / "serve.txt");
   ASSERT_GT(serve.port(), 0) << serve.output();
   const auto t0 = SteadyClock::now();
-  RawArcosClient stuck(serve.port());
+  LoopbackClient stuck(serve.port());
   ASSERT_TRUE(stuck.connected());
   {
-    RawArcosClient early(serve.port());
-    EXPECT_TRUE(early.ClosedWithin(2.0));
+    LoopbackClient early(serve.port());
+    EXPECT_TRUE(ClosedWithin(early, 2.0));
   }
   // never before the timeout (it runs from the accept, after our connect); the upper bound is
   // the timeout plus scheduling on a loaded machine
-  ASSERT_TRUE(stuck.ClosedWithin(3.0)) << serve.output();
+  ASSERT_TRUE(ClosedWithin(stuck, 3.0)) << serve.output();
   const double held_s = SecondsSince(t0);
   EXPECT_GE(held_s, 0.3);
   EXPECT_LT(held_s, 3.0);
-  RawArcosClient real(serve.port());
-  ASSERT_TRUE(real.Open()) << serve.output();
+  LoopbackClient real(serve.port());
+  ASSERT_TRUE(OpenSession(real)) << serve.output();
   // PULSE every 50 ms past the record's 1 s of simulated time (0.25 s of wall clock), then CLOSE
   const auto t1 = SteadyClock::now();
   while (SecondsSince(t1) < 0.5) {
     real.Send(kPulsePacket);
-    real.NextPacket(0.05);
+    real.Next(0.05);
   }
   real.Send(kClosePacket);
   EXPECT_EQ(serve.Wait(10.0), 0) << serve.output();
@@ -749,18 +698,18 @@ TEST_F(CliTest, ServeDropsASilentClientAndWritesTheRecord) {
                     "duration_s=6", "--set", "metrics.transient_s=0", "--out", out.string()},
                    dir_ / "serve.txt");
   ASSERT_GT(serve.port(), 0) << serve.output();
-  RawArcosClient c(serve.port());
-  ASSERT_TRUE(c.Open()) << serve.output();
+  LoopbackClient c(serve.port());
+  ASSERT_TRUE(OpenSession(c)) << serve.output();
   // PULSE every 50 ms for 0.6 s, twice the timeout: still served
   const auto t1 = SteadyClock::now();
   while (SecondsSince(t1) < 0.6) {
     c.Send(kPulsePacket);
-    c.NextPacket(0.05);
+    c.Next(0.05);
   }
   EXPECT_FALSE(c.closed());
   const auto t0 = SteadyClock::now();  // before the last packet
   c.Send(kPulsePacket);
-  ASSERT_TRUE(c.ClosedWithin(3.0)) << serve.output();
+  ASSERT_TRUE(ClosedWithin(c, 3.0)) << serve.output();
   const double silent_s = SecondsSince(t0);
   EXPECT_GE(silent_s, 0.3);
   EXPECT_LT(silent_s, 3.0);
@@ -782,12 +731,12 @@ TEST_F(CliTest, ServeEndsAtMaxRowsAndWritesWhatItRecorded) {
                     "duration_s=60", "--set", "metrics.transient_s=0", "--out", out.string()},
                    dir_ / "serve.txt");
   ASSERT_GT(serve.port(), 0) << serve.output();
-  RawArcosClient c(serve.port());
-  ASSERT_TRUE(c.Open()) << serve.output();
+  LoopbackClient c(serve.port());
+  ASSERT_TRUE(OpenSession(c)) << serve.output();
   const auto t0 = SteadyClock::now();
   while (!c.closed() && SecondsSince(t0) < 5.0) {
     c.Send(kPulsePacket);
-    c.NextPacket(0.05);
+    c.Next(0.05);
   }
   EXPECT_TRUE(c.closed());
   EXPECT_EQ(serve.Wait(5.0), 0) << serve.output();
