@@ -59,7 +59,7 @@ add_subdirectory(tools)
 # the installable package: libraries, headers, the CLI, models, scenarios, plot scripts and
 # twistbench-config.cmake, so that find_package(twistbench) gives twistbench::sim_run and the rest
 set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet
-    sim_arcos sim_run sim_study sim_outputs render)
+    sim_arcos sim_run sim_study sim_outputs sim_report render)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})
   list(APPEND TWISTBENCH_LIBRARY_TARGETS twistbench_${lib})

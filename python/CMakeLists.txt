@@ -18,7 +18,7 @@ endif()
 
 # the static libraries end up in a shared object: position-independent code
 foreach(lib controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet sim_arcos
-            sim_run sim_study)
+            sim_run sim_study sim_report)
   set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()
 
@@ -27,7 +27,7 @@ set_target_properties(twistbench_python PROPERTIES
   OUTPUT_NAME twistbench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(twistbench_python PRIVATE twistbench::sim_study twistbench::sim_run
-                      twistbench::sim_io fmt::fmt twistbench_warnings)
+                      twistbench::sim_report twistbench::sim_io fmt::fmt twistbench_warnings)
 
 set(TWISTBENCH_PYTHON_INSTALL_DIR
     "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"

@@ -32,6 +32,7 @@
 #include "controller/metrics.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/outputs/report.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -581,6 +582,26 @@ PYBIND11_MODULE(twistbench, m) {
         py::arg("jobs") = 0,
         "Runs a compare suite as `twistbench compare` does (out: runs/compare/NAME by default) and "
         "returns the verdict as a dict: passed, outcome, checks, scenarios, markdown.");
+  m.def("report",
+        [](const py::object& dir, const py::object& out) -> std::string {
+          const std::filesystem::path folder = ToPath(dir);
+          const std::filesystem::path file = out.is_none() ? std::filesystem::path() : ToPath(out);
+          tb::report::ReportResult r;
+          {
+            py::gil_scoped_release release;
+            r = tb::report::WriteReport(folder, file);
+          }
+          if (!r.error.empty()) {
+            if (r.bad_input) throw py::value_error(r.error);
+            PyErr_SetString(PyExc_OSError, r.error.c_str());
+            throw py::error_already_set();
+          }
+          return r.file.string();
+        },
+        py::arg("dir"), py::arg("out") = py::none(),
+        "Writes the page of a run, study or comparison folder as `twistbench report DIR` does "
+        "(out: DIR/report.html by default) and returns its path. A folder that is none of those, "
+        "or malformed, raises ValueError naming the file.");
   m.def("log_columns", [] {
     py::list out;
     for (const tb::LogColumn& c : tb::LogColumns()) out.append(py::make_tuple(c.name, c.unit, c.doc));

@@ -124,3 +124,10 @@ add_library(twistbench_sim_outputs STATIC
 add_library(twistbench::sim_outputs ALIAS twistbench_sim_outputs)
 target_link_libraries(twistbench_sim_outputs PUBLIC twistbench::sim_run twistbench::render
                       PRIVATE twistbench::sim_io fmt::fmt twistbench_warnings)
+
+# the report's page (`twistbench report`): from a folder's files, without the renderer
+add_library(twistbench_sim_report STATIC outputs/report.cpp)
+add_library(twistbench::sim_report ALIAS twistbench_sim_report)
+target_link_libraries(twistbench_sim_report PUBLIC twistbench::sim_study
+                      PRIVATE twistbench::sim_io nlohmann_json::nlohmann_json fmt::fmt
+                              twistbench_warnings)

@@ -83,10 +83,11 @@ target_compile_definitions(twistbench_render_tests PRIVATE
 gtest_discover_tests(twistbench_render_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# sim/outputs: the `snapshots:` key, the snapshot scene builder and log.csv read back
-add_executable(twistbench_outputs_tests outputs/snapshots_test.cpp)
+# sim/outputs: the `snapshots:` key, the snapshot scene builder and log.csv read back; the
+# report's page from folders the tests write
+add_executable(twistbench_outputs_tests outputs/snapshots_test.cpp outputs/report_test.cpp)
 target_include_directories(twistbench_outputs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_outputs_tests PRIVATE twistbench::sim_outputs
+target_link_libraries(twistbench_outputs_tests PRIVATE twistbench::sim_outputs twistbench::sim_report
                       fmt::fmt GTest::gtest_main twistbench_warnings)
 target_compile_definitions(twistbench_outputs_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -143,3 +144,49 @@ add_test(NAME CompareJunitXmlCountsMatchTheVerdict
                  $<TARGET_FILE:twistbench> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/compare_junit)
 set_tests_properties(CompareJunitXmlCountsMatchTheVerdict PROPERTIES TIMEOUT 120)
+
+# `twistbench report` pages opened in headless Chromium (tests/tools/report_browser_check.py):
+# every image shown, no console error, not blank, no sideways scrolling on a phone; skipped
+# (exit 77) only where no Chromium is installed. The run: the push scenario cut to 40 s with
+# three snapshots; the study: the bundled wheel-radius study (15 Bullet runs); the comparison:
+# CompareCiSuite's folder. The checker's own test: a broken page must fail it.
+set(TWISTBENCH_REPORT_WORK ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+add_test(NAME ReportWorkFolderIsEmptied COMMAND ${CMAKE_COMMAND} -E rm -rf ${TWISTBENCH_REPORT_WORK})
+set_tests_properties(ReportWorkFolderIsEmptied PROPERTIES FIXTURES_SETUP report_work)
+add_test(NAME ReportRunFolder
+         COMMAND twistbench run ${PROJECT_SOURCE_DIR}/scenarios/disturbances/push.yaml
+                 --set duration_s=40 --set snapshots.every_s=20 --set snapshots.size_px[0]=640
+                 --set snapshots.size_px[1]=360 --out ${TWISTBENCH_REPORT_WORK}/run)
+add_test(NAME ReportStudyFolder
+         COMMAND twistbench batch ${PROJECT_SOURCE_DIR}/scenarios/studies/wheel_radius.yaml
+                 --out ${TWISTBENCH_REPORT_WORK}/wheel_radius -q)
+set_tests_properties(ReportRunFolder PROPERTIES FIXTURES_SETUP report_run
+                     FIXTURES_REQUIRED report_work)
+set_tests_properties(ReportStudyFolder PROPERTIES FIXTURES_SETUP report_study
+                     FIXTURES_REQUIRED report_work TIMEOUT 300)
+set_tests_properties(CompareCiSuite PROPERTIES FIXTURES_SETUP compare_ci_folder)
+foreach(page run:report_run:10 wheel_radius:report_study:6)
+  string(REPLACE ":" ";" parts ${page})
+  list(GET parts 0 folder)
+  list(GET parts 1 fixture)
+  list(GET parts 2 min_images)
+  add_test(NAME ReportOpensInChromium_${folder}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_browser_check.py
+                   ${TWISTBENCH_REPORT_WORK}/${folder}/report.html --min-images ${min_images}
+                   --screenshot ${TWISTBENCH_REPORT_WORK}/${folder}.png)
+  set_tests_properties(ReportOpensInChromium_${folder} PROPERTIES FIXTURES_REQUIRED ${fixture}
+                       SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+add_test(NAME ReportOpensInChromium_compare
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_browser_check.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/compare_ci/report.html
+                 --screenshot ${TWISTBENCH_REPORT_WORK}/compare.png)
+set_tests_properties(ReportOpensInChromium_compare PROPERTIES
+                     FIXTURES_REQUIRED "compare_ci_folder;report_work"
+                     SKIP_RETURN_CODE 77 TIMEOUT 120)
+add_test(NAME ReportBrowserCheckFailsABrokenPage
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_browser_check.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/report/broken_page.html --expect-failure
+                 --screenshot ${TWISTBENCH_REPORT_WORK}/broken.png)
+set_tests_properties(ReportBrowserCheckFailsABrokenPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+                     FIXTURES_REQUIRED report_work)

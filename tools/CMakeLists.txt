@@ -1,7 +1,7 @@
 # the `twistbench` command line
 add_executable(twistbench twistbench_main.cpp study_commands.cpp serve_command.cpp)
 target_link_libraries(twistbench PRIVATE twistbench::sim_run twistbench::sim_study
-                      twistbench::sim_outputs twistbench::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                      twistbench::sim_outputs twistbench::sim_report twistbench::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       twistbench_warnings)
 target_compile_definitions(twistbench PRIVATE TWISTBENCH_VERSION="${PROJECT_VERSION}"
                            TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

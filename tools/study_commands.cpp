@@ -15,6 +15,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/outputs/plots.hpp"
+#include "sim/outputs/report.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 
@@ -34,6 +35,16 @@ void PlotStudy(const std::filesystem::path& dir) {
     fmt::print(stderr, "twistbench: plots in {}\n", r.dir.string());
   } else {
     fmt::print(stderr, "twistbench: no plots: {}\n", r.why);
+  }
+}
+
+// a finished study's or comparison's page (report.html); a failure is said, not an exit code
+void WriteStudyReport(const std::filesystem::path& dir, const char* command) {
+  const report::ReportResult r = report::WriteReport(dir);
+  if (r.error.empty()) {
+    fmt::print(stderr, "twistbench {}: report in {}\n", command, r.file.string());
+  } else {
+    fmt::print(stderr, "twistbench {}: no report: {}\n", command, r.error);
   }
 }
 
@@ -164,7 +175,10 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
       std::vector<std::filesystem::path> dirs(c.shard_dirs.begin(), c.shard_dirs.end());
       const StudyResult merged = MergeShards(study, c.out_dir, dirs);
       PrintMessages(merged.messages, "merge");
-      if (merged.outcome == StudyOutcome::kOk) PlotStudy(c.out_dir);
+      if (merged.outcome == StudyOutcome::kOk) {
+        PlotStudy(c.out_dir);
+        WriteStudyReport(c.out_dir, "merge");
+      }
       return ExitCode(merged.outcome);
     }
     BatchOptions options;
@@ -197,7 +211,10 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     // a whole study (not a shard) gets its plots; shards are plotted once merged
     const bool finished =
         result.outcome == StudyOutcome::kOk || result.outcome == StudyOutcome::kRunsFailed;
-    if (finished && options.shard_count == 1) PlotStudy(options.out_dir);
+    if (finished && options.shard_count == 1) {
+      PlotStudy(options.out_dir);
+      WriteStudyReport(options.out_dir, "batch");
+    }
     return ExitCode(result.outcome);
   }
   if (c.compare->parsed()) {
@@ -223,6 +240,7 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     fmt::print("{}", result.markdown);
     PrintMessages(result.messages, "compare");
     if (result.outcome == StudyOutcome::kCancelled) return ExitCode(result.outcome);
+    if (result.outcome != StudyOutcome::kWriteError) WriteStudyReport(out, "compare");
     const std::vector<std::string> errors = WriteCompareReportFiles(result.report, files);
     PrintMessages(errors, "compare");
     if (!errors.empty()) return ExitCode(StudyOutcome::kWriteError);

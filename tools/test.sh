@@ -2,5 +2,7 @@
 # Set up, build, and run the whole test suite through ctest.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+# the report's pages are checked in a real browser (tests/tools/report_browser_check.py)
+twistbench_install chromium fonts-liberation
 cd "$TWISTBENCH_BUILD"
 ctest --output-on-failure -j2 --timeout 600

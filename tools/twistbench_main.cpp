@@ -1,4 +1,4 @@
-// The `twistbench` command line: run, render, batch, merge, compare, bench.
+// The `twistbench` command line: run, render, report, schema, batch, merge, compare, serve, bench.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/outputs/plots.hpp"
+#include "sim/outputs/report.hpp"
 #include "render/renderer.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/run/recorder.hpp"
@@ -113,8 +114,18 @@ void MakePlots(const std::filesystem::path& dir, bool quiet) {
   }
 }
 
+// the run's page (report.html, after its plots and snapshots): never changes the run's exit code
+void MakeReport(const std::filesystem::path& dir, bool quiet) {
+  const tb::report::ReportResult r = tb::report::WriteReport(dir);
+  if (!r.error.empty()) {
+    fmt::print(stderr, "no report: {}\n", r.error);
+  } else if (!quiet) {
+    fmt::print("  report: {}\n", std::filesystem::proximate(r.file).string());
+  }
+}
+
 int Run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
-        bool quiet, bool no_plots) {
+        bool quiet, bool no_plots, bool no_report) {
   tb::LoadResult loaded = tb::LoadScenario(file, sets);
   if (!loaded.errors.empty()) {
     for (const tb::ConfigError& e : loaded.errors) fmt::print(stderr, "{}\n", e.Format());
@@ -147,6 +158,7 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
   if (!quiet) PrintSummary(sc, result, dir);
   TakeSnapshots(sc, result, dir, quiet);
   if (!no_plots) MakePlots(dir, quiet);
+  if (!no_report) MakeReport(dir, quiet);
   return result.status == tb::RunStatus::kOk ? kExitOk : kExitRunFailed;
 }
 
@@ -216,6 +228,18 @@ int Render(const RenderArgs& args) {
   return kExitOk;
 }
 
+// `twistbench report DIR`: the page of a run, study or comparison folder
+int Report(const std::string& dir, const std::string& out) {
+  const tb::report::ReportResult r = tb::report::WriteReport(dir, out);
+  if (!r.error.empty()) {
+    fmt::print(stderr, "twistbench report: {}\n", r.error);
+    return r.bad_input ? kExitBadInput : kExitRunFailed;
+  }
+  fmt::print("wrote {} ({} page, {} image{})\n", r.file.string(),
+             tb::report::FolderKindName(r.kind), r.images, r.images == 1 ? "" : "s");
+  return kExitOk;
+}
+
 // the output vocabulary from its tables: JSON for programs (plot scripts, notebooks), or the
 // Markdown tables that docs/metrics.md holds (a test checks the doc against them)
 int Schema(const std::string& markdown) {
@@ -270,6 +294,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_plots = false;
+  bool no_report = false;
   run->add_option("SCENARIO", scenario_file, "Scenario YAML file")->required();
   run->add_option("--out", out_dir, "Output folder (default: the scenario's output.dir, else runs/NAME)")
       ->check(tb::cli::NonEmptyPath());
@@ -277,6 +302,15 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Print no summary");
   run->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py on the run's folder");
+  run->add_flag("--no-report", no_report, "Do not write the run's page (report.html)");
+
+  CLI::App* report = app.add_subcommand(
+      "report", "Write one static HTML page (report.html) of a run, study or comparison folder");
+  std::string report_dir, report_out;
+  report->add_option("DIR", report_dir, "A folder written by run, batch, merge or compare")
+      ->required();
+  report->add_option("--out", report_out, "HTML file (default DIR/report.html)")
+      ->check(tb::cli::NonEmptyPath());
 
   CLI::App* render = app.add_subcommand(
       "render", "Re-render a finished run at one time from RUN_DIR/scenario.yaml and log.csv");
@@ -318,7 +352,8 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   const auto dispatch = [&]() -> int {
-    if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet, no_plots);
+    if (run->parsed()) return Run(scenario_file, out_dir, sets, quiet, no_plots, no_report);
+    if (report->parsed()) return Report(report_dir, report_out);
     if (render->parsed()) return Render(render_args);
     if (schema->parsed()) return Schema(schema_markdown);
     if (auto code = tb::cli::RunStudyCommands(*study_commands)) return *code;

@@ -136,7 +136,7 @@ std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result)
 
 const std::vector<std::string>& RunFolderEntries() {
   static const std::vector<std::string> names = {"scenario.yaml", "log.csv", "metrics.json",
-                                                 "snapshots", "plots"};
+                                                 "snapshots", "plots", "report.html"};
   return names;
 }
 

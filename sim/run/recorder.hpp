@@ -33,13 +33,14 @@ std::string FormatLogCsv(const RunResult& result);
 /// metrics.json's whole text (NaN, as for a time never reached, is written as null).
 std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result);
 
-/// What a run's folder holds: scenario.yaml, log.csv, metrics.json, snapshots/, plots/. A folder
-/// with anything else in it is not a run's, and is never replaced by one.
+/// What a run's folder holds: scenario.yaml, log.csv, metrics.json, snapshots/, plots/,
+/// report.html. A folder with anything else in it is not a run's, and is never replaced by one.
 const std::vector<std::string>& RunFolderEntries();
 
 /// Writes log.csv, metrics.json and scenario.yaml (the effective scenario) as one set: into a
 /// fresh folder that then takes `dir`'s place at once (WriteFolderAtomically), so `dir` holds
-/// this run or the one before, never a mix; an earlier run's snapshots and plots go with it.
+/// this run or the one before, never a mix; an earlier run's snapshots, plots and report go
+/// with it.
 /// A `dir` that is not a run's folder (CheckReplaceableFolder with RunFolderEntries()) is
 /// refused. Returns an empty string on success, else what went wrong.
 std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,

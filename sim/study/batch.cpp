@@ -242,6 +242,16 @@ nlohmann::ordered_json Stats(std::vector<double> v) {
   return j;
 }
 
+}  // namespace
+
+const std::vector<std::string>& SummaryMetrics() {
+  static const std::vector<std::string> names = {"rms_Lh_e_m", "rms_phi_e_rad", "max_Lh_e_m",
+                                                 "tv_w_cmd_radps_per_s"};
+  return names;
+}
+
+namespace {
+
 // results.csv, summary.json and summary.md from every row (by id); the number of runs that
 // failed or diverged, or nothing when a file could not be written
 std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& dir,
@@ -307,8 +317,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
   summary["failed"] = failures;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   std::string md = fmt::format("# {}: {} runs, {} failed or diverged\n\n", study.name, rows.size(), failures);
-  const std::vector<std::string> shown = {"rms_Lh_e_m", "rms_phi_e_rad", "max_Lh_e_m",
-                                          "tv_w_cmd_radps_per_s"};
+  const std::vector<std::string>& shown = SummaryMetrics();
   md += "| controller | point | runs | success |";
   for (const std::string& m : shown) md += fmt::format(" {} mean | std | median | p95 | max |", m);
   md += "\n|---|---|---|---|";

@@ -22,6 +22,10 @@ namespace twistbench {
 /// The names are the columns of results.csv and the names `compare` checks use.
 std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& metrics);
 
+/// The metrics summary.md tabulates (summary.json has them all), and the ones a study's report
+/// shows first.
+const std::vector<std::string>& SummaryMetrics();
+
 /// How a batch, a merge or a comparison ended.
 enum class StudyOutcome {
   kOk,          ///< every run ok (compare: and every check passes)

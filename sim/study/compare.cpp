@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/run/runner.hpp"
@@ -389,10 +390,13 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
   result.outcome = ComparePasses(report) ? StudyOutcome::kOk : StudyOutcome::kRunsFailed;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  if (std::string err = WriteFileAtomically(out_dir / "compare.md", result.markdown);
-      !err.empty()) {
-    result.outcome = StudyOutcome::kWriteError;
-    result.messages.push_back(err);
+  for (const auto& [name, text] : {std::pair<const char*, std::string>{"compare.md", result.markdown},
+                                   {"compare.json", CompareJson(report)}}) {
+    if (std::string err = WriteFileAtomically(out_dir / name, text); !err.empty()) {
+      result.outcome = StudyOutcome::kWriteError;
+      result.messages.push_back(err);
+      break;
+    }
   }
   return result;
 }
@@ -407,6 +411,54 @@ bool ComparePasses(const CompareReport& report) {
     }
   }
   return true;
+}
+
+std::string CompareJson(const CompareReport& report) {
+  const auto number = [](double x) -> nlohmann::ordered_json {
+    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+  };
+  nlohmann::ordered_json j;
+  j["suite"] = report.suite;
+  j["controllers"] = report.controllers;
+  j["passes"] = ComparePasses(report);
+  j["wall_time_s"] = report.wall_time_s;
+  nlohmann::ordered_json scenarios = nlohmann::ordered_json::array();
+  for (const CompareScenarioResult& s : report.scenarios) {
+    nlohmann::ordered_json js;
+    js["name"] = s.name;
+    js["runs"] = nlohmann::ordered_json::array();
+    for (const CompareRun& r : s.runs) {
+      js["runs"].push_back({{"controller", r.controller},
+                            {"status", RunStatusName(r.status)},
+                            {"reason", r.reason},
+                            {"wall_time_s", r.wall_time_s}});
+    }
+    // per controller of the suite, in its order: every metric, in the metric table's order
+    js["metrics"] = nlohmann::ordered_json::object();
+    for (const std::string& c : report.controllers) {
+      const auto found = s.metrics.find(c);
+      if (found == s.metrics.end()) continue;
+      nlohmann::ordered_json values = nlohmann::ordered_json::object();
+      for (const MetricInfo& m : MetricTable()) {
+        const auto v = found->second.find(m.name);
+        if (v != found->second.end()) values[m.name] = number(v->second);
+      }
+      js["metrics"][c] = values;
+    }
+    js["checks"] = nlohmann::ordered_json::array();
+    for (const CompareCheckResult& c : s.checks) {
+      js["checks"].push_back({{"text", c.text},
+                              {"op", c.op},
+                              {"lhs", number(c.lhs)},
+                              {"rhs", number(c.rhs)},
+                              {"pass", c.pass},
+                              {"metrics", c.metrics},
+                              {"not_ok", c.not_ok}});
+    }
+    scenarios.push_back(js);
+  }
+  j["scenarios"] = scenarios;
+  return j.dump(2) + "\n";
 }
 
 namespace {

@@ -101,7 +101,8 @@ struct CompareResult {
   std::vector<std::string> messages;
 };
 
-/// Runs the suite on `jobs` workers (0: every core) and writes compare.md into `out_dir`.
+/// Runs the suite on `jobs` workers (0: every core) and writes compare.md and compare.json into
+/// `out_dir`.
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel = nullptr);
 
@@ -110,6 +111,11 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
 /// controller's value of the metrics the check names, its two sides and pass or **FAIL**.
 /// GitHub-flavoured markdown, for a pull-request comment or a job summary.
 std::string CompareMarkdown(const CompareReport& report);
+
+/// compare.json: the report as data (suite, controllers, verdict, and per scenario its runs,
+/// every metric of each run that ended ok, and its checks; a missing or non-finite number is
+/// null), written beside compare.md; `twistbench report` makes the comparison's page from it.
+std::string CompareJson(const CompareReport& report);
 
 /// JUnit XML of the report: <testsuites> for the suite, a <testsuite> per scenario, in it a
 /// <testcase> per run ("run CONTROLLER": a <failure> when it diverged or lost the robot, an

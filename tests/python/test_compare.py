@@ -41,3 +41,15 @@ def test_a_bad_suite_raises_scenario_error(tmp_path):
     with pytest.raises(twistbench.ScenarioError) as caught:
         twistbench.compare(bad, out=tmp_path / "out")
     assert caught.value.errors
+
+
+def test_report_writes_the_page_the_cli_writes(tmp_path):
+    twistbench.compare(DATA / "compare_small.yaml", out=tmp_path / "py")
+    page = twistbench.report(tmp_path / "py", out=tmp_path / "page.html")
+    assert page == str(tmp_path / "page.html")
+    run_cli("report", tmp_path / "py", "--out", tmp_path / "cli.html")
+    html = (tmp_path / "page.html").read_text()
+    assert html == (tmp_path / "cli.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") and "Verdict: <span class=\"ok\">pass</span>" in html
+    with pytest.raises(ValueError, match="not a run, study or comparison folder"):
+        twistbench.report(tmp_path)

@@ -1,0 +1,621 @@
+#include "sim/outputs/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "controller/metrics.hpp"
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/csv.hpp"
+#include "sim/study/batch.hpp"
+#include "sim/study/compare.hpp"
+
+namespace twistbench::report {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+const char* FolderKindName(FolderKind kind) {
+  switch (kind) {
+    case FolderKind::kRun:
+      return "run";
+    case FolderKind::kStudy:
+      return "study";
+    case FolderKind::kCompare:
+      return "compare";
+  }
+  return "run";
+}
+
+std::string Base64(std::string_view bytes) {
+  static constexpr char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned n = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int shift : {18, 12, 6, 0}) out += kDigits[(n >> shift) & 63];
+  }
+  if (const std::size_t rest = bytes.size() - i; rest > 0) {
+    unsigned n = static_cast<unsigned char>(bytes[i]) << 16;
+    if (rest == 2) n |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += kDigits[(n >> 18) & 63];
+    out += kDigits[(n >> 12) & 63];
+    out += rest == 2 ? kDigits[(n >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+namespace {
+
+// a folder's file that a page cannot be made of: what is wrong, naming the file
+struct Failure {
+  std::string message;
+};
+
+std::string Html(std::string_view text) { return XmlEscape(text, false); }
+
+// a metric's one-line Markdown doc as HTML: `code` spans become <code>, the rest is text
+std::string DocHtml(std::string_view markdown) {
+  std::string out;
+  bool code = false;
+  std::size_t start = 0;
+  for (std::size_t at = markdown.find('`'); at != std::string_view::npos;
+       at = markdown.find('`', start)) {
+    out += Html(markdown.substr(start, at - start));
+    out += code ? "</code>" : "<code>";
+    code = !code;
+    start = at + 1;
+  }
+  out += Html(markdown.substr(start));
+  if (code) out += "</code>";
+  return out;
+}
+
+// a number as a table shows it: 4 significant digits, "–" for null or not finite
+std::string Cell(const Json& value) {
+  if (value.is_number()) {
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) return "&ndash;";
+    return fmt::format("{:.4g}", x);
+  }
+  if (value.is_null()) return "&ndash;";
+  if (value.is_string()) return Html(value.get<std::string>());
+  return Html(value.dump());
+}
+
+bool ReadFile(const fs::path& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  text = buffer.str();
+  return !in.bad();
+}
+
+std::string ReadText(const fs::path& path) {
+  std::string text;
+  if (!ReadFile(path, text)) throw Failure{fmt::format("{}: cannot be read", path.string())};
+  return text;
+}
+
+// the 1-based line and column of byte `offset` of `text`
+std::pair<int, int> LineColumn(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+Json ReadJson(const fs::path& path) {
+  const std::string text = ReadText(path);
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // e.byte is 1-based: the byte at which parsing stopped
+    const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
+    throw Failure{fmt::format("{}:{}:{}: not valid JSON ({})", path.string(), line, column,
+                              e.what())};
+  }
+}
+
+// j[key] of the type `is` accepts, or a Failure naming the file and key
+const Json& Field(const Json& j, const char* key, bool (Json::*is)() const noexcept,
+                  const char* type, const fs::path& file, const std::string& where = "") {
+  const std::string name = where.empty() ? key : where + "." + key;
+  if (!j.is_object() || !j.contains(key)) {
+    throw Failure{fmt::format("{}: {}: missing", file.string(), name)};
+  }
+  const Json& v = j.at(key);
+  if (!(v.*is)()) throw Failure{fmt::format("{}: {}: expected {}", file.string(), name, type)};
+  return v;
+}
+
+std::string Str(const Json& j, const char* key, const fs::path& file, const std::string& where = "") {
+  return Field(j, key, &Json::is_string, "a string", file, where).get<std::string>();
+}
+
+// the PNG files of `dir` in name order, as figures; `images` counts them
+std::string Gallery(const fs::path& dir, int& images) {
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".png" && entry.is_regular_file(ec)) files.push_back(entry.path());
+  }
+  if (files.empty()) return "";
+  std::sort(files.begin(), files.end());
+  std::string out = "<div class=\"gallery\">\n";
+  for (const fs::path& f : files) {
+    std::string bytes;
+    const std::string caption = Html(f.stem().string());
+    if (!ReadFile(f, bytes) || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) {
+      out += fmt::format("<p class=\"bad\">{}: not a PNG file; not shown</p>\n",
+                         Html(f.filename().string()));
+      continue;
+    }
+    out += fmt::format(
+        "<figure><img src=\"data:image/png;base64,{}\" alt=\"{}\">"
+        "<figcaption>{}</figcaption></figure>\n",
+        Base64(bytes), caption, caption);
+    ++images;
+  }
+  return out + "</div>\n";
+}
+
+// a section of images, or nothing when the folder has none
+std::string ImageSection(const fs::path& dir, const char* title, const char* id, int& images,
+                         const char* missing) {
+  std::string gallery = Gallery(dir, images);
+  if (gallery.empty()) {
+    return missing == nullptr ? ""
+                              : fmt::format("<section id=\"{}\">\n<h2>{}</h2>\n<p>{}</p>\n</section>\n",
+                                            id, title, missing);
+  }
+  return fmt::format("<section id=\"{}\">\n<h2>{}</h2>\n{}</section>\n", id, title, gallery);
+}
+
+std::string StatusClass(const std::string& status) { return status == "ok" ? "ok" : "bad"; }
+
+constexpr const char* kStyle = R"(:root{--fg:#1b1f24;--muted:#57606a;--line:#d0d7de;--head:#f6f8fa;--ok:#1a7f37;--bad:#cf222e}
+*{box-sizing:border-box}
+body{font:16px/1.5 system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;color:var(--fg);background:#fff;max-width:75rem;margin:0 auto;padding:1rem}
+header p,figcaption,footer{color:var(--muted)}
+h1{font-size:1.6rem;margin:.2rem 0}h2{font-size:1.3rem;border-bottom:1px solid var(--line);padding-bottom:.2rem;margin-top:2rem}h3{font-size:1.05rem}
+nav ul{display:flex;flex-wrap:wrap;gap:.4rem 1rem;list-style:none;padding:0}
+.scroll{overflow-x:auto;max-width:100%}
+table{border-collapse:collapse;font-variant-numeric:tabular-nums;margin:.5rem 0}
+th,td{border:1px solid var(--line);padding:.25rem .55rem;text-align:right;vertical-align:top}
+th{background:var(--head)}th code{overflow-wrap:anywhere}th:first-child,td:first-child,td.text,th.text{text-align:left}
+td.doc{text-align:left;min-width:16rem}
+.doc{color:var(--muted);font-size:.9rem}
+code,pre{font-family:ui-monospace,SFMono-Regular,Menlo,Consolas,monospace;font-size:.9em}
+pre{background:var(--head);padding:.75rem;overflow-x:auto;border:1px solid var(--line)}
+.ok{color:var(--ok);font-weight:600}.bad{color:var(--bad);font-weight:600}
+.gallery{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,26rem),1fr));gap:1rem}
+figure{margin:0}img{display:block;max-width:100%;height:auto;border:1px solid var(--line)}
+details{margin:.4rem 0}summary{cursor:pointer}
+)";
+
+std::string Page(const std::string& title, const std::string& header, const std::string& nav,
+                 const std::string& body) {
+  return fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<title>{}</title>\n<style>\n{}</style>\n</head>\n<body>\n<header>\n{}</header>\n"
+      "<nav><ul>{}</ul></nav>\n<main>\n{}</main>\n<footer><p>Written by <code>twistbench "
+      "report</code> from the folder's own files.</p></footer>\n</body>\n</html>\n",
+      Html(title), kStyle, header, nav, body);
+}
+
+std::string NavItem(const char* id, const char* text) {
+  return fmt::format("<li><a href=\"#{}\">{}</a></li>", id, text);
+}
+
+// ---- a run ----
+
+std::string RunReport(const fs::path& dir, int& images) {
+  const fs::path metrics_file = dir / "metrics.json";
+  const Json m = ReadJson(metrics_file);
+  const std::string name = Str(m, "scenario", metrics_file);
+  const std::string controller = Str(m, "controller", metrics_file);
+  const std::string status = Str(m, "status", metrics_file);
+  const std::string reason = Str(m, "reason", metrics_file);
+  const Json& values = Field(m, "metrics", &Json::is_object, "an object", metrics_file);
+  const Json empty = Json::object();
+  const Json& feedback = m.contains("feedback_view") && m["feedback_view"].is_object()
+                             ? m["feedback_view"]
+                             : empty;
+
+  std::string header = fmt::format("<h1>Run {}</h1>\n", Html(name));
+  header += fmt::format(
+      "<p>Controller <code>{}</code>, status <span class=\"{}\">{}</span>{}</p>\n", Html(controller),
+      StatusClass(status), Html(status), reason.empty() ? "" : " (" + Html(reason) + ")");
+  std::string facts;
+  for (const char* key : {"seed", "period_s", "physics_rate_hz", "duration_s", "periods",
+                          "transient_s"}) {
+    if (m.contains(key)) facts += fmt::format("{}<code>{}</code> {}", facts.empty() ? "" : ", ", key, Cell(m[key]));
+  }
+  if (!facts.empty()) header += "<p>" + facts + "</p>\n";
+
+  std::string nav = NavItem("metrics", "Metrics");
+  std::string body = "<section id=\"metrics\">\n<h2>Metrics</h2>\n";
+  body += "<p>True errors after the transient; the feedback view is the same metric of the "
+          "errors as the controller saw them (odometry, sensors).</p>\n";
+  body += "<div class=\"scroll\"><table>\n<thead><tr><th>metric</th><th>value</th>"
+          "<th>feedback view</th><th class=\"text\">unit</th><th class=\"text\">definition</th>"
+          "</tr></thead>\n<tbody>\n";
+  for (const auto& [key, value] : values.items()) {
+    const MetricInfo* info = FindMetric(key);
+    body += fmt::format(
+        "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"text\">{}</td>"
+        "<td class=\"doc\">{}</td></tr>\n",
+        Html(key), Cell(value), feedback.contains(key) ? Cell(feedback[key]) : "",
+        info ? Html(info->unit) : "", info ? DocHtml(info->doc) : "");
+  }
+  body += "</tbody>\n</table></div>\n</section>\n";
+
+  if (m.contains("disturbances") && m["disturbances"].is_array() && !m["disturbances"].empty()) {
+    nav += NavItem("disturbances", "Disturbances");
+    body += "<section id=\"disturbances\">\n<h2>Disturbances</h2>\n<div class=\"scroll\"><table>\n"
+            "<thead><tr><th>#</th><th class=\"text\">type</th><th>start [s]</th><th>end [s]</th>"
+            "<th>active periods</th><th class=\"text\">zero magnitude</th></tr></thead>\n<tbody>\n";
+    for (const Json& d : m["disturbances"]) {
+      const auto get = [&](const char* key) { return d.contains(key) ? Cell(d[key]) : ""; };
+      body += fmt::format(
+          "<tr><td>{}</td><td class=\"text\"><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td class=\"text\">{}</td></tr>\n",
+          get("index"), get("type"), get("start_s"), get("end_s"), get("active_periods"),
+          d.value("zero_magnitude", false) ? "yes" : "no");
+    }
+    body += "</tbody>\n</table></div>\n</section>\n";
+  }
+
+  const std::string plots = ImageSection(dir / "plots", "Plots", "plots", images,
+                                         "No plots in this folder (run without <code>--no-plots"
+                                         "</code>, with Debian's python3-matplotlib).");
+  nav += NavItem("plots", "Plots");
+  body += plots;
+  const std::string shots = ImageSection(dir / "snapshots", "Snapshots", "snapshots", images, nullptr);
+  if (!shots.empty()) nav += NavItem("snapshots", "Snapshots");
+  body += shots;
+
+  std::string yaml;
+  if (ReadFile(dir / "scenario.yaml", yaml)) {
+    nav += NavItem("scenario", "Scenario");
+    body += fmt::format(
+        "<section id=\"scenario\">\n<h2>Scenario</h2>\n<p>The effective scenario "
+        "(<code>scenario.yaml</code>: every default and override written out; "
+        "<code>twistbench run</code> reruns it).</p>\n<pre>{}</pre>\n</section>\n",
+        Html(yaml));
+  }
+  return Page(fmt::format("twistbench: run {}", name), header, nav, body);
+}
+
+// ---- a study ----
+
+std::string StudyReport(const fs::path& dir, int& images) {
+  const fs::path summary_file = dir / "summary.json";
+  const Json s = ReadJson(summary_file);
+  const std::string name = Str(s, "study", summary_file);
+  const Json& groups = Field(s, "groups", &Json::is_array, "an array", summary_file);
+  const int runs = Field(s, "runs", &Json::is_number_integer, "an integer", summary_file).get<int>();
+  const int failed = Field(s, "failed", &Json::is_number_integer, "an integer", summary_file).get<int>();
+
+  // controllers in the study's order; sweep points in the summary's order ("all" first), each
+  // a value per sweep key
+  std::vector<std::string> controllers, keys;
+  std::vector<std::vector<std::string>> points;
+  std::map<std::pair<std::vector<std::string>, std::string>, const Json*> cell;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const Json& g = groups[i];
+    const std::string where = fmt::format("groups[{}]", i);
+    const std::string c = Str(g, "controller", summary_file, where);
+    const Json& point = Field(g, "point", &Json::is_object, "an object", summary_file, where);
+    Field(g, "metrics", &Json::is_object, "an object", summary_file, where);
+    std::vector<std::string> values;
+    for (const auto& [key, value] : point.items()) {
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+      values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+    }
+    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
+    if (std::find(points.begin(), points.end(), values) == points.end()) points.push_back(values);
+    cell[{values, c}] = &g;
+  }
+
+  std::string list;
+  for (const std::string& c : controllers) {
+    list += fmt::format("{}<code>{}</code>", list.empty() ? "" : ", ", Html(c));
+  }
+  std::string header = fmt::format("<h1>Study {}</h1>\n", Html(name));
+  header += fmt::format(
+      "<p>{} runs, <span class=\"{}\">{} failed, diverged or lost</span>; controllers {}{}.</p>\n",
+      runs, failed == 0 ? "ok" : "bad", failed, list, [&] {
+        std::string swept;
+        for (const std::string& k : keys) {
+          swept += fmt::format("{}<code>{}</code>", swept.empty() ? "" : ", ", Html(k));
+        }
+        return swept.empty() ? std::string() : "; swept " + swept;
+      }());
+
+  // the table of one quantity: a row per sweep point (a column per sweep key), a column per
+  // controller
+  const auto table = [&](const std::string& caption, const auto& cell_text) {
+    std::string out = "<div class=\"scroll\"><table>\n";
+    if (!caption.empty()) out += "<caption>" + caption + "</caption>\n";
+    out += "<thead><tr>";
+    if (keys.empty()) out += "<th>point</th>";
+    for (const std::string& k : keys) out += fmt::format("<th><code>{}</code></th>", Html(k));
+    for (const std::string& c : controllers) out += fmt::format("<th><code>{}</code></th>", Html(c));
+    out += "</tr></thead>\n<tbody>\n";
+    for (const std::vector<std::string>& p : points) {
+      out += "<tr>";
+      for (std::size_t k = 0; k < std::max<std::size_t>(keys.size(), 1); ++k) {
+        out += "<td>" + (p.empty() ? std::string(k == 0 ? "all" : "") : Html(p[k])) + "</td>";
+      }
+      for (const std::string& c : controllers) {
+        const auto found = cell.find({p, c});
+        out += "<td>" + (found == cell.end() ? std::string() : cell_text(*found->second)) + "</td>";
+      }
+      out += "</tr>\n";
+    }
+    return out + "</tbody>\n</table></div>\n";
+  };
+
+  std::string nav = NavItem("success", "Success") + NavItem("failed", "Failed runs") +
+                    NavItem("plots", "Plots") + NavItem("summary", "Metrics");
+  std::string body = "<section id=\"success\">\n<h2>Success rate</h2>\n";
+  body += "<p>Runs that ended <code>ok</code> (not failed, diverged or lost), per controller and "
+          "sweep point (<q>all</q>: every point), with the number of runs; the metrics below are "
+          "of those runs.</p>\n";
+  body += table("", [](const Json& g) {
+    const double rate = g.value("success_rate", 0.0);
+    return fmt::format("<span class=\"{}\">{:.0f} %</span> ({})", rate == 1.0 ? "ok" : "bad",
+                       100.0 * rate, g.value("runs", 0));
+  });
+  body += "</section>\n";
+
+  // the runs that did not end ok, from results.csv
+  body += "<section id=\"failed\">\n<h2>Failed runs</h2>\n";
+  const fs::path results_file = dir / "results.csv";
+  const std::string results = ReadText(results_file);
+  std::vector<std::string> columns;
+  std::size_t seed_at = 0;
+  std::string rows;
+  int n_failed = 0;
+  csv::ForEachLine(results, [&](int line, std::string_view text) {
+    if (line == 1) {
+      columns = csv::SplitLineTexts(text);
+      const auto found = std::find(columns.begin(), columns.end(), "seed");
+      if (columns.size() < 4 || found == columns.end() || found + 2 >= columns.end()) {
+        throw Failure{fmt::format("{}:1:1: not a study's results (no run_id ... seed, status, "
+                                  "reason columns)",
+                                  results_file.string())};
+      }
+      seed_at = static_cast<std::size_t>(found - columns.begin());
+      return true;
+    }
+    if (text.empty()) return true;
+    const std::vector<std::string> f = csv::SplitLineTexts(text);
+    if (f.size() != columns.size()) {
+      throw Failure{fmt::format("{}:{}:1: {} fields, the header has {}", results_file.string(),
+                                line, f.size(), columns.size())};
+    }
+    if (f[seed_at + 1] == "ok") return true;
+    ++n_failed;
+    std::string point;
+    for (std::size_t i = 4; i < seed_at; ++i) {
+      point += fmt::format("{}<code>{}</code> = {}", point.empty() ? "" : ", ", Html(columns[i]),
+                           Html(f[i]));
+    }
+    rows += fmt::format(
+        "<tr><td>{}</td><td class=\"text\"><code>{}</code></td><td class=\"text\">{}</td>"
+        "<td>{}</td><td>{}</td><td class=\"text\"><span class=\"bad\">{}</span></td>"
+        "<td class=\"text\">{}</td></tr>\n",
+        Html(f[0]), Html(f[2]), point.empty() ? "&ndash;" : point, Html(f[3]), Html(f[seed_at]),
+        Html(f[seed_at + 1]), Html(f[seed_at + 2]));
+    return true;
+  });
+  if (n_failed == 0) {
+    body += "<p class=\"ok\">Every run ended ok.</p>\n";
+  } else {
+    body += fmt::format(
+        "<p>{} run{} did not end ok (from <code>results.csv</code>; a run reruns alone with its "
+        "point's overrides and its seed).</p>\n<div class=\"scroll\"><table>\n<thead><tr>"
+        "<th>run</th><th class=\"text\">controller</th><th class=\"text\">point</th>"
+        "<th>sample</th><th>seed</th><th class=\"text\">status</th><th class=\"text\">reason"
+        "</th></tr></thead>\n<tbody>\n{}</tbody>\n</table></div>\n",
+        n_failed, n_failed == 1 ? "" : "s", rows);
+  }
+  body += "</section>\n";
+
+  body += ImageSection(dir / "plots", "Plots", "plots", images,
+                       "No plots in this folder (they need Debian's python3-matplotlib).");
+
+  body += "<section id=\"summary\">\n<h2>Metrics per controller and sweep point</h2>\n";
+  body += "<p>Each cell: mean &plusmn; standard deviation over the runs that ended ok, then "
+          "median / 95th percentile / maximum. The first tables are <code>summary.md</code>'s; "
+          "every other metric of <code>summary.json</code> follows, folded.</p>\n";
+  const std::vector<std::string>& shown = SummaryMetrics();
+  std::vector<std::string> order = shown;
+  if (!groups.empty()) {
+    for (const auto& [key, value] : groups[0]["metrics"].items()) {
+      if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
+    }
+  }
+  for (const std::string& metric : order) {
+    const MetricInfo* info = FindMetric(metric);
+    const std::string title = fmt::format("<code>{}</code>{}", Html(metric),
+                                          info ? fmt::format(" [{}]", Html(info->unit)) : "");
+    const std::string t = table("", [&](const Json& g) -> std::string {
+      const Json& ms = g["metrics"];
+      if (!ms.contains(metric) || !ms[metric].is_object() || !ms[metric].contains("mean")) {
+        return "&ndash;";
+      }
+      const Json& st = ms[metric];
+      const auto get = [&](const char* k) { return st.contains(k) ? Cell(st[k]) : "&ndash;"; };
+      return fmt::format("{} &plusmn; {}<br><small>{} / {} / {}</small>", get("mean"), get("std"),
+                         get("median"), get("p95"), get("max"));
+    });
+    const std::string doc = info ? fmt::format("<p class=\"doc\">{}</p>\n", DocHtml(info->doc)) : "";
+    const bool open = std::find(shown.begin(), shown.end(), metric) != shown.end();
+    body += open ? "<h3>" + title + "</h3>\n" + doc + t
+                 : fmt::format("<details><summary>{}</summary>\n{}{}</details>\n", title, doc, t);
+  }
+  body += "</section>\n";
+  return Page(fmt::format("twistbench: study {}", name), header, nav, body);
+}
+
+// ---- a comparison ----
+
+std::string CompareReportHtml(const fs::path& dir) {
+  const fs::path file = dir / "compare.json";
+  const Json j = ReadJson(file);
+  const std::string suite = Str(j, "suite", file);
+  const bool passes = Field(j, "passes", &Json::is_boolean, "true or false", file).get<bool>();
+  const Json& controllers = Field(j, "controllers", &Json::is_array, "an array", file);
+  const Json& scenarios = Field(j, "scenarios", &Json::is_array, "an array", file);
+
+  std::string header = fmt::format("<h1>Comparison {}</h1>\n", Html(suite));
+  header += fmt::format("<p>Verdict: <span class=\"{}\">{}</span> ({} scenario{}, controllers ",
+                        passes ? "ok" : "bad", passes ? "pass" : "FAIL", scenarios.size(),
+                        scenarios.size() == 1 ? "" : "s");
+  std::string list;
+  for (const Json& c : controllers) {
+    list += fmt::format("{}<code>{}</code>", list.empty() ? "" : ", ", Cell(c));
+  }
+  header += list + ").</p>\n";
+
+  std::string nav, body;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const Json& s = scenarios[i];
+    const std::string where = fmt::format("scenarios[{}]", i);
+    const std::string name = Str(s, "name", file, where);
+    const std::string id = fmt::format("scenario-{}", i + 1);
+    nav += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, Html(name));
+    body += fmt::format("<section id=\"{}\">\n<h2><code>{}</code></h2>\n", id, Html(name));
+    // its runs
+    body += "<div class=\"scroll\"><table>\n<caption>runs</caption>\n<thead><tr><th>controller</th>"
+            "<th class=\"text\">status</th><th>wall time [s]</th></tr></thead>\n<tbody>\n";
+    for (const Json& r : Field(s, "runs", &Json::is_array, "an array", file, where)) {
+      const std::string status = r.value("status", "");
+      const std::string reason = r.value("reason", "");
+      body += fmt::format(
+          "<tr><td><code>{}</code></td><td class=\"text\"><span class=\"{}\">{}</span>{}</td>"
+          "<td>{}</td></tr>\n",
+          Html(r.value("controller", "")), StatusClass(status), Html(status),
+          reason.empty() ? "" : " (" + Html(reason) + ")",
+          r.contains("wall_time_s") ? Cell(r["wall_time_s"]) : "");
+    }
+    body += "</tbody>\n</table></div>\n";
+    // its checks
+    const Json& checks = Field(s, "checks", &Json::is_array, "an array", file, where);
+    if (!checks.empty()) {
+      body += "<div class=\"scroll\"><table>\n<caption>checks</caption>\n<thead><tr>"
+              "<th>check</th><th>left side</th><th>right side</th><th class=\"text\">verdict</th>"
+              "</tr></thead>\n<tbody>\n";
+      for (const Json& c : checks) {
+        const bool pass = c.value("pass", false);
+        body += fmt::format(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"text\"><span "
+            "class=\"{}\">{}</span></td></tr>\n",
+            Html(c.value("text", "")), c.contains("lhs") ? Cell(c["lhs"]) : "",
+            c.contains("rhs") ? Cell(c["rhs"]) : "", pass ? "ok" : "bad", pass ? "pass" : "FAIL");
+      }
+      body += "</tbody>\n</table></div>\n";
+    }
+    // its metrics side by side
+    const Json& metrics = Field(s, "metrics", &Json::is_object, "an object", file, where);
+    body += "<details open><summary>metrics side by side</summary>\n<div class=\"scroll\"><table>\n"
+            "<thead><tr><th>metric</th>";
+    for (const Json& c : controllers) body += fmt::format("<th><code>{}</code></th>", Cell(c));
+    body += "<th class=\"text\">unit</th></tr></thead>\n<tbody>\n";
+    for (const MetricInfo& m : MetricTable()) {
+      body += fmt::format("<tr><td><code>{}</code></td>", m.name);
+      for (const Json& c : controllers) {
+        const std::string key = c.is_string() ? c.get<std::string>() : "";
+        const bool has = metrics.contains(key) && metrics[key].contains(m.name);
+        body += "<td>" + (has ? Cell(metrics[key][m.name]) : std::string("&ndash;")) + "</td>";
+      }
+      body += fmt::format("<td class=\"text\">{}</td></tr>\n", Html(m.unit));
+    }
+    body += "</tbody>\n</table></div>\n</details>\n</section>\n";
+  }
+  return Page(fmt::format("twistbench: compare {}", suite), header, nav, body);
+}
+
+}  // namespace
+
+std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::string& error) {
+  images = 0;
+  error.clear();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    error = fmt::format("{}: no such folder", dir.string());
+    return "";
+  }
+  if (fs::is_regular_file(dir / "metrics.json", ec)) {
+    kind = FolderKind::kRun;
+  } else if (fs::is_regular_file(dir / "summary.json", ec)) {
+    kind = FolderKind::kStudy;
+  } else if (fs::is_regular_file(dir / "compare.json", ec)) {
+    kind = FolderKind::kCompare;
+  } else {
+    error = fmt::format(
+        "{}: not a run, study or comparison folder (no metrics.json, summary.json or "
+        "compare.json)",
+        dir.string());
+    return "";
+  }
+  try {
+    switch (kind) {
+      case FolderKind::kRun:
+        return RunReport(dir, images);
+      case FolderKind::kStudy:
+        return StudyReport(dir, images);
+      case FolderKind::kCompare:
+        return CompareReportHtml(dir);
+    }
+  } catch (const Failure& f) {
+    error = f.message;
+  } catch (const Json::exception& e) {
+    error = fmt::format("{}: {}", dir.string(), e.what());
+  }
+  images = 0;
+  return "";
+}
+
+ReportResult WriteReport(const fs::path& dir, const fs::path& out) {
+  ReportResult result;
+  result.file = out.empty() ? dir / "report.html" : out;
+  const std::string html = ReportHtml(dir, result.kind, result.images, result.error);
+  if (!result.error.empty()) {
+    result.bad_input = true;
+    return result;
+  }
+  if (std::string err = CreateFolderAbove(result.file); !err.empty()) {
+    result.error = err;
+    return result;
+  }
+  result.error = WriteFileAtomically(result.file, html);
+  return result;
+}
+
+}  // namespace twistbench::report
