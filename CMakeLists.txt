@@ -26,6 +26,8 @@ find_package(Threads REQUIRED)
 # target that sees a Bullet header gets the same definition (linked PRIVATE, sim/bullet only)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# NLopt's C++ build (Debian libnlopt-cxx-dev): `twistbench tune`'s optimisers
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 if(TWISTBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

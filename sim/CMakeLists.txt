@@ -88,16 +88,19 @@ add_library(twistbench::sim_bullet ALIAS twistbench_sim_bullet)
 target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_hal twistbench::sim_scenario
                       PRIVATE PkgConfig::BULLET twistbench_warnings)
 
-# studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare
+# studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare, tune
 add_library(twistbench_sim_study STATIC
   study/batch.cpp
   study/compare.cpp
+  study/journal.cpp
   study/pool.cpp
   study/study.cpp
+  study/tune.cpp
 )
 add_library(twistbench::sim_study ALIAS twistbench_sim_study)
 target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
-                      PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads twistbench_warnings)
+                      PRIVATE PkgConfig::NLOPT nlohmann_json::nlohmann_json fmt::fmt
+                              Threads::Threads twistbench_warnings)
 
 # ARCOS, the Pioneer's protocol: packets, the robot side (`twistbench serve`) and the client
 # HAL backend (`robot.backend: arcos`); POSIX sockets, no threads of its own

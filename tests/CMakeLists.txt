@@ -38,9 +38,10 @@ target_compile_definitions(twistbench_sim_tests PRIVATE
 gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# studies, and compare's reports for CI systems (JUnit XML and markdown from a report made by
-# hand, the files written and the paths refused)
-add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp study/compare_test.cpp)
+# studies, compare's reports for CI systems (JUnit XML and markdown from a report made by
+# hand, the files written and the paths refused), and tune
+add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp study/compare_test.cpp
+               study/tune_test.cpp)
 target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_study_tests PRIVATE

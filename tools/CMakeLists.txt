@@ -14,7 +14,7 @@ endif()
 install(TARGETS twistbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the plot scripts, where the binary looks for them: share/twistbench/tools beside its folder,
 # in the build tree as once installed
-foreach(script plot_run.py plot_study.py)
+foreach(script plot_run.py plot_study.py plot_tune.py)
   configure_file(${script} ${CMAKE_BINARY_DIR}/share/twistbench/tools/${script} COPYONLY)
   install(PROGRAMS ${script} DESTINATION ${CMAKE_INSTALL_DATADIR}/twistbench/tools)
 endforeach()

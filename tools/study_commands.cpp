@@ -18,6 +18,7 @@
 #include "sim/outputs/report.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
+#include "sim/study/tune.hpp"
 
 namespace twistbench::cli {
 
@@ -126,6 +127,8 @@ struct StudyCommands {
   bool resume = false, quiet = false;
   std::vector<std::string> shard_dirs;
   std::string suite_file, compare_out, junit, markdown;
+  CLI::App* tune = nullptr;
+  std::string tune_file, tune_out;
 };
 
 std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
@@ -160,10 +163,81 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
                          "for a pull request or a job summary")
       ->type_name("FILE")
       ->check(NonEmptyPath());
+  c->tune = app.add_subcommand(
+      "tune", "Tune key paths to minimise an objective over a study's runs (NLopt)");
+  c->tune->add_option("TUNE", c->tune_file, "Tune YAML file")->required();
+  c->tune->add_option("-j,--jobs", c->jobs, "Workers for each candidate's runs (default: every core)");
+  c->tune->add_option("--out", c->tune_out, "Output folder (default: runs/tune/NAME)")
+      ->check(NonEmptyPath());
+  c->tune->add_flag("--resume", c->resume, "Continue an interrupted tune from its history.csv");
+  c->tune->add_flag("-q,--quiet", c->quiet, "No progress output");
   return c;
 }
 
+namespace {
+
+std::string Objective(const std::optional<TuneEvaluation>& e) {
+  if (!e) return "-";
+  if (!e->feasible) return fmt::format("infeasible ({} of {} runs not ok, violation {:.4g})", e->not_ok, e->runs, e->violation);
+  return fmt::format("{:.6g}", e->objective);
+}
+
+int Tune(const StudyCommands& c) {
+  TuneLoadResult loaded = LoadTune(c.tune_file);
+  if (!loaded.tune) {
+    PrintErrors(loaded.errors, c.tune_file);
+    return kBadInput;
+  }
+  const TuneSpec& tune = *loaded.tune;
+  TuneOptions options;
+  options.jobs = c.jobs;
+  options.resume = c.resume;
+  options.out_dir = c.tune_out.empty() ? std::filesystem::path("runs") / "tune" / tune.name
+                                       : std::filesystem::path(c.tune_out);
+  if (!c.quiet) {
+    options.progress = [](const TuneProgress& p) {
+      fmt::print(stderr, "twistbench tune: {}/{} {}{}: objective {}; best {}\n", p.evaluations,
+                 p.budget, p.last->phase, p.replayed ? " (from history.csv)" : "",
+                 p.last->feasible ? fmt::format("{:.6g}", p.last->objective) : "infeasible",
+                 p.best ? fmt::format("{:.6g} at {}", p.best->objective, p.best->index) : "none yet");
+    };
+  }
+  TuneResult result;
+  {
+    const StopOnSignal signals;
+    options.cancel = signals.stop();
+    result = RunTune(tune, options);
+  }
+  PrintMessages(result.messages, "tune");
+  if (result.outcome != StudyOutcome::kOk) return ExitCode(result.outcome);
+  fmt::print("{}: best of {} evaluations is evaluation {}\n", tune.name, result.history.size(),
+             result.best->index);
+  for (const std::string& o : TuneOverrides(tune, result.best->x)) fmt::print("  --set {}\n", o);
+  fmt::print("  objective on {}: {} (untuned {})\n", tune.study.file.filename().string(),
+             Objective(result.best), Objective(result.baseline));
+  if (tune.holdout) {
+    fmt::print("  objective on the holdout {}: {} (untuned {})\n",
+               tune.holdout->file.filename().string(), Objective(result.holdout),
+               Objective(result.baseline_holdout));
+  }
+  fmt::print("  wrote {}\n", (options.out_dir / "best.yaml").string());
+  std::string why;
+  const std::filesystem::path script = plots::PlotScript("plot_tune.py", why);
+  plots::PlotResult r;
+  r.why = why;
+  if (why.empty()) r = plots::PlotRun(script, options.out_dir);
+  if (r.ok) {
+    fmt::print(stderr, "twistbench tune: plots in {}\n", r.dir.string());
+  } else {
+    fmt::print(stderr, "twistbench tune: no plots: {}\n", r.why);
+  }
+  return 0;
+}
+
+}  // namespace
+
 std::optional<int> RunStudyCommands(const StudyCommands& c) {
+  if (c.tune->parsed()) return Tune(c);
   if (c.batch->parsed() || c.merge->parsed()) {
     StudyLoadResult loaded = LoadStudy(c.study_file);
     if (!loaded.study) {

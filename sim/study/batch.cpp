@@ -26,6 +26,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/study/journal.hpp"
 #include "sim/run/runner.hpp"
 
 namespace twistbench {
@@ -127,94 +128,6 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
   return true;
 }
 
-// an advisory lock (flock) on the study folder while a batch writes it: a second batch on the
-// same folder is refused, named by the holder's pid, instead of both writing the journal
-class FolderLock {
- public:
-  FolderLock() = default;
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  bool Take(const std::filesystem::path& dir, std::string& why) {
-    const std::filesystem::path file = dir / ".lock";
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) {
-      why = fmt::format("cannot open {}: {}", file.string(), std::strerror(errno));
-      return false;
-    }
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char holder[32] = {};
-      const ssize_t n = ::pread(fd_, holder, sizeof(holder) - 1, 0);
-      std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "?";
-      pid.erase(std::remove(pid.begin(), pid.end(), '\n'), pid.end());
-      why = fmt::format("{} is in use by another batch (pid {}): wait for it, or choose another "
-                        "--out",
-                        dir.string(), pid);
-      return false;
-    }
-    const std::string me = std::to_string(::getpid()) + "\n";
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
-      why = fmt::format("cannot write {}: {}", file.string(), std::strerror(errno));
-      return false;
-    }
-    return true;
-  }
-
- private:
-  int fd_ = -1;
-};
-
-// the journal: the header, then one line per finished run, each written whole and synced
-class Journal {
- public:
-  // `check` reads the whole lines already there into `done`
-  using Check = std::function<bool(std::string_view, std::map<int, std::string>&, std::string&)>;
-  explicit Journal(Check check)
-      : check_(std::move(check)) {}
-  bool Open(const std::filesystem::path& path, const std::string& header, bool resume,
-            std::map<int, std::string>& done, std::string& why) {
-    path_ = path;
-    if (std::filesystem::exists(path)) {
-      if (!resume) {
-        why = path.string() + " exists: add --resume to continue it, or choose another --out";
-        return false;
-      }
-      // keep every whole line; a line cut by a kill has no newline and is dropped
-      std::ifstream in(path, std::ios::binary);
-      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-      if (!check_(std::string_view(text).substr(0, keep), done, why)) {
-        why = path.string() + ": " + why;
-        return false;
-      }
-      if (std::filesystem::file_size(path) != keep) std::filesystem::resize_file(path, keep);
-    }
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd_ < 0) {
-      why = "cannot open " + path.string();
-      return false;
-    }
-    if (std::filesystem::file_size(path) == 0) return Append(header);
-    return true;
-  }
-  bool Append(const std::string& line) {
-    const std::string text = line + "\n";
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (::write(fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size())) return false;
-    return ::fdatasync(fd_) == 0;
-  }
-  ~Journal() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-
- private:
-  Check check_;
-  std::filesystem::path path_;
-  int fd_ = -1;
-  std::mutex mutex_;
-};
 
 // summary statistics of the finite values
 nlohmann::ordered_json Stats(std::vector<double> v) {

@@ -235,7 +235,7 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
   ASSERT_GT(child, 0);
   const CliResult second = RunCli("batch " + study.string() + " -j 1 -q --out " + out.string());
   EXPECT_EQ(second.exit_code, 2) << second.output;
-  EXPECT_NE(second.output.find("is in use by another batch (pid " + std::to_string(child) + ")"),
+  EXPECT_NE(second.output.find("is in use by another batch or tune (pid " + std::to_string(child) + ")"),
             std::string::npos)
       << second.output;
   int status = 0;
@@ -250,6 +250,56 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
   EXPECT_EQ(RunCli("batch " + study.string() + " --shard 1/2x").exit_code, 2);
   EXPECT_EQ(RunCli("batch " + study.string() + " --shard 0/99999999999").exit_code, 2);
   EXPECT_EQ(RunCli("serve " + kPaper + " --speed nan").exit_code, 2);
+}
+
+// `twistbench tune` killed with SIGKILL in the middle: --resume replays history.csv (a line cut
+// by the kill is dropped) and ends with the history and best.yaml of a tune never interrupted,
+// byte for byte; a malformed objective is exit 2 at its file:line:col
+TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
+  const fs::path tune = fs::path(TWISTBENCH_SOURCE_DIR) / "tests" / "data" / "tune" / "initial_pose_slow.yaml";
+  const fs::path whole = dir_ / "whole", killed = dir_ / "killed";
+  const CliResult first = RunCli("tune " + tune.string() + " -j 2 -q --out " + whole.string());
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("--set robot.initial_pose.x_m="), std::string::npos) << first.output;
+
+  const pid_t child = fork();
+  if (child == 0) {
+    execl(TWISTBENCH_CLI, TWISTBENCH_CLI, "tune", tune.c_str(), "-j", "2", "-q", "--out",
+          killed.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path history = killed / "history.csv";
+  for (int k = 0; k < 5000; ++k) {  // up to 10 s for 12 evaluations (header included)
+    if (fs::exists(history)) {
+      const std::string h = ReadFile(history);
+      if (std::count(h.begin(), h.end(), '\n') >= 12) break;
+    }
+    usleep(2000);
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_FALSE(fs::exists(killed / "best.yaml")) << "the tune finished before the kill";
+  const std::string cut = ReadFile(history);
+  EXPECT_GE(std::count(cut.begin(), cut.end(), '\n'), 12);
+  EXPECT_LT(cut.size(), ReadFile(whole / "history.csv").size());
+
+  EXPECT_EQ(RunCli("tune " + tune.string() + " -q --out " + killed.string()).exit_code, 2);
+  const CliResult resumed = RunCli("tune " + tune.string() + " -j 1 -q --resume --out " + killed.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(ReadFile(killed / "history.csv"), ReadFile(whole / "history.csv"));
+  EXPECT_EQ(ReadFile(killed / "best.yaml"), ReadFile(whole / "best.yaml"));
+
+  const fs::path bad = dir_ / "bad_tune.yaml";
+  std::ofstream(bad) << "name: bad\nstudy: " << (tune.parent_path() / "line_study.yaml").string()
+                     << "\nparameters: [{key: robot.initial_pose.x_m, min: -1, max: 0}]\n"
+                        "objective: mean(rms_Lh_e_m) +* 2\n";
+  const CliResult refused = RunCli("tune " + bad.string() + " --out " + (dir_ / "bad").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find(bad.string() + ":4:30: objective: unexpected '*'"), std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 // --- snapshots, `twistbench render`, plots ---

@@ -1,0 +1,13 @@
+# The runs every candidate of smc.yaml makes: 4 draws of the plant's wheel radius (+-2 %), its
+# mass (-10 .. +30 %) and the push (0 .. 150 N sideways). The seed fixes the draws: every
+# candidate meets the same 4 robots and pushes (common random numbers).
+name: eval_smc
+base: bases/paper_path_bullet_push.yaml
+seed: 2027
+controllers: [smc]
+monte_carlo:
+  samples: 4
+  parameters:
+    - {key: parameter_errors.wheel_radius.relative, distribution: uniform, min: -0.02, max: 0.02}
+    - {key: parameter_errors.mass.relative, distribution: uniform, min: -0.1, max: 0.3}
+    - {key: "disturbances[0].force_n[1]", distribution: uniform, min: 0, max: 150}

@@ -1,0 +1,56 @@
+#pragma once
+/// What a long computation writes as it goes, so that `kill -9` loses at most the line being
+/// written: a journal of whole, synced lines, and an advisory lock on its folder. Shared by
+/// `batch` (a line per run) and `tune` (a line per evaluation).
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+namespace twistbench {
+
+/// An advisory lock (flock) on a folder while a command writes it: a second command on the same
+/// folder is refused, named by the holder's pid, instead of both writing the journal.
+class FolderLock {
+ public:
+  FolderLock() = default;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock();
+  /// Takes DIR/.lock; false with `why` when another process holds it or it cannot be made.
+  bool Take(const std::filesystem::path& dir, std::string& why);
+
+ private:
+  int fd_ = -1;
+};
+
+/// The journal: the header, then one line per finished piece of work, each written whole and
+/// synced (fdatasync) before the next.
+class Journal {
+ public:
+  /// Reads the whole lines already there (header included) into `done`, keyed as it chooses;
+  /// false with `why` when they are not this computation's.
+  using Check = std::function<bool(std::string_view, std::map<int, std::string>&, std::string&)>;
+  explicit Journal(Check check) : check_(std::move(check)) {}
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  ~Journal();
+  /// Opens `path` for appending. An existing journal is refused unless `resume`; then its whole
+  /// lines go through the check and a last line cut by a kill (no newline) is dropped. A new or
+  /// empty one gets `header`.
+  bool Open(const std::filesystem::path& path, const std::string& header, bool resume,
+            std::map<int, std::string>& done, std::string& why);
+  /// Appends `line` and its newline, synced; thread-safe.
+  bool Append(const std::string& line);
+
+ private:
+  Check check_;
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::mutex mutex_;
+};
+
+}  // namespace twistbench

@@ -1,0 +1,957 @@
+#include "sim/study/tune.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlopt.hpp>
+
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/csv.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_tree.hpp"
+#include "sim/study/journal.hpp"
+#include "sim/study/pool.hpp"
+
+namespace twistbench {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// an infeasible candidate's value: above any objective a tune can mean, and growing with how
+// far it is from feasible, so a derivative-free method is led back
+constexpr double kPenalty = 1e6;
+
+const std::vector<std::string>& AggregateFunctions() {
+  static const std::vector<std::string> names = {"mean", "std", "median", "p95", "min", "max"};
+  return names;
+}
+
+// a number as history.csv and the overrides write it: the shortest text that reads back as the
+// same double, so a replayed evaluation is bit for bit the one journaled
+std::string Exact(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, end);
+}
+
+double ReadExact(const std::string& text) {
+  if (text == "nan") return kNaN;
+  if (text == "inf") return std::numeric_limits<double>::infinity();
+  if (text == "-inf") return -std::numeric_limits<double>::infinity();
+  double x = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (ec != std::errc() || end != text.data() + text.size()) {
+    throw std::runtime_error(fmt::format("not a number (got {})", text));
+  }
+  return x;
+}
+
+std::string AggregateName(const Aggregate& a) { return a.function + "(" + a.metric + ")"; }
+
+}  // namespace
+
+// ---- expressions ----
+
+class ExpressionParser {
+ public:
+  ExpressionParser(std::string_view text, Expression& out) : text_(text), out_(out) {}
+
+  bool Parse(std::string& why, std::size_t& offset) {
+    out_.text_ = std::string(text_);
+    const int root = Sum();
+    if (root >= 0) {
+      Skip();
+      if (pos_ < text_.size()) Fail("unexpected text after the expression");
+    }
+    if (!why_.empty()) {
+      why = why_;
+      offset = fail_at_;
+      return false;
+    }
+    out_.root_ = root;
+    return true;
+  }
+
+ private:
+  void Skip() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  int Fail(std::string why) {
+    if (why_.empty()) {
+      why_ = std::move(why);
+      fail_at_ = pos_;
+    }
+    return -1;
+  }
+  int Add(Expression::Node n) {
+    out_.nodes_.push_back(n);
+    return static_cast<int>(out_.nodes_.size()) - 1;
+  }
+  int Sum() {
+    int left = Product();
+    while (left >= 0) {
+      Skip();
+      if (pos_ >= text_.size() || (text_[pos_] != '+' && text_[pos_] != '-')) break;
+      const char op = text_[pos_++];
+      const int right = Product();
+      if (right < 0) return -1;
+      left = Add({op, 0.0, -1, left, right});
+    }
+    return left;
+  }
+  int Product() {
+    int left = Unary();
+    while (left >= 0) {
+      Skip();
+      if (pos_ >= text_.size() || (text_[pos_] != '*' && text_[pos_] != '/')) break;
+      const char op = text_[pos_++];
+      const int right = Unary();
+      if (right < 0) return -1;
+      left = Add({op, 0.0, -1, left, right});
+    }
+    return left;
+  }
+  int Unary() {
+    Skip();
+    if (pos_ < text_.size() && text_[pos_] == '-') {
+      ++pos_;
+      const int inner = Unary();
+      return inner < 0 ? -1 : Add({'n', 0.0, -1, inner, -1});
+    }
+    return Primary();
+  }
+  std::string_view Word() {
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() &&
+           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) {
+      ++pos_;
+    }
+    return text_.substr(start, pos_ - start);
+  }
+  int Primary() {
+    Skip();
+    if (pos_ >= text_.size()) return Fail("expected a number, an aggregate such as mean(rms_Lh_e_m), or (");
+    const char c = text_[pos_];
+    if (c == '(') {
+      ++pos_;
+      const int inner = Sum();
+      if (inner < 0) return -1;
+      Skip();
+      if (pos_ >= text_.size() || text_[pos_] != ')') return Fail("expected )");
+      ++pos_;
+      return inner;
+    }
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+      double value = 0.0;
+      const auto [end, ec] = std::from_chars(text_.data() + pos_, text_.data() + text_.size(), value);
+      if (ec != std::errc() || !std::isfinite(value)) return Fail("not a finite number");
+      pos_ = static_cast<std::size_t>(end - text_.data());
+      return Add({'c', value, -1, -1, -1});
+    }
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      const std::size_t start = pos_;
+      const std::string function(Word());
+      const auto& functions = AggregateFunctions();
+      if (std::find(functions.begin(), functions.end(), function) == functions.end()) {
+        pos_ = start;
+        if (FindMetric(function) != nullptr) {
+          return Fail(fmt::format("a metric needs an aggregate over the runs: {}({}) ({})",
+                                  functions.front(), function, fmt::join(functions, ", ")));
+        }
+        return Fail(fmt::format("unknown function {}: expected one of {}", function,
+                                fmt::join(functions, ", ")));
+      }
+      Skip();
+      if (pos_ >= text_.size() || text_[pos_] != '(') return Fail(fmt::format("expected ( after {}", function));
+      ++pos_;
+      Skip();
+      const std::size_t metric_at = pos_;
+      const std::string metric(Word());
+      if (FindMetric(metric) == nullptr) {
+        pos_ = metric_at;
+        return Fail(fmt::format("unknown metric '{}' (twistbench schema lists them)", metric));
+      }
+      Skip();
+      if (pos_ >= text_.size() || text_[pos_] != ')') return Fail("expected )");
+      ++pos_;
+      const Aggregate a{function, metric};
+      auto& list = out_.aggregates_;
+      auto found = std::find_if(list.begin(), list.end(), [&](const Aggregate& b) {
+        return !(a < b) && !(b < a);
+      });
+      if (found == list.end()) {
+        list.push_back(a);
+        found = list.end() - 1;
+      }
+      return Add({'a', 0.0, static_cast<int>(found - list.begin()), -1, -1});
+    }
+    return Fail(fmt::format("unexpected '{}'", c));
+  }
+
+  std::string_view text_;
+  Expression& out_;
+  std::size_t pos_ = 0;
+  std::string why_;
+  std::size_t fail_at_ = 0;
+};
+
+std::optional<Expression> Expression::Parse(std::string_view text, std::string& why,
+                                            std::size_t& offset) {
+  Expression e;
+  ExpressionParser parser(text, e);
+  if (!parser.Parse(why, offset)) return std::nullopt;
+  return e;
+}
+
+double Expression::Eval(int node, const std::vector<double>& values) const {
+  const Node& n = nodes_[static_cast<std::size_t>(node)];
+  switch (n.op) {
+    case 'c':
+      return n.value;
+    case 'a':
+      return values[static_cast<std::size_t>(n.aggregate)];
+    case 'n':
+      return -Eval(n.left, values);
+    case '+':
+      return Eval(n.left, values) + Eval(n.right, values);
+    case '-':
+      return Eval(n.left, values) - Eval(n.right, values);
+    case '*':
+      return Eval(n.left, values) * Eval(n.right, values);
+    case '/':
+      return Eval(n.left, values) / Eval(n.right, values);
+  }
+  return kNaN;
+}
+
+double Expression::Evaluate(const std::map<Aggregate, double>& values) const {
+  if (root_ < 0) return kNaN;
+  std::vector<double> v;
+  for (const Aggregate& a : aggregates_) {
+    const auto found = values.find(a);
+    v.push_back(found == values.end() ? kNaN : found->second);
+  }
+  return Eval(root_, v);
+}
+
+double Constraint::Violation(const std::map<Aggregate, double>& values) const {
+  const double a = lhs.Evaluate(values), b = rhs.Evaluate(values);
+  if (std::isnan(a) || std::isnan(b)) return kNaN;
+  const bool holds = op == "<=" ? a <= b : op == "<" ? a < b : op == ">=" ? a >= b : a > b;
+  return holds ? 0.0 : std::abs(a - b);
+}
+
+std::optional<Constraint> ParseConstraint(std::string_view text, std::string& why,
+                                          std::size_t& offset) {
+  // the one comparison, outside parentheses
+  std::size_t at = std::string_view::npos, length = 0;
+  int depth = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (depth != 0 || (c != '<' && c != '>')) continue;
+    if (at != std::string_view::npos) {
+      why = "a second comparison: a constraint is one expression, <=, <, >= or >, and another";
+      offset = i;
+      return std::nullopt;
+    }
+    at = i;
+    length = i + 1 < text.size() && text[i + 1] == '=' ? 2 : 1;
+    i += length - 1;
+  }
+  if (at == std::string_view::npos) {
+    why = "expected a comparison: <=, <, >= or >";
+    offset = text.size();
+    return std::nullopt;
+  }
+  Constraint c;
+  c.text = std::string(text);
+  c.op = std::string(text.substr(at, length));
+  auto lhs = Expression::Parse(text.substr(0, at), why, offset);
+  if (!lhs) return std::nullopt;
+  auto rhs = Expression::Parse(text.substr(at + length), why, offset);
+  if (!rhs) {
+    offset += at + length;
+    return std::nullopt;
+  }
+  c.lhs = std::move(*lhs);
+  c.rhs = std::move(*rhs);
+  return c;
+}
+
+double AggregateValue(const std::string& function, std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return std::isnan(x); }),
+               values.end());
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  double mean = 0.0;
+  for (double x : values) mean += x;
+  mean /= n;
+  const auto quantile = [&](double q) {
+    const double pos = q * (n - 1.0);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  };
+  if (function == "mean") return mean;
+  if (function == "std") {
+    if (values.size() < 2) return 0.0;
+    double ss = 0.0;
+    for (double x : values) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / (n - 1.0));
+  }
+  if (function == "median") return quantile(0.5);
+  if (function == "p95") return quantile(0.95);
+  if (function == "min") return values.front();
+  if (function == "max") return values.back();
+  return kNaN;
+}
+
+// ---- the tune file ----
+
+namespace {
+
+namespace si = scenario_internal;
+using si::Bound;
+using si::ErrorList;
+using si::MapReader;
+using si::TreeNode;
+
+const std::vector<std::pair<std::string, std::string>>& GlobalAlgorithms() {
+  static const std::vector<std::pair<std::string, std::string>> names = {
+      {"crs2", "crs2"}, {"direct", "direct"}, {"isres", "isres"}, {"none", "none"}};
+  return names;
+}
+const std::vector<std::pair<std::string, std::string>>& LocalAlgorithms() {
+  static const std::vector<std::pair<std::string, std::string>> names = {
+      {"bobyqa", "bobyqa"}, {"neldermead", "neldermead"}, {"sbplx", "sbplx"}, {"none", "none"}};
+  return names;
+}
+
+nlopt::algorithm NloptAlgorithm(const std::string& name) {
+  if (name == "crs2") return nlopt::GN_CRS2_LM;
+  if (name == "direct") return nlopt::GN_DIRECT_L;
+  if (name == "isres") return nlopt::GN_ISRES;
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
+  return nlopt::LN_SBPLX;
+}
+
+// the path of a file named in `file`, relative to its folder
+std::filesystem::path Beside(const std::filesystem::path& file, const std::string& name) {
+  const std::filesystem::path p(name);
+  return (p.is_absolute() ? p : file.parent_path() / p).lexically_normal();
+}
+
+// a study named by a tune file's key, loaded; an error at the key's place when it does not load
+std::optional<StudySpec> ReadStudy(ErrorList& errors, const std::filesystem::path& file,
+                                   const TreeNode& node, const std::string& path) {
+  const auto name = si::AsString(errors, node, path);
+  if (!name) return std::nullopt;
+  StudyLoadResult loaded = LoadStudy(Beside(file, *name));
+  if (!loaded.study) {
+    errors.Add(node.source, path,
+               fmt::format("the study does not load: {}{} (got {})", loaded.errors.front().Format(),
+                           loaded.errors.size() > 1
+                               ? fmt::format(" and {} more", loaded.errors.size() - 1)
+                               : "",
+                           node.text));
+    return std::nullopt;
+  }
+  return std::move(loaded.study);
+}
+
+// the key an override "key=value" sets
+std::string OverrideKey(const std::string& o) { return o.substr(0, o.find('=')); }
+
+// why `key` cannot be tuned on `study`, or ""
+std::string Conflict(const StudySpec& study, const std::string& key, const char* which) {
+  for (const SweepAxis& s : study.sweeps) {
+    if (s.key == key) return fmt::format("the {} study sweeps it", which);
+  }
+  for (const McParameter& m : study.monte_carlo) {
+    if (m.key == key) return fmt::format("the {} study draws it (monte_carlo)", which);
+  }
+  for (const std::string& o : study.overrides) {
+    if (OverrideKey(o) == key) return fmt::format("the {} study overrides it ({})", which, o);
+  }
+  if (key == "controller.type") return "a tune tunes numbers; list controllers in the study";
+  if (key == "seed") return "the seed is the study's: every candidate meets the same samples";
+  return "";
+}
+
+// the first error a base gives with `key` at `value` on top of the study's own overrides
+std::string LoadsAt(const StudySpec& study, const std::string& key, double value) {
+  for (const std::filesystem::path& base : study.bases) {
+    std::vector<std::string> overrides = study.overrides;
+    overrides.push_back(key + "=" + Exact(value));
+    const LoadResult loaded = LoadScenario(base, overrides);
+    if (!loaded.scenario) {
+      return fmt::format("{}={} does not load on {}: {}", key, Exact(value), base.filename().string(),
+                         loaded.errors.front().message);
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+TuneLoadResult LoadTune(const std::filesystem::path& file) {
+  using namespace scenario_internal;
+  TuneLoadResult result;
+  ErrorList errors;
+  TuneSpec tune;
+  tune.file = std::filesystem::absolute(file).lexically_normal();
+  std::optional<TreeNode> tree = si::LoadYamlFile(file, errors);
+  bool have_study = false;
+  if (tree) {
+    const MapReader top(errors, *tree, "",
+                        {"name", "study", "holdout", "parameters", "objective", "constraints",
+                         "optimizer"});
+    if (top.ok()) {
+      if (const TreeNode* n = top.Require("name")) {
+        if (auto name = si::AsString(errors, *n, "name")) {
+          const bool valid = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+          });
+          if (valid) {
+            tune.name = *name;
+          } else {
+            errors.Add(n->source, "name", fmt::format("expected letters, digits, _ - . (got {})", *name));
+          }
+        }
+      }
+      if (const TreeNode* n = top.Require("study")) {
+        if (auto s = ReadStudy(errors, file, *n, "study")) {
+          tune.study = std::move(*s);
+          have_study = true;
+        }
+      }
+      if (const TreeNode* n = top.Get("holdout")) tune.holdout = ReadStudy(errors, file, *n, "holdout");
+
+      // an expression in a YAML string: its problem's column in the file
+      const auto column_of = [](const TreeNode& n, std::size_t offset) {
+        si::Source at = n.source;
+        at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+        return at;
+      };
+      if (const TreeNode* n = top.Require("objective")) {
+        if (auto text = si::AsString(errors, *n, "objective")) {
+          std::string why;
+          std::size_t offset = 0;
+          if (auto e = Expression::Parse(*text, why, offset)) {
+            tune.objective = std::move(*e);
+          } else {
+            errors.Add(column_of(*n, offset), "objective", fmt::format("{} (got {})", why, *text));
+          }
+        }
+      }
+      if (const TreeNode* n = top.Get("constraints")) {
+        si::ForEachItem(errors, *n, "constraints", [&](const TreeNode& item, const std::string& path) {
+          auto text = si::AsString(errors, item, path);
+          if (!text) return;
+          std::string why;
+          std::size_t offset = 0;
+          if (auto c = ParseConstraint(*text, why, offset)) {
+            tune.constraints.push_back(std::move(*c));
+          } else {
+            errors.Add(column_of(item, offset), path, fmt::format("{} (got {})", why, *text));
+          }
+        });
+      }
+      if (const TreeNode* n = top.Get("optimizer")) {
+        const MapReader opt(errors, *n, "optimizer",
+                            {"global", "global_evaluations", "local", "local_evaluations", "seed"});
+        if (opt.ok()) {
+          if (const TreeNode* g = opt.Get("global")) {
+            if (auto a = si::AsOneOf<std::string>(errors, *g, "optimizer.global", GlobalAlgorithms())) {
+              tune.global.algorithm = *a;
+            }
+          }
+          if (const TreeNode* l = opt.Get("local")) {
+            if (auto a = si::AsOneOf<std::string>(errors, *l, "optimizer.local", LocalAlgorithms())) {
+              tune.local.algorithm = *a;
+            }
+          }
+          double global = tune.global.evaluations, local = tune.local.evaluations;
+          ReadNumberIn(opt, "global_evaluations", global, 1, 100000);
+          ReadNumberIn(opt, "local_evaluations", local, 1, 100000);
+          for (const auto& [key, value] : {std::pair<const char*, double>{"global_evaluations", global},
+                                          {"local_evaluations", local}}) {
+            if (const TreeNode* v = opt.Get(key); v && value != std::floor(value)) {
+              errors.Add(v->source, opt.Path(key), fmt::format("expected a whole number (got {})", v->text));
+            }
+          }
+          tune.global.evaluations = static_cast<int>(global);
+          tune.local.evaluations = static_cast<int>(local);
+          if (const TreeNode* s = opt.Get("seed")) {
+            if (auto seed = si::AsSeed(errors, *s, "optimizer.seed")) tune.seed = *seed;
+          }
+          if (tune.global.algorithm == "none" && tune.local.algorithm == "none") {
+            errors.Add(n->source, "optimizer", "global and local are both none: nothing would be tried");
+          }
+        }
+      }
+      if (const TreeNode* n = top.Require("parameters")) {
+        si::ForEachItem(errors, *n, "parameters", [&](const TreeNode& item, const std::string& path) {
+          const MapReader p(errors, item, path, {"key", "min", "max", "scale", "start"});
+          if (!p.ok()) return;
+          TuneParameter param;
+          const TreeNode* key = p.Require("key");
+          const auto min = RequireNumber(p, "min", Bound::kAny);
+          const auto max = RequireNumber(p, "max", Bound::kAny);
+          if (key == nullptr || !min || !max) return;
+          auto k = si::AsString(errors, *key, p.Path("key"));
+          if (!k) return;
+          param.key = *k;
+          param.min = *min;
+          param.max = *max;
+          if (const TreeNode* s = p.Get("scale")) {
+            auto scale = si::AsEnum<bool>(errors, *s, p.Path("scale"), {{"linear", false}, {"log", true}});
+            if (!scale) return;
+            param.log = *scale;
+          }
+          if (param.min >= param.max) {
+            errors.Add(p.Get("max")->source, p.Path("max"),
+                       fmt::format("must be above min {} (got {})", Exact(param.min), Exact(param.max)));
+            return;
+          }
+          if (param.log && param.min <= 0.0) {
+            errors.Add(p.Get("min")->source, p.Path("min"),
+                       fmt::format("scale log needs min > 0 (got {})", Exact(param.min)));
+            return;
+          }
+          if (p.Get("start") != nullptr) {
+            double start = 0.0;
+            if (!ReadNumberIn(p, "start", start, param.min, param.max)) return;
+            param.start = start;
+          }
+          for (const TuneParameter& other : tune.parameters) {
+            if (other.key == param.key) {
+              errors.Add(key->source, p.Path("key"), fmt::format("tuned twice (got {})", param.key));
+              return;
+            }
+          }
+          if (have_study) {
+            std::string why = Conflict(tune.study, param.key, "tuned");
+            if (why.empty() && tune.holdout) why = Conflict(*tune.holdout, param.key, "holdout");
+            if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
+            if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
+            if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
+            if (!why.empty()) {
+              errors.Add(key->source, p.Path("key"), fmt::format("{} (got {})", why, param.key));
+              return;
+            }
+          }
+          tune.parameters.push_back(std::move(param));
+        });
+      }
+    }
+  }
+  result.errors = std::move(errors.errors());
+  if (result.errors.empty()) result.tune = std::move(tune);
+  return result;
+}
+
+// ---- evaluating a candidate ----
+
+namespace {
+
+// every aggregate the objective and the constraints use, each once, in order
+std::vector<Aggregate> UsedAggregates(const TuneSpec& tune) {
+  std::vector<Aggregate> used = tune.objective.aggregates();
+  for (const Constraint& c : tune.constraints) {
+    for (const Expression* side : {&c.lhs, &c.rhs}) {
+      for (const Aggregate& a : side->aggregates()) {
+        if (std::find_if(used.begin(), used.end(), [&](const Aggregate& b) {
+              return !(a < b) && !(b < a);
+            }) == used.end()) {
+          used.push_back(a);
+        }
+      }
+    }
+  }
+  return used;
+}
+
+}  // namespace
+
+std::vector<std::string> TuneOverrides(const TuneSpec& tune, const std::vector<double>& x) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < tune.parameters.size(); ++i) {
+    out.push_back(tune.parameters[i].key + "=" + Exact(x[i]));
+  }
+  return out;
+}
+
+TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
+                                 const std::vector<std::string>& overrides, int jobs,
+                                 const std::atomic<bool>* cancel) {
+  const std::vector<RunSpec> runs = EnumerateRuns(study);
+  std::vector<std::optional<RunResult>> results(runs.size());
+  std::mutex error_mutex;
+  std::string load_error;
+  ParallelFor(runs.size(), jobs, cancel, [&](std::size_t i) {
+    std::vector<std::string> all = runs[i].overrides;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    LoadResult loaded = LoadScenario(study.bases[static_cast<std::size_t>(runs[i].base)], all);
+    if (!loaded.scenario) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (load_error.empty()) load_error = loaded.errors.front().Format();
+      return;
+    }
+    RunResult r;
+    try {
+      r = RunScenario(*loaded.scenario);
+    } catch (const std::exception& e) {
+      r.status = RunStatus::kFailed;
+      r.reason = e.what();
+    }
+    results[i] = std::move(r);
+  });
+  if (!load_error.empty()) throw std::runtime_error(load_error);
+
+  TuneEvaluation e;
+  e.runs = static_cast<int>(runs.size());
+  std::map<std::string, std::vector<double>> values;
+  for (const auto& r : results) {
+    if (!r) continue;  // cancelled before it ran
+    if (r->status != RunStatus::kOk) {
+      ++e.not_ok;
+      continue;
+    }
+    for (const auto& [name, value] : MetricValues(r->metrics)) values[name].push_back(value);
+  }
+  const std::vector<Aggregate> used = UsedAggregates(tune);
+  for (const Aggregate& a : used) e.aggregates[a] = AggregateValue(a.function, values[a.metric]);
+  e.objective = tune.objective.Evaluate(e.aggregates);
+  bool constraints_known = true;
+  for (const Constraint& c : tune.constraints) {
+    const double v = c.Violation(e.aggregates);
+    if (std::isnan(v)) {
+      constraints_known = false;
+      e.violation += 1.0;
+    } else {
+      e.violation += v;
+    }
+  }
+  e.feasible = e.not_ok == 0 && std::isfinite(e.objective) && constraints_known && e.violation == 0.0;
+  e.penalized = e.feasible ? e.objective
+                           : kPenalty * (1.0 + e.not_ok + std::min(e.violation, 1e6) +
+                                         (std::isfinite(e.objective) ? 0.0 : 1.0));
+  return e;
+}
+
+// ---- the optimisation ----
+
+namespace {
+
+// history.csv's header: the evaluation, its parameters, then what it found
+std::vector<std::string> HistoryColumns(const TuneSpec& tune, const std::vector<Aggregate>& used) {
+  std::vector<std::string> c = {"evaluation", "phase"};
+  for (const TuneParameter& p : tune.parameters) c.push_back(p.key);
+  for (const char* name : {"runs", "not_ok", "feasible", "objective", "violation", "penalized"}) {
+    c.emplace_back(name);
+  }
+  for (const Aggregate& a : used) c.push_back(AggregateName(a));
+  return c;
+}
+
+
+std::string HistoryLine(const TuneEvaluation& e, const std::vector<Aggregate>& used) {
+  std::vector<std::string> f = {std::to_string(e.index), e.phase};
+  for (double x : e.x) f.push_back(Exact(x));
+  f.push_back(std::to_string(e.runs));
+  f.push_back(std::to_string(e.not_ok));
+  f.push_back(e.feasible ? "1" : "0");
+  for (double v : {e.objective, e.violation, e.penalized}) f.push_back(Exact(v));
+  for (const Aggregate& a : used) {
+    const auto found = e.aggregates.find(a);
+    f.push_back(Exact(found == e.aggregates.end() ? kNaN : found->second));
+  }
+  std::string line;
+  for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + csv::Quote(f[i]);
+  return line;
+}
+
+TuneEvaluation ParseHistoryLine(const std::vector<std::string>& f, std::size_t n_params,
+                                const std::vector<Aggregate>& used) {
+  TuneEvaluation e;
+  std::size_t i = 0;
+  e.index = static_cast<int>(ReadExact(f[i++]));
+  e.phase = f[i++];
+  for (std::size_t p = 0; p < n_params; ++p) e.x.push_back(ReadExact(f[i++]));
+  e.runs = static_cast<int>(ReadExact(f[i++]));
+  e.not_ok = static_cast<int>(ReadExact(f[i++]));
+  e.feasible = f[i++] == "1";
+  e.objective = ReadExact(f[i++]);
+  e.violation = ReadExact(f[i++]);
+  e.penalized = ReadExact(f[i++]);
+  for (const Aggregate& a : used) e.aggregates[a] = ReadExact(f[i++]);
+  return e;
+}
+
+// a parameter's value at u in [0, 1], and back
+double FromUnit(const TuneParameter& p, double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  if (p.log) return std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)));
+  return p.min + u * (p.max - p.min);
+}
+double ToUnit(const TuneParameter& p, double x) {
+  if (p.log) return (std::log(x) - std::log(p.min)) / (std::log(p.max) - std::log(p.min));
+  return (x - p.min) / (p.max - p.min);
+}
+
+std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
+  int feasible = 0;
+  for (const TuneEvaluation& e : r.history) feasible += e.feasible ? 1 : 0;
+  const TuneEvaluation& b = *r.best;
+  std::string y = fmt::format(
+      "# twistbench tune {}: evaluation {} of {} ({} feasible) on {}; the overrides are --set's\n",
+      tune.name, b.index, r.history.size(), feasible, tune.study.file.filename().string());
+  y += fmt::format("name: {}\noverrides:\n", tune.name);
+  for (const std::string& o : TuneOverrides(tune, b.x)) y += fmt::format("  - \"{}\"\n", o);
+  y += fmt::format("objective: {}\n", Exact(b.objective));
+  const auto number = [](const std::optional<TuneEvaluation>& e) {
+    return !e ? std::string("null")
+              : e->feasible ? Exact(e->objective)
+                            : fmt::format("null  # infeasible: {} of {} runs not ok, violation {}",
+                                          e->not_ok, e->runs, Exact(e->violation));
+  };
+  y += fmt::format("holdout_objective: {}\n", number(r.holdout));
+  y += fmt::format("baseline_objective: {}\n", number(r.baseline));
+  y += fmt::format("baseline_holdout_objective: {}\n", number(r.baseline_holdout));
+  y += fmt::format("best_evaluation: {}\nevaluations: {}\nfeasible_evaluations: {}\n", b.index,
+                   r.history.size(), feasible);
+  return y;
+}
+
+}  // namespace
+
+TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
+  TuneResult out;
+  const auto fail = [&](StudyOutcome outcome, std::string why) {
+    out.outcome = outcome;
+    out.messages.push_back(std::move(why));
+    return out;
+  };
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) {
+    return fail(StudyOutcome::kBadInput,
+                fmt::format("cannot create {}: {}", options.out_dir.string(), ec.message()));
+  }
+  FolderLock lock;
+  std::string why;
+  if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
+
+  const std::vector<Aggregate> used = UsedAggregates(tune);
+  const std::vector<std::string> columns = HistoryColumns(tune, used);
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + csv::Quote(columns[i]);
+  std::vector<TuneEvaluation> replay;
+  Journal journal([&](std::string_view text, std::map<int, std::string>& done, std::string& reason) {
+    bool ok = true;
+    csv::ForEachLine(text, [&](int line, std::string_view l) {
+      if (line == 1) {
+        if (l != header) {
+          reason = "its header is not this tune's (the parameters or the objective changed): "
+                   "choose another --out";
+          ok = false;
+        }
+        return ok;
+      }
+      if (l.empty()) return true;
+      const std::vector<std::string> f = csv::SplitLineTexts(l);
+      try {
+        if (f.size() != columns.size()) throw std::runtime_error(fmt::format("{} fields", f.size()));
+        TuneEvaluation e = ParseHistoryLine(f, tune.parameters.size(), used);
+        if (e.index != line - 2) throw std::runtime_error("evaluations out of order");
+        done.emplace(e.index, std::string(l));
+        replay.push_back(std::move(e));
+      } catch (const std::exception& ex) {
+        reason = fmt::format("line {}: {}", line, ex.what());
+        ok = false;
+      }
+      return ok;
+    });
+    return ok;
+  });
+  std::map<int, std::string> done;
+  if (!journal.Open(options.out_dir / "history.csv", header, options.resume, done, why)) {
+    return fail(StudyOutcome::kBadInput, why);
+  }
+
+  // what NLopt minimises: the next evaluation, from the journal when it has it
+  const std::size_t n = tune.parameters.size();
+  std::string stop_reason;  // set when the objective stops NLopt (cancel, an error)
+  std::string phase;
+  const int budget = (tune.global.algorithm == "none" ? 0 : tune.global.evaluations) +
+                     (tune.local.algorithm == "none" ? 0 : tune.local.evaluations);
+  const auto best_so_far = [&]() -> const TuneEvaluation* {
+    const TuneEvaluation* best = nullptr;
+    for (const TuneEvaluation& e : out.history) {
+      if (e.feasible && (best == nullptr || e.objective < best->objective)) best = &e;
+    }
+    return best;
+  };
+  std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& u) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = ReadExact(Exact(FromUnit(tune.parameters[i], u[i])));
+    const std::size_t k = out.history.size();
+    TuneEvaluation e;
+    bool replayed = false;
+    if (k < replay.size()) {
+      e = replay[k];
+      if (e.x != x || e.phase != phase) {
+        stop_reason = fmt::format(
+            "{}: evaluation {} was {} at ({}), this tune asks {} at ({}): the tune file or its "
+            "studies changed; choose another --out",
+            (options.out_dir / "history.csv").string(), k, e.phase, fmt::join(e.x, ", "), phase,
+            fmt::join(x, ", "));
+        throw nlopt::forced_stop();
+      }
+      replayed = true;
+    } else {
+      if (options.cancel != nullptr && options.cancel->load()) {
+        stop_reason = "cancelled";
+        throw nlopt::forced_stop();
+      }
+      try {
+        e = EvaluateCandidate(tune, tune.study, TuneOverrides(tune, x), options.jobs, options.cancel);
+      } catch (const std::exception& ex) {
+        stop_reason = ex.what();
+        throw nlopt::forced_stop();
+      }
+      if (options.cancel != nullptr && options.cancel->load()) {
+        stop_reason = "cancelled";  // the runs it did not finish make it no evaluation
+        throw nlopt::forced_stop();
+      }
+      e.index = static_cast<int>(k);
+      e.phase = phase;
+      e.x = x;
+      if (!journal.Append(HistoryLine(e, used))) {
+        stop_reason = fmt::format("cannot append to {}", (options.out_dir / "history.csv").string());
+        throw nlopt::forced_stop();
+      }
+    }
+    out.history.push_back(std::move(e));
+    if (options.progress) {
+      TuneProgress p;
+      p.evaluations = static_cast<int>(out.history.size());
+      p.budget = budget;
+      p.last = &out.history.back();
+      p.best = best_so_far();
+      p.replayed = replayed;
+      options.progress(p);
+    }
+    return out.history.back().penalized;
+  };
+  struct Trampoline {
+    static double Call(const std::vector<double>& u, std::vector<double>& grad, void* data) {
+      (void)grad;  // derivative-free methods only
+      return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(u);
+    }
+  };
+
+  // the start: each parameter's start, else the middle of its range (in its scale)
+  std::vector<double> u0(n, 0.5);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (tune.parameters[i].start) u0[i] = ToUnit(tune.parameters[i], *tune.parameters[i].start);
+  }
+  const auto run_phase = [&](const TunePhase& p, std::vector<double> start) -> bool {
+    if (p.algorithm == "none") return true;
+    phase = p.algorithm;
+    nlopt::opt opt(NloptAlgorithm(p.algorithm), static_cast<unsigned>(n));
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_maxeval(p.evaluations);
+    opt.set_min_objective(&Trampoline::Call, &objective);
+    if (p.algorithm == "bobyqa" || p.algorithm == "neldermead" || p.algorithm == "sbplx") {
+      opt.set_initial_step(std::vector<double>(n, 0.1));  // a tenth of each range
+      opt.set_xtol_abs(std::vector<double>(n, 1e-6));
+    }
+    nlopt::srand(tune.seed);
+    double value = 0.0;
+    try {
+      opt.optimize(start, value);
+    } catch (const nlopt::forced_stop&) {
+      return false;
+    } catch (const nlopt::roundoff_limited&) {
+      // the method cannot improve further: what it found stands
+    } catch (const std::exception& e) {
+      if (stop_reason.empty()) stop_reason = fmt::format("NLopt {}: {}", p.algorithm, e.what());
+      return false;
+    }
+    return true;
+  };
+  bool finished = run_phase(tune.global, u0);
+  if (finished) {
+    // the local method starts from the best feasible point (else the least infeasible, else u0)
+    std::vector<double> start = u0;
+    const TuneEvaluation* from = best_so_far();
+    if (from == nullptr && !out.history.empty()) {
+      from = &*std::min_element(out.history.begin(), out.history.end(),
+                                [](const TuneEvaluation& a, const TuneEvaluation& b) {
+                                  return a.penalized < b.penalized;
+                                });
+    }
+    if (from != nullptr) {
+      for (std::size_t i = 0; i < n; ++i) start[i] = std::clamp(ToUnit(tune.parameters[i], from->x[i]), 0.0, 1.0);
+    }
+    finished = run_phase(tune.local, start);
+  }
+  if (!finished) {
+    if (stop_reason == "cancelled") {
+      return fail(StudyOutcome::kCancelled,
+                  fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
+                              out.history.size(), (options.out_dir / "history.csv").string()));
+    }
+    return fail(stop_reason.find("cannot append") == 0 ? StudyOutcome::kWriteError
+                                                      : StudyOutcome::kBadInput,
+                stop_reason);
+  }
+  if (const TuneEvaluation* best = best_so_far()) out.best = *best;
+  if (!out.best) {
+    return fail(StudyOutcome::kRunsFailed,
+                fmt::format("no feasible candidate in {} evaluations (a run not ok, or a "
+                            "constraint broken, in each): see {}",
+                            out.history.size(), (options.out_dir / "history.csv").string()));
+  }
+
+  // the best and the untuned study on the holdout, for overfitting
+  try {
+    const std::vector<std::string> best_overrides = TuneOverrides(tune, out.best->x);
+    out.baseline = EvaluateCandidate(tune, tune.study, {}, options.jobs, options.cancel);
+    if (tune.holdout) {
+      out.holdout = EvaluateCandidate(tune, *tune.holdout, best_overrides, options.jobs, options.cancel);
+      out.baseline_holdout = EvaluateCandidate(tune, *tune.holdout, {}, options.jobs, options.cancel);
+    }
+  } catch (const std::exception& e) {
+    return fail(StudyOutcome::kBadInput, e.what());
+  }
+  if (options.cancel != nullptr && options.cancel->load()) {
+    return fail(StudyOutcome::kCancelled,
+                fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
+                            out.history.size(), (options.out_dir / "history.csv").string()));
+  }
+  if (std::string err = WriteFileAtomically(options.out_dir / "best.yaml", BestYaml(tune, out));
+      !err.empty()) {
+    return fail(StudyOutcome::kWriteError, err);
+  }
+  return out;
+}
+
+}  // namespace twistbench
