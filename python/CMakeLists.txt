@@ -43,4 +43,12 @@ if(TWISTBENCH_BUILD_TESTS)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TWISTBENCH_CLI=$<TARGET_FILE:twistbench>;TWISTBENCH_SOURCE_DIR=${PROJECT_SOURCE_DIR};TWISTBENCH_BUILD_DIR=${CMAKE_BINARY_DIR}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # docs/paper_claims.md is what tools/paper_claims.py measures (about 50 s on 2 cores): fails
+  # when a number or a verdict of the paper's claims changes
+  add_test(NAME PaperClaimsAreCurrent
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/paper_claims.py --check --jobs 2)
+  set_tests_properties(PaperClaimsAreCurrent PROPERTIES
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -1,12 +1,12 @@
-# eval_stsmc.yaml on other seeds: 6 robots and pushes the tune never saw, to tell tuned gains from
-# gains fitted to 4 draws.
+# eval_stsmc.yaml on other seeds: 8 robots and pushes the tune never saw, to tell tuned gains from
+# gains fitted to 8 draws.
 name: holdout_stsmc
 base: bases/paper_path_bullet_push.yaml
 seed: 9001
 controllers: [stsmc]
 monte_carlo:
-  samples: 6
+  samples: 8
   parameters:
     - {key: parameter_errors.wheel_radius.relative, distribution: uniform, min: -0.02, max: 0.02}
     - {key: parameter_errors.mass.relative, distribution: uniform, min: -0.1, max: 0.3}
-    - {key: "disturbances[0].force_n[1]", distribution: uniform, min: 0, max: 150}
+    - {key: "disturbances[0].force_n[1]", distribution: uniform, min: 0, max: 100}

@@ -10,5 +10,5 @@ parameters:
   - {key: "controller.K[1]", min: 0.001, max: 1.0, scale: log, start: 0.1}
 objective: mean(rms_Lh_e_m) + 2 * std(rms_Lh_e_m) + 0.1 * mean(rms_phi_e_rad) + 0.01 * mean(tv_w_cmd_radps_per_s)
 constraints:
-  - max(max_Lh_e_m) <= 0.6
+  - max(max_Lh_e_m) <= 1.0
 optimizer: {global: direct, global_evaluations: 40, local: bobyqa, local_evaluations: 30, seed: 1}

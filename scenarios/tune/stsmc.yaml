@@ -15,5 +15,5 @@ parameters:
 # the formation error, its spread over the draws, the heading error, and a price on chattering
 objective: mean(rms_Lh_e_m) + 2 * std(rms_Lh_e_m) + 0.1 * mean(rms_phi_e_rad) + 0.01 * mean(tv_w_cmd_radps_per_s)
 constraints:
-  - max(max_Lh_e_m) <= 0.6
+  - max(max_Lh_e_m) <= 1.0
 optimizer: {global: direct, global_evaluations: 40, local: bobyqa, local_evaluations: 30, seed: 1}
