@@ -25,10 +25,11 @@ namespace twistbench::cli {
 namespace {
 constexpr int kBadInput = 2;
 
-// a finished study's plots (tools/plot_study.py); a missing matplotlib is not a failure
-void PlotStudy(const std::filesystem::path& dir) {
+// a finished study's or tune's plots (tools/plot_study.py, plot_tune.py); a missing matplotlib
+// is not a failure
+void PlotFolder(const std::filesystem::path& dir, const char* script_name = "plot_study.py") {
   std::string why;
-  const std::filesystem::path script = plots::PlotScript("plot_study.py", why);
+  const std::filesystem::path script = plots::PlotScript(script_name, why);
   plots::PlotResult r;
   r.why = why;
   if (why.empty()) r = plots::PlotRun(script, dir);
@@ -178,7 +179,10 @@ namespace {
 
 std::string Objective(const std::optional<TuneEvaluation>& e) {
   if (!e) return "-";
-  if (!e->feasible) return fmt::format("infeasible ({} of {} runs not ok, violation {:.4g})", e->not_ok, e->runs, e->violation);
+  if (!e->feasible) {
+    return fmt::format("{:.6g}, infeasible ({} of {} runs not ok, constraints violated by {:.4g})",
+                       e->objective, e->not_ok, e->runs, e->violation);
+  }
   return fmt::format("{:.6g}", e->objective);
 }
 
@@ -221,16 +225,7 @@ int Tune(const StudyCommands& c) {
                Objective(result.baseline_holdout));
   }
   fmt::print("  wrote {}\n", (options.out_dir / "best.yaml").string());
-  std::string why;
-  const std::filesystem::path script = plots::PlotScript("plot_tune.py", why);
-  plots::PlotResult r;
-  r.why = why;
-  if (why.empty()) r = plots::PlotRun(script, options.out_dir);
-  if (r.ok) {
-    fmt::print(stderr, "twistbench tune: plots in {}\n", r.dir.string());
-  } else {
-    fmt::print(stderr, "twistbench tune: no plots: {}\n", r.why);
-  }
+  PlotFolder(options.out_dir, "plot_tune.py");
   return 0;
 }
 
@@ -250,7 +245,7 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
       const StudyResult merged = MergeShards(study, c.out_dir, dirs);
       PrintMessages(merged.messages, "merge");
       if (merged.outcome == StudyOutcome::kOk) {
-        PlotStudy(c.out_dir);
+        PlotFolder(c.out_dir);
         WriteStudyReport(c.out_dir, "merge");
       }
       return ExitCode(merged.outcome);
@@ -286,7 +281,7 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
     const bool finished =
         result.outcome == StudyOutcome::kOk || result.outcome == StudyOutcome::kRunsFailed;
     if (finished && options.shard_count == 1) {
-      PlotStudy(options.out_dir);
+      PlotFolder(options.out_dir);
       WriteStudyReport(options.out_dir, "batch");
     }
     return ExitCode(result.outcome);

@@ -724,11 +724,15 @@ std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
   y += fmt::format("name: {}\noverrides:\n", tune.name);
   for (const std::string& o : TuneOverrides(tune, b.x)) y += fmt::format("  - \"{}\"\n", o);
   y += fmt::format("objective: {}\n", Exact(b.objective));
+  // an objective, with why it is infeasible where it is (its value stays: the holdout of a
+  // constraint broken by a little still says how well the gains track)
   const auto number = [](const std::optional<TuneEvaluation>& e) {
-    return !e ? std::string("null")
-              : e->feasible ? Exact(e->objective)
-                            : fmt::format("null  # infeasible: {} of {} runs not ok, violation {}",
-                                          e->not_ok, e->runs, Exact(e->violation));
+    if (!e) return std::string("null");
+    const std::string value = std::isfinite(e->objective) ? Exact(e->objective) : "null";
+    return e->feasible ? value
+                       : fmt::format("{}  # infeasible: {} of {} runs not ok, constraints violated "
+                                     "by {}",
+                                     value, e->not_ok, e->runs, Exact(e->violation));
   };
   y += fmt::format("holdout_objective: {}\n", number(r.holdout));
   y += fmt::format("baseline_objective: {}\n", number(r.baseline));
