@@ -215,8 +215,8 @@ def main():
             section.append(f"| {plant} | {law} | {len(runs)} | {len(ok)} | {fmt(p50, 4)} | "
                            f"{fmt(p95, 4)} | {fmt(mx, 4)} |")
         s, c = summary[plant, "stsmc"], summary[plant, "smc"]
-        wins += (s[0] >= c[0]) + (s[1] <= c[1])
-        losses += (s[0] < c[0]) + (s[1] > c[1])
+        wins += int(s[0] >= c[0]) + int(s[1] <= c[1])  # int: numpy's bools add as "or"
+        losses += int(s[0] < c[0]) + int(s[1] > c[1])
     v3 = verdict(losses == 0, wins == 0)
     section += ["", f"STSMC at least as good as SMC (share ok, p95 of the RMS error) in {wins} of "
                 f"4 comparisons, worse in {losses}: **{v3}**."]
@@ -258,11 +258,16 @@ def main():
                "| plant | law | peak v_cmd [m/s] | peak v_robot [m/s] | runs above 0.5 m/s |",
                "|---|---|---|---|---|"]
     never = {}
+
+    def peak_cmd_of(plant, law):
+        """The peak v_cmd over every initial error and the paper's path."""
+        return float(np.nanmax([number(r, "peak_v_cmd_mps") for r in studies[f"initial_errors_{plant}"][law]] +
+                               [paths[plant, law].metrics["peak_v_cmd_mps"]]))
+
     for plant in PLANTS:
         for law in LAWS:
             logs = [paths[plant, law].log]
-            peak_cmd = max([number(r, "peak_v_cmd_mps") for r in studies[f"initial_errors_{plant}"][law]] +
-                           [paths[plant, law].metrics["peak_v_cmd_mps"]])
+            peak_cmd = peak_cmd_of(plant, law)
             peak_robot = max(float(np.max(np.abs(l["v_robot_mps"]))) for l in logs)
             above = sum(number(r, "peak_v_cmd_mps") > V_LIMIT + 1e-9
                         for r in studies[f"initial_errors_{plant}"][law])
@@ -277,8 +282,8 @@ def main():
                 "at its TransVelMax (docs/bullet.md)."]
     md += section + [""]
     rows.append(("0.5 m/s is never exceeded", "peak v_cmd over every run",
-                 ", ".join(f"{p} {fmt(max([number(r, 'peak_v_cmd_mps') for r in studies[f'initial_errors_{p}']['stsmc']]))} m/s" for p in PLANTS),
-                 ", ".join(f"{p} {fmt(max([number(r, 'peak_v_cmd_mps') for r in studies[f'initial_errors_{p}']['smc']]))} m/s" for p in PLANTS), v5))
+                 ", ".join(f"{p} {fmt(peak_cmd_of(p, 'stsmc'))} m/s" for p in PLANTS),
+                 ", ".join(f"{p} {fmt(peak_cmd_of(p, 'smc'))} m/s" for p in PLANTS), v5))
 
     # 6. finite-time convergence of s and its derivative
     import re
@@ -344,8 +349,10 @@ def main():
     d = diff["bullet", "stsmc"]
     greater = d[1] > diff["ideal", "stsmc"][1] and d[3] > diff["ideal", "stsmc"][3]
     at_turns = d[1] > d[0] and d[3] > d[2]
+    per_channel = ", ".join(f"{name} {'more' if d[turns] > d[straights] else 'not more'} in the turns"
+                            for name, straights, turns in (("v", 0, 1), ("w", 2, 3)))
     v7 = ("confirmed" if greater and at_turns else "refuted" if not greater else
-          "depends: greater on the real robot, but not larger in the turns than on the straights")
+          f"depends: greater on the real robot; {per_channel} than on the straights")
     section += ["", f"With STSMC the differences in the turns are larger on the Bullet robot than on "
                 f"the ideal unicycle ({'yes' if greater else 'no'}), and on the Bullet robot larger in "
                 f"the turns than on the straights ({'yes' if at_turns else 'no'}): **{v7}**. The "

@@ -18,8 +18,6 @@ namespace {
 
 constexpr int kRight = 0;
 constexpr int kLeft = 1;
-// fixed solver settings: iterations of the sequential-impulse solver per step
-constexpr int kSolverIterations = 10;
 // collision margins, m: small against the 22.5 mm half-width of a tyre
 constexpr double kMargin = 0.001;
 
@@ -137,7 +135,7 @@ struct BulletRobot::Impl {
   void Build() {
     const RobotModel& m = config.model;
     world.setGravity(V(0, 0, -9.81));
-    world.getSolverInfo().m_numIterations = kSolverIterations;
+    world.getSolverInfo().m_numIterations = config.solver_iterations;
     world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
 
     // ground: a plane with friction 1, so a pair's coefficient is the other body's

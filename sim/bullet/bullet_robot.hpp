@@ -27,6 +27,7 @@ struct BulletRobotConfig {
   /// the rest.
   std::vector<DisturbanceSpec> disturbances;
   double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia
+  int solver_iterations = 10;          ///< sequential-impulse iterations per step
 };
 
 class BulletRobot final : public RobotHardware, public SimulatedPlant {

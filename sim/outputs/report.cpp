@@ -85,6 +85,7 @@ std::string DocHtml(std::string_view markdown) {
 
 // a number as a table shows it: 4 significant digits, "–" for null or not finite
 std::string Cell(const Json& value) {
+  if (value.is_number_integer()) return value.dump();  // a seed or a count, every digit
   if (value.is_number()) {
     const double x = value.get<double>();
     if (!std::isfinite(x)) return "&ndash;";
@@ -153,12 +154,25 @@ std::string Str(const Json& j, const char* key, const fs::path& file, const std:
   return Field(j, key, &Json::is_string, "a string", file, where).get<std::string>();
 }
 
+// a PNG file as written whole: the signature, the IHDR chunk first and the IEND chunk last (a
+// file cut short, or one that is not a PNG, would show as a broken image)
+bool WholePng(std::string_view bytes) {
+  static constexpr std::string_view kSignature("\x89PNG\r\n\x1a\n", 8);
+  static constexpr std::string_view kIend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  return bytes.size() >= 8 + 25 + 12 && bytes.substr(0, 8) == kSignature &&
+         bytes.substr(12, 4) == "IHDR" && bytes.substr(bytes.size() - 12) == kIend;
+}
+
 // the PNG files of `dir` in name order, as figures; `images` counts them
 std::string Gallery(const fs::path& dir, int& images) {
   std::error_code ec;
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.path().extension() == ".png" && entry.is_regular_file(ec)) files.push_back(entry.path());
+    // a name starting with '.' is a temporary file a plot script was writing
+    if (entry.path().extension() == ".png" && entry.path().filename().string().front() != '.' &&
+        entry.is_regular_file(ec)) {
+      files.push_back(entry.path());
+    }
   }
   if (files.empty()) return "";
   std::sort(files.begin(), files.end());
@@ -166,8 +180,8 @@ std::string Gallery(const fs::path& dir, int& images) {
   for (const fs::path& f : files) {
     std::string bytes;
     const std::string caption = Html(f.stem().string());
-    if (!ReadFile(f, bytes) || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) {
-      out += fmt::format("<p class=\"bad\">{}: not a PNG file; not shown</p>\n",
+    if (!ReadFile(f, bytes) || !WholePng(bytes)) {
+      out += fmt::format("<p class=\"bad\">{}: not a whole PNG file; not shown</p>\n",
                          Html(f.filename().string()));
       continue;
     }
@@ -324,16 +338,34 @@ std::string StudyReport(const fs::path& dir, int& images) {
   std::vector<std::string> controllers, keys;
   std::vector<std::vector<std::string>> points;
   std::map<std::pair<std::vector<std::string>, std::string>, const Json*> cell;
+  // the sweep keys: those of the first point that has any; every other point has them all
+  for (const Json& g : groups) {
+    if (g.is_object() && g.contains("point") && g["point"].is_object() && !g["point"].empty()) {
+      for (const auto& [key, value] : g["point"].items()) keys.push_back(key);
+      break;
+    }
+  }
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const Json& g = groups[i];
     const std::string where = fmt::format("groups[{}]", i);
     const std::string c = Str(g, "controller", summary_file, where);
     const Json& point = Field(g, "point", &Json::is_object, "an object", summary_file, where);
     Field(g, "metrics", &Json::is_object, "an object", summary_file, where);
+    // a point's values in the keys' order ("all": none)
     std::vector<std::string> values;
-    for (const auto& [key, value] : point.items()) {
-      if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
-      values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+    if (!point.empty()) {
+      if (point.size() != keys.size()) {
+        throw Failure{fmt::format("{}: {}.point: {} keys, the other points have {}",
+                                  summary_file.string(), where, point.size(), keys.size())};
+      }
+      for (const std::string& key : keys) {
+        if (!point.contains(key)) {
+          throw Failure{fmt::format("{}: {}.point.{}: missing (the other points have it)",
+                                    summary_file.string(), where, key)};
+        }
+        const Json& value = point[key];
+        values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+      }
     }
     if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
     if (std::find(points.begin(), points.end(), values) == points.end()) points.push_back(values);
@@ -595,7 +627,7 @@ std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::
     }
   } catch (const Failure& f) {
     error = f.message;
-  } catch (const Json::exception& e) {
+  } catch (const std::exception& e) {  // a JSON type error, a folder that cannot be listed
     error = fmt::format("{}: {}", dir.string(), e.what());
   }
   images = 0;

@@ -36,6 +36,7 @@ Made MakeBullet(const Scenario& scenario, const RobotModel& plant_model) {
   config.model = plant_model;
   config.initial_pose = scenario.robot.initial_pose;
   config.physics_rate_hz = scenario.physics_rate_hz;
+  config.solver_iterations = scenario.robot.bullet.solver_iterations;
   config.sensors = scenario.robot.sensors;
   config.seed = scenario.seed;
   config.disturbances = scenario.disturbances;

@@ -77,6 +77,12 @@ enum class ArcosCommand {
   kVel2,     ///< VEL2, each wheel in 20 mm/s steps
 };
 
+/// `robot.bullet:` settings of the Bullet world that change no physical parameter, only how
+/// accurately it is solved (robot.backend: bullet; docs/bullet.md "Convergence").
+struct BulletSpec {
+  int solver_iterations = 10;  ///< sequential-impulse iterations per step, 1 .. 1000
+};
+
 /// `robot.arcos:` where the ARCOS robot is (robot.backend: arcos).
 struct ArcosSpec {
   std::string host = "127.0.0.1";  ///< host name or address
@@ -104,6 +110,7 @@ struct RobotSpec {
   SensorSpec sensors;
   Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
   ArcosSpec arcos;                   ///< robot.backend: arcos only
+  BulletSpec bullet;                 ///< robot.backend: bullet only
 };
 
 enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv };

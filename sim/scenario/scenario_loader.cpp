@@ -302,6 +302,24 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     }
   }
   ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, backend_known, out.arcos);
+  // robot.bullet {solver_iterations}: how the Bullet world is solved, only with that backend
+  if (const TreeNode* node = robot.Get("bullet")) {
+    if (backend_known && out.backend != BackendType::kBullet) {
+      errors.Add(node->source, robot.Path("bullet"),
+                 fmt::format("only with robot.backend: bullet (got {} with robot.backend: {})",
+                             Describe(*node),
+                             out.backend == BackendType::kKinematic ? "kinematic" : "arcos"));
+    } else {
+      const MapReader bullet(errors, *node, robot.Path("bullet"), {"solver_iterations"});
+      if (bullet.ok()) {
+        if (const TreeNode* n = bullet.Get("solver_iterations")) {
+          if (const auto v = AsWholeNumber(errors, *n, bullet.Path("solver_iterations"), 1, 1000)) {
+            out.bullet.solver_iterations = static_cast<int>(*v);
+          }
+        }
+      }
+    }
+  }
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
     errors.Add(node->source, robot.Path("firmware_accel_limits"),
                fmt::format("replaced by robot.firmware: the real firmware's ramps and caps are "
@@ -784,7 +802,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   if (const TreeNode* node = top.Require("robot")) {
     const MapReader robot(errors, *node, "robot",
                           {"backend", "model", "initial_pose", "firmware", "firmware_accel_limits",
-                           "sensors", "arcos"});
+                           "sensors", "arcos", "bullet"});
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
       ReadRobot(robot, file, models, out.robot);

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <set>
@@ -249,7 +251,8 @@ double Constraint::Violation(const std::map<Aggregate, double>& values) const {
   const double a = lhs.Evaluate(values), b = rhs.Evaluate(values);
   if (std::isnan(a) || std::isnan(b)) return kNaN;
   const bool holds = op == "<=" ? a <= b : op == "<" ? a < b : op == ">=" ? a >= b : a > b;
-  return holds ? 0.0 : std::abs(a - b);
+  // a strict comparison that fails on equality is broken, by the least that counts
+  return holds ? 0.0 : std::max(std::abs(a - b), std::numeric_limits<double>::min());
 }
 
 std::optional<Constraint> ParseConstraint(std::string_view text, std::string& why,
@@ -550,6 +553,7 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
             if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
             if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
             if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
+            if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.max);
             if (!why.empty()) {
               errors.Add(key->source, p.Path("key"), fmt::format("{} (got {})", why, param.key));
               return;
@@ -604,22 +608,28 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
   std::mutex error_mutex;
   std::string load_error;
   ParallelFor(runs.size(), jobs, cancel, [&](std::size_t i) {
-    std::vector<std::string> all = runs[i].overrides;
-    all.insert(all.end(), overrides.begin(), overrides.end());
-    LoadResult loaded = LoadScenario(study.bases[static_cast<std::size_t>(runs[i].base)], all);
-    if (!loaded.scenario) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (load_error.empty()) load_error = loaded.errors.front().Format();
-      return;
-    }
-    RunResult r;
+    // nothing escapes a worker: an exception there would end the process
     try {
-      r = RunScenario(*loaded.scenario);
+      std::vector<std::string> all = runs[i].overrides;
+      all.insert(all.end(), overrides.begin(), overrides.end());
+      LoadResult loaded = LoadScenario(study.bases[static_cast<std::size_t>(runs[i].base)], all);
+      if (!loaded.scenario) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (load_error.empty()) load_error = loaded.errors.front().Format();
+        return;
+      }
+      RunResult r;
+      try {
+        r = RunScenario(*loaded.scenario);
+      } catch (const std::exception& e) {
+        r.status = RunStatus::kFailed;
+        r.reason = e.what();
+      }
+      results[i] = std::move(r);
     } catch (const std::exception& e) {
-      r.status = RunStatus::kFailed;
-      r.reason = e.what();
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (load_error.empty()) load_error = fmt::format("run {}: {}", runs[i].id, e.what());
     }
-    results[i] = std::move(r);
   });
   if (!load_error.empty()) throw std::runtime_error(load_error);
 
@@ -686,15 +696,25 @@ std::string HistoryLine(const TuneEvaluation& e, const std::vector<Aggregate>& u
   return line;
 }
 
+int ReadCount(const std::string& text) {
+  int n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (ec != std::errc() || end != text.data() + text.size() || n < 0) {
+    throw std::runtime_error(fmt::format("not a whole number >= 0 (got {})", text));
+  }
+  return n;
+}
+
 TuneEvaluation ParseHistoryLine(const std::vector<std::string>& f, std::size_t n_params,
                                 const std::vector<Aggregate>& used) {
   TuneEvaluation e;
   std::size_t i = 0;
-  e.index = static_cast<int>(ReadExact(f[i++]));
+  e.index = ReadCount(f[i++]);
   e.phase = f[i++];
   for (std::size_t p = 0; p < n_params; ++p) e.x.push_back(ReadExact(f[i++]));
-  e.runs = static_cast<int>(ReadExact(f[i++]));
-  e.not_ok = static_cast<int>(ReadExact(f[i++]));
+  e.runs = ReadCount(f[i++]);
+  e.not_ok = ReadCount(f[i++]);
+  if (f[i] != "0" && f[i] != "1") throw std::runtime_error(fmt::format("feasible is 0 or 1 (got {})", f[i]));
   e.feasible = f[i++] == "1";
   e.objective = ReadExact(f[i++]);
   e.violation = ReadExact(f[i++]);
@@ -706,12 +726,62 @@ TuneEvaluation ParseHistoryLine(const std::vector<std::string>& f, std::size_t n
 // a parameter's value at u in [0, 1], and back
 double FromUnit(const TuneParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  if (p.log) return std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)));
-  return p.min + u * (p.max - p.min);
+  const double x = p.log ? std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)))
+                         : p.min + u * (p.max - p.min);
+  return std::clamp(x, p.min, p.max);  // rounding may step an ulp past a bound
 }
 double ToUnit(const TuneParameter& p, double x) {
   if (p.log) return (std::log(x) - std::log(p.min)) / (std::log(p.max) - std::log(p.min));
   return (x - p.min) / (p.max - p.min);
+}
+
+// FNV-1a, 64 bits: a fingerprint of text that stays the same across builds and machines
+std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string FileFingerprint(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return fmt::format("{:016x}", Fnv1a(text));
+}
+
+// what a tune's history depends on, a line each: the tune's settings, each study's runs (their
+// bases, overrides and seeds) and the files they read. A resumed tune must have the same.
+std::string Fingerprint(const TuneSpec& tune) {
+  std::string f = fmt::format("tune {}\nobjective {}\n", tune.name, tune.objective.text());
+  for (const Constraint& c : tune.constraints) f += fmt::format("constraint {}\n", c.text);
+  for (const TuneParameter& p : tune.parameters) {
+    f += fmt::format("parameter {} [{}, {}] {} start {}\n", p.key, Exact(p.min), Exact(p.max),
+                     p.log ? "log" : "linear", p.start ? Exact(*p.start) : "none");
+  }
+  f += fmt::format("optimizer {} {} then {} {}, seed {}\n", tune.global.algorithm,
+                   tune.global.evaluations, tune.local.algorithm, tune.local.evaluations, tune.seed);
+  std::set<std::filesystem::path> files;
+  const auto study = [&](const char* which, const StudySpec& st) {
+    std::uint64_t h = Fnv1a("");
+    const std::vector<RunSpec> runs = EnumerateRuns(st);
+    for (const RunSpec& r : runs) {
+      h = Fnv1a(fmt::format("{} {} {} {}\n", r.base, r.seed, fmt::join(r.overrides, " "),
+                            st.bases[static_cast<std::size_t>(r.base)].filename().string()), h);
+    }
+    f += fmt::format("{} {}: {} runs, {:016x}\n", which, st.file.filename().string(), runs.size(), h);
+    for (const std::filesystem::path& base : st.bases) {
+      files.insert(base);
+      const LoadResult loaded = LoadScenario(base);
+      if (loaded.scenario) files.insert(loaded.scenario->robot.model_file);
+    }
+  };
+  study("study", tune.study);
+  if (tune.holdout) study("holdout", *tune.holdout);
+  for (const std::filesystem::path& file : files) {
+    f += fmt::format("file {} {}\n", file.filename().string(), FileFingerprint(file));
+  }
+  return f;
 }
 
 std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
@@ -793,9 +863,39 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
     });
     return ok;
   });
+  // the history is this tune's only if what it depends on is the same (fingerprint.txt)
+  const std::filesystem::path history_file = options.out_dir / "history.csv";
+  const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
+  const bool existed = std::filesystem::exists(history_file);
+  const std::string fingerprint = Fingerprint(tune);
+  if (existed && options.resume) {
+    std::ifstream in(fingerprint_file, std::ios::binary);
+    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (old != fingerprint) {
+      std::string differs = "it is missing";
+      if (!old.empty()) {
+        std::vector<std::string> a, b;
+        csv::ForEachLine(old, [&](int, std::string_view l) { a.emplace_back(l); return true; });
+        csv::ForEachLine(fingerprint, [&](int, std::string_view l) { b.emplace_back(l); return true; });
+        std::size_t k = 0;
+        while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
+        differs = fmt::format("it has \"{}\", this tune \"{}\"", k < a.size() ? a[k] : "",
+                              k < b.size() ? b[k] : "");
+      }
+      return fail(StudyOutcome::kBadInput,
+                  fmt::format("{}: not this tune's (the tune file, its studies or the files they "
+                              "read changed: {}); choose another --out",
+                              fingerprint_file.string(), differs));
+    }
+  }
   std::map<int, std::string> done;
-  if (!journal.Open(options.out_dir / "history.csv", header, options.resume, done, why)) {
+  if (!journal.Open(history_file, header, options.resume, done, why)) {
     return fail(StudyOutcome::kBadInput, why);
+  }
+  if (!existed) {
+    if (std::string err = WriteFileAtomically(fingerprint_file, fingerprint); !err.empty()) {
+      return fail(StudyOutcome::kWriteError, err);
+    }
   }
 
   // what NLopt minimises: the next evaluation, from the journal when it has it
@@ -926,6 +1026,11 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
     return fail(stop_reason.find("cannot append") == 0 ? StudyOutcome::kWriteError
                                                       : StudyOutcome::kBadInput,
                 stop_reason);
+  }
+  if (replay.size() > out.history.size()) {
+    return fail(StudyOutcome::kBadInput,
+                fmt::format("{} holds {} evaluations, this tune makes {}: choose another --out",
+                            history_file.string(), replay.size(), out.history.size()));
   }
   if (const TuneEvaluation* best = best_so_far()) out.best = *best;
   if (!out.best) {

@@ -35,8 +35,11 @@ std::size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// the 8-byte PNG signature and a few bytes: embedded as is (the page does not decode images)
-const std::string kPng = std::string("\x89PNG\r\n\x1a\n", 8) + "IHDR-ish";
+// a whole PNG as the page checks it: the signature, an IHDR chunk (a 1 x 1 image) first and the
+// IEND chunk last; embedded as is (the page does not decode images)
+const std::string kPng = std::string("\x89PNG\r\n\x1a\n", 8) +
+                         std::string("\0\0\0\x0dIHDR\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0\x90\x77\x53\xde", 25) +
+                         std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12);
 
 TEST(ReportTest, Base64MatchesRfc4648) {
   // RFC 4648 section 10
@@ -53,7 +56,7 @@ TEST(ReportTest, Base64MatchesRfc4648) {
 TEST(ReportTest, RunPageHasStatusMetricsImagesAndTheScenarioEscaped) {
   const fs::path dir = Scratch("run");
   Write(dir / "metrics.json", R"({"scenario": "demo", "controller": "stsmc", "status": "lost",
-    "reason": "|Lh_e| > 0.9 m for 5 s", "seed": 3, "period_s": 0.1,
+    "reason": "|Lh_e| > 0.9 m for 5 s", "seed": 3, "period_s": 0.1, "periods": 1234567,
     "metrics": {"rms_Lh_e_m": 0.0123456, "last_exit_s2_s": null},
     "feedback_view": {"rms_Lh_e_m": 0.02},
     "disturbances": [{"index": 0, "type": "force", "start_s": 30, "end_s": 30.2,
@@ -61,6 +64,8 @@ TEST(ReportTest, RunPageHasStatusMetricsImagesAndTheScenarioEscaped) {
   Write(dir / "scenario.yaml", "name: demo\n# <script>alert(1)</script> & more\n");
   Write(dir / "plots" / "error_Lh.png", kPng);
   Write(dir / "plots" / "notes.png", "not an image");
+  Write(dir / "plots" / "cut.png", kPng.substr(0, kPng.size() - 5));  // a write cut short
+  Write(dir / "plots" / ".error_phi.png.tmp.png", kPng);            // a plot script's temporary
   Write(dir / "snapshots" / "t000.0s_top.png", kPng);
 
   FolderKind kind = FolderKind::kStudy;
@@ -69,9 +74,13 @@ TEST(ReportTest, RunPageHasStatusMetricsImagesAndTheScenarioEscaped) {
   const std::string html = ReportHtml(dir, kind, images, error);
   ASSERT_EQ(error, "");
   EXPECT_EQ(kind, FolderKind::kRun);
-  EXPECT_EQ(images, 2);  // the two PNG files; notes.png is named as not one
+  EXPECT_EQ(images, 2);  // the two whole PNG files; notes.png and cut.png are named, not shown
   EXPECT_EQ(Count(html, "<img src=\"data:image/png;base64," + Base64(kPng) + "\""), 2u);
-  EXPECT_NE(html.find("notes.png: not a PNG file"), std::string::npos);
+  EXPECT_NE(html.find("notes.png: not a whole PNG file; not shown"), std::string::npos);
+  EXPECT_NE(html.find("cut.png: not a whole PNG file; not shown"), std::string::npos);
+  EXPECT_EQ(html.find(".error_phi"), std::string::npos);
+  EXPECT_NE(html.find("<code>seed</code> 3"), std::string::npos);
+  EXPECT_NE(html.find("<code>periods</code> 1234567"), std::string::npos);  // every digit
   EXPECT_NE(html.find("<span class=\"bad\">lost</span> (|Lh_e| &gt; 0.9 m for 5 s)"),
             std::string::npos);
   // a metric row: name, 4 significant digits, the feedback view, the unit and the definition
@@ -192,6 +201,15 @@ TEST(ReportTest, RefusesFoldersAndFilesItCannotMakeAPageOf) {
   EXPECT_EQ(ReportHtml(missing, kind, images, error), "");
   EXPECT_NE(error.find("summary.json: groups[0].controller: expected a string"), std::string::npos)
       << error;
+
+  // points that do not share the sweep keys: refused, not mislabelled or read past their end
+  const fs::path points = Scratch("points");
+  Write(points / "summary.json", R"({"study": "s", "runs": 2, "failed": 0, "groups": [
+    {"controller": "stsmc", "point": {"a": "1"}, "runs": 1, "success_rate": 1, "metrics": {}},
+    {"controller": "stsmc", "point": {"b": "2"}, "runs": 1, "success_rate": 1, "metrics": {}}]})");
+  Write(points / "results.csv", "run_id,base,controller,sample,a,seed,status,reason\n");
+  EXPECT_EQ(ReportHtml(points, kind, images, error), "");
+  EXPECT_NE(error.find("summary.json: groups[1].point.a: missing"), std::string::npos) << error;
 
   // WriteReport: bad input, and nothing written
   const ReportResult r = WriteReport(bad);

@@ -316,6 +316,8 @@ std::vector<KeyCase> KeyCases() {
       K("robot.firmware", {"robot.firmware.rot_accel_radps2=0.5"}, Effect::kLog, {}),
       K("robot.sensors", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog, {B::kKinematic, B::kArcos}),
       K("robot.arcos", {"robot.arcos.timeout_s=1"}, Effect::kLog, {B::kKinematic, B::kBullet}),
+      K("robot.bullet.solver_iterations", {"robot.bullet.solver_iterations=2"}, Effect::kLog,
+        {B::kKinematic, B::kArcos}),
       // the reference's keys (per type: ReferenceKeys) are the same on every backend; one of them
       K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"}, Effect::kLog, {}),
       K("formation.Lh_d_m", {"formation.Lh_d_m=0.5"}, Effect::kLog, {}),

@@ -641,6 +641,20 @@ TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
             (std::vector<std::string>{
                 At(6, 12, "robot.sensors: only with robot.backend: bullet (got a map with "
                           "robot.backend: kinematic)")}));
+  const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
+                             std::string(kWaypoints) + "controller: {type: stsmc}\n";
+  EXPECT_EQ(Messages(Load(bullet)),
+            (std::vector<std::string>{
+                At(6, 11, "robot.bullet: only with robot.backend: bullet (got a map with "
+                          "robot.backend: kinematic)")}));
+  std::string on_bullet = bullet;
+  on_bullet.replace(on_bullet.find("kinematic"), 9, "bullet");
+  const LoadResult loaded = Load(on_bullet);
+  ASSERT_TRUE(loaded.scenario.has_value()) << Messages(loaded).front();
+  EXPECT_EQ(loaded.scenario->robot.bullet.solver_iterations, 20);
+  EXPECT_EQ(Messages(Load(on_bullet, {"robot.bullet.solver_iterations=0"})),
+            (std::vector<std::string>{"--set:1:32: robot.bullet.solver_iterations: must be a whole "
+                                      "number in [1, 1000] (got 0)"}));
   std::string arcos = std::string(kHead) + "  arcos: {port: 8101}\n  firmware: ideal\n" +
                       std::string(kWaypoints) + "controller: {type: stsmc}\n";
   arcos.replace(arcos.find("kinematic"), 9, "arcos    ");

@@ -218,6 +218,18 @@ TEST(TuneTest, ResumeAfterACancelEndsWhereAnUninterruptedTuneEnds) {
 
   EXPECT_EQ(RunTune(*loaded.tune, TuneOptions{part.out_dir, 0, false, nullptr, {}}).outcome,
             StudyOutcome::kBadInput);  // history.csv exists: --resume, or another folder
+  // another objective (same keys, so the same header) is not this history's
+  TuneSpec changed = *loaded.tune;
+  std::string why;
+  std::size_t offset = 0;
+  changed.objective = *Expression::Parse("mean(rms_Lh_e_m) + 3 * mean(rms_phi_e_rad)", why, offset);
+  const TuneResult refused = RunTune(changed, TuneOptions{part.out_dir, 0, true, nullptr, {}});
+  EXPECT_EQ(refused.outcome, StudyOutcome::kBadInput);
+  ASSERT_FALSE(refused.messages.empty());
+  EXPECT_NE(refused.messages.front().find("fingerprint.txt: not this tune's"), std::string::npos)
+      << refused.messages.front();
+  // a line cut by a kill (no newline) is dropped and made again
+  std::ofstream(part.out_dir / "history.csv", std::ios::app) << "47,bobyqa,-0.41";
   cancel = false;
   part.resume = true;
   int replayed = 0;

@@ -25,6 +25,7 @@ import fcntl
 import io
 import json
 import os
+import select
 import shutil
 import subprocess
 import sys
@@ -66,7 +67,8 @@ class Browser:
 
     def _read_message(self, deadline):
         while b"\0" not in self.buffer:
-            if time.monotonic() > deadline:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([self.from_chrome_r], [], [], left)[0]:
                 raise TimeoutError("Chromium did not answer in time")
             chunk = os.read(self.from_chrome_r, 1 << 20)
             if not chunk:
