@@ -599,7 +599,7 @@ PYBIND11_MODULE(twistbench, m) {
           return r.file.string();
         },
         py::arg("dir"), py::arg("out") = py::none(),
-        "Writes the page of a run, study or comparison folder as `twistbench report DIR` does "
+        "Writes the page of a run, study, comparison or tune folder as `twistbench report DIR` does "
         "(out: DIR/report.html by default) and returns its path. A folder that is none of those, "
         "or malformed, raises ValueError naming the file.");
   m.def("log_columns", [] {

@@ -158,12 +158,13 @@ def main():
     section = ["## 2. Chattering is eliminated", "",
                "Conclusion: *\"the super-twisting control algorithm proved to be able to eliminate "
                "the chattering problem\"*.", "",
-               f"On the paper's path: the total variation of w_cmd per second, the sign changes of "
+               f"On the paper's path: the total variation of w_cmd per second (and its median over "
+               f"the initial errors of `initial_errors_*`), the sign changes of "
                f"s per second, and the share of w_cmd's energy above {HF_HZ:g} Hz (the sign law "
                f"held for a period switches at up to 5 Hz; the path's own content is below "
                f"0.2 Hz).", "",
-               "| plant | law | TV of w_cmd [rad/s per s] | sign changes s1, s2 [1/s] | energy above 1 Hz |",
-               "|---|---|---|---|---|"]
+               "| plant | law | TV of w_cmd [rad/s per s] | median over the initial errors | sign changes s1, s2 [1/s] | energy above 1 Hz |",
+               "|---|---|---|---|---|---|"]
     ratio_ok = True
     tv = {}
     for plant in PLANTS:
@@ -171,17 +172,19 @@ def main():
             r = paths[plant, law]
             m = r.metrics
             hf = hf_fraction(r.log["t_s"], r.log["w_cmd_radps"])
-            tv[plant, law] = (m["tv_w_cmd_radps_per_s"], hf)
-            section.append(f"| {plant} | {law} | {fmt(m['tv_w_cmd_radps_per_s'])} | "
+            med = float(np.median([number(x, "tv_w_cmd_radps_per_s") for x in studies[f"initial_errors_{plant}"][law]]))
+            tv[plant, law] = (m["tv_w_cmd_radps_per_s"], hf, med)
+            section.append(f"| {plant} | {law} | {fmt(m['tv_w_cmd_radps_per_s'])} | {fmt(med)} | "
                            f"{fmt(m['sign_changes_s1_per_s'], 2)}, {fmt(m['sign_changes_s2_per_s'], 2)} | "
                            f"{100 * hf:.2f} % |")
         s, c = tv[plant, "stsmc"], tv[plant, "smc"]
-        ratio_ok &= s[0] <= 0.5 * c[0] and s[1] <= 0.5 * c[1]
+        ratio_ok &= bool(s[0] <= 0.5 * c[0] and s[1] <= 0.5 * c[1] and s[2] <= 0.5 * c[2])
     # eliminated: no more high-frequency energy than fl, a law without a switching term, has on
     # the same path (the corners' own share), within a quarter
     eliminated = all(tv[p, "stsmc"][1] <= 1.25 * tv[p, "fl"][1] for p in PLANTS)
     v2 = "confirmed" if ratio_ok and eliminated else "depends" if ratio_ok else "refuted"
-    section += ["", "Reduced when STSMC's TV and high-frequency share are at most half of SMC's "
+    section += ["", "Reduced when STSMC's TV (on the path and over the initial errors) and "
+                "high-frequency share are at most half of SMC's "
                 f"on both plants ({'yes' if ratio_ok else 'no'}); eliminated when STSMC's share "
                 f"above {HF_HZ:g} Hz is no more than 1.25 times fl's, a law with no switching "
                 f"term, on both ({'yes' if eliminated else 'no'}): "
@@ -230,18 +233,29 @@ def main():
     section = ["## 4. Tracking errors in the vicinity of zero on a path with sharp turns", "",
                "Conclusion: *\"reducing the tracking errors which are situated in the vicinity of "
                "zero\"* (for the simulation).", "",
-               f"RMS after the 10 s transient on the paper's path; near zero: RMS Lh_e under "
-               f"{NEAR_LH_M} m (a tenth of Lh_d) and RMS phi_e under {NEAR_PHI_RAD} rad.", "",
-               "| plant | law | RMS Lh_e [m] | max Lh_e [m] | RMS phi_e [rad] | near zero |",
-               "|---|---|---|---|---|---|"]
+               f"RMS after the 10 s transient on the paper's path from the bundled start, and the "
+               f"worst over the initial errors of `initial_errors_*`; near zero: RMS Lh_e under "
+               f"{NEAR_LH_M} m (a tenth of Lh_d) and RMS phi_e under {NEAR_PHI_RAD} rad in every "
+               f"one of those runs, each ending ok.", "",
+               "| plant | law | RMS Lh_e [m] | max Lh_e [m] | RMS phi_e [rad] | RMS Lh_e, worst initial error [m] | RMS phi_e, worst initial error [rad] | near zero |",
+               "|---|---|---|---|---|---|---|---|"]
     near = {}
     for plant in PLANTS:
         for law in LAWS:
             m = paths[plant, law].metrics
-            near[plant, law] = m["rms_Lh_e_m"] < NEAR_LH_M and m["rms_phi_e_rad"] < NEAR_PHI_RAD
+            runs = studies[f"initial_errors_{plant}"][law]
+            worst_lh = float(np.nanmax([number(x, "rms_Lh_e_m") for x in runs]))
+            worst_phi = float(np.nanmax([number(x, "rms_phi_e_rad") for x in runs]))
+            near[plant, law] = bool(m["rms_Lh_e_m"] < NEAR_LH_M and m["rms_phi_e_rad"] < NEAR_PHI_RAD and
+                                    worst_lh < NEAR_LH_M and worst_phi < NEAR_PHI_RAD and
+                                    all(x["status"] == "ok" for x in runs))
             section.append(f"| {plant} | {law} | {fmt(m['rms_Lh_e_m'], 4)} | {fmt(m['max_Lh_e_m'], 4)} | "
-                           f"{fmt(m['rms_phi_e_rad'], 4)} | {'yes' if near[plant, law] else 'no'} |")
+                           f"{fmt(m['rms_phi_e_rad'], 4)} | {fmt(worst_lh, 4)} | {fmt(worst_phi, 4)} | "
+                           f"{'yes' if near[plant, law] else 'no'} |")
     v4 = verdict(all(near[p, "stsmc"] for p in PLANTS), not any(near[p, "stsmc"] for p in PLANTS))
+    if v4 == "depends":
+        v4 = "depends on the plant: " + ", ".join(
+            f"{'confirmed' if near[p, 'stsmc'] else 'refuted'} on {p}" for p in PLANTS)
     section += ["", f"STSMC near zero on the ideal unicycle: {'yes' if near['ideal', 'stsmc'] else 'no'}; "
                 f"on the Bullet robot: {'yes' if near['bullet', 'stsmc'] else 'no'}: **{v4}**."]
     md += section + [""]

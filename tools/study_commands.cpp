@@ -226,6 +226,7 @@ int Tune(const StudyCommands& c) {
   }
   fmt::print("  wrote {}\n", (options.out_dir / "best.yaml").string());
   PlotFolder(options.out_dir, "plot_tune.py");
+  WriteStudyReport(options.out_dir, "tune");
   return 0;
 }
 

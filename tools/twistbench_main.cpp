@@ -305,9 +305,9 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "Do not write the run's page (report.html)");
 
   CLI::App* report = app.add_subcommand(
-      "report", "Write one static HTML page (report.html) of a run, study or comparison folder");
+      "report", "Write one static HTML page (report.html) of a run, study, comparison or tune folder");
   std::string report_dir, report_out;
-  report->add_option("DIR", report_dir, "A folder written by run, batch, merge or compare")
+  report->add_option("DIR", report_dir, "A folder written by run, batch, merge, compare or tune")
       ->required();
   report->add_option("--out", report_out, "HTML file (default DIR/report.html)")
       ->check(tb::cli::NonEmptyPath());

@@ -1,7 +1,8 @@
-# eval_stsmc.yaml on other seeds: 8 robots and pushes the tune never saw, to tell tuned gains from
-# gains fitted to 8 draws.
+# eval_stsmc.yaml on other seeds and a second path: 8 robots and pushes the tune never saw, on the
+# paper's path and on a step into a turn (bases/step_turn_bullet_push.yaml), to tell tuned gains
+# from gains fitted to 8 draws of one path.
 name: holdout_stsmc
-base: bases/paper_path_bullet_push.yaml
+bases: [bases/paper_path_bullet_push.yaml, bases/step_turn_bullet_push.yaml]
 seed: 9001
 controllers: [stsmc]
 monte_carlo:

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <system_error>
 #include <vector>
@@ -30,6 +31,8 @@ const char* FolderKindName(FolderKind kind) {
       return "study";
     case FolderKind::kCompare:
       return "compare";
+    case FolderKind::kTune:
+      return "tune";
   }
   return "run";
 }
@@ -593,6 +596,103 @@ std::string CompareReportHtml(const fs::path& dir) {
   return Page(fmt::format("twistbench: compare {}", suite), header, nav, body);
 }
 
+// ---- a tune ----
+
+std::string TuneReportHtml(const fs::path& dir, int& images) {
+  const fs::path history_file = dir / "history.csv";
+  const std::string history = ReadText(history_file);
+  std::string best_yaml;
+  const bool finished = ReadFile(dir / "best.yaml", best_yaml);
+  // the name: best.yaml's, else the folder's
+  std::string name = dir.filename().string();
+  csv::ForEachLine(best_yaml, [&](int, std::string_view line) {
+    if (line.substr(0, 6) != "name: ") return true;
+    name = std::string(line.substr(6));
+    return false;
+  });
+
+  // history.csv: evaluation, phase, the parameters, runs, not_ok, feasible, objective, ...
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t feasible_at = 0, objective_at = 0;
+  csv::ForEachLine(history, [&](int line, std::string_view text) {
+    if (text.empty()) return true;
+    std::vector<std::string> f = csv::SplitLineTexts(text);
+    if (line == 1) {
+      columns = std::move(f);
+      const auto at = [&](const char* c) {
+        const auto it = std::find(columns.begin(), columns.end(), c);
+        if (it == columns.end()) {
+          throw Failure{fmt::format("{}:1:1: not a tune's history (no {} column)",
+                                    history_file.string(), c)};
+        }
+        return static_cast<std::size_t>(it - columns.begin());
+      };
+      feasible_at = at("feasible");
+      objective_at = at("objective");
+      at("evaluation");
+      return true;
+    }
+    if (f.size() != columns.size()) {
+      throw Failure{fmt::format("{}:{}:1: {} fields, the header has {}", history_file.string(),
+                                line, f.size(), columns.size())};
+    }
+    rows.push_back(std::move(f));
+    return true;
+  });
+  if (columns.empty()) throw Failure{fmt::format("{}: empty", history_file.string())};
+  // the best: the feasible evaluation of least objective, the first on a tie
+  std::optional<std::size_t> best;
+  std::size_t feasible = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i][feasible_at] != "1") continue;
+    ++feasible;
+    const double v = std::strtod(rows[i][objective_at].c_str(), nullptr);
+    if (!best || v < std::strtod(rows[*best][objective_at].c_str(), nullptr)) best = i;
+  }
+
+  std::string header = fmt::format("<h1>Tune {}</h1>\n", Html(name));
+  header += fmt::format("<p>{} evaluations, {} feasible; {}.</p>\n", rows.size(), feasible,
+                        finished ? "<span class=\"ok\">finished</span> (<code>best.yaml</code>)"
+                                 : "<span class=\"bad\">not finished</span> (no "
+                                   "<code>best.yaml</code>: continue with <code>--resume</code>)");
+  std::string nav = NavItem("best", "Best") + NavItem("plots", "Convergence") +
+                    NavItem("history", "History");
+  std::string body = "<section id=\"best\">\n<h2>Best</h2>\n";
+  if (finished) {
+    body += "<p>The overrides (<code>--set</code>'s), the objective on the study tuned on, on "
+            "the held-out study, and of both untuned:</p>\n<pre>" + Html(best_yaml) + "</pre>\n";
+  } else if (best) {
+    body += fmt::format("<p>So far: evaluation {}, objective {}.</p>\n", Html(rows[*best][0]),
+                        Html(rows[*best][objective_at]));
+  } else {
+    body += "<p class=\"bad\">No feasible evaluation yet.</p>\n";
+  }
+  body += "</section>\n";
+  body += ImageSection(dir / "plots", "Convergence", "plots", images,
+                       "No plot in this folder (it needs Debian's python3-matplotlib).");
+  body += "<section id=\"history\">\n<h2>History</h2>\n<p>Every evaluation in the order NLopt "
+          "asked (<code>history.csv</code>); the best is bold, infeasible ones are marked.</p>\n"
+          "<div class=\"scroll\"><table>\n<thead><tr>";
+  for (const std::string& c : columns) body += fmt::format("<th><code>{}</code></th>", Html(c));
+  body += "</tr></thead>\n<tbody>\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const bool is_best = best && *best == i;
+    body += is_best ? "<tr class=\"ok\">" : rows[i][feasible_at] == "1" ? "<tr>" : "<tr class=\"bad\">";
+    for (std::size_t k = 0; k < rows[i].size(); ++k) {
+      const std::string& t = rows[i][k];
+      char* end = nullptr;
+      const double v = std::strtod(t.c_str(), &end);
+      const bool number = !t.empty() && end == t.c_str() + t.size() && k > 1;
+      body += "<td>" + (number && t.find_first_of(".eE") != std::string::npos
+                            ? Cell(Json(v)) : Html(t)) + "</td>";
+    }
+    body += "</tr>\n";
+  }
+  body += "</tbody>\n</table></div>\n</section>\n";
+  return Page(fmt::format("twistbench: tune {}", name), header, nav, body);
+}
+
 }  // namespace
 
 std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::string& error) {
@@ -609,10 +709,13 @@ std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::
     kind = FolderKind::kStudy;
   } else if (fs::is_regular_file(dir / "compare.json", ec)) {
     kind = FolderKind::kCompare;
+  } else if (fs::is_regular_file(dir / "history.csv", ec) &&
+             fs::is_regular_file(dir / "fingerprint.txt", ec)) {
+    kind = FolderKind::kTune;
   } else {
     error = fmt::format(
-        "{}: not a run, study or comparison folder (no metrics.json, summary.json or "
-        "compare.json)",
+        "{}: not a run, study, comparison or tune folder (no metrics.json, summary.json, "
+        "compare.json or history.csv)",
         dir.string());
     return "";
   }
@@ -624,6 +727,8 @@ std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::
         return StudyReport(dir, images);
       case FolderKind::kCompare:
         return CompareReportHtml(dir);
+      case FolderKind::kTune:
+        return TuneReportHtml(dir, images);
     }
   } catch (const Failure& f) {
     error = f.message;

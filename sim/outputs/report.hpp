@@ -1,6 +1,6 @@
 #pragma once
-/// `twistbench report DIR` (library twistbench::sim_report): one static HTML page for a finished run, study or comparison,
-/// written from the folder's own files. The PNG files (plots, snapshots) are embedded as data
+/// `twistbench report DIR` (library twistbench::sim_report): one static HTML page for a run,
+/// study, comparison or tune folder, written from the folder's own files. The PNG files (plots, snapshots) are embedded as data
 /// URIs, so the page is one self-contained file: no network, no server, no script. Plain
 /// semantic HTML and a small stylesheet that reflows to a phone's width (docs/report.md).
 
@@ -14,9 +14,10 @@ enum class FolderKind {
   kRun,      ///< metrics.json, scenario.yaml (and log.csv, plots/, snapshots/): `run`
   kStudy,    ///< summary.json, results.csv (and plots/): `batch`, `merge`
   kCompare,  ///< compare.json: `compare`
+  kTune,     ///< history.csv and fingerprint.txt (and best.yaml, plots/): `tune`
 };
 
-/// "run", "study", "compare".
+/// "run", "study", "compare", "tune".
 const char* FolderKindName(FolderKind kind);
 
 struct ReportResult {
@@ -29,7 +30,7 @@ struct ReportResult {
 };
 
 /// The page of `dir`, the kind told by its files (metrics.json: a run; summary.json: a study;
-/// compare.json: a comparison). `images` counts the PNG files embedded. On failure returns an
+/// compare.json: a comparison; history.csv with fingerprint.txt: a tune, finished or not). `images` counts the PNG files embedded. On failure returns an
 /// empty string with `error` naming the file (and, for malformed JSON, its line and column).
 std::string ReportHtml(const std::filesystem::path& dir, FolderKind& kind, int& images,
                        std::string& error);

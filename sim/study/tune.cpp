@@ -750,8 +750,8 @@ std::string FileFingerprint(const std::filesystem::path& path) {
   return fmt::format("{:016x}", Fnv1a(text));
 }
 
-// what a tune's history depends on, a line each: the tune's settings, each study's runs (their
-// bases, overrides and seeds) and the files they read. A resumed tune must have the same.
+// what a tune's history depends on, a line each: the tune's settings, the tuned study's runs
+// (their bases, overrides and seeds) and the files they read. A resumed tune must have the same.
 std::string Fingerprint(const TuneSpec& tune) {
   std::string f = fmt::format("tune {}\nobjective {}\n", tune.name, tune.objective.text());
   for (const Constraint& c : tune.constraints) f += fmt::format("constraint {}\n", c.text);
@@ -776,8 +776,7 @@ std::string Fingerprint(const TuneSpec& tune) {
       if (loaded.scenario) files.insert(loaded.scenario->robot.model_file);
     }
   };
-  study("study", tune.study);
-  if (tune.holdout) study("holdout", *tune.holdout);
+  study("study", tune.study);  // not the holdout: it runs once, on the best, after the history
   for (const std::filesystem::path& file : files) {
     f += fmt::format("file {} {}\n", file.filename().string(), FileFingerprint(file));
   }

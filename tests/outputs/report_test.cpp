@@ -176,6 +176,33 @@ TEST(ReportTest, ComparePageShowsTheVerdictChecksAndMetricsFromCompareJson) {
             std::string::npos);
 }
 
+TEST(ReportTest, TunePageShowsTheBestTheHistoryAndWhetherItFinished) {
+  const fs::path dir = Scratch("tune");
+  Write(dir / "fingerprint.txt", "tune t\n");
+  Write(dir / "history.csv",
+        "evaluation,phase,controller.ke[0],runs,not_ok,feasible,objective,violation,penalized\n"
+        "0,crs2,1.25,4,0,1,0.25,0,0.25\n"
+        "1,crs2,2.5,4,1,0,0.5,0,2000000\n"
+        "2,bobyqa,1.75,4,0,1,0.125,0,0.125\n");
+  FolderKind kind = FolderKind::kRun;
+  int images = -1;
+  std::string error;
+  std::string html = ReportHtml(dir, kind, images, error);
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(kind, FolderKind::kTune);
+  EXPECT_NE(html.find("3 evaluations, 2 feasible"), std::string::npos);
+  EXPECT_NE(html.find("not finished"), std::string::npos);
+  EXPECT_NE(html.find("So far: evaluation 2, objective 0.125."), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"ok\"><td>2</td><td>bobyqa</td><td>1.75</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"bad\"><td>1</td>"), std::string::npos);  // infeasible
+  Write(dir / "best.yaml", "# twistbench tune t\nname: gains\noverrides:\n  - \"controller.ke[0]=1.75\"\n");
+  html = ReportHtml(dir, kind, images, error);
+  ASSERT_EQ(error, "");
+  EXPECT_NE(html.find("<h1>Tune gains</h1>"), std::string::npos);
+  EXPECT_NE(html.find("&quot;controller.ke[0]=1.75&quot;"), std::string::npos);
+  EXPECT_NE(html.find("finished</span>"), std::string::npos);
+}
+
 TEST(ReportTest, RefusesFoldersAndFilesItCannotMakeAPageOf) {
   FolderKind kind;
   int images = 0;
@@ -185,7 +212,7 @@ TEST(ReportTest, RefusesFoldersAndFilesItCannotMakeAPageOf) {
   EXPECT_NE(error.find("missing: no such folder"), std::string::npos) << error;
 
   EXPECT_EQ(ReportHtml(none, kind, images, error), "");
-  EXPECT_NE(error.find("not a run, study or comparison folder"), std::string::npos) << error;
+  EXPECT_NE(error.find("not a run, study, comparison or tune folder"), std::string::npos) << error;
 
   // malformed JSON: the file, line and column of the token that is not JSON (`ok`)
   const fs::path bad = Scratch("bad_json");

@@ -51,5 +51,5 @@ def test_report_writes_the_page_the_cli_writes(tmp_path):
     html = (tmp_path / "page.html").read_text()
     assert html == (tmp_path / "cli.html").read_text()
     assert html.startswith("<!DOCTYPE html>") and "Verdict: <span class=\"ok\">pass</span>" in html
-    with pytest.raises(ValueError, match="not a run, study or comparison folder"):
+    with pytest.raises(ValueError, match="not a run, study, comparison or tune folder"):
         twistbench.report(tmp_path)
