@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -130,32 +131,44 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
 
 
 // summary statistics of the finite values
-nlohmann::ordered_json Stats(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+nlohmann::ordered_json Stats(const std::vector<double>& v) {
   nlohmann::ordered_json j;
-  j["n"] = v.size();
-  if (v.empty()) return j;
-  std::sort(v.begin(), v.end());
-  double mean = 0.0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  auto quantile = [&](double q) {
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-  };
-  j["mean"] = mean;
-  j["std"] = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-  j["median"] = quantile(0.5);
-  j["p95"] = quantile(0.95);
-  j["max"] = v.back();
+  j["n"] = std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  if (j["n"] == 0) return j;
+  for (const char* f : {"mean", "std", "median", "p95", "max"}) j[f] = AggregateValue(f, v);
   return j;
 }
 
 }  // namespace
+
+double AggregateValue(const std::string& function, std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+               values.end());
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  double mean = 0.0;
+  for (double x : values) mean += x;
+  mean /= n;
+  const auto quantile = [&](double q) {
+    const double pos = q * (n - 1.0);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  };
+  if (function == "mean") return mean;
+  if (function == "std") {
+    if (values.size() < 2) return 0.0;
+    double ss = 0.0;
+    for (double x : values) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / (n - 1.0));
+  }
+  if (function == "median") return quantile(0.5);
+  if (function == "p95") return quantile(0.95);
+  if (function == "min") return values.front();
+  if (function == "max") return values.back();
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 const std::vector<std::string>& SummaryMetrics() {
   static const std::vector<std::string> names = {"rms_Lh_e_m", "rms_phi_e_rad", "max_Lh_e_m",

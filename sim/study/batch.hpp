@@ -22,6 +22,12 @@ namespace twistbench {
 /// The names are the columns of results.csv and the names `compare` checks use.
 std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& metrics);
 
+/// A statistic of a metric over runs, as summary.json and `tune` objectives compute it: mean,
+/// std (the sample standard deviation, 0 for one value), median, p95 (both interpolating
+/// linearly between the sorted values), min, max. Entries that are not finite (a time never
+/// reached) are skipped; NaN when none is left.
+double AggregateValue(const std::string& function, std::vector<double> values);
+
 /// The metrics summary.md tabulates (summary.json has them all), and the ones a study's report
 /// shows first.
 const std::vector<std::string>& SummaryMetrics();

@@ -293,34 +293,6 @@ std::optional<Constraint> ParseConstraint(std::string_view text, std::string& wh
   return c;
 }
 
-double AggregateValue(const std::string& function, std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return std::isnan(x); }),
-               values.end());
-  if (values.empty()) return kNaN;
-  std::sort(values.begin(), values.end());
-  const double n = static_cast<double>(values.size());
-  double mean = 0.0;
-  for (double x : values) mean += x;
-  mean /= n;
-  const auto quantile = [&](double q) {
-    const double pos = q * (n - 1.0);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t hi = std::min(lo + 1, values.size() - 1);
-    return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
-  };
-  if (function == "mean") return mean;
-  if (function == "std") {
-    if (values.size() < 2) return 0.0;
-    double ss = 0.0;
-    for (double x : values) ss += (x - mean) * (x - mean);
-    return std::sqrt(ss / (n - 1.0));
-  }
-  if (function == "median") return quantile(0.5);
-  if (function == "p95") return quantile(0.95);
-  if (function == "min") return values.front();
-  if (function == "max") return values.back();
-  return kNaN;
-}
 
 // ---- the tune file ----
 

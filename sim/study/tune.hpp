@@ -71,11 +71,6 @@ struct Constraint {
 std::optional<Constraint> ParseConstraint(std::string_view text, std::string& why,
                                           std::size_t& offset);
 
-/// The value of an aggregate over `values` (NaN entries are skipped; NaN when none is left).
-/// std is the sample standard deviation (0 for one value); p95 and median interpolate linearly,
-/// as a study's summary does.
-double AggregateValue(const std::string& function, std::vector<double> values);
-
 /// One tuned key path.
 struct TuneParameter {
   std::string key;              ///< e.g. "controller.ke[0]"
