@@ -28,6 +28,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # NLopt's C++ build (Debian libnlopt-cxx-dev): `twistbench tune`'s optimisers
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
+# MuJoCo 2.2 (Debian libmujoco-dev): the second physics engine, `robot.backend: mujoco`
+# (its CMake target names /usr/include/libqhull_r, which libqhull-dev provides)
+find_package(mujoco 2.2 REQUIRED)
 if(TWISTBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
@@ -60,7 +63,8 @@ add_subdirectory(tools)
 
 # the installable package: libraries, headers, the CLI, models, scenarios, plot scripts and
 # twistbench-config.cmake, so that find_package(twistbench) gives twistbench::sim_run and the rest
-set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet
+set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_plant sim_bullet
+    sim_mujoco
     sim_arcos sim_run sim_study sim_outputs sim_report render)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})

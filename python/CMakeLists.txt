@@ -17,7 +17,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 # the static libraries end up in a shared object: position-independent code
-foreach(lib controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_bullet sim_arcos
+foreach(lib controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_plant sim_bullet
+            sim_mujoco sim_arcos
             sim_run sim_study sim_report)
   set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()

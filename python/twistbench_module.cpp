@@ -98,15 +98,6 @@ std::vector<std::string> ToOverrides(const py::handle& overrides) {
   return out;
 }
 
-const char* BackendName(tb::BackendType type) {
-  switch (type) {
-    case tb::BackendType::kKinematic: return "kinematic";
-    case tb::BackendType::kBullet: return "bullet";
-    case tb::BackendType::kArcos: return "arcos";
-  }
-  return "?";
-}
-
 const char* OutcomeName(tb::StudyOutcome outcome) {
   switch (outcome) {
     case tb::StudyOutcome::kOk: return "ok";
@@ -501,7 +492,7 @@ PYBIND11_MODULE(twistbench, m) {
       .def_property_readonly("period_s", [](const PyScenario& s) { return s.scenario.controller.period_s; })
       .def_property_readonly("physics_rate_hz", [](const PyScenario& s) { return s.scenario.physics_rate_hz; })
       .def_property_readonly("backend", [](const PyScenario& s) { return BackendName(s.scenario.robot.backend); },
-                             "robot.backend: kinematic, bullet, arcos")
+                             "robot.backend: kinematic, bullet, mujoco, arcos")
       .def_property_readonly("transient_s", [](const PyScenario& s) { return s.scenario.metrics.transient_s; })
       .def_property_readonly("disturbances", [](const PyScenario& s) { return s.scenario.disturbances.size(); },
                              "how many disturbances the scenario schedules")

@@ -76,17 +76,37 @@ add_library(twistbench::sim_run ALIAS twistbench_sim_run)
 target_link_libraries(twistbench_sim_run
   PUBLIC twistbench::sim_scenario twistbench::sim_hal twistbench::sim_firmware twistbench::sim_io
          twistbench::sim_kinematic
-         twistbench::sim_bullet
+         twistbench::sim_bullet twistbench::sim_mujoco
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)
+
+# what every physics engine's robot shares and no engine's type appears in: the drive train
+# (velocity loop, motor, gearbox) and the sensors (encoders, gyro)
+add_library(twistbench_sim_plant STATIC
+  plant/drive_train.cpp
+  plant/plant_sensors.cpp
+)
+add_library(twistbench::sim_plant ALIAS twistbench_sim_plant)
+target_include_directories(twistbench_sim_plant PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
+target_link_libraries(twistbench_sim_plant PUBLIC twistbench::sim_hal twistbench::sim_scenario
+                      PRIVATE twistbench_warnings)
 
 # the Bullet Pioneer 3-DX; Bullet stays private to this target
 add_library(twistbench_sim_bullet STATIC
   bullet/bullet_robot.cpp
-  bullet/drive_train.cpp
 )
 add_library(twistbench::sim_bullet ALIAS twistbench_sim_bullet)
-target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_hal twistbench::sim_scenario
+target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_plant
                       PRIVATE PkgConfig::BULLET twistbench_warnings)
+
+# the Pioneer 3-DX in MuJoCo (Debian libmujoco-dev 2.2.2), built as an MJCF in memory from the
+# same model file; MuJoCo stays private to this target
+add_library(twistbench_sim_mujoco STATIC
+  mujoco/mujoco_robot.cpp
+)
+add_library(twistbench::sim_mujoco ALIAS twistbench_sim_mujoco)
+target_link_libraries(twistbench_sim_mujoco PUBLIC twistbench::sim_plant
+                      PRIVATE mujoco::mujoco fmt::fmt twistbench_warnings)
 
 # studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare, tune
 add_library(twistbench_sim_study STATIC

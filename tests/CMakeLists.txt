@@ -26,12 +26,12 @@ add_executable(twistbench_sim_tests
   sim/io_test.cpp
   sim/validation_test.cpp
   sim/runner_test.cpp
-  sim/bullet_robot_test.cpp
+  sim/engine_robot_test.cpp
   sim/disturbance_test.cpp
   sim/drive_train_test.cpp
 )
 target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet fmt::fmt GTest::gtest_main
+target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet twistbench::sim_mujoco fmt::fmt GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_sim_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,7 +9,7 @@ TWISTBENCH_BUILD="${TWISTBENCH_BUILD:-$TWISTBENCH_ROOT/build}"
 packages=(
   cmake make g++ pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  libgtest-dev libbenchmark-dev libbullet-dev libnlopt-cxx-dev
+  libgtest-dev libbenchmark-dev libbullet-dev libnlopt-cxx-dev libmujoco-dev libqhull-dev
   libosmesa6-dev libassimp-dev libpng-dev python3-matplotlib python3-numpy
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
 )

@@ -41,9 +41,7 @@ std::string Fixed(double x, int digits) {
 void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::filesystem::path& dir) {
   const tb::RunMetrics& m = r.metrics;
   fmt::print("{} ({}, {} backend): {} periods of {} s, status {}{}\n", sc.name,
-             sc.controller.type, sc.robot.backend == tb::BackendType::kBullet  ? "bullet"
-             : sc.robot.backend == tb::BackendType::kArcos ? "arcos"
-                                                           : "kinematic", m.periods,
+             sc.controller.type, tb::BackendName(sc.robot.backend), m.periods,
              sc.controller.period_s, tb::RunStatusName(r.status),
              r.reason.empty() ? "" : " (" + r.reason + ")");
   fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("true errors, t >= {} s", sc.metrics.transient_s),

@@ -8,7 +8,8 @@
 #include "sim/bullet/bullet_headers.hpp"
 
 #include "controller/check.hpp"
-#include "sim/bullet/drive_train.hpp"
+#include "sim/plant/drive_train.hpp"
+#include "sim/plant/plant_sensors.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
 
@@ -57,14 +58,8 @@ struct BulletRobot::Impl {
   // sensors
   std::array<double, 2> wheel_angle_rad{};  // unwrapped hinge angles
   std::array<double, 2> last_hinge_rad{};
-  int gyro_every_steps = 10;
   long step_count = 0;
-  double gyro_sample_radps = 0.0;
-  double gyro_angle_rad = 0.0;
-  std::mt19937_64 gyro_rng;
-  double last_read_t_s = 0.0;
-  std::array<std::int64_t, 2> last_read_ticks{};
-  bool has_read = false;
+  PlantSensors sensors;
 
   // physics disturbances and their state
   struct Entry {
@@ -85,10 +80,8 @@ struct BulletRobot::Impl {
 
   explicit Impl(const BulletRobotConfig& c)
       : config(c), drives{WheelDrive(c.model), WheelDrive(c.model)},
-        gyro_rng(StreamSeed(c.seed, kGyroNoiseStream)) {
+        sensors(c.model, c.sensors, c.physics_rate_hz, c.seed) {
     dt_s = 1.0 / c.physics_rate_hz;
-    gyro_every_steps =
-        std::max(1, static_cast<int>(std::lround(c.physics_rate_hz / c.sensors.gyro_rate_hz)));
     Build();
     for (const DisturbanceSpec& spec : c.disturbances) {
       if (!IsPhysicsOnly(spec.type) || IsNoOp(spec)) continue;
@@ -444,22 +437,9 @@ struct BulletRobot::Impl {
       wheel_angle_rad[i] += WrapAngle(a - last_hinge_rad[i]);
       last_hinge_rad[i] = a;
     }
-    // the gyro samples the chassis's body-z rate at its own rate
     ++step_count;
-    if (step_count % gyro_every_steps == 0) {
-      const btVector3 w_body = chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
-      const SensorSpec& s = config.sensors;
-      const double noise = s.gyro_noise_std_radps > 0.0
-                               ? s.gyro_noise_std_radps * StandardNormal(gyro_rng)
-                               : 0.0;
-      gyro_sample_radps = w_body.z() + s.gyro_bias_radps + noise;
-      gyro_angle_rad += gyro_sample_radps * dt_s * gyro_every_steps;
-    }
-  }
-
-  std::int64_t Ticks(int i) const {
-    return static_cast<std::int64_t>(std::floor(
-        wheel_angle_rad[i] * config.model.encoder_ticks_per_wheel_rev / (2.0 * std::numbers::pi)));
+    const btVector3 w_body = chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
+    sensors.Update(wheel_angle_rad, w_body.z());
   }
 
   btVector3 AxlePosition() const { return chassis->getWorldTransform() * axle_in_chassis; }
@@ -509,8 +489,7 @@ PlantTelemetry BulletRobot::Telemetry() const {
     // the tyre's surface speed against the ground speed of the wheel centre
     const double v_x = w.getLinearVelocity().dot(forward);
     const double surface = w.getAngularVelocity().dot(axle) * r;
-    const double scale = std::max({std::abs(surface), std::abs(v_x), 1e-3});
-    t.slip_ratio[i] = (surface - v_x) / scale;
+    t.slip_ratio[i] = SlipRatio(surface, v_x);
     t.lateral_slip_mps[i] = w.getLinearVelocity().dot(axle);
   }
   return t;
@@ -522,24 +501,7 @@ HalStatus BulletRobot::DoDeactivate() {
 }
 
 HalStatus BulletRobot::DoRead(double t_s, SensorState& s) {
-  Impl& m = *impl_;
-  s.t_s = t_s;
-  s.ticks_per_wheel_rev = m.config.model.encoder_ticks_per_wheel_rev;
-  s.encoder_ticks = {m.Ticks(kRight), m.Ticks(kLeft)};
-  // wheel speeds estimated from the ticks since the last read
-  if (m.has_read && t_s > m.last_read_t_s) {
-    const double rad_per_tick = 2.0 * std::numbers::pi / s.ticks_per_wheel_rev;
-    const double dt = t_s - m.last_read_t_s;
-    s.wheel_speeds.right_radps =
-        static_cast<double>(s.encoder_ticks[0] - m.last_read_ticks[0]) * rad_per_tick / dt;
-    s.wheel_speeds.left_radps =
-        static_cast<double>(s.encoder_ticks[1] - m.last_read_ticks[1]) * rad_per_tick / dt;
-  }
-  m.has_read = true;
-  m.last_read_t_s = t_s;
-  m.last_read_ticks = s.encoder_ticks;
-  s.gyro_z_radps = m.gyro_sample_radps;
-  s.gyro_angle_rad = m.gyro_angle_rad;
+  impl_->sensors.Read(t_s, s);
   return HalStatus::Ok();
 }
 

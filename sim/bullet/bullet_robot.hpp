@@ -1,7 +1,7 @@
 #pragma once
 /// The Pioneer 3-DX as a Bullet rigid-body system behind the HAL: chassis with its mass, inertia
 /// and centre-of-mass offset, two drive wheels on hinges driven by the drive train
-/// (sim/bullet/drive_train.hpp), a caster that turns freely, friction per contact pair from the
+/// (sim/plant/drive_train.hpp), a caster that turns freely, friction per contact pair from the
 /// model file, quantised encoders and a z gyro. Written wheel speeds go straight to the
 /// velocity loops: the motion firmware (sim/firmware/) sits in front. No Bullet type appears in
 /// this header.
@@ -11,23 +11,14 @@
 #include <vector>
 
 #include "sim/hal/robot_hardware.hpp"
+#include "sim/plant/plant_config.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
 
-/// Everything the Bullet robot is built from.
-struct BulletRobotConfig {
-  RobotModel model;                    ///< physical parameters
-  Pose2 initial_pose;                  ///< axle centre on the floor at t = 0
-  double physics_rate_hz = 1000.0;     ///< the fixed step is 1 / physics_rate_hz
-  SensorSpec sensors;                  ///< gyro rate, noise, bias
-  std::uint64_t seed = 0;              ///< randomness of the sensors and disturbances
-  /// The scenario's disturbances; this robot runs the physics hooks of the physics ones
-  /// (forces, terrain, payload, motor faults: sim/scenario/disturbance_kind.hpp) and ignores
-  /// the rest.
-  std::vector<DisturbanceSpec> disturbances;
-  double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia
-  int solver_iterations = 10;          ///< sequential-impulse iterations per step
+/// Everything the Bullet robot is built from: the engine-neutral part, and Bullet's solver.
+struct BulletRobotConfig : PlantConfig {
+  int solver_iterations = 10;  ///< sequential-impulse iterations per step
 };
 
 class BulletRobot final : public RobotHardware, public SimulatedPlant {

@@ -6,6 +6,7 @@
 #include "sim/arcos/arcos_robot.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/run/runner.hpp"
 
 namespace twistbench {
@@ -31,19 +32,30 @@ Made MakeKinematic(const Scenario& scenario, const RobotModel& plant_model) {
                                                     scenario.robot.initial_pose));
 }
 
-Made MakeBullet(const Scenario& scenario, const RobotModel& plant_model) {
-  BulletRobotConfig config;
+// what every physics engine's robot is built from
+void FillPlant(const Scenario& scenario, const RobotModel& plant_model, PlantConfig& config) {
   config.model = plant_model;
   config.initial_pose = scenario.robot.initial_pose;
   config.physics_rate_hz = scenario.physics_rate_hz;
-  config.solver_iterations = scenario.robot.bullet.solver_iterations;
   config.sensors = scenario.robot.sensors;
   config.seed = scenario.seed;
   config.disturbances = scenario.disturbances;
   if (scenario.parameter_errors.inertia) {
     config.chassis_inertia_scale = scenario.parameter_errors.inertia->Apply(1.0);
   }
+}
+
+Made MakeBullet(const Scenario& scenario, const RobotModel& plant_model) {
+  BulletRobotConfig config;
+  FillPlant(scenario, plant_model, config);
+  config.solver_iterations = scenario.robot.bullet.solver_iterations;
   return Simulated(std::make_unique<BulletRobot>(config));
+}
+
+Made MakeMujoco(const Scenario& scenario, const RobotModel& plant_model) {
+  MujocoRobotConfig config;
+  FillPlant(scenario, plant_model, config);
+  return Simulated(std::make_unique<MujocoRobot>(config));
 }
 
 // a robot with its own world: no plant, no injected disturbances (the loader refuses them)
@@ -73,6 +85,7 @@ struct BackendEntry {
 constexpr BackendEntry kBackends[] = {
     {BackendType::kKinematic, MakeKinematic},
     {BackendType::kBullet, MakeBullet},
+    {BackendType::kMujoco, MakeMujoco},
     {BackendType::kArcos, MakeArcos},
 };
 

@@ -115,8 +115,8 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   const FeedbackSource feedback =
       scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
       : plant == nullptr                             ? FeedbackSource::kGroundTruth
-      : scenario.robot.backend == BackendType::kBullet ? FeedbackSource::kOdometry
-                                                       : FeedbackSource::kGroundTruth;
+      : IsPhysicsEngine(scenario.robot.backend)      ? FeedbackSource::kOdometry
+                                                     : FeedbackSource::kGroundTruth;
   LostDetector lost(scenario.limits);
   auto fail = [&](RunStatus status, std::string why) {
     result.status = status;

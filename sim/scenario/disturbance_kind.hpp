@@ -64,7 +64,7 @@ struct PushMark {
 };
 
 /// Faults of one drive train over a physics step, as the actuator types' physics hooks set them
-/// (read by the drive train, sim/bullet/drive_train.hpp).
+/// (read by the drive train, sim/plant/drive_train.hpp).
 struct DriveFaults {
   double current_scale = 1.0;  ///< factor on the driver's current (torque) limit
   bool failed = false;         ///< the motor gives no torque: the wheel runs free

@@ -69,7 +69,7 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
 
   // physics on the kinematic backend
   if (kind.physics_only && context.backend == BackendType::kKinematic) {
-    errors.Add(type_node->source, map.Path("type"), "needs robot.backend: bullet (got kinematic)");
+    errors.Add(type_node->source, map.Path("type"), "needs robot.backend: bullet or mujoco (got kinematic)");
   }
 
   // keys of another type; static terrain has no window
@@ -146,7 +146,7 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
     if (value == nullptr) continue;
     const std::string path = map.Path(parameter.key);
     if (parameter.physics_only && context.backend == BackendType::kKinematic) {
-      AtKey(map, parameter.key, "needs robot.backend: bullet (got kinematic)");
+      AtKey(map, parameter.key, "needs robot.backend: bullet or mujoco (got kinematic)");
     }
     std::vector<std::string_view> keys = {"relative"};
     if (!parameter.absolute_key.empty()) keys.push_back(parameter.absolute_key);

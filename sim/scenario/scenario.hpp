@@ -68,8 +68,29 @@ struct RobotModel {
 enum class BackendType {
   kKinematic,
   kBullet,
+  kMujoco,  ///< the same robot in MuJoCo, the second physics engine (docs/mujoco.md)
   kArcos,  ///< a robot (or MobileSim, or `twistbench serve`) over ARCOS: no simulated plant
 };
+
+/// The backend's name as written in `robot.backend`.
+constexpr const char* BackendName(BackendType type) {
+  switch (type) {
+    case BackendType::kKinematic:
+      return "kinematic";
+    case BackendType::kBullet:
+      return "bullet";
+    case BackendType::kMujoco:
+      return "mujoco";
+    case BackendType::kArcos:
+      return "arcos";
+  }
+  return "?";
+}
+
+/// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
+constexpr bool IsPhysicsEngine(BackendType type) {
+  return type == BackendType::kBullet || type == BackendType::kMujoco;
+}
 
 /// How the arcos backend sends the wheel speeds.
 enum class ArcosCommand {

@@ -296,7 +296,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     if (const auto backend = AsEnum<BackendType>(
             errors, *node, robot.Path("backend"),
             {{"kinematic", BackendType::kKinematic}, {"bullet", BackendType::kBullet},
-             {"arcos", BackendType::kArcos}})) {
+             {"mujoco", BackendType::kMujoco}, {"arcos", BackendType::kArcos}})) {
       out.backend = *backend;
       backend_known = true;
     }
@@ -307,8 +307,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     if (backend_known && out.backend != BackendType::kBullet) {
       errors.Add(node->source, robot.Path("bullet"),
                  fmt::format("only with robot.backend: bullet (got {} with robot.backend: {})",
-                             Describe(*node),
-                             out.backend == BackendType::kKinematic ? "kinematic" : "arcos"));
+                             Describe(*node), BackendName(out.backend)));
     } else {
       const MapReader bullet(errors, *node, robot.Path("bullet"), {"solver_iterations"});
       if (bullet.ok()) {
@@ -329,12 +328,12 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                            Describe(*node)));
   }
   const TreeNode* sensors_node = robot.Get("sensors");
-  if (sensors_node != nullptr && backend_known && out.backend != BackendType::kBullet) {
+  if (sensors_node != nullptr && backend_known && !IsPhysicsEngine(out.backend)) {
     // the kinematic robot's sensors are ideal, a real robot's are its own
     errors.Add(sensors_node->source, robot.Path("sensors"),
-               fmt::format("only with robot.backend: bullet (got {} with robot.backend: {})",
-                           Describe(*sensors_node),
-                           out.backend == BackendType::kKinematic ? "kinematic" : "arcos"));
+               fmt::format("only with robot.backend: bullet or mujoco (got {} with "
+                           "robot.backend: {})",
+                           Describe(*sensors_node), BackendName(out.backend)));
   } else if (const TreeNode* node = sensors_node) {
     const MapReader sensors(errors, *node, robot.Path("sensors"),
                             {"gyro_rate_hz", "gyro_noise_std_radps", "gyro_bias_radps"});
@@ -370,6 +369,17 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                              Describe(*robot.Get("model"))));
     } else if (parsed.tree) {
       ReadModel(*parsed.tree, errors, out.model);
+      // MuJoCo's contact friction is the same in every direction along the floor
+      const TreeNode* lateral = parsed.tree->kind == TreeNode::Kind::kMap
+                                    ? parsed.tree->Find("wheel_lateral_friction")
+                                    : nullptr;
+      if (backend_known && out.backend == BackendType::kMujoco && lateral != nullptr &&
+          out.model.wheel_lateral_friction != out.model.wheel_friction) {
+        errors.Add(lateral->source, "wheel_lateral_friction",
+                   fmt::format("must equal wheel_friction ({:g}) with robot.backend: mujoco, "
+                               "whose contact friction is isotropic (got {})",
+                               out.model.wheel_friction, Describe(*lateral)));
+      }
     }
   }
   ReadPose(robot, "initial_pose", out.initial_pose);

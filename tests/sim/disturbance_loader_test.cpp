@@ -431,9 +431,15 @@ constexpr ErrorCase kEntryErrors[] = {
     {"AmplitudeNeedsFrequency", "kinematic", "{type: velocity_input, w_amplitude_radps: 0.1}", 12,
      5, "disturbances[0].frequency_hz: missing required key when an amplitude is not 0"},
     {"PhysicsOnlyOnKinematic", "kinematic", "{type: force, force_n: [0, 40, 0]}", 12, 12,
-     "disturbances[0].type: needs robot.backend: bullet (got kinematic)"},
+     "disturbances[0].type: needs robot.backend: bullet or mujoco (got kinematic)"},
     {"MotorFaultOnKinematic", "kinematic", "{type: motor_failure, wheel: left}", 12, 12,
-     "disturbances[0].type: needs robot.backend: bullet (got kinematic)"},
+     "disturbances[0].type: needs robot.backend: bullet or mujoco (got kinematic)"},
+    {"AnisotropicPatchOnMujoco", "mujoco",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 1]], friction: 0.3, "
+     "lateral_friction: 0.1}",
+     12, 98,
+     "disturbances[0].lateral_friction: must equal friction with robot.backend: mujoco, whose "
+     "contact friction is isotropic (got 0.1)"},
     {"StreamWholeNumber", "bullet", "{type: gyro_bias, bias_radps: 0.1, stream: -3}", 12, 48,
      "disturbances[0].stream: expected a whole number >= 0 (got -3)"},
 };
@@ -462,9 +468,9 @@ constexpr ErrorCase kParameterErrors[] = {
     {"InertiaRelativeOnly", "bullet", "inertia: {}", 12, 12,
      "parameter_errors.inertia.relative: missing required key"},
     {"MassOnKinematic", "kinematic", "mass: {relative: 0.2}", 12, 3,
-     "parameter_errors.mass: needs robot.backend: bullet (got kinematic)"},
+     "parameter_errors.mass: needs robot.backend: bullet or mujoco (got kinematic)"},
     {"InertiaOnKinematic", "kinematic", "inertia: {relative: 0.3}", 12, 3,
-     "parameter_errors.inertia: needs robot.backend: bullet (got kinematic)"},
+     "parameter_errors.inertia: needs robot.backend: bullet or mujoco (got kinematic)"},
     {"UnknownParameter", "bullet", "wheel_radus: {relative: 0.05}", 12, 3,
      "parameter_errors.wheel_radus: unknown key (did you mean \"wheel_radius\"?)"},
 };
@@ -518,7 +524,7 @@ TEST(DisturbanceLoaderTest, ChecksAgainstAnInvalidRestAreSkipped) {
   EXPECT_EQ(Messages(Load(yaml)),
             (std::vector<std::string>{
                 At(2, 13, "duration_s: must be > 0 (got -5)"),
-                At(4, 12, "robot.backend: must be one of kinematic, bullet, arcos (got unicycle)"),
+                At(4, 12, "robot.backend: must be one of kinematic, bullet, mujoco, arcos (got unicycle)"),
                 At(11, 13, "controller.period_s: must be > 0 (got 0)"),
             }));
 }
@@ -538,10 +544,10 @@ TEST(DisturbanceLoaderTest, ReportsEveryErrorInFileOrder) {
   EXPECT_EQ(Messages(Load(yaml)),
             (std::vector<std::string>{
                 At(12, 39, "disturbances[0].probability: must be in [0, 1] (got 2)"),
-                At(13, 11, "disturbances[1].type: needs robot.backend: bullet (got kinematic)"),
+                At(13, 11, "disturbances[1].type: needs robot.backend: bullet or mujoco (got kinematic)"),
                 At(16, 15, "disturbances[1].height_m: must be > 0 (got -0.1)"),
                 At(18, 49, "disturbances[2].start_s: starts after the run ends at 60 s (got 61)"),
-                At(20, 3, "parameter_errors.inertia: needs robot.backend: bullet (got kinematic)"),
+                At(20, 3, "parameter_errors.inertia: needs robot.backend: bullet or mujoco (got kinematic)"),
                 At(20, 23,
                    "parameter_errors.inertia.relative: must be > -1 so that the plant value stays "
                    "positive (got -2)"),

@@ -315,9 +315,10 @@ std::vector<KeyCase> KeyCases() {
       K("robot.firmware", {"robot.firmware=ideal"}, Effect::kLog, {B::kArcos}),
       K("robot.firmware", {"robot.firmware.rot_accel_radps2=0.5"}, Effect::kLog, {}),
       K("robot.sensors", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog, {B::kKinematic, B::kArcos}),
-      K("robot.arcos", {"robot.arcos.timeout_s=1"}, Effect::kLog, {B::kKinematic, B::kBullet}),
+      K("robot.arcos", {"robot.arcos.timeout_s=1"}, Effect::kLog,
+        {B::kKinematic, B::kBullet, B::kMujoco}),
       K("robot.bullet.solver_iterations", {"robot.bullet.solver_iterations=2"}, Effect::kLog,
-        {B::kKinematic, B::kArcos}),
+        {B::kKinematic, B::kMujoco, B::kArcos}),
       // the reference's keys (per type: ReferenceKeys) are the same on every backend; one of them
       K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"}, Effect::kLog, {}),
       K("formation.Lh_d_m", {"formation.Lh_d_m=0.5"}, Effect::kLog, {}),
@@ -331,7 +332,7 @@ std::vector<KeyCase> KeyCases() {
       K("controller.boundary_layer", {"controller.type=smc_bl", "controller.boundary_layer[0]=0.5"}, Effect::kLog, {}),
       K("controller.integral_init", {"controller.integral_init=cancel_initial_error"}, Effect::kLog, {}),
       K("controller.feedback", {"controller.feedback=odometry"}, Effect::kLog, {B::kArcos}, "",
-        {B::kBullet}),
+        {B::kBullet, B::kMujoco}),
       K("controller.feedback", {"controller.feedback=ground_truth"}, Effect::kLog, {}, "",
         {B::kKinematic, B::kArcos}),
       K("controller.odometry", {"controller.odometry.gyro_weight=0.3"}, Effect::kLog, {B::kArcos}),
@@ -354,9 +355,7 @@ std::vector<KeyCase> KeyCases() {
 const std::set<std::string> kCoveredElsewhere = {"disturbances", "parameter_errors"};
 
 std::string KeysBase(BackendType backend) {
-  std::string robot = backend == BackendType::kKinematic ? "kinematic"
-                      : backend == BackendType::kBullet  ? "bullet"
-                                                         : "arcos";
+  const std::string robot = BackendName(backend);
   std::string yaml = "name: keys\nduration_s: 2\nrobot:\n  backend: " + robot +
                      "\n  model: ../models/pioneer3dx.yaml\n"
                      "  initial_pose: {x_m: -0.8, y_m: -0.5, theta_deg: 20}\n";
@@ -397,7 +396,8 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     std::ofstream(LightModelFile()) << model;
   }
   const std::string file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_keys.yaml";
-  for (const BackendType backend : {BackendType::kKinematic, BackendType::kBullet, BackendType::kArcos}) {
+  for (const BackendType backend : {BackendType::kKinematic, BackendType::kBullet,
+                                    BackendType::kMujoco, BackendType::kArcos}) {
     const std::string base_yaml = KeysBase(backend);
     const LoadResult base = LoadScenarioFromString(base_yaml, file, {});
     for (const ConfigError& e : base.errors) ADD_FAILURE() << e.Format();
@@ -410,7 +410,7 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     }
     for (const KeyCase& c : KeyCases()) {
       if (c.overrides.empty()) continue;  // robot.backend: this loop
-      const std::string what = c.key + " on backend " + std::to_string(static_cast<int>(backend));
+      const std::string what = c.key + " on backend " + BackendName(backend);
       const LoadResult loaded = LoadScenarioFromString(base_yaml + c.yaml_extra, file, c.overrides);
       if (c.refused_on.count(backend)) {
         ASSERT_FALSE(loaded.errors.empty()) << what << " was accepted";

@@ -10,7 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -633,13 +636,40 @@ TEST(ScenarioLoaderFirmwareTest, TheOldRampSwitchSaysWhatReplacedIt) {
                 "true)")}));
 }
 
+// MuJoCo's contact friction is isotropic: a model whose tyres grip differently along the axle
+// is refused on it, at the model file's key, and accepted on Bullet
+TEST(ScenarioLoaderFirmwareTest, AnisotropicTyresAreRefusedOnMujoco) {
+  std::ifstream in(kSourceDir + "/models/pioneer3dx.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string model = text.str();
+  const std::string key = "wheel_lateral_friction: 0.9";
+  const std::size_t at = model.find(key);
+  ASSERT_NE(at, std::string::npos);
+  model.replace(at, key.size(), "wheel_lateral_friction: 0.5");
+  const int line = static_cast<int>(std::count(model.begin(), model.begin() + at, '\n')) + 1;
+  const std::string file = ::testing::TempDir() + "twistbench_anisotropic.yaml";
+  std::ofstream(file) << model;
+  std::string yaml = std::string(kHead) + std::string(kWaypoints) + "controller: {type: stsmc}\n";
+  yaml.replace(yaml.find("../../models/pioneer3dx.yaml"), 28, file);
+  yaml.replace(yaml.find("kinematic"), 9, "mujoco");
+  EXPECT_EQ(Messages(Load(yaml)),
+            (std::vector<std::string>{fmt::format(
+                "{}:{}:25: wheel_lateral_friction: must equal wheel_friction (0.9) with "
+                "robot.backend: mujoco, whose contact friction is isotropic (got 0.5)",
+                file, line)}));
+  yaml.replace(yaml.find("mujoco"), 6, "bullet");
+  EXPECT_TRUE(Messages(Load(yaml)).empty());
+  std::filesystem::remove(file);
+}
+
 // keys a backend cannot honour are refused, never ignored
 TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
   const std::string sensors = std::string(kHead) + "  sensors: {gyro_rate_hz: 200}\n" +
                               std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(sensors)),
             (std::vector<std::string>{
-                At(6, 12, "robot.sensors: only with robot.backend: bullet (got a map with "
+                At(6, 12, "robot.sensors: only with robot.backend: bullet or mujoco (got a map with "
                           "robot.backend: kinematic)")}));
   const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
                              std::string(kWaypoints) + "controller: {type: stsmc}\n";
@@ -647,6 +677,12 @@ TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
             (std::vector<std::string>{
                 At(6, 11, "robot.bullet: only with robot.backend: bullet (got a map with "
                           "robot.backend: kinematic)")}));
+  std::string on_mujoco = bullet;
+  on_mujoco.replace(on_mujoco.find("kinematic"), 9, "mujoco");
+  EXPECT_EQ(Messages(Load(on_mujoco)),
+            (std::vector<std::string>{
+                At(6, 11, "robot.bullet: only with robot.backend: bullet (got a map with "
+                          "robot.backend: mujoco)")}));
   std::string on_bullet = bullet;
   on_bullet.replace(on_bullet.find("kinematic"), 9, "bullet");
   const LoadResult loaded = Load(on_bullet);

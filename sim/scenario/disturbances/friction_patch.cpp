@@ -10,12 +10,20 @@ namespace {
 
 using namespace scenario_internal;
 
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
+void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
   if (const TreeNode* node = map.Require("polygon_m")) {
     ReadPolygon(map.errors(), *node, map.Path("polygon_m"), spec.polygon_m);
   }
   RequireInto(map, "friction", Bound::kPositive, spec.friction);
-  ReadNumber(map, "lateral_friction", spec.lateral_friction, Bound::kPositive);
+  if (ReadNumber(map, "lateral_friction", spec.lateral_friction, Bound::kPositive) &&
+      context.backend == BackendType::kMujoco && !std::isnan(spec.lateral_friction) &&
+      spec.lateral_friction != spec.friction) {
+    // MuJoCo's contact friction is the same in every direction along the floor
+    map.errors().Add(map.Get("lateral_friction")->source, map.Path("lateral_friction"),
+                     fmt::format("must equal friction with robot.backend: mujoco, whose contact "
+                                 "friction is isotropic (got {})",
+                                 Describe(*map.Get("lateral_friction"))));
+  }
 }
 
 // slippery below the model's wheel friction, grippy otherwise

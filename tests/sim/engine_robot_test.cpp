@@ -1,6 +1,7 @@
-#include "sim/bullet/bullet_robot.hpp"
-
+// The simulated robot on each physics engine (Bullet, MuJoCo): the same checks against first
+// principles and the model file's data, from rest and from motion, on both.
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -8,7 +9,9 @@
 
 #include "common/pioneer_model.hpp"
 
-#include "sim/bullet/drive_train.hpp"
+#include "sim/bullet/bullet_robot.hpp"
+#include "sim/mujoco/mujoco_robot.hpp"
+#include "sim/plant/drive_train.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -17,28 +20,53 @@ namespace {
 using testing::Measured;
 using testing::PioneerModel;
 
+enum class Engine { kBullet, kMujoco };
 
+std::string EngineName(const ::testing::TestParamInfo<Engine>& info) {
+  return info.param == Engine::kBullet ? "bullet" : "mujoco";
+}
 
-class BulletRobotTest : public ::testing::Test {
+class EngineRobotTest : public ::testing::TestWithParam<Engine> {
  protected:
-  void SetUp() override { Make(); }
-  void Make() {
+  void SetUp() override {
     config_.model = PioneerModel();
-    robot_ = std::make_unique<BulletRobot>(config_);
+    Make();
+  }
+  void Make() {
+    if (GetParam() == Engine::kBullet) {
+      BulletRobotConfig c;
+      static_cast<PlantConfig&>(c) = config_;
+      auto robot = std::make_unique<BulletRobot>(c);
+      plant_ = robot.get();
+      robot_ = std::move(robot);
+    } else {
+      MujocoRobotConfig c;
+      static_cast<PlantConfig&>(c) = config_;
+      auto robot = std::make_unique<MujocoRobot>(c);
+      plant_ = robot.get();
+      robot_ = std::move(robot);
+    }
     ASSERT_TRUE(robot_->Configure().ok);
     ASSERT_TRUE(robot_->Activate().ok);
+    trail_.clear();
+    peak_torque_ = 0.0;
   }
+  // what a measurement is called in the output: the engine's name first
+  std::string Name(const std::string& what) const {
+    return std::string(GetParam() == Engine::kBullet ? "bullet" : "mujoco") + ": " + what;
+  }
+  void Note(const std::string& what, double value) const { Measured(Name(what).c_str(), value); }
   // holds a body twist for `seconds` at 1 kHz, recording the pose every 10 ms and the largest
   // |motor torque|
   void Drive(const Twist2& twist, double seconds) {
     robot_->Write(0.0, WheelSpeedsFromTwist(twist, config_.model.geometry));
     const auto steps = static_cast<long>(std::llround(seconds * 1000.0));
     for (long k = 0; k < steps; ++k) {
-      robot_->Step(1e-3);
-      const PlantTelemetry t = robot_->Telemetry();
+      plant_->Step(1e-3);
+      const PlantTelemetry t = plant_->Telemetry();
       peak_torque_ = std::max(
           {peak_torque_, std::abs(t.motor_torque_nm[0]), std::abs(t.motor_torque_nm[1])});
-      if (k % 10 == 0) trail_.push_back(robot_->GroundTruthPose());
+      if (k % 10 == 0) trail_.push_back(plant_->GroundTruthPose());
     }
   }
   // heading turned so far, unwrapped, from the (noise-free, bias-free) gyro
@@ -50,18 +78,19 @@ class BulletRobotTest : public ::testing::Test {
   }
   double MaxTorque() const { return WheelDrive(config_.model).max_torque_nm(); }
 
-  BulletRobotConfig config_;
-  std::unique_ptr<BulletRobot> robot_;
+  PlantConfig config_;
+  std::unique_ptr<RobotHardware> robot_;
+  SimulatedPlant* plant_ = nullptr;
   std::vector<Pose2> trail_;
   double peak_torque_ = 0.0;
 };
 
 // 3 m less the ~0.1 s the velocity loop takes to reach the set-point (~15 mm): 2 %
-TEST_F(BulletRobotTest, StraightCoversItsDistance) {
+TEST_P(EngineRobotTest, StraightCoversItsDistance) {
   Drive({0.3, 0.0}, 10.0);
-  const Pose2 p = robot_->GroundTruthPose();
-  Measured("straight distance error, %", 100.0 * (std::hypot(p.x_m, p.y_m) - 3.0) / 3.0);
-  Measured("straight lateral drift, m", p.y_m);
+  const Pose2 p = plant_->GroundTruthPose();
+  Note("straight distance error, %", 100.0 * (std::hypot(p.x_m, p.y_m) - 3.0) / 3.0);
+  Note("straight lateral drift, m", p.y_m);
   EXPECT_NEAR(std::hypot(p.x_m, p.y_m), 3.0, 0.02 * 3.0);
   // heading is open loop here (each wheel has its own velocity loop); measured: no drift
   // (under 0.1 mm over the 3 m), allowed 1 % of the distance
@@ -69,33 +98,33 @@ TEST_F(BulletRobotTest, StraightCoversItsDistance) {
   EXPECT_LE(peak_torque_, MaxTorque() + 1e-12);
 }
 
-TEST_F(BulletRobotTest, SpinInPlaceTurnsItsAngle) {
+TEST_P(EngineRobotTest, SpinInPlaceTurnsItsAngle) {
   const double w = 0.5;
   Drive({0.0, w}, 4.0 * M_PI / w);
-  Measured("spin yaw error, %", 100.0 * (Yaw() - 4.0 * M_PI) / (4.0 * M_PI));
+  Note("spin yaw error, %", 100.0 * (Yaw() - 4.0 * M_PI) / (4.0 * M_PI));
   EXPECT_NEAR(Yaw(), 4.0 * M_PI, 0.03 * 4.0 * M_PI);
   // in place: the axle centre wanders by less than 2 cm
-  const Pose2 p = robot_->GroundTruthPose();
+  const Pose2 p = plant_->GroundTruthPose();
   EXPECT_LT(std::hypot(p.x_m, p.y_m), 0.02);
 }
 
 // the drive saturates: 2 m/s asked, the top speed (~1.2 m/s, models/pioneer3dx.yaml) obtained,
 // with the motors at their torque limit on the way and never above it
-TEST_F(BulletRobotTest, FastCommandSaturatesAtTopSpeed) {
+TEST_P(EngineRobotTest, FastCommandSaturatesAtTopSpeed) {
   Drive({2.0, 0.0}, 6.0);
-  const Twist2 v = robot_->GroundTruthTwist();
-  Measured("top speed, m/s", v.v_mps);
+  const Twist2 v = plant_->GroundTruthTwist();
+  Note("top speed, m/s", v.v_mps);
   EXPECT_GT(v.v_mps, 1.1);
   EXPECT_LT(v.v_mps, 1.25);
   EXPECT_LE(peak_torque_, MaxTorque() + 1e-12);
   EXPECT_GT(peak_torque_, 0.95 * MaxTorque());
 }
 
-TEST_F(BulletRobotTest, ZeroCommandStaysPut) {
-  const Pose2 start = robot_->GroundTruthPose();
+TEST_P(EngineRobotTest, ZeroCommandStaysPut) {
+  const Pose2 start = plant_->GroundTruthPose();
   Drive({0.0, 0.0}, 30.0);
-  const Pose2 end = robot_->GroundTruthPose();
-  Measured("creep in 30 s at rest, m", std::hypot(end.x_m - start.x_m, end.y_m - start.y_m));
+  const Pose2 end = plant_->GroundTruthPose();
+  Note("creep in 30 s at rest, m", std::hypot(end.x_m - start.x_m, end.y_m - start.y_m));
   EXPECT_LT(std::hypot(end.x_m - start.x_m, end.y_m - start.y_m), 1e-3);
   EXPECT_LT(std::abs(end.theta_rad - start.theta_rad), 1e-3);
 }
@@ -104,7 +133,7 @@ TEST_F(BulletRobotTest, ZeroCommandStaysPut) {
 // limit) and a second's braking, it moves under 1 mm and 0.1 deg in the next 5 s. Hinges whose
 // wheels had too little inertia about their radial axes used to stay squeezed against saturated
 // tyre friction, creeping at 3-5 mm/s and 0.3-0.9 deg/s for ever (docs/bullet.md)
-TEST_F(BulletRobotTest, ComesToRestAfterATurnOrAPush) {
+TEST_P(EngineRobotTest, ComesToRestAfterATurnOrAPush) {
   DisturbanceSpec push;  // 25 N sideways for 0.5 s at the axle centre, world frame
   push.type = DisturbanceType::kForce;
   push.profile = Profile::kPulse;
@@ -124,12 +153,12 @@ TEST_F(BulletRobotTest, ComesToRestAfterATurnOrAPush) {
     Drive({0.0, 0.0}, 0.5);
     Drive(c.twist, c.pushed ? 0.5 : 2.0);
     Drive({0.0, 0.0}, 1.0);
-    const Pose2 a = robot_->GroundTruthPose();
+    const Pose2 a = plant_->GroundTruthPose();
     Drive({0.0, 0.0}, 5.0);
-    const Pose2 b = robot_->GroundTruthPose();
+    const Pose2 b = plant_->GroundTruthPose();
     const double moved = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
     const double turned = std::abs(std::remainder(b.theta_rad - a.theta_rad, 2.0 * M_PI));
-    Measured((std::string("creep in 5 s after stopping, ") + c.name + ", m").c_str(), moved);
+    Note(std::string("creep in 5 s after stopping, ") + c.name + ", m", moved);
     EXPECT_LT(moved, 1e-3) << c.name;
     EXPECT_LT(turned, DegToRad(0.1)) << c.name;
   }
@@ -137,7 +166,7 @@ TEST_F(BulletRobotTest, ComesToRestAfterATurnOrAPush) {
 
 // constant (v, w) traces a circle of radius v / w: after the first second, every recorded point
 // lies within 2 % of the radius from the circle's centre (a polygon or a drifting spiral would not)
-TEST_F(BulletRobotTest, ConstantTwistTracesACircle) {
+TEST_P(EngineRobotTest, ConstantTwistTracesACircle) {
   const double v = 0.3, w = 0.5, radius = v / w;
   Drive({v, w}, 1.0);
   trail_.clear();
@@ -156,8 +185,8 @@ TEST_F(BulletRobotTest, ConstantTwistTracesACircle) {
     hi = std::max(hi, r);
     EXPECT_NEAR(r, radius, 0.02 * radius);
   }
-  Measured("circle radius error (min), %", 100.0 * (lo - radius) / radius);
-  Measured("circle radius error (max), %", 100.0 * (hi - radius) / radius);
+  Note("circle radius error (min), %", 100.0 * (lo - radius) / radius);
+  Note("circle radius error (max), %", 100.0 * (hi - radius) / radius);
   // the centre is to the left of the start, as for the ideal unicycle: (0, radius)
   EXPECT_NEAR(cx, 0.0, 0.03);
   EXPECT_NEAR(cy, radius, 0.03);
@@ -168,29 +197,29 @@ TEST_F(BulletRobotTest, ConstantTwistTracesACircle) {
 // than the drive's own friction. A caster that dragged instead of rolling (its friction 0.5 on
 // its ~23 N share of the weight, 0.216 m behind the axle) would need about 0.7 N m a wheel; the
 // drive's Coulomb and viscous friction at the spin's 1.7 rad/s wheel speed is 0.09 N m
-TEST_F(BulletRobotTest, CasterNeverBlocksATurn) {
+TEST_P(EngineRobotTest, CasterNeverBlocksATurn) {
   Drive({0.4, 0.0}, 2.0);
   Drive({-0.3, 0.0}, 2.0);
   for (const double w : {1.0, -1.0, 2.0}) {
     Drive({0.0, w}, 0.5);
-    EXPECT_NEAR(robot_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
+    EXPECT_NEAR(plant_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
     Drive({0.0, w}, 1.0);
-    EXPECT_NEAR(robot_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
+    EXPECT_NEAR(plant_->GroundTruthTwist().w_radps, w, 0.05 * std::abs(w)) << w;
   }
   // steady spin at 1 rad/s: mean |torque| over 1 s
   Drive({0.0, 1.0}, 1.0);
   double sum = 0.0;
   for (int k = 0; k < 1000; ++k) {
-    robot_->Step(1e-3);
-    const PlantTelemetry t = robot_->Telemetry();
+    plant_->Step(1e-3);
+    const PlantTelemetry t = plant_->Telemetry();
     sum += 0.5 * (std::abs(t.motor_torque_nm[0]) + std::abs(t.motor_torque_nm[1]));
   }
-  Measured("mean |motor torque| in a steady 1 rad/s spin, N m", sum / 1000.0);
+  Note("mean |motor torque| in a steady 1 rad/s spin, N m", sum / 1000.0);
   EXPECT_LT(sum / 1000.0, 0.25);
 }
 
 // quantised ticks: integers that follow the wheel angle to within one tick, forward positive
-TEST_F(BulletRobotTest, EncodersCountForwardInWholeTicks) {
+TEST_P(EngineRobotTest, EncodersCountForwardInWholeTicks) {
   Drive({0.3, 0.0}, 2.0);
   const SensorState s = Read(2.0);
   const double expected = 0.3 * 2.0 / config_.model.geometry.wheel_radius_m /
@@ -206,7 +235,7 @@ TEST_F(BulletRobotTest, EncodersCountForwardInWholeTicks) {
 }
 
 // a gyro bias shows up in the integrated angle as bias * time; noise is seeded
-TEST_F(BulletRobotTest, GyroBiasAndSeededNoise) {
+TEST_P(EngineRobotTest, GyroBiasAndSeededNoise) {
   config_.sensors.gyro_bias_radps = 0.01;
   Make();
   Drive({0.0, 0.0}, 10.0);
@@ -226,20 +255,32 @@ TEST_F(BulletRobotTest, GyroBiasAndSeededNoise) {
   EXPECT_NE(a, 0.0);
 }
 
-TEST_F(BulletRobotTest, TwoWorldsStepIdentically) {
+TEST_P(EngineRobotTest, TwoWorldsStepIdentically) {
   Drive({0.4, 0.3}, 5.0);
-  const Pose2 a = robot_->GroundTruthPose();
+  const Pose2 a = plant_->GroundTruthPose();
   Make();
   Drive({0.4, 0.3}, 5.0);
-  const Pose2 b = robot_->GroundTruthPose();
+  const Pose2 b = plant_->GroundTruthPose();
   EXPECT_EQ(a.x_m, b.x_m);
   EXPECT_EQ(a.y_m, b.y_m);
   EXPECT_EQ(a.theta_rad, b.theta_rad);
 }
 
+TEST_P(EngineRobotTest, InitialPoseIsWhereTheAxleStands) {
+  config_.initial_pose = {1.5, -2.0, 2.5};
+  Make();
+  Drive({0.0, 0.0}, 0.5);
+  const Pose2 p = plant_->GroundTruthPose();
+  EXPECT_NEAR(p.x_m, 1.5, 1e-3);
+  EXPECT_NEAR(p.y_m, -2.0, 1e-3);
+  EXPECT_NEAR(p.theta_rad, 2.5, 1e-3);
+}
+
 // lower lateral friction (Bullet's anisotropic friction along the axle) lets the wheels slide
 // sideways more in a fast turn
-TEST_F(BulletRobotTest, LateralFrictionGovernsSideSlip) {
+TEST(BulletRobotTest, LateralFrictionGovernsSideSlip) {
+  BulletRobotConfig config_;
+  std::unique_ptr<BulletRobot> robot_;
   auto peak_side_slip = [&](double lateral) {
     config_.model.wheel_lateral_friction = lateral;
     robot_ = std::make_unique<BulletRobot>(config_);
@@ -262,15 +303,8 @@ TEST_F(BulletRobotTest, LateralFrictionGovernsSideSlip) {
   EXPECT_GT(slippery, 3.0 * grippy);
 }
 
-TEST_F(BulletRobotTest, InitialPoseIsWhereTheAxleStands) {
-  config_.initial_pose = {1.5, -2.0, 2.5};
-  Make();
-  Drive({0.0, 0.0}, 0.5);
-  const Pose2 p = robot_->GroundTruthPose();
-  EXPECT_NEAR(p.x_m, 1.5, 1e-3);
-  EXPECT_NEAR(p.y_m, -2.0, 1e-3);
-  EXPECT_NEAR(p.theta_rad, 2.5, 1e-3);
-}
+INSTANTIATE_TEST_SUITE_P(Engines, EngineRobotTest,
+                         ::testing::Values(Engine::kBullet, Engine::kMujoco), EngineName);
 
 }  // namespace
 }  // namespace twistbench

@@ -1,4 +1,4 @@
-#include "sim/bullet/drive_train.hpp"
+#include "sim/plant/drive_train.hpp"
 
 #include <algorithm>
 #include <cmath>
