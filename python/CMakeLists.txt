@@ -52,4 +52,12 @@ if(TWISTBENCH_BUILD_TESTS)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # the cross-engine section of docs/validation.md is what tools/cross_engine.py measures (about
+  # 50 s on 2 cores): fails when Bullet or MuJoCo, or their agreement, changes
+  add_test(NAME CrossEngineIsCurrent
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/cross_engine.py --check --jobs 2)
+  set_tests_properties(CrossEngineIsCurrent PROPERTIES
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -73,7 +73,17 @@ def main():
 
     # metric against each swept parameter (a parameter with more than one value)
     for p in params:
-        values = sorted({float(r[p]) for r in rows})
+        # numbers on a numeric axis; words (robot.backend: bullet, mujoco) as categories in the
+        # study's order
+        texts = list(dict.fromkeys(r[p] for r in rows))
+        try:
+            values = sorted({float(t) for t in texts})
+            position = {t: float(t) for t in texts}
+            ticks = None
+        except ValueError:
+            values = list(range(len(texts)))
+            position = {t: float(i) for i, t in enumerate(texts)}
+            ticks = texts
         if len(values) < 2:
             continue
         for m, label in METRICS:
@@ -83,7 +93,7 @@ def main():
             for c in controllers:
                 xs, mean, lo, hi = [], [], [], []
                 for v in values:
-                    ys = [value(r, m) for r in ok if r["controller"] == c and float(r[p]) == v]
+                    ys = [value(r, m) for r in ok if r["controller"] == c and position[r[p]] == v]
                     ys = [y for y in ys if math.isfinite(y)]
                     if not ys:
                         continue
@@ -93,6 +103,9 @@ def main():
                     hi.append(max(ys) - mean[-1])
                 ax.errorbar(xs, mean, yerr=[lo, hi], marker="o", capsize=3, label=c)
             ax.set_xlabel(p)
+            if ticks is not None:
+                ax.set_xticks(values)
+                ax.set_xticklabels(ticks)
             ax.set_ylabel(label)
             finite = [y for y in mean if y > 0]
             if finite and max(finite) / min(finite) > 30:

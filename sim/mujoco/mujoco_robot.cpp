@@ -167,6 +167,12 @@ struct MujocoRobot::Impl {
         "  <option timestep=\"{dt}\" gravity=\"0 0 -9.81\" integrator=\"Euler\" "
         "cone=\"elliptic\"/>\n"
         "  <size njmax=\"600\" nconmax=\"150\"/>\n"
+        // stiff contacts: MuJoCo's default (solref 0.02 s, solimp 0.9 0.95) lets a tyre sink
+        // 0.15 mm, so it rolls 0.15 % short of its radius (the odometry drifts), and creep
+        // 2.4 mm sideways under a 47 N push that Coulomb friction holds; a 4 ms time constant
+        // (MuJoCo's floor at 1 kHz is 2 steps) and impedance 0.99 leave 0.013 % and 0.05 mm
+        // (docs/mujoco.md, "Contact")
+        "  <default><geom solref=\"0.004 1\" solimp=\"0.99 0.99 0.001\"/></default>\n"
         "  <asset>\n{assets}  </asset>\n"
         "  <worldbody>\n"
         "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" friction=\"1 0 0\"/>\n"
