@@ -4,14 +4,19 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
+#include <mutex>
+#include <utility>
 #include <filesystem>
 #include <cstdlib>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "controller/tracking_controller.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/study/batch.hpp"
@@ -26,21 +31,23 @@ std::string PaperScenarioPath() {
   return std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml";
 }
 
-// the bundled paper scenario on the kinematic robot, or on the Bullet one
-const tb::Scenario& PaperScenario(bool bullet = false) {
-  static const auto load = [](bool on_bullet) {
-    std::vector<std::string> overrides;
-    if (on_bullet) overrides.push_back("robot.backend=bullet");
-    tb::LoadResult r = tb::LoadScenario(PaperScenarioPath(), overrides);
-    if (!r.scenario) {
-      for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.Format().c_str());
-      std::exit(2);
-    }
-    return *r.scenario;
-  };
-  static const tb::Scenario kinematic = load(false);
-  static const tb::Scenario on_bullet = load(true);
-  return bullet ? on_bullet : kinematic;
+// the bundled paper scenario on a backend ("" keeps the file's, the kinematic robot), at a
+// physics rate (0 keeps the file's, 1 kHz); loaded once per combination
+const tb::Scenario& PaperScenario(const std::string& backend = "", int rate_hz = 0) {
+  static std::map<std::pair<std::string, int>, tb::Scenario> loaded;
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(backend, rate_hz);
+  if (const auto found = loaded.find(key); found != loaded.end()) return found->second;
+  std::vector<std::string> overrides;
+  if (!backend.empty()) overrides.push_back("robot.backend=" + backend);
+  if (rate_hz > 0) overrides.push_back("physics_rate_hz=" + std::to_string(rate_hz));
+  tb::LoadResult r = tb::LoadScenario(PaperScenarioPath(), overrides);
+  if (!r.scenario) {
+    for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.Format().c_str());
+    std::exit(2);
+  }
+  return loaded.emplace(key, *r.scenario).first->second;
 }
 
 // the whole closed-loop run of `sc` without file output, with its real-time counters
@@ -96,24 +103,46 @@ BENCHMARK(BM_KinematicPlantStep);
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
 
-// a raw Bullet step of the robot's world: no drive train, no sensors, no controller (the robot
+// a raw step of an engine's robot world: no drive train, no sensors, no controller (the robot
 // is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either way)
-void BM_BulletRawStep(benchmark::State& state) {
-  const tb::Scenario& sc = PaperScenario(true);
-  tb::Backend backend = tb::MakeBackend(sc);
-  auto& robot = static_cast<tb::BulletRobot&>(*backend.inner);
+template <typename Robot>
+void RawStep(benchmark::State& state, const std::string& backend) {
+  const tb::Scenario& sc = PaperScenario(backend);
+  tb::Backend made = tb::MakeBackend(sc);
+  auto& robot = static_cast<Robot&>(*made.inner);
   robot.Configure();
   robot.Activate();
   robot.Write(0.0, tb::WheelSpeedsFromTwist({0.5, 0.0}, sc.robot.model.geometry));
   for (int k = 0; k < 1000; ++k) robot.Step(1e-3);
-  for (auto _ : state) robot.StepBulletOnly(1e-3);
+  for (auto _ : state) {
+    if constexpr (std::is_same_v<Robot, tb::BulletRobot>) {
+      robot.StepBulletOnly(1e-3);
+    } else {
+      robot.StepMujocoOnly();
+    }
+  }
 }
+
+void BM_BulletRawStep(benchmark::State& state) { RawStep<tb::BulletRobot>(state, "bullet"); }
 BENCHMARK(BM_BulletRawStep);
 
-// the whole paper_path run on the Bullet robot (closed loop, odometry feedback, 1 kHz physics,
-// no file output): its cost per physics step sets against BM_BulletRawStep
-void BM_PaperPathBulletRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario(true)); }
-BENCHMARK(BM_PaperPathBulletRun)->Unit(benchmark::kMillisecond);
+void BM_MujocoRawStep(benchmark::State& state) { RawStep<tb::MujocoRobot>(state, "mujoco"); }
+BENCHMARK(BM_MujocoRawStep);
+
+// the whole paper_path run on the Bullet robot (closed loop, odometry feedback, no file output)
+// at a physics rate: its cost per physics step sets against BM_BulletRawStep, and the rates'
+// accuracy is in docs/physics_convergence.md
+void BM_PaperPathBulletRun(benchmark::State& state) {
+  RunWholeScenario(state, PaperScenario("bullet", static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_PaperPathBulletRun)->ArgName("rate_hz")->Arg(500)->Arg(1000)->Arg(2000)
+    ->Unit(benchmark::kMillisecond);
+
+// the same on the MuJoCo robot at 1 kHz, against BM_MujocoRawStep
+void BM_PaperPathMujocoRun(benchmark::State& state) {
+  RunWholeScenario(state, PaperScenario("mujoco"));
+}
+BENCHMARK(BM_PaperPathMujocoRun)->Unit(benchmark::kMillisecond);
 
 // a 200-run Monte-Carlo study of paper_path (initial pose sampled) on the kinematic (0) or the
 // Bullet (1) backend with 1 or 2 workers; the parallel efficiency is runs_per_s at -j2 over

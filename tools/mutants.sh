@@ -20,8 +20,8 @@ mutations=(
   "controller/laws/stsmc.cpp|return -k_[0] * Sign(s) * std::sqrt(std::abs(s)) - k_[1] * s + sigma_[i];|return 0.0 * sigma_[i];|twistbench_controller_tests|ControlLawTest.SuperTwistingIsEquationsTwelveAndThirteen|law->Output(1, s)"
   "controller/laws/stsmc.cpp|return -k_[0] * Sign(s) * std::sqrt(std::abs(s)) - k_[1] * s + sigma_[i];|return -k_[0] * s - k_[1] * s + sigma_[i];|twistbench_controller_tests|ControlLawTest.SuperTwistingIsEquationsTwelveAndThirteen|law->Output(1, s)"
   "controller/odometry.cpp|const double ds = 0.5 * r * (d_right + d_left);|const double ds = 0.51 * r * (d_right + d_left);|twistbench_sim_tests|BulletRunTest.StsmcTracksPaperPathOnBullet|odometry_error"
-  "sim/bullet/bullet_robot.cpp|caster->setRollingFriction(m.caster_rolling_friction_m);|caster->setRollingFriction(m.caster_rolling_friction_m); caster->setAngularFactor(btVector3(0, 0, 0));|twistbench_sim_tests|BulletRobotTest.CasterNeverBlocksATurn|sum / 1000.0"
-  "sim/bullet/drive_train.cpp|std::clamp((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a,|std::max((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a - 0.0 *|twistbench_sim_tests|WheelDriveTest.TorqueSaturatesAtTheCurrentLimit|38.3 * 0.025 * 2.0"
+  "sim/bullet/bullet_robot.cpp|caster->setRollingFriction(m.caster_rolling_friction_m);|caster->setRollingFriction(m.caster_rolling_friction_m); caster->setAngularFactor(btVector3(0, 0, 0));|twistbench_sim_tests|Engines/EngineRobotTest.CasterNeverBlocksATurn/bullet|sum / 1000.0"
+  "sim/plant/drive_train.cpp|std::clamp((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a,|std::max((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a - 0.0 *|twistbench_sim_tests|WheelDriveTest.TorqueSaturatesAtTheCurrentLimit|38.3 * 0.025 * 2.0"
 )
 
 survived=0
@@ -56,6 +56,6 @@ done
 # the unmutated tree passes the same tests
 cmake --build "$work/build" -j2 --target twistbench_controller_tests twistbench_sim_tests >"$work/build.log" 2>&1
 "$work/build/tests/twistbench_controller_tests" --gtest_filter='ControlLawTest.*' >/dev/null
-"$work/build/tests/twistbench_sim_tests" --gtest_filter='BulletRunTest.StsmcTracksPaperPathOnBullet:BulletRobotTest.CasterNeverBlocksATurn:WheelDriveTest.TorqueSaturatesAtTheCurrentLimit' >/dev/null
+"$work/build/tests/twistbench_sim_tests" --gtest_filter='BulletRunTest.StsmcTracksPaperPathOnBullet:Engines/EngineRobotTest.CasterNeverBlocksATurn/bullet:WheelDriveTest.TorqueSaturatesAtTheCurrentLimit' >/dev/null
 echo "mutants: the unmutated tree passes them all; $survived survived"
 [ $survived -eq 0 ]

@@ -148,7 +148,7 @@ struct ReferenceSpec {
 
 /// What the controller is given as the robot's pose.
 enum class FeedbackSource {
-  kDefault,      ///< ground truth on the kinematic backend, odometry on the Bullet one
+  kDefault,      ///< ground truth on the kinematic backend, odometry on Bullet and MuJoCo
   kGroundTruth,  ///< the simulator's true pose (not possible on a real robot)
   kOdometry,     ///< encoders fused with the gyro (controller/odometry.hpp)
 };
