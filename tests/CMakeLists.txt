@@ -27,6 +27,7 @@ add_executable(twistbench_sim_tests
   sim/validation_test.cpp
   sim/runner_test.cpp
   sim/engine_robot_test.cpp
+  sim/mujoco_scenarios_test.cpp
   sim/disturbance_test.cpp
   sim/drive_train_test.cpp
 )
