@@ -28,6 +28,7 @@ add_executable(twistbench_sim_tests
   sim/runner_test.cpp
   sim/engine_robot_test.cpp
   sim/mujoco_scenarios_test.cpp
+  sim/physics_accuracy_test.cpp
   sim/disturbance_test.cpp
   sim/drive_train_test.cpp
 )

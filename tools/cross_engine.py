@@ -41,13 +41,13 @@ ENGINES = ["bullet", "mujoco"]
 RATE, FINE = 1000, 4000
 METRICS = [("rms_Lh_e_m", "RMS Lh_e [mm]", 1000), ("max_Lh_e_m", "max Lh_e [mm]", 1000),
            ("rms_phi_e_rad", "RMS phi_e [mrad]", 1000), ("tv_w_cmd_radps_per_s", "TV w_cmd [rad/s per s]", 1)]
-# The engines agree when their true paths are within 1 cm RMS of each other and every metric
-# above within 5 % (or 1 mm, 2 mrad, 0.01 rad/s per s, below which a difference means nothing):
-# the tolerance is looser than the convergence study's 1 mm because two engines model contact
-# differently by design (a hard contact with a friction pyramid against a soft one with a
-# Coulomb cone), and a tenth of the paper path's 17 mm tracking error is what a study's
-# conclusion could not survive
-TOL_POSE_M, TOL_METRIC = 0.01, 0.05
+# The engines agree when their true paths are within 5 mm RMS of each other and every metric
+# above within 5 % (or 1 mm, 2 mrad, 0.01 rad/s per s, below which a difference means nothing).
+# 5 mm is above either engine's own numerical error at 1 kHz (Bullet's is up to 3.4 mm RMS
+# against its 4 kHz run), so a difference beyond it is a difference in what the engines
+# simulate, not in how finely; and it is under a third of the paper path's 17 mm tracking
+# error, the size of the differences between control laws that studies report
+TOL_POSE_M, TOL_METRIC = 0.005, 0.05
 FLOORS = {"rms_Lh_e_m": 1e-3, "max_Lh_e_m": 1e-3, "rms_phi_e_rad": 2e-3, "tv_w_cmd_radps_per_s": 0.01}
 
 
@@ -84,11 +84,14 @@ def section(results):
           "firmware and the paper's STSMC on odometry, at 1 kHz; and at 4 kHz on each engine, "
           "whose difference from the 1 kHz run is that engine's numerical error.", "",
           f"Tolerance: the true positions within {TOL_POSE_M * 1000:g} mm RMS of each other and "
-          f"each metric within {TOL_METRIC:.0%} (or 1 mm, 2 mrad, 0.01 rad/s per s). Looser than "
-          "the convergence study's 1 mm ([physics_convergence.md](physics_convergence.md)): the "
-          "engines model contact differently by design (Bullet: a hard contact and a friction "
-          "pyramid; MuJoCo: a soft contact and a Coulomb cone), and a tenth of the paper path's "
-          "17 mm tracking error is what a study's conclusion must survive.", "",
+          f"each metric within {TOL_METRIC:.0%} (or 1 mm, 2 mrad, 0.01 rad/s per s), with the same "
+          "status. 5 mm is above either engine's own numerical error at 1 kHz (Bullet's is up to "
+          "3.4 mm against its 4 kHz run), so that a difference beyond it is in what the engines "
+          "simulate, not in how finely, and under a third of the paper path's 17 mm tracking "
+          "error, the size of the differences between control laws that studies report. Looser "
+          "than the convergence study's 1 mm ([physics_convergence.md](physics_convergence.md)): "
+          "the engines model contact differently by design (Bullet: a hard contact and a friction "
+          "pyramid; MuJoCo: a stiffened soft contact and a Coulomb cone).", "",
           "| manoeuvre | status bullet / mujoco | true position RMS diff [mm] | max [mm] | heading max [mrad] | RMS diff at 4 kHz [mm] | numerical error bullet / mujoco [mm RMS] | odometry drift bullet / mujoco [mm RMS] | within |",
           "|---|---|---|---|---|---|---|---|---|"]
     rows = {}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -25,7 +26,7 @@ constexpr int kRight = 0;
 constexpr int kLeft = 1;
 constexpr int kParts = 3;  // the right wheel, the left wheel, the caster
 
-// the size of the virtual file the model is compiled from
+// the name of the virtual file the model is compiled from
 constexpr const char* kModelFile = "pioneer3dx.xml";
 
 // MuJoCo reports a warning through a global hook, printing it by default; a run reads the
@@ -55,6 +56,7 @@ struct MujocoRobot::Impl {
 
   // ids in the compiled model
   int chassis = -1;                      // body
+  int chassis_qpos = -1;                 // the free joint's first qpos
   std::array<int, kParts> part_body{};   // wheels and caster
   std::array<int, kParts> part_geom{};
   std::array<int, 2> wheel_qpos{}, wheel_dof{};
@@ -65,6 +67,7 @@ struct MujocoRobot::Impl {
   PlantSensors sensors;
   long step_count = 0;
   std::string failure;  // why the simulation can no longer go on (empty while it can)
+  bool model_changed = false;  // a hook changed a friction or a mass this step
 
   // physics disturbances and their state
   struct Entry {
@@ -108,6 +111,8 @@ struct MujocoRobot::Impl {
     if (d != nullptr) mj_deleteData(d);
     if (m != nullptr) mj_deleteModel(m);
   }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   // The model. Frames: the chassis body's origin is the axle centre (at wheel-radius height),
   // x forward, z up; the robot frame R of the disturbances is the same on the floor.
@@ -209,20 +214,22 @@ struct MujocoRobot::Impl {
 
   void Compile() {
     SilenceWarnings();
-    mjVFS vfs;
-    mj_defaultVFS(&vfs);
-    TB_DEMAND(mj_makeEmptyFileVFS(&vfs, kModelFile, static_cast<int>(mjcf.size())) == 0);
-    const int file = mj_findFileVFS(&vfs, kModelFile);
-    std::copy(mjcf.begin(), mjcf.end(), static_cast<char*>(vfs.filedata[file]));
+    // the file system holds 2000 names of 1000 characters: on the heap, not a worker's stack
+    const auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    TB_DEMAND(mj_makeEmptyFileVFS(vfs.get(), kModelFile, static_cast<int>(mjcf.size())) == 0);
+    const int file = mj_findFileVFS(vfs.get(), kModelFile);
+    std::copy(mjcf.begin(), mjcf.end(), static_cast<char*>(vfs->filedata[file]));
     char error[1000] = "";
-    m = mj_loadXML(kModelFile, &vfs, error, sizeof error);
-    mj_deleteVFS(&vfs);
+    m = mj_loadXML(kModelFile, vfs.get(), error, sizeof error);
+    mj_deleteVFS(vfs.get());
     if (m == nullptr) throw std::runtime_error(fmt::format("mujoco: model refused: {}", error));
     d = mj_makeData(m);
     TB_DEMAND(d != nullptr);
 
     chassis = mj_name2id(m, mjOBJ_BODY, "chassis");
     chassis_dof = m->jnt_dofadr[m->body_jntadr[chassis]];
+    chassis_qpos = m->jnt_qposadr[m->body_jntadr[chassis]];
     const std::array<const char*, kParts> names = {"wheel_right", "wheel_left", "caster"};
     for (int i = 0; i < kParts; ++i) {
       part_body[i] = mj_name2id(m, mjOBJ_BODY, names[i]);
@@ -245,12 +252,15 @@ struct MujocoRobot::Impl {
   // mjData's xmat, which mj_step1 computes at the start of the next)
   Eigen::Matrix3d Rotation() const {
     mjtNum R[9];
-    mju_quat2Mat(R, d->qpos + 3);
+    mju_quat2Mat(R, d->qpos + chassis_qpos + 3);
     Eigen::Matrix3d out;
     out << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
     return out;
   }
-  Vec3 Origin() const { return Vec3(d->qpos[0], d->qpos[1], d->qpos[2]); }
+  Vec3 Origin() const {
+    const mjtNum* q = d->qpos + chassis_qpos;
+    return Vec3(q[0], q[1], q[2]);
+  }
   // the free joint's velocity: the origin's in W, the angular one in the chassis frame
   Vec3 OriginVelocity() const {
     return Vec3(d->qvel[chassis_dof], d->qvel[chassis_dof + 1], d->qvel[chassis_dof + 2]);
@@ -313,8 +323,10 @@ struct MujocoRobot::Impl {
       const double mass = on ? entry_.spec.mass_kg : 0.0;
       const double side = 0.1;  // m, a compact load (the Bullet robot's box)
       const double i = mass * side * side / 6.0;
+      if (impl_.m->body_mass[body] == mass) return;
       impl_.m->body_mass[body] = mass;
       for (int k = 0; k < 3; ++k) impl_.m->body_inertia[3 * body + k] = i;
+      impl_.model_changed = true;
     }
 
     void AddStaticBox(const Pose2& pose, const Vec3& size_m) override {
@@ -361,7 +373,9 @@ struct MujocoRobot::Impl {
       e.kind->physics(e.spec, t, e.state, physics);
     }
     for (int i = 0; i < kParts; ++i) {
-      if (friction[i] != friction_now[i]) m->geom_friction[3 * part_geom[i]] = friction[i];
+      if (friction[i] == friction_now[i]) continue;
+      m->geom_friction[3 * part_geom[i]] = friction[i];
+      model_changed = true;
     }
     friction_now = friction;
   }
@@ -405,7 +419,11 @@ void MujocoRobot::Step(double dt_s) {
   mju_zero(s.d->xfrc_applied, 6 * s.m->nbody);
   std::array<DriveFaults, 2> faults{};
   if (!s.entries.empty()) {
+    s.model_changed = false;
     s.ApplyDisturbances(static_cast<double>(s.step_count) * s.dt_s, faults);
+    // a new friction or mass acts in this very step, as it does in the Bullet world: mj_step1
+    // made this step's contacts and mass matrix with the old ones, so they are made again
+    if (s.model_changed) mj_step1(s.m, s.d);
   }
   // the written wheel speeds are the velocity loops' set-points; a hinge's generalised force
   // turns the wheel one way and the chassis the other
@@ -416,11 +434,21 @@ void MujocoRobot::Step(double dt_s) {
   }
   mj_step2(s.m, s.d);
   ++s.step_count;
+  // MuJoCo checks the new positions and velocities only at the next step's start: check them
+  // now, so that a step gone bad fails the run here and never reaches the sensors
+  mj_checkPos(s.m, s.d);
+  mj_checkVel(s.m, s.d);
   s.CheckWarnings();
-  s.sensors.Update(s.WheelAngles(), s.BodyRate().z());
+  if (s.failure.empty()) s.sensors.Update(s.WheelAngles(), s.BodyRate().z());
 }
 
-void MujocoRobot::StepMujocoOnly() { mj_step(impl_->m, impl_->d); }
+void MujocoRobot::StepMujocoOnly() {
+  // no drive torque and no disturbance: the world coasts, as the Bullet world does in
+  // BulletRobot::StepBulletOnly (Bullet clears its forces after every step)
+  mju_zero(impl_->d->qfrc_applied, impl_->m->nv);
+  mju_zero(impl_->d->xfrc_applied, 6 * impl_->m->nbody);
+  mj_step(impl_->m, impl_->d);
+}
 
 Pose2 MujocoRobot::GroundTruthPose() const {
   const Eigen::Matrix3d R = impl_->Rotation();

@@ -16,8 +16,8 @@
 
 namespace twistbench {
 
-/// Everything the MuJoCo robot is built from (it has no settings of its own: MuJoCo's solver
-/// runs at its defaults, docs/mujoco.md).
+/// Everything the MuJoCo robot is built from (it has no settings of its own: the contact
+/// parameters are fixed from measurement, the solver runs at MuJoCo's defaults: docs/mujoco.md).
 struct MujocoRobotConfig : PlantConfig {};
 
 class MujocoRobot final : public RobotHardware, public SimulatedPlant {

@@ -376,7 +376,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
       if (backend_known && out.backend == BackendType::kMujoco && lateral != nullptr &&
           out.model.wheel_lateral_friction != out.model.wheel_friction) {
         errors.Add(lateral->source, "wheel_lateral_friction",
-                   fmt::format("must equal wheel_friction ({:g}) with robot.backend: mujoco, "
+                   fmt::format("must equal wheel_friction ({}) with robot.backend: mujoco, "
                                "whose contact friction is isotropic (got {})",
                                out.model.wheel_friction, Describe(*lateral)));
       }

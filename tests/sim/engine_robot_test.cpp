@@ -303,6 +303,35 @@ TEST(BulletRobotTest, LateralFrictionGovernsSideSlip) {
   EXPECT_GT(slippery, 3.0 * grippy);
 }
 
+// a step MuJoCo cannot take (here a force of 1e300 N: a non-finite acceleration, which MuJoCo
+// answers by resetting the world) ends the simulation: every read after it fails with why, and
+// the sensors keep what they had
+TEST(MujocoRobotTest, AnUnstableStepFailsEveryReadWithWhy) {
+  MujocoRobotConfig config;
+  config.model = PioneerModel();
+  DisturbanceSpec push;
+  push.type = DisturbanceType::kForce;
+  push.profile = Profile::kConstant;
+  push.start_s = 0.5;
+  push.duration_s = 0.1;
+  push.vector = Eigen::Vector3d(1e300, 0.0, 0.0);
+  config.disturbances.push_back(push);
+  MujocoRobot robot(config);
+  ASSERT_TRUE(robot.Configure().ok);
+  ASSERT_TRUE(robot.Activate().ok);
+  ASSERT_TRUE(robot.Write(0.0, WheelSpeeds{2.0, 2.0}).ok);
+  SensorState s;
+  for (int k = 0; k < 500; ++k) robot.Step(1e-3);
+  ASSERT_TRUE(robot.Read(0.5, s).ok);
+  const auto ticks = s.encoder_ticks;
+  for (int k = 0; k < 10; ++k) robot.Step(1e-3);
+  const HalStatus st = robot.Read(0.51, s);
+  EXPECT_FALSE(st.ok);
+  EXPECT_EQ(st.message.rfind("mujoco: a non-finite ", 0), 0u) << st.message;
+  EXPECT_NE(st.message.find("at t = 0.50"), std::string::npos) << st.message;
+  EXPECT_GE(s.encoder_ticks[0], ticks[0]);  // never a tick from a reset or a NaN
+}
+
 INSTANTIATE_TEST_SUITE_P(Engines, EngineRobotTest,
                          ::testing::Values(Engine::kBullet, Engine::kMujoco), EngineName);
 

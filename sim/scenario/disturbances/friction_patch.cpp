@@ -1,4 +1,4 @@
-// friction_patch: a polygon of floor with its own friction (bullet)
+// friction_patch: a polygon of floor with its own friction (bullet, mujoco)
 
 #include <cmath>
 
@@ -14,10 +14,12 @@ void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSp
   if (const TreeNode* node = map.Require("polygon_m")) {
     ReadPolygon(map.errors(), *node, map.Path("polygon_m"), spec.polygon_m);
   }
+  const std::size_t problems = map.errors().errors().size();
   RequireInto(map, "friction", Bound::kPositive, spec.friction);
+  const bool friction_read = map.errors().errors().size() == problems;
   if (ReadNumber(map, "lateral_friction", spec.lateral_friction, Bound::kPositive) &&
-      context.backend == BackendType::kMujoco && !std::isnan(spec.lateral_friction) &&
-      spec.lateral_friction != spec.friction) {
+      friction_read && context.backend == BackendType::kMujoco &&
+      !std::isnan(spec.lateral_friction) && spec.lateral_friction != spec.friction) {
     // MuJoCo's contact friction is the same in every direction along the floor
     map.errors().Add(map.Get("lateral_friction")->source, map.Path("lateral_friction"),
                      fmt::format("must equal friction with robot.backend: mujoco, whose contact "

@@ -1,0 +1,78 @@
+// The default physics settings keep the accuracy the convergence study measured for them
+// (docs/physics_convergence.md, tools/physics_convergence.py): on the two manoeuvres where the
+// default is least converged, the paper's path and the push, the Bullet robot at its defaults
+// (1 kHz, 10 solver iterations) and at the study's finest setting (4 kHz, 20 iterations) follow
+// the same true path to within 3 mm RMS (measured 2.5 and 2.9 mm: the worst of the six
+// manoeuvres), end with the same status, and give every headline metric within 2 % or 1 mm
+// (measured under 2 % but for millimetre-sized errors). A change that coarsens the default's
+// solve (a rate, an iteration count, a contact setting) fails here before it reaches a study.
+// MuJoCo's paper path is held to the same (measured 0.5 mm); its push is not: its stiffened
+// contact is 4 steps long at 1 kHz and 16 at 4 kHz, and the slide the push causes differs by
+// 7 mm RMS between the two (docs/validation.md, "Bullet against MuJoCo").
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/pioneer_model.hpp"
+#include "sim/run/runner.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+struct AccuracyCase {
+  const char* name;
+  const char* file;     // under scenarios/
+  const char* backend;  // robot.backend
+};
+
+class PhysicsAccuracyTest : public ::testing::TestWithParam<AccuracyCase> {};
+
+RunResult RunFile(const std::string& file, std::vector<std::string> overrides) {
+  const LoadResult loaded = LoadScenario(file, overrides);
+  for (const ConfigError& e : loaded.errors) ADD_FAILURE() << e.Format();
+  if (!loaded.scenario) return {};
+  return RunScenario(*loaded.scenario);
+}
+
+TEST_P(PhysicsAccuracyTest, DefaultStaysWithinItsMeasuredAccuracyOfTheFinestSetting) {
+  const AccuracyCase& c = GetParam();
+  const std::string file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/" + c.file;
+  const std::string backend = std::string("robot.backend=") + c.backend;
+  const RunResult coarse = RunFile(file, {backend});
+  std::vector<std::string> fine = {backend, "physics_rate_hz=4000"};
+  if (std::string(c.backend) == "bullet") fine.push_back("robot.bullet.solver_iterations=20");
+  const RunResult finest = RunFile(file, fine);
+  ASSERT_EQ(coarse.status, finest.status);
+  ASSERT_EQ(coarse.rows.size(), finest.rows.size());
+  ASSERT_FALSE(coarse.rows.empty());
+  double sum = 0.0;
+  for (std::size_t k = 0; k < coarse.rows.size(); ++k) {
+    const Pose2& a = coarse.rows[k].true_pose;
+    const Pose2& b = finest.rows[k].true_pose;
+    sum += (a.x_m - b.x_m) * (a.x_m - b.x_m) + (a.y_m - b.y_m) * (a.y_m - b.y_m);
+  }
+  const double rms = std::sqrt(sum / static_cast<double>(coarse.rows.size()));
+  testing::Measured((std::string(c.name) + ": true position RMS against 4 kHz, m").c_str(), rms);
+  EXPECT_LT(rms, 3.5e-3);
+  const RunMetrics& m = coarse.metrics;
+  const RunMetrics& f = finest.metrics;
+  const auto near = [](double x, double y, double floor) {
+    return std::abs(x - y) <= std::max(0.02 * std::abs(y), floor);
+  };
+  EXPECT_TRUE(near(m.channel[0].rms, f.channel[0].rms, 1e-3)) << m.channel[0].rms << " vs " << f.channel[0].rms;
+  EXPECT_TRUE(near(m.channel[0].max_abs, f.channel[0].max_abs, 1e-3)) << m.channel[0].max_abs << " vs " << f.channel[0].max_abs;
+  EXPECT_TRUE(near(m.channel[1].rms, f.channel[1].rms, 2e-3)) << m.channel[1].rms << " vs " << f.channel[1].rms;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Defaults, PhysicsAccuracyTest,
+    ::testing::Values(AccuracyCase{"bullet_paper_path", "paper_path_bullet.yaml", "bullet"},
+                      AccuracyCase{"bullet_push", "disturbances/push.yaml", "bullet"},
+                      AccuracyCase{"mujoco_paper_path", "paper_path_bullet.yaml", "mujoco"}),
+    [](const ::testing::TestParamInfo<AccuracyCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace twistbench
