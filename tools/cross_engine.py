@@ -14,29 +14,19 @@ runs are deterministic: the section holds no wall time).
 import argparse
 import concurrent.futures
 import math
-import pathlib
-import re
 import sys
 
 import numpy as np
 
 import twistbench
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT
+
 DOC = ROOT / "docs" / "validation.md"
 BEGIN, END = "<!-- cross-engine: begin (tools/cross_engine.py) -->", "<!-- cross-engine: end -->"
-MANOEUVRES = {
-    "straight_stop": ROOT / "scenarios" / "physics" / "straight_stop.yaml",
-    "spin": ROOT / "scenarios" / "physics" / "spin.yaml",
-    "circle": ROOT / "scenarios" / "physics" / "circle.yaml",
-    "paper_path": ROOT / "scenarios" / "paper_path_bullet.yaml",
-    "push": ROOT / "scenarios" / "disturbances" / "push.yaml",
-    "friction_patch": ROOT / "scenarios" / "disturbances" / "friction_patch.yaml",
-    "payload": ROOT / "scenarios" / "disturbances" / "payload.yaml",
-    "ramp": ROOT / "scenarios" / "disturbances" / "ramp.yaml",
-}
-# as in tools/physics_convergence.py: at 0.02 the robot slips on the patch
-OVERRIDES = {"friction_patch": {"disturbances[0].friction": 0.02, "disturbances[0].lateral_friction": 0.02}}
+# the validation manoeuvres, and the two disturbances that change the bodies (a payload, terrain)
+MANOEUVRES = dict(VALIDATION, payload=ROOT / "scenarios" / "disturbances" / "payload.yaml",
+                  ramp=ROOT / "scenarios" / "disturbances" / "ramp.yaml")
 ENGINES = ["bullet", "mujoco"]
 RATE, FINE = 1000, 4000
 METRICS = [("rms_Lh_e_m", "RMS Lh_e [mm]", 1000), ("max_Lh_e_m", "max Lh_e [mm]", 1000),

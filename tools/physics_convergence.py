@@ -23,18 +23,8 @@ import numpy as np
 
 import twistbench
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-MANOEUVRES = {
-    "straight_stop": ROOT / "scenarios" / "physics" / "straight_stop.yaml",
-    "spin": ROOT / "scenarios" / "physics" / "spin.yaml",
-    "circle": ROOT / "scenarios" / "physics" / "circle.yaml",
-    "paper_path": ROOT / "scenarios" / "paper_path_bullet.yaml",
-    "push": ROOT / "scenarios" / "disturbances" / "push.yaml",
-    "friction_patch": ROOT / "scenarios" / "disturbances" / "friction_patch.yaml",
-}
-# the bundled patch (friction 0.2) never limits the traction behind the firmware's ramps (the
-# README: it changes nothing); at 0.02 the robot slips on it, which is what the study must see
-OVERRIDES = {"friction_patch": {"disturbances[0].friction": 0.02, "disturbances[0].lateral_friction": 0.02}}
+from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT
+
 RATES = [500, 1000, 2000, 4000]
 ITERATIONS = [4, 10, 20]
 FINEST = (4000, 20)
@@ -46,6 +36,13 @@ METRICS = ["rms_Lh_e_m", "max_Lh_e_m", "rms_phi_e_rad", "tv_w_cmd_radps_per_s"]
 # the spin's RMS Lh_e is 2.4 mm, and 1 % of it is 24 um
 TOL_POSE_M, TOL_METRIC = 1e-3, 0.01
 FLOORS = {"rms_Lh_e_m": 5e-4, "max_Lh_e_m": 5e-4, "rms_phi_e_rad": 1e-3, "tv_w_cmd_radps_per_s": 5e-3}
+# the defaults' tolerance, what a study needs: 3.5 mm RMS of the true position (a fifth of the
+# paper path's 17 mm tracking error, and under the 5.8 mm that separates the closest two laws in
+# the README's tables, stsmc and smc_bl on the Bullet robot, so that no comparison of laws turns
+# on it) and each metric within 2 % or 1 mm, 2 mrad, 0.01 rad/s per s. The cheapest setting
+# within it is what the default should be (docs/bullet.md says where it stands)
+TOL_STUDY_POSE_M, TOL_STUDY_METRIC = 3.5e-3, 0.02
+STUDY_FLOORS = {"rms_Lh_e_m": 1e-3, "max_Lh_e_m": 1e-3, "rms_phi_e_rad": 2e-3, "tv_w_cmd_radps_per_s": 1e-2}
 
 
 def one(manoeuvre, rate, iterations):
@@ -63,14 +60,16 @@ def compare(r, ref):
     d = np.hypot(a["x_m"][:n] - b["x_m"][:n], a["y_m"][:n] - b["y_m"][:n])
     dth = np.abs(np.angle(np.exp(1j * (a["theta_rad"][:n] - b["theta_rad"][:n]))))
     do = np.hypot(a["x_odom_m"][:n] - b["x_odom_m"][:n], a["y_odom_m"][:n] - b["y_odom_m"][:n])
-    rel, within = [], True
+    rel, within, within_study = [], True, True
     for m in METRICS:
         x, y = r.metrics[m], ref.metrics[m]
         rel.append(abs(x - y) / abs(y) if y else (0.0 if x == y else math.inf))
         within &= abs(x - y) <= max(TOL_METRIC * abs(y), FLOORS[m])
+        within_study &= abs(x - y) <= max(TOL_STUDY_METRIC * abs(y), STUDY_FLOORS[m])
     return {"pose_rms": float(np.sqrt(np.mean(d ** 2))), "pose_max": float(d.max()),
             "heading_max": float(dth.max()), "odom_rms": float(np.sqrt(np.mean(do ** 2))),
-            "metric_max": max(rel), "metrics_within": within, "status": r.status,
+            "metric_max": max(rel), "metrics_within": within,
+            "metrics_within_study": within_study, "status": r.status,
             "same_status": r.status == ref.status}
 
 
@@ -104,12 +103,15 @@ def main():
             worst_pose = max(c["pose_rms"] for c in cs)
             worst_metric = max(c["metric_max"] for c in cs)
             cost = sum(rows[m, rate, its]["wall_per_sim_s"] for m in MANOEUVRES) / len(MANOEUVRES)
-            within = (worst_pose <= TOL_POSE_M and all(c["metrics_within"] for c in cs) and
-                      all(c["same_status"] for c in cs))
+            same = all(c["same_status"] for c in cs)
+            within = worst_pose <= TOL_POSE_M and all(c["metrics_within"] for c in cs) and same
+            study = (worst_pose <= TOL_STUDY_POSE_M and
+                     all(c["metrics_within_study"] for c in cs) and same)
             setting_rows.append((rate, its, worst_pose, max(c["pose_max"] for c in cs),
-                                 max(c["odom_rms"] for c in cs), worst_metric, cost, within))
+                                 max(c["odom_rms"] for c in cs), worst_metric, cost, within, study))
     default_cost = next(r[6] for r in setting_rows if (r[0], r[1]) == DEFAULT)
     cheapest = min((r for r in setting_rows if r[7]), key=lambda r: r[6], default=None)
+    cheapest_study = min((r for r in setting_rows if r[8]), key=lambda r: r[6], default=None)
 
     md = ["# Physics convergence: how fine the Bullet robot must be solved", "",
           "Written by `tools/physics_convergence.py` (`PYTHONPATH=build/python /usr/bin/python3 "
@@ -125,12 +127,20 @@ def main():
           "below which a difference means nothing (0.5 mm, 1 mrad, 0.005 rad/s per s), on every "
           "manoeuvre, with the same status. `friction_patch` runs at friction 0.02: the bundled "
           "0.2 never limits the traction behind the firmware's ramps.", "",
+          f"The defaults' tolerance, what a study needs: {TOL_STUDY_POSE_M * 1000:g} mm RMS of the "
+          "true position (a fifth of the paper path's tracking error, and under the 5.8 mm that "
+          "separates the closest two laws in the README's tables, so that no comparison of laws "
+          f"turns on it) and each metric within {TOL_STUDY_METRIC:.0%} or 1 mm, 2 mrad, 0.01 rad/s "
+          "per s. The cheapest setting within it is what the default should be "
+          "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be) says where the "
+          "default stands).", "",
           "## Per setting: the worst manoeuvre", "",
-          "| rate [Hz] | iterations | true position RMS [mm] | true position max [mm] | odometry RMS [mm] | worst relative metric difference | wall per simulated s [ms] | cost against the default | within tolerance |",
-          "|---|---|---|---|---|---|---|---|---|"]
-    for rate, its, pose, pose_max, odom, metric, cost, within in setting_rows:
+          "| rate [Hz] | iterations | true position RMS [mm] | true position max [mm] | odometry RMS [mm] | worst relative metric difference | wall per simulated s [ms] | cost against the default | within 1 mm | within the defaults' tolerance |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+    for rate, its, pose, pose_max, odom, metric, cost, within, study in setting_rows:
         md.append(f"| {rate} | {its} | {pose * 1000:.3f} | {pose_max * 1000:.3f} | {odom * 1000:.3f} | "
-                  f"{metric:.2%} | {cost * 1000:.2f} | {cost / default_cost:.2f} | {'yes' if within else 'no'} |")
+                  f"{metric:.2%} | {cost * 1000:.2f} | {cost / default_cost:.2f} | {'yes' if within else 'no'} | "
+                  f"{'yes' if study else 'no'} |")
     md += ["", "## Per manoeuvre: the default (1000 Hz, 10 iterations) against the finest", "",
            "| manoeuvre | status | true position RMS [mm] | max [mm] | heading max [mrad] | odometry RMS [mm] | worst metric difference |",
            "|---|---|---|---|---|---|---|"]
@@ -142,12 +152,20 @@ def main():
     if cheapest is None:
         md.append("No setting but the finest keeps the tolerance on every manoeuvre.")
     else:
-        md.append(f"The cheapest setting within tolerance is {cheapest[0]} Hz with {cheapest[1]} "
+        md.append(f"The cheapest setting within 1 mm is {cheapest[0]} Hz with {cheapest[1]} "
                   f"iterations, at {cheapest[6] / default_cost:.2f} times the default's cost "
                   f"(worst RMS position difference {cheapest[2] * 1000:.3f} mm).")
+    if cheapest_study is not None:
+        md.append(f"The cheapest setting within the defaults' tolerance is {cheapest_study[0]} Hz "
+                  f"with {cheapest_study[1]} iterations (worst RMS position difference "
+                  f"{cheapest_study[2] * 1000:.3f} mm)"
+                  + (": the default." if (cheapest_study[0], cheapest_study[1]) == DEFAULT else
+                     f", at {cheapest_study[6] / default_cost:.2f} times the default's cost: the "
+                     "defaults should move to it."))
     d = next(r for r in setting_rows if (r[0], r[1]) == DEFAULT)
-    md.append(f"The default (1000 Hz, 10 iterations) is {'within' if d[7] else 'outside'} the "
-              f"tolerance: worst RMS position difference {d[2] * 1000:.3f} mm.")
+    md.append(f"The default (1000 Hz, 10 iterations) is {'within' if d[7] else 'outside'} 1 mm "
+              f"and {'within' if d[8] else 'outside'} the defaults' tolerance: worst RMS position "
+              f"difference {d[2] * 1000:.3f} mm.")
     md += ["", f"![accuracy against cost](images/{pathlib.Path(a.plot).name})", ""]
     out = pathlib.Path(a.out)
     tmp = out.with_suffix(".md.tmp")

@@ -506,11 +506,7 @@ HalStatus BulletRobot::DoRead(double t_s, SensorState& s) {
 }
 
 HalStatus BulletRobot::DoWrite(double /*t_s*/, const WheelSpeeds& command) {
-  if (!std::isfinite(command.right_radps) || !std::isfinite(command.left_radps)) {
-    return HalStatus::Error("write: non-finite wheel command");
-  }
-  impl_->command = command;
-  return HalStatus::Ok();
+  return HoldWheelCommand(command, impl_->command);
 }
 
 }  // namespace twistbench

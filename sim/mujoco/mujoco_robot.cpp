@@ -493,11 +493,7 @@ HalStatus MujocoRobot::DoRead(double t_s, SensorState& s) {
 }
 
 HalStatus MujocoRobot::DoWrite(double /*t_s*/, const WheelSpeeds& command) {
-  if (!std::isfinite(command.right_radps) || !std::isfinite(command.left_radps)) {
-    return HalStatus::Error("write: non-finite wheel command");
-  }
-  impl_->command = command;
-  return HalStatus::Ok();
+  return HoldWheelCommand(command, impl_->command);
 }
 
 }  // namespace twistbench

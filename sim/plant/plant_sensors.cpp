@@ -14,6 +14,14 @@ double SlipRatio(double surface_mps, double ground_mps) {
   return (surface_mps - ground_mps) / scale;
 }
 
+HalStatus HoldWheelCommand(const WheelSpeeds& command, WheelSpeeds& held) {
+  if (!std::isfinite(command.right_radps) || !std::isfinite(command.left_radps)) {
+    return HalStatus::Error("write: non-finite wheel command");
+  }
+  held = command;
+  return HalStatus::Ok();
+}
+
 PlantSensors::PlantSensors(const RobotModel& model, const SensorSpec& sensors,
                            double physics_rate_hz, std::uint64_t seed)
     : spec_(sensors),

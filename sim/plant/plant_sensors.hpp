@@ -17,6 +17,10 @@ namespace twistbench {
 /// speed (its absolute spin times its radius) against its centre's speed over the floor.
 double SlipRatio(double surface_mps, double ground_mps);
 
+/// A wheel command written through the HAL, taken as the velocity loops' set-points in `held`;
+/// a non-finite one is refused and `held` kept.
+HalStatus HoldWheelCommand(const WheelSpeeds& command, WheelSpeeds& held);
+
 class PlantSensors {
  public:
   /// Preconditions: physics_rate_hz > 0, sensors.gyro_rate_hz > 0.
