@@ -83,6 +83,7 @@ target_link_libraries(twistbench_sim_run
 # (velocity loop, motor, gearbox) and the sensors (encoders, gyro)
 add_library(twistbench_sim_plant STATIC
   plant/drive_train.cpp
+  plant/plant_bodies.cpp
   plant/plant_sensors.cpp
 )
 add_library(twistbench::sim_plant ALIAS twistbench_sim_plant)

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <map>
-#include <mutex>
 #include <utility>
 #include <filesystem>
 #include <cstdlib>
@@ -34,9 +33,7 @@ std::string PaperScenarioPath() {
 // the bundled paper scenario on a backend ("" keeps the file's, the kinematic robot), at a
 // physics rate (0 keeps the file's, 1 kHz); loaded once per combination
 const tb::Scenario& PaperScenario(const std::string& backend = "", int rate_hz = 0) {
-  static std::map<std::pair<std::string, int>, tb::Scenario> loaded;
-  static std::mutex mutex;
-  const std::lock_guard<std::mutex> lock(mutex);
+  static std::map<std::pair<std::string, int>, tb::Scenario> loaded;  // cases run one at a time
   const auto key = std::make_pair(backend, rate_hz);
   if (const auto found = loaded.find(key); found != loaded.end()) return found->second;
   std::vector<std::string> overrides;

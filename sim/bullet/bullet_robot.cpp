@@ -9,6 +9,7 @@
 
 #include "controller/check.hpp"
 #include "sim/plant/drive_train.hpp"
+#include "sim/plant/plant_bodies.hpp"
 #include "sim/plant/plant_sensors.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
@@ -142,14 +143,15 @@ struct BulletRobot::Impl {
                            V(config.initial_pose.x_m, config.initial_pose.y_m, 0.0));
     const double r = m.geometry.wheel_radius_m;
 
-    // chassis: a box of the body's size, its centre at the centre of mass; the footprint runs
-    // 0.210 m ahead and 0.301 m behind the axle (ARIA p3dx.p), so its centre sits 0.0455 m behind
-    const double chassis_mass = m.mass_kg - 2.0 * m.wheel_mass_kg - m.caster_mass_kg;
-    TB_DEMAND(chassis_mass > 0.0);
-    com_in_R = V(-m.com_behind_axle_m, 0.0, m.com_height_m);
-    const btVector3 box_centre_in_R(0.210 - 0.5 * m.body_length_m, 0.0, m.com_height_m);
+    // chassis: a box of the body's size (sim/plant/plant_bodies.hpp), the body's frame at its
+    // centre of mass
+    const PlantBodies bodies = MakePlantBodies(m);
+    const double chassis_mass = bodies.chassis_mass_kg;
+    com_in_R = V(bodies.com_in_R.x(), bodies.com_in_R.y(), bodies.com_in_R.z());
+    const btVector3 box_centre_in_R(bodies.box_centre_in_R.x(), bodies.box_centre_in_R.y(),
+                                    bodies.box_centre_in_R.z());
     body_box = std::make_unique<btBoxShape>(
-        V(0.5 * m.body_length_m, 0.5 * m.body_width_m, 0.5 * m.body_height_m));
+        V(bodies.box_half_m.x(), bodies.box_half_m.y(), bodies.box_half_m.z()));
     body_box->setMargin(kMargin);
     chassis_shape = std::make_unique<btCompoundShape>();
     chassis_shape->addChildShape(btTransform(btQuaternion::getIdentity(), box_centre_in_R - com_in_R),
@@ -166,10 +168,8 @@ struct BulletRobot::Impl {
     // the tyre's lateral friction drives is too light for 10 solver iterations: hinges and
     // saturated friction stay locked against each other and the robot creeps at rest
     // (docs/bullet.md, "Wheel inertia about the radial axes").
-    const double disc_radial =
-        m.wheel_mass_kg * (3 * r * r + m.wheel_width_m * m.wheel_width_m) / 12;
-    const double axial = 0.5 * m.wheel_mass_kg * r * r +
-                         m.motor_rotor_inertia_kgm2 * m.gear_ratio * m.gear_ratio;
+    const double disc_radial = bodies.wheel_disc_radial_kgm2;
+    const double axial = bodies.wheel_disc_axial_kgm2 + bodies.rotor_at_wheel_kgm2;
     // at most a quarter of the chassis's smaller inertia moves (keeps it positive and physical)
     const double moved = std::min(
         axial - disc_radial, 0.25 * std::min(chassis_inertia.x(), chassis_inertia.z()));
@@ -204,7 +204,8 @@ struct BulletRobot::Impl {
     // trail behind the axle); it rolls and turns freely in every direction, as a swivel caster
     // does once it has swung round (docs/bullet.md)
     const double rc = m.caster_wheel_radius_m;
-    const btVector3 caster_in_R(-(m.caster_swivel_behind_axle_m + m.caster_trail_m), 0.0, rc);
+    const btVector3 caster_in_R(bodies.caster_in_R.x(), bodies.caster_in_R.y(),
+                                bodies.caster_in_R.z());
     caster_shape = std::make_unique<btSphereShape>(rc);
     btVector3 caster_inertia;
     caster_shape->calculateLocalInertia(m.caster_mass_kg, caster_inertia);

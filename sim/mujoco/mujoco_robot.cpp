@@ -14,6 +14,7 @@
 
 #include "controller/check.hpp"
 #include "sim/plant/drive_train.hpp"
+#include "sim/plant/plant_bodies.hpp"
 #include "sim/plant/plant_sensors.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
@@ -122,22 +123,25 @@ struct MujocoRobot::Impl {
     const double b = 0.5 * mo.geometry.track_m;
     const Pose2& p0 = config.initial_pose;
 
-    // chassis: the body's box, its inertia about the centre of mass (the footprint runs
-    // 0.210 m ahead of the axle: ARIA p3dx.p), as in the Bullet world
-    const double chassis_mass = mo.mass_kg - 2.0 * mo.wheel_mass_kg - mo.caster_mass_kg;
-    TB_DEMAND(chassis_mass > 0.0);
-    const double L = mo.body_length_m, W = mo.body_width_m, H = mo.body_height_m;
+    // the bodies as every engine builds them (sim/plant/plant_bodies.hpp); MuJoCo's own: the
+    // box's inertia about the centre of mass, and the motor rotor seen through the gear as the
+    // hinge's armature (inertia about the axle alone)
+    const PlantBodies bodies = MakePlantBodies(mo);
+    const double chassis_mass = bodies.chassis_mass_kg;
+    const Vec3 size = 2.0 * bodies.box_half_m;
+    const double L = size.x(), W = size.y(), H = size.z();
     const double s = config.chassis_inertia_scale * chassis_mass / 12.0;
     const Vec3 chassis_inertia(s * (W * W + H * H), s * (L * L + H * H), s * (L * L + W * W));
-    // a drive wheel: a solid disc of the tyre's radius and width; the motor rotor seen through
-    // the gear is the hinge's armature (it adds inertia about the axle alone)
-    const double wm = mo.wheel_mass_kg, ww = mo.wheel_width_m;
-    const double radial = wm * (3.0 * r * r + ww * ww) / 12.0;
-    const double axial = 0.5 * wm * r * r;
-    const double armature = mo.motor_rotor_inertia_kgm2 * mo.gear_ratio * mo.gear_ratio;
+    const double wm = mo.wheel_mass_kg;
+    const double radial = bodies.wheel_disc_radial_kgm2;
+    const double axial = bodies.wheel_disc_axial_kgm2;
+    const double armature = bodies.rotor_at_wheel_kgm2;
     const double rc = mo.caster_wheel_radius_m;
     const double caster_i = 0.4 * mo.caster_mass_kg * rc * rc;
-    const double caster_x = -(mo.caster_swivel_behind_axle_m + mo.caster_trail_m);
+    // the chassis body's frame is the axle centre at wheel height: R raised by r
+    const Vec3 lift(0.0, 0.0, r);
+    const Vec3 com = bodies.com_in_R - lift, box = bodies.box_centre_in_R - lift;
+    const Vec3 caster = bodies.caster_in_R - lift;
 
     std::string payloads;
     for (const Entry& e : entries) {
@@ -185,7 +189,7 @@ struct MujocoRobot::Impl {
         "    <body name=\"chassis\" pos=\"{x} {y} {r}\" quat=\"{quat}\">\n"
         "      <freejoint name=\"chassis\"/>\n"
         "      <inertial pos=\"{comx} 0 {comz}\" mass=\"{mc}\" diaginertia=\"{ix} {iy} {iz}\"/>\n"
-        "      <geom name=\"body\" type=\"box\" pos=\"{boxx} 0 {comz}\" size=\"{hl} {hw} {hh}\" "
+        "      <geom name=\"body\" type=\"box\" pos=\"{boxx} 0 {boxz}\" size=\"{hl} {hw} {hh}\" "
         "friction=\"0.5 0 0\" condim=\"3\" priority=\"1\"/>\n"
         "{right}{left}"
         "      <body name=\"caster\" pos=\"{cx} 0 {cz}\">\n"
@@ -200,13 +204,14 @@ struct MujocoRobot::Impl {
         fmt::arg("name", mo.name.empty() ? "robot" : mo.name), fmt::arg("dt", N(dt_s)),
         fmt::arg("assets", terrain_assets), fmt::arg("terrain", terrain_geoms),
         fmt::arg("x", N(p0.x_m)), fmt::arg("y", N(p0.y_m)), fmt::arg("r", N(r)),
-        fmt::arg("quat", YawQuat(p0.theta_rad)), fmt::arg("comx", N(-mo.com_behind_axle_m)),
-        fmt::arg("comz", N(mo.com_height_m - r)), fmt::arg("mc", N(chassis_mass)),
+        fmt::arg("quat", YawQuat(p0.theta_rad)), fmt::arg("comx", N(com.x())),
+        fmt::arg("comz", N(com.z())), fmt::arg("boxz", N(box.z())), fmt::arg("mc", N(chassis_mass)),
         fmt::arg("ix", N(chassis_inertia.x())), fmt::arg("iy", N(chassis_inertia.y())),
-        fmt::arg("iz", N(chassis_inertia.z())), fmt::arg("boxx", N(0.210 - 0.5 * L)),
-        fmt::arg("hl", N(0.5 * L)), fmt::arg("hw", N(0.5 * W)), fmt::arg("hh", N(0.5 * H)),
+        fmt::arg("iz", N(chassis_inertia.z())), fmt::arg("boxx", N(box.x())),
+        fmt::arg("hl", N(bodies.box_half_m.x())), fmt::arg("hw", N(bodies.box_half_m.y())),
+        fmt::arg("hh", N(bodies.box_half_m.z())),
         fmt::arg("right", wheel("wheel_right", -b)), fmt::arg("left", wheel("wheel_left", b)),
-        fmt::arg("cx", N(caster_x)), fmt::arg("cz", N(rc - r)),
+        fmt::arg("cx", N(caster.x())), fmt::arg("cz", N(caster.z())),
         fmt::arg("cm", N(mo.caster_mass_kg)), fmt::arg("ci", N(caster_i)), fmt::arg("rc", N(rc)),
         fmt::arg("cpart", part(mo.caster_friction, mo.caster_rolling_friction_m)),
         fmt::arg("payloads", payloads));
