@@ -4,7 +4,6 @@
 name: paper_path
 duration_s: 115
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: kinematic
   model: ../models/pioneer3dx.yaml

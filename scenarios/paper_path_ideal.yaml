@@ -5,7 +5,6 @@
 name: paper_path_ideal
 duration_s: 75
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: kinematic
   model: ../models/pioneer3dx.yaml

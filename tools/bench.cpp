@@ -31,7 +31,8 @@ std::string PaperScenarioPath() {
 }
 
 // the bundled paper scenario on a backend ("" keeps the file's, the kinematic robot), at a
-// physics rate (0 keeps the file's, 1 kHz); loaded once per combination
+// physics rate (0 keeps the file's: the default, tb::kDefaultPhysicsRateHz); loaded once per
+// combination
 const tb::Scenario& PaperScenario(const std::string& backend = "", int rate_hz = 0) {
   static std::map<std::pair<std::string, int>, tb::Scenario> loaded;  // cases run one at a time
   const auto key = std::make_pair(backend, rate_hz);
@@ -96,15 +97,17 @@ void BM_KinematicPlantStep(benchmark::State& state) {
 }
 BENCHMARK(BM_KinematicPlantStep);
 
-// the whole paper_path run (closed loop, kinematic backend, 1 kHz physics), without file output
+// the whole paper_path run (closed loop, kinematic backend, default physics rate), without file
+// output
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
 
-// a raw step of an engine's robot world: no drive train, no sensors, no controller (the robot
-// is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either way)
+// a raw 1 ms step of an engine's robot world: no drive train, no sensors, no controller (the
+// robot is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either
+// way)
 template <typename Robot>
 void RawStep(benchmark::State& state, const std::string& backend) {
-  const tb::Scenario& sc = PaperScenario(backend);
+  const tb::Scenario& sc = PaperScenario(backend, 1000);
   tb::Backend made = tb::MakeBackend(sc);
   auto& robot = static_cast<Robot&>(*made.inner);
   robot.Configure();
@@ -135,7 +138,7 @@ void BM_PaperPathBulletRun(benchmark::State& state) {
 BENCHMARK(BM_PaperPathBulletRun)->ArgName("rate_hz")->Arg(500)->Arg(1000)->Arg(2000)
     ->Unit(benchmark::kMillisecond);
 
-// the same on the MuJoCo robot at 1 kHz, against BM_MujocoRawStep
+// the same on the MuJoCo robot at the default rate, against BM_MujocoRawStep
 void BM_PaperPathMujocoRun(benchmark::State& state) {
   RunWholeScenario(state, PaperScenario("mujoco"));
 }

@@ -5,8 +5,8 @@ writes the cross-engine section of docs/validation.md.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/cross_engine.py [--jobs 2] [--check]
 
-Each manoeuvre also runs at 4000 Hz on each engine: the difference of an engine's 1 kHz run from
-its own 4000 Hz run is its numerical error, so a difference between the engines well above both
+Each manoeuvre also runs at 4000 Hz on each engine: the difference of an engine's run at the
+default rate from its own 4000 Hz run is its numerical error, so a difference between the engines well above both
 is a difference in what they simulate (contact and friction models), not in how finely.
 --check regenerates the section in memory and fails (exit 1) when the committed doc differs (the
 runs are deterministic: the section holds no wall time).
@@ -20,7 +20,7 @@ import numpy as np
 
 import twistbench
 
-from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT
+from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT, default_rate_hz
 
 DOC = ROOT / "docs" / "validation.md"
 BEGIN, END = "<!-- cross-engine: begin (tools/cross_engine.py) -->", "<!-- cross-engine: end -->"
@@ -28,15 +28,15 @@ BEGIN, END = "<!-- cross-engine: begin (tools/cross_engine.py) -->", "<!-- cross
 MANOEUVRES = dict(VALIDATION, payload=ROOT / "scenarios" / "disturbances" / "payload.yaml",
                   ramp=ROOT / "scenarios" / "disturbances" / "ramp.yaml")
 ENGINES = ["bullet", "mujoco"]
-RATE, FINE = 1000, 4000
+RATE, FINE = default_rate_hz(), 4000  # the default rate; the convergence study's finest
 METRICS = [("rms_Lh_e_m", "RMS Lh_e [mm]", 1000), ("max_Lh_e_m", "max Lh_e [mm]", 1000),
            ("rms_phi_e_rad", "RMS phi_e [mrad]", 1000), ("tv_w_cmd_radps_per_s", "TV w_cmd [rad/s per s]", 1)]
 # The engines agree when their true paths are within 5 mm RMS of each other and every metric
 # above within 5 % (or 1 mm, 2 mrad, 0.01 rad/s per s, below which a difference means nothing).
-# 5 mm is above either engine's own numerical error at 1 kHz (Bullet's is up to 3.4 mm RMS
-# against its 4 kHz run), so a difference beyond it is a difference in what the engines
-# simulate, not in how finely; and it is under a third of the paper path's 17 mm tracking
-# error, the size of the differences between control laws that studies report
+# 5 mm is above either engine's own numerical error at the default rate (the doc says how much
+# it is), so a difference beyond it is a difference in what the engines simulate, not in how
+# finely; and it is under a third of the paper path's 17 mm tracking error, the size of the
+# differences between control laws that studies report
 TOL_POSE_M, TOL_METRIC = 0.005, 0.05
 FLOORS = {"rms_Lh_e_m": 1e-3, "max_Lh_e_m": 1e-3, "rms_phi_e_rad": 2e-3, "tv_w_cmd_radps_per_s": 0.01}
 
@@ -67,22 +67,25 @@ def fmt(x, scale=1, digits=2):
 
 
 def section(results):
+    numerical = max(pose_difference(results[m, e, RATE], results[m, e, FINE])[0]
+                    for m in MANOEUVRES for e in ENGINES)
     md = [BEGIN, "", "## Bullet against MuJoCo", "",
           "Written by `tools/cross_engine.py` (`PYTHONPATH=build/python /usr/bin/python3 "
           "tools/cross_engine.py`; the ctest `CrossEngineIsCurrent` fails when this section is "
           "stale). Each manoeuvre runs on both engines from the same model file, with the real "
-          "firmware and the paper's STSMC on odometry, at 1 kHz; and at 4 kHz on each engine, "
-          "whose difference from the 1 kHz run is that engine's numerical error.", "",
+          f"firmware and the paper's STSMC on odometry, at the default {RATE} Hz; and at {FINE} Hz "
+          f"on each engine, whose difference from the {RATE} Hz run is that engine's numerical "
+          "error.", "",
           f"Tolerance: the true positions within {TOL_POSE_M * 1000:g} mm RMS of each other and "
           f"each metric within {TOL_METRIC:.0%} (or 1 mm, 2 mrad, 0.01 rad/s per s), with the same "
-          "status. 5 mm is above either engine's own numerical error at 1 kHz (Bullet's is up to "
-          "3.4 mm against its 4 kHz run), so that a difference beyond it is in what the engines "
+          f"status. 5 mm is above either engine's own numerical error at {RATE} Hz (at most "
+          f"{numerical * 1000:.1f} mm RMS against its {FINE} Hz run), so that a difference beyond it is in what the engines "
           "simulate, not in how finely, and under a third of the paper path's 17 mm tracking "
           "error, the size of the differences between control laws that studies report. Looser "
           "than the convergence study's 1 mm ([physics_convergence.md](physics_convergence.md)): "
           "the engines model contact differently by design (Bullet: a hard contact and a friction "
           "pyramid; MuJoCo: a stiffened soft contact and a Coulomb cone).", "",
-          "| manoeuvre | status bullet / mujoco | true position RMS diff [mm] | max [mm] | heading max [mrad] | RMS diff at 4 kHz [mm] | numerical error bullet / mujoco [mm RMS] | odometry drift bullet / mujoco [mm RMS] | within |",
+          f"| manoeuvre | status bullet / mujoco | true position RMS diff [mm] | max [mm] | heading max [mrad] | RMS diff at {FINE} Hz [mm] | numerical error bullet / mujoco [mm RMS] | odometry drift bullet / mujoco [mm RMS] | within |",
           "|---|---|---|---|---|---|---|---|---|"]
     rows = {}
     for m in MANOEUVRES:

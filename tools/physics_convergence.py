@@ -23,12 +23,12 @@ import numpy as np
 
 import twistbench
 
-from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT
+from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT, default_rate_hz
 
 RATES = [500, 1000, 2000, 4000]
 ITERATIONS = [4, 10, 20]
 FINEST = (4000, 20)
-DEFAULT = (1000, 10)
+DEFAULT = (default_rate_hz(), 10)  # the model's: the default rate, 10 solver iterations
 METRICS = ["rms_Lh_e_m", "max_Lh_e_m", "rms_phi_e_rad", "tv_w_cmd_radps_per_s"]
 # the tolerance a setting must keep against the finest one: 1 mm RMS of the true position (a
 # twentieth of the paper-path tracking error, 17 mm) and, on each metric above, 1 % or an
@@ -141,7 +141,7 @@ def main():
         md.append(f"| {rate} | {its} | {pose * 1000:.3f} | {pose_max * 1000:.3f} | {odom * 1000:.3f} | "
                   f"{metric:.2%} | {cost * 1000:.2f} | {cost / default_cost:.2f} | {'yes' if within else 'no'} | "
                   f"{'yes' if study else 'no'} |")
-    md += ["", "## Per manoeuvre: the default (1000 Hz, 10 iterations) against the finest", "",
+    md += ["", f"## Per manoeuvre: the default ({DEFAULT[0]} Hz, {DEFAULT[1]} iterations) against the finest", "",
            "| manoeuvre | status | true position RMS [mm] | max [mm] | heading max [mrad] | odometry RMS [mm] | worst metric difference |",
            "|---|---|---|---|---|---|---|"]
     for m in MANOEUVRES:
@@ -163,7 +163,7 @@ def main():
                      f", at {cheapest_study[6] / default_cost:.2f} times the default's cost: the "
                      "defaults should move to it."))
     d = next(r for r in setting_rows if (r[0], r[1]) == DEFAULT)
-    md.append(f"The default (1000 Hz, 10 iterations) is {'within' if d[7] else 'outside'} 1 mm "
+    md.append(f"The default ({DEFAULT[0]} Hz, {DEFAULT[1]} iterations) is {'within' if d[7] else 'outside'} 1 mm "
               f"and {'within' if d[8] else 'outside'} the defaults' tolerance: worst RMS position "
               f"difference {d[2] * 1000:.3f} mm.")
     md += ["", f"![accuracy against cost](images/{pathlib.Path(a.plot).name})", ""]

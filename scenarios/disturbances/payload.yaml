@@ -3,7 +3,6 @@
 name: paper_path_payload
 duration_s: 115
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: bullet
   model: ../../models/pioneer3dx.yaml

@@ -4,7 +4,6 @@
 name: physics_spin
 duration_s: 14
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: bullet
   model: ../../models/pioneer3dx.yaml

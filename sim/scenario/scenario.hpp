@@ -186,12 +186,18 @@ struct OutputSpec {
   std::filesystem::path dir;  ///< output directory (absolute when given in the file)
 };
 
+/// The physics step rate a scenario gets when it names none: the cheapest rate at which the
+/// Bullet robot stays within the defaults' tolerance of its finest solve (3.5 mm RMS of the true
+/// position, every metric within 2 % or 1 mm), measured by tools/physics_convergence.py
+/// (docs/physics_convergence.md, docs/bullet.md); 1 kHz misses it.
+inline constexpr double kDefaultPhysicsRateHz = 2000.0;
+
 struct Scenario {
   std::filesystem::path file;     ///< the scenario file it was loaded from
   std::string name;               ///< required, [A-Za-z0-9_.-]+
   double duration_s = 0.0;        ///< required, > 0
   std::uint64_t seed = 0;         ///< randomness of the run
-  double physics_rate_hz = 1000;  ///< plant step rate; period_s must be a whole number of steps
+  double physics_rate_hz = kDefaultPhysicsRateHz;  ///< plant step rate; period_s a whole number of steps
   double divergence_Lh_e_m = 50;  ///< |Lh_e| beyond this ends the run as diverged
   RunLimits limits;               ///< when the robot counts as lost
   RobotSpec robot;

@@ -56,17 +56,18 @@ class EngineRobotTest : public ::testing::TestWithParam<Engine> {
     return std::string(GetParam() == Engine::kBullet ? "bullet" : "mujoco") + ": " + what;
   }
   void Note(const std::string& what, double value) const { Measured(Name(what).c_str(), value); }
-  // holds a body twist for `seconds` at 1 kHz, recording the pose every 10 ms and the largest
-  // |motor torque|
+  // holds a body twist for `seconds` at the default physics rate, recording the pose every
+  // 10 ms and the largest |motor torque|
   void Drive(const Twist2& twist, double seconds) {
     robot_->Write(0.0, WheelSpeedsFromTwist(twist, config_.model.geometry));
-    const auto steps = static_cast<long>(std::llround(seconds * 1000.0));
+    const auto steps = static_cast<long>(std::llround(seconds * config_.physics_rate_hz));
+    const auto every = static_cast<long>(std::llround(0.01 * config_.physics_rate_hz));
     for (long k = 0; k < steps; ++k) {
-      plant_->Step(1e-3);
+      plant_->Step(1.0 / config_.physics_rate_hz);
       const PlantTelemetry t = plant_->Telemetry();
       peak_torque_ = std::max(
           {peak_torque_, std::abs(t.motor_torque_nm[0]), std::abs(t.motor_torque_nm[1])});
-      if (k % 10 == 0) trail_.push_back(plant_->GroundTruthPose());
+      if (k % every == 0) trail_.push_back(plant_->GroundTruthPose());
     }
   }
   // heading turned so far, unwrapped, from the (noise-free, bias-free) gyro
@@ -209,13 +210,14 @@ TEST_P(EngineRobotTest, CasterNeverBlocksATurn) {
   // steady spin at 1 rad/s: mean |torque| over 1 s
   Drive({0.0, 1.0}, 1.0);
   double sum = 0.0;
-  for (int k = 0; k < 1000; ++k) {
-    plant_->Step(1e-3);
+  const int steps = static_cast<int>(std::lround(config_.physics_rate_hz));
+  for (int k = 0; k < steps; ++k) {
+    plant_->Step(1.0 / config_.physics_rate_hz);
     const PlantTelemetry t = plant_->Telemetry();
     sum += 0.5 * (std::abs(t.motor_torque_nm[0]) + std::abs(t.motor_torque_nm[1]));
   }
-  Note("mean |motor torque| in a steady 1 rad/s spin, N m", sum / 1000.0);
-  EXPECT_LT(sum / 1000.0, 0.25);
+  Note("mean |motor torque| in a steady 1 rad/s spin, N m", sum / steps);
+  EXPECT_LT(sum / steps, 0.25);
 }
 
 // quantised ticks: integers that follow the wheel angle to within one tick, forward positive
@@ -280,6 +282,7 @@ TEST_P(EngineRobotTest, InitialPoseIsWhereTheAxleStands) {
 // sideways more in a fast turn
 TEST(BulletRobotTest, LateralFrictionGovernsSideSlip) {
   BulletRobotConfig config_;
+  config_.physics_rate_hz = 1000.0;  // stepped at 1 ms below
   std::unique_ptr<BulletRobot> robot_;
   auto peak_side_slip = [&](double lateral) {
     config_.model.wheel_lateral_friction = lateral;
@@ -309,6 +312,7 @@ TEST(BulletRobotTest, LateralFrictionGovernsSideSlip) {
 TEST(MujocoRobotTest, AnUnstableStepFailsEveryReadWithWhy) {
   MujocoRobotConfig config;
   config.model = PioneerModel();
+  config.physics_rate_hz = 1000.0;  // stepped at 1 ms below
   DisturbanceSpec push;
   push.type = DisturbanceType::kForce;
   push.profile = Profile::kConstant;

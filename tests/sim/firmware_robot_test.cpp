@@ -127,6 +127,7 @@ TEST(FirmwareRobotTest, KinematicRobotFollowsTheRampExactly) {
 TEST(FirmwareRobotTest, BulletRobotAccelerationIsTheFirmwaresRamp) {
   BulletRobotConfig config;
   config.model = PioneerModel();
+  config.physics_rate_hz = 1000.0;  // stepped at 1 ms below
   BulletRobot inner(config);
   FirmwareRobot robot(inner, inner, config.model.firmware, config.model.geometry, 1e-3);
   ASSERT_TRUE(robot.Configure().ok);

@@ -1,14 +1,16 @@
-// The default physics settings keep the accuracy the convergence study measured for them
-// (docs/physics_convergence.md, tools/physics_convergence.py): on the two manoeuvres where the
-// default is least converged, the paper's path and the push, the Bullet robot at its defaults
-// (1 kHz, 10 solver iterations) and at the study's finest setting (4 kHz, 20 iterations) follow
-// the same true path to within 3 mm RMS (measured 2.5 and 2.9 mm: the worst of the six
-// manoeuvres), end with the same status, and give every headline metric within 2 % or 1 mm
-// (measured under 2 % but for millimetre-sized errors). A change that coarsens the default's
-// solve (a rate, an iteration count, a contact setting) fails here before it reaches a study.
-// MuJoCo's paper path is held to the same (measured 0.5 mm); its push is not: its stiffened
-// contact is 4 steps long at 1 kHz and 16 at 4 kHz, and the slide the push causes differs by
-// 7 mm RMS between the two (docs/validation.md, "Bullet against MuJoCo").
+// The default physics settings keep the accuracy the convergence study chose them by
+// (docs/physics_convergence.md, tools/physics_convergence.py): the defaults' tolerance, what a
+// study needs. On the manoeuvres where the default is least converged, the Bullet robot at its
+// defaults (kDefaultPhysicsRateHz, 10 solver iterations) and at the study's finest setting
+// (4 kHz, 20 iterations) follow the same true path to within 3.5 mm RMS, end with the same
+// status, and give each of RMS and max Lh_e, RMS phi_e and the TV of w_cmd within 2 % or 1 mm,
+// 1 mm, 2 mrad, 0.01 rad/s per s. The spin and the circle are where the old 1 kHz default
+// failed it (max Lh_e 1.5 mm, RMS phi_e 2.8 mrad away); the paper's path and the push are where
+// the true paths differ most. A change that coarsens the default's solve (a rate, an iteration
+// count, a contact setting) fails here before it reaches a study. MuJoCo's paper path is held to
+// the same; its push is not: its stiffened contact is 8 steps long at 2 kHz and 16 at 4 kHz,
+// and the slide the push causes differs between the two (docs/validation.md, "Bullet against
+// MuJoCo").
 #include <cmath>
 #include <string>
 #include <vector>
@@ -65,12 +67,16 @@ TEST_P(PhysicsAccuracyTest, DefaultStaysWithinItsMeasuredAccuracyOfTheFinestSett
   EXPECT_TRUE(near(m.channel[0].rms, f.channel[0].rms, 1e-3)) << m.channel[0].rms << " vs " << f.channel[0].rms;
   EXPECT_TRUE(near(m.channel[0].max_abs, f.channel[0].max_abs, 1e-3)) << m.channel[0].max_abs << " vs " << f.channel[0].max_abs;
   EXPECT_TRUE(near(m.channel[1].rms, f.channel[1].rms, 2e-3)) << m.channel[1].rms << " vs " << f.channel[1].rms;
+  EXPECT_TRUE(near(m.tv_w_cmd_radps_per_s, f.tv_w_cmd_radps_per_s, 1e-2))
+      << m.tv_w_cmd_radps_per_s << " vs " << f.tv_w_cmd_radps_per_s;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Defaults, PhysicsAccuracyTest,
     ::testing::Values(AccuracyCase{"bullet_paper_path", "paper_path_bullet.yaml", "bullet"},
                       AccuracyCase{"bullet_push", "disturbances/push.yaml", "bullet"},
+                      AccuracyCase{"bullet_spin", "physics/spin.yaml", "bullet"},
+                      AccuracyCase{"bullet_circle", "physics/circle.yaml", "bullet"},
                       AccuracyCase{"mujoco_paper_path", "paper_path_bullet.yaml", "mujoco"}),
     [](const ::testing::TestParamInfo<AccuracyCase>& info) { return std::string(info.param.name); });
 

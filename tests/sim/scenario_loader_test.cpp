@@ -297,12 +297,12 @@ TEST(ScenarioLoaderTest, CancelInitialErrorNeedsPositiveKe) {
 }
 
 TEST(ScenarioLoaderTest, PeriodMustBeWholeNumberOfPhysicsSteps) {
-  EXPECT_EQ(Messages(Load(WithController("  period_s: 0.1005\n"))),
+  EXPECT_EQ(Messages(Load(WithController("  period_s: 0.10025\n"))),
             std::vector<std::string>{
                 At(11, 13,
                    "controller.period_s: must be a whole multiple of the physics step "
-                   "1/physics_rate_hz = 0.001 s (got 0.1005)")});
-  // the default step count, 100, is accepted
+                   "1/physics_rate_hz = 0.0005 s (got 0.10025)")});
+  // the default step count, 200, is accepted
   EXPECT_TRUE(Load(WithController("  period_s: 0.1\n")).errors.empty());
 }
 

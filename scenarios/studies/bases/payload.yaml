@@ -2,7 +2,6 @@
 name: study_base_payload
 duration_s: 115
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: bullet
   model: ../../../models/pioneer3dx.yaml

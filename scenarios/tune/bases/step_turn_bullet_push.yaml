@@ -6,7 +6,6 @@
 name: step_turn_bullet_push
 duration_s: 60
 seed: 1
-physics_rate_hz: 1000
 robot:
   backend: bullet
   model: ../../../models/pioneer3dx.yaml
