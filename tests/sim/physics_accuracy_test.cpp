@@ -1,16 +1,15 @@
 // The default physics settings keep the accuracy the convergence study chose them by
 // (docs/physics_convergence.md, tools/physics_convergence.py): the defaults' tolerance, what a
-// study needs. On the manoeuvres where the default is least converged, the Bullet robot at its
+// study needs. On all six of the study's manoeuvres, with its overrides, the Bullet robot at its
 // defaults (kDefaultPhysicsRateHz, 10 solver iterations) and at the study's finest setting
 // (4 kHz, 20 iterations) follow the same true path to within 3.5 mm RMS, end with the same
 // status, and give each of RMS and max Lh_e, RMS phi_e and the TV of w_cmd within 2 % or 1 mm,
-// 1 mm, 2 mrad, 0.01 rad/s per s. The spin and the circle are where the old 1 kHz default
-// failed it (max Lh_e 1.5 mm, RMS phi_e 2.8 mrad away); the paper's path and the push are where
-// the true paths differ most. A change that coarsens the default's solve (a rate, an iteration
-// count, a contact setting) fails here before it reaches a study. MuJoCo's paper path is held to
-// the same; its push is not: its stiffened contact is 8 steps long at 2 kHz and 16 at 4 kHz,
-// and the slide the push causes differs between the two (docs/validation.md, "Bullet against
-// MuJoCo").
+// 1 mm, 2 mrad, 0.01 rad/s per s. The spin and the circle are where the old 1 kHz default failed
+// it (max Lh_e 1.5 mm, RMS phi_e 2.8 mrad away); the push is where the true paths differ most.
+// A change that coarsens the default's solve (a rate, an iteration count, a contact setting)
+// fails here before it reaches a study. MuJoCo's paper path is held to the same; its push is
+// not: its stiffened contact is 8 steps long at 2 kHz and 16 at 4 kHz, and the slide the push
+// causes differs between the two (docs/validation.md, "Bullet against MuJoCo").
 #include <cmath>
 #include <string>
 #include <vector>
@@ -28,6 +27,7 @@ struct AccuracyCase {
   const char* name;
   const char* file;     // under scenarios/
   const char* backend;  // robot.backend
+  std::vector<std::string> overrides = {};  // what the study sets (tools/physics_manoeuvres.py)
 };
 
 class PhysicsAccuracyTest : public ::testing::TestWithParam<AccuracyCase> {};
@@ -42,9 +42,11 @@ RunResult RunFile(const std::string& file, std::vector<std::string> overrides) {
 TEST_P(PhysicsAccuracyTest, DefaultStaysWithinItsMeasuredAccuracyOfTheFinestSetting) {
   const AccuracyCase& c = GetParam();
   const std::string file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/" + c.file;
-  const std::string backend = std::string("robot.backend=") + c.backend;
-  const RunResult coarse = RunFile(file, {backend});
-  std::vector<std::string> fine = {backend, "physics_rate_hz=4000"};
+  std::vector<std::string> coarse_set = c.overrides;
+  coarse_set.push_back(std::string("robot.backend=") + c.backend);
+  const RunResult coarse = RunFile(file, coarse_set);
+  std::vector<std::string> fine = coarse_set;
+  fine.push_back("physics_rate_hz=4000");
   if (std::string(c.backend) == "bullet") fine.push_back("robot.bullet.solver_iterations=20");
   const RunResult finest = RunFile(file, fine);
   ASSERT_EQ(coarse.status, finest.status);
@@ -77,6 +79,11 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{"bullet_push", "disturbances/push.yaml", "bullet"},
                       AccuracyCase{"bullet_spin", "physics/spin.yaml", "bullet"},
                       AccuracyCase{"bullet_circle", "physics/circle.yaml", "bullet"},
+                      AccuracyCase{"bullet_straight_stop", "physics/straight_stop.yaml", "bullet"},
+                      AccuracyCase{"bullet_friction_patch", "disturbances/friction_patch.yaml",
+                                   "bullet",
+                                   {"disturbances[0].friction=0.02",
+                                    "disturbances[0].lateral_friction=0.02"}},
                       AccuracyCase{"mujoco_paper_path", "paper_path_bullet.yaml", "mujoco"}),
     [](const ::testing::TestParamInfo<AccuracyCase>& info) { return std::string(info.param.name); });
 

@@ -352,7 +352,7 @@ TEST_P(ValidationTest, TopSpeedIsTheMotorsNoLoadSpeedAndTheFirmwareCapsIt) {
 // floor under the ramp's traction.
 // Tolerances: the slope within 1 % (past the loop's transients, time constants <= 0.09 s, the
 // lag is constant along the ramp); the treads' lag within 1 ms (the drive holds its torque over
-// each 1 ms physics step); the body's lag between the treads' and the treads' plus the creep
+// each physics step, 0.5 ms at the default rate); the body's lag between the treads' and the treads' plus the creep
 // allowance over the ramp's slope (2.5 mm/s / 0.3 m/s^2 = 8.3 ms); the ramp's end overshoots by
 // under 2 a / K_v (the integrator's charge along the ramp is worth a / K_v of speed error); the
 // new speed is held to 0.2 %.
@@ -473,7 +473,7 @@ TEST_P(ValidationTest, SpinInPlaceRampsAtRotAccelAndCapsAtRotVelMax) {
 // 4. Turning circle
 // ---------------------------------------------------------------------------------------------
 // From a straight run at 0.3 m/s, w = 0.3 rad/s added: a circle of radius v / w = 1 m. A full
-// turn is recorded every 10 ms once the rotation's ramp (0.17 s) has settled; the centre is the
+// turn is recorded every 10 physics steps (5 ms at the default rate) once the rotation's ramp (0.17 s) has settled; the centre is the
 // mean of the points (evenly spaced on the circle), the radius each point's distance from it.
 // Tolerance: 1 % on every point. The radius scales with the track the wheels really turn on
 // (w = R (wR - wL) / track): the sources' tracks spread by 12 % (p2os 0.316 m, Webots 0.33 m,
@@ -518,7 +518,7 @@ TEST_P(ValidationTest, TurningCircleHasRadiusVOverW) {
 // only at m g d / (m h + 2 I / R) = 3.2 m/s^2 (CoM 5.7 cm behind the axle and 15.0 cm up, the
 // wheels' slowing spin included; g d / h = 3.7 m/s^2 without it), ten times TransDecel.
 // Tolerances: the distance within the creep allowance over the braking time (2.5 mm/s x 3.3 s)
-// plus a 1 ms step's worth of speed (1 mm): 9 mm; |pitch| under 0.05 deg (the caster keeps 21
+// plus a physics step's worth of speed (0.5 mm at the default rate): 9 mm; |pitch| under 0.05 deg (the caster keeps 21
 // of its 23 N; 0.05 deg lifts it by 0.2 mm); no heading change over 0.1 deg nor drift sideways
 // over 1 mm (the braking is symmetric). The pitch is derived from the wheels' slip and encoders
 // (Rig::PitchRad); the two wheels' estimates agree within 0.01 deg.
@@ -698,8 +698,9 @@ TEST_P(ValidationTest, HardStopFromTopSpeedNodsOntoItsNoseButDoesNotTipOver) {
 //    push would also lift the inner wheel, which is why 150 N is aimed.)
 // Tolerances: below, under 1 mm of displacement and 0.1 deg of heading (static friction holds
 // exactly: the rest test of docs/bullet.md measures micrometres); above, f within 2 % of
-// mu N_w in the pure slide (mu to +-0.02, or the CoM to +-3 mm along the caster's 0.216 m); in
-// the yawing slide, f at most 1 % above mu N_w (the pure slide measures it to 0.1 %).
+// mu N_w in the pure slide (mu to +-0.02, or the CoM to +-3 mm along the caster's 0.216 m; on
+// MuJoCo 10 % at 150 N, whose slide is uneven: below); in the yawing slide, f at most 3 %
+// above mu N_w on Bullet (its friction pyramid) and at most 0.5 % on MuJoCo (a Coulomb cone).
 TEST_P(ValidationTest, LateralPushHoldsBelowTheFrictionLimitAndSlidesAbove) {
   const RobotModel model = PioneerModel();
   const Physics ph(model);
