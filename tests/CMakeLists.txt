@@ -23,6 +23,7 @@ add_executable(twistbench_sim_tests
   sim/kinematic_robot_test.cpp
   sim/firmware_robot_test.cpp
   sim/golden_test.cpp
+  sim/loader_messages_test.cpp
   sim/io_test.cpp
   sim/validation_test.cpp
   sim/runner_test.cpp

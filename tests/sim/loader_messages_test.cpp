@@ -1,0 +1,132 @@
+// The loader's guard, as GoldenTest is the runs': every message the scenario loader gives, for
+// every scenario file in scenarios/ and tests/data/ and for bad values of every key that
+// docs/scenario.md documents, against tests/data/loader_messages.txt. A change of how keys are
+// declared or read (issue #11: the struct as the schema) must leave every line as it is:
+// the same problems, in the same order, at the same file:line:col, with the same words. After
+// a deliberate change of a message, regenerate with
+//   TWISTBENCH_UPDATE_GOLDEN=1 build/tests/twistbench_sim_tests --gtest_filter='LoaderMessagesTest.*'
+// and say in the commit why it changed. Paths are written relative to the source folder.
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/scenario/scenario_loader.hpp"
+
+namespace twistbench {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSource = TWISTBENCH_SOURCE_DIR;
+const fs::path kPinned = kSource / "tests" / "data" / "loader_messages.txt";
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// the message with the source folder written as <src>, so that the file is the same in any
+// checkout
+std::string Portable(std::string text) {
+  const std::string src = kSource.string();
+  for (std::size_t at = text.find(src); at != std::string::npos; at = text.find(src, at)) {
+    text.replace(at, src.size(), "<src>");
+  }
+  return text;
+}
+
+// every scenario file (a duration_s at the top level: studies, suites and tunes have none), by
+// path relative to the source folder, in order
+std::vector<std::string> ScenarioFiles() {
+  std::vector<std::string> files;
+  for (const char* dir : {"scenarios", "tests/data"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(kSource / dir)) {
+      if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
+      const std::string text = "\n" + ReadText(entry.path());
+      if (text.find("\nduration_s:") == std::string::npos) continue;
+      files.push_back(fs::relative(entry.path(), kSource).generic_string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// every key of docs/scenario.md's key table (the rows BackendKeysTest walks too)
+std::vector<std::string> DocumentedKeys() {
+  std::ifstream doc(kSource / "docs" / "scenario.md");
+  const std::regex row(R"(^\| `([a-z_A-Z.]+)` \|)");
+  std::vector<std::string> keys;
+  std::string line;
+  bool in_keys = false;
+  while (std::getline(doc, line)) {
+    if (line.rfind("## ", 0) == 0 || line.rfind("### ", 0) == 0) in_keys = line == "## Keys";
+    std::smatch m;
+    if (in_keys && std::regex_search(line, m, row)) keys.push_back(m[1].str());
+  }
+  return keys;
+}
+
+void Record(const LoadResult& r, std::vector<std::string>& lines) {
+  if (r.errors.empty()) lines.push_back("  ok");
+  for (const ConfigError& e : r.errors) lines.push_back("  " + Portable(e.Format()));
+}
+
+TEST(LoaderMessagesTest, EveryMessageIsThePinnedOne) {
+  std::vector<std::string> lines;
+  const std::vector<std::string> files = ScenarioFiles();
+  ASSERT_GT(files.size(), 20u);
+  for (const std::string& file : files) {
+    lines.push_back(file);
+    Record(LoadScenario(kSource / file), lines);
+  }
+  // each documented key given a word, a negative number, a map and a list, and misspelt, on
+  // the paper's scenario on the Bullet robot
+  const std::vector<std::string> keys = DocumentedKeys();
+  ASSERT_GT(keys.size(), 30u);
+  const fs::path base = kSource / "scenarios" / "paper_path_bullet.yaml";
+  for (const std::string& key : keys) {
+    for (const std::string value : {"x", "-1", "{}", "[1, 2, 3]"}) {
+      const std::string set = key + "=" + value;
+      lines.push_back("--set " + set);
+      Record(LoadScenario(base, {set}), lines);
+    }
+    const std::string misspelt = key + "x=1";
+    lines.push_back("--set " + misspelt);
+    Record(LoadScenario(base, {misspelt}), lines);
+  }
+
+  std::string measured;
+  for (const std::string& line : lines) measured += line + "\n";
+  if (std::getenv("TWISTBENCH_UPDATE_GOLDEN") != nullptr) {
+    std::ofstream(kPinned) << measured;
+    GTEST_SKIP() << "wrote " << kPinned;
+  }
+  const std::string pinned = ReadText(kPinned);
+  if (measured == pinned) return;
+  // the first line that differs, with what came before it
+  std::istringstream a(measured), b(pinned);
+  std::string la, lb, context;
+  for (int n = 1;; ++n) {
+    const bool more_a = static_cast<bool>(std::getline(a, la));
+    const bool more_b = static_cast<bool>(std::getline(b, lb));
+    if (!more_a && !more_b) break;
+    if (!more_a || !more_b || la != lb) {
+      ADD_FAILURE() << "line " << n << " of " << kPinned.filename().string() << " (after \""
+                    << context << "\")\n  pinned:   " << (more_b ? lb : "<end>")
+                    << "\n  measured: " << (more_a ? la : "<end>");
+      break;
+    }
+    if (la.rfind("  ", 0) != 0) context = la;
+  }
+}
+
+}  // namespace
+}  // namespace twistbench
