@@ -1,6 +1,7 @@
 // The loader's guard, as GoldenTest is the runs': every message the scenario loader gives, for
-// every scenario file in scenarios/ and tests/data/ and for bad values of every key that
-// docs/scenario.md documents, against tests/data/loader_messages.txt. A change of how keys are
+// every scenario file in scenarios/ and tests/data/, for bad values of every key that
+// docs/scenario.md documents (given with --set), and for each key of two full scenario files
+// given a bad value in the file, against tests/data/loader_messages.txt. A change of how keys are
 // declared or read (issue #11: the struct as the schema) must leave every line as it is:
 // the same problems, in the same order, at the same file:line:col, with the same words. After
 // a deliberate change of a message, regenerate with
@@ -101,6 +102,28 @@ TEST(LoaderMessagesTest, EveryMessageIsThePinnedOne) {
     const std::string misspelt = key + "x=1";
     lines.push_back("--set " + misspelt);
     Record(LoadScenario(base, {misspelt}), lines);
+  }
+
+  // each `key: value` line of two full scenarios given the value x in the file: the messages
+  // at the file's own line and column, nested keys included
+  const std::regex key_value(R"(^(\s*-?\s*[A-Za-z_][A-Za-z0-9_]*: )(\S.*)$)");
+  for (const char* name : {"tests/data/scenario_full.yaml", "scenarios/disturbances/push.yaml"}) {
+    const fs::path file = kSource / name;
+    std::vector<std::string> text;
+    {
+      std::ifstream in(file);
+      for (std::string line; std::getline(in, line);) text.push_back(line);
+    }
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      std::smatch m;
+      if (!std::regex_match(text[i], m, key_value)) continue;
+      std::string yaml;
+      for (std::size_t j = 0; j < text.size(); ++j) {
+        yaml += (j == i ? m[1].str() + "x" : text[j]) + "\n";
+      }
+      lines.push_back(std::string(name) + ":" + std::to_string(i + 1) + " given x");
+      Record(LoadScenarioFromString(yaml, file), lines);
+    }
   }
 
   std::string measured;
