@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 
 namespace twistbench {
@@ -29,6 +30,19 @@ struct MetricsConfig {
   /// how long s (e) must stay in its band after entering it for the entry to count as reached
   /// (settled): 20 of the paper's periods, several times as long as s takes to cross its band
   double dwell_s = 2.0;
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(transient_s, {.key = "transient_s", .unit = "s", .rule = Rule::kNonNegative,
+                            .doc = "RMS, IAE and max use t >= transient_s"}));
+    a.Visit(F(settling_band, {.key = "settling_band", .unit = "m, rad", .rule = Rule::kPositive,
+                              .doc = "the band of |e| for the settling time"}));
+    a.Visit(F(reaching_band, {.key = "reaching_band", .rule = Rule::kPositive,
+                              .doc = "the band of |s| for the reaching time"}));
+    a.Visit(F(dwell_s, {.key = "dwell_s", .unit = "s", .rule = Rule::kNonNegative,
+                        .doc = "how long s (e) must stay in its band for an entry to count"}));
+  }
 };
 
 /// Metrics of one error channel.

@@ -9,6 +9,7 @@
 
 #include "controller/control_law.hpp"
 #include "controller/error_model.hpp"
+#include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 
 namespace twistbench {
@@ -30,6 +31,22 @@ struct CommandLimits {
   double wheel_max_radps = INFINITY;  ///< |omega_R|, |omega_L| limit (both scaled together)
   double dv_max_mps2 = INFINITY;      ///< |v_c(k) - v_c(k-1)| / Ts limit
   double dw_max_radps2 = INFINITY;    ///< |w_c(k) - w_c(k-1)| / Ts limit
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(v_max_mps, {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive,
+                          .doc = "|v_c| limit"}));
+    a.Visit(F(w_max_radps, {.key = "w_max_radps", .unit = "rad/s", .rule = Rule::kPositive,
+                            .doc = "|w_c| limit"}));
+    a.Visit(F(wheel_max_radps, {.key = "wheel_max_radps", .unit = "rad/s",
+                                .rule = Rule::kPositive,
+                                .doc = "each wheel's speed limit, both scaled together"}));
+    a.Visit(F(dv_max_mps2, {.key = "dv_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+                            .doc = "limit on the change of v_c per second"}));
+    a.Visit(F(dw_max_radps2, {.key = "dw_max_radps2", .unit = "rad/s^2", .rule = Rule::kPositive,
+                              .doc = "limit on the change of w_c per second"}));
+  }
 };
 
 /// Controller parameters; defaults are the paper's (Section IV).

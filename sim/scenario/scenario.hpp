@@ -121,6 +121,17 @@ struct SensorSpec {
   double gyro_rate_hz = 100.0;        ///< gyro sample rate (physics_rate_hz a whole multiple)
   double gyro_noise_std_radps = 0.0;  ///< white noise per sample
   double gyro_bias_radps = 0.0;       ///< constant bias
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(gyro_rate_hz, {.key = "gyro_rate_hz", .unit = "Hz", .rule = Rule::kPositive,
+                             .doc = "gyro sample rate"}));
+    a.Visit(F(gyro_noise_std_radps, {.key = "gyro_noise_std_radps", .unit = "rad/s",
+                                     .rule = Rule::kNonNegative,
+                                     .doc = "white noise per sample, standard deviation"}));
+    a.Visit(F(gyro_bias_radps, {.key = "gyro_bias_radps", .unit = "rad/s", .doc = "constant bias"}));
+  }
 };
 
 struct RobotSpec {
@@ -180,6 +191,15 @@ struct SnapshotSpec {
 struct RunLimits {
   double lost_Lh_e_m = 1.0;   ///< |Lh_e| above this counts towards lost
   double lost_after_s = 5.0;  ///< ... when it lasts this long without a break
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(lost_Lh_e_m, {.key = "lost_Lh_e_m", .unit = "m", .rule = Rule::kPositive,
+                            .doc = "the true |Lh_e| above which a run counts towards lost"}));
+    a.Visit(F(lost_after_s, {.key = "lost_after_s", .unit = "s", .rule = Rule::kNonNegative,
+                             .doc = "how long it must stay above for the run to be lost"}));
+  }
 };
 
 struct OutputSpec {

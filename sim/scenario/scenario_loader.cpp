@@ -13,6 +13,7 @@
 
 #include "sim/scenario/disturbance_loader.hpp"
 #include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/schema_archive.hpp"
 #include "sim/scenario/reference_csv.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
@@ -42,6 +43,7 @@ using scenario_internal::AsNumberList;
 using scenario_internal::AsSeed;
 using scenario_internal::AsString;
 using scenario_internal::Bound;
+using scenario_internal::ReadStruct;
 using scenario_internal::Choices;
 using scenario_internal::Describe;
 using scenario_internal::ErrorList;
@@ -335,14 +337,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                            "robot.backend: {})",
                            Describe(*sensors_node), BackendName(out.backend)));
   } else if (const TreeNode* node = sensors_node) {
-    const MapReader sensors(errors, *node, robot.Path("sensors"),
-                            {"gyro_rate_hz", "gyro_noise_std_radps", "gyro_bias_radps"});
-    if (sensors.ok()) {
-      ReadNumber(sensors, "gyro_rate_hz", out.sensors.gyro_rate_hz, Bound::kPositive);
-      ReadNumber(sensors, "gyro_noise_std_radps", out.sensors.gyro_noise_std_radps,
-                 Bound::kNonNegative);
-      ReadNumber(sensors, "gyro_bias_radps", out.sensors.gyro_bias_radps);
-    }
+    ReadStruct(errors, *node, robot.Path("sensors"), out.sensors);
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
     out.model_file = model->absolute;
@@ -606,16 +601,7 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
     }
   }
   if (const TreeNode* node = ctl.Get("limits")) {
-    const MapReader limits(errors, *node, ctl.Path("limits"),
-                           {"v_max_mps", "w_max_radps", "wheel_max_radps", "dv_max_mps2",
-                            "dw_max_radps2"});
-    if (limits.ok()) {
-      ReadNumber(limits, "v_max_mps", out.limits.v_max_mps, Bound::kPositive);
-      ReadNumber(limits, "w_max_radps", out.limits.w_max_radps, Bound::kPositive);
-      ReadNumber(limits, "wheel_max_radps", out.limits.wheel_max_radps, Bound::kPositive);
-      ReadNumber(limits, "dv_max_mps2", out.limits.dv_max_mps2, Bound::kPositive);
-      ReadNumber(limits, "dw_max_radps2", out.limits.dw_max_radps2, Bound::kPositive);
-    }
+    ReadStruct(errors, *node, ctl.Path("limits"), out.limits);
   }
 }
 
@@ -792,13 +778,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   // 1 Hz .. 100 kHz: the plant's step count per period must stay a sane whole number
   const bool rate_ok = ReadNumberIn(top, "physics_rate_hz", out.physics_rate_hz, 1.0, 1e5);
   ReadNumber(top, "divergence_Lh_e_m", out.divergence_Lh_e_m, Bound::kPositive);
-  if (const TreeNode* node = top.Get("limits")) {
-    const MapReader limits(errors, *node, "limits", {"lost_Lh_e_m", "lost_after_s"});
-    if (limits.ok()) {
-      ReadNumber(limits, "lost_Lh_e_m", out.limits.lost_Lh_e_m, Bound::kPositive);
-      ReadNumber(limits, "lost_after_s", out.limits.lost_after_s, Bound::kNonNegative);
-    }
-  }
+  if (const TreeNode* node = top.Get("limits")) ReadStruct(errors, *node, "limits", out.limits);
 
   // true when no error since `before` is at `path`
   const auto clean = [&](std::size_t before, std::string_view path) {
@@ -945,20 +925,15 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
 
   // metrics
   if (const TreeNode* node = top.Get("metrics")) {
-    const MapReader metrics(errors, *node, "metrics",
-                            {"transient_s", "settling_band", "reaching_band", "dwell_s"});
-    if (metrics.ok()) {
+    const std::size_t before = errors.errors().size();
+    if (ReadStruct(errors, *node, "metrics", out.metrics)) {
       // a transient as long as the run leaves no window to measure
-      if (ReadNumber(metrics, "transient_s", out.metrics.transient_s, Bound::kNonNegative) &&
-          duration && metrics.Get("transient_s") != nullptr &&
+      const TreeNode* t = node->Find("transient_s");
+      if (t != nullptr && duration && clean(before, "metrics.transient_s") &&
           !(out.metrics.transient_s < *duration)) {
-        const TreeNode* t = metrics.Get("transient_s");
-        errors.Add(t->source, metrics.Path("transient_s"),
+        errors.Add(t->source, "metrics.transient_s",
                    fmt::format("must be below duration_s = {} (got {})", *duration, Describe(*t)));
       }
-      ReadNumbers(metrics, "settling_band", out.metrics.settling_band, Bound::kPositive);
-      ReadNumbers(metrics, "reaching_band", out.metrics.reaching_band, Bound::kPositive);
-      ReadNumber(metrics, "dwell_s", out.metrics.dwell_s, Bound::kNonNegative);
     }
   }
 
