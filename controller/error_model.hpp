@@ -11,6 +11,15 @@ namespace twistbench {
 struct FormationConfig {
   double Lh_d_m = 0.3;                            ///< Lh_d, desired distance
   double phi_d_rad = DegToRad(-135.0);  ///< phi_d, desired bearing
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(Lh_d_m, {.key = "Lh_d_m", .unit = "m", .rule = Rule::kNonNegative,
+                       .doc = "Lh_d, the desired distance from the virtual robot"}));
+    a.Visit(F(phi_d_rad, {.key = "phi_d_deg", .unit = "deg", .doc = "phi_d, the desired bearing",
+                          .degrees = true}));
+  }
 };
 
 /// The error and geometry at one instant.

@@ -2,10 +2,15 @@
 /// The struct is the schema (issue #11, docs/extending.md): a config struct declares each of its
 /// keys once, in a `template <typename Archive> void Serialize(Archive& a)` member that visits a
 /// `Field` per key (its YAML key, unit, the rule its value keeps, a one-line doc) in the order
-/// of the file's keys. Archives (sim/scenario/schema_archive.hpp) list the keys and read them,
-/// so that the known-key list and the bound are written nowhere else. No YAML here.
+/// of the file's keys, and a `Section` per map of the file that is not a struct of its own.
+/// Archives (sim/scenario/schema_archive.hpp) list the keys of each map, read the numbers, give
+/// the lists' defaults to `--set`, and write docs/scenario.md's key table, so that a key is
+/// written nowhere else. No YAML here.
 
+#include <concepts>
+#include <optional>
 #include <string_view>
+#include <type_traits>
 
 namespace twistbench::schema {
 
@@ -15,10 +20,26 @@ enum class Rule { kAny, kPositive, kNonNegative, kIn };
 /// What a key is: everything but its value.
 struct Meta {
   std::string_view key;        ///< as written in YAML
-  std::string_view unit = "";  ///< SI unit, "" for a pure number
+  std::string_view unit = "";  ///< SI unit (or deg), "" for a pure number
   Rule rule = Rule::kAny;
-  double lo = 0.0, hi = 0.0;   ///< the closed range of Rule::kIn
-  std::string_view doc = "";   ///< one line
+  double lo = 0.0, hi = 0.0;   ///< the closed range of Rule::kIn, and of a whole number
+  std::string_view doc = "";   ///< one line (for a map: what it is, shown on its own row)
+  /// The documented type when it is not a number, a list of numbers, a whole number or a map of
+  /// its keys: "path", "string", "`a` | `b`".
+  std::string_view type = "";
+  /// The documented default when it is not the member's value: "required with `arcos`", ...
+  std::string_view fallback = "";
+  bool required = false;  ///< a missing key is an error
+  bool degrees = false;   ///< written in degrees (unit "deg"), held in radians (DegToRad)
+  /// Read by the loader's own code (an enum, a path, a value whose checks need other keys), not
+  /// by the archive; the key is still known and documented from here.
+  bool custom = false;
+  /// A map documented as one row (`map {its keys}`) rather than a row per key.
+  bool one_row = false;
+  /// Only with this value of the map's `type` key (a reference type); "" for every type.
+  std::string_view only = "";
+  /// Known, so that its message can say what replaced it, but no longer documented.
+  bool retired = false;
 };
 
 /// A key and the member it fills.
@@ -32,5 +53,22 @@ template <typename T>
 constexpr Field<T> F(T& value, Meta meta) {
   return {meta, &value};
 }
+
+/// What `Serializable` probes with: an archive that accepts any field and any section.
+struct ProbeArchive {
+  template <typename T>
+  void Visit(const Field<T>&) {}
+  template <typename Fn>
+  void Section(const Meta&, Fn&&) {}
+};
+
+/// A map of the file whose keys are declared by `Serialize` (a struct of its own).
+template <typename T>
+concept Serializable = requires(T& t, ProbeArchive& a) { t.Serialize(a); };
+
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
 
 }  // namespace twistbench::schema

@@ -43,9 +43,11 @@ struct CommandLimits {
                                 .rule = Rule::kPositive,
                                 .doc = "each wheel's speed limit, both scaled together"}));
     a.Visit(F(dv_max_mps2, {.key = "dv_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
-                            .doc = "limit on the change of v_c per second"}));
+                            .doc = "limit on the change of v_c from one period to the next, "
+                                   "per second: the firmware's TransAccel keeps the command "
+                                   "within what the ramps pass"}));
     a.Visit(F(dw_max_radps2, {.key = "dw_max_radps2", .unit = "rad/s^2", .rule = Rule::kPositive,
-                              .doc = "limit on the change of w_c per second"}));
+                              .doc = "limit on the change of w_c per second (RotAccel)"}));
   }
 };
 
@@ -60,6 +62,39 @@ struct ControllerConfig {
   std::array<double, 2> boundary_layer = {0.05, 0.05};  ///< Phi of smc_bl, per channel (> 0)
   IntegralInit integral_init = IntegralInit::kZero;
   CommandLimits limits;
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(type, {.key = "type",
+                     .doc = "the law of u1: super twisting, the SMC sign law, SMC with a boundary "
+                            "layer, feedback linearisation (u1 = 0)",
+                     .type = "`stsmc` | `smc` | `smc_bl` | `fl`",
+                     .required = true,
+                     .custom = true}));
+    a.Visit(F(period_s, {.key = "period_s", .unit = "s", .rule = Rule::kPositive,
+                         .doc = "Ts, the control period"}));
+    a.Visit(F(d_m, {.key = "d_m", .unit = "m", .rule = Rule::kPositive,
+                    .doc = "d, the offset of the controlled point"}));
+    a.Visit(F(ke, {.key = "ke", .unit = "1/s", .rule = Rule::kNonNegative,
+                   .doc = "ke = diag(ke1, ke2) of s"}));
+    a.Visit(F(k, {.key = "k", .rule = Rule::kNonNegative, .doc = "STSMC's k1..k4"}));
+    a.Visit(F(smc_gain, {.key = "K", .rule = Rule::kNonNegative,
+                         .doc = "K of the SMC laws, per channel"}));
+    a.Visit(F(boundary_layer, {.key = "boundary_layer", .rule = Rule::kPositive,
+                               .doc = "Phi of `smc_bl`, per channel"}));
+    a.Visit(F(integral_init, {.key = "integral_init",
+                              .doc = "how the integral of s starts: zero, so s(0) = e(0) (the "
+                                     "paper), or -e(0)/ke, so s(0) = 0 (needs ke > 0 on both "
+                                     "channels)",
+                              .type = "`zero` | `cancel_initial_error`",
+                              .fallback = "`zero`",
+                              .custom = true}));
+    a.Visit(F(limits, {.key = "limits",
+                       .doc = "each key optional, an absent key means no limit. While any limit "
+                              "acts the integral and sigma are frozen (anti-windup)",
+                       .fallback = "no limits"}));
+  }
 };
 
 /// Everything one controller update computed, for the recorder.

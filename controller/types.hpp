@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "controller/schema_field.hpp"
+
 namespace twistbench {
 
 /// Planar pose of a robot frame in the world frame W.
@@ -12,6 +14,9 @@ struct Pose2 {
   double x_m = 0.0;        ///< x of the frame origin in W
   double y_m = 0.0;        ///< y of the frame origin in W
   double theta_rad = 0.0;  ///< heading, angle from W's x axis to the robot's x axis
+
+  template <typename Archive>
+  void Serialize(Archive& a);  // below DegToRad
 };
 
 /// State of the virtual (reference) robot at one instant, consistent with eq. (2).
@@ -59,6 +64,14 @@ inline Twist2 TwistFromWheelSpeeds(const WheelSpeeds& wheels, const DriveGeometr
 constexpr double DegToRad(double deg) { return deg * std::numbers::pi / 180.0; }
 /// Radians to degrees.
 constexpr double RadToDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+template <typename Archive>
+void Pose2::Serialize(Archive& a) {
+  using schema::F;
+  a.Visit(F(x_m, {.key = "x_m", .unit = "m"}));
+  a.Visit(F(y_m, {.key = "y_m", .unit = "m"}));
+  a.Visit(F(theta_rad, {.key = "theta_deg", .unit = "deg", .degrees = true}));
+}
 
 /// Wraps an angle to (-pi, pi].
 inline double WrapAngle(double a_rad) {

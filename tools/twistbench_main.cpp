@@ -89,7 +89,7 @@ void TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
     fmt::print("  snapshots: {}/ ({} image{}, camera {}, {}x{})\n",
                std::filesystem::proximate(dir / "snapshots").string(), shots.files.size(),
                shots.files.size() == 1 ? "" : "s", tb::snapshots::CameraName(sc.snapshots->camera),
-               sc.snapshots->width_px, sc.snapshots->height_px);
+               sc.snapshots->size_px[0], sc.snapshots->size_px[1]);
   }
 }
 
@@ -208,7 +208,7 @@ int Render(const RenderArgs& args) {
   tb::SnapshotSpec view = sc.snapshots.value_or(tb::SnapshotSpec{});
   if (args.camera == "top") view.camera = tb::SnapshotCamera::kTop;
   if (args.camera == "chase") view.camera = tb::SnapshotCamera::kChase;
-  if (args.size.size() == 2) view.width_px = args.size[0], view.height_px = args.size[1];
+  if (args.size.size() == 2) view.size_px = {args.size[0], args.size[1]};
   const fs::path png = !args.out.empty() ? fs::path(args.out)
                                          : dir / "snapshots" /
                                                tb::snapshots::SnapshotFileName(args.at_s,
@@ -222,7 +222,7 @@ int Render(const RenderArgs& args) {
     return kExitRunFailed;
   }
   fmt::print("wrote {} (t = {} s, camera {}, {}x{})\n", png.string(), track.rows[*row].t_s,
-             tb::snapshots::CameraName(view.camera), view.width_px, view.height_px);
+             tb::snapshots::CameraName(view.camera), view.size_px[0], view.size_px[1]);
   return kExitOk;
 }
 
@@ -253,6 +253,14 @@ int Schema(const std::string& markdown) {
     for (const tb::MetricInfo& m : tb::MetricTable()) {
       fmt::print("| `{}` | {} | {} | {} |\n", m.name, m.unit, cell(m.doc), m.window);
     }
+    return kExitOk;
+  }
+  if (markdown == "scenario") {
+    fmt::print("{}", tb::ScenarioKeysMarkdown());
+    return kExitOk;
+  }
+  if (markdown == "model") {
+    fmt::print("{}", tb::ModelKeysMarkdown());
     return kExitOk;
   }
   if (markdown == "log") {
@@ -330,8 +338,10 @@ int main(int argc, char** argv) {
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the metrics and log.csv columns (JSON), or their Markdown tables");
   std::string schema_markdown;
-  schema->add_option("--markdown", schema_markdown, "metrics or log: the table docs/metrics.md holds")
-      ->check(CLI::IsMember({"metrics", "log"}));
+  schema->add_option("--markdown", schema_markdown,
+                     "metrics, log (docs/metrics.md), scenario or model (docs/scenario.md): a "
+                     "generated table")
+      ->check(CLI::IsMember({"metrics", "log", "scenario", "model"}));
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
   const auto serve_command = tb::cli::AddServeCommand(app);

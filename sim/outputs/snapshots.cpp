@@ -299,8 +299,8 @@ tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2
                       const std::vector<TrackRow>& rows, std::size_t row,
                       const SnapshotSpec& view, const fs::path& mesh) {
   tbr::Scene scene;
-  scene.width_px = view.width_px;
-  scene.height_px = view.height_px;
+  scene.width_px = view.size_px[0];
+  scene.height_px = view.size_px[1];
 
   // terrain under the paths
   AddTerrain(scenario, scene);
@@ -342,7 +342,7 @@ tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2
       }
       scene.camera = tbr::TopDownCamera(
           bounds, kTopMargin_m,
-          static_cast<double>(view.width_px) / static_cast<double>(view.height_px));
+          static_cast<double>(view.size_px[0]) / static_cast<double>(view.size_px[1]));
       break;
     }
     case SnapshotCamera::kChase:

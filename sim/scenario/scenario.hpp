@@ -2,6 +2,7 @@
 /// A scenario as plain structs, SI units and radians, paths absolute. Produced by
 /// LoadScenario() (sim/scenario/scenario_loader.hpp) after full validation.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -63,6 +64,66 @@ struct RobotModel {
   double velocity_loop_kp_v_per_radps = 5.0;     ///< firmware PI, volts per wheel rad/s of error
   double velocity_loop_ki_v_per_rad = 50.0;      ///< firmware PI integral gain
   FirmwareLimits firmware;                       ///< the motion firmware's ramps and caps
+
+  /// The model file's keys: every one required, in the file's order.
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    constexpr Rule kPos = Rule::kPositive, kNonNeg = Rule::kNonNegative;
+    const auto m = [&](double& v, std::string_view key, std::string_view unit, Rule rule,
+                       std::string_view doc) {
+      a.Visit(F(v, {.key = key, .unit = unit, .rule = rule, .doc = doc, .required = true}));
+    };
+    a.Visit(F(name, {.key = "name", .doc = "the robot's name", .type = "string",
+                     .required = true, .custom = true}));
+    m(mass_kg, "mass_kg", "kg", kPos, "total mass");
+    m(geometry.wheel_radius_m, "wheel_radius_m", "m", kPos, "R, the drive wheels' radius");
+    m(geometry.track_m, "track_m", "m", kPos, "L, wheel centre to wheel centre");
+    m(max_wheel_speed_radps, "max_wheel_speed_radps", "rad/s", kPos, "no-load top wheel speed");
+    m(wheel_width_m, "wheel_width_m", "m", kPos, "drive-wheel tyre width");
+    m(caster_wheel_radius_m, "caster_wheel_radius_m", "m", kPos, "rear caster wheel radius");
+    m(caster_swivel_behind_axle_m, "caster_swivel_behind_axle_m", "m", kPos,
+      "caster swivel axis behind the drive axle");
+    m(caster_trail_m, "caster_trail_m", "m", kPos, "caster wheel centre behind its swivel axis");
+    m(com_behind_axle_m, "com_behind_axle_m", "m", kPos, "centre of mass behind the drive axle");
+    m(com_height_m, "com_height_m", "m", kPos, "centre of mass above the floor");
+    m(body_length_m, "body_length_m", "m", kPos, "footprint length, bumpers included");
+    m(body_width_m, "body_width_m", "m", kPos, "body width, without the wheels");
+    m(body_height_m, "body_height_m", "m", kPos, "body height above the floor");
+    m(encoder_ticks_per_wheel_rev, "encoder_ticks_per_wheel_rev", "", kPos,
+      "quadrature counts per wheel revolution");
+    m(wheel_mass_kg, "wheel_mass_kg", "kg", kPos, "one drive wheel with its tyre");
+    m(caster_mass_kg, "caster_mass_kg", "kg", kPos,
+      "the caster wheel and fork (the chassis gets the rest of mass_kg)");
+    m(wheel_friction, "wheel_friction", "", kPos,
+      "drive tyre along its rolling direction (floor coefficient 1)");
+    m(wheel_lateral_friction, "wheel_lateral_friction", "", kPos, "drive tyre along the axle");
+    m(wheel_rolling_friction_m, "wheel_rolling_friction_m", "m", kNonNeg,
+      "rolling-resistance lever arm of a drive wheel");
+    m(caster_friction, "caster_friction", "", kPos, "caster tyre");
+    m(caster_rolling_friction_m, "caster_rolling_friction_m", "m", kNonNeg,
+      "rolling-resistance lever arm of the caster");
+    m(gear_ratio, "gear_ratio", "", kPos, "motor turns per wheel turn");
+    m(battery_voltage_v, "battery_voltage_v", "V", kPos, "supply, the limit of the motor voltage");
+    m(motor_torque_constant_nm_per_a, "motor_torque_constant_nm_per_a", "N m/A", kPos,
+      "k_t (= the back-EMF constant in V s/rad)");
+    m(motor_resistance_ohm, "motor_resistance_ohm", "ohm", kPos, "winding resistance");
+    m(motor_current_limit_a, "motor_current_limit_a", "A", kPos, "driver current limit");
+    m(motor_rotor_inertia_kgm2, "motor_rotor_inertia_kgm2", "kg m^2", kNonNeg,
+      "rotor inertia, seen at the wheel times gear_ratio^2");
+    m(drive_viscous_friction_nm_per_radps, "drive_viscous_friction_nm_per_radps", "N m s/rad",
+      kNonNeg, "viscous friction at the wheel");
+    m(drive_coulomb_friction_nm, "drive_coulomb_friction_nm", "N m", kNonNeg,
+      "Coulomb friction at the wheel");
+    m(velocity_loop_kp_v_per_radps, "velocity_loop_kp_v_per_radps", "V s/rad", kPos,
+      "the firmware's wheel velocity PI: volts per wheel rad/s of error");
+    m(velocity_loop_ki_v_per_rad, "velocity_loop_ki_v_per_rad", "V/rad", kNonNeg,
+      "the velocity PI's integral gain");
+    firmware.Serialize(a, true);
+    m(firmware.cycle_s, "firmware_cycle_s", "s", kPos,
+      "the firmware's motion cycle: the ramps advance once per cycle, rounded to a whole "
+      "number of physics steps");
+  }
 };
 
 enum class BackendType {
@@ -102,6 +163,15 @@ enum class ArcosCommand {
 /// accurately it is solved (robot.backend: bullet; docs/bullet.md "Convergence").
 struct BulletSpec {
   int solver_iterations = 10;  ///< sequential-impulse iterations per step, 1 .. 1000
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(solver_iterations,
+                      {.key = "solver_iterations", .lo = 1, .hi = 1000,
+                       .doc = "`bullet` only (refused on another backend): the sequential-impulse "
+                              "solver's iterations per step "
+                              "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be))"}));
+  }
 };
 
 /// `robot.arcos:` where the ARCOS robot is (robot.backend: arcos).
@@ -114,6 +184,20 @@ struct ArcosSpec {
   ArcosCommand command = ArcosCommand::kVelRvel;
   double speed = 1.0;  ///< robot seconds per wall-clock second: 1 for a real robot; match
                        ///< `twistbench serve --speed` for a simulator run faster
+
+  /// Read by the loader's ReadArcos (a serial device excludes host and port), documented in
+  /// docs/arcos.md; port, timeout_s and speed by the archive.
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(host, {.key = "host", .type = "string", .custom = true}));
+    a.Visit(F(port, {.key = "port", .lo = 1, .hi = 65535}));
+    a.Visit(F(device, {.key = "device", .type = "path", .custom = true}));
+    a.Visit(F(baud, {.key = "baud", .custom = true}));
+    a.Visit(F(timeout_s, {.key = "timeout_s", .unit = "s", .rule = Rule::kPositive}));
+    a.Visit(F(command, {.key = "command", .custom = true}));
+    a.Visit(F(speed, {.key = "speed", .rule = Rule::kPositive}));
+  }
 };
 
 /// Simulated sensor settings (the Bullet backend; the kinematic one is ideal).
@@ -143,6 +227,54 @@ struct RobotSpec {
   Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
   ArcosSpec arcos;                   ///< robot.backend: arcos only
   BulletSpec bullet;                 ///< robot.backend: bullet only
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F;
+    a.Visit(F(backend, {.key = "backend",
+                        .doc = "the unicycle of eq. (1), the Bullet rigid-body Pioneer "
+                               "([bullet.md](bullet.md)), the same Pioneer in MuJoCo "
+                               "([mujoco.md](mujoco.md)), or a robot (or `twistbench serve`, "
+                               "MobileSim) over ARCOS ([arcos.md](arcos.md))",
+                        .type = "`kinematic` | `bullet` | `mujoco` | `arcos`",
+                        .required = true,
+                        .custom = true}));
+    a.Visit(F(model_file, {.key = "model",
+                           .doc = "relative to the scenario file's folder; the model file is "
+                                  "loaded strictly too ([below](#the-model-file))",
+                           .type = "path",
+                           .required = true,
+                           .custom = true}));
+    a.Visit(F(initial_pose, {.key = "initial_pose",
+                             .doc = "the robot's axle centre at t = 0; every key optional",
+                             .fallback = "zeros",
+                             .custom = true,
+                             .one_row = true}));
+    a.Visit(F(firmware,
+              {.key = "firmware",
+               .doc = "the robot's motion firmware on every backend: set-points ramped at the "
+                      "accelerations (> 0) and capped at the velocities (> 0), VEL2 recomposed "
+                      "into v and w (`sim/firmware/`). Each key optional (the model's value). "
+                      "`ideal`: no ramps, no caps (the paper's eq. 1 on `kinematic`; refused on "
+                      "`arcos`, whose firmware always ramps). On `arcos` a map is sent to the "
+                      "robot as SETA, SETRA, SETV, SETRV after OPEN",
+               .type = "`ideal` | map `{keys}`",
+               .fallback = "the model file's",
+               .custom = true,
+               .one_row = true}));
+    a.Visit(F(firmware, {.key = "firmware_accel_limits", .custom = true, .retired = true}));
+    a.Visit(F(sensors, {.key = "sensors",
+                        .doc = "`bullet` and `mujoco` only (refused elsewhere: the kinematic "
+                               "robot's sensors are ideal, a real robot's its own); noise drawn "
+                               "from the scenario's `seed`"}));
+    a.Visit(F(arcos, {.key = "arcos",
+                      .doc = "`arcos` only: [arcos.md](arcos.md)",
+                      .type = "map `{host, port | device, baud, timeout_s, command, speed}`",
+                      .fallback = "required with `arcos`",
+                      .custom = true,
+                      .one_row = true}));
+    a.Visit(F(bullet, {.key = "bullet"}));
+  }
 };
 
 enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv };
@@ -155,6 +287,70 @@ struct ReferenceSpec {
   PlannerLimits limits;                       ///< waypoints
   std::filesystem::path file;                 ///< csv: absolute path
   std::vector<ReferenceSample> table;         ///< csv: the rows read from `file`
+
+  /// The keys of each type (`only`); a key of another type than the file's is an error.
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(type, {.key = "type",
+                     .doc = "selects the keys below",
+                     .type = "`waypoints` | `velocity_profile` | `csv`",
+                     .required = true,
+                     .custom = true}));
+    a.Visit(F(initial_pose, {.key = "initial_pose",
+                             .doc = "the start of the virtual robot; every key optional",
+                             .fallback = "zeros",
+                             .custom = true,
+                             .one_row = true,
+                             .only = "velocity_profile"}));
+    a.Visit(F(knots, {.key = "knots",
+                      .doc = "at least one; the first `t_s` is 0; times non-decreasing; at most "
+                             "two knots share a time (a step)",
+                      .type = "list of `[t_s, v_mps, w_radps]`",
+                      .fallback = "required",
+                      .custom = true,
+                      .only = "velocity_profile"}));
+    a.Visit(F(waypoints_m, {.key = "waypoints_m",
+                            .doc = "at least 2 points, consecutive points distinct, each "
+                                   "coordinate in [-1e6, 1e6] m",
+                            .type = "list of `[x, y]`, m",
+                            .fallback = "required",
+                            .custom = true,
+                            .only = "waypoints"}));
+    PlannerLimits& l = limits;
+    a.Visit(F(l.v_max_mps, {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive,
+                            .doc = "speed limit along the path", .only = "waypoints"}));
+    a.Visit(F(l.a_max_mps2, {.key = "a_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+                             .doc = "tangential acceleration and deceleration limit",
+                             .only = "waypoints"}));
+    a.Visit(F(l.w_max_radps, {.key = "w_max_radps", .unit = "rad/s", .rule = Rule::kPositive,
+                              .doc = "yaw-rate limit, |kappa| v <= w_max", .only = "waypoints"}));
+    a.Visit(F(l.a_lat_max_mps2, {.key = "a_lat_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+                                 .doc = "lateral acceleration limit, kappa v^2 <= a_lat; leave "
+                                        "it out for none",
+                                 .only = "waypoints"}));
+    a.Visit(F(l.alpha_max_radps2,
+              {.key = "alpha_max_radps2", .unit = "rad/s^2", .rule = Rule::kPositive,
+               .doc = "angular-acceleration limit of the reference, |d(kappa v)/dt|: set it "
+                      "within the firmware's RotAccel so that the virtual robot's own w is "
+                      "feasible; leave it out for none",
+               .only = "waypoints"}));
+    a.Visit(F(l.ds_m, {.key = "ds_m", .unit = "m", .rule = Rule::kIn, .lo = 1e-4, .hi = 1.0,
+                       .doc = "arc-length resolution of the planned path, at most 5e5 samples",
+                       .only = "waypoints"}));
+    a.Visit(F(l.leg_spacing_m,
+              {.key = "leg_spacing_m", .unit = "m", .rule = Rule::kPositive,
+               .doc = "legs longer than this get points inserted every `leg_spacing_m` before "
+                      "the spline is fitted, so corners stay sharp and become slow turns (a "
+                      "large value: a spline through the given points only)",
+               .only = "waypoints"}));
+    a.Visit(F(file, {.key = "file",
+                     .doc = "relative to the scenario file's folder ([below](#csv-references))",
+                     .type = "path",
+                     .fallback = "required",
+                     .custom = true,
+                     .only = "csv"}));
+  }
 };
 
 /// What the controller is given as the robot's pose.
@@ -180,8 +376,36 @@ struct SnapshotSpec {
   Eigen::Vector3d eye_m = Eigen::Vector3d::Zero();     ///< free camera: position in W
   Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  ///< free camera: point at the centre, W
   double fov_rad = 0.7853981633974483;                 ///< free camera: vertical field of view
-  int width_px = 1280;                                 ///< image width, 16 .. 8192
-  int height_px = 720;                                 ///< image height, 16 .. 8192
+  std::array<int, 2> size_px = {1280, 720};           ///< image [width, height], 16 .. 8192
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(times_s, {.key = "times_s",
+                        .doc = "at least one, each in [0, `duration_s`]; not with `every_s`",
+                        .type = "list of numbers, s",
+                        .fallback = "none",
+                        .custom = true}));
+    a.Visit(F(every_s, {.key = "every_s", .unit = "s", .rule = Rule::kPositive,
+                        .doc = "at 0, every_s, 2 every_s, ... <= `duration_s`; not with "
+                               "`times_s` (one of the two is required)",
+                        .fallback = "none"}));
+    a.Section({.key = "camera",
+               .doc = "top-down view of the whole run, a camera behind the robot, or a free "
+                      "camera: `eye_m`, `target_m` 3 numbers each (required, different), "
+                      "`fov_deg` in (0, 180), default 45",
+               .type = "`top` | `chase` | map `{eye_m, target_m, fov_deg}`",
+               .fallback = "`top`",
+               .custom = true,
+               .one_row = true},
+              [&](auto& c) {
+                c.Visit(F(eye_m, {.key = "eye_m", .custom = true}));
+                c.Visit(F(target_m, {.key = "target_m", .custom = true}));
+                c.Visit(F(fov_rad, {.key = "fov_deg", .custom = true}));
+              });
+    a.Visit(F(size_px, {.key = "size_px", .doc = "each in [16, 8192]; `--set snapshots.size_px[0]=320` works without the key in the file",
+                        .type = "2 whole numbers `[width, height]`", .custom = true}));
+  }
 };
 
 /// `limits:` when a run has lost the robot. The formation keeps the robot Lh_d (0.3 m in the
@@ -204,6 +428,15 @@ struct RunLimits {
 
 struct OutputSpec {
   std::filesystem::path dir;  ///< output directory (absolute when given in the file)
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(dir, {.key = "dir",
+                            .doc = "relative to the scenario file's folder",
+                            .type = "path",
+                            .fallback = "none",
+                            .custom = true}));
+  }
 };
 
 /// The physics step rate a scenario gets when it names none: the cheapest rate at which the
@@ -231,6 +464,70 @@ struct Scenario {
   ParameterErrors parameter_errors;
   OutputSpec output;
   std::optional<SnapshotSpec> snapshots;  ///< none: no snapshots
+
+  /// The scenario file's keys (docs/scenario.md's key table is written from this).
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(name, {.key = "name",
+                     .doc = "`[A-Za-z0-9_.-]+`",
+                     .type = "string",
+                     .required = true,
+                     .custom = true}));
+    a.Visit(F(duration_s, {.key = "duration_s", .unit = "s", .rule = Rule::kPositive,
+                           .required = true}));
+    a.Visit(F(seed, {.key = "seed",
+                     .doc = "0 .. 2^64-1, decimal: the draws of the run (noise, random "
+                            "disturbances)",
+                     .type = "whole number",
+                     .custom = true}));
+    a.Visit(F(physics_rate_hz,
+              {.key = "physics_rate_hz", .unit = "Hz", .rule = Rule::kIn, .lo = 1, .hi = 1e5,
+               .doc = "the default from the convergence study "
+                      "([physics_convergence.md](physics_convergence.md)); "
+                      "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
+                      "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
+                      "time)"}));
+    a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m", .unit = "m",
+                                  .rule = Rule::kPositive,
+                                  .doc = "the run ends as diverged beyond it"}));
+    a.Visit(F(limits, {.key = "limits"}));
+    a.Visit(F(robot, {.key = "robot", .required = true}));
+    a.Visit(F(reference, {.key = "reference", .required = true}));
+    a.Visit(F(formation, {.key = "formation"}));
+    a.Section({.key = "controller", .required = true}, [&](auto& c) {
+      controller.Serialize(c);
+      c.Visit(F(feedback, {.key = "feedback",
+                           .doc = "the pose the controller is given; `odometry` refused on "
+                                  "`arcos` (no encoder ticks: the robot reports its pose)",
+                           .type = "`odometry` | `ground_truth`",
+                           .fallback = "ground truth on `kinematic`, odometry on `bullet` and "
+                                       "`mujoco`, the reported pose on `arcos`",
+                           .custom = true}));
+      c.Section({.key = "odometry"}, [&](auto& o) {
+        o.Visit(F(odometry_gyro_weight,
+                  {.key = "gyro_weight", .rule = Rule::kIn, .lo = 0, .hi = 1,
+                   .doc = "share of each heading increment taken from the gyro (0: encoders "
+                          "only); refused on `arcos`",
+                   .custom = true}));
+      });
+    });
+    a.Visit(F(metrics, {.key = "metrics"}));
+    a.Visit(F(output, {.key = "output"}));
+    a.Visit(F(disturbances, {.key = "disturbances",
+                             .doc = "scheduled disturbances: [disturbances.md](disturbances.md)",
+                             .type = "list of maps",
+                             .fallback = "none",
+                             .custom = true}));
+    a.Visit(F(parameter_errors,
+              {.key = "parameter_errors",
+               .doc = "the plant against what the controller believes: "
+                      "[disturbances.md](disturbances.md)",
+               .type = "map",
+               .fallback = "none",
+               .custom = true}));
+    a.Visit(F(snapshots, {.key = "snapshots"}));
+  }
 };
 
 /// Builds the reference trajectory of a loaded scenario.

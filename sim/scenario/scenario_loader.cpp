@@ -1,6 +1,7 @@
 #include "sim/scenario/scenario_loader.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -43,7 +44,10 @@ using scenario_internal::AsNumberList;
 using scenario_internal::AsSeed;
 using scenario_internal::AsString;
 using scenario_internal::Bound;
+using scenario_internal::KnownKeys;
+using scenario_internal::ReadNumbersOf;
 using scenario_internal::ReadStruct;
+using scenario_internal::AsWholeNumber;
 using scenario_internal::Choices;
 using scenario_internal::Describe;
 using scenario_internal::ErrorList;
@@ -58,17 +62,10 @@ using scenario_internal::Source;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
 
-// a pose map {x_m, y_m, theta_deg}, each key optional
+// a pose map {x_m, y_m, theta_deg} (Pose2::Serialize), each key optional
 void ReadPose(const MapReader& parent, std::string_view key, Pose2& out) {
-  const TreeNode* node = parent.Get(key);
-  if (node == nullptr) return;
-  const MapReader pose(parent.errors(), *node, parent.Path(key), {"x_m", "y_m", "theta_deg"});
-  if (!pose.ok()) return;
-  ReadNumber(pose, "x_m", out.x_m);
-  ReadNumber(pose, "y_m", out.y_m);
-  double theta_deg = RadToDeg(out.theta_rad);
-  if (ReadNumber(pose, "theta_deg", theta_deg) && pose.Get("theta_deg") != nullptr) {
-    out.theta_rad = DegToRad(theta_deg);
+  if (const TreeNode* node = parent.Get(key)) {
+    ReadStruct(parent.errors(), *node, parent.Path(key), out);
   }
 }
 
@@ -101,80 +98,16 @@ std::optional<ResolvedPath> ReadPath(const MapReader& map, std::string_view key,
   return Resolve(scenario_file, *text);
 }
 
-// the robot's model file: every key required, every number > 0
-struct ModelField {
-  std::string_view key;
-  double& (*field)(RobotModel&);
-  Bound bound = Bound::kPositive;
-};
-
-#define TB_MODEL_FIELD(name, bound) \
-  {#name, [](RobotModel& m) -> double& { return m.name; }, Bound::bound}
-#define TB_FIRMWARE_FIELD(key, name) \
-  {#key, [](RobotModel& m) -> double& { return m.firmware.name; }, Bound::kPositive}
-
-constexpr ModelField kModelFields[] = {
-    {"mass_kg", [](RobotModel& m) -> double& { return m.mass_kg; }},
-    {"wheel_radius_m", [](RobotModel& m) -> double& { return m.geometry.wheel_radius_m; }},
-    {"track_m", [](RobotModel& m) -> double& { return m.geometry.track_m; }},
-    {"max_wheel_speed_radps", [](RobotModel& m) -> double& { return m.max_wheel_speed_radps; }},
-    {"wheel_width_m", [](RobotModel& m) -> double& { return m.wheel_width_m; }},
-    {"caster_wheel_radius_m", [](RobotModel& m) -> double& { return m.caster_wheel_radius_m; }},
-    {"caster_swivel_behind_axle_m",
-     [](RobotModel& m) -> double& { return m.caster_swivel_behind_axle_m; }},
-    {"caster_trail_m", [](RobotModel& m) -> double& { return m.caster_trail_m; }},
-    {"com_behind_axle_m", [](RobotModel& m) -> double& { return m.com_behind_axle_m; }},
-    {"com_height_m", [](RobotModel& m) -> double& { return m.com_height_m; }},
-    {"body_length_m", [](RobotModel& m) -> double& { return m.body_length_m; }},
-    {"body_width_m", [](RobotModel& m) -> double& { return m.body_width_m; }},
-    {"body_height_m", [](RobotModel& m) -> double& { return m.body_height_m; }},
-    {"encoder_ticks_per_wheel_rev",
-     [](RobotModel& m) -> double& { return m.encoder_ticks_per_wheel_rev; }},
-    TB_MODEL_FIELD(wheel_mass_kg, kPositive),
-    TB_MODEL_FIELD(caster_mass_kg, kPositive),
-    TB_MODEL_FIELD(wheel_friction, kPositive),
-    TB_MODEL_FIELD(wheel_lateral_friction, kPositive),
-    TB_MODEL_FIELD(wheel_rolling_friction_m, kNonNegative),
-    TB_MODEL_FIELD(caster_friction, kPositive),
-    TB_MODEL_FIELD(caster_rolling_friction_m, kNonNegative),
-    TB_MODEL_FIELD(gear_ratio, kPositive),
-    TB_MODEL_FIELD(battery_voltage_v, kPositive),
-    TB_MODEL_FIELD(motor_torque_constant_nm_per_a, kPositive),
-    TB_MODEL_FIELD(motor_resistance_ohm, kPositive),
-    TB_MODEL_FIELD(motor_current_limit_a, kPositive),
-    TB_MODEL_FIELD(motor_rotor_inertia_kgm2, kNonNegative),
-    TB_MODEL_FIELD(drive_viscous_friction_nm_per_radps, kNonNegative),
-    TB_MODEL_FIELD(drive_coulomb_friction_nm, kNonNegative),
-    TB_MODEL_FIELD(velocity_loop_kp_v_per_radps, kPositive),
-    TB_MODEL_FIELD(velocity_loop_ki_v_per_rad, kNonNegative),
-    TB_FIRMWARE_FIELD(trans_accel_mps2, trans_accel_mps2),
-    TB_FIRMWARE_FIELD(trans_decel_mps2, trans_decel_mps2),
-    TB_FIRMWARE_FIELD(rot_accel_radps2, rot_accel_radps2),
-    TB_FIRMWARE_FIELD(rot_decel_radps2, rot_decel_radps2),
-    TB_FIRMWARE_FIELD(trans_vel_max_mps, trans_vel_max_mps),
-    TB_FIRMWARE_FIELD(rot_vel_max_radps, rot_vel_max_radps),
-    TB_FIRMWARE_FIELD(firmware_cycle_s, cycle_s),
-};
-#undef TB_MODEL_FIELD
-#undef TB_FIRMWARE_FIELD
-
+// the robot's model file (RobotModel::Serialize): every key required
 void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
-  std::vector<std::string_view> known = {"name"};
-  for (const ModelField& field : kModelFields) known.push_back(field.key);
-  const MapReader map(errors, root, "", known);
+  const MapReader map(errors, root, "", KnownKeys<RobotModel>());
   if (!map.ok()) return;
   if (const TreeNode* node = map.Require("name")) {
     if (const auto name = AsString(errors, *node, "name")) model.name = *name;
   }
-  for (const ModelField& field : kModelFields) {
-    if (const auto value = RequireNumber(map, field.key, field.bound)) {
-      field.field(model) = *value;
-    }
-  }
+  ReadNumbersOf(map, model);
 }
 
-std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
-                                 int lo, int hi);
 
 // robot.arcos {host, port | device, baud, timeout_s, command, speed}: only with robot.backend:
 // arcos, required there
@@ -194,8 +127,7 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known
     }
     return;
   }
-  const MapReader arcos(errors, *node, robot.Path("arcos"),
-                        {"host", "port", "device", "baud", "timeout_s", "command", "speed"});
+  const MapReader arcos(errors, *node, robot.Path("arcos"), KnownKeys<ArcosSpec>());
   if (!arcos.ok()) return;
   // a serial port instead of TCP
   if (const TreeNode* device = arcos.Get("device")) {
@@ -237,13 +169,7 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known
       }
     }
   }
-  if (const TreeNode* port = arcos.Get("port")) {
-    if (const auto value = AsWholeNumber(errors, *port, arcos.Path("port"), 1, 65535)) {
-      out.port = *value;
-    }
-  }
-  ReadNumber(arcos, "timeout_s", out.timeout_s, Bound::kPositive);
-  ReadNumber(arcos, "speed", out.speed, Bound::kPositive);
+  ReadNumbersOf(arcos, out);  // port, timeout_s, speed
   if (const TreeNode* command = arcos.Get("command")) {
     if (const auto value = AsEnum<ArcosCommand>(
             errors, *command, arcos.Path("command"),
@@ -263,10 +189,8 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
   if (node->kind == Kind::kScalar) {
     if (node->text != "ideal") {
       errors.Add(node->source, path,
-                 fmt::format("expected ideal or a map of trans_accel_mps2, trans_decel_mps2, "
-                             "rot_accel_radps2, rot_decel_radps2, trans_vel_max_mps, "
-                             "rot_vel_max_radps (got {})",
-                             Describe(*node)));
+                 fmt::format("expected ideal or a map of {} (got {})",
+                             fmt::join(KnownKeys<FirmwareLimits>(), ", "), Describe(*node)));
     } else if (backend == BackendType::kArcos) {
       errors.Add(node->source, path,
                  "a real robot's firmware always ramps: ideal is for simulated backends only "
@@ -276,18 +200,10 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
     }
     return;
   }
-  const MapReader map(errors, *node, path,
-                      {"trans_accel_mps2", "trans_decel_mps2", "rot_accel_radps2",
-                       "rot_decel_radps2", "trans_vel_max_mps", "rot_vel_max_radps"});
+  const MapReader map(errors, *node, path, KnownKeys<FirmwareLimits>());
   if (!map.ok()) return;
   out.given = true;
-  FirmwareLimits& l = out.limits;
-  ReadNumber(map, "trans_accel_mps2", l.trans_accel_mps2, Bound::kPositive);
-  ReadNumber(map, "trans_decel_mps2", l.trans_decel_mps2, Bound::kPositive);
-  ReadNumber(map, "rot_accel_radps2", l.rot_accel_radps2, Bound::kPositive);
-  ReadNumber(map, "rot_decel_radps2", l.rot_decel_radps2, Bound::kPositive);
-  ReadNumber(map, "trans_vel_max_mps", l.trans_vel_max_mps, Bound::kPositive);
-  ReadNumber(map, "rot_vel_max_radps", l.rot_vel_max_radps, Bound::kPositive);
+  ReadNumbersOf(map, out.limits);
 }
 
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file,
@@ -311,14 +227,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                  fmt::format("only with robot.backend: bullet (got {} with robot.backend: {})",
                              Describe(*node), BackendName(out.backend)));
     } else {
-      const MapReader bullet(errors, *node, robot.Path("bullet"), {"solver_iterations"});
-      if (bullet.ok()) {
-        if (const TreeNode* n = bullet.Get("solver_iterations")) {
-          if (const auto v = AsWholeNumber(errors, *n, bullet.Path("solver_iterations"), 1, 1000)) {
-            out.bullet.solver_iterations = static_cast<int>(*v);
-          }
-        }
-      }
+      ReadStruct(errors, *node, robot.Path("bullet"), out.bullet);
     }
   }
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
@@ -476,16 +385,7 @@ constexpr std::string_view ReferenceTypeName(ReferenceType type) {
 
 // the keys each reference type uses (besides `type`)
 std::vector<std::string_view> ReferenceKeys(ReferenceType type) {
-  switch (type) {
-    case ReferenceType::kVelocityProfile:
-      return {"initial_pose", "knots"};
-    case ReferenceType::kWaypoints:
-      return {"waypoints_m", "v_max_mps",        "a_max_mps2", "w_max_radps",
-              "a_lat_max_mps2", "alpha_max_radps2", "ds_m",    "leg_spacing_m"};
-    case ReferenceType::kCsv:
-      return {"file"};
-  }
-  return {};
+  return scenario_internal::KeysOfType<ReferenceSpec>("", ReferenceTypeName(type));
 }
 
 void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_file,
@@ -531,14 +431,9 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
       ReadWaypoints(errors, *points, ref.Path("waypoints_m"), out.waypoints_m);
     }
-    ReadNumber(ref, "v_max_mps", out.limits.v_max_mps, Bound::kPositive);
-    ReadNumber(ref, "a_max_mps2", out.limits.a_max_mps2, Bound::kPositive);
-    ReadNumber(ref, "w_max_radps", out.limits.w_max_radps, Bound::kPositive);
-    ReadNumber(ref, "a_lat_max_mps2", out.limits.a_lat_max_mps2, Bound::kPositive);
-    ReadNumber(ref, "alpha_max_radps2", out.limits.alpha_max_radps2, Bound::kPositive);
-    // 0.1 mm .. 1 m: finer asks the planner for more samples than a path needs
-    ReadNumberIn(ref, "ds_m", out.limits.ds_m, 1e-4, 1.0);
-    ReadNumber(ref, "leg_spacing_m", out.limits.leg_spacing_m, Bound::kPositive);
+    // v_max_mps, ..., ds_m (0.1 mm .. 1 m: finer asks the planner for more samples than a
+    // path needs), leg_spacing_m
+    ReadNumbersOf(ref, out, is_type_known ? ReferenceTypeName(*type) : std::string_view{});
     // the plan's size: the polyline's length (the spline's is about as long) over ds_m
     double length_m = 0.0;
     for (std::size_t i = 1; i < out.waypoints_m.size(); ++i) {
@@ -579,12 +474,7 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
     }
   }
 
-  ReadNumber(ctl, "period_s", out.period_s, Bound::kPositive);
-  ReadNumber(ctl, "d_m", out.d_m, Bound::kPositive);
-  const bool ke_ok = ReadNumbers(ctl, "ke", out.ke, Bound::kNonNegative);
-  ReadNumbers(ctl, "k", out.k, Bound::kNonNegative);
-  ReadNumbers(ctl, "K", out.smc_gain, Bound::kNonNegative);
-  ReadNumbers(ctl, "boundary_layer", out.boundary_layer, Bound::kPositive);
+  ReadNumbersOf(ctl, out);  // period_s, d_m, ke, k, K, boundary_layer
   if (const TreeNode* node = ctl.Get("integral_init")) {
     const auto init =
         AsEnum<IntegralInit>(errors, *node, ctl.Path("integral_init"),
@@ -592,8 +482,8 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
                               {"cancel_initial_error", IntegralInit::kCancelInitialError}});
     if (init) out.integral_init = *init;
     // s(0) = 0 divides e(0) by ke
-    if (init == IntegralInit::kCancelInitialError && ke_ok &&
-        !(out.ke[0] > 0.0 && out.ke[1] > 0.0)) {
+    // (a ke that failed to read keeps its default, > 0)
+    if (init == IntegralInit::kCancelInitialError && !(out.ke[0] > 0.0 && out.ke[1] > 0.0)) {
       errors.Add(node->source, ctl.Path("integral_init"),
                  fmt::format("cancel_initial_error needs ke > 0 on both channels (got ke = [{}, "
                              "{}])",
@@ -617,7 +507,8 @@ void ReadFeedback(const MapReader& ctl, Scenario& out) {
     }
   }
   if (const TreeNode* node = ctl.Get("odometry")) {
-    const MapReader odometry(errors, *node, ctl.Path("odometry"), {"gyro_weight"});
+    const MapReader odometry(errors, *node, ctl.Path("odometry"),
+                             KnownKeys<Scenario>("controller.odometry"));
     if (odometry.ok() && ReadNumber(odometry, "gyro_weight", out.odometry_gyro_weight,
                                     Bound::kNonNegative) &&
         out.odometry_gyro_weight > 1.0) {
@@ -628,24 +519,11 @@ void ReadFeedback(const MapReader& ctl, Scenario& out) {
   }
 }
 
-// a whole number in [lo, hi]
-std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node, const std::string& path,
-                                 int lo, int hi) {
-  const auto value = AsNumber(errors, node, path);
-  if (!value) return std::nullopt;
-  if (*value != std::floor(*value) || *value < lo || *value > hi) {
-    errors.Add(node.source, path,
-               fmt::format("must be a whole number in [{}, {}] (got {})", lo, hi, Describe(node)));
-    return std::nullopt;
-  }
-  return static_cast<int>(*value);
-}
-
 // snapshots {times_s | every_s, camera, size_px}; times checked against the run's duration
 // when it is valid
 void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, ErrorList& errors,
                    SnapshotSpec& out) {
-  const MapReader map(errors, node, "snapshots", {"times_s", "every_s", "camera", "size_px"});
+  const MapReader map(errors, node, "snapshots", KnownKeys<SnapshotSpec>());
   if (!map.ok()) return;
   const TreeNode* times = map.Get("times_s");
   const TreeNode* every = map.Get("every_s");
@@ -678,7 +556,7 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
       out.times_s.push_back(*t);
     }
   }
-  ReadNumber(map, "every_s", out.every_s, Bound::kPositive);
+  ReadNumbersOf(map, out);  // every_s
   // each image takes ~15 ms and a file: at most kMaxSnapshots of them
   const double images = every != nullptr && out.every_s > 0.0 && duration_s
                             ? std::floor(*duration_s / out.every_s) + 1.0
@@ -693,7 +571,7 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
     const std::string path = map.Path("camera");
     if (camera->kind == Kind::kMap) {
       out.camera = SnapshotCamera::kFree;
-      const MapReader free(errors, *camera, path, {"eye_m", "target_m", "fov_deg"});
+      const MapReader free(errors, *camera, path, KnownKeys<SnapshotSpec>("camera"));
       std::optional<std::vector<double>> eye, target;
       if (const TreeNode* n = free.Require("eye_m")) {
         eye = AsNumberList(errors, *n, free.Path("eye_m"), 3, Bound::kAny);
@@ -741,19 +619,23 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
     } else {
       const auto w = AsWholeNumber(errors, size->children[0], IndexPath(path, 0), 16, 8192);
       const auto h = AsWholeNumber(errors, size->children[1], IndexPath(path, 1), 16, 8192);
-      if (w) out.width_px = *w;
-      if (h) out.height_px = *h;
+      if (w) out.size_px[0] = *w;
+      if (h) out.size_px[1] = *h;
     }
   }
 }
 
 void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
                   scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
-  const MapReader top(errors, root, "",
-                      {"name", "duration_s", "seed", "physics_rate_hz", "divergence_Lh_e_m",
-                       "limits", "robot", "reference", "formation", "controller", "metrics", "output",
-                       "disturbances", "parameter_errors", "snapshots"});
+  const MapReader top(errors, root, "", KnownKeys<Scenario>());
   if (!top.ok()) return;
+
+  // true when no error since `before` is at `path`
+  const auto clean = [&](std::size_t before, std::string_view path) {
+    return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
+                        errors.errors().end(),
+                        [&](const ConfigError& e) { return e.key_path == path; });
+  };
 
   // the run
   if (const TreeNode* node = top.Require("name")) {
@@ -770,29 +652,24 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
       }
     }
   }
-  const auto duration = RequireNumber(top, "duration_s", Bound::kPositive);
-  if (duration) out.duration_s = *duration;
   if (const TreeNode* node = top.Get("seed")) {
     if (const auto seed = AsSeed(errors, *node, "seed")) out.seed = *seed;
   }
-  // 1 Hz .. 100 kHz: the plant's step count per period must stay a sane whole number
-  const bool rate_ok = ReadNumberIn(top, "physics_rate_hz", out.physics_rate_hz, 1.0, 1e5);
-  ReadNumber(top, "divergence_Lh_e_m", out.divergence_Lh_e_m, Bound::kPositive);
+  // duration_s, physics_rate_hz (1 Hz .. 100 kHz: the plant's step count per period must stay
+  // a sane whole number), divergence_Lh_e_m
+  const std::size_t before_numbers = errors.errors().size();
+  ReadNumbersOf(top, out);
+  const std::optional<double> duration =
+      top.Get("duration_s") != nullptr && clean(before_numbers, "duration_s")
+          ? std::optional(out.duration_s)
+          : std::nullopt;
+  const bool rate_ok = clean(before_numbers, "physics_rate_hz");
   if (const TreeNode* node = top.Get("limits")) ReadStruct(errors, *node, "limits", out.limits);
-
-  // true when no error since `before` is at `path`
-  const auto clean = [&](std::size_t before, std::string_view path) {
-    return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
-                        errors.errors().end(),
-                        [&](const ConfigError& e) { return e.key_path == path; });
-  };
 
   // the robot and its model file
   bool backend_ok = false;
   if (const TreeNode* node = top.Require("robot")) {
-    const MapReader robot(errors, *node, "robot",
-                          {"backend", "model", "initial_pose", "firmware", "firmware_accel_limits",
-                           "sensors", "arcos", "bullet"});
+    const MapReader robot(errors, *node, "robot", KnownKeys<Scenario>("robot"));
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
       ReadRobot(robot, file, models, out.robot);
@@ -802,33 +679,20 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
 
   // the reference
   if (const TreeNode* node = top.Require("reference")) {
-    const MapReader ref(errors, *node, "reference",
-                        {"type", "initial_pose", "knots", "waypoints_m", "v_max_mps", "a_max_mps2",
-                         "w_max_radps", "a_lat_max_mps2", "alpha_max_radps2", "ds_m",
-                         "leg_spacing_m", "file"});
+    const MapReader ref(errors, *node, "reference", KnownKeys<Scenario>("reference"));
     if (ref.ok()) ReadReference(ref, file, out.reference);
   }
 
   // the formation, in degrees on input
   if (const TreeNode* node = top.Get("formation")) {
-    const MapReader formation(errors, *node, "formation", {"Lh_d_m", "phi_d_deg"});
-    if (formation.ok()) {
-      ReadNumber(formation, "Lh_d_m", out.formation.Lh_d_m, Bound::kNonNegative);
-      double phi_d_deg = RadToDeg(out.formation.phi_d_rad);
-      if (formation.Get("phi_d_deg") != nullptr && ReadNumber(formation, "phi_d_deg", phi_d_deg)) {
-        out.formation.phi_d_rad = DegToRad(phi_d_deg);
-      }
-    }
+    ReadStruct(errors, *node, "formation", out.formation);
   }
 
   // the controller; its period must be a whole number of physics steps
   bool period_ok = false;
   const TreeNode* period_node = nullptr;
   if (const TreeNode* node = top.Require("controller")) {
-    const MapReader ctl(
-        errors, *node, "controller",
-        {"type", "period_s", "d_m", "ke", "k", "K", "boundary_layer", "integral_init", "limits",
-         "feedback", "odometry"});
+    const MapReader ctl(errors, *node, "controller", KnownKeys<Scenario>("controller"));
     if (ctl.ok()) {
       const std::size_t before = errors.errors().size();
       ReadController(ctl, out.controller);
@@ -945,7 +809,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
 
   // output
   if (const TreeNode* node = top.Get("output")) {
-    const MapReader output(errors, *node, "output", {"dir"});
+    const MapReader output(errors, *node, "output", KnownKeys<OutputSpec>());
     if (output.ok()) {
       if (const auto dir = ReadPath(output, "dir", false, file)) out.output.dir = dir->absolute;
     }
@@ -953,25 +817,11 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
 }
 
 // the defaults of the schema's fixed-size lists, for overrides such as controller.k[1]=0.2
-template <std::size_t N>
-std::vector<std::string> Texts(const std::array<double, N>& values) {
-  std::vector<std::string> texts;
-  for (const double value : values) texts.push_back(fmt::format("{}", value));
-  return texts;
-}
-
 scenario_internal::ListDefaults MakeListDefaults() {
-  const ControllerConfig controller;
-  const MetricsConfig metrics;
-  const SnapshotSpec snapshots;
-  return {{"controller.ke", Texts(controller.ke)},
-          {"controller.k", Texts(controller.k)},
-          {"controller.K", Texts(controller.smc_gain)},
-          {"controller.boundary_layer", Texts(controller.boundary_layer)},
-          {"metrics.settling_band", Texts(metrics.settling_band)},
-          {"metrics.reaching_band", Texts(metrics.reaching_band)},
-          {"snapshots.size_px",
-           {std::to_string(snapshots.width_px), std::to_string(snapshots.height_px)}}};
+  Scenario probe;
+  scenario_internal::ListDefaultsArchive archive;
+  probe.Serialize(archive);
+  return std::move(archive.defaults);
 }
 
 // replaces the scalar at a key path of maps, if it is there
@@ -1065,6 +915,20 @@ LoadResult CheckParsedScenario(TreeNode tree, const std::filesystem::path& file,
 }
 
 }  // namespace scenario_internal
+
+std::string ScenarioKeysMarkdown() {
+  Scenario probe;
+  scenario_internal::MarkdownArchive archive(true);
+  probe.Serialize(archive);
+  return "| key | type, unit | default | rule |\n|---|---|---|---|\n" + archive.rows;
+}
+
+std::string ModelKeysMarkdown() {
+  RobotModel probe;
+  scenario_internal::MarkdownArchive archive(false);
+  probe.Serialize(archive);
+  return "| key | type, unit | rule |\n|---|---|---|\n" + archive.rows;
+}
 
 LoadResult LoadScenario(const std::filesystem::path& file,
                         const std::vector<std::string>& overrides) {

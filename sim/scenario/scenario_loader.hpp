@@ -30,6 +30,13 @@ struct LoadResult {
   std::string effective_yaml;        ///< the scenario after overrides, as YAML (for the record)
 };
 
+/// docs/scenario.md's key table (`twistbench schema --markdown scenario`), written from the
+/// structs' `Serialize` (controller/schema_field.hpp).
+std::string ScenarioKeysMarkdown();
+
+/// The model file's key table (`twistbench schema --markdown model`).
+std::string ModelKeysMarkdown();
+
 /// Loads and validates `file`. `overrides` are "key.path=value" strings (from --set), applied
 /// before validation and validated the same way. Relative paths inside the file are resolved
 /// against the file's folder.

@@ -1,58 +1,186 @@
 #pragma once
 /// Internal to sim/scenario: the archives that a struct's `Serialize` (controller/schema_field.hpp)
-/// is visited with: its known keys, and a strict read of a YAML map into it with the loader's
-/// messages (loader_helpers.hpp).
+/// is visited with. `MapKeys` lists the keys of one map of the file, `ReadArchive` reads the
+/// numbers of one map with the loader's messages (loader_helpers.hpp), `ListDefaultsArchive`
+/// gives `--set` the defaults of the fixed-size lists, and `MarkdownArchive` writes the rows of
+/// docs/scenario.md's key table. The maps' own structure (which map holds which) comes from the
+/// visit: a field of a `Serializable` type, an optional one, or a `Section` is a map.
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "controller/schema_field.hpp"
+#include "controller/types.hpp"
 #include "sim/scenario/loader_helpers.hpp"
 
 namespace twistbench::scenario_internal {
 
-/// Collects the keys a struct declares, in order.
-class KeyCollector {
+/// Walks a schema keeping the key path of the map it is in; `Derived` sees each key with
+/// `Key(meta, field)` and the walk descends into the maps.
+template <typename Derived>
+class SchemaWalk {
  public:
   template <typename T>
   void Visit(const schema::Field<T>& field) {
-    keys.push_back(field.meta.key);
+    self().Key(field.meta, field);
+    if constexpr (schema::Serializable<T>) {
+      Descend(field.meta, [&] { field.value->Serialize(self()); });
+    } else if constexpr (schema::IsOptional<T>::value) {
+      if constexpr (schema::Serializable<typename T::value_type>) {
+        typename T::value_type probe{};
+        Descend(field.meta, [&] { probe.Serialize(self()); });
+      }
+    }
   }
-  std::vector<std::string_view> keys;
+  template <typename Fn>
+  void Section(const schema::Meta& meta, Fn&& fn) {
+    self().Key(meta, schema::Field<std::monostate*>{meta, nullptr});
+    Descend(meta, [&] { fn(self()); });
+  }
+
+ protected:
+  const std::string& path() const { return path_; }
+  std::string PathOf(std::string_view key) const { return JoinPath(path_, key); }
+  /// the maps one level down are walked only when true (a derived archive may stop early)
+  bool Enter(const schema::Meta&) { return true; }
+
+ private:
+  Derived& self() { return static_cast<Derived&>(*this); }
+  template <typename Fn>
+  void Descend(const schema::Meta& meta, Fn&& fn) {
+    if (!self().Enter(meta)) return;
+    std::string outer = path_;
+    path_ = PathOf(meta.key);
+    fn();
+    path_ = std::move(outer);
+  }
+  std::string path_;
 };
 
-/// The keys `S` declares, in order.
+/// The keys of the map at `at` ("" the top level, else "robot", "controller.odometry", ...), in
+/// declaration order, each with its meta.
+class MapKeys : public SchemaWalk<MapKeys> {
+ public:
+  explicit MapKeys(std::string at) : at_(std::move(at)) {}
+  template <typename T>
+  void Key(const schema::Meta& meta, const T&) {
+    if (path() == at_) metas.push_back(meta);
+  }
+  bool Enter(const schema::Meta& meta) {
+    const std::string inner = PathOf(meta.key);
+    return at_.compare(0, inner.size(), inner) == 0 &&
+           (at_.size() == inner.size() || at_[inner.size()] == '.');
+  }
+  std::vector<schema::Meta> metas;
+
+ private:
+  std::string at_;
+};
+
+/// The keys the map at `at` of schema `S` knows, in order; with `only`, the keys that every type
+/// has and those of that type only.
 template <typename S>
-std::vector<std::string_view> KnownKeys() {
-  S probe;
-  KeyCollector collector;
-  probe.Serialize(collector);
-  return collector.keys;
+std::vector<std::string_view> KnownKeys(const std::string& at = "",
+                                        std::string_view only = std::string_view{}, bool all = true) {
+  S probe{};
+  MapKeys walk(at);
+  probe.Serialize(walk);
+  std::vector<std::string_view> keys;
+  for (const schema::Meta& m : walk.metas) {
+    if (all || m.only.empty() || m.only == only) keys.push_back(m.key);
+  }
+  return keys;
 }
 
-/// Reads each declared key present in a map, keeping its rule; an absent key keeps the
-/// member's default.
+/// The keys of the map at `at` that belong to the type `only` alone.
+template <typename S>
+std::vector<std::string_view> KeysOfType(const std::string& at, std::string_view only) {
+  S probe{};
+  MapKeys walk(at);
+  probe.Serialize(walk);
+  std::vector<std::string_view> keys;
+  for (const schema::Meta& m : walk.metas) {
+    if (m.only == only) keys.push_back(m.key);
+  }
+  return keys;
+}
+
+/// a whole number in [lo, hi]
+inline std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node,
+                                        const std::string& path, int lo, int hi) {
+  const auto value = AsNumber(errors, node, path);
+  if (!value) return std::nullopt;
+  if (*value != std::floor(*value) || *value < lo || *value > hi) {
+    errors.Add(node.source, path,
+               fmt::format("must be a whole number in [{}, {}] (got {})", lo, hi, Describe(node)));
+    return std::nullopt;
+  }
+  return static_cast<int>(*value);
+}
+
+/// Reads the numbers declared for one map that are present in it, keeping their rules; an
+/// absent key keeps the member's default (a required one is reported missing). Maps, enums,
+/// strings, paths and `custom` keys are the loader's to read; so is a key of another type than
+/// `only` (when `only` is given).
 class ReadArchive {
  public:
-  explicit ReadArchive(const MapReader& map) : map_(map) {}
+  explicit ReadArchive(const MapReader& map, std::string_view only = std::string_view{})
+      : map_(map), only_(only) {}
 
   void Visit(const schema::Field<double>& field) {
     const schema::Meta& m = field.meta;
-    if (m.rule == schema::Rule::kIn) {
-      ReadNumberIn(map_, m.key, *field.value, m.lo, m.hi);
+    if (Skip(m)) return;
+    if (m.required) {
+      if (const auto v = RequireNumber(map_, m.key, BoundOf(m.rule))) *field.value = Held(m, *v);
+    } else if (m.rule == schema::Rule::kIn) {
+      double v = *field.value;
+      if (map_.Get(m.key) != nullptr && ReadNumberIn(map_, m.key, v, m.lo, m.hi)) {
+        *field.value = Held(m, v);
+      }
     } else {
-      ReadNumber(map_, m.key, *field.value, BoundOf(m.rule));
+      double v = *field.value;
+      if (map_.Get(m.key) != nullptr && ReadNumber(map_, m.key, v, BoundOf(m.rule))) {
+        *field.value = Held(m, v);
+      }
     }
   }
   template <std::size_t N>
   void Visit(const schema::Field<std::array<double, N>>& field) {
+    if (Skip(field.meta)) return;
     ReadNumbers(map_, field.meta.key, *field.value, BoundOf(field.meta.rule));
   }
+  void Visit(const schema::Field<int>& field) {
+    const schema::Meta& m = field.meta;
+    if (Skip(m)) return;
+    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    if (node == nullptr) return;
+    if (const auto v = AsWholeNumber(map_.errors(), *node, map_.Path(m.key),
+                                     static_cast<int>(m.lo), static_cast<int>(m.hi))) {
+      *field.value = *v;
+    }
+  }
+  template <typename T>
+  void Visit(const schema::Field<T>&) {}
+  template <typename Fn>
+  void Section(const schema::Meta&, Fn&&) {}
 
  private:
+  bool Skip(const schema::Meta& m) const {
+    return m.custom || m.retired || (!only_.empty() && !m.only.empty() && m.only != only_);
+  }
+  static double Held(const schema::Meta& m, double written) {
+    return m.degrees ? DegToRad(written) : written;
+  }
   static Bound BoundOf(schema::Rule rule) {
     switch (rule) {
       case schema::Rule::kPositive: return Bound::kPositive;
@@ -61,17 +189,138 @@ class ReadArchive {
     }
   }
   const MapReader& map_;
+  std::string_view only_;
 };
 
-/// Reads the map `node` at `path` into `out`: unknown keys reported, each declared key read.
+/// Reads the numbers `out` declares from `map`, which the caller made (with its known keys).
+template <typename S>
+void ReadNumbersOf(const MapReader& map, S& out, std::string_view only = std::string_view{}) {
+  if (!map.ok()) return;
+  ReadArchive archive(map, only);
+  out.Serialize(archive);
+}
+
+/// Reads the map `node` at `path` into `out`: unknown keys reported, each declared number read.
 /// False when `node` is not a map.
 template <typename S>
 bool ReadStruct(ErrorList& errors, const TreeNode& node, std::string path, S& out) {
   const MapReader map(errors, node, std::move(path), KnownKeys<S>());
   if (!map.ok()) return false;
-  ReadArchive archive(map);
-  out.Serialize(archive);
+  ReadNumbersOf(map, out);
   return true;
 }
+
+template <typename T>
+concept FixedArray = requires { std::tuple_size<T>::value; } && requires(T t) { t[0]; };
+
+/// The defaults of the schema's fixed-size lists by key path (controller.k, snapshots.size_px),
+/// for overrides such as `controller.k[1]=0.2` of a list the file does not have.
+class ListDefaultsArchive : public SchemaWalk<ListDefaultsArchive> {
+ public:
+  template <typename T>
+  void Key(const schema::Meta& meta, const schema::Field<T>& field) {
+    if constexpr (FixedArray<T>) {
+      std::vector<std::string> texts;
+      for (const auto value : *field.value) texts.push_back(fmt::format("{}", value));
+      defaults.emplace(PathOf(meta.key), std::move(texts));
+    }
+  }
+  ListDefaults defaults;
+};
+
+/// The rows of docs/scenario.md's key table: `| key.path | type, unit | default | rule |`.
+class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
+ public:
+  /// without the default column: a file whose every key is required (the model file)
+  explicit MarkdownArchive(bool with_default) : with_default_(with_default) {}
+  template <typename T>
+  void Key(const schema::Meta& m, const schema::Field<T>& field) {
+    if (m.retired) return;
+    constexpr bool is_map = schema::Serializable<T> || schema::IsOptional<T>::value ||
+                            std::is_same_v<T, std::monostate*>;
+    if (is_map && !m.one_row) {
+      // a map documented key by key: its own row only when it says what it is
+      if (!m.doc.empty()) Row(m, m.type.empty() ? "map" : m.type, "", m.doc);
+      return;
+    }
+    std::string type(m.type), fallback(m.fallback), rule = RuleText(m, false);
+    if constexpr (std::is_same_v<T, double>) {
+      if (type.empty()) type = m.unit.empty() ? "number" : fmt::format("number, {}", m.unit);
+      if (fallback.empty()) fallback = Number(m, *field.value);
+    } else if constexpr (std::is_same_v<T, int>) {
+      if (type.empty()) type = "whole number";
+      if (fallback.empty()) fallback = fmt::format("{}", *field.value);
+      rule = fmt::format("{:g} .. {:g}", m.lo, m.hi);
+    } else if constexpr (FixedArray<T>) {
+      constexpr std::size_t n = std::tuple_size_v<T>;
+      if (type.empty()) {
+        const bool whole = std::is_integral_v<std::remove_cvref_t<decltype((*field.value)[0])>>;
+        type = fmt::format("{} {}numbers", n, whole ? "whole " : "");
+        if (!m.unit.empty()) type += ", " + std::string(m.unit);
+      }
+      if (fallback.empty()) {
+        std::vector<std::string> texts;
+        for (const auto v : *field.value) texts.push_back(fmt::format("{:.6g}", static_cast<double>(v)));
+        fallback = fmt::format("[{}]", fmt::join(texts, ", "));
+      }
+      rule = RuleText(m, true);
+    } else if constexpr (std::is_integral_v<T>) {
+      if (fallback.empty()) fallback = fmt::format("{}", *field.value);
+    }
+    if constexpr (schema::Serializable<T>) {
+      // `map {k1, k2, ...}` of a map documented in one row (or in place of {keys} in its type)
+      MapKeys keys("");
+      field.value->Serialize(keys);
+      std::vector<std::string_view> names;
+      for (const schema::Meta& k : keys.metas) names.push_back(k.key);
+      if (type.empty()) {
+        type = fmt::format("map `{{{}}}`", fmt::join(names, ", "));
+      } else if (const std::size_t at = type.find("{keys}"); at != std::string::npos) {
+        type.replace(at, 6, fmt::format("{{{}}}", fmt::join(names, ", ")));
+      }
+    }
+    if (m.required) fallback = "required";
+    std::string text = rule;
+    if (!m.doc.empty()) text = text.empty() ? std::string(m.doc) : text + "; " + std::string(m.doc);
+    if (!m.only.empty()) text = fmt::format("`{}` only{}{}", m.only, text.empty() ? "" : ": ", text);
+    Row(m, type, fallback, text);
+  }
+  /// a map documented in one row is not walked
+  bool Enter(const schema::Meta& m) { return !m.one_row && !m.retired; }
+  std::string rows;
+
+ private:
+  static std::string Cell(std::string_view text) {
+    std::string out;
+    for (const char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  void Row(const schema::Meta& m, std::string_view type, std::string_view fallback,
+           std::string_view rule) {
+    if (with_default_) {
+      rows += fmt::format("| `{}` | {} | {} | {} |\n", PathOf(m.key), Cell(type), Cell(fallback),
+                          Cell(rule));
+    } else {
+      rows += fmt::format("| `{}` | {} | {} |\n", PathOf(m.key), Cell(type), Cell(rule));
+    }
+  }
+  static std::string Number(const schema::Meta& m, double held) {
+    if (std::isinf(held)) return "none";
+    return fmt::format("{:.6g}", m.degrees ? RadToDeg(held) : held);
+  }
+  bool with_default_;
+  static std::string RuleText(const schema::Meta& m, bool each) {
+    const std::string prefix = each ? "each " : "";
+    switch (m.rule) {
+      case schema::Rule::kPositive: return prefix + "> 0";
+      case schema::Rule::kNonNegative: return prefix + ">= 0";
+      case schema::Rule::kIn: return fmt::format("{}in [{:g}, {:g}]", prefix, m.lo, m.hi);
+      default: return "";
+    }
+  }
+};
 
 }  // namespace twistbench::scenario_internal

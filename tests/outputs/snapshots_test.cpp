@@ -54,8 +54,7 @@ TEST(SnapshotSpecTest, LoadsTimesAFreeCameraAndASize) {
   EXPECT_EQ(s.target_m, Eigen::Vector3d(1, 0, 0));
   // DegToRad(60) computed the same way: equal to the last bit
   EXPECT_EQ(s.fov_rad, 60.0 * std::numbers::pi / 180.0);
-  EXPECT_EQ(s.width_px, 320);
-  EXPECT_EQ(s.height_px, 240);
+  EXPECT_EQ(s.size_px, (std::array<int, 2>{320, 240}));
 }
 
 TEST(SnapshotSpecTest, DefaultsToTopAt1280x720) {
@@ -64,8 +63,7 @@ TEST(SnapshotSpecTest, DefaultsToTopAt1280x720) {
   const SnapshotSpec& s = *r.scenario->snapshots;
   EXPECT_EQ(s.every_s, 4.0);
   EXPECT_EQ(s.camera, SnapshotCamera::kTop);
-  EXPECT_EQ(s.width_px, 1280);
-  EXPECT_EQ(s.height_px, 720);
+  EXPECT_EQ(s.size_px, (std::array<int, 2>{1280, 720}));
   EXPECT_EQ(SnapshotTimes(s, r.scenario->duration_s), (std::vector<double>{0, 4, 8}));
   EXPECT_FALSE(Load("").scenario->snapshots.has_value());
 }
@@ -77,8 +75,7 @@ TEST(SnapshotSpecTest, OverridesCreateTheKeyAndIndexTheSize) {
   const SnapshotSpec& s = *r.scenario->snapshots;
   EXPECT_EQ(s.every_s, 5.0);
   EXPECT_EQ(s.camera, SnapshotCamera::kChase);
-  EXPECT_EQ(s.width_px, 1280);
-  EXPECT_EQ(s.height_px, 200);
+  EXPECT_EQ(s.size_px, (std::array<int, 2>{1280, 200}));
 }
 
 TEST(SnapshotSpecTest, TimesAndEveryExcludeEachOther) {

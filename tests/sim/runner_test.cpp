@@ -315,12 +315,28 @@ std::vector<KeyCase> KeyCases() {
       K("robot.firmware", {"robot.firmware=ideal"}, Effect::kLog, {B::kArcos}),
       K("robot.firmware", {"robot.firmware.rot_accel_radps2=0.5"}, Effect::kLog, {}),
       K("robot.sensors", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog, {B::kKinematic, B::kArcos}),
+      K("robot.sensors.gyro_rate_hz", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog,
+        {B::kKinematic, B::kArcos}),
+      K("robot.sensors.gyro_noise_std_radps", {"robot.sensors.gyro_noise_std_radps=0.01"},
+        Effect::kLog, {B::kKinematic, B::kArcos}),
+      K("robot.sensors.gyro_bias_radps", {"robot.sensors.gyro_bias_radps=0.01"}, Effect::kLog,
+        {B::kKinematic, B::kArcos}),
       K("robot.arcos", {"robot.arcos.timeout_s=1"}, Effect::kLog,
         {B::kKinematic, B::kBullet, B::kMujoco}),
       K("robot.bullet.solver_iterations", {"robot.bullet.solver_iterations=2"}, Effect::kLog,
         {B::kKinematic, B::kMujoco, B::kArcos}),
       // the reference's keys (per type: ReferenceKeys) are the same on every backend; one of them
       K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"}, Effect::kLog, {}),
+      // the base path's first 2 s are its first, straight leg: the curvature limits act there
+      // only when they are tight
+      K("reference.waypoints_m", {"reference.waypoints_m[1][1]=0.5"}, Effect::kLog, {}),
+      K("reference.v_max_mps", {"reference.v_max_mps=0.3"}, Effect::kLog, {}),
+      K("reference.a_max_mps2", {"reference.a_max_mps2=0.2"}, Effect::kLog, {}),
+      K("reference.w_max_radps", {"reference.w_max_radps=0.001"}, Effect::kLog, {}),
+      K("reference.a_lat_max_mps2", {"reference.a_lat_max_mps2=0.0001"}, Effect::kLog, {}),
+      K("reference.alpha_max_radps2", {"reference.alpha_max_radps2=0.001"}, Effect::kLog, {}),
+      K("reference.ds_m", {"reference.ds_m=0.1"}, Effect::kLog, {}),
+      K("reference.leg_spacing_m", {"reference.leg_spacing_m=0.2"}, Effect::kLog, {}),
       K("formation.Lh_d_m", {"formation.Lh_d_m=0.5"}, Effect::kLog, {}),
       K("formation.phi_d_deg", {"formation.phi_d_deg=-120"}, Effect::kLog, {}),
       K("controller.type", {"controller.type=smc"}, Effect::kLog, {}),
@@ -335,9 +351,17 @@ std::vector<KeyCase> KeyCases() {
         {B::kBullet, B::kMujoco}),
       K("controller.feedback", {"controller.feedback=ground_truth"}, Effect::kLog, {}, "",
         {B::kKinematic, B::kArcos}),
-      K("controller.odometry", {"controller.odometry.gyro_weight=0.3"}, Effect::kLog, {B::kArcos}),
+      K("controller.odometry.gyro_weight", {"controller.odometry.gyro_weight=0.3"}, Effect::kLog,
+        {B::kArcos}),
       K("controller.limits", {"controller.limits.w_max_radps=0.3"}, Effect::kLog, {}),
       K("controller.limits", {"controller.limits.dw_max_radps2=0.5"}, Effect::kLog, {}),
+      K("controller.limits.v_max_mps", {"controller.limits.v_max_mps=0.2"}, Effect::kLog, {}),
+      K("controller.limits.w_max_radps", {"controller.limits.w_max_radps=0.3"}, Effect::kLog, {}),
+      K("controller.limits.wheel_max_radps", {"controller.limits.wheel_max_radps=3"},
+        Effect::kLog, {}),
+      K("controller.limits.dv_max_mps2", {"controller.limits.dv_max_mps2=0.1"}, Effect::kLog, {}),
+      K("controller.limits.dw_max_radps2", {"controller.limits.dw_max_radps2=0.5"}, Effect::kLog,
+        {}),
       K("metrics.transient_s", {"metrics.transient_s=1"}, Effect::kMetrics, {}),
       K("metrics.settling_band", {"metrics.settling_band[0]=5"}, Effect::kMetrics, {}),
       K("metrics.reaching_band", {"metrics.reaching_band[0]=5"}, Effect::kMetrics, {}),
@@ -351,8 +375,13 @@ std::vector<KeyCase> KeyCases() {
 }
 
 // `disturbances` and `parameter_errors` have their own per-backend tests (disturbance tests:
-// physics-only entries refused on the kinematic robot; ArcosScenarioTest: both refused on arcos)
-const std::set<std::string> kCoveredElsewhere = {"disturbances", "parameter_errors"};
+// physics-only entries refused on the kinematic robot; ArcosScenarioTest: both refused on arcos).
+// The keys of the other reference types than the base file's waypoints are the reference's
+// shape, which no backend sees: their loading and their trajectories are tested in
+// tests/sim/scenario_loader_test.cpp and tests/controller/ (velocity profile, CSV table).
+const std::set<std::string> kCoveredElsewhere = {"disturbances", "parameter_errors",
+                                                 "reference.initial_pose", "reference.knots",
+                                                 "reference.file"};
 
 std::string KeysBase(BackendType backend) {
   const std::string robot = BackendName(backend);
