@@ -40,6 +40,9 @@ struct Meta {
   std::string_view only = "";
   /// Known, so that its message can say what replaced it, but no longer documented.
   bool retired = false;
+  /// The `robot.backend`s that take the key, space-separated ("bullet mujoco"); "" for every
+  /// one. The loader refuses it on the others (BackendKeysTest checks that it does).
+  std::string_view backends = "";
 };
 
 /// A key and the member it fills.

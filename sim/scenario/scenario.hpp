@@ -266,14 +266,16 @@ struct RobotSpec {
     a.Visit(F(sensors, {.key = "sensors",
                         .doc = "`bullet` and `mujoco` only (refused elsewhere: the kinematic "
                                "robot's sensors are ideal, a real robot's its own); noise drawn "
-                               "from the scenario's `seed`"}));
+                               "from the scenario's `seed`",
+                        .backends = "bullet mujoco"}));
     a.Visit(F(arcos, {.key = "arcos",
                       .doc = "`arcos` only: [arcos.md](arcos.md)",
                       .type = "map `{host, port | device, baud, timeout_s, command, speed}`",
                       .fallback = "required with `arcos`",
                       .custom = true,
-                      .one_row = true}));
-    a.Visit(F(bullet, {.key = "bullet"}));
+                      .one_row = true,
+                      .backends = "arcos"}));
+    a.Visit(F(bullet, {.key = "bullet", .backends = "bullet"}));
   }
 };
 
@@ -487,7 +489,8 @@ struct Scenario {
                       "([physics_convergence.md](physics_convergence.md)); "
                       "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
                       "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
-                      "time)"}));
+                      "time)",
+               .backends = "kinematic bullet mujoco"}));
     a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m", .unit = "m",
                                   .rule = Rule::kPositive,
                                   .doc = "the run ends as diverged beyond it"}));
@@ -504,7 +507,7 @@ struct Scenario {
                            .fallback = "ground truth on `kinematic`, odometry on `bullet` and "
                                        "`mujoco`, the reported pose on `arcos`",
                            .custom = true}));
-      c.Section({.key = "odometry"}, [&](auto& o) {
+      c.Section({.key = "odometry", .backends = "kinematic bullet mujoco"}, [&](auto& o) {
         o.Visit(F(odometry_gyro_weight,
                   {.key = "gyro_weight", .rule = Rule::kIn, .lo = 0, .hi = 1,
                    .doc = "share of each heading increment taken from the gyro (0: encoders "
@@ -518,14 +521,16 @@ struct Scenario {
                              .doc = "scheduled disturbances: [disturbances.md](disturbances.md)",
                              .type = "list of maps",
                              .fallback = "none",
-                             .custom = true}));
+                             .custom = true,
+                             .backends = "kinematic bullet mujoco"}));
     a.Visit(F(parameter_errors,
               {.key = "parameter_errors",
                .doc = "the plant against what the controller believes: "
                       "[disturbances.md](disturbances.md)",
                .type = "map",
                .fallback = "none",
-               .custom = true}));
+               .custom = true,
+               .backends = "kinematic bullet mujoco"}));
     a.Visit(F(snapshots, {.key = "snapshots"}));
   }
 };

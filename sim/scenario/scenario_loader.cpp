@@ -884,6 +884,11 @@ void LoadTree(TreeNode& tree, const std::filesystem::path& file,
       SetScalar(tree, {"reference", "file"}, scenario.reference.file.string());
     }
     result.scenario = std::move(scenario);
+    // ... and states every number it used, defaults included
+    if (emit) {
+      ExplicitDefaults defaults(tree, BackendName(result.scenario->robot.backend));
+      result.scenario->Serialize(defaults);
+    }
   }
   if (emit) result.effective_yaml = EmitYaml(tree);
 }

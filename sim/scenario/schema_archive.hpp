@@ -323,4 +323,132 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   }
 };
 
+/// True when the space-separated `list` names `word` (an empty list names every word).
+inline bool Names(std::string_view list, std::string_view word) {
+  if (list.empty()) return true;
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t end = std::min(list.find(' ', at), list.size());
+    if (list.substr(at, end - at) == word) return true;
+    at = end + 1;
+  }
+  return false;
+}
+
+/// Adds to the tree of a valid scenario every declared number that the file leaves out, with
+/// the value the loaded scenario holds (its default), so that the record states every number
+/// the run used and replays the same when a default changes. Keys the backend does not take,
+/// keys of another reference type, `custom` keys (enums, paths, values derived from other keys,
+/// such as the firmware's from the model file) and unlimited (infinite) values are left out.
+class ExplicitDefaults {
+ public:
+  ExplicitDefaults(TreeNode& root, std::string_view backend) : map_(&root), backend_(backend) {}
+
+  void Visit(const schema::Field<double>& field) {
+    if (!Takes(field.meta) || !std::isfinite(*field.value)) return;
+    if (const auto text = Written(field.meta, *field.value)) Add(field.meta.key, Scalar(*text));
+  }
+  template <std::size_t N>
+  void Visit(const schema::Field<std::array<double, N>>& field) {
+    if (!Takes(field.meta)) return;
+    TreeNode list = Node(TreeNode::Kind::kList);
+    for (const double v : *field.value) {
+      if (!std::isfinite(v)) return;
+      list.children.push_back(Scalar(fmt::format("{}", v)));
+    }
+    Add(field.meta.key, std::move(list));
+  }
+  template <std::size_t N>
+  void Visit(const schema::Field<std::array<int, N>>& field) {
+    if (!Takes(field.meta)) return;
+    TreeNode list = Node(TreeNode::Kind::kList);
+    for (const int v : *field.value) list.children.push_back(Scalar(fmt::format("{}", v)));
+    Add(field.meta.key, std::move(list));
+  }
+  void Visit(const schema::Field<int>& field) {
+    if (Takes(field.meta)) Add(field.meta.key, Scalar(fmt::format("{}", *field.value)));
+  }
+  template <typename T>
+  void Visit(const schema::Field<T>& field) {
+    if constexpr (schema::Serializable<T>) {
+      Into(field.meta, true, [&] { field.value->Serialize(*this); });
+    } else if constexpr (schema::IsOptional<T>::value) {
+      if constexpr (schema::Serializable<typename T::value_type>) {
+        if (field.value->has_value()) Into(field.meta, false, [&] { (*field.value)->Serialize(*this); });
+      }
+    }
+  }
+  template <typename Fn>
+  void Section(const schema::Meta& meta, Fn&& fn) {
+    Into(meta, true, [&] { fn(*this); });
+  }
+
+ private:
+  static TreeNode Node(TreeNode::Kind kind) {
+    TreeNode node;
+    node.kind = kind;
+    node.source.file = "(default)";
+    return node;
+  }
+  static TreeNode Scalar(std::string text) {
+    TreeNode node = Node(TreeNode::Kind::kScalar);
+    node.text = std::move(text);
+    return node;
+  }
+  // an absent key of the current map that this run's file may have
+  bool Takes(const schema::Meta& m) const {
+    if (map_ == nullptr || m.custom || m.retired || map_->Find(m.key) != nullptr) return false;
+    if (!Names(m.backends, backend_)) return false;
+    if (!m.only.empty()) {
+      const TreeNode* type = map_->Find("type");
+      if (type == nullptr || type->text != m.only) return false;
+    }
+    return true;
+  }
+  void Add(std::string_view key, TreeNode value) {
+    map_->keys.emplace_back(key);
+    map_->key_sources.push_back(value.source);
+    map_->children.push_back(std::move(value));
+  }
+  // the shortest text that reads back as `held` (degrees: through DegToRad)
+  static std::optional<std::string> Written(const schema::Meta& m, double held) {
+    if (!m.degrees) return fmt::format("{}", held);
+    const double deg = RadToDeg(held);
+    for (int digits = 1; digits <= 17; ++digits) {
+      const std::string text = fmt::format("{:.{}g}", deg, digits);
+      double back = 0.0;
+      if (ParseNumber(text, back) == NumberParse::kOk && DegToRad(back) == held) return text;
+    }
+    return std::nullopt;
+  }
+  // the map `meta.key` of the current map: the one in the file, or (`create`) a new one, kept
+  // when something was added to it
+  template <typename Fn>
+  void Into(const schema::Meta& meta, bool create, Fn&& fn) {
+    if (map_ == nullptr || meta.custom || meta.retired || meta.one_row) return;
+    if (!Names(meta.backends, backend_)) return;
+    TreeNode* outer = map_;
+    TreeNode* inner = outer->Find(meta.key);
+    if (inner != nullptr && inner->kind != TreeNode::Kind::kMap) return;
+    if (inner == nullptr && !create) return;
+    if (inner == nullptr) {
+      Add(meta.key, Node(TreeNode::Kind::kMap));
+      inner = &outer->children.back();
+      map_ = inner;
+      fn();
+      map_ = outer;
+      if (outer->children.back().keys.empty()) {
+        outer->keys.pop_back();
+        outer->key_sources.pop_back();
+        outer->children.pop_back();
+      }
+      return;
+    }
+    map_ = inner;
+    fn();
+    map_ = outer;
+  }
+  TreeNode* map_;
+  std::string_view backend_;
+};
+
 }  // namespace twistbench::scenario_internal

@@ -16,8 +16,11 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "sim/run/recorder.hpp"
+#include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -148,6 +151,78 @@ TEST(LoaderMessagesTest, EveryMessageIsThePinnedOne) {
       break;
     }
     if (la.rfind("  ", 0) != 0) context = la;
+  }
+}
+
+// The record a run writes (scenario.yaml, LoadResult::effective_yaml) states every number the
+// run used, defaults included, so that it replays the same when a default changes: loaded again
+// it is accepted, it is its own record (nothing more to add, nothing lost) and it runs the same.
+TEST(EffectiveScenarioTest, EveryBundledScenarioIsItsOwnRecord) {
+  const std::vector<std::string> files = ScenarioFiles();
+  ASSERT_GT(files.size(), 20u);
+  int valid = 0;
+  for (const std::string& name : files) {
+    const fs::path file = kSource / name;
+    const LoadResult first = LoadScenario(file);
+    if (!first.errors.empty()) continue;  // tests/data holds invalid ones on purpose
+    ++valid;
+    const LoadResult again = LoadScenarioFromString(first.effective_yaml, file);
+    for (const ConfigError& e : again.errors) ADD_FAILURE() << name << ": " << e.Format();
+    EXPECT_EQ(again.effective_yaml, first.effective_yaml) << name;
+  }
+  EXPECT_GT(valid, 15);
+}
+
+TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
+  const LoadResult bullet = LoadScenario(kSource / "scenarios" / "paper_path_bullet.yaml");
+  ASSERT_TRUE(bullet.errors.empty());
+  const std::string& b = bullet.effective_yaml;
+  // the file names neither: they are the defaults
+  ASSERT_EQ(ReadText(kSource / "scenarios" / "paper_path_bullet.yaml").find("physics_rate_hz"),
+            std::string::npos);
+  EXPECT_NE(b.find(fmt::format("\nphysics_rate_hz: {}\n", kDefaultPhysicsRateHz)),
+            std::string::npos) << b;
+  EXPECT_NE(b.find("\n  bullet:\n    solver_iterations: 10\n"), std::string::npos) << b;
+  EXPECT_NE(b.find("\n  sensors:\n    gyro_rate_hz: 100\n"), std::string::npos) << b;
+  EXPECT_NE(b.find("\n  phi_d_deg: -135\n"), std::string::npos) << b;
+  // no limit is no key (.inf is not a number a file may hold)
+  EXPECT_EQ(b.find("dv_max_mps2"), std::string::npos) << b;
+
+  const LoadResult kinematic = LoadScenario(kSource / "scenarios" / "paper_path.yaml");
+  ASSERT_TRUE(kinematic.errors.empty());
+  // the keys the kinematic robot refuses are not written for it
+  EXPECT_EQ(kinematic.effective_yaml.find("sensors:"), std::string::npos);
+  EXPECT_EQ(kinematic.effective_yaml.find("bullet:"), std::string::npos);
+
+  const std::string arcos_yaml =
+      "name: a\nduration_s: 2\nrobot: {backend: arcos, model: ../models/pioneer3dx.yaml, "
+      "arcos: {port: 8101}}\nreference: {type: velocity_profile, knots: [[0, 0.1, 0]]}\n"
+      "controller: {type: stsmc}\n";
+  const LoadResult arcos =
+      LoadScenarioFromString(arcos_yaml, kSource / "scenarios" / "arcos_record.yaml");
+  ASSERT_TRUE(arcos.errors.empty()) << arcos.errors.front().Format();
+  const std::string& a = arcos.effective_yaml;
+  EXPECT_EQ(a.find("physics_rate_hz"), std::string::npos) << a;
+  // the planner's keys belong to waypoints references only; the arcos map is as written
+  EXPECT_EQ(a.find("v_max_mps"), std::string::npos) << a;
+  EXPECT_EQ(a.find("timeout_s"), std::string::npos) << a;
+  EXPECT_NE(a.find("\n  period_s: 0.1\n"), std::string::npos) << a;
+  const LoadResult arcos_again = LoadScenarioFromString(a, kSource / "scenarios" / "arcos_record.yaml");
+  EXPECT_TRUE(arcos_again.errors.empty()) << a;
+}
+
+TEST(EffectiveScenarioTest, TheRecordRunsTheSame) {
+  for (const auto& [name, overrides] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"paper_path.yaml", {}}, {"paper_path_bullet.yaml", {"duration_s=12"}}}) {
+    const fs::path file = kSource / "scenarios" / name;
+    const LoadResult first = LoadScenario(file, overrides);
+    ASSERT_TRUE(first.errors.empty()) << name;
+    const LoadResult record = LoadScenarioFromString(first.effective_yaml, file);
+    ASSERT_TRUE(record.errors.empty()) << name;
+    EXPECT_EQ(FormatLogCsv(RunScenario(*record.scenario)),
+              FormatLogCsv(RunScenario(*first.scenario)))
+        << name;
   }
 }
 

@@ -267,9 +267,12 @@ TEST(BulletRunTest, LowSpeedTrajectoryStaysCloseToKinematic) {
 // refused with file:line:col; never accepted and ignored. The table covers every key of the
 // table in docs/scenario.md (the test reads it), so a key documented later must be added here.
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include "sim/scenario/schema_archive.hpp"
 
 namespace twistbench {
 namespace {
@@ -412,6 +415,39 @@ TEST(BackendKeysTest, EveryDocumentedKeyIsCovered) {
     EXPECT_TRUE(covered.count(m[1].str())) << m[1].str() << " is documented but not walked";
   }
   EXPECT_GT(documented, 30);
+}
+
+// the `backends` each key's declaration names (sim/scenario/scenario.hpp), by key path
+class DeclaredBackends : public scenario_internal::SchemaWalk<DeclaredBackends> {
+ public:
+  template <typename T>
+  void Key(const schema::Meta& m, const T&) {
+    if (!m.backends.empty()) found[PathOf(m.key)] = std::string(m.backends);
+  }
+  std::map<std::string, std::string> found;
+};
+
+// What a key's declaration says about the backends that take it is what the loader does: each
+// case walking the key (or a key of the map) is refused on exactly the other backends.
+TEST(BackendKeysTest, TheDeclaredBackendsAreTheOnesThatTakeTheKey) {
+  Scenario probe;
+  DeclaredBackends declared;
+  probe.Serialize(declared);
+  ASSERT_GE(declared.found.size(), 5u);
+  for (const auto& [key, backends] : declared.found) {
+    std::set<BackendType> refused;
+    for (const BackendType b : {BackendType::kKinematic, BackendType::kBullet, BackendType::kMujoco,
+                                BackendType::kArcos}) {
+      if (!scenario_internal::Names(backends, BackendName(b))) refused.insert(b);
+    }
+    int walked = 0;
+    for (const KeyCase& c : KeyCases()) {
+      if (c.key != key && c.key.rfind(key + ".", 0) != 0) continue;
+      ++walked;
+      EXPECT_EQ(c.refused_on, refused) << c.key << " is declared for " << backends;
+    }
+    EXPECT_TRUE(walked > 0 || kCoveredElsewhere.count(key)) << key << " is walked by no case";
+  }
 }
 
 TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
