@@ -30,31 +30,49 @@ add_library(twistbench::sim_kinematic ALIAS twistbench_sim_kinematic)
 target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
                       PRIVATE twistbench_warnings)
 
-# the scenario: YAML -> plain structs; one file per disturbance type under disturbances/
-# (their kinds gathered in disturbance.cpp)
+# the scenario: YAML -> plain structs; one file per disturbance type under disturbances/. The
+# types are the folder's files (all but its helpers): their enum (disturbance_types.hpp) and
+# their table (DisturbanceKinds()) are generated from the file names, so a new type is its file.
+file(GLOB TWISTBENCH_DISTURBANCE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/scenario/disturbances/*.cpp)
+set(TWISTBENCH_DISTURBANCE_HELPERS reading wrench)  # shared by the types' files, not types
+set(TWISTBENCH_DISTURBANCE_ENUM "")
+set(TWISTBENCH_DISTURBANCE_DECLS "")
+set(TWISTBENCH_DISTURBANCE_LIST "")
+foreach(source IN LISTS TWISTBENCH_DISTURBANCE_SOURCES)
+  get_filename_component(type ${source} NAME_WE)
+  if(type IN_LIST TWISTBENCH_DISTURBANCE_HELPERS)
+    continue()
+  endif()
+  if(NOT type MATCHES "^[a-z][a-z0-9_]*$")
+    message(FATAL_ERROR "${source}: a disturbance type's file is named in snake_case")
+  endif()
+  # gyro_scale -> GyroScale
+  string(REPLACE "_" ";" words ${type})
+  set(camel "")
+  foreach(word IN LISTS words)
+    string(SUBSTRING ${word} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${word} 1 -1 rest)
+    string(APPEND camel ${first}${rest})
+  endforeach()
+  string(APPEND TWISTBENCH_DISTURBANCE_ENUM "  k${camel},  ///< ${type}.cpp\n")
+  string(APPEND TWISTBENCH_DISTURBANCE_DECLS "const DisturbanceKind& ${camel}Kind();  // ${type}.cpp\n")
+  string(APPEND TWISTBENCH_DISTURBANCE_LIST "      &${camel}Kind(),\n")
+endforeach()
+set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(scenario/disturbance_types.hpp.in
+               ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/disturbance_types.hpp @ONLY)
+configure_file(scenario/disturbance_kinds.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/disturbance_kinds.cpp @ONLY)
+install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/disturbance_types.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/scenario)
+
 add_library(twistbench_sim_scenario STATIC
   scenario/disturbance.cpp
   scenario/disturbance_loader.cpp
-  scenario/disturbances/backlash.cpp
-  scenario/disturbances/bump.cpp
-  scenario/disturbances/command_delay.cpp
-  scenario/disturbances/command_drop.cpp
-  scenario/disturbances/encoder_noise.cpp
-  scenario/disturbances/encoder_slip.cpp
-  scenario/disturbances/force.cpp
-  scenario/disturbances/friction_patch.cpp
-  scenario/disturbances/gyro_bias.cpp
-  scenario/disturbances/gyro_drift.cpp
-  scenario/disturbances/motor_dead_zone.cpp
-  scenario/disturbances/motor_failure.cpp
-  scenario/disturbances/motor_torque_scale.cpp
-  scenario/disturbances/odometry_noise.cpp
-  scenario/disturbances/payload.cpp
-  scenario/disturbances/ramp.cpp
-  scenario/disturbances/reading.cpp
-  scenario/disturbances/torque.cpp
-  scenario/disturbances/velocity_input.cpp
-  scenario/disturbances/wrench.cpp
+  ${TWISTBENCH_DISTURBANCE_SOURCES}
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/disturbance_kinds.cpp
   scenario/make_reference.cpp
   scenario/reference_csv.cpp
   scenario/scenario_loader.cpp
@@ -62,6 +80,7 @@ add_library(twistbench_sim_scenario STATIC
 )
 add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
 target_include_directories(twistbench_sim_scenario PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
+                           $<BUILD_INTERFACE:${TWISTBENCH_GENERATED_INCLUDE}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller twistbench::sim_firmware
                       PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)

@@ -5,34 +5,10 @@
 
 #include "controller/check.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
-#include "sim/scenario/disturbances/kinds.hpp"
 
 namespace twistbench {
 
-std::span<const DisturbanceKind* const> DisturbanceKinds() {
-  using namespace disturbances;
-  static const auto kinds = std::to_array<const DisturbanceKind*>({
-      &ForceKind(),
-      &TorqueKind(),
-      &FrictionPatchKind(),
-      &RampKind(),
-      &BumpKind(),
-      &PayloadKind(),
-      &MotorTorqueScaleKind(),
-      &MotorFailureKind(),
-      &MotorDeadZoneKind(),
-      &BacklashKind(),
-      &CommandDelayKind(),
-      &CommandDropKind(),
-      &VelocityInputKind(),
-      &EncoderNoiseKind(),
-      &EncoderSlipKind(),
-      &OdometryNoiseKind(),
-      &GyroBiasKind(),
-      &GyroDriftKind(),
-  });
-  return kinds;
-}
+// DisturbanceKinds() is generated from the folder's files (sim/CMakeLists.txt).
 
 const DisturbanceKind& KindOf(DisturbanceType type) {
   for (const DisturbanceKind* kind : DisturbanceKinds()) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -87,6 +88,31 @@ TEST(DisturbanceKindTest, DocumentedUnknownTypeMessageListsTheRegistryInOrder) {
   EXPECT_NE(DisturbancesDoc().find(
                 fmt::format("`disturbances[0].type: must be one of {} (got wind)`", names)),
             std::string::npos);
+}
+
+// Each type is the file of its name (sim/scenario/disturbances/NAME.cpp), from which its enum
+// value and its place in the registry are generated: in file-name order, the value its own.
+TEST(DisturbanceKindTest, EachTypeIsTheFileOfItsName) {
+  const std::filesystem::path folder =
+      std::filesystem::path(TWISTBENCH_SOURCE_DIR) / "sim" / "scenario" / "disturbances";
+  std::string previous;
+  int position = 0;
+  for (const DisturbanceKind* kind : DisturbanceKinds()) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(folder / (std::string(kind->name) + ".cpp")))
+        << kind->name;
+    EXPECT_LT(previous, kind->name);
+    previous = kind->name;
+    EXPECT_EQ(static_cast<int>(kind->type), position) << kind->name << " has another type's value";
+    EXPECT_EQ(&KindOf(kind->type), kind) << kind->name;
+    ++position;
+  }
+  // every file of the folder but the helpers is a type
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() == ".cpp" && stem != "reading" && stem != "wrench") ++files;
+  }
+  EXPECT_EQ(position, files);
 }
 
 // a bullet-only type acts through physics hooks only, any other type through the command or

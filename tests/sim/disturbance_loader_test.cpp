@@ -340,9 +340,10 @@ struct ErrorCase {
 
 constexpr ErrorCase kEntryErrors[] = {
     {"UnknownTypeListsTheChoices", "bullet", "{type: wind}", 12, 12,
-     "disturbances[0].type: must be one of force, torque, friction_patch, ramp, bump, payload, "
-     "motor_torque_scale, motor_failure, motor_dead_zone, backlash, command_delay, command_drop, "
-     "velocity_input, encoder_noise, encoder_slip, odometry_noise, gyro_bias, gyro_drift (got wind)"},
+     "disturbances[0].type: must be one of backlash, bump, command_delay, command_drop, "
+     "encoder_noise, encoder_slip, force, friction_patch, gyro_bias, gyro_drift, motor_dead_zone, "
+     "motor_failure, motor_torque_scale, odometry_noise, payload, ramp, torque, velocity_input "
+     "(got wind)"},
     {"MissingType", "bullet", "{start_s: 1}", 12, 5, "disturbances[0].type: missing required key"},
     {"EntryMustBeAMap", "bullet", "force", 12, 5, "disturbances[0]: expected a map (got force)"},
     {"NegativeDuration", "bullet", "{type: gyro_bias, duration_s: -1, bias_radps: 0.1}", 12, 35,
