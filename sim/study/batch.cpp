@@ -53,6 +53,13 @@ std::string Header(const StudySpec& study) {
   return h;
 }
 
+// a folder's fingerprint.txt that is not the study's: what differs (FingerprintDiffers)
+std::string NotThisStudys(const std::filesystem::path& file, const std::string& differs) {
+  return fmt::format("{}: not this study's (the study file, its bases, the files they read or a "
+                     "default they run with changed: {})",
+                     file.string(), differs);
+}
+
 std::string BaseName(const StudySpec& study, int base) {
   return study.bases[base].lexically_relative(study.file.parent_path()).string();
 }
@@ -383,9 +390,26 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   Journal journal([&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
     return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);
   });
+  // the journal is this study's only if what its runs depend on is the same (fingerprint.txt)
+  const std::filesystem::path journal_file = options.out_dir / "journal.csv";
+  const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
+  const bool existed = std::filesystem::exists(journal_file);
+  const std::string fingerprint = StudyFingerprint(study);
+  if (existed && options.resume) {
+    if (const std::string differs = FingerprintDiffers(fingerprint_file, fingerprint);
+        !differs.empty()) {
+      return fail(StudyOutcome::kBadInput,
+                  NotThisStudys(fingerprint_file, differs) + "; choose another --out");
+    }
+  }
   std::map<int, std::string> done;
-  if (!journal.Open(options.out_dir / "journal.csv", Header(study), options.resume, done, why)) {
+  if (!journal.Open(journal_file, Header(study), options.resume, done, why)) {
     return fail(StudyOutcome::kBadInput, why);
+  }
+  if (!existed) {
+    if (std::string err = WriteFileAtomically(fingerprint_file, fingerprint); !err.empty()) {
+      return fail(StudyOutcome::kWriteError, err);
+    }
   }
   std::vector<const RunSpec*> todo;
   for (const RunSpec* r : mine) {
@@ -456,7 +480,14 @@ StudyResult MergeShards(const StudySpec& study, const std::filesystem::path& out
   const std::string header = Header(study);
   const std::vector<RunSpec> runs = EnumerateRuns(study);
   std::map<int, std::string> rows;
+  const std::string fingerprint = StudyFingerprint(study);
   for (const std::filesystem::path& dir : shard_dirs) {
+    // a shard batch wrote says what its runs depended on: it must be what this study's do
+    if (const std::filesystem::path f = dir / "fingerprint.txt"; std::filesystem::exists(f)) {
+      if (const std::string differs = FingerprintDiffers(f, fingerprint); !differs.empty()) {
+        return bad(NotThisStudys(f, differs));
+      }
+    }
     std::ifstream in(dir / "results.csv", std::ios::binary);
     if (!in) return bad(fmt::format("no results.csv in {}", dir.string()));
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

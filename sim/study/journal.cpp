@@ -9,8 +9,11 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include <fmt/format.h>
+
+#include "sim/io/csv.hpp"
 
 namespace twistbench {
 
@@ -79,6 +82,20 @@ bool Journal::Append(const std::string& line) {
 
 Journal::~Journal() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+std::string FingerprintDiffers(const std::filesystem::path& file, const std::string& fingerprint) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (old == fingerprint) return "";
+  if (old.empty()) return "it is missing";
+  std::vector<std::string> a, b;
+  csv::ForEachLine(old, [&](int, std::string_view l) { a.emplace_back(l); return true; });
+  csv::ForEachLine(fingerprint, [&](int, std::string_view l) { b.emplace_back(l); return true; });
+  std::size_t k = 0;
+  while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
+  return fmt::format("it has \"{}\", this one \"{}\"", k < a.size() ? a[k] : "",
+                     k < b.size() ? b[k] : "");
 }
 
 }  // namespace twistbench

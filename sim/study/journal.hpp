@@ -27,6 +27,11 @@ class FolderLock {
   int fd_ = -1;
 };
 
+/// What a resumed folder's fingerprint (fingerprint.txt: what its work depends on, a line each)
+/// says against the computation's: "" when `file` holds `fingerprint`; else "it is missing", or
+/// the first line that differs, `it has "...", this one "..."`.
+std::string FingerprintDiffers(const std::filesystem::path& file, const std::string& fingerprint);
+
 /// The journal: the header, then one line per finished piece of work, each written whole and
 /// synced (fdatasync) before the next.
 class Journal {

@@ -1,6 +1,10 @@
 #include "sim/study/study.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -598,6 +602,64 @@ std::vector<RunSpec> EnumerateRuns(const StudySpec& study) {
   std::vector<RunSpec> runs;
   ForEachRun(study, [&](RunSpec&& r, const RunIndex&) { runs.push_back(std::move(r)); });
   return runs;
+}
+
+namespace {
+
+// FNV-1a, 64 bits: a fingerprint of text that stays the same across builds and machines
+std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string FileFingerprint(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return fmt::format("{:016x}", Fnv1a(text));
+}
+
+// `text` with every `path` written as its file name (a record names its files absolutely)
+std::string Portable(std::string text, const std::filesystem::path& path) {
+  const std::string from = path.string(), to = path.filename().string();
+  if (from.empty()) return text;
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+    text.replace(at, from.size(), to);
+    at += to.size();
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string StudyFingerprint(const StudySpec& study, std::string_view which) {
+  std::uint64_t h = Fnv1a("");
+  const std::vector<RunSpec> runs = EnumerateRuns(study);
+  for (const RunSpec& r : runs) {
+    h = Fnv1a(fmt::format("{} {} {} {}\n", r.base, r.seed, fmt::join(r.overrides, " "),
+                          study.bases[static_cast<std::size_t>(r.base)].filename().string()),
+              h);
+  }
+  std::string f = fmt::format("{} {}: {} runs, {:016x}\n", which, study.file.filename().string(),
+                              runs.size(), h);
+  std::set<std::filesystem::path> files;
+  for (const std::filesystem::path& base : study.bases) {
+    files.insert(base);
+    const LoadResult loaded = LoadScenario(base);
+    if (!loaded.scenario) continue;
+    const Scenario& sc = *loaded.scenario;
+    files.insert(sc.robot.model_file);
+    if (sc.reference.type == ReferenceType::kCsv) files.insert(sc.reference.file);
+    const std::string record =
+        Portable(Portable(loaded.effective_yaml, sc.robot.model_file), sc.reference.file);
+    f += fmt::format("record {} {:016x}\n", base.filename().string(), Fnv1a(record));
+  }
+  for (const std::filesystem::path& file : files) {
+    f += fmt::format("file {} {}\n", file.filename().string(), FileFingerprint(file));
+  }
+  return f;
 }
 
 }  // namespace twistbench

@@ -707,21 +707,6 @@ double ToUnit(const TuneParameter& p, double x) {
   return (x - p.min) / (p.max - p.min);
 }
 
-// FNV-1a, 64 bits: a fingerprint of text that stays the same across builds and machines
-std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string FileFingerprint(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return fmt::format("{:016x}", Fnv1a(text));
-}
-
 // what a tune's history depends on, a line each: the tune's settings, the tuned study's runs
 // (their bases, overrides and seeds) and the files they read. A resumed tune must have the same.
 std::string Fingerprint(const TuneSpec& tune) {
@@ -733,26 +718,8 @@ std::string Fingerprint(const TuneSpec& tune) {
   }
   f += fmt::format("optimizer {} {} then {} {}, seed {}\n", tune.global.algorithm,
                    tune.global.evaluations, tune.local.algorithm, tune.local.evaluations, tune.seed);
-  std::set<std::filesystem::path> files;
-  const auto study = [&](const char* which, const StudySpec& st) {
-    std::uint64_t h = Fnv1a("");
-    const std::vector<RunSpec> runs = EnumerateRuns(st);
-    for (const RunSpec& r : runs) {
-      h = Fnv1a(fmt::format("{} {} {} {}\n", r.base, r.seed, fmt::join(r.overrides, " "),
-                            st.bases[static_cast<std::size_t>(r.base)].filename().string()), h);
-    }
-    f += fmt::format("{} {}: {} runs, {:016x}\n", which, st.file.filename().string(), runs.size(), h);
-    for (const std::filesystem::path& base : st.bases) {
-      files.insert(base);
-      const LoadResult loaded = LoadScenario(base);
-      if (loaded.scenario) files.insert(loaded.scenario->robot.model_file);
-    }
-  };
-  study("study", tune.study);  // not the holdout: it runs once, on the best, after the history
-  for (const std::filesystem::path& file : files) {
-    f += fmt::format("file {} {}\n", file.filename().string(), FileFingerprint(file));
-  }
-  return f;
+  // not the holdout: it runs once, on the best, after the history
+  return f + StudyFingerprint(tune.study, "study");
 }
 
 std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
@@ -840,22 +807,11 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   const bool existed = std::filesystem::exists(history_file);
   const std::string fingerprint = Fingerprint(tune);
   if (existed && options.resume) {
-    std::ifstream in(fingerprint_file, std::ios::binary);
-    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (old != fingerprint) {
-      std::string differs = "it is missing";
-      if (!old.empty()) {
-        std::vector<std::string> a, b;
-        csv::ForEachLine(old, [&](int, std::string_view l) { a.emplace_back(l); return true; });
-        csv::ForEachLine(fingerprint, [&](int, std::string_view l) { b.emplace_back(l); return true; });
-        std::size_t k = 0;
-        while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
-        differs = fmt::format("it has \"{}\", this tune \"{}\"", k < a.size() ? a[k] : "",
-                              k < b.size() ? b[k] : "");
-      }
+    if (const std::string differs = FingerprintDiffers(fingerprint_file, fingerprint);
+        !differs.empty()) {
       return fail(StudyOutcome::kBadInput,
-                  fmt::format("{}: not this tune's (the tune file, its studies or the files they "
-                              "read changed: {}); choose another --out",
+                  fmt::format("{}: not this tune's (the tune file, its studies, the files they "
+                              "read or a default they run with changed: {}); choose another --out",
                               fingerprint_file.string(), differs));
     }
   }

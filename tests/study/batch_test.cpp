@@ -158,6 +158,31 @@ TEST_F(StudyTest, ResumeRefusesAnotherStudysJournal) {
   EXPECT_EQ(MergeCode(s, dir_ / "m", {dir_ / "a"}), 2);
 }
 
+// resume refuses a journal whose runs ran with other numbers: here the base's physics rate, as
+// when a default changes between versions (the base's record, fingerprint.txt)
+TEST_F(StudyTest, ResumeRefusesAJournalOfAnotherVersionOfItsBase) {
+  const fs::path scenarios = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios";
+  const fs::path base = scenarios / "test_fingerprint_base.yaml";
+  const std::string text = ReadFile(scenarios / "paper_path.yaml");
+  std::ofstream(base) << text;
+  const StudySpec s = Study("name: fp\nbase: ../test_fingerprint_base.yaml\n"
+                            "overrides: [duration_s=12]\n"
+                            "sweeps:\n  - {key: \"controller.ke[0]\", values: [0.8, 1.25]}\n");
+  ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "a")), 0);
+  ASSERT_TRUE(fs::exists(dir_ / "a" / "fingerprint.txt"));
+  EXPECT_EQ(RunBatchCode(s, Options(2, 0, 1, true, dir_ / "a")), 0);  // the same study resumes
+  std::ofstream(base) << text << "physics_rate_hz: 1000\n";
+  const StudyResult refused = RunBatch(s, Options(2, 0, 1, true, dir_ / "a"));
+  fs::remove(base);
+  EXPECT_EQ(refused.outcome, StudyOutcome::kBadInput);
+  ASSERT_FALSE(refused.messages.empty());
+  EXPECT_NE(refused.messages.front().find("fingerprint.txt: not this study's"), std::string::npos)
+      << refused.messages.front();
+  EXPECT_NE(refused.messages.front().find("\"record test_fingerprint_base.yaml "),
+            std::string::npos)
+      << refused.messages.front();
+}
+
 TEST_F(StudyTest, ShardsMergedEqualTheUnshardedRun) {
   const StudySpec s = Study(kSmall);
   ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "all")), 0);
@@ -248,6 +273,7 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
     const fs::path out = dir_ / name;
     fs::create_directories(out);
     std::ofstream(out / "journal.csv") << header << row;
+    fs::copy_file(dir_ / "whole" / "fingerprint.txt", out / "fingerprint.txt");
     const StudyResult r = RunBatch(s, Options(1, 0, 1, true, out));
     EXPECT_EQ(r.outcome, StudyOutcome::kBadInput) << name;
     EXPECT_FALSE(fs::exists(out / "results.csv")) << name;
@@ -262,6 +288,13 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
   std::string huge = row1;
   huge.replace(huge.find(",ok,") + 5, 0, "1e999");
   EXPECT_NE(damaged(huge, "huge").find("is not a number"), std::string::npos);
+  // an intact journal with nothing to say what its runs depended on is not resumed either
+  fs::create_directories(dir_ / "bare");
+  std::ofstream(dir_ / "bare" / "journal.csv") << header << row1;
+  const StudyResult bare = RunBatch(s, Options(1, 0, 1, true, dir_ / "bare"));
+  EXPECT_EQ(bare.outcome, StudyOutcome::kBadInput);
+  ASSERT_FALSE(bare.messages.empty());
+  EXPECT_NE(bare.messages.front().find("it is missing"), std::string::npos);
   // merge reads shard rows the same way
   fs::create_directories(dir_ / "shard");
   std::ofstream(dir_ / "shard" / "results.csv") << header << cut;
