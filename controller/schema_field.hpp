@@ -40,6 +40,9 @@ struct Meta {
   std::string_view only = "";
   /// Known, so that its message can say what replaced it, but no longer documented.
   bool retired = false;
+  /// Its default means "not given" (snapshots.every_s: 0, times_s instead): a run's record
+  /// does not state it.
+  bool unstated = false;
   /// The `robot.backend`s that take the key, space-separated ("bullet mujoco"); "" for every
   /// one. The loader refuses it on the others (BackendKeysTest checks that it does).
   std::string_view backends = "";

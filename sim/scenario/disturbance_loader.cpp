@@ -16,15 +16,29 @@ namespace {
 
 using Kind = TreeNode::Kind;
 
-// every key of every type, for the unknown-key check and its suggestions
-std::vector<std::string_view> AllKeys() {
+// every key of every type, for the unknown-key check and its suggestions: those of the entry's
+// own type (`own`, when its `type` names one) first, so that a misspelling nearest to a key of
+// its own type and to one of another's is told its own
+std::vector<std::string_view> AllKeys(const DisturbanceKind* own = nullptr) {
   std::vector<std::string_view> keys = {"type", "stream"};
-  for (const DisturbanceKind* kind : DisturbanceKinds()) {
-    for (const std::string_view key : kind->keys) {
+  const auto add = [&](const DisturbanceKind& kind) {
+    for (const std::string_view key : kind.keys) {
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
     }
-  }
+  };
+  if (own != nullptr) add(*own);
+  for (const DisturbanceKind* kind : DisturbanceKinds()) add(*kind);
   return keys;
+}
+
+// the kind an entry's `type` names, if it names one
+const DisturbanceKind* NamedKind(const TreeNode& entry) {
+  const TreeNode* type = entry.kind == TreeNode::Kind::kMap ? entry.Find("type") : nullptr;
+  if (type == nullptr || type->kind != TreeNode::Kind::kScalar) return nullptr;
+  for (const DisturbanceKind* kind : DisturbanceKinds()) {
+    if (type->text == kind->name) return kind;
+  }
+  return nullptr;
 }
 
 // `wheel`: right, left or both
@@ -43,7 +57,7 @@ void ReadWheel(const MapReader& map, DisturbanceSpec& spec) {
 void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext& context,
                ErrorList& errors, std::map<std::uint64_t, int>& seen,
                std::vector<DisturbanceSpec>& out) {
-  const MapReader map(errors, node, IndexPath("disturbances", index), AllKeys());
+  const MapReader map(errors, node, IndexPath("disturbances", index), AllKeys(NamedKind(node)));
   if (!map.ok()) return;
   DisturbanceSpec spec;
   spec.index = static_cast<int>(index);

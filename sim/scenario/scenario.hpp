@@ -248,7 +248,6 @@ struct RobotSpec {
     a.Visit(F(initial_pose, {.key = "initial_pose",
                              .doc = "the robot's axle centre at t = 0; every key optional",
                              .fallback = "zeros",
-                             .custom = true,
                              .one_row = true}));
     a.Visit(F(firmware,
               {.key = "firmware",
@@ -302,7 +301,6 @@ struct ReferenceSpec {
     a.Visit(F(initial_pose, {.key = "initial_pose",
                              .doc = "the start of the virtual robot; every key optional",
                              .fallback = "zeros",
-                             .custom = true,
                              .one_row = true,
                              .only = "velocity_profile"}));
     a.Visit(F(knots, {.key = "knots",
@@ -391,7 +389,8 @@ struct SnapshotSpec {
     a.Visit(F(every_s, {.key = "every_s", .unit = "s", .rule = Rule::kPositive,
                         .doc = "at 0, every_s, 2 every_s, ... <= `duration_s`; not with "
                                "`times_s` (one of the two is required)",
-                        .fallback = "none"}));
+                        .fallback = "none",
+                        .unstated = true}));
     a.Section({.key = "camera",
                .doc = "top-down view of the whole run, a camera behind the robot, or a free "
                       "camera: `eye_m`, `target_m` 3 numbers each (required, different), "

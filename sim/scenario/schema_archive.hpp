@@ -335,17 +335,22 @@ inline bool Names(std::string_view list, std::string_view word) {
 }
 
 /// Adds to the tree of a valid scenario every declared number that the file leaves out, with
-/// the value the loaded scenario holds (its default), so that the record states every number
-/// the run used and replays the same when a default changes. Keys the backend does not take,
-/// keys of another reference type, `custom` keys (enums, paths, values derived from other keys,
-/// such as the firmware's from the model file) and unlimited (infinite) values are left out.
+/// the value the loaded scenario holds (its default), so that the record states the numbers the
+/// run used and replays the same when a default changes. Left out: keys the backend does not
+/// take, keys of another reference type, unlimited (infinite) values, `unstated` ones, and the
+/// maps and non-numbers the loader reads with its own code (enums, paths, robot.firmware, whose
+/// values are the model file's, robot.arcos).
 class ExplicitDefaults {
  public:
   ExplicitDefaults(TreeNode& root, std::string_view backend) : map_(&root), backend_(backend) {}
 
+  // a number the loader reads with its own code (controller.odometry.gyro_weight) is stated too
   void Visit(const schema::Field<double>& field) {
-    if (!Takes(field.meta) || !std::isfinite(*field.value)) return;
+    if (!Takes(field.meta, true) || !std::isfinite(*field.value)) return;
     if (const auto text = Written(field.meta, *field.value)) Add(field.meta.key, Scalar(*text));
+  }
+  void Visit(const schema::Field<std::uint64_t>& field) {
+    if (Takes(field.meta, true)) Add(field.meta.key, Scalar(fmt::format("{}", *field.value)));
   }
   template <std::size_t N>
   void Visit(const schema::Field<std::array<double, N>>& field) {
@@ -394,9 +399,17 @@ class ExplicitDefaults {
     node.text = std::move(text);
     return node;
   }
-  // an absent key of the current map that this run's file may have
-  bool Takes(const schema::Meta& m) const {
-    if (map_ == nullptr || m.custom || m.retired || map_->Find(m.key) != nullptr) return false;
+  // an absent key of the current map that this run's file may have (a `custom` one only when
+  // `any_custom`: a number the loader reads with its own code)
+  bool Takes(const schema::Meta& m, bool any_custom = false) const {
+    if (map_ == nullptr || (m.custom && !any_custom) || m.retired || m.unstated ||
+        map_->Find(m.key) != nullptr) {
+      return false;
+    }
+    return Applies(m);
+  }
+  // the key belongs to this run's backend and to the type of its map
+  bool Applies(const schema::Meta& m) const {
     if (!Names(m.backends, backend_)) return false;
     if (!m.only.empty()) {
       const TreeNode* type = map_->Find("type");
@@ -424,8 +437,9 @@ class ExplicitDefaults {
   // when something was added to it
   template <typename Fn>
   void Into(const schema::Meta& meta, bool create, Fn&& fn) {
-    if (map_ == nullptr || meta.custom || meta.retired || meta.one_row) return;
-    if (!Names(meta.backends, backend_)) return;
+    // a map the loader reads with its own code (robot.firmware: the model's values, robot.arcos:
+    // a device excludes a port) is left as written
+    if (map_ == nullptr || meta.custom || meta.retired || !Applies(meta)) return;
     TreeNode* outer = map_;
     TreeNode* inner = outer->Find(meta.key);
     if (inner != nullptr && inner->kind != TreeNode::Kind::kMap) return;

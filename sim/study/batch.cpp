@@ -393,23 +393,18 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   // the journal is this study's only if what its runs depend on is the same (fingerprint.txt)
   const std::filesystem::path journal_file = options.out_dir / "journal.csv";
   const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
-  const bool existed = std::filesystem::exists(journal_file);
-  const std::string fingerprint = StudyFingerprint(study);
-  if (existed && options.resume) {
-    if (const std::string differs = FingerprintDiffers(fingerprint_file, fingerprint);
-        !differs.empty()) {
-      return fail(StudyOutcome::kBadInput,
-                  NotThisStudys(fingerprint_file, differs) + "; choose another --out");
-    }
+  const KeptFingerprint kept =
+      KeepFingerprint(journal_file, fingerprint_file, StudyFingerprint(study), options.resume);
+  if (kept.status == KeptFingerprint::Status::kDiffers) {
+    return fail(StudyOutcome::kBadInput,
+                NotThisStudys(fingerprint_file, kept.text) + "; choose another --out");
+  }
+  if (kept.status == KeptFingerprint::Status::kWriteError) {
+    return fail(StudyOutcome::kWriteError, kept.text);
   }
   std::map<int, std::string> done;
   if (!journal.Open(journal_file, Header(study), options.resume, done, why)) {
     return fail(StudyOutcome::kBadInput, why);
-  }
-  if (!existed) {
-    if (std::string err = WriteFileAtomically(fingerprint_file, fingerprint); !err.empty()) {
-      return fail(StudyOutcome::kWriteError, err);
-    }
   }
   std::vector<const RunSpec*> todo;
   for (const RunSpec* r : mine) {

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
 
 namespace twistbench {
@@ -96,6 +97,20 @@ std::string FingerprintDiffers(const std::filesystem::path& file, const std::str
   while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
   return fmt::format("it has \"{}\", this one \"{}\"", k < a.size() ? a[k] : "",
                      k < b.size() ? b[k] : "");
+}
+
+KeptFingerprint KeepFingerprint(const std::filesystem::path& journal_file,
+                                const std::filesystem::path& fingerprint_file,
+                                const std::string& fingerprint, bool resume) {
+  KeptFingerprint kept;
+  if (std::filesystem::exists(journal_file)) {
+    if (resume) kept.text = FingerprintDiffers(fingerprint_file, fingerprint);
+    if (!kept.text.empty()) kept.status = KeptFingerprint::Status::kDiffers;
+    return kept;  // without --resume, the journal refuses to be opened
+  }
+  kept.text = WriteFileAtomically(fingerprint_file, fingerprint);
+  if (!kept.text.empty()) kept.status = KeptFingerprint::Status::kWriteError;
+  return kept;
 }
 
 }  // namespace twistbench

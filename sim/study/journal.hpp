@@ -32,6 +32,19 @@ class FolderLock {
 /// the first line that differs, `it has "...", this one "..."`.
 std::string FingerprintDiffers(const std::filesystem::path& file, const std::string& fingerprint);
 
+/// What KeepFingerprint found.
+struct KeptFingerprint {
+  enum class Status { kOk, kDiffers, kWriteError } status = Status::kOk;
+  std::string text;  ///< kDiffers: what FingerprintDiffers says; kWriteError: why
+};
+
+/// Before the journal `journal_file` is opened: a journal that exists and is resumed must have
+/// `fingerprint` in `fingerprint_file`; for a new one it is written there first (atomically),
+/// so that no journal is ever without it.
+KeptFingerprint KeepFingerprint(const std::filesystem::path& journal_file,
+                                const std::filesystem::path& fingerprint_file,
+                                const std::string& fingerprint, bool resume);
+
 /// The journal: the header, then one line per finished piece of work, each written whole and
 /// synced (fdatasync) before the next.
 class Journal {

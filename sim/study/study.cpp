@@ -635,27 +635,29 @@ std::string Portable(std::string text, const std::filesystem::path& path) {
 }  // namespace
 
 std::string StudyFingerprint(const StudySpec& study, std::string_view which) {
-  std::uint64_t h = Fnv1a("");
+  std::uint64_t h = Fnv1a(""), records = Fnv1a("");
+  std::set<std::filesystem::path> files(study.bases.begin(), study.bases.end());
   const std::vector<RunSpec> runs = EnumerateRuns(study);
   for (const RunSpec& r : runs) {
+    const std::filesystem::path& base = study.bases[static_cast<std::size_t>(r.base)];
     h = Fnv1a(fmt::format("{} {} {} {}\n", r.base, r.seed, fmt::join(r.overrides, " "),
-                          study.bases[static_cast<std::size_t>(r.base)].filename().string()),
+                          base.filename().string()),
               h);
-  }
-  std::string f = fmt::format("{} {}: {} runs, {:016x}\n", which, study.file.filename().string(),
-                              runs.size(), h);
-  std::set<std::filesystem::path> files;
-  for (const std::filesystem::path& base : study.bases) {
-    files.insert(base);
-    const LoadResult loaded = LoadScenario(base);
-    if (!loaded.scenario) continue;
+    // the run's record: every number it runs with, its overrides and defaults included
+    const LoadResult loaded = LoadScenario(base, r.overrides);
+    if (!loaded.scenario) {
+      records = Fnv1a(fmt::format("run {} invalid\n", r.id), records);
+      continue;
+    }
     const Scenario& sc = *loaded.scenario;
     files.insert(sc.robot.model_file);
     if (sc.reference.type == ReferenceType::kCsv) files.insert(sc.reference.file);
-    const std::string record =
-        Portable(Portable(loaded.effective_yaml, sc.robot.model_file), sc.reference.file);
-    f += fmt::format("record {} {:016x}\n", base.filename().string(), Fnv1a(record));
+    records = Fnv1a(Portable(Portable(loaded.effective_yaml, sc.robot.model_file), sc.reference.file),
+                    records);
   }
+  std::string f = fmt::format("{} {}: {} runs, {:016x}\n", which, study.file.filename().string(),
+                              runs.size(), h);
+  f += fmt::format("records {:016x}\n", records);
   for (const std::filesystem::path& file : files) {
     f += fmt::format("file {} {}\n", file.filename().string(), FileFingerprint(file));
   }

@@ -74,9 +74,9 @@ std::vector<RunSpec> EnumerateRuns(const StudySpec& study);
 std::vector<std::string> ParameterNames(const StudySpec& study);
 
 /// What the runs of `study` depend on, a line each (`which` names the study): their bases,
-/// overrides and seeds; each base's record, every number it runs with, defaults included
-/// (LoadResult::effective_yaml, its file paths as file names); and the files they read, by
-/// content. A batch or tune resumed on a folder must have the same (fingerprint.txt), so that
+/// overrides and seeds; their records, the numbers each runs with, its overrides and defaults
+/// included (LoadResult::effective_yaml, its file paths as file names); and the files they
+/// read, by content. A batch or tune resumed on a folder must have the same (fingerprint.txt), so that
 /// no folder mixes runs of two versions of a scenario, or of two versions' defaults.
 std::string StudyFingerprint(const StudySpec& study, std::string_view which = "study");
 

@@ -804,25 +804,20 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   // the history is this tune's only if what it depends on is the same (fingerprint.txt)
   const std::filesystem::path history_file = options.out_dir / "history.csv";
   const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
-  const bool existed = std::filesystem::exists(history_file);
-  const std::string fingerprint = Fingerprint(tune);
-  if (existed && options.resume) {
-    if (const std::string differs = FingerprintDiffers(fingerprint_file, fingerprint);
-        !differs.empty()) {
-      return fail(StudyOutcome::kBadInput,
-                  fmt::format("{}: not this tune's (the tune file, its studies, the files they "
-                              "read or a default they run with changed: {}); choose another --out",
-                              fingerprint_file.string(), differs));
-    }
+  const KeptFingerprint kept =
+      KeepFingerprint(history_file, fingerprint_file, Fingerprint(tune), options.resume);
+  if (kept.status == KeptFingerprint::Status::kDiffers) {
+    return fail(StudyOutcome::kBadInput,
+                fmt::format("{}: not this tune's (the tune file, its studies, the files they "
+                            "read or a default they run with changed: {}); choose another --out",
+                            fingerprint_file.string(), kept.text));
+  }
+  if (kept.status == KeptFingerprint::Status::kWriteError) {
+    return fail(StudyOutcome::kWriteError, kept.text);
   }
   std::map<int, std::string> done;
   if (!journal.Open(history_file, header, options.resume, done, why)) {
     return fail(StudyOutcome::kBadInput, why);
-  }
-  if (!existed) {
-    if (std::string err = WriteFileAtomically(fingerprint_file, fingerprint); !err.empty()) {
-      return fail(StudyOutcome::kWriteError, err);
-    }
   }
 
   // what NLopt minimises: the next evaluation, from the journal when it has it

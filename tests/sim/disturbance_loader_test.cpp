@@ -339,6 +339,10 @@ struct ErrorCase {
 };
 
 constexpr ErrorCase kEntryErrors[] = {
+    // "frction" is one edit from friction_patch's `friction` and from encoder_slip's
+    // `fraction`: the entry's own type's key is the one suggested
+    {"MisspeltKeyIsToldItsOwnTypesKey", "bullet", "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 1]], friction: 0.3, frction: 0.2}", 12, 80,
+     "disturbances[0].frction: unknown key (did you mean \"friction\"?)"},
     {"UnknownTypeListsTheChoices", "bullet", "{type: wind}", 12, 12,
      "disturbances[0].type: must be one of backlash, bump, command_delay, command_drop, "
      "encoder_noise, encoder_slip, force, friction_patch, gyro_bias, gyro_drift, motor_dead_zone, "

@@ -187,6 +187,9 @@ TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
   EXPECT_NE(b.find("\n  phi_d_deg: -135\n"), std::string::npos) << b;
   // no limit is no key (.inf is not a number a file may hold)
   EXPECT_EQ(b.find("dv_max_mps2"), std::string::npos) << b;
+  // numbers the loader reads with its own code are stated too
+  EXPECT_NE(b.find("\n    gyro_weight: 1\n"), std::string::npos) << b;
+  EXPECT_NE(b.find("\nseed: "), std::string::npos) << b;
 
   const LoadResult kinematic = LoadScenario(kSource / "scenarios" / "paper_path.yaml");
   ASSERT_TRUE(kinematic.errors.empty());
@@ -209,6 +212,18 @@ TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
   EXPECT_NE(a.find("\n  period_s: 0.1\n"), std::string::npos) << a;
   const LoadResult arcos_again = LoadScenarioFromString(a, kSource / "scenarios" / "arcos_record.yaml");
   EXPECT_TRUE(arcos_again.errors.empty()) << a;
+  // a velocity profile starts its virtual robot at a stated pose
+  EXPECT_NE(a.find("\n  initial_pose:\n    x_m: 0\n    y_m: 0\n    theta_deg: 0\n"),
+            std::string::npos) << a;
+
+  // a default that means "not given" is not stated: snapshots at times_s get no every_s: 0
+  const fs::path paper = kSource / "scenarios" / "paper_path.yaml";
+  const LoadResult times =
+      LoadScenarioFromString(ReadText(paper) + "snapshots: {times_s: [1]}\n", paper);
+  ASSERT_TRUE(times.errors.empty()) << times.errors.front().Format();
+  EXPECT_EQ(times.effective_yaml.find("every_s"), std::string::npos) << times.effective_yaml;
+  const LoadResult times_again = LoadScenarioFromString(times.effective_yaml, paper);
+  for (const ConfigError& e : times_again.errors) ADD_FAILURE() << e.Format();
 }
 
 TEST(EffectiveScenarioTest, TheRecordRunsTheSame) {

@@ -161,11 +161,16 @@ TEST_F(StudyTest, ResumeRefusesAnotherStudysJournal) {
 // resume refuses a journal whose runs ran with other numbers: here the base's physics rate, as
 // when a default changes between versions (the base's record, fingerprint.txt)
 TEST_F(StudyTest, ResumeRefusesAJournalOfAnotherVersionOfItsBase) {
-  const fs::path scenarios = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios";
-  const fs::path base = scenarios / "test_fingerprint_base.yaml";
-  const std::string text = ReadFile(scenarios / "paper_path.yaml");
+  // the base in the test's own folder (not the source tree, which other tests read)
+  const fs::path source = TWISTBENCH_SOURCE_DIR;
+  std::string text = ReadFile(source / "scenarios" / "paper_path.yaml");
+  const std::string relative_model = "../models/pioneer3dx.yaml";
+  ASSERT_NE(text.find(relative_model), std::string::npos);
+  text.replace(text.find(relative_model), relative_model.size(),
+               (source / "models" / "pioneer3dx.yaml").string());
+  const fs::path base = dir_ / "base.yaml";
   std::ofstream(base) << text;
-  const StudySpec s = Study("name: fp\nbase: ../test_fingerprint_base.yaml\n"
+  const StudySpec s = Study("name: fp\nbase: " + base.string() + "\n"
                             "overrides: [duration_s=12]\n"
                             "sweeps:\n  - {key: \"controller.ke[0]\", values: [0.8, 1.25]}\n");
   ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "a")), 0);
@@ -173,13 +178,12 @@ TEST_F(StudyTest, ResumeRefusesAJournalOfAnotherVersionOfItsBase) {
   EXPECT_EQ(RunBatchCode(s, Options(2, 0, 1, true, dir_ / "a")), 0);  // the same study resumes
   std::ofstream(base) << text << "physics_rate_hz: 1000\n";
   const StudyResult refused = RunBatch(s, Options(2, 0, 1, true, dir_ / "a"));
-  fs::remove(base);
   EXPECT_EQ(refused.outcome, StudyOutcome::kBadInput);
   ASSERT_FALSE(refused.messages.empty());
   EXPECT_NE(refused.messages.front().find("fingerprint.txt: not this study's"), std::string::npos)
       << refused.messages.front();
-  EXPECT_NE(refused.messages.front().find("\"record test_fingerprint_base.yaml "),
-            std::string::npos)
+  // the runs' records differ (before the file's hash does)
+  EXPECT_NE(refused.messages.front().find("it has \"records "), std::string::npos)
       << refused.messages.front();
 }
 
