@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -87,32 +88,31 @@ class MapKeys : public SchemaWalk<MapKeys> {
   std::string at_;
 };
 
-/// The keys the map at `at` of schema `S` knows, in order; with `only`, the keys that every type
-/// has and those of that type only.
+/// The keys the map at `at` of schema `S` declares, in order; with `only`, just those that belong
+/// to that type alone (a reference type's).
 template <typename S>
-std::vector<std::string_view> KnownKeys(const std::string& at = "",
-                                        std::string_view only = std::string_view{}, bool all = true) {
+std::vector<std::string_view> DeclaredKeys(const std::string& at,
+                                           std::optional<std::string_view> only) {
   S probe{};
   MapKeys walk(at);
   probe.Serialize(walk);
   std::vector<std::string_view> keys;
   for (const schema::Meta& m : walk.metas) {
-    if (all || m.only.empty() || m.only == only) keys.push_back(m.key);
+    if (!only || m.only == *only) keys.push_back(m.key);
   }
   return keys;
+}
+
+/// The keys the map at `at` of schema `S` knows, in order.
+template <typename S>
+std::vector<std::string_view> KnownKeys(const std::string& at = "") {
+  return DeclaredKeys<S>(at, std::nullopt);
 }
 
 /// The keys of the map at `at` that belong to the type `only` alone.
 template <typename S>
 std::vector<std::string_view> KeysOfType(const std::string& at, std::string_view only) {
-  S probe{};
-  MapKeys walk(at);
-  probe.Serialize(walk);
-  std::vector<std::string_view> keys;
-  for (const schema::Meta& m : walk.metas) {
-    if (m.only == only) keys.push_back(m.key);
-  }
-  return keys;
+  return DeclaredKeys<S>(at, only);
 }
 
 /// a whole number in [lo, hi]
