@@ -357,7 +357,7 @@ struct BulletRobot::Impl {
       e.body.reset();
       return;
     }
-    const DisturbanceSpec& s = e.spec;
+    const PayloadMass s = e.kind->payload(e.spec);
     const double side = 0.1;  // m, a compact load
     e.shape = std::make_unique<btBoxShape>(V(0.5 * side, 0.5 * side, 0.5 * side));
     btVector3 inertia;

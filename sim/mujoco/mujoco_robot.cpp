@@ -145,8 +145,8 @@ struct MujocoRobot::Impl {
 
     std::string payloads;
     for (const Entry& e : entries) {
-      if (e.kind->type != DisturbanceType::kPayload) continue;
-      const Vec3& o = e.spec.offset_m;
+      if (e.kind->payload == nullptr) continue;
+      const Vec3 o = e.kind->payload(e.spec).offset_m;
       payloads += fmt::format(
           "      <body name=\"payload{}\" pos=\"{} {} {}\">\n"
           "        <inertial pos=\"0 0 0\" mass=\"0\" diaginertia=\"0 0 0\"/>\n"
@@ -247,7 +247,7 @@ struct MujocoRobot::Impl {
       wheel_dof[i] = m->jnt_dofadr[joint];
     }
     for (Entry& e : entries) {
-      if (e.kind->type != DisturbanceType::kPayload) continue;
+      if (e.kind->payload == nullptr) continue;
       e.payload_body = mj_name2id(m, mjOBJ_BODY, fmt::format("payload{}", e.spec.index).c_str());
       TB_DEMAND(e.payload_body >= 0);
     }
@@ -325,7 +325,7 @@ struct MujocoRobot::Impl {
       // the payload body is always there, fixed to the chassis; it has its mass only while on
       const int body = entry_.payload_body;
       TB_DEMAND(body >= 0);
-      const double mass = on ? entry_.spec.mass_kg : 0.0;
+      const double mass = on ? entry_.kind->payload(entry_.spec).mass_kg : 0.0;
       const double side = 0.1;  // m, a compact load (the Bullet robot's box)
       const double i = mass * side * side / 6.0;
       if (impl_.m->body_mass[body] == mass) return;

@@ -32,4 +32,10 @@ bool IsNoOp(const DisturbanceSpec& spec) {
   return kind.is_no_op != nullptr && kind.is_no_op(spec);
 }
 
+std::vector<NamedValue> DisturbanceValues(const DisturbanceSpec& spec) {
+  const DisturbanceKind& kind = KindOf(spec.type);
+  if (kind.values == nullptr || !spec.values.has_value()) return {};
+  return kind.values(spec);
+}
+
 }  // namespace twistbench

@@ -72,6 +72,12 @@ struct DriveFaults {
   double backlash_rad = 0.0;   ///< total gear play at the wheel
 };
 
+/// A payload: a mass held at a point of the chassis (R frame).
+struct PayloadMass {
+  double mass_kg = 0.0;
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
+};
+
 /// An entry's own physics state, kept by the backend from step to step.
 struct PhysicsState {
   std::mt19937_64 rng;                                 ///< the entry's random stream
@@ -103,7 +109,7 @@ class DisturbancePhysics {
   virtual void SetFriction(int part, double friction, double lateral) = 0;
   /// The faults of a wheel's drive train over this step (0 right, 1 left).
   virtual DriveFaults& Faults(int wheel) = 0;
-  /// Fixes the entry's payload (`mass_kg` at `offset_m`) to the chassis, or takes it off.
+  /// Fixes the entry's payload (its kind's `payload`) to the chassis, or takes it off.
   virtual void HoldPayload(bool on) = 0;
   /// Adds a static box of `size_m` (length along the heading, width, height) standing on the
   /// floor, centred at `pose` (friction 1, like the floor).
@@ -122,10 +128,13 @@ struct DisturbanceKind {
   bool physics_only = false;           ///< acts on the physics: refused on the kinematic backend
   WindowKeys window = WindowKeys::kTimed;
 
-  /// Reads the type's own keys (the window and `wheel` are read before, unless kByProfile).
+  /// Reads the type's own keys into `spec.values`, the struct of its file (the window and
+  /// `wheel` are read before, unless kByProfile). Null: a type without values of its own.
   void (*read)(const scenario_internal::MapReader& map,
                const scenario_internal::DisturbanceContext& context,
                DisturbanceSpec& spec) = nullptr;
+  /// Its values by name (`DisturbanceValues`); `ValuesOf<T>` of its struct (null: none).
+  std::vector<NamedValue> (*values)(const DisturbanceSpec& spec) = nullptr;
   /// True when the entry can have no effect (null: never).
   bool (*is_no_op)(const DisturbanceSpec& spec) = nullptr;
   /// True when the entry acts in the control period [t_s, t_s + period_s) (null: in its window
@@ -151,6 +160,10 @@ struct DisturbanceKind {
   /// checks it: an impulse fires once, a payload is taken off at its end).
   void (*physics)(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
                   DisturbancePhysics& physics) = nullptr;
+
+  /// Physics: the payload the entry holds while its physics hook says so (null: none). The
+  /// backends build its body before the run.
+  PayloadMass (*payload)(const DisturbanceSpec& spec) = nullptr;
 
   /// Drawing: the static marks of the entry; `wheel_friction` is the model's.
   void (*terrain_marks)(const DisturbanceSpec& spec, double wheel_friction,

@@ -32,6 +32,23 @@ inline Scenario LoadAsBundledScenario(const std::string& yaml,
   return r.scenario.value();
 }
 
+/// One entry of `disturbances:`, written as a scenario file writes it (`{type: force, ...}`),
+/// read by the loader on the bullet backend in a 60 s run with a 0.1 s period, at `index` of its
+/// list (a type's values are its file's own struct: the loader is how a test makes them); any
+/// error fails the calling test.
+inline DisturbanceSpec Disturbance(std::string_view entry, int index = 0) {
+  Scenario sc = LoadAsBundledScenario(
+      "name: entry\nduration_s: 60\n"
+      "robot: {backend: bullet, model: ../models/pioneer3dx.yaml}\n"
+      "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\n"
+      "controller: {type: stsmc}\n"
+      "disturbances:\n  - " +
+      std::string(entry) + "\n");
+  DisturbanceSpec spec = sc.disturbances.at(0);
+  spec.index = index;
+  return spec;
+}
+
 /// Every error of a load, formatted.
 inline std::vector<std::string> Messages(const LoadResult& result) {
   std::vector<std::string> messages;

@@ -173,25 +173,15 @@ TEST(SnapshotsTest, NearestRowStaysWithinHalfAPeriodOfTheLog) {
 // backend refuses physics disturbances, so they are added to the loaded struct)
 Scenario TerrainScenario() {
   Scenario sc = *Load("snapshots: {times_s: [5], size_px: [320, 240]}\n").scenario;
-  DisturbanceSpec patch;
-  patch.type = DisturbanceType::kFrictionPatch;
-  patch.index = 0;
-  patch.polygon_m = {{1, -1}, {2, -1}, {2, 1}, {1, 1}};
-  patch.friction = 0.2;
-  DisturbanceSpec bump;
-  bump.type = DisturbanceType::kBump;
-  bump.index = 1;
-  bump.pose = Pose2{3, 0, 0};
-  bump.length_m = 0.2, bump.width_m = 1, bump.height_m = 0.02;
-  DisturbanceSpec ramp = bump;
-  ramp.type = DisturbanceType::kRamp;
-  ramp.index = 2;
-  ramp.run_m = 0.5;
-  DisturbanceSpec push;
-  push.type = DisturbanceType::kForce;
-  push.index = 3;
-  push.vector = Eigen::Vector3d(0, 50, 0);
-  sc.disturbances = {patch, bump, ramp, push};
+  using testing::Disturbance;
+  sc.disturbances = {
+      Disturbance("{type: friction_patch, polygon_m: [[1, -1], [2, -1], [2, 1], [1, 1]], "
+                  "friction: 0.2}",
+                  0),
+      Disturbance("{type: bump, at_m: [3, 0], length_m: 0.2, width_m: 1, height_m: 0.02}", 1),
+      Disturbance("{type: ramp, at_m: [3, 0], top_m: 0.2, width_m: 1, height_m: 0.02, run_m: 0.5}",
+                  2),
+      Disturbance("{type: force, force_n: [0, 50, 0]}", 3)};
   return sc;
 }
 

@@ -127,5 +127,14 @@ TEST(DisturbanceKindTest, EveryTypeActsOnItsOwnPath) {
   }
 }
 
+// a type with values of its own reads them and lists them (its loading test compares the
+// listing); one without (motor_failure) has neither, and a payload is physics
+TEST(DisturbanceKindTest, ATypeThatReadsValuesListsThem) {
+  for (const DisturbanceKind* kind : DisturbanceKinds()) {
+    EXPECT_EQ(kind->read != nullptr, kind->values != nullptr) << kind->name;
+    if (kind->payload != nullptr) EXPECT_TRUE(kind->physics_only) << kind->name;
+  }
+}
+
 }  // namespace
 }  // namespace twistbench

@@ -10,14 +10,16 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/scenario/disturbance.hpp"
 #include "common/config_fixtures.hpp"
+#include "sim/scenario/disturbance.hpp"
+#include "sim/scenario/disturbances/wrench.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 namespace {
 
+using scenario_internal::Profile;
 using testing::At;
 using testing::kData;
 using testing::kSourceDir;
@@ -76,110 +78,159 @@ constexpr std::string_view kEveryType =
     "  - {type: gyro_bias, bias_radps: 0.001}\n"
     "  - {type: gyro_drift, drift_radps_per_s: 1e-5}\n";
 
+// an entry's own values as DisturbanceValues lists them: names and numbers
+using Values = std::vector<std::pair<std::string_view, std::vector<double>>>;
+
+Values ValuesOf(const DisturbanceSpec& d) {
+  Values out;
+  for (const NamedValue& v : DisturbanceValues(d)) out.emplace_back(v.name, v.numbers);
+  return out;
+}
+
+double Num(auto e) { return static_cast<double>(e); }
+
 TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
   const LoadResult result = Load(WithTail("bullet", kEveryType));
   ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
   const std::vector<DisturbanceSpec>& d = result.scenario->disturbances;
   ASSERT_EQ(d.size(), 20u);
-  // degrees become radians exactly as DegToRad computes them; 1e-15 is a few ulps of pi/2
-  constexpr double kTol = 1e-15;
   for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i].index, static_cast<int>(i));
-
-  // a pulse: window, frame, vector, point
-  EXPECT_EQ(d[0].type, DisturbanceType::kForce);
-  EXPECT_EQ(d[0].profile, Profile::kPulse);
-  EXPECT_EQ(d[0].start_s, 20.0);
-  EXPECT_EQ(d[0].duration_s, 0.2);
-  EXPECT_EQ(d[0].frame, DisturbanceFrame::kWorld);
-  EXPECT_EQ(d[0].vector, Eigen::Vector3d(0, 40, 0));
-  EXPECT_EQ(d[0].point_m, Eigen::Vector3d(0, 0, 0.16));
-  // an impulse: its vector, no duration
-  EXPECT_EQ(d[1].profile, Profile::kImpulse);
-  EXPECT_EQ(d[1].vector, Eigen::Vector3d(0, 8, 0));
-  EXPECT_TRUE(std::isinf(d[1].duration_s));
-  // sine: defaults for the window and the point
-  EXPECT_EQ(d[2].profile, Profile::kSine);
-  EXPECT_EQ(d[2].start_s, 0.0);
-  EXPECT_TRUE(std::isinf(d[2].duration_s));
-  EXPECT_EQ(d[2].point_m, Eigen::Vector3d::Zero());
-  EXPECT_EQ(d[2].frequency_hz, 0.5);
-  EXPECT_NEAR(d[2].phase_rad, std::numbers::pi / 2, kTol);
-  EXPECT_EQ(d[3].profile, Profile::kRandom);
-  EXPECT_EQ(d[3].vector, Eigen::Vector3d(3, 3, 0));
-  EXPECT_EQ(d[3].cutoff_hz, 2.0);
-  EXPECT_EQ(d[2].cutoff_hz, DisturbanceSpec{}.cutoff_hz);
-  EXPECT_EQ(d[4].type, DisturbanceType::kTorque);
-  EXPECT_EQ(d[4].profile, Profile::kConstant);
-  EXPECT_EQ(d[4].frame, DisturbanceFrame::kBody);
-  EXPECT_EQ(d[4].vector, Eigen::Vector3d(0, 0, 0.5));
-
-  // terrain
-  EXPECT_EQ(d[5].type, DisturbanceType::kFrictionPatch);
-  ASSERT_EQ(d[5].polygon_m.size(), 4u);
-  EXPECT_EQ(d[5].polygon_m[1], Eigen::Vector2d(4, -1));
-  EXPECT_EQ(d[5].friction, 0.2);
-  EXPECT_EQ(d[5].lateral_friction, 0.3);
-  EXPECT_EQ(d[6].type, DisturbanceType::kRamp);
-  EXPECT_EQ(d[6].pose.x_m, 5.0);
-  EXPECT_EQ(d[6].pose.y_m, 0.0);
-  EXPECT_NEAR(d[6].pose.theta_rad, std::numbers::pi / 2, kTol);
-  EXPECT_EQ(d[6].width_m, 2.0);
-  EXPECT_EQ(d[6].height_m, 0.05);
-  EXPECT_EQ(d[6].run_m, 1.0);
-  EXPECT_EQ(d[6].length_m, 1.5);  // top_m
-  EXPECT_EQ(d[6].start_s, 0.0);
-  EXPECT_TRUE(std::isinf(d[6].duration_s));
-  EXPECT_EQ(d[7].type, DisturbanceType::kBump);
-  EXPECT_EQ(d[7].pose.x_m, 6.0);
-  EXPECT_EQ(d[7].pose.y_m, 2.0);
-  EXPECT_NEAR(d[7].pose.theta_rad, -std::numbers::pi / 2, kTol);
-  EXPECT_EQ(d[7].length_m, 0.05);
-  EXPECT_EQ(d[7].width_m, 1.0);
-  EXPECT_EQ(d[7].height_m, 0.01);
-
-  // payload
-  EXPECT_EQ(d[8].type, DisturbanceType::kPayload);
-  EXPECT_EQ(d[8].start_s, 10.0);
-  EXPECT_EQ(d[8].mass_kg, 5.0);
-  EXPECT_EQ(d[8].offset_m, Eigen::Vector3d(-0.1, 0, 0.25));
-
-  // actuators
-  EXPECT_EQ(d[9].type, DisturbanceType::kMotorTorqueScale);
-  EXPECT_EQ(d[9].wheel, WheelSelect::kRight);
-  EXPECT_EQ(d[9].scale, 0.5);
-  EXPECT_EQ(d[10].type, DisturbanceType::kMotorFailure);
-  EXPECT_EQ(d[10].wheel, WheelSelect::kLeft);
-  EXPECT_EQ(d[10].start_s, 30.0);
-  EXPECT_EQ(d[11].type, DisturbanceType::kMotorDeadZone);
-  EXPECT_EQ(d[11].wheel, WheelSelect::kBoth);
-  EXPECT_EQ(d[11].dead_zone_v, 0.5);
-  EXPECT_EQ(d[12].type, DisturbanceType::kBacklash);
-  EXPECT_EQ(d[12].backlash_rad, DegToRad(2.0));
-  EXPECT_EQ(d[13].type, DisturbanceType::kCommandDelay);
-  EXPECT_EQ(d[13].delay_periods, 2);
-  EXPECT_EQ(d[13].jitter_s, 0.02);
-  EXPECT_EQ(d[14].type, DisturbanceType::kCommandDrop);
-  EXPECT_EQ(d[14].probability, 0.1);
-  EXPECT_EQ(d[15].type, DisturbanceType::kVelocityInput);
-  EXPECT_EQ(d[15].v_bias_mps, 0.05);
-  EXPECT_EQ(d[15].w_bias_radps, 0.02);
-  EXPECT_EQ(d[15].v_amplitude_mps, 0.0);
-  EXPECT_EQ(d[15].w_amplitude_radps, 0.1);
-  EXPECT_EQ(d[15].frequency_hz, 0.2);
-  EXPECT_NEAR(d[15].phase_rad, std::numbers::pi / 4, kTol);
-
-  // sensors
-  EXPECT_EQ(d[16].type, DisturbanceType::kEncoderNoise);
-  EXPECT_EQ(d[16].std_ticks, 50.0);
-  EXPECT_EQ(d[17].type, DisturbanceType::kEncoderSlip);
-  EXPECT_EQ(d[17].wheel, WheelSelect::kRight);
-  EXPECT_EQ(d[17].slip_fraction, 0.05);
-  EXPECT_EQ(d[18].type, DisturbanceType::kGyroBias);
-  EXPECT_EQ(d[18].bias_radps, 0.001);
-  EXPECT_EQ(d[19].type, DisturbanceType::kGyroDrift);
-  EXPECT_EQ(d[19].drift_radps_per_s, 1e-5);
+  // degrees become radians exactly as DegToRad computes them
+  const double deg90 = DegToRad(90.0), deg45 = DegToRad(45.0);
+  const double pulse = Num(Profile::kPulse), impulse = Num(Profile::kImpulse);
+  const double sine = Num(Profile::kSine), noise = Num(Profile::kRandom);
+  const double constant = Num(Profile::kConstant);
+  const double world = Num(DisturbanceFrame::kWorld), body = Num(DisturbanceFrame::kBody);
+  struct Expected {
+    DisturbanceType type;
+    double start_s, duration_s;
+    WheelSelect wheel;
+    Values values;
+  };
+  const double inf = INFINITY;
+  const WheelSelect both = WheelSelect::kBoth;
+  const Expected expected[] = {
+      // a pulse: window, frame, vector, point
+      {DisturbanceType::kForce,
+       20,
+       0.2,
+       both,
+       {{"profile", {pulse}},
+        {"frame", {world}},
+        {"vector", {0, 40, 0}},
+        {"point_m", {0, 0, 0.16}},
+        {"frequency_hz", {0}},
+        {"phase_rad", {0}},
+        {"cutoff_hz", {1}}}},
+      // an impulse: its vector, no duration
+      {DisturbanceType::kForce,
+       20,
+       inf,
+       both,
+       {{"profile", {impulse}},
+        {"frame", {world}},
+        {"vector", {0, 8, 0}},
+        {"point_m", {0, 0, 0}},
+        {"frequency_hz", {0}},
+        {"phase_rad", {0}},
+        {"cutoff_hz", {1}}}},
+      // sine: defaults for the window and the point
+      {DisturbanceType::kForce,
+       0,
+       inf,
+       both,
+       {{"profile", {sine}},
+        {"frame", {world}},
+        {"vector", {5, 0, 0}},
+        {"point_m", {0, 0, 0}},
+        {"frequency_hz", {0.5}},
+        {"phase_rad", {deg90}},
+        {"cutoff_hz", {1}}}},
+      {DisturbanceType::kForce,
+       0,
+       inf,
+       both,
+       {{"profile", {noise}},
+        {"frame", {world}},
+        {"vector", {3, 3, 0}},
+        {"point_m", {0, 0, 0}},
+        {"frequency_hz", {0}},
+        {"phase_rad", {0}},
+        {"cutoff_hz", {2}}}},
+      {DisturbanceType::kTorque,
+       0,
+       inf,
+       both,
+       {{"profile", {constant}},
+        {"frame", {body}},
+        {"vector", {0, 0, 0.5}},
+        {"point_m", {0, 0, 0}},
+        {"frequency_hz", {0}},
+        {"phase_rad", {0}},
+        {"cutoff_hz", {1}}}},
+      // terrain
+      {DisturbanceType::kFrictionPatch,
+       0,
+       inf,
+       both,
+       {{"polygon_m", {2, -1, 4, -1, 4, 1, 2, 1}},
+        {"friction", {0.2}},
+        {"lateral_friction", {0.3}}}},
+      {DisturbanceType::kRamp,
+       0,
+       inf,
+       both,
+       {{"pose", {5, 0, deg90}},
+        {"width_m", {2}},
+        {"height_m", {0.05}},
+        {"run_m", {1}},
+        {"length_m", {1.5}}}},
+      {DisturbanceType::kBump,
+       0,
+       inf,
+       both,
+       {{"pose", {6, 2, -deg90}}, {"length_m", {0.05}}, {"width_m", {1}}, {"height_m", {0.01}}}},
+      // payload
+      {DisturbanceType::kPayload, 10, inf, both, {{"mass_kg", {5}}, {"offset_m", {-0.1, 0, 0.25}}}},
+      // actuators
+      {DisturbanceType::kMotorTorqueScale, 0, inf, WheelSelect::kRight, {{"scale", {0.5}}}},
+      {DisturbanceType::kMotorFailure, 30, inf, WheelSelect::kLeft, {}},
+      {DisturbanceType::kMotorDeadZone, 0, inf, both, {{"dead_zone_v", {0.5}}}},
+      {DisturbanceType::kBacklash, 0, inf, both, {{"backlash_rad", {DegToRad(2.0)}}}},
+      {DisturbanceType::kCommandDelay,
+       0,
+       inf,
+       both,
+       {{"delay_periods", {2}}, {"jitter_s", {0.02}}}},
+      {DisturbanceType::kCommandDrop, 0, inf, both, {{"probability", {0.1}}}},
+      {DisturbanceType::kVelocityInput,
+       0,
+       inf,
+       both,
+       {{"v_bias_mps", {0.05}},
+        {"w_bias_radps", {0.02}},
+        {"v_amplitude_mps", {0}},
+        {"w_amplitude_radps", {0.1}},
+        {"frequency_hz", {0.2}},
+        {"phase_rad", {deg45}}}},
+      // sensors
+      {DisturbanceType::kEncoderNoise, 0, inf, both, {{"std_ticks", {50}}}},
+      {DisturbanceType::kEncoderSlip, 0, inf, WheelSelect::kRight, {{"slip_fraction", {0.05}}}},
+      {DisturbanceType::kGyroBias, 0, inf, both, {{"bias_radps", {0.001}}}},
+      {DisturbanceType::kGyroDrift, 0, inf, both, {{"drift_radps_per_s", {1e-5}}}},
+  };
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(d[i].type, expected[i].type);
+    EXPECT_EQ(d[i].start_s, expected[i].start_s);
+    EXPECT_EQ(d[i].duration_s, expected[i].duration_s);
+    EXPECT_EQ(d[i].wheel, expected[i].wheel);
+    EXPECT_EQ(ValuesOf(d[i]), expected[i].values);
+  }
 }
 
+// what a key left out gives: the window of the whole run, both wheels, and each type's own
+// defaults (a lateral friction of NaN: the same as friction)
 TEST(DisturbanceLoaderTest, DefaultsAreTheStructDefaults) {
   const LoadResult result = Load(
       WithTail("bullet",
@@ -193,19 +244,35 @@ TEST(DisturbanceLoaderTest, DefaultsAreTheStructDefaults) {
   ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
   const std::vector<DisturbanceSpec>& d = result.scenario->disturbances;
   ASSERT_EQ(d.size(), 6u);
-  const DisturbanceSpec defaults;
-  EXPECT_EQ(d[0].profile, Profile::kConstant);
-  EXPECT_EQ(d[0].frame, DisturbanceFrame::kWorld);
-  EXPECT_EQ(d[0].start_s, 0.0);
-  EXPECT_TRUE(std::isinf(d[0].duration_s));
-  EXPECT_EQ(d[0].point_m, Eigen::Vector3d::Zero());
-  EXPECT_EQ(d[1].wheel, WheelSelect::kBoth);
-  EXPECT_TRUE(std::isnan(d[2].lateral_friction));  // NaN: the same as friction
-  EXPECT_EQ(d[3].pose.theta_rad, 0.0);
-  EXPECT_EQ(d[3].length_m, 0.0);  // no flat top
-  EXPECT_EQ(d[4].jitter_s, 0.0);
-  EXPECT_EQ(d[5].v_bias_mps, defaults.v_bias_mps);
-  EXPECT_EQ(d[5].frequency_hz, defaults.frequency_hz);
+  for (const DisturbanceSpec& entry : d) {
+    EXPECT_EQ(entry.start_s, 0.0);
+    EXPECT_TRUE(std::isinf(entry.duration_s));
+    EXPECT_EQ(entry.wheel, WheelSelect::kBoth);
+  }
+  EXPECT_EQ(ValuesOf(d[0]), (Values{{"profile", {Num(Profile::kConstant)}},
+                                    {"frame", {Num(DisturbanceFrame::kWorld)}},
+                                    {"vector", {1, 0, 0}},
+                                    {"point_m", {0, 0, 0}},
+                                    {"frequency_hz", {0}},
+                                    {"phase_rad", {0}},
+                                    {"cutoff_hz", {1}}}));
+  EXPECT_TRUE(ValuesOf(d[1]).empty());
+  const Values patch = ValuesOf(d[2]);
+  ASSERT_EQ(patch.size(), 3u);
+  EXPECT_EQ(patch[2].first, "lateral_friction");
+  EXPECT_TRUE(std::isnan(patch[2].second.at(0)));
+  EXPECT_EQ(ValuesOf(d[3]), (Values{{"pose", {1, 2, 0}},
+                                    {"width_m", {1}},
+                                    {"height_m", {0.02}},
+                                    {"run_m", {0.5}},
+                                    {"length_m", {0}}}));  // no flat top
+  EXPECT_EQ(ValuesOf(d[4]), (Values{{"delay_periods", {1}}, {"jitter_s", {0}}}));
+  EXPECT_EQ(ValuesOf(d[5]), (Values{{"v_bias_mps", {0}},
+                                    {"w_bias_radps", {0}},
+                                    {"v_amplitude_mps", {0}},
+                                    {"w_amplitude_radps", {0}},
+                                    {"frequency_hz", {0}},
+                                    {"phase_rad", {0}}}));
   EXPECT_TRUE(IsNoOp(d[5]));
 }
 
@@ -625,59 +692,62 @@ TEST(DisturbanceLoaderTest, TypeNamesArePhysicsOnlyAsDocumented) {
   }
 }
 
-// a spec of `type` with one field set by `set`
-template <typename Set>
-DisturbanceSpec Spec(DisturbanceType type, Set set) {
-  DisturbanceSpec spec;
-  spec.type = type;
-  set(spec);
-  return spec;
+// True when `entry` (on bullet) loads as a no-op
+bool LoadsAsNoOp(std::string_view entry) {
+  const LoadResult result = Load(WithEntry("bullet", entry));
+  EXPECT_TRUE(result.errors.empty()) << entry << ": " << result.errors.front().Format();
+  if (!result.errors.empty()) return false;
+  return IsNoOp(result.scenario->disturbances.at(0));
 }
 
 TEST(DisturbanceLoaderTest, IsNoOpOnlyWithoutMagnitude) {
-  using T = DisturbanceType;
-  const auto none = [](DisturbanceSpec&) {};
-  // zero magnitude: no effect
-  EXPECT_TRUE(IsNoOp(Spec(T::kForce, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kForce, [](DisturbanceSpec& s) { s.profile = Profile::kImpulse; })));
-  EXPECT_TRUE(IsNoOp(Spec(T::kTorque, [](DisturbanceSpec& s) { s.profile = Profile::kRandom; })));
-  EXPECT_TRUE(IsNoOp(Spec(T::kMotorTorqueScale, none)));  // scale 1
-  EXPECT_TRUE(IsNoOp(Spec(T::kMotorDeadZone, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kBacklash, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kCommandDelay, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kCommandDrop, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.frequency_hz = 1; })));
-  EXPECT_TRUE(IsNoOp(Spec(T::kEncoderNoise, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kEncoderSlip, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kOdometryNoise, none)));
-  EXPECT_FALSE(IsNoOp(Spec(T::kOdometryNoise, [](DisturbanceSpec& s) { s.std_fraction = 0.01; })));
-  EXPECT_TRUE(IsNoOp(Spec(T::kGyroBias, none)));
-  EXPECT_TRUE(IsNoOp(Spec(T::kGyroDrift, none)));
-  // always an effect, whatever the values (a zero payload mass is refused by validation)
-  EXPECT_FALSE(IsNoOp(Spec(T::kFrictionPatch, none)));
-  EXPECT_FALSE(IsNoOp(Spec(T::kRamp, none)));
-  EXPECT_FALSE(IsNoOp(Spec(T::kBump, none)));
-  EXPECT_FALSE(IsNoOp(Spec(T::kPayload, none)));
-  EXPECT_FALSE(IsNoOp(Spec(T::kMotorFailure, none)));
-  // any magnitude: an effect
-  EXPECT_FALSE(IsNoOp(Spec(T::kForce, [](DisturbanceSpec& s) { s.vector.z() = -1e-9; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kTorque, [](DisturbanceSpec& s) { s.vector.x() = 1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kMotorTorqueScale, [](DisturbanceSpec& s) { s.scale = 0; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kMotorDeadZone, [](DisturbanceSpec& s) { s.dead_zone_v = 0.1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kBacklash, [](DisturbanceSpec& s) { s.backlash_rad = 0.01; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDelay, [](DisturbanceSpec& s) { s.delay_periods = 1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDelay, [](DisturbanceSpec& s) { s.jitter_s = 0.01; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kCommandDrop, [](DisturbanceSpec& s) { s.probability = 0.1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.v_bias_mps = -0.1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.w_bias_radps = 0.1; })));
-  EXPECT_FALSE(
-      IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.v_amplitude_mps = 0.1; })));
-  EXPECT_FALSE(
-      IsNoOp(Spec(T::kVelocityInput, [](DisturbanceSpec& s) { s.w_amplitude_radps = 0.1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kEncoderNoise, [](DisturbanceSpec& s) { s.std_ticks = 1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kEncoderSlip, [](DisturbanceSpec& s) { s.slip_fraction = 0.1; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kGyroBias, [](DisturbanceSpec& s) { s.bias_radps = -1e-6; })));
-  EXPECT_FALSE(IsNoOp(Spec(T::kGyroDrift, [](DisturbanceSpec& s) { s.drift_radps_per_s = 1e-9; })));
+  // zero magnitude, as the values a key left out gives: no effect
+  for (const std::string_view entry : {
+           "{type: force, force_n: [0, 0, 0]}",
+           "{type: force, profile: impulse, impulse_ns: [0, 0, 0]}",
+           "{type: torque, profile: random, torque_nm: [0, 0, 0]}",
+           "{type: motor_torque_scale, scale: 1}",
+           "{type: motor_dead_zone, dead_zone_v: 0}",
+           "{type: backlash, backlash_deg: 0}",
+           "{type: command_delay, periods: 0}",
+           "{type: command_drop, probability: 0}",
+           "{type: velocity_input, frequency_hz: 1}",
+           "{type: encoder_noise, std_ticks: 0}",
+           "{type: encoder_slip, fraction: 0}",
+           "{type: odometry_noise, std_fraction: 0}",
+           "{type: gyro_bias, bias_radps: 0}",
+           "{type: gyro_drift, drift_radps_per_s: 0}",
+       }) {
+    EXPECT_TRUE(LoadsAsNoOp(entry)) << entry;
+  }
+  // always an effect, whatever the values (a zero payload mass is refused by validation); any
+  // magnitude: an effect
+  for (const std::string_view entry : {
+           "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [0, 1]], friction: 0.9}",
+           "{type: ramp, at_m: [1, 2], width_m: 1, height_m: 0.02, run_m: 0.5}",
+           "{type: bump, at_m: [1, 2], length_m: 0.1, width_m: 1, height_m: 0.01}",
+           "{type: payload, mass_kg: 1e-9}",
+           "{type: motor_failure}",
+           "{type: force, force_n: [0, 0, -1e-9]}",
+           "{type: torque, torque_nm: [1, 0, 0]}",
+           "{type: motor_torque_scale, scale: 0}",
+           "{type: motor_dead_zone, dead_zone_v: 0.1}",
+           "{type: backlash, backlash_deg: 0.5}",
+           "{type: command_delay, periods: 1}",
+           "{type: command_delay, periods: 0, jitter_s: 0.01}",
+           "{type: command_drop, probability: 0.1}",
+           "{type: velocity_input, v_bias_mps: -0.1}",
+           "{type: velocity_input, w_bias_radps: 0.1}",
+           "{type: velocity_input, v_amplitude_mps: 0.1, frequency_hz: 1}",
+           "{type: velocity_input, w_amplitude_radps: 0.1, frequency_hz: 1}",
+           "{type: encoder_noise, std_ticks: 1}",
+           "{type: encoder_slip, fraction: 0.1}",
+           "{type: odometry_noise, std_fraction: 0.01}",
+           "{type: gyro_bias, bias_radps: -1e-6}",
+           "{type: gyro_drift, drift_radps_per_s: 1e-9}",
+       }) {
+    EXPECT_FALSE(LoadsAsNoOp(entry)) << entry;
+  }
 }
 
 TEST(DisturbanceLoaderTest, ZeroMagnitudeEntriesLoadAsNoOps) {

@@ -32,13 +32,9 @@ Scenario Load(const std::string& yaml, const std::vector<std::string>& overrides
   return testing::LoadAsBundledScenario(yaml, overrides);
 }
 
-DisturbanceSpec Spec(DisturbanceType type, double start_s = 0.0, double duration_s = INFINITY) {
-  DisturbanceSpec d;
-  d.type = type;
-  d.start_s = start_s;
-  d.duration_s = duration_s;
-  return d;
-}
+// an entry of `disturbances:` as a scenario file writes it (its stream the hash of its text,
+// unless it says `stream:`)
+using testing::Disturbance;
 
 const LogRow& At(const RunResult& r, double t) {
   return r.rows.at(static_cast<std::size_t>(std::llround(t / 0.1)));
@@ -52,11 +48,10 @@ void Measured(const char* what, double value) { std::printf("[ measured ] %s = %
 TEST(DisturbanceTest, PushTowardsPlusYMovesTheRobotTowardsPlusY) {
   Scenario sc = Load(kStraight);
   const RunResult calm = RunScenario(sc);
-  DisturbanceSpec push = Spec(DisturbanceType::kForce, 5.0, 0.2);
-  push.profile = Profile::kPulse;
-  push.vector = {0.0, 100.0, 0.0};
-  push.point_m = {-0.06, 0.0, 0.16};  // at the centre of mass
-  sc.disturbances.push_back(push);
+  // at the centre of mass
+  sc.disturbances.push_back(
+      Disturbance("{type: force, start_s: 5, duration_s: 0.2, profile: pulse, "
+                  "force_n: [0, 100, 0], point_m: [-0.06, 0, 0.16]}"));
   const RunResult pushed = RunScenario(sc);
   const double dy = At(pushed, 5.5).true_pose.y_m - At(calm, 5.5).true_pose.y_m;
   Measured("y displacement 0.3 s after the push, m", dy);
@@ -70,11 +65,9 @@ TEST(DisturbanceTest, PushTowardsPlusYMovesTheRobotTowardsPlusY) {
 TEST(DisturbanceTest, ImpulseMovesTheRobotOnce) {
   Scenario sc = Load(kStraight);
   const RunResult calm = RunScenario(sc);
-  DisturbanceSpec kick = Spec(DisturbanceType::kForce, 5.0);
-  kick.profile = Profile::kImpulse;
-  kick.vector = {0.0, -10.0, 0.0};
-  kick.point_m = {-0.06, 0.0, 0.16};
-  sc.disturbances.push_back(kick);
+  sc.disturbances.push_back(
+      Disturbance("{type: force, start_s: 5, profile: impulse, "
+                  "impulse_ns: [0, -10, 0], point_m: [-0.06, 0, 0.16]}"));
   const RunResult kicked = RunScenario(sc);
   EXPECT_LT(At(kicked, 5.5).true_pose.y_m - At(calm, 5.5).true_pose.y_m, -0.005);
   int active = 0;
@@ -98,16 +91,11 @@ TEST(DisturbanceTest, LowFrictionPatchRaisesSlip) {
   };
   // the plant's answer to the wiggle, not the firmware's smoothing of it: no ramps
   Scenario sc = Load(kStraight, {"robot.firmware=ideal"});
-  DisturbanceSpec wiggle = Spec(DisturbanceType::kVelocityInput, 2.0);
-  wiggle.w_amplitude_radps = 1.5;
-  wiggle.frequency_hz = 1.0;
-  sc.disturbances.push_back(wiggle);
+  sc.disturbances.push_back(
+      Disturbance("{type: velocity_input, start_s: 2, w_amplitude_radps: 1.5, frequency_hz: 1}"));
   const RunResult grip = RunScenario(sc);
-  DisturbanceSpec ice = Spec(DisturbanceType::kFrictionPatch);
-  ice.polygon_m = {{1.0, -2.0}, {3.0, -2.0}, {3.0, 2.0}, {1.0, 2.0}};
-  ice.friction = 0.05;
-  ice.index = 1;
-  sc.disturbances.push_back(ice);
+  sc.disturbances.push_back(Disturbance(
+      "{type: friction_patch, polygon_m: [[1, -2], [3, -2], [3, 2], [1, 2]], friction: 0.05}", 1));
   const RunResult slide = RunScenario(sc);
   Measured("mean side slip on grip, m/s", side_slip_on_patch(grip));
   Measured("mean side slip on the patch, m/s", side_slip_on_patch(slide));
@@ -132,10 +120,7 @@ TEST(DisturbanceTest, PayloadRaisesWheelTorques) {
   yaml.replace(yaml.find("x_m: -0.412132"), 14, "x_m: -0.412132");
   Scenario sc = Load(yaml, {"controller.feedback=ground_truth", "duration_s=3"});
   const RunResult light = RunScenario(sc);
-  DisturbanceSpec load = Spec(DisturbanceType::kPayload, 0.0);
-  load.mass_kg = 10.0;
-  load.offset_m = {-0.05, 0.0, 0.3};
-  sc.disturbances.push_back(load);
+  sc.disturbances.push_back(Disturbance("{type: payload, mass_kg: 10, offset_m: [-0.05, 0, 0.3]}"));
   const RunResult heavy = RunScenario(sc);
   Measured("mean torque accelerating, no payload, N m", mean_torque_accelerating(light));
   Measured("mean torque accelerating, 10 kg payload, N m", mean_torque_accelerating(heavy));
@@ -163,10 +148,7 @@ TEST(DisturbanceTest, CommandDelayRaisesTheTrackingError) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "reference.knots[0][2]=0.3",
                                  "robot.initial_pose.x_m=-0.8"});
   const RunResult prompt = RunScenario(sc);
-  DisturbanceSpec delay = Spec(DisturbanceType::kCommandDelay);
-  delay.delay_periods = 3;
-  delay.jitter_s = 0.05;
-  sc.disturbances.push_back(delay);
+  sc.disturbances.push_back(Disturbance("{type: command_delay, periods: 3, jitter_s: 0.05}"));
   const RunResult late = RunScenario(sc);
   Measured("IAE of Lh_e, prompt", prompt.metrics.channel[0].iae);
   Measured("IAE of Lh_e, 0.3 s late", late.metrics.channel[0].iae);
@@ -177,9 +159,7 @@ TEST(DisturbanceTest, CommandDelayRaisesTheTrackingError) {
 // never moves
 TEST(DisturbanceTest, DroppedCommandsNeverArrive) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=3"});
-  DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);
-  drop.probability = 1.0;
-  sc.disturbances.push_back(drop);
+  sc.disturbances.push_back(Disturbance("{type: command_drop, probability: 1}"));
   const RunResult r = RunScenario(sc);
   EXPECT_EQ(r.rows.back().true_pose.x_m, r.rows.front().true_pose.x_m);
 }
@@ -187,9 +167,8 @@ TEST(DisturbanceTest, DroppedCommandsNeverArrive) {
 // on the kinematic backend a bias on v moves the robot ahead of where it is told to be
 TEST(DisturbanceTest, VelocityInputBiasOnKinematic) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"});
-  DisturbanceSpec bias = Spec(DisturbanceType::kVelocityInput, 5.0, 1.0);
-  bias.v_bias_mps = 0.1;
-  sc.disturbances.push_back(bias);
+  sc.disturbances.push_back(
+      Disturbance("{type: velocity_input, start_s: 5, duration_s: 1, v_bias_mps: 0.1}"));
   const RunResult calm = RunScenario(Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"}));
   const RunResult biased = RunScenario(sc);
   // 0.1 m/s for 1 s: 10 cm ahead at 6 s, less what the controller has taken back by then
@@ -204,9 +183,7 @@ TEST(DisturbanceTest, VelocityInputBiasOnKinematic) {
 TEST(DisturbanceTest, MotorFailureSwervesTheRobot) {
   Scenario sc = Load(kStraight);
   const RunResult healthy = RunScenario(sc);
-  DisturbanceSpec fail = Spec(DisturbanceType::kMotorFailure, 5.0);
-  fail.wheel = WheelSelect::kLeft;
-  sc.disturbances.push_back(fail);
+  sc.disturbances.push_back(Disturbance("{type: motor_failure, start_s: 5, wheel: left}"));
   const RunResult broken = RunScenario(sc);
   EXPECT_GT(broken.metrics.channel[0].iae, 3.0 * healthy.metrics.channel[0].iae);
   for (const LogRow& row : broken.rows) {
@@ -219,9 +196,7 @@ TEST(DisturbanceTest, MotorFailureSwervesTheRobot) {
 // gyro bias: the odometry's heading drifts by bias * time (gyro weight 1)
 TEST(DisturbanceTest, GyroBiasTurnsTheOdometry) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=10"});
-  DisturbanceSpec bias = Spec(DisturbanceType::kGyroBias);
-  bias.bias_radps = 0.01;
-  sc.disturbances.push_back(bias);
+  sc.disturbances.push_back(Disturbance("{type: gyro_bias, bias_radps: 0.01}"));
   const RunResult r = RunScenario(sc);
   const LogRow& last = r.rows.back();
   EXPECT_NEAR(last.odometry_pose.theta_rad - last.true_pose.theta_rad, 0.1, 2e-3);
@@ -243,13 +218,8 @@ TEST(DisturbanceTest, RampIsSolidGround) {
   };
   Scenario sc = Load(kStraight, {"controller.feedback=ground_truth"});
   const RunResult flat = RunScenario(sc);
-  DisturbanceSpec ramp = Spec(DisturbanceType::kRamp);
-  ramp.pose = {2.0, 0.0, 0.0};
-  ramp.width_m = 3.0;
-  ramp.height_m = 0.08;
-  ramp.run_m = 0.8;
-  ramp.length_m = 0.5;
-  sc.disturbances.push_back(ramp);
+  sc.disturbances.push_back(Disturbance(
+      "{type: ramp, at_m: [2, 0], width_m: 3, height_m: 0.08, run_m: 0.8, top_m: 0.5}"));
   const RunResult hill = RunScenario(sc);
   ASSERT_EQ(hill.status, RunStatus::kOk) << hill.reason;
   Measured("mean torque (both wheels) flat, N m", mean_torque_on_slope(flat));
@@ -277,20 +247,14 @@ TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
   };
   const auto clean = ticks_after({});
   EXPECT_NEAR(static_cast<double>(clean[0]), 1e7, 10.0);
-  DisturbanceSpec slip = Spec(DisturbanceType::kEncoderSlip);
-  slip.wheel = WheelSelect::kRight;
-  slip.slip_fraction = 0.05;
-  const auto slipped = ticks_after({slip});
+  const auto slipped =
+      ticks_after({Disturbance("{type: encoder_slip, wheel: right, fraction: 0.05}")});
   EXPECT_NEAR(static_cast<double>(slipped[0]), 0.95e7, 10.0);
   EXPECT_EQ(slipped[1], clean[1]);
-  DisturbanceSpec noise = Spec(DisturbanceType::kEncoderNoise);
-  noise.std_ticks = 100.0;
-  const auto noisy = ticks_after({noise});
+  const auto noisy = ticks_after({Disturbance("{type: encoder_noise, std_ticks: 100}")});
   EXPECT_NE(noisy[0], clean[0]);
   EXPECT_NEAR(static_cast<double>(noisy[0]), static_cast<double>(clean[0]), 500.0);  // 5 sigma
-  DisturbanceSpec odo = Spec(DisturbanceType::kOdometryNoise);
-  odo.std_fraction = 0.05;
-  const auto drifted = ticks_after({odo});
+  const auto drifted = ticks_after({Disturbance("{type: odometry_noise, std_fraction: 0.05}")});
   // 50 increments of 2e5 ticks, each off by 5 %: a random walk of ~0.05 x 2e5 x sqrt(50) = 7e4
   EXPECT_GT(std::abs(static_cast<double>(drifted[0] - clean[0])), 1000.0);
   EXPECT_LT(std::abs(static_cast<double>(drifted[0] - clean[0])), 5 * 7.1e4);
@@ -300,9 +264,7 @@ TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
 TEST(DisturbanceTest, GyroDriftGrowsQuadratically) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=10",
                                  "controller.feedback=ground_truth"});
-  DisturbanceSpec drift = Spec(DisturbanceType::kGyroDrift);
-  drift.drift_radps_per_s = 0.002;
-  sc.disturbances.push_back(drift);
+  sc.disturbances.push_back(Disturbance("{type: gyro_drift, drift_radps_per_s: 0.002}"));
   const RunResult r = RunScenario(sc);
   // heading error = drift t^2 / 2 = 0.1 rad at 10 s (the ground-truth loop keeps the truth on track)
   const LogRow& last = r.rows.back();
@@ -315,12 +277,8 @@ TEST(DisturbanceTest, BacklashAndDeadZoneDegradeTracking) {
   Scenario sc = Load(kStraight, {"reference.knots[0][2]=0.3", "controller.feedback=ground_truth",
                                  "duration_s=12", "robot.firmware=ideal"});
   const RunResult clean = RunScenario(sc);
-  DisturbanceSpec play = Spec(DisturbanceType::kBacklash);
-  play.backlash_rad = DegToRad(5.0);
-  DisturbanceSpec dead = Spec(DisturbanceType::kMotorDeadZone);
-  dead.dead_zone_v = 2.0;
-  dead.index = 1;
-  sc.disturbances = {play, dead};
+  sc.disturbances = {Disturbance("{type: backlash, backlash_deg: 5}"),
+                     Disturbance("{type: motor_dead_zone, dead_zone_v: 2}", 1)};
   const RunResult sloppy = RunScenario(sc);
   ASSERT_EQ(sloppy.status, RunStatus::kOk) << sloppy.reason;
   Measured("IAE of phi_e, clean", clean.metrics.channel[1].iae);
@@ -345,24 +303,22 @@ TEST(DisturbanceTest, DErrorShowsInTheTrueError) {
 TEST(DisturbanceTest, ZeroMagnitudeLeavesTheLogByteIdentical) {
   Scenario sc = Load(kStraight, {"duration_s=8"});
   const std::string none = FormatLogCsv(RunScenario(sc));
-  DisturbanceSpec force = Spec(DisturbanceType::kForce, 1.0, 2.0);  // zero vector
-  DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);        // probability 0
-  DisturbanceSpec input = Spec(DisturbanceType::kVelocityInput);     // all zeros
-  DisturbanceSpec scale = Spec(DisturbanceType::kMotorTorqueScale);  // scale 1
-  DisturbanceSpec slip = Spec(DisturbanceType::kEncoderSlip);        // fraction 0
-  for (DisturbanceSpec* d : {&force, &drop, &input, &scale, &slip}) sc.disturbances.push_back(*d);
+  int index = 0;
+  for (const char* entry :
+       {"{type: force, start_s: 1, duration_s: 2, force_n: [0, 0, 0]}",
+        "{type: command_drop, probability: 0}", "{type: velocity_input}",
+        "{type: motor_torque_scale, scale: 1}", "{type: encoder_slip, fraction: 0}"}) {
+    sc.disturbances.push_back(Disturbance(entry, index++));
+  }
   EXPECT_EQ(FormatLogCsv(RunScenario(sc)), none);
 }
 
 // the same seed gives the same random force; another seed another
 TEST(DisturbanceTest, RandomForceIsSeeded) {
   Scenario sc = Load(kStraight, {"duration_s=6"});
-  DisturbanceSpec wind = Spec(DisturbanceType::kForce, 1.0);
-  wind.profile = Profile::kRandom;
-  wind.vector = {5.0, 5.0, 0.0};
-  wind.cutoff_hz = 2.0;
-  wind.stream = 12345;
-  sc.disturbances.push_back(wind);
+  sc.disturbances.push_back(
+      Disturbance("{type: force, start_s: 1, profile: random, force_n: [5, 5, 0], cutoff_hz: 2, "
+                  "stream: 12345}"));
   const std::string a = FormatLogCsv(RunScenario(sc));
   EXPECT_EQ(a, FormatLogCsv(RunScenario(sc)));
   sc.seed = 2;
@@ -375,16 +331,10 @@ TEST(DisturbanceTest, StreamsAreIndependentOfOtherEntries) {
   auto right_ticks = [](bool with_left_noise) {
     KinematicRobot inner(DriveGeometry{}, Pose2{});
     std::vector<DisturbanceSpec> specs;
-    DisturbanceSpec right = Spec(DisturbanceType::kEncoderNoise);
-    right.wheel = WheelSelect::kRight;
-    right.std_ticks = 100.0;
-    right.stream = 7;
-    specs.push_back(right);
+    specs.push_back(Disturbance("{type: encoder_noise, wheel: right, std_ticks: 100, stream: 7}"));
     if (with_left_noise) {
-      DisturbanceSpec left = right;
-      left.wheel = WheelSelect::kLeft;
-      left.stream = 8;
-      specs.insert(specs.begin(), left);
+      specs.insert(specs.begin(),
+                   Disturbance("{type: encoder_noise, wheel: left, std_ticks: 100, stream: 8}"));
     }
     DisturbedRobot robot(inner, inner, specs, DriveGeometry{}, 0.1, 1e-3, 42);
     robot.Configure();
@@ -406,13 +356,9 @@ TEST(DisturbanceTest, StreamsAreIndependentOfOtherEntries) {
 TEST(DisturbanceTest, CommandStreamsAreIndependentOfOrder) {
   auto trajectory = [](bool drop_first) {
     Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=5"});
-    DisturbanceSpec drop = Spec(DisturbanceType::kCommandDrop);
-    drop.probability = 0.3;
-    drop.stream = 1;
-    DisturbanceSpec delay = Spec(DisturbanceType::kCommandDelay);
-    delay.delay_periods = 1;
-    delay.jitter_s = 0.02;
-    delay.stream = 2;
+    const DisturbanceSpec drop = Disturbance("{type: command_drop, probability: 0.3, stream: 1}");
+    const DisturbanceSpec delay =
+        Disturbance("{type: command_delay, periods: 1, jitter_s: 0.02, stream: 2}");
     sc.disturbances = drop_first ? std::vector<DisturbanceSpec>{drop, delay}
                                  : std::vector<DisturbanceSpec>{delay, drop};
     sc.disturbances[0].index = 0;

@@ -1,14 +1,14 @@
 // The simulated robot on each physics engine (Bullet, MuJoCo): the same checks against first
 // principles and the model file's data, from rest and from motion, on both.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "common/config_fixtures.hpp"
 #include "common/pioneer_model.hpp"
-
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/plant/drive_train.hpp"
@@ -135,12 +135,9 @@ TEST_P(EngineRobotTest, ZeroCommandStaysPut) {
 // wheels had too little inertia about their radial axes used to stay squeezed against saturated
 // tyre friction, creeping at 3-5 mm/s and 0.3-0.9 deg/s for ever (docs/bullet.md)
 TEST_P(EngineRobotTest, ComesToRestAfterATurnOrAPush) {
-  DisturbanceSpec push;  // 25 N sideways for 0.5 s at the axle centre, world frame
-  push.type = DisturbanceType::kForce;
-  push.profile = Profile::kPulse;
-  push.start_s = 0.5;
-  push.duration_s = 0.5;
-  push.vector = Eigen::Vector3d(0.0, 25.0, 0.0);
+  // 25 N sideways for 0.5 s at the axle centre, world frame
+  const DisturbanceSpec push = testing::Disturbance(
+      "{type: force, profile: pulse, start_s: 0.5, duration_s: 0.5, force_n: [0, 25, 0]}");
   struct Case {
     const char* name;
     Twist2 twist;
@@ -313,13 +310,8 @@ TEST(MujocoRobotTest, AnUnstableStepFailsEveryReadWithWhy) {
   MujocoRobotConfig config;
   config.model = PioneerModel();
   config.physics_rate_hz = 1000.0;  // stepped at 1 ms below
-  DisturbanceSpec push;
-  push.type = DisturbanceType::kForce;
-  push.profile = Profile::kConstant;
-  push.start_s = 0.5;
-  push.duration_s = 0.1;
-  push.vector = Eigen::Vector3d(1e300, 0.0, 0.0);
-  config.disturbances.push_back(push);
+  config.disturbances.push_back(
+      testing::Disturbance("{type: force, start_s: 0.5, duration_s: 0.1, force_n: [1e300, 0, 0]}"));
   MujocoRobot robot(config);
   ASSERT_TRUE(robot.Configure().ok);
   ASSERT_TRUE(robot.Activate().ok);

@@ -5,6 +5,9 @@
 // its figures ("[ measured ] ...", the numbers in the doc) and says where its tolerance comes
 // from. The robot is driven as the runner drives it: the plant at the default physics rate, behind the
 // motion firmware (sim/firmware/) or alone (`robot.firmware: ideal`).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,13 +18,11 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "common/config_fixtures.hpp"
 #include "common/pioneer_model.hpp"
-
 #include "sim/bullet/bullet_robot.hpp"
-#include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/firmware/firmware_robot.hpp"
+#include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -710,14 +711,10 @@ TEST_P(ValidationTest, LateralPushHoldsBelowTheFrictionLimitAndSlidesAbove) {
   Measured("push at floor level that lifts a wheel, N", ph.LateralRollThresholdN());
 
   auto push = [](double force, double start, double duration, double x, double z) {
-    DisturbanceSpec d;
-    d.type = DisturbanceType::kForce;
-    d.profile = Profile::kPulse;
-    d.start_s = start;
-    d.duration_s = duration;
-    d.vector = Eigen::Vector3d(0.0, force, 0.0);
-    d.point_m = Eigen::Vector3d(x, 0.0, z);
-    return d;
+    return testing::Disturbance(
+        fmt::format("{{type: force, profile: pulse, start_s: {}, duration_s: {}, force_n: [0, {}, "
+                    "0], point_m: [{}, 0, {}]}}",
+                    start, duration, force, x, z));
   };
   // how long the force acts: the robot's window test on t = k dt, [start, start + duration)
   auto acting_s = [](double start, double duration) {

@@ -8,20 +8,36 @@ namespace {
 
 using namespace scenario_internal;
 
+struct Bump {
+  Pose2 pose;  ///< centre on the floor and heading (x along the length)
+  double length_m = 0.0, width_m = 0.0, height_m = 0.0;
+  template <typename List>
+  void ListValues(List& list) const {
+    list("pose", pose);
+    list("length_m", length_m);
+    list("width_m", width_m);
+    list("height_m", height_m);
+  }
+};
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  ReadPlacement(map, spec);
-  RequireInto(map, "length_m", Bound::kPositive, spec.length_m);
-  RequireInto(map, "width_m", Bound::kPositive, spec.width_m);
-  RequireInto(map, "height_m", Bound::kPositive, spec.height_m);
+  Bump v;
+  ReadPlacement(map, v.pose);
+  RequireInto(map, "length_m", Bound::kPositive, v.length_m);
+  RequireInto(map, "width_m", Bound::kPositive, v.width_m);
+  RequireInto(map, "height_m", Bound::kPositive, v.height_m);
+  spec.values = v;
 }
 
 void Build(const DisturbanceSpec& s, DisturbancePhysics& physics) {
-  physics.AddStaticBox(s.pose, Eigen::Vector3d(s.length_m, s.width_m, s.height_m));
+  const Bump& v = s.Values<Bump>();
+  physics.AddStaticBox(v.pose, Eigen::Vector3d(v.length_m, v.width_m, v.height_m));
 }
 
 void Marks(const DisturbanceSpec& d, double, TerrainMarks& marks) {
-  marks.obstacles.push_back({Eigen::Vector2d(d.pose.x_m, d.pose.y_m),
-                             Eigen::Vector3d(d.length_m, d.width_m, d.height_m), d.pose.theta_rad});
+  const Bump& v = d.Values<Bump>();
+  marks.obstacles.push_back({Eigen::Vector2d(v.pose.x_m, v.pose.y_m),
+                             Eigen::Vector3d(v.length_m, v.width_m, v.height_m), v.pose.theta_rad});
 }
 
 }  // namespace
@@ -34,6 +50,7 @@ const DisturbanceKind& BumpKind() {
       .physics_only = true,
       .window = WindowKeys::kTerrain,
       .read = Read,
+      .values = ValuesOf<Bump>,
       .build = Build,
       .terrain_marks = Marks,
   };

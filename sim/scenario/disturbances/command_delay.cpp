@@ -14,21 +14,34 @@ namespace {
 
 using namespace scenario_internal;
 
+struct CommandDelay {
+  int delay_periods = 0;  ///< whole control periods
+  double jitter_s = 0.0;  ///< extra delay, uniform in [0, jitter_s]
+  template <typename List>
+  void ListValues(List& list) const {
+    list("delay_periods", delay_periods);
+    list("jitter_s", jitter_s);
+  }
+};
+
+const CommandDelay& Of(const DisturbanceSpec& d) { return d.Values<CommandDelay>(); }
+
 void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
   ErrorList& errors = map.errors();
+  CommandDelay& v = spec.values.emplace<CommandDelay>();
   if (const TreeNode* node = map.Require("periods")) {
     if (const auto periods = AsSeed(errors, *node, map.Path("periods"))) {
       if (*periods > static_cast<std::uint64_t>(INT_MAX)) {
         errors.Add(node->source, map.Path("periods"),
                    fmt::format("must be below 2^31 (got {})", Describe(*node)));
       } else {
-        spec.delay_periods = static_cast<int>(*periods);
+        v.delay_periods = static_cast<int>(*periods);
       }
     }
   }
   if (const TreeNode* node = map.Get("jitter_s")) {
-    if (ReadNumber(map, "jitter_s", spec.jitter_s, Bound::kNonNegative) && context.period_s &&
-        spec.jitter_s >= *context.period_s) {
+    if (ReadNumber(map, "jitter_s", v.jitter_s, Bound::kNonNegative) && context.period_s &&
+        v.jitter_s >= *context.period_s) {
       errors.Add(node->source, map.Path("jitter_s"),
                  fmt::format("must be < controller.period_s = {} s (got {})", *context.period_s,
                              Describe(*node)));
@@ -36,11 +49,11 @@ void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSp
   }
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.delay_periods == 0 && spec.jitter_s == 0.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).delay_periods == 0 && Of(d).jitter_s == 0.0; }
 
 // whole periods plus a uniform draw in [0, jitter_s]; the draw is made whatever the others drew
 void Command(const DisturbanceSpec& d, double period_s, std::mt19937_64& rng, CommandFate& fate) {
-  fate.delay_s += d.delay_periods * period_s + d.jitter_s * Uniform01(rng);
+  fate.delay_s += Of(d).delay_periods * period_s + Of(d).jitter_s * Uniform01(rng);
 }
 
 }  // namespace
@@ -51,6 +64,7 @@ const DisturbanceKind& CommandDelayKind() {
       .name = "command_delay",
       .keys = {"start_s", "duration_s", "periods", "jitter_s"},
       .read = Read,
+      .values = ValuesOf<CommandDelay>,
       .is_no_op = IsNoOp,
       .command = Command,
   };

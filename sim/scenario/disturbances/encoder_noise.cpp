@@ -9,17 +9,29 @@ namespace {
 
 using namespace scenario_internal;
 
+struct EncoderNoise {
+  double std_ticks = 0.0;  ///< standard deviation per read
+  template <typename List>
+  void ListValues(List& list) const {
+    list("std_ticks", std_ticks);
+  }
+};
+
+const EncoderNoise& Of(const DisturbanceSpec& d) { return d.Values<EncoderNoise>(); }
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInto(map, "std_ticks", Bound::kNonNegative, spec.std_ticks);
+  EncoderNoise v;
+  RequireInto(map, "std_ticks", Bound::kNonNegative, v.std_ticks);
+  spec.values = v;
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.std_ticks == 0.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).std_ticks == 0.0; }
 
 // on the reading only: it does not accumulate
 void Reading(const DisturbanceSpec& d, double, std::mt19937_64& rng, std::array<double, 2>& ticks,
              double&) {
   for (int i = 0; i < 2; ++i) {
-    if (Selects(d.wheel, i)) ticks[i] += d.std_ticks * StandardNormal(rng);
+    if (Selects(d.wheel, i)) ticks[i] += Of(d).std_ticks * StandardNormal(rng);
   }
 }
 
@@ -31,6 +43,7 @@ const DisturbanceKind& EncoderNoiseKind() {
       .name = "encoder_noise",
       .keys = {"start_s", "duration_s", "wheel", "std_ticks"},
       .read = Read,
+      .values = ValuesOf<EncoderNoise>,
       .is_no_op = IsNoOp,
       .reading = Reading,
   };

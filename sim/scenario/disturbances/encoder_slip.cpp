@@ -8,13 +8,25 @@ namespace {
 
 using namespace scenario_internal;
 
+struct EncoderSlip {
+  double slip_fraction = 0.0;  ///< share of rotation not counted, [0, 1)
+  template <typename List>
+  void ListValues(List& list) const {
+    list("slip_fraction", slip_fraction);
+  }
+};
+
+const EncoderSlip& Of(const DisturbanceSpec& d) { return d.Values<EncoderSlip>(); }
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInRange(map, "fraction", 0.0, 1.0, true, spec.slip_fraction);
+  EncoderSlip v;
+  RequireInRange(map, "fraction", 0.0, 1.0, true, v.slip_fraction);
+  spec.values = v;
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.slip_fraction == 0.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).slip_fraction == 0.0; }
 
-double CountFactor(const DisturbanceSpec& d, std::mt19937_64&) { return 1.0 - d.slip_fraction; }
+double CountFactor(const DisturbanceSpec& d, std::mt19937_64&) { return 1.0 - Of(d).slip_fraction; }
 
 }  // namespace
 
@@ -24,6 +36,7 @@ const DisturbanceKind& EncoderSlipKind() {
       .name = "encoder_slip",
       .keys = {"start_s", "duration_s", "wheel", "fraction"},
       .read = Read,
+      .values = ValuesOf<EncoderSlip>,
       .is_no_op = IsNoOp,
       .count_factor = CountFactor,
   };

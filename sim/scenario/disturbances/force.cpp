@@ -17,13 +17,15 @@ void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSp
 
 // an arrow along the force; a sine pushes either way; a random force is drawn along its
 // standard deviations
-PushMark Push(const DisturbanceSpec& d, const Pose2& pose, double t_s) {
+PushMark Push(const DisturbanceSpec& spec, const Pose2& pose, double t_s) {
+  const Wrench& d = spec.Values<Wrench>();
   Eigen::Vector3d direction = d.vector;
   if (d.frame == DisturbanceFrame::kBody) {
     direction.head<2>() = Rotated(pose.theta_rad, d.vector.head<2>());
   }
   if (d.profile == Profile::kSine) {
-    const double phase = 2.0 * std::numbers::pi * d.frequency_hz * (t_s - d.start_s) + d.phase_rad;
+    const double phase =
+        2.0 * std::numbers::pi * d.frequency_hz * (t_s - spec.start_s) + d.phase_rad;
     if (std::sin(phase) < 0.0) direction = -direction;
   }
   return PushMark{direction, d.point_m};
@@ -45,6 +47,7 @@ const DisturbanceKind& ForceKind() {
       .physics_only = true,
       .window = WindowKeys::kByProfile,
       .read = Read,
+      .values = ValuesOf<Wrench>,
       .is_no_op = WrenchIsNoOp,
       .active = WrenchActive,
       .physics = Physics,

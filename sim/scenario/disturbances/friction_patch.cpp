@@ -10,16 +10,29 @@ namespace {
 
 using namespace scenario_internal;
 
+struct FrictionPatch {
+  std::vector<Eigen::Vector2d> polygon_m;  ///< region on the floor (>= 3 points)
+  double friction = 0.9;                   ///< wheel and caster friction in it
+  double lateral_friction = NAN;           ///< along the axle (NaN: = friction)
+  template <typename List>
+  void ListValues(List& list) const {
+    list("polygon_m", polygon_m);
+    list("friction", friction);
+    list("lateral_friction", lateral_friction);
+  }
+};
+
 void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
+  FrictionPatch& v = spec.values.emplace<FrictionPatch>();
   if (const TreeNode* node = map.Require("polygon_m")) {
-    ReadPolygon(map.errors(), *node, map.Path("polygon_m"), spec.polygon_m);
+    ReadPolygon(map.errors(), *node, map.Path("polygon_m"), v.polygon_m);
   }
   const std::size_t problems = map.errors().errors().size();
-  RequireInto(map, "friction", Bound::kPositive, spec.friction);
+  RequireInto(map, "friction", Bound::kPositive, v.friction);
   const bool friction_read = map.errors().errors().size() == problems;
-  if (ReadNumber(map, "lateral_friction", spec.lateral_friction, Bound::kPositive) &&
-      friction_read && context.backend == BackendType::kMujoco &&
-      !std::isnan(spec.lateral_friction) && spec.lateral_friction != spec.friction) {
+  if (ReadNumber(map, "lateral_friction", v.lateral_friction, Bound::kPositive) && friction_read &&
+      context.backend == BackendType::kMujoco && !std::isnan(v.lateral_friction) &&
+      v.lateral_friction != v.friction) {
     // MuJoCo's contact friction is the same in every direction along the floor
     map.errors().Add(map.Get("lateral_friction")->source, map.Path("lateral_friction"),
                      fmt::format("must equal friction with robot.backend: mujoco, whose contact "
@@ -29,7 +42,8 @@ void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSp
 }
 
 // slippery below the model's wheel friction, grippy otherwise
-void Marks(const DisturbanceSpec& d, double wheel_friction, TerrainMarks& marks) {
+void Marks(const DisturbanceSpec& spec, double wheel_friction, TerrainMarks& marks) {
+  const FrictionPatch& d = spec.Values<FrictionPatch>();
   marks.regions.push_back(
       {d.polygon_m, d.friction < wheel_friction ? RegionStyle::kSlippery : RegionStyle::kGrippy});
 }
@@ -48,8 +62,9 @@ bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y)
 }
 
 // a wheel or the caster whose centre is inside the polygon gets the patch's friction
-void Physics(const DisturbanceSpec& s, double t_s, PhysicsState&, DisturbancePhysics& physics) {
-  if (!s.InWindow(t_s)) return;
+void Physics(const DisturbanceSpec& spec, double t_s, PhysicsState&, DisturbancePhysics& physics) {
+  if (!spec.InWindow(t_s)) return;
+  const FrictionPatch& s = spec.Values<FrictionPatch>();
   for (int part = 0; part < 3; ++part) {
     const Eigen::Vector2d p = physics.PartXY(part);
     if (InsidePolygon(s.polygon_m, p.x(), p.y())) {
@@ -68,6 +83,7 @@ const DisturbanceKind& FrictionPatchKind() {
       .keys = {"start_s", "duration_s", "polygon_m", "friction", "lateral_friction"},
       .physics_only = true,
       .read = Read,
+      .values = ValuesOf<FrictionPatch>,
       .physics = Physics,
       .terrain_marks = Marks,
   };

@@ -8,18 +8,30 @@ namespace {
 
 using namespace scenario_internal;
 
+struct GyroBias {
+  double bias_radps = 0.0;
+  template <typename List>
+  void ListValues(List& list) const {
+    list("bias_radps", bias_radps);
+  }
+};
+
+const GyroBias& Of(const DisturbanceSpec& d) { return d.Values<GyroBias>(); }
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInto(map, "bias_radps", Bound::kAny, spec.bias_radps);
+  GyroBias v;
+  RequireInto(map, "bias_radps", Bound::kAny, v.bias_radps);
+  spec.values = v;
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.bias_radps == 0.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).bias_radps == 0.0; }
 
 void Reading(const DisturbanceSpec& d, double, std::mt19937_64&, std::array<double, 2>&,
              double& gyro_z_radps) {
-  gyro_z_radps += d.bias_radps;
+  gyro_z_radps += Of(d).bias_radps;
 }
 
-double GyroAngle(const DisturbanceSpec& d, double, double dt_s) { return d.bias_radps * dt_s; }
+double GyroAngle(const DisturbanceSpec& d, double, double dt_s) { return Of(d).bias_radps * dt_s; }
 
 }  // namespace
 
@@ -29,6 +41,7 @@ const DisturbanceKind& GyroBiasKind() {
       .name = "gyro_bias",
       .keys = {"start_s", "duration_s", "bias_radps"},
       .read = Read,
+      .values = ValuesOf<GyroBias>,
       .is_no_op = IsNoOp,
       .reading = Reading,
       .gyro_angle = GyroAngle,

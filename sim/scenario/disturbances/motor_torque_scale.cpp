@@ -8,14 +8,26 @@ namespace {
 
 using namespace scenario_internal;
 
+struct MotorTorqueScale {
+  double scale = 1.0;  ///< factor on the current limit (>= 0)
+  template <typename List>
+  void ListValues(List& list) const {
+    list("scale", scale);
+  }
+};
+
+const MotorTorqueScale& Of(const DisturbanceSpec& d) { return d.Values<MotorTorqueScale>(); }
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInto(map, "scale", Bound::kNonNegative, spec.scale);
+  MotorTorqueScale v;
+  RequireInto(map, "scale", Bound::kNonNegative, v.scale);
+  spec.values = v;
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.scale == 1.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).scale == 1.0; }
 
 void Physics(const DisturbanceSpec& s, double t_s, PhysicsState&, DisturbancePhysics& physics) {
-  FaultSelectedWheels(s, t_s, physics, [&](DriveFaults& f) { f.current_scale *= s.scale; });
+  FaultSelectedWheels(s, t_s, physics, [&](DriveFaults& f) { f.current_scale *= Of(s).scale; });
 }
 
 }  // namespace
@@ -27,6 +39,7 @@ const DisturbanceKind& MotorTorqueScaleKind() {
       .keys = {"start_s", "duration_s", "wheel", "scale"},
       .physics_only = true,
       .read = Read,
+      .values = ValuesOf<MotorTorqueScale>,
       .is_no_op = IsNoOp,
       .physics = Physics,
   };

@@ -10,14 +10,26 @@ namespace {
 
 using namespace scenario_internal;
 
+struct OdometryNoise {
+  double std_fraction = 0.0;  ///< standard deviation of each increment's share
+  template <typename List>
+  void ListValues(List& list) const {
+    list("std_fraction", std_fraction);
+  }
+};
+
+const OdometryNoise& Of(const DisturbanceSpec& d) { return d.Values<OdometryNoise>(); }
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInto(map, "std_fraction", Bound::kNonNegative, spec.std_fraction);
+  OdometryNoise v;
+  RequireInto(map, "std_fraction", Bound::kNonNegative, v.std_fraction);
+  spec.values = v;
 }
 
-bool IsNoOp(const DisturbanceSpec& spec) { return spec.std_fraction == 0.0; }
+bool IsNoOp(const DisturbanceSpec& d) { return Of(d).std_fraction == 0.0; }
 
 double CountFactor(const DisturbanceSpec& d, std::mt19937_64& rng) {
-  return 1.0 + d.std_fraction * StandardNormal(rng);
+  return 1.0 + Of(d).std_fraction * StandardNormal(rng);
 }
 
 }  // namespace
@@ -28,6 +40,7 @@ const DisturbanceKind& OdometryNoiseKind() {
       .name = "odometry_noise",
       .keys = {"start_s", "duration_s", "wheel", "std_fraction"},
       .read = Read,
+      .values = ValuesOf<OdometryNoise>,
       .is_no_op = IsNoOp,
       .count_factor = CountFactor,
   };

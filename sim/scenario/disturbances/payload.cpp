@@ -8,9 +8,26 @@ namespace {
 
 using namespace scenario_internal;
 
+struct Payload {
+  double mass_kg = 0.0;
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  ///< its centre in the robot frame
+  template <typename List>
+  void ListValues(List& list) const {
+    list("mass_kg", mass_kg);
+    list("offset_m", offset_m);
+  }
+};
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  RequireInto(map, "mass_kg", Bound::kPositive, spec.mass_kg);
-  ReadVector(map, "offset_m", false, spec.offset_m);
+  Payload v;
+  RequireInto(map, "mass_kg", Bound::kPositive, v.mass_kg);
+  ReadVector(map, "offset_m", false, v.offset_m);
+  spec.values = v;
+}
+
+PayloadMass Held(const DisturbanceSpec& d) {
+  const Payload& v = d.Values<Payload>();
+  return {v.mass_kg, v.offset_m};
 }
 
 // fixed to the chassis over the window
@@ -28,7 +45,9 @@ const DisturbanceKind& PayloadKind() {
       .keys = {"start_s", "duration_s", "mass_kg", "offset_m"},
       .physics_only = true,
       .read = Read,
+      .values = ValuesOf<Payload>,
       .physics = Physics,
+      .payload = Held,
   };
   return kind;
 }

@@ -10,16 +10,35 @@ namespace {
 
 using namespace scenario_internal;
 
+struct Ramp {
+  Pose2 pose;  ///< centre on the floor and heading (x up the first slope)
+  double width_m = 0.0;
+  double height_m = 0.0;
+  double run_m = 0.0;     ///< horizontal length of each slope
+  double length_m = 0.0;  ///< length of the flat top (`top_m`)
+  template <typename List>
+  void ListValues(List& list) const {
+    list("pose", pose);
+    list("width_m", width_m);
+    list("height_m", height_m);
+    list("run_m", run_m);
+    list("length_m", length_m);
+  }
+};
+
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  ReadPlacement(map, spec);
-  RequireInto(map, "width_m", Bound::kPositive, spec.width_m);
-  RequireInto(map, "height_m", Bound::kPositive, spec.height_m);
-  RequireInto(map, "run_m", Bound::kPositive, spec.run_m);
-  ReadNumber(map, "top_m", spec.length_m, Bound::kNonNegative);
+  Ramp v;
+  ReadPlacement(map, v.pose);
+  RequireInto(map, "width_m", Bound::kPositive, v.width_m);
+  RequireInto(map, "height_m", Bound::kPositive, v.height_m);
+  RequireInto(map, "run_m", Bound::kPositive, v.run_m);
+  ReadNumber(map, "top_m", v.length_m, Bound::kNonNegative);
+  spec.values = v;
 }
 
 // slope up, flat top, slope down: a convex prism along x
-void Build(const DisturbanceSpec& s, DisturbancePhysics& physics) {
+void Build(const DisturbanceSpec& spec, DisturbancePhysics& physics) {
+  const Ramp& s = spec.Values<Ramp>();
   std::vector<Eigen::Vector3d> points;
   const double foot = 0.5 * s.length_m + s.run_m, top = 0.5 * s.length_m;
   for (double y : {-0.5 * s.width_m, 0.5 * s.width_m}) {
@@ -43,7 +62,8 @@ std::vector<Eigen::Vector2d> Rectangle(const Eigen::Vector2d& centre, double yaw
 }
 
 // two slope footprints and the flat top as a box
-void Marks(const DisturbanceSpec& d, double, TerrainMarks& marks) {
+void Marks(const DisturbanceSpec& spec, double, TerrainMarks& marks) {
+  const Ramp& d = spec.Values<Ramp>();
   const Eigen::Vector2d centre(d.pose.x_m, d.pose.y_m);
   const double yaw = d.pose.theta_rad;
   const double offset = 0.5 * (d.length_m + d.run_m);
@@ -67,6 +87,7 @@ const DisturbanceKind& RampKind() {
       .physics_only = true,
       .window = WindowKeys::kTerrain,
       .read = Read,
+      .values = ValuesOf<Ramp>,
       .build = Build,
       .terrain_marks = Marks,
   };

@@ -148,12 +148,12 @@ void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& pat
   }
 }
 
-void ReadPlacement(const MapReader& map, DisturbanceSpec& spec) {
-  Eigen::Vector2d at_m(spec.pose.x_m, spec.pose.y_m);
+void ReadPlacement(const MapReader& map, Pose2& pose) {
+  Eigen::Vector2d at_m(pose.x_m, pose.y_m);
   ReadVector(map, "at_m", true, at_m);
-  spec.pose.x_m = at_m.x();
-  spec.pose.y_m = at_m.y();
-  ReadDegrees(map, "heading_deg", spec.pose.theta_rad);
+  pose.x_m = at_m.x();
+  pose.y_m = at_m.y();
+  ReadDegrees(map, "heading_deg", pose.theta_rad);
 }
 
 }  // namespace twistbench::scenario_internal

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "controller/types.hpp"
 #include "sim/scenario/disturbance.hpp"
 #include "sim/scenario/disturbance_loader.hpp"
 #include "sim/scenario/loader_helpers.hpp"
@@ -47,7 +48,7 @@ void ReadWindow(const MapReader& map, const DisturbanceContext& context, bool wi
 void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& path,
                  std::vector<Eigen::Vector2d>& out);
 
-/// Static terrain's placement: `at_m` (required) and `heading_deg` into `spec.pose`.
-void ReadPlacement(const MapReader& map, DisturbanceSpec& spec);
+/// Static terrain's placement: `at_m` (required) and `heading_deg` into `pose`.
+void ReadPlacement(const MapReader& map, Pose2& pose);
 
 }  // namespace twistbench::scenario_internal

@@ -28,6 +28,7 @@ const DisturbanceKind& TorqueKind() {
       .physics_only = true,
       .window = WindowKeys::kByProfile,
       .read = Read,
+      .values = ValuesOf<Wrench>,
       .is_no_op = WrenchIsNoOp,
       .active = WrenchActive,
       .physics = Physics,

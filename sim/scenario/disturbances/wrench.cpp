@@ -46,6 +46,7 @@ bool ProfileUses(Profile profile, std::string_view key, bool impulse_key, bool v
 void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is_force,
                 DisturbanceSpec& spec) {
   ErrorList& errors = map.errors();
+  Wrench& w = spec.values.emplace<Wrench>();
   const std::string_view vector_key = is_force ? "force_n" : "torque_nm";
   const std::string_view impulse_key = is_force ? "impulse_ns" : "impulse_nms";
   std::optional<Profile> profile = Profile::kConstant;
@@ -56,7 +57,7 @@ void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is
                                {"constant", Profile::kConstant},
                                {"sine", Profile::kSine},
                                {"random", Profile::kRandom}});
-    if (profile) spec.profile = *profile;
+    if (profile) w.profile = *profile;
   }
   // keys of another profile
   if (profile) {
@@ -81,47 +82,50 @@ void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is
 
   // the vector: an impulse, or a force or torque (a standard deviation when random)
   if (!profile) {
-    ReadVector(map, vector_key, false, spec.vector);
-    ReadVector(map, impulse_key, false, spec.vector);
+    ReadVector(map, vector_key, false, w.vector);
+    ReadVector(map, impulse_key, false, w.vector);
   } else {
-    ReadVector(map, impulse ? impulse_key : vector_key, true, spec.vector,
+    ReadVector(map, impulse ? impulse_key : vector_key, true, w.vector,
                profile == Profile::kRandom ? Bound::kNonNegative : Bound::kAny);
   }
   if (const TreeNode* node = map.Get("frame")) {
     if (const auto frame = AsEnum<DisturbanceFrame>(
             errors, *node, map.Path("frame"),
             {{"world", DisturbanceFrame::kWorld}, {"body", DisturbanceFrame::kBody}})) {
-      spec.frame = *frame;
+      w.frame = *frame;
     }
   }
-  if (is_force) ReadVector(map, "point_m", false, spec.point_m);
+  if (is_force) ReadVector(map, "point_m", false, w.point_m);
 
   // profile parameters
   if (profile == Profile::kSine) {
-    if (const auto f = RequireNumber(map, "frequency_hz", Bound::kPositive)) spec.frequency_hz = *f;
+    if (const auto f = RequireNumber(map, "frequency_hz", Bound::kPositive)) w.frequency_hz = *f;
   } else if (!profile) {
-    ReadNumber(map, "frequency_hz", spec.frequency_hz, Bound::kPositive);
+    ReadNumber(map, "frequency_hz", w.frequency_hz, Bound::kPositive);
   }
-  if (!profile || profile == Profile::kSine) ReadDegrees(map, "phase_deg", spec.phase_rad);
+  if (!profile || profile == Profile::kSine) ReadDegrees(map, "phase_deg", w.phase_rad);
   if (!profile || profile == Profile::kRandom) {
-    ReadNumber(map, "cutoff_hz", spec.cutoff_hz, Bound::kPositive);
+    ReadNumber(map, "cutoff_hz", w.cutoff_hz, Bound::kPositive);
   }
 }
 
-bool WrenchIsNoOp(const DisturbanceSpec& spec) { return spec.vector == Eigen::Vector3d::Zero(); }
+bool WrenchIsNoOp(const DisturbanceSpec& spec) {
+  return spec.Values<Wrench>().vector == Eigen::Vector3d::Zero();
+}
 
 bool WrenchActive(const DisturbanceSpec& spec, double t_s, double period_s) {
-  if (spec.profile != Profile::kImpulse) return spec.InWindow(t_s);
+  if (spec.Values<Wrench>().profile != Profile::kImpulse) return spec.InWindow(t_s);
   return spec.start_s >= t_s && spec.start_s < t_s + period_s;
 }
 
-void WrenchPhysics(const DisturbanceSpec& s, double t_s, PhysicsState& state,
+void WrenchPhysics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
                    DisturbancePhysics& physics, bool is_force) {
+  const Wrench& s = spec.Values<Wrench>();
   const bool impulse = s.profile == Profile::kImpulse;
-  if (impulse ? (state.fired || t_s < s.start_s) : !s.InWindow(t_s)) return;
+  if (impulse ? (state.fired || t_s < spec.start_s) : !spec.InWindow(t_s)) return;
   Eigen::Vector3d v = s.vector;
   if (s.profile == Profile::kSine) {
-    v *= std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t_s - s.start_s) + s.phase_rad);
+    v *= std::sin(2.0 * std::numbers::pi * s.frequency_hz * (t_s - spec.start_s) + s.phase_rad);
   } else if (s.profile == Profile::kRandom) {
     // first-order low-pass of white noise, stationary standard deviation `vector`
     const double a = std::exp(-2.0 * std::numbers::pi * s.cutoff_hz * physics.dt_s());
