@@ -43,9 +43,13 @@ struct Meta {
   /// Its default means "not given" (snapshots.every_s: 0, times_s instead): a run's record
   /// does not state it.
   bool unstated = false;
-  /// The `robot.backend`s that take the key, space-separated ("bullet mujoco"); "" for every
-  /// one. The loader refuses it on the others (BackendKeysTest checks that it does).
+  /// The backends that take the key, space-separated words of their `BackendTraits::words`
+  /// (a backend's name, `simulated`, `engine`); "" for every one. The loader refuses it on the
+  /// others, with one message (BackendKeysTest checks that it does).
   std::string_view backends = "";
+  /// Why the other backends refuse it, ending the refusal's message ("a real robot keeps its
+  /// own time"); "" for no reason beyond the list.
+  std::string_view refused_why = "";
 };
 
 /// A key and the member it fills.
@@ -71,6 +75,18 @@ struct ProbeArchive {
 /// A map of the file whose keys are declared by `Serialize` (a struct of its own).
 template <typename T>
 concept Serializable = requires(T& t, ProbeArchive& a) { t.Serialize(a); };
+
+/// True when the space-separated `list` names `word` (an empty list names every word).
+constexpr bool ListNames(std::string_view list, std::string_view word) {
+  if (list.empty()) return true;
+  for (std::size_t at = 0; at <= list.size();) {
+    std::size_t end = list.find(' ', at);
+    if (end == std::string_view::npos) end = list.size();
+    if (list.substr(at, end - at) == word) return true;
+    at = end + 1;
+  }
+  return false;
+}
 
 template <typename T>
 struct IsOptional : std::false_type {};

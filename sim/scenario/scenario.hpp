@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +16,7 @@
 #include "controller/error_model.hpp"
 #include "controller/metrics.hpp"
 #include "controller/reference.hpp"
+#include "controller/schema_field.hpp"
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
 #include "sim/firmware/firmware_limits.hpp"
@@ -133,24 +135,52 @@ enum class BackendType {
   kArcos,  ///< a robot (or MobileSim, or `twistbench serve`) over ARCOS: no simulated plant
 };
 
-/// The backend's name as written in `robot.backend`.
-constexpr const char* BackendName(BackendType type) {
-  switch (type) {
-    case BackendType::kKinematic:
-      return "kinematic";
-    case BackendType::kBullet:
-      return "bullet";
-    case BackendType::kMujoco:
-      return "mujoco";
-    case BackendType::kArcos:
-      return "arcos";
+/// What a backend is to the loader: its name in `robot.backend` and the words by which a key's
+/// declared `backends` (schema::Meta) names it. Besides its name: `simulated` when the runner
+/// steps a model of the robot (its clock is `physics_rate_hz`, its odometry counts encoder
+/// ticks, disturbances are injected into it); `engine` when that model has bodies and contacts
+/// (sensors, physics disturbances). A key declared for `engine` is taken by every physics
+/// engine, the one added next included. Its factory is sim/run/backends.cpp's.
+struct BackendTraits {
+  BackendType type;
+  const char* name;
+  std::string_view words;
+};
+
+inline constexpr BackendTraits kBackendTraits[] = {
+    {BackendType::kKinematic, "kinematic", "kinematic simulated"},
+    {BackendType::kBullet, "bullet", "bullet simulated engine"},
+    {BackendType::kMujoco, "mujoco", "mujoco simulated engine"},
+    {BackendType::kArcos, "arcos", "arcos"},
+};
+
+constexpr const BackendTraits& TraitsOf(BackendType type) {
+  for (const BackendTraits& traits : kBackendTraits) {
+    if (traits.type == type) return traits;
   }
-  return "?";
+  return kBackendTraits[0];  // unreachable: every BackendType has its row
+}
+
+/// The backend's name as written in `robot.backend`.
+constexpr const char* BackendName(BackendType type) { return TraitsOf(type).name; }
+
+/// True when a key declared for `backends` (space-separated words, "" for all) is taken by
+/// `type`: the list names one of its words.
+constexpr bool BackendTakes(std::string_view backends, BackendType type) {
+  if (backends.empty()) return true;
+  const std::string_view words = TraitsOf(type).words;
+  for (std::size_t at = 0; at <= words.size();) {
+    std::size_t end = words.find(' ', at);
+    if (end == std::string_view::npos) end = words.size();
+    if (schema::ListNames(backends, words.substr(at, end - at))) return true;
+    at = end + 1;
+  }
+  return false;
 }
 
 /// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
 constexpr bool IsPhysicsEngine(BackendType type) {
-  return type == BackendType::kBullet || type == BackendType::kMujoco;
+  return schema::ListNames(TraitsOf(type).words, "engine");
 }
 
 /// How the arcos backend sends the wheel speeds.
@@ -266,7 +296,9 @@ struct RobotSpec {
                         .doc = "`bullet` and `mujoco` only (refused elsewhere: the kinematic "
                                "robot's sensors are ideal, a real robot's its own); noise drawn "
                                "from the scenario's `seed`",
-                        .backends = "bullet mujoco"}));
+                        .backends = "engine",
+                        .refused_why = "the kinematic robot's sensors are ideal, a real "
+                                       "robot's its own"}));
     a.Visit(F(arcos, {.key = "arcos",
                       .doc = "`arcos` only: [arcos.md](arcos.md)",
                       .type = "map `{host, port | device, baud, timeout_s, command, speed}`",
@@ -483,13 +515,18 @@ struct Scenario {
                      .type = "whole number",
                      .custom = true}));
     a.Visit(F(physics_rate_hz,
-              {.key = "physics_rate_hz", .unit = "Hz", .rule = Rule::kIn, .lo = 1, .hi = 1e5,
+              {.key = "physics_rate_hz",
+               .unit = "Hz",
+               .rule = Rule::kIn,
+               .lo = 1,
+               .hi = 1e5,
                .doc = "the default from the convergence study "
                       "([physics_convergence.md](physics_convergence.md)); "
                       "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
                       "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
                       "time)",
-               .backends = "kinematic bullet mujoco"}));
+               .backends = "simulated",
+               .refused_why = "a real robot keeps its own time"}));
     a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m", .unit = "m",
                                   .rule = Rule::kPositive,
                                   .doc = "the run ends as diverged beyond it"}));
@@ -506,13 +543,20 @@ struct Scenario {
                            .fallback = "ground truth on `kinematic`, odometry on `bullet` and "
                                        "`mujoco`, the reported pose on `arcos`",
                            .custom = true}));
-      c.Section({.key = "odometry", .backends = "kinematic bullet mujoco"}, [&](auto& o) {
-        o.Visit(F(odometry_gyro_weight,
-                  {.key = "gyro_weight", .rule = Rule::kIn, .lo = 0, .hi = 1,
-                   .doc = "share of each heading increment taken from the gyro (0: encoders "
-                          "only); refused on `arcos`",
-                   .custom = true}));
-      });
+      c.Section(
+          {.key = "odometry",
+           .backends = "simulated",
+           .refused_why = "a real robot's pose is its own odometry"},
+          [&](auto& o) {
+            o.Visit(F(odometry_gyro_weight,
+                      {.key = "gyro_weight",
+                       .rule = Rule::kIn,
+                       .lo = 0,
+                       .hi = 1,
+                       .doc = "share of each heading increment taken from the gyro (0: encoders "
+                              "only); refused on `arcos`",
+                       .custom = true}));
+          });
     });
     a.Visit(F(metrics, {.key = "metrics"}));
     a.Visit(F(output, {.key = "output"}));
@@ -521,15 +565,16 @@ struct Scenario {
                              .type = "list of maps",
                              .fallback = "none",
                              .custom = true,
-                             .backends = "kinematic bullet mujoco"}));
-    a.Visit(F(parameter_errors,
-              {.key = "parameter_errors",
-               .doc = "the plant against what the controller believes: "
-                      "[disturbances.md](disturbances.md)",
-               .type = "map",
-               .fallback = "none",
-               .custom = true,
-               .backends = "kinematic bullet mujoco"}));
+                             .backends = "simulated",
+                             .refused_why = "nothing is injected into a real robot"}));
+    a.Visit(F(parameter_errors, {.key = "parameter_errors",
+                                 .doc = "the plant against what the controller believes: "
+                                        "[disturbances.md](disturbances.md)",
+                                 .type = "map",
+                                 .fallback = "none",
+                                 .custom = true,
+                                 .backends = "simulated",
+                                 .refused_why = "nothing is injected into a real robot"}));
     a.Visit(F(snapshots, {.key = "snapshots"}));
   }
 };

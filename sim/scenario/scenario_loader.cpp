@@ -9,13 +9,14 @@
 #include <cmath>
 #include <initializer_list>
 #include <map>
+#include <set>
 #include <tuple>
 #include <utility>
 
 #include "sim/scenario/disturbance_loader.hpp"
 #include "sim/scenario/loader_helpers.hpp"
-#include "sim/scenario/schema_archive.hpp"
 #include "sim/scenario/reference_csv.hpp"
+#include "sim/scenario/schema_archive.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
@@ -41,19 +42,21 @@ namespace {
 using scenario_internal::AsEnum;
 using scenario_internal::AsNumber;
 using scenario_internal::AsNumberList;
+using scenario_internal::AsOneOf;
 using scenario_internal::AsSeed;
 using scenario_internal::AsString;
-using scenario_internal::Bound;
-using scenario_internal::KnownKeys;
-using scenario_internal::ReadNumbersOf;
-using scenario_internal::ReadStruct;
 using scenario_internal::AsWholeNumber;
+using scenario_internal::BackendRefusals;
+using scenario_internal::Bound;
 using scenario_internal::Describe;
 using scenario_internal::ErrorList;
 using scenario_internal::IndexPath;
 using scenario_internal::Items;
+using scenario_internal::KnownKeys;
 using scenario_internal::MapReader;
 using scenario_internal::ReadNumber;
+using scenario_internal::ReadNumbersOf;
+using scenario_internal::ReadStruct;
 using scenario_internal::Source;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
@@ -104,11 +107,9 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
   ReadNumbersOf(map, model);
 }
 
-
-// robot.arcos {host, port | device, baud, timeout_s, command, speed}: only with robot.backend:
-// arcos, required there
-void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known,
-               ArcosSpec& out) {
+// robot.arcos {host, port | device, baud, timeout_s, command, speed}: required with
+// robot.backend: arcos (refused on the others by BackendRefusals)
+void ReadArcos(const MapReader& robot, bool backend_is_arcos, ArcosSpec& out) {
   ErrorList& errors = robot.errors();
   const TreeNode* node = robot.Get("arcos");
   if (node == nullptr) {
@@ -116,13 +117,7 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, bool backend_known
                                      "missing required key (robot.backend is arcos)");
     return;
   }
-  if (!backend_is_arcos) {
-    if (backend_known) {
-      errors.Add(node->source, robot.Path("arcos"),
-                 fmt::format("only with robot.backend: arcos (got {})", Describe(*node)));
-    }
-    return;
-  }
+  if (!backend_is_arcos) return;
   const MapReader arcos(errors, *node, robot.Path("arcos"), KnownKeys<ArcosSpec>());
   if (!arcos.ok()) return;
   // a serial port instead of TCP
@@ -202,29 +197,36 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
   ReadNumbersOf(map, out.limits);
 }
 
+// robot.backend's value, when it names a backend
+std::optional<BackendType> NamedBackend(const TreeNode& root) {
+  const TreeNode* robot = root.kind == Kind::kMap ? root.Find("robot") : nullptr;
+  const TreeNode* backend =
+      robot != nullptr && robot->kind == Kind::kMap ? robot->Find("backend") : nullptr;
+  if (backend == nullptr || backend->kind != Kind::kScalar) return std::nullopt;
+  for (const BackendTraits& traits : kBackendTraits) {
+    if (backend->text == traits.name) return traits.type;
+  }
+  return std::nullopt;
+}
+
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file,
-               scenario_internal::ModelCache* models, RobotSpec& out) {
+               scenario_internal::ModelCache* models, const std::set<std::string>& refused,
+               RobotSpec& out) {
   ErrorList& errors = robot.errors();
   bool backend_known = false;
   if (const TreeNode* node = robot.Require("backend")) {
-    if (const auto backend = AsEnum<BackendType>(
-            errors, *node, robot.Path("backend"),
-            {{"kinematic", BackendType::kKinematic}, {"bullet", BackendType::kBullet},
-             {"mujoco", BackendType::kMujoco}, {"arcos", BackendType::kArcos}})) {
+    std::vector<std::pair<std::string_view, BackendType>> names;
+    for (const BackendTraits& traits : kBackendTraits) names.emplace_back(traits.name, traits.type);
+    if (const auto backend = AsOneOf<BackendType>(errors, *node, robot.Path("backend"), names)) {
       out.backend = *backend;
       backend_known = true;
     }
   }
-  ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, backend_known, out.arcos);
-  // robot.bullet {solver_iterations}: how the Bullet world is solved, only with that backend
-  if (const TreeNode* node = robot.Get("bullet")) {
-    if (backend_known && out.backend != BackendType::kBullet) {
-      errors.Add(node->source, robot.Path("bullet"),
-                 fmt::format("only with robot.backend: bullet (got {} with robot.backend: {})",
-                             Describe(*node), BackendName(out.backend)));
-    } else {
-      ReadStruct(errors, *node, robot.Path("bullet"), out.bullet);
-    }
+  ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, out.arcos);
+  // robot.bullet {solver_iterations}: how the Bullet world is solved
+  if (const TreeNode* node = robot.Get("bullet");
+      node != nullptr && !refused.count("robot.bullet")) {
+    ReadStruct(errors, *node, robot.Path("bullet"), out.bullet);
   }
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
     errors.Add(node->source, robot.Path("firmware_accel_limits"),
@@ -234,14 +236,8 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                            "(got {})",
                            Describe(*node)));
   }
-  const TreeNode* sensors_node = robot.Get("sensors");
-  if (sensors_node != nullptr && backend_known && !IsPhysicsEngine(out.backend)) {
-    // the kinematic robot's sensors are ideal, a real robot's are its own
-    errors.Add(sensors_node->source, robot.Path("sensors"),
-               fmt::format("only with robot.backend: bullet or mujoco (got {} with "
-                           "robot.backend: {})",
-                           Describe(*sensors_node), BackendName(out.backend)));
-  } else if (const TreeNode* node = sensors_node) {
+  if (const TreeNode* node = robot.Get("sensors");
+      node != nullptr && !refused.count("robot.sensors")) {
     ReadStruct(errors, *node, robot.Path("sensors"), out.sensors);
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
@@ -626,6 +622,16 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   const MapReader top(errors, root, "", KnownKeys<Scenario>());
   if (!top.ok()) return;
 
+  // the keys the backend does not take, refused by one rule (their declared `backends`) and
+  // not read
+  std::set<std::string> refused;
+  if (const std::optional<BackendType> backend = NamedBackend(root)) {
+    BackendRefusals refusals(root, *backend, errors);
+    Scenario probe;
+    probe.Serialize(refusals);
+    refused = std::move(refusals.refused);
+  }
+
   // true when no error since `before` is at `path`
   const auto clean = [&](std::size_t before, std::string_view path) {
     return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
@@ -668,7 +674,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
     const MapReader robot(errors, *node, "robot", KnownKeys<Scenario>("robot"));
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
-      ReadRobot(robot, file, models, out.robot);
+      ReadRobot(robot, file, models, refused, out.robot);
       backend_ok = robot.Get("backend") != nullptr && clean(before, "robot.backend");
     }
   }
@@ -745,15 +751,9 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   if (period_ok) context.period_s = out.controller.period_s;
   context.model = out.robot.model;
   context.d_m = out.controller.d_m;
-  // a real robot (arcos) has its own world: nothing is injected into it
-  const bool on_arcos = backend_ok && out.robot.backend == BackendType::kArcos;
-  // ... nor stepped, and it reports its pose, not encoder ticks
-  if (on_arcos) {
-    if (const TreeNode* rate = top.Get("physics_rate_hz")) {
-      errors.Add(rate->source, "physics_rate_hz",
-                 fmt::format("not used with robot.backend: arcos, which keeps its own time (got {})",
-                             Describe(*rate)));
-    }
+  // a real robot (arcos) reports its pose, not encoder ticks (physics_rate_hz, the odometry's
+  // keys and what would be injected are refused above)
+  if (backend_ok && out.robot.backend == BackendType::kArcos) {
     if (const TreeNode* ctl = top.Get("controller"); ctl != nullptr && ctl->kind == Kind::kMap) {
       const TreeNode* fb = ctl->Find("feedback");
       if (fb != nullptr && out.feedback == FeedbackSource::kOdometry) {
@@ -761,25 +761,14 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
                    "robot.backend: arcos reports the robot's own pose, not encoder ticks: "
                    "only ground_truth (the reported pose) is possible (got odometry)");
       }
-      if (const TreeNode* odo = ctl->Find("odometry")) {
-        errors.Add(odo->source, "controller.odometry",
-                   fmt::format("not used with robot.backend: arcos, whose pose is the robot's "
-                               "own odometry (got {})",
-                               Describe(*odo)));
-      }
     }
   }
-  for (const char* key : {"disturbances", "parameter_errors"}) {
-    const TreeNode* node = top.Get(key);
-    if (on_arcos && node != nullptr) {
-      errors.Add(node->source, key,
-                 fmt::format("not supported with robot.backend: arcos (got {})", Describe(*node)));
-    }
-  }
-  if (const TreeNode* node = top.Get("disturbances"); node != nullptr && !on_arcos) {
+  if (const TreeNode* node = top.Get("disturbances");
+      node != nullptr && !refused.count("disturbances")) {
     scenario_internal::ReadDisturbances(*node, context, errors, out.disturbances);
   }
-  if (const TreeNode* node = top.Get("parameter_errors"); node != nullptr && !on_arcos) {
+  if (const TreeNode* node = top.Get("parameter_errors");
+      node != nullptr && !refused.count("parameter_errors")) {
     scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 
@@ -882,7 +871,7 @@ void LoadTree(TreeNode& tree, const std::filesystem::path& file,
     result.scenario = std::move(scenario);
     // ... and states every number it used, defaults included
     if (emit) {
-      ExplicitDefaults defaults(tree, BackendName(result.scenario->robot.backend));
+      ExplicitDefaults defaults(tree, result.scenario->robot.backend);
       result.scenario->Serialize(defaults);
     }
   }

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -23,6 +24,7 @@
 #include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 #include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/scenario.hpp"
 
 namespace twistbench::scenario_internal {
 
@@ -323,16 +325,60 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   }
 };
 
-/// True when the space-separated `list` names `word` (an empty list names every word).
-inline bool Names(std::string_view list, std::string_view word) {
-  if (list.empty()) return true;
-  for (std::size_t at = 0; at <= list.size();) {
-    const std::size_t end = std::min(list.find(' ', at), list.size());
-    if (list.substr(at, end - at) == word) return true;
-    at = end + 1;
+/// The backends' refusals, one rule for every key: a key whose declared `backends` do not take
+/// the run's backend is refused where the file writes it, "only with robot.backend: bullet or
+/// mujoco (got a map with robot.backend: kinematic)", followed by its `refused_why`. A refused
+/// map is refused once, as a whole; `refused` holds the key paths so that the loader reads none
+/// of them.
+class BackendRefusals : public SchemaWalk<BackendRefusals> {
+ public:
+  BackendRefusals(const TreeNode& top, BackendType backend, ErrorList& errors)
+      : top_(top), backend_(backend), errors_(errors) {}
+
+  template <typename T>
+  void Key(const schema::Meta& m, const T&) {
+    if (BackendTakes(m.backends, backend_)) return;
+    const std::string path = PathOf(m.key);
+    const TreeNode* node = At(path);
+    if (node == nullptr) return;
+    std::vector<std::string> takers;
+    for (const BackendTraits& traits : kBackendTraits) {
+      if (BackendTakes(m.backends, traits.type)) takers.emplace_back(traits.name);
+    }
+    std::string list = takers.empty() ? std::string() : takers.back();
+    if (takers.size() > 1) {
+      takers.pop_back();
+      list = fmt::format("{} or {}", fmt::join(takers, ", "), list);
+    }
+    errors_.Add(node->source, path,
+                fmt::format("only with robot.backend: {} (got {} with robot.backend: {}){}", list,
+                            Describe(*node), BackendName(backend_),
+                            m.refused_why.empty() ? "" : fmt::format(": {}", m.refused_why)));
+    refused.insert(path);
   }
-  return false;
-}
+  /// a refused map's keys are not looked at
+  bool Enter(const schema::Meta& m) { return BackendTakes(m.backends, backend_); }
+
+  std::set<std::string> refused;
+
+ private:
+  // the node at a dotted key path of the file, if it writes one
+  const TreeNode* At(std::string_view path) const {
+    const TreeNode* node = &top_;
+    for (std::size_t at = 0; at <= path.size();) {
+      std::size_t end = path.find('.', at);
+      if (end == std::string_view::npos) end = path.size();
+      if (node->kind != TreeNode::Kind::kMap) return nullptr;
+      node = node->Find(path.substr(at, end - at));
+      if (node == nullptr) return nullptr;
+      at = end + 1;
+    }
+    return node;
+  }
+  const TreeNode& top_;
+  BackendType backend_;
+  ErrorList& errors_;
+};
 
 /// Adds to the tree of a valid scenario every declared number that the file leaves out, with
 /// the value the loaded scenario holds (its default), so that the record states the numbers the
@@ -342,7 +388,7 @@ inline bool Names(std::string_view list, std::string_view word) {
 /// values are the model file's, robot.arcos).
 class ExplicitDefaults {
  public:
-  ExplicitDefaults(TreeNode& root, std::string_view backend) : map_(&root), backend_(backend) {}
+  ExplicitDefaults(TreeNode& root, BackendType backend) : map_(&root), backend_(backend) {}
 
   // a number the loader reads with its own code (controller.odometry.gyro_weight) is stated too
   void Visit(const schema::Field<double>& field) {
@@ -410,7 +456,7 @@ class ExplicitDefaults {
   }
   // the key belongs to this run's backend and to the type of its map
   bool Applies(const schema::Meta& m) const {
-    if (!Names(m.backends, backend_)) return false;
+    if (!BackendTakes(m.backends, backend_)) return false;
     if (!m.only.empty()) {
       const TreeNode* type = map_->Find("type");
       if (type == nullptr || type->text != m.only) return false;
@@ -462,7 +508,7 @@ class ExplicitDefaults {
     map_ = outer;
   }
   TreeNode* map_;
-  std::string_view backend_;
+  BackendType backend_;
 };
 
 }  // namespace twistbench::scenario_internal

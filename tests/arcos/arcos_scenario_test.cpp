@@ -77,19 +77,52 @@ TEST(ArcosScenarioTest, ArcosNeedsItsMapAndOnlyWithItsBackend) {
   EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n")),
             std::vector<std::string>{
                 At(4, 3, "robot.arcos: missing required key (robot.backend is arcos)")});
-  EXPECT_EQ(Messages(Load("  backend: kinematic\n  model: ../../models/pioneer3dx.yaml\n"
-                          "  arcos: {port: 1}\n")),
-            std::vector<std::string>{
-                At(6, 10, "robot.arcos: only with robot.backend: arcos (got a map)")});
+  EXPECT_EQ(
+      Messages(Load("  backend: kinematic\n  model: ../../models/pioneer3dx.yaml\n"
+                    "  arcos: {port: 1}\n")),
+      std::vector<std::string>{At(6, 10,
+                                  "robot.arcos: only with robot.backend: arcos (got a map with "
+                                  "robot.backend: kinematic)")});
 }
 
-TEST(ArcosScenarioTest, RefusesDisturbancesOnARealRobot) {
-  const LoadResult r =
-      Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n",
-           "disturbances:\n  - {type: command_delay, delay_s: 0.1}\n");
-  ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_EQ(r.errors[0].key_path, "disturbances");
-  EXPECT_NE(r.errors[0].message.find("not supported with robot.backend: arcos"), std::string::npos);
+// what only a simulated robot has is refused by the one rule of declared backends, each with
+// its reason; what a real robot does not report either (encoder ticks for odometry feedback)
+TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
+  const char* robot =
+      "  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n";
+  const LoadResult r = Load(robot,
+                            "physics_rate_hz: 1000\n"
+                            "disturbances:\n  - {type: command_delay, periods: 1}\n"
+                            "parameter_errors: {d: {relative: 0.1}}\n");
+  EXPECT_EQ(Messages(r),
+            (std::vector<std::string>{
+                At(12, 18,
+                   "physics_rate_hz: only with robot.backend: kinematic, bullet or mujoco "
+                   "(got 1000 with robot.backend: arcos): a real robot keeps its own time"),
+                At(14, 3,
+                   "disturbances: only with robot.backend: kinematic, bullet or mujoco (got "
+                   "a list with robot.backend: arcos): nothing is injected into a real "
+                   "robot"),
+                At(15, 19,
+                   "parameter_errors: only with robot.backend: kinematic, bullet or mujoco "
+                   "(got a map with robot.backend: arcos): nothing is injected into a real "
+                   "robot")}));
+  const LoadResult odometry =
+      LoadScenarioFromString(std::string("name: t\nduration_s: 10\nrobot:\n") + robot +
+                                 "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\n"
+                                 "controller: {type: stsmc, feedback: odometry, odometry: "
+                                 "{gyro_weight: 0.5}}\n",
+                             testing::kInlineFile);
+  EXPECT_EQ(Messages(odometry),
+            (std::vector<std::string>{
+                At(8, 37,
+                   "controller.feedback: robot.backend: arcos reports the robot's own "
+                   "pose, not encoder ticks: only ground_truth (the reported pose) is "
+                   "possible (got odometry)"),
+                At(8, 57,
+                   "controller.odometry: only with robot.backend: kinematic, bullet or "
+                   "mujoco (got a map with robot.backend: arcos): a real robot's pose is "
+                   "its own odometry")}));
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST(DisturbanceKindTest, EveryTypeActsOnItsOwnPath) {
 TEST(DisturbanceKindTest, ATypeThatReadsValuesListsThem) {
   for (const DisturbanceKind* kind : DisturbanceKinds()) {
     EXPECT_EQ(kind->read != nullptr, kind->values != nullptr) << kind->name;
-    if (kind->payload != nullptr) EXPECT_TRUE(kind->physics_only) << kind->name;
+    EXPECT_TRUE(kind->payload == nullptr || kind->physics_only) << kind->name;
   }
 }
 

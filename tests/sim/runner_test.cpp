@@ -436,9 +436,8 @@ TEST(BackendKeysTest, TheDeclaredBackendsAreTheOnesThatTakeTheKey) {
   ASSERT_GE(declared.found.size(), 5u);
   for (const auto& [key, backends] : declared.found) {
     std::set<BackendType> refused;
-    for (const BackendType b : {BackendType::kKinematic, BackendType::kBullet, BackendType::kMujoco,
-                                BackendType::kArcos}) {
-      if (!scenario_internal::Names(backends, BackendName(b))) refused.insert(b);
+    for (const BackendTraits& b : kBackendTraits) {
+      if (!BackendTakes(backends, b.type)) refused.insert(b.type);
     }
     int walked = 0;
     for (const KeyCase& c : KeyCases()) {
@@ -461,8 +460,8 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     std::ofstream(LightModelFile()) << model;
   }
   const std::string file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_keys.yaml";
-  for (const BackendType backend : {BackendType::kKinematic, BackendType::kBullet,
-                                    BackendType::kMujoco, BackendType::kArcos}) {
+  for (const BackendTraits& traits : kBackendTraits) {
+    const BackendType backend = traits.type;
     const std::string base_yaml = KeysBase(backend);
     const LoadResult base = LoadScenarioFromString(base_yaml, file, {});
     for (const ConfigError& e : base.errors) ADD_FAILURE() << e.Format();

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <sstream>
 #include <numbers>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -664,13 +665,39 @@ TEST(ScenarioLoaderFirmwareTest, AnisotropicTyresAreRefusedOnMujoco) {
 }
 
 // keys a backend cannot honour are refused, never ignored
+// the backends' table (sim/scenario/scenario.hpp): one row per BackendType, names distinct,
+// each named by its own name; an engine is simulated; the loader's choices are the table's
+TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
+  std::set<int> types;
+  std::set<std::string> names;
+  std::string choices;
+  for (const BackendTraits& t : kBackendTraits) {
+    EXPECT_TRUE(types.insert(static_cast<int>(t.type)).second) << t.name;
+    EXPECT_TRUE(names.insert(t.name).second) << t.name;
+    EXPECT_EQ(&TraitsOf(t.type), &t) << t.name;
+    EXPECT_TRUE(BackendTakes(t.name, t.type)) << t.name;
+    if (IsPhysicsEngine(t.type)) EXPECT_TRUE(BackendTakes("simulated", t.type)) << t.name;
+    choices += (choices.empty() ? "" : ", ") + std::string(t.name);
+  }
+  // the values of BackendType are 0, 1, ...: every one has its row
+  EXPECT_EQ(*types.rbegin() + 1, static_cast<int>(types.size()));
+  const std::string yaml =
+      "name: t\nduration_s: 1\nrobot: {backend: webots, model: ../../models/pioneer3dx.yaml}\n"
+      "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\ncontroller: {type: stsmc}\n";
+  EXPECT_EQ(Messages(Load(yaml)),
+            std::vector<std::string>{At(3, 18, "robot.backend: must be one of " + choices +
+                                                   " (got webots)")});
+}
+
 TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
   const std::string sensors = std::string(kHead) + "  sensors: {gyro_rate_hz: 200}\n" +
                               std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(sensors)),
             (std::vector<std::string>{
-                At(6, 12, "robot.sensors: only with robot.backend: bullet or mujoco (got a map with "
-                          "robot.backend: kinematic)")}));
+                At(6, 12,
+                   "robot.sensors: only with robot.backend: bullet or mujoco (got a map with "
+                   "robot.backend: kinematic): the kinematic robot's sensors are ideal, a "
+                   "real robot's its own")}));
   const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
                              std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(bullet)),
