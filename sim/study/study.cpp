@@ -31,6 +31,7 @@ using scenario_internal::ForEachItem;
 using scenario_internal::MapReader;
 using scenario_internal::PlacedOverride;
 using scenario_internal::Source;
+using scenario_internal::EmitYaml;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
 
@@ -621,15 +622,33 @@ std::string FileFingerprint(const std::filesystem::path& path) {
   return fmt::format("{:016x}", Fnv1a(text));
 }
 
-// `text` with every `path` written as its file name (a record names its files absolutely)
-std::string Portable(std::string text, const std::filesystem::path& path) {
-  const std::string from = path.string(), to = path.filename().string();
+// `text` with every `from` replaced by `to`
+std::string ReplaceAll(std::string text, const std::string& from, const std::string& to) {
   if (from.empty()) return text;
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
     text.replace(at, from.size(), to);
     at += to.size();
   }
   return text;
+}
+
+// a path as a record writes it: a double-quoted YAML scalar, escaped where YAML must
+std::string AsWritten(const std::string& text) {
+  TreeNode node;
+  node.kind = TreeNode::Kind::kScalar;
+  node.plain = false;
+  node.text = text;
+  std::string written = EmitYaml(node);
+  while (!written.empty() && written.back() == '\n') written.pop_back();
+  return written;
+}
+
+// `text` (a record, which names its files absolutely) with `path` written as its file name,
+// in either spelling, so that the record is the same wherever the files lie
+std::string Portable(const std::string& text, const std::filesystem::path& path) {
+  if (path.empty()) return text;
+  const std::string from = path.string(), to = path.filename().string();
+  return ReplaceAll(ReplaceAll(text, AsWritten(from), AsWritten(to)), from, to);
 }
 
 }  // namespace

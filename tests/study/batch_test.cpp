@@ -187,6 +187,32 @@ TEST_F(StudyTest, ResumeRefusesAJournalOfAnotherVersionOfItsBase) {
       << refused.messages.front();
 }
 
+// a study's fingerprint names its files by their names: a copy of the study, its base, its
+// model and its CSV reference in another folder has the same fingerprint, wherever it lies, a
+// folder whose name YAML must quote or escape included (so a study moved to another machine
+// resumes there)
+TEST_F(StudyTest, TheFingerprintDoesNotDependOnWhereTheStudyLies) {
+  const fs::path source = TWISTBENCH_SOURCE_DIR;
+  const auto copy_to = [&](const fs::path& folder) {
+    fs::create_directories(folder);
+    fs::copy_file(source / "models" / "pioneer3dx.yaml", folder / "pioneer3dx.yaml");
+    std::ofstream(folder / "path.csv") << "t_s,x_m,y_m,theta_rad,v_mps,w_radps\n"
+                                          "0,0,0,0,0.2,0\n1,0.2,0,0,0.2,0\n2,0.4,0,0,0.2,0\n";
+    std::ofstream(folder / "base.yaml")
+        << "name: moved\nduration_s: 2\nrobot: {backend: kinematic, model: pioneer3dx.yaml}\n"
+           "reference: {type: csv, file: path.csv}\ncontroller: {type: stsmc}\n";
+    std::ofstream(folder / "study.yaml")
+        << "name: moved\nbase: base.yaml\ncontrollers: [stsmc, smc]\n";
+    const StudyLoadResult r = LoadStudy(folder / "study.yaml");
+    for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
+    return StudyFingerprint(r.study.value());
+  };
+  const std::string here = copy_to(dir_ / "here");
+  EXPECT_NE(here.find("file path.csv "), std::string::npos) << here;
+  EXPECT_EQ(copy_to(dir_ / "there" / "deeper"), here);
+  EXPECT_EQ(copy_to(dir_ / "a \"quoted\" \\ folder: #1"), here);
+}
+
 TEST_F(StudyTest, ShardsMergedEqualTheUnshardedRun) {
   const StudySpec s = Study(kSmall);
   ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "all")), 0);
