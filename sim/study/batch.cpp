@@ -477,11 +477,11 @@ StudyResult MergeShards(const StudySpec& study, const std::filesystem::path& out
   std::map<int, std::string> rows;
   const std::string fingerprint = StudyFingerprint(study);
   for (const std::filesystem::path& dir : shard_dirs) {
-    // a shard batch wrote says what its runs depended on: it must be what this study's do
-    if (const std::filesystem::path f = dir / "fingerprint.txt"; std::filesystem::exists(f)) {
-      if (const std::string differs = FingerprintDiffers(f, fingerprint); !differs.empty()) {
-        return bad(NotThisStudys(f, differs));
-      }
+    // a shard says what its runs depended on (batch writes it first): it must be what this
+    // study's do; a shard that does not say (one written before fingerprints) is not merged
+    const std::filesystem::path f = dir / "fingerprint.txt";
+    if (const std::string differs = FingerprintDiffers(f, fingerprint); !differs.empty()) {
+      return bad(NotThisStudys(f, differs));
     }
     std::ifstream in(dir / "results.csv", std::ios::binary);
     if (!in) return bad(fmt::format("no results.csv in {}", dir.string()));

@@ -328,7 +328,21 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
   // merge reads shard rows the same way
   fs::create_directories(dir_ / "shard");
   std::ofstream(dir_ / "shard" / "results.csv") << header << cut;
-  EXPECT_EQ(MergeCode(s, dir_ / "merged", {dir_ / "shard"}), 2);
+  fs::copy_file(dir_ / "whole" / "fingerprint.txt", dir_ / "shard" / "fingerprint.txt");
+  const StudyResult merged = MergeShards(s, dir_ / "merged", {dir_ / "shard"});
+  EXPECT_EQ(merged.outcome, StudyOutcome::kBadInput);
+  ASSERT_FALSE(merged.messages.empty());
+  EXPECT_NE(merged.messages.front().find("fields, not the"), std::string::npos)
+      << merged.messages.front();
+  // ... and, as resume, merges no shard that does not say what its runs depended on
+  fs::create_directories(dir_ / "bare_shard");
+  std::ofstream(dir_ / "bare_shard" / "results.csv") << header << row1;
+  const StudyResult unsaid = MergeShards(s, dir_ / "merged", {dir_ / "bare_shard"});
+  EXPECT_EQ(unsaid.outcome, StudyOutcome::kBadInput);
+  ASSERT_FALSE(unsaid.messages.empty());
+  EXPECT_NE(unsaid.messages.front().find("fingerprint.txt: not this study's"), std::string::npos)
+      << unsaid.messages.front();
+  EXPECT_NE(unsaid.messages.front().find("it is missing"), std::string::npos);
 }
 
 // a run that diverges is recorded as such and the rest complete; the batch exits 1
