@@ -19,6 +19,7 @@
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/study/batch.hpp"
+#include "sim/study/study.hpp"
 
 namespace tb = twistbench;
 
@@ -147,9 +148,7 @@ BENCHMARK(BM_PaperPathMujocoRun)->Unit(benchmark::kMillisecond);
 // a 200-run Monte-Carlo study of paper_path (initial pose sampled) on the kinematic (0) or the
 // Bullet (1) backend with 1 or 2 workers; the parallel efficiency is runs_per_s at -j2 over
 // twice that at -j1, from one `twistbench bench` invocation
-void BM_Study200(benchmark::State& state) {
-  const bool bullet = state.range(0) == 1;
-  const int jobs = static_cast<int>(state.range(1));
+tb::StudySpec Study200(bool bullet) {
   tb::StudySpec study;
   study.name = "bench";
   study.file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/studies/bench.yaml";
@@ -157,6 +156,13 @@ void BM_Study200(benchmark::State& state) {
   study.samples = 200;
   study.monte_carlo = {{"robot.initial_pose.x_m", tb::Distribution::kUniform, -1.0, -0.4}};
   if (bullet) study.overrides = {"robot.backend=bullet"};
+  return study;
+}
+
+void BM_Study200(benchmark::State& state) {
+  const bool bullet = state.range(0) == 1;
+  const int jobs = static_cast<int>(state.range(1));
+  const tb::StudySpec study = Study200(bullet);
   int runs = 0;
   for (auto _ : state) {
     const auto dir = std::filesystem::temp_directory_path() /
@@ -171,6 +177,15 @@ void BM_Study200(benchmark::State& state) {
   }
   state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
 }
+// what a batch pays before its first run to fingerprint the study (fingerprint.txt: every
+// run's scenario loaded again for its record, the files hashed), for the same 200 runs; against
+// BM_Study200's time per study in the same invocation
+void BM_Study200Fingerprint(benchmark::State& state) {
+  const tb::StudySpec study = Study200(state.range(0) == 1);
+  for (auto _ : state) benchmark::DoNotOptimize(tb::StudyFingerprint(study));
+}
+BENCHMARK(BM_Study200Fingerprint)->ArgName("bullet")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_Study200)
     ->ArgNames({"bullet", "jobs"})
     ->Args({0, 1})
