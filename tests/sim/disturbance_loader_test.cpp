@@ -50,7 +50,7 @@ std::string WithEntry(std::string_view backend, std::string_view entry) {
 
 LoadResult Load(std::string_view yaml) { return LoadScenarioFromString(yaml, kFile); }
 
-// every type, one entry each (lines 12-31 of WithTail(bullet, ...))
+// every type, one entry each (lines 12-33 of WithTail(bullet, ...))
 constexpr std::string_view kEveryType =
     "disturbances:\n"
     "  - {type: force, start_s: 20, duration_s: 0.2, profile: pulse, frame: world, force_n: [0, "
@@ -76,7 +76,9 @@ constexpr std::string_view kEveryType =
     "  - {type: encoder_noise, wheel: both, std_ticks: 50}\n"
     "  - {type: encoder_slip, wheel: right, fraction: 0.05}\n"
     "  - {type: gyro_bias, bias_radps: 0.001}\n"
-    "  - {type: gyro_drift, drift_radps_per_s: 1e-5}\n";
+    "  - {type: gyro_drift, drift_radps_per_s: 1e-5}\n"
+    "  - {type: odometry_noise, wheel: left, std_fraction: 0.02}\n"
+    "  - {type: encoder_scale, wheel: right, scale_error: -0.03}\n";
 
 // an entry's own values as DisturbanceValues lists them: names and numbers
 using Values = std::vector<std::pair<std::string_view, std::vector<double>>>;
@@ -93,7 +95,7 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
   const LoadResult result = Load(WithTail("bullet", kEveryType));
   ASSERT_TRUE(result.errors.empty()) << result.errors.front().Format();
   const std::vector<DisturbanceSpec>& d = result.scenario->disturbances;
-  ASSERT_EQ(d.size(), 20u);
+  ASSERT_EQ(d.size(), 22u);
   for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i].index, static_cast<int>(i));
   // degrees become radians exactly as DegToRad computes them
   const double deg90 = DegToRad(90.0), deg45 = DegToRad(45.0);
@@ -218,6 +220,8 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
       {DisturbanceType::kEncoderSlip, 0, inf, WheelSelect::kRight, {{"slip_fraction", {0.05}}}},
       {DisturbanceType::kGyroBias, 0, inf, both, {{"bias_radps", {0.001}}}},
       {DisturbanceType::kGyroDrift, 0, inf, both, {{"drift_radps_per_s", {1e-5}}}},
+      {DisturbanceType::kOdometryNoise, 0, inf, WheelSelect::kLeft, {{"std_fraction", {0.02}}}},
+      {DisturbanceType::kEncoderScale, 0, inf, WheelSelect::kRight, {{"scale_error", {-0.03}}}},
   };
   for (std::size_t i = 0; i < d.size(); ++i) {
     SCOPED_TRACE(i);
@@ -304,7 +308,7 @@ TEST(DisturbanceLoaderTest, StreamIsTheHashOfTheEntryText) {
   const LoadResult fewer = Load(WithTail("bullet", tail));
   ASSERT_TRUE(fewer.errors.empty()) << fewer.errors.front().Format();
   const std::vector<DisturbanceSpec>& f = fewer.scenario->disturbances;
-  ASSERT_EQ(f.size(), 7u);
+  ASSERT_EQ(f.size(), 9u);
   for (std::size_t i = 0; i < f.size(); ++i) {
     EXPECT_EQ(f[i].stream, d[i + 13].stream);
     EXPECT_EQ(f[i].index, static_cast<int>(i));
@@ -408,11 +412,13 @@ struct ErrorCase {
 constexpr ErrorCase kEntryErrors[] = {
     // "frction" is one edit from friction_patch's `friction` and from encoder_slip's
     // `fraction`: the entry's own type's key is the one suggested
-    {"MisspeltKeyIsToldItsOwnTypesKey", "bullet", "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 1]], friction: 0.3, frction: 0.2}", 12, 80,
-     "disturbances[0].frction: unknown key (did you mean \"friction\"?)"},
+    {"MisspeltKeyIsToldItsOwnTypesKey", "bullet",
+     "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 1]], friction: 0.3, frction: 0.2}", 12,
+     80, "disturbances[0].frction: unknown key (did you mean \"friction\"?)"},
     {"UnknownTypeListsTheChoices", "bullet", "{type: wind}", 12, 12,
      "disturbances[0].type: must be one of backlash, bump, command_delay, command_drop, "
-     "encoder_noise, encoder_slip, force, friction_patch, gyro_bias, gyro_drift, motor_dead_zone, "
+     "encoder_noise, encoder_scale, encoder_slip, force, friction_patch, gyro_bias, gyro_drift, "
+     "motor_dead_zone, "
      "motor_failure, motor_torque_scale, odometry_noise, payload, ramp, torque, velocity_input "
      "(got wind)"},
     {"MissingType", "bullet", "{start_s: 1}", 12, 5, "disturbances[0].type: missing required key"},
@@ -498,6 +504,8 @@ constexpr ErrorCase kEntryErrors[] = {
      "disturbances[0].probability: must be in [0, 1] (got -0.1)"},
     {"SlipFractionBelowOne", "kinematic", "{type: encoder_slip, fraction: 1}", 12, 36,
      "disturbances[0].fraction: must be in [0, 1) (got 1)"},
+    {"EncoderScaleWithinAHalf", "kinematic", "{type: encoder_scale, scale_error: -0.6}", 12, 40,
+     "disturbances[0].scale_error: must be in [-0.5, 0.5] (got -0.6)"},
     {"EncoderNoiseNotNegative", "kinematic", "{type: encoder_noise, std_ticks: -5}", 12, 38,
      "disturbances[0].std_ticks: must be >= 0 (got -5)"},
     {"AmplitudeNeedsFrequency", "kinematic", "{type: velocity_input, w_amplitude_radps: 0.1}", 12,
@@ -714,6 +722,7 @@ TEST(DisturbanceLoaderTest, IsNoOpOnlyWithoutMagnitude) {
            "{type: velocity_input, frequency_hz: 1}",
            "{type: encoder_noise, std_ticks: 0}",
            "{type: encoder_slip, fraction: 0}",
+           "{type: encoder_scale, scale_error: 0}",
            "{type: odometry_noise, std_fraction: 0}",
            "{type: gyro_bias, bias_radps: 0}",
            "{type: gyro_drift, drift_radps_per_s: 0}",
@@ -742,6 +751,7 @@ TEST(DisturbanceLoaderTest, IsNoOpOnlyWithoutMagnitude) {
            "{type: velocity_input, w_amplitude_radps: 0.1, frequency_hz: 1}",
            "{type: encoder_noise, std_ticks: 1}",
            "{type: encoder_slip, fraction: 0.1}",
+           "{type: encoder_scale, scale_error: -0.01}",
            "{type: odometry_noise, std_fraction: 0.01}",
            "{type: gyro_bias, bias_radps: -1e-6}",
            "{type: gyro_drift, drift_radps_per_s: 1e-9}",

@@ -227,8 +227,9 @@ TEST(DisturbanceTest, RampIsSolidGround) {
   EXPECT_GT(mean_torque_on_slope(hill), mean_torque_on_slope(flat) + 0.4);
 }
 
-// encoder slip on one wheel: the odometry under-reads that wheel by the slip fraction; encoder
-// noise perturbs the reading without accumulating; odometry noise accumulates with distance
+// encoder slip on one wheel: the odometry under-reads that wheel by the slip fraction (a scale
+// error over- or under-reads it by its own factor); encoder noise perturbs the reading without
+// accumulating; odometry noise accumulates with distance
 TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
   auto ticks_after = [](std::vector<DisturbanceSpec> specs) {
     KinematicRobot inner(DriveGeometry{}, Pose2{});
@@ -251,6 +252,11 @@ TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
       ticks_after({Disturbance("{type: encoder_slip, wheel: right, fraction: 0.05}")});
   EXPECT_NEAR(static_cast<double>(slipped[0]), 0.95e7, 10.0);
   EXPECT_EQ(slipped[1], clean[1]);
+  // a scale error on the left wheel: it counts 1.02 times its rotation, the right one as it is
+  const auto scaled =
+      ticks_after({Disturbance("{type: encoder_scale, wheel: left, scale_error: 0.02}")});
+  EXPECT_NEAR(static_cast<double>(scaled[1]), 1.02e7, 10.0);
+  EXPECT_EQ(scaled[0], clean[0]);
   const auto noisy = ticks_after({Disturbance("{type: encoder_noise, std_ticks: 100}")});
   EXPECT_NE(noisy[0], clean[0]);
   EXPECT_NEAR(static_cast<double>(noisy[0]), static_cast<double>(clean[0]), 500.0);  // 5 sigma
