@@ -11,6 +11,7 @@
 #include <optional>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 
 namespace twistbench::schema {
 
@@ -75,6 +76,19 @@ struct ProbeArchive {
 /// A map of the file whose keys are declared by `Serialize` (a struct of its own).
 template <typename T>
 concept Serializable = requires(T& t, ProbeArchive& a) { t.Serialize(a); };
+
+/// One YAML name of an enum's value.
+template <typename E>
+using Named = std::pair<std::string_view, E>;
+
+/// An enum whose YAML names are declared beside it, by a constexpr function that
+/// argument-dependent lookup finds: `constexpr std::array<schema::Named<E>, N> YamlNames(E)`, in
+/// the order that messages ("must be one of ...") and docs list them. The archives read it by
+/// name and document its names; the loader's own code reads a `custom` one with the same names.
+template <typename E>
+concept NamedEnum = std::is_enum_v<E> && requires {
+  YamlNames(E{});
+};
 
 /// True when the space-separated `list` names `word` (an empty list names every word).
 constexpr bool ListNames(std::string_view list, std::string_view word) {

@@ -20,6 +20,11 @@ enum class IntegralInit {
   kCancelInitialError,  ///< integral(0) = -e(0) / ke, so s(0) = 0
 };
 
+constexpr std::array<schema::Named<IntegralInit>, 2> YamlNames(IntegralInit) {
+  return {
+      {{"zero", IntegralInit::kZero}, {"cancel_initial_error", IntegralInit::kCancelInitialError}}};
+}
+
 /// Optional saturation of the command; infinity means no limit. The rate limits let the
 /// controller know what a firmware with acceleration ramps passes: the command moves from the
 /// previous period's by at most dv_max_mps2 Ts and dw_max_radps2 Ts, so (with the firmware's
@@ -83,13 +88,12 @@ struct ControllerConfig {
                          .doc = "K of the SMC laws, per channel"}));
     a.Visit(F(boundary_layer, {.key = "boundary_layer", .rule = Rule::kPositive,
                                .doc = "Phi of `smc_bl`, per channel"}));
-    a.Visit(F(integral_init, {.key = "integral_init",
-                              .doc = "how the integral of s starts: zero, so s(0) = e(0) (the "
-                                     "paper), or -e(0)/ke, so s(0) = 0 (needs ke > 0 on both "
-                                     "channels)",
-                              .type = "`zero` | `cancel_initial_error`",
-                              .fallback = "`zero`",
-                              .custom = true}));
+    a.Visit(F(integral_init, {
+                                 .key = "integral_init",
+                                 .doc = "how the integral of s starts: zero, so s(0) = e(0) (the "
+                                        "paper), or -e(0)/ke, so s(0) = 0 (needs ke > 0 on both "
+                                        "channels)",
+                             }));
     a.Visit(F(limits, {.key = "limits",
                        .doc = "each key optional, an absent key means no limit. While any limit "
                               "acts the integral and sigma are frozen (anti-windup)",

@@ -357,6 +357,7 @@ struct BulletRobot::Impl {
       e.body.reset();
       return;
     }
+    TB_DEMAND(e.kind->payload != nullptr && "a type that holds a payload says which");
     const PayloadMass s = e.kind->payload(e.spec);
     const double side = 0.1;  // m, a compact load
     e.shape = std::make_unique<btBoxShape>(V(0.5 * side, 0.5 * side, 0.5 * side));

@@ -10,6 +10,7 @@
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/schema_archive.hpp"
 
 namespace twistbench::scenario_internal {
 namespace {
@@ -82,8 +83,10 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
   spec.type = kind.type;
 
   // physics on the kinematic backend
-  if (kind.physics_only && context.backend == BackendType::kKinematic) {
-    errors.Add(type_node->source, map.Path("type"), "needs robot.backend: bullet or mujoco (got kinematic)");
+  if (kind.physics_only && context.backend && !IsPhysicsEngine(*context.backend)) {
+    errors.Add(type_node->source, map.Path("type"),
+               fmt::format("needs robot.backend: {} (got {})", BackendsTaking("engine"),
+                           BackendName(*context.backend)));
   }
 
   // keys of another type; static terrain has no window
@@ -159,8 +162,10 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
     const TreeNode* value = map.Get(parameter.key);
     if (value == nullptr) continue;
     const std::string path = map.Path(parameter.key);
-    if (parameter.physics_only && context.backend == BackendType::kKinematic) {
-      AtKey(map, parameter.key, "needs robot.backend: bullet or mujoco (got kinematic)");
+    if (parameter.physics_only && context.backend && !IsPhysicsEngine(*context.backend)) {
+      AtKey(map, parameter.key,
+            fmt::format("needs robot.backend: {} (got {})", BackendsTaking("engine"),
+                        BackendName(*context.backend)));
     }
     std::vector<std::string_view> keys = {"relative"};
     if (!parameter.absolute_key.empty()) keys.push_back(parameter.absolute_key);

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "controller/check.hpp"
 #include "controller/error_model.hpp"
 #include "controller/metrics.hpp"
 #include "controller/reference.hpp"
@@ -154,19 +155,21 @@ inline constexpr BackendTraits kBackendTraits[] = {
     {BackendType::kArcos, "arcos", "arcos"},
 };
 
-constexpr const BackendTraits& TraitsOf(BackendType type) {
+/// The row of `type`; a BackendType without its row fails TB_DEMAND the first time it is named.
+inline const BackendTraits& TraitsOf(BackendType type) {
   for (const BackendTraits& traits : kBackendTraits) {
     if (traits.type == type) return traits;
   }
-  return kBackendTraits[0];  // unreachable: every BackendType has its row
+  TB_DEMAND(false && "every BackendType has its row in kBackendTraits");
+  return kBackendTraits[0];
 }
 
 /// The backend's name as written in `robot.backend`.
-constexpr const char* BackendName(BackendType type) { return TraitsOf(type).name; }
+inline const char* BackendName(BackendType type) { return TraitsOf(type).name; }
 
 /// True when a key declared for `backends` (space-separated words, "" for all) is taken by
 /// `type`: the list names one of its words.
-constexpr bool BackendTakes(std::string_view backends, BackendType type) {
+inline bool BackendTakes(std::string_view backends, BackendType type) {
   if (backends.empty()) return true;
   const std::string_view words = TraitsOf(type).words;
   for (std::size_t at = 0; at <= words.size();) {
@@ -179,7 +182,7 @@ constexpr bool BackendTakes(std::string_view backends, BackendType type) {
 }
 
 /// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
-constexpr bool IsPhysicsEngine(BackendType type) {
+inline bool IsPhysicsEngine(BackendType type) {
   return schema::ListNames(TraitsOf(type).words, "engine");
 }
 
@@ -188,6 +191,10 @@ enum class ArcosCommand {
   kVelRvel,  ///< VEL (1 mm/s) + RVEL (1 deg/s)
   kVel2,     ///< VEL2, each wheel in 20 mm/s steps
 };
+
+constexpr std::array<schema::Named<ArcosCommand>, 2> YamlNames(ArcosCommand) {
+  return {{{"vel_rvel", ArcosCommand::kVelRvel}, {"vel2", ArcosCommand::kVel2}}};
+}
 
 /// `robot.bullet:` settings of the Bullet world that change no physical parameter, only how
 /// accurately it is solved (robot.backend: bullet; docs/bullet.md "Convergence").
@@ -225,7 +232,7 @@ struct ArcosSpec {
     a.Visit(F(device, {.key = "device", .type = "path", .custom = true}));
     a.Visit(F(baud, {.key = "baud", .custom = true}));
     a.Visit(F(timeout_s, {.key = "timeout_s", .unit = "s", .rule = Rule::kPositive}));
-    a.Visit(F(command, {.key = "command", .custom = true}));
+    a.Visit(F(command, {.key = "command"}));
     a.Visit(F(speed, {.key = "speed", .rule = Rule::kPositive}));
   }
 };
@@ -312,6 +319,12 @@ struct RobotSpec {
 
 enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv };
 
+constexpr std::array<schema::Named<ReferenceType>, 3> YamlNames(ReferenceType) {
+  return {{{"waypoints", ReferenceType::kWaypoints},
+           {"velocity_profile", ReferenceType::kVelocityProfile},
+           {"csv", ReferenceType::kCsv}}};
+}
+
 struct ReferenceSpec {
   ReferenceType type = ReferenceType::kWaypoints;
   Pose2 initial_pose;                         ///< velocity_profile: start of the virtual robot
@@ -325,11 +338,8 @@ struct ReferenceSpec {
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(type, {.key = "type",
-                     .doc = "selects the keys below",
-                     .type = "`waypoints` | `velocity_profile` | `csv`",
-                     .required = true,
-                     .custom = true}));
+    a.Visit(F(type,
+              {.key = "type", .doc = "selects the keys below", .required = true, .custom = true}));
     a.Visit(F(initial_pose, {.key = "initial_pose",
                              .doc = "the start of the virtual robot; every key optional",
                              .fallback = "zeros",
@@ -391,6 +401,12 @@ enum class FeedbackSource {
   kGroundTruth,  ///< the simulator's true pose (not possible on a real robot)
   kOdometry,     ///< encoders fused with the gyro (controller/odometry.hpp)
 };
+
+/// kDefault has no name: it is what a file that says nothing gets.
+constexpr std::array<schema::Named<FeedbackSource>, 2> YamlNames(FeedbackSource) {
+  return {
+      {{"odometry", FeedbackSource::kOdometry}, {"ground_truth", FeedbackSource::kGroundTruth}}};
+}
 
 /// Where a snapshot's camera is.
 enum class SnapshotCamera {
@@ -539,7 +555,6 @@ struct Scenario {
       c.Visit(F(feedback, {.key = "feedback",
                            .doc = "the pose the controller is given; `odometry` refused on "
                                   "`arcos` (no encoder ticks: the robot reports its pose)",
-                           .type = "`odometry` | `ground_truth`",
                            .fallback = "ground truth on `kinematic`, odometry on `bullet` and "
                                        "`mujoco`, the reported pose on `arcos`",
                            .custom = true}));

@@ -160,14 +160,7 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, ArcosSpec& out) {
       }
     }
   }
-  ReadNumbersOf(arcos, out);  // port, timeout_s, speed
-  if (const TreeNode* command = arcos.Get("command")) {
-    if (const auto value = AsEnum<ArcosCommand>(
-            errors, *command, arcos.Path("command"),
-            {{"vel_rvel", ArcosCommand::kVelRvel}, {"vel2", ArcosCommand::kVel2}})) {
-      out.command = *value;
-    }
-  }
+  ReadNumbersOf(arcos, out);  // port, timeout_s, command, speed
 }
 
 // robot.firmware: `ideal`, or a map overriding the model's ramps and caps. A real robot
@@ -210,8 +203,7 @@ std::optional<BackendType> NamedBackend(const TreeNode& root) {
 }
 
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file,
-               scenario_internal::ModelCache* models, const std::set<std::string>& refused,
-               RobotSpec& out) {
+               scenario_internal::ModelCache* models, RobotSpec& out) {
   ErrorList& errors = robot.errors();
   bool backend_known = false;
   if (const TreeNode* node = robot.Require("backend")) {
@@ -224,8 +216,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
   }
   ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, out.arcos);
   // robot.bullet {solver_iterations}: how the Bullet world is solved
-  if (const TreeNode* node = robot.Get("bullet");
-      node != nullptr && !refused.count("robot.bullet")) {
+  if (const TreeNode* node = robot.Get("bullet")) {
     ReadStruct(errors, *node, robot.Path("bullet"), out.bullet);
   }
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
@@ -236,8 +227,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                            "(got {})",
                            Describe(*node)));
   }
-  if (const TreeNode* node = robot.Get("sensors");
-      node != nullptr && !refused.count("robot.sensors")) {
+  if (const TreeNode* node = robot.Get("sensors")) {
     ReadStruct(errors, *node, robot.Path("sensors"), out.sensors);
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
@@ -385,10 +375,7 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
   ErrorList& errors = ref.errors();
   std::optional<ReferenceType> type;
   if (const TreeNode* node = ref.Require("type")) {
-    type = AsEnum<ReferenceType>(errors, *node, ref.Path("type"),
-                                 {{"waypoints", ReferenceType::kWaypoints},
-                                  {"velocity_profile", ReferenceType::kVelocityProfile},
-                                  {"csv", ReferenceType::kCsv}});
+    type = AsOneOf<ReferenceType>(errors, *node, ref.Path("type"), YamlNames(ReferenceType{}));
     if (type) out.type = *type;
   }
   // keys of another type are errors; with no valid type every known key is checked
@@ -466,16 +453,12 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
     }
   }
 
-  ReadNumbersOf(ctl, out);  // period_s, d_m, ke, k, K, boundary_layer
+  ReadNumbersOf(ctl, out);  // period_s, d_m, ke, k, K, boundary_layer, integral_init
   if (const TreeNode* node = ctl.Get("integral_init")) {
-    const auto init =
-        AsEnum<IntegralInit>(errors, *node, ctl.Path("integral_init"),
-                             {{"zero", IntegralInit::kZero},
-                              {"cancel_initial_error", IntegralInit::kCancelInitialError}});
-    if (init) out.integral_init = *init;
     // s(0) = 0 divides e(0) by ke
     // (a ke that failed to read keeps its default, > 0)
-    if (init == IntegralInit::kCancelInitialError && !(out.ke[0] > 0.0 && out.ke[1] > 0.0)) {
+    if (out.integral_init == IntegralInit::kCancelInitialError &&
+        !(out.ke[0] > 0.0 && out.ke[1] > 0.0)) {
       errors.Add(node->source, ctl.Path("integral_init"),
                  fmt::format("cancel_initial_error needs ke > 0 on both channels (got ke = [{}, "
                              "{}])",
@@ -491,10 +474,8 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
 void ReadFeedback(const MapReader& ctl, Scenario& out) {
   ErrorList& errors = ctl.errors();
   if (const TreeNode* node = ctl.Get("feedback")) {
-    if (const auto feedback = AsEnum<FeedbackSource>(
-            errors, *node, ctl.Path("feedback"),
-            {{"odometry", FeedbackSource::kOdometry},
-             {"ground_truth", FeedbackSource::kGroundTruth}})) {
+    if (const auto feedback = AsOneOf<FeedbackSource>(errors, *node, ctl.Path("feedback"),
+                                                      YamlNames(FeedbackSource{}))) {
       out.feedback = *feedback;
     }
   }
@@ -617,20 +598,52 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
   }
 }
 
+// takes the key at a dotted `path` out of the tree
+void Erase(TreeNode& root, std::string_view path) {
+  TreeNode* map = &root;
+  for (std::size_t at = 0;;) {
+    const std::size_t dot = path.find('.', at);
+    const std::string_view key =
+        path.substr(at, dot == std::string_view::npos ? path.npos : dot - at);
+    const auto it = std::find(map->keys.begin(), map->keys.end(), key);
+    if (map->kind != Kind::kMap || it == map->keys.end()) return;
+    const auto i = it - map->keys.begin();
+    if (dot == std::string_view::npos) {
+      map->keys.erase(it);
+      map->key_sources.erase(map->key_sources.begin() + i);
+      map->children.erase(map->children.begin() + i);
+      return;
+    }
+    map = &map->children[static_cast<std::size_t>(i)];
+    at = dot + 1;
+  }
+}
+
+void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
+                      scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out);
+
+// the keys the backend does not take are refused by one rule (their declared `backends`) and
+// taken out of what is read, so that none is read or gets a second error
 void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
                   scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
-  const MapReader top(errors, root, "", KnownKeys<Scenario>());
-  if (!top.ok()) return;
-
-  // the keys the backend does not take, refused by one rule (their declared `backends`) and
-  // not read
-  std::set<std::string> refused;
   if (const std::optional<BackendType> backend = NamedBackend(root)) {
     BackendRefusals refusals(root, *backend, errors);
     Scenario probe;
     probe.Serialize(refusals);
-    refused = std::move(refusals.refused);
+    if (!refusals.refused.empty()) {
+      TreeNode taken = root;
+      for (const std::string& path : refusals.refused) Erase(taken, path);
+      ReadScenarioKeys(taken, file, models, errors, out);
+      return;
+    }
   }
+  ReadScenarioKeys(root, file, models, errors, out);
+}
+
+void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
+                      scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
+  const MapReader top(errors, root, "", KnownKeys<Scenario>());
+  if (!top.ok()) return;
 
   // true when no error since `before` is at `path`
   const auto clean = [&](std::size_t before, std::string_view path) {
@@ -674,7 +687,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
     const MapReader robot(errors, *node, "robot", KnownKeys<Scenario>("robot"));
     if (robot.ok()) {
       const std::size_t before = errors.errors().size();
-      ReadRobot(robot, file, models, refused, out.robot);
+      ReadRobot(robot, file, models, out.robot);
       backend_ok = robot.Get("backend") != nullptr && clean(before, "robot.backend");
     }
   }
@@ -752,7 +765,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   context.model = out.robot.model;
   context.d_m = out.controller.d_m;
   // a real robot (arcos) reports its pose, not encoder ticks (physics_rate_hz, the odometry's
-  // keys and what would be injected are refused above)
+  // keys and what would be injected are refused by ReadScenario, and not here)
   if (backend_ok && out.robot.backend == BackendType::kArcos) {
     if (const TreeNode* ctl = top.Get("controller"); ctl != nullptr && ctl->kind == Kind::kMap) {
       const TreeNode* fb = ctl->Find("feedback");
@@ -763,12 +776,10 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
       }
     }
   }
-  if (const TreeNode* node = top.Get("disturbances");
-      node != nullptr && !refused.count("disturbances")) {
+  if (const TreeNode* node = top.Get("disturbances")) {
     scenario_internal::ReadDisturbances(*node, context, errors, out.disturbances);
   }
-  if (const TreeNode* node = top.Get("parameter_errors");
-      node != nullptr && !refused.count("parameter_errors")) {
+  if (const TreeNode* node = top.Get("parameter_errors")) {
     scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 

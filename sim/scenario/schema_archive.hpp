@@ -171,6 +171,16 @@ class ReadArchive {
       *field.value = *v;
     }
   }
+  template <schema::NamedEnum E>
+  void Visit(const schema::Field<E>& field) {
+    const schema::Meta& m = field.meta;
+    if (Skip(m)) return;
+    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    if (node == nullptr) return;
+    if (const auto v = AsOneOf<E>(map_.errors(), *node, map_.Path(m.key), YamlNames(E{}))) {
+      *field.value = *v;
+    }
+  }
   template <typename T>
   void Visit(const schema::Field<T>&) {}
   template <typename Fn>
@@ -268,6 +278,14 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
       rule = RuleText(m, true);
     } else if constexpr (std::is_integral_v<T>) {
       if (fallback.empty()) fallback = fmt::format("{}", *field.value);
+    } else if constexpr (schema::NamedEnum<T>) {
+      // its names; the default's, unless the declaration says what the default is
+      std::vector<std::string> names;
+      for (const auto& [name, value] : YamlNames(T{})) {
+        names.push_back(fmt::format("`{}`", name));
+        if (fallback.empty() && value == *field.value) fallback = names.back();
+      }
+      if (type.empty()) type = fmt::format("{}", fmt::join(names, " | "));
     }
     if constexpr (schema::Serializable<T>) {
       // `map {k1, k2, ...}` of a map documented in one row (or in place of {keys} in its type)
@@ -325,6 +343,20 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   }
 };
 
+/// The names of the backends that take a key declared for `backends`: "bullet or mujoco".
+inline std::string BackendsTaking(std::string_view backends) {
+  std::vector<std::string> takers;
+  for (const BackendTraits& traits : kBackendTraits) {
+    if (BackendTakes(backends, traits.type)) takers.emplace_back(traits.name);
+  }
+  std::string list = takers.empty() ? std::string() : takers.back();
+  if (takers.size() > 1) {
+    takers.pop_back();
+    list = fmt::format("{} or {}", fmt::join(takers, ", "), list);
+  }
+  return list;
+}
+
 /// The backends' refusals, one rule for every key: a key whose declared `backends` do not take
 /// the run's backend is refused where the file writes it, "only with robot.backend: bullet or
 /// mujoco (got a map with robot.backend: kinematic)", followed by its `refused_why`. A refused
@@ -341,18 +373,9 @@ class BackendRefusals : public SchemaWalk<BackendRefusals> {
     const std::string path = PathOf(m.key);
     const TreeNode* node = At(path);
     if (node == nullptr) return;
-    std::vector<std::string> takers;
-    for (const BackendTraits& traits : kBackendTraits) {
-      if (BackendTakes(m.backends, traits.type)) takers.emplace_back(traits.name);
-    }
-    std::string list = takers.empty() ? std::string() : takers.back();
-    if (takers.size() > 1) {
-      takers.pop_back();
-      list = fmt::format("{} or {}", fmt::join(takers, ", "), list);
-    }
     errors_.Add(node->source, path,
-                fmt::format("only with robot.backend: {} (got {} with robot.backend: {}){}", list,
-                            Describe(*node), BackendName(backend_),
+                fmt::format("only with robot.backend: {} (got {} with robot.backend: {}){}",
+                            BackendsTaking(m.backends), Describe(*node), BackendName(backend_),
                             m.refused_why.empty() ? "" : fmt::format(": {}", m.refused_why)));
     refused.insert(path);
   }

@@ -477,14 +477,20 @@ StudyResult MergeShards(const StudySpec& study, const std::filesystem::path& out
   std::map<int, std::string> rows;
   const std::string fingerprint = StudyFingerprint(study);
   for (const std::filesystem::path& dir : shard_dirs) {
+    std::ifstream in(dir / "results.csv", std::ios::binary);
+    if (!in) return bad(fmt::format("no results.csv in {}", dir.string()));
     // a shard says what its runs depended on (batch writes it first): it must be what this
     // study's do; a shard that does not say (one written before fingerprints) is not merged
     const std::filesystem::path f = dir / "fingerprint.txt";
+    if (!std::filesystem::exists(f)) {
+      return bad(
+          fmt::format("{}: missing: the shard does not say what its runs depended on "
+                      "(written before fingerprints, or not by batch); run it again",
+                      f.string()));
+    }
     if (const std::string differs = FingerprintDiffers(f, fingerprint); !differs.empty()) {
       return bad(NotThisStudys(f, differs));
     }
-    std::ifstream in(dir / "results.csv", std::ios::binary);
-    if (!in) return bad(fmt::format("no results.csv in {}", dir.string()));
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::string why;
     std::map<int, std::string> shard;

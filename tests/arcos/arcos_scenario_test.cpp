@@ -86,19 +86,20 @@ TEST(ArcosScenarioTest, ArcosNeedsItsMapAndOnlyWithItsBackend) {
 }
 
 // what only a simulated robot has is refused by the one rule of declared backends, each with
-// its reason; what a real robot does not report either (encoder ticks for odometry feedback)
+// its reason, and not read (a bad value gets no second error); what a real robot does not
+// report either (encoder ticks for odometry feedback)
 TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   const char* robot =
       "  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n";
   const LoadResult r = Load(robot,
-                            "physics_rate_hz: 1000\n"
+                            "physics_rate_hz: 0\n"
                             "disturbances:\n  - {type: command_delay, periods: 1}\n"
                             "parameter_errors: {d: {relative: 0.1}}\n");
   EXPECT_EQ(Messages(r),
             (std::vector<std::string>{
                 At(12, 18,
                    "physics_rate_hz: only with robot.backend: kinematic, bullet or mujoco "
-                   "(got 1000 with robot.backend: arcos): a real robot keeps its own time"),
+                   "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
                 At(14, 3,
                    "disturbances: only with robot.backend: kinematic, bullet or mujoco (got "
                    "a list with robot.backend: arcos): nothing is injected into a real "
@@ -111,7 +112,7 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
       LoadScenarioFromString(std::string("name: t\nduration_s: 10\nrobot:\n") + robot +
                                  "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\n"
                                  "controller: {type: stsmc, feedback: odometry, odometry: "
-                                 "{gyro_weight: 0.5}}\n",
+                                 "{gyro_weight: 2}}\n",
                              testing::kInlineFile);
   EXPECT_EQ(Messages(odometry),
             (std::vector<std::string>{

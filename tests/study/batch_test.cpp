@@ -340,9 +340,10 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
   const StudyResult unsaid = MergeShards(s, dir_ / "merged", {dir_ / "bare_shard"});
   EXPECT_EQ(unsaid.outcome, StudyOutcome::kBadInput);
   ASSERT_FALSE(unsaid.messages.empty());
-  EXPECT_NE(unsaid.messages.front().find("fingerprint.txt: not this study's"), std::string::npos)
-      << unsaid.messages.front();
-  EXPECT_NE(unsaid.messages.front().find("it is missing"), std::string::npos);
+  EXPECT_EQ(unsaid.messages.front(),
+            (dir_ / "bare_shard" / "fingerprint.txt").string() +
+                ": missing: the shard does not say what its runs depended on (written before "
+                "fingerprints, or not by batch); run it again");
 }
 
 // a run that diverges is recorded as such and the rest complete; the batch exits 1
