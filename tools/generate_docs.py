@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Fills the generated blocks of docs/*.md from `twistbench schema --markdown ...`.
+"""Fills the generated blocks of docs/*.md from `twistbench schema --markdown ...` and from
+source files.
 
 A block is the text between `<!-- generated: twistbench schema --markdown NAME -->` and
-`<!-- end generated -->`. With --check nothing is written and the exit code is 1 when a block
-is stale (ctest runs it so), naming the file and the block.
+`<!-- end generated -->`, or between `<!-- generated: file PATH -->` and `<!-- end generated -->`
+(a source file of the repository shown whole in a ```cpp fence, indented as the markers are: a
+worked example that cannot drift from the code it shows). With --check nothing is written and
+the exit code is 1 when a block is stale (ctest runs it so), naming the file and the block.
 
 Usage: generate_docs.py TWISTBENCH_BINARY [--check]
 """
@@ -12,9 +15,18 @@ import re
 import subprocess
 import sys
 
-DOCS = pathlib.Path(__file__).resolve().parent.parent / "docs"
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
 BLOCK = re.compile(r"(<!-- generated: twistbench schema --markdown (\w+) -->\n)(.*?)(<!-- end generated -->)",
                    re.S)
+FILE_BLOCK = re.compile(r"(( *)<!-- generated: file (\S+) -->\n)(.*?)(\2<!-- end generated -->)", re.S)
+
+
+def fenced(path, indent):
+    """The file at `path` (relative to the repository) in a ```cpp fence, every line indented."""
+    lines = (ROOT / path).read_text(encoding="utf-8").rstrip("\n").split("\n")
+    body = "".join((indent + line if line else "") + "\n" for line in lines)
+    return f"{indent}```cpp\n{body}{indent}```\n"
 
 
 def main():
@@ -33,7 +45,13 @@ def main():
                 stale.append(f"{doc.name}: {m.group(2)}")
             return m.group(1) + table + m.group(4)
 
-        new = BLOCK.sub(fill, text)
+        def fill_file(m):
+            shown = fenced(m.group(3), m.group(2))
+            if m.group(4) != shown:
+                stale.append(f"{doc.name}: {m.group(3)}")
+            return m.group(1) + shown + m.group(5)
+
+        new = FILE_BLOCK.sub(fill_file, BLOCK.sub(fill, text))
         if new != text and not check:
             doc.write_text(new, encoding="utf-8")
     if check and stale:
