@@ -32,8 +32,8 @@ struct Meta {
   std::string_view fallback = "";
   bool required = false;  ///< a missing key is an error
   bool degrees = false;   ///< written in degrees (unit "deg"), held in radians (DegToRad)
-  /// Read by the loader's own code (an enum, a path, a value whose checks need other keys), not
-  /// by the archive; the key is still known and documented from here.
+  /// Read by the loader's own code (a path, a list of pairs, a value whose checks need other
+  /// keys), not by the archive; the key is still known and documented from here.
   bool custom = false;
   /// A map documented as one row (`map {its keys}`) rather than a row per key.
   bool one_row = false;

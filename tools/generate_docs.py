@@ -19,7 +19,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 BLOCK = re.compile(r"(<!-- generated: twistbench schema --markdown (\w+) -->\n)(.*?)(<!-- end generated -->)",
                    re.S)
-FILE_BLOCK = re.compile(r"(( *)<!-- generated: file (\S+) -->\n)(.*?)(\2<!-- end generated -->)", re.S)
+FILE_BLOCK = re.compile(r"^(( *)<!-- generated: file (\S+) -->\n)(.*?)(^\2<!-- end generated -->)",
+                        re.S | re.M)
+MARKER = re.compile(r"<!-- generated: ")
 
 
 def fenced(path, indent):
@@ -51,6 +53,13 @@ def main():
                 stale.append(f"{doc.name}: {m.group(3)}")
             return m.group(1) + shown + m.group(5)
 
+        # every marker must open a block that one of the patterns fills
+        markers = len(MARKER.findall(text))
+        blocks = len(BLOCK.findall(text)) + len(FILE_BLOCK.findall(text))
+        if markers != blocks:
+            print(f"docs/{doc.name}: {markers - blocks} generated marker(s) without a block "
+                  "(each start marker needs its end marker, at the same indent)", file=sys.stderr)
+            return 1
         new = FILE_BLOCK.sub(fill_file, BLOCK.sub(fill, text))
         if new != text and not check:
             doc.write_text(new, encoding="utf-8")

@@ -223,7 +223,7 @@ struct ArcosSpec {
                        ///< `twistbench serve --speed` for a simulator run faster
 
   /// Read by the loader's ReadArcos (a serial device excludes host and port), documented in
-  /// docs/arcos.md; port, timeout_s and speed by the archive.
+  /// docs/arcos.md; port, timeout_s, command and speed by the archive.
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;

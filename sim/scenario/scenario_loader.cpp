@@ -353,14 +353,10 @@ void ReadWaypoints(ErrorList& errors, const TreeNode& node, const std::string& p
   }
 }
 
-constexpr std::string_view ReferenceTypeName(ReferenceType type) {
-  switch (type) {
-    case ReferenceType::kVelocityProfile:
-      return "velocity_profile";
-    case ReferenceType::kWaypoints:
-      return "waypoints";
-    case ReferenceType::kCsv:
-      return "csv";
+// the name of a reference type (its YamlNames)
+std::string_view ReferenceTypeName(ReferenceType type) {
+  for (const auto& [name, value] : YamlNames(ReferenceType{})) {
+    if (value == type) return name;
   }
   return "";
 }
@@ -598,23 +594,28 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
   }
 }
 
-// takes the key at a dotted `path` out of the tree
+// takes the key at a dotted `path` out of the tree, each copy of it (a key written twice is
+// reported as such, and neither copy is read)
 void Erase(TreeNode& root, std::string_view path) {
   TreeNode* map = &root;
   for (std::size_t at = 0;;) {
+    if (map->kind != Kind::kMap) return;
     const std::size_t dot = path.find('.', at);
     const std::string_view key =
         path.substr(at, dot == std::string_view::npos ? path.npos : dot - at);
-    const auto it = std::find(map->keys.begin(), map->keys.end(), key);
-    if (map->kind != Kind::kMap || it == map->keys.end()) return;
-    const auto i = it - map->keys.begin();
     if (dot == std::string_view::npos) {
-      map->keys.erase(it);
-      map->key_sources.erase(map->key_sources.begin() + i);
-      map->children.erase(map->children.begin() + i);
+      for (std::size_t i = map->keys.size(); i-- > 0;) {
+        if (map->keys[i] != key) continue;
+        const auto offset = static_cast<std::ptrdiff_t>(i);
+        map->keys.erase(map->keys.begin() + offset);
+        map->key_sources.erase(map->key_sources.begin() + offset);
+        map->children.erase(map->children.begin() + offset);
+      }
       return;
     }
-    map = &map->children[static_cast<std::size_t>(i)];
+    const auto it = std::find(map->keys.begin(), map->keys.end(), key);
+    if (it == map->keys.end()) return;
+    map = &map->children[static_cast<std::size_t>(it - map->keys.begin())];
     at = dot + 1;
   }
 }

@@ -131,9 +131,9 @@ inline std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node,
 }
 
 /// Reads the numbers declared for one map that are present in it, keeping their rules; an
-/// absent key keeps the member's default (a required one is reported missing). Maps, enums,
-/// strings, paths and `custom` keys are the loader's to read; so is a key of another type than
-/// `only` (when `only` is given).
+/// absent key keeps the member's default (a required one is reported missing), and the named
+/// enums (schema::NamedEnum) by their names. Maps, strings, paths and `custom` keys are the
+/// loader's to read; so is a key of another type than `only` (when `only` is given).
 class ReadArchive {
  public:
   explicit ReadArchive(const MapReader& map, std::string_view only = std::string_view{})

@@ -108,6 +108,13 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
                    "parameter_errors: only with robot.backend: kinematic, bullet or mujoco "
                    "(got a map with robot.backend: arcos): nothing is injected into a real "
                    "robot")}));
+  // a refused key written twice: the duplicate is reported, and neither copy is read
+  EXPECT_EQ(Messages(Load(robot, "physics_rate_hz: 0\nphysics_rate_hz: 0\n")),
+            (std::vector<std::string>{
+                At(12, 18,
+                   "physics_rate_hz: only with robot.backend: kinematic, bullet or mujoco "
+                   "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
+                At(13, 1, "physics_rate_hz: duplicate key (first at line 12)")}));
   const LoadResult odometry =
       LoadScenarioFromString(std::string("name: t\nduration_s: 10\nrobot:\n") + robot +
                                  "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\n"

@@ -506,6 +506,8 @@ constexpr ErrorCase kEntryErrors[] = {
      "disturbances[0].fraction: must be in [0, 1) (got 1)"},
     {"EncoderScaleWithinAHalf", "kinematic", "{type: encoder_scale, scale_error: -0.6}", 12, 40,
      "disturbances[0].scale_error: must be in [-0.5, 0.5] (got -0.6)"},
+    {"EncoderScaleAboveAHalf", "kinematic", "{type: encoder_scale, scale_error: 0.51}", 12, 40,
+     "disturbances[0].scale_error: must be in [-0.5, 0.5] (got 0.51)"},
     {"EncoderNoiseNotNegative", "kinematic", "{type: encoder_noise, std_ticks: -5}", 12, 38,
      "disturbances[0].std_ticks: must be >= 0 (got -5)"},
     {"AmplitudeNeedsFrequency", "kinematic", "{type: velocity_input, w_amplitude_radps: 0.1}", 12,
