@@ -17,8 +17,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 # the static libraries end up in a shared object: position-independent code
-foreach(lib controller sim_io sim_hal sim_firmware sim_kinematic sim_scenario sim_plant sim_bullet
-            sim_mujoco sim_arcos
+get_property(backends GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
+list(TRANSFORM backends PREPEND sim_)
+foreach(lib controller sim_io sim_hal sim_firmware sim_scenario sim_plant ${backends}
             sim_run sim_study sim_report)
   set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()

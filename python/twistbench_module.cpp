@@ -488,11 +488,11 @@ PYBIND11_MODULE(twistbench, m) {
       .def_property_readonly("duration_s", [](const PyScenario& s) { return s.scenario.duration_s; })
       .def_property_readonly("seed", [](const PyScenario& s) { return s.scenario.seed; })
       .def_property_readonly("controller", [](const PyScenario& s) { return s.scenario.controller.type; },
-                             "controller.type: stsmc, smc, smc_bl, fl")
+                             "controller.type, as the scenario names it")
       .def_property_readonly("period_s", [](const PyScenario& s) { return s.scenario.controller.period_s; })
       .def_property_readonly("physics_rate_hz", [](const PyScenario& s) { return s.scenario.physics_rate_hz; })
       .def_property_readonly("backend", [](const PyScenario& s) { return BackendName(s.scenario.robot.backend); },
-                             "robot.backend: kinematic, bullet, mujoco, arcos")
+                             "robot.backend, as the scenario names it")
       .def_property_readonly("transient_s", [](const PyScenario& s) { return s.scenario.metrics.transient_s; })
       .def_property_readonly("disturbances", [](const PyScenario& s) { return s.scenario.disturbances.size(); },
                              "how many disturbances the scenario schedules")

@@ -25,10 +25,99 @@ add_library(twistbench::sim_firmware ALIAS twistbench_sim_firmware)
 target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
                       PRIVATE twistbench_warnings)
 
-add_library(twistbench_sim_kinematic STATIC kinematic/kinematic_robot.cpp)
-add_library(twistbench::sim_kinematic ALIAS twistbench_sim_kinematic)
-target_link_libraries(twistbench_sim_kinematic PUBLIC twistbench::sim_hal
-                      PRIVATE twistbench_warnings)
+# gyro_scale -> GyroScale, for the generated tables' names
+function(twistbench_camel_case name out)
+  string(REPLACE "_" ";" words ${name})
+  set(camel "")
+  foreach(word IN LISTS words)
+    string(SUBSTRING ${word} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${word} 1 -1 rest)
+    string(APPEND camel ${first}${rest})
+  endforeach()
+  set(${out} ${camel} PARENT_SCOPE)
+endfunction()
+
+# the backends: each folder with a backend.cpp is one (its robot, its factory in backend.cpp),
+# and its CMakeLists.txt makes its library with twistbench_add_backend(), which also gives its
+# row of the loader's table. BackendType, kBackendTraits (sim/scenario/backend_types.hpp) and
+# the runner's factories (FactoryOf) are generated from the folders, in name order, so a new
+# backend is its folder.
+#
+#   twistbench_add_backend(<name> WORDS <words...> DOC <one line> SOURCES <files...>
+#                          LINK <target_link_libraries arguments...>)
+#
+# WORDS besides its name: `simulated` (the runner steps a model of the robot), `engine` (that
+# model has bodies and contacts); DOC is its line of `robot.backend` in docs/scenario.md.
+function(twistbench_add_backend name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "DOC" "WORDS;SOURCES;LINK")
+  if(NOT name MATCHES "^[a-z][a-z0-9_]*$")
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: a backend's name is snake_case: ${name}")
+  endif()
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  if(NOT folder STREQUAL name)
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: the backend of folder ${folder} is named ${name}")
+  endif()
+  foreach(word IN LISTS arg_WORDS)
+    if(NOT word MATCHES "^(simulated|engine)$")
+      message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: unknown word ${word} (simulated, engine)")
+    endif()
+  endforeach()
+  if(NOT arg_DOC OR arg_DOC MATCHES "[\"\\\\]")
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: a DOC without quotes or backslashes")
+  endif()
+  add_library(twistbench_sim_${name} STATIC ${arg_SOURCES})
+  add_library(twistbench::sim_${name} ALIAS twistbench_sim_${name})
+  target_link_libraries(twistbench_sim_${name} ${arg_LINK})
+  target_link_libraries(twistbench_sim_${name} PUBLIC twistbench::sim_hal
+                        PRIVATE twistbench::sim_scenario twistbench_warnings)
+  set_property(GLOBAL APPEND PROPERTY TWISTBENCH_BACKENDS ${name})
+  set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS "${arg_WORDS}")
+  set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC "${arg_DOC}")
+endfunction()
+
+file(GLOB TWISTBENCH_BACKEND_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/backend.cpp)
+list(SORT TWISTBENCH_BACKEND_FILES)
+foreach(file IN LISTS TWISTBENCH_BACKEND_FILES)
+  get_filename_component(folder ${file} DIRECTORY)
+  add_subdirectory(${folder})
+endforeach()
+get_property(TWISTBENCH_BACKENDS GLOBAL PROPERTY TWISTBENCH_BACKENDS)
+set(TWISTBENCH_BACKEND_ENUM "")
+set(TWISTBENCH_BACKEND_ROWS "")
+set(TWISTBENCH_BACKEND_CHOICES "")
+set(TWISTBENCH_BACKEND_DOC "")
+set(TWISTBENCH_BACKEND_DECLS "")
+set(TWISTBENCH_BACKEND_LIST "")
+set(TWISTBENCH_BACKEND_LIBRARIES "")
+foreach(name IN LISTS TWISTBENCH_BACKENDS)
+  get_property(words GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS)
+  get_property(doc GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC)
+  twistbench_camel_case(${name} camel)
+  list(JOIN words " " words)
+  string(STRIP "${name} ${words}" words)
+  string(APPEND TWISTBENCH_BACKEND_ENUM "  k${camel},  ///< sim/${name}/\n")
+  string(APPEND TWISTBENCH_BACKEND_ROWS
+         "    {BackendType::k${camel}, \"${name}\", \"${words}\",\n     \"${doc}\"},\n")
+  if(TWISTBENCH_BACKEND_CHOICES)
+    string(APPEND TWISTBENCH_BACKEND_CHOICES " | ")
+    string(APPEND TWISTBENCH_BACKEND_DOC "; ")
+  endif()
+  string(APPEND TWISTBENCH_BACKEND_CHOICES "`${name}`")
+  string(APPEND TWISTBENCH_BACKEND_DOC "`${name}`: ${doc}")
+  string(APPEND TWISTBENCH_BACKEND_DECLS
+         "const BackendFactory& ${camel}Backend();  // sim/${name}/backend.cpp\n")
+  string(APPEND TWISTBENCH_BACKEND_LIST "      &${camel}Backend(),\n")
+  list(APPEND TWISTBENCH_BACKEND_LIBRARIES twistbench::sim_${name})
+endforeach()
+set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(scenario/backend_types.hpp.in
+               ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/backend_types.hpp @ONLY)
+configure_file(run/backend_factories.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/backend_factories.cpp @ONLY)
+install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/backend_types.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/scenario)
+
 
 # the scenario: YAML -> plain structs; one file per disturbance type under disturbances/. The
 # types are the folder's files (all but its helpers): their enum (disturbance_types.hpp) and
@@ -47,20 +136,11 @@ foreach(source IN LISTS TWISTBENCH_DISTURBANCE_SOURCES)
   if(NOT type MATCHES "^[a-z][a-z0-9_]*$")
     message(FATAL_ERROR "${source}: a disturbance type's file is named in snake_case")
   endif()
-  # gyro_scale -> GyroScale
-  string(REPLACE "_" ";" words ${type})
-  set(camel "")
-  foreach(word IN LISTS words)
-    string(SUBSTRING ${word} 0 1 first)
-    string(TOUPPER ${first} first)
-    string(SUBSTRING ${word} 1 -1 rest)
-    string(APPEND camel ${first}${rest})
-  endforeach()
+  twistbench_camel_case(${type} camel)
   string(APPEND TWISTBENCH_DISTURBANCE_ENUM "  k${camel},  ///< ${type}.cpp\n")
   string(APPEND TWISTBENCH_DISTURBANCE_DECLS "const DisturbanceKind& ${camel}Kind();  // ${type}.cpp\n")
   string(APPEND TWISTBENCH_DISTURBANCE_LIST "      &${camel}Kind(),\n")
 endforeach()
-set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(scenario/disturbance_types.hpp.in
                ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/disturbance_types.hpp @ONLY)
 configure_file(scenario/disturbance_kinds.cpp.in
@@ -87,6 +167,7 @@ target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller twis
 
 add_library(twistbench_sim_run STATIC
   run/backends.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/backend_factories.cpp
   run/disturbed_robot.cpp
   run/runner.cpp
   run/recorder.cpp
@@ -94,8 +175,7 @@ add_library(twistbench_sim_run STATIC
 add_library(twistbench::sim_run ALIAS twistbench_sim_run)
 target_link_libraries(twistbench_sim_run
   PUBLIC twistbench::sim_scenario twistbench::sim_hal twistbench::sim_firmware twistbench::sim_io
-         twistbench::sim_kinematic
-         twistbench::sim_bullet twistbench::sim_mujoco
+         ${TWISTBENCH_BACKEND_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)
 
 # what every physics engine's robot shares and no engine's type appears in: the drive train
@@ -103,6 +183,7 @@ target_link_libraries(twistbench_sim_run
 add_library(twistbench_sim_plant STATIC
   plant/drive_train.cpp
   plant/plant_bodies.cpp
+  plant/plant_config.cpp
   plant/plant_sensors.cpp
 )
 add_library(twistbench::sim_plant ALIAS twistbench_sim_plant)
@@ -110,23 +191,6 @@ target_include_directories(twistbench_sim_plant PUBLIC $<BUILD_INTERFACE:${TWIST
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_sim_plant PUBLIC twistbench::sim_hal twistbench::sim_scenario
                       PRIVATE twistbench_warnings)
-
-# the Bullet Pioneer 3-DX; Bullet stays private to this target
-add_library(twistbench_sim_bullet STATIC
-  bullet/bullet_robot.cpp
-)
-add_library(twistbench::sim_bullet ALIAS twistbench_sim_bullet)
-target_link_libraries(twistbench_sim_bullet PUBLIC twistbench::sim_plant
-                      PRIVATE PkgConfig::BULLET twistbench_warnings)
-
-# the Pioneer 3-DX in MuJoCo (Debian libmujoco-dev 2.2.2), built as an MJCF in memory from the
-# same model file; MuJoCo stays private to this target
-add_library(twistbench_sim_mujoco STATIC
-  mujoco/mujoco_robot.cpp
-)
-add_library(twistbench::sim_mujoco ALIAS twistbench_sim_mujoco)
-target_link_libraries(twistbench_sim_mujoco PUBLIC twistbench::sim_plant
-                      PRIVATE mujoco::mujoco fmt::fmt twistbench_warnings)
 
 # studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare, tune
 add_library(twistbench_sim_study STATIC
@@ -141,21 +205,6 @@ add_library(twistbench::sim_study ALIAS twistbench_sim_study)
 target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
                       PRIVATE PkgConfig::NLOPT nlohmann_json::nlohmann_json fmt::fmt
                               Threads::Threads twistbench_warnings)
-
-# ARCOS, the Pioneer's protocol: packets, the robot side (`twistbench serve`) and the client
-# HAL backend (`robot.backend: arcos`); POSIX sockets, no threads of its own
-add_library(twistbench_sim_arcos STATIC
-  arcos/arcos_robot.cpp
-  arcos/arcos_server.cpp
-  arcos/firmware.cpp
-  arcos/packet.cpp
-  arcos/sip.cpp
-)
-add_library(twistbench::sim_arcos ALIAS twistbench_sim_arcos)
-target_link_libraries(twistbench_sim_arcos PUBLIC twistbench::sim_hal twistbench::sim_firmware
-                      Threads::Threads
-                      PRIVATE twistbench_warnings)
-target_link_libraries(twistbench_sim_run PUBLIC twistbench::sim_arcos)
 
 # a run's pictures: snapshot scenes built from its recorded rows and drawn by render/ (which
 # never sees sim types: the arrow points from here to it), and the plot scripts run as child

@@ -4,7 +4,7 @@ source files.
 
 A block is the text between `<!-- generated: twistbench schema --markdown NAME -->` and
 `<!-- end generated -->`, or between `<!-- generated: file PATH -->` and `<!-- end generated -->`
-(a source file of the repository shown whole in a ```cpp fence, indented as the markers are: a
+(a source file of the repository shown whole in a ```cpp, or for CMake ```cmake, fence, indented as the markers are: a
 worked example that cannot drift from the code it shows). With --check nothing is written and
 the exit code is 1 when a block is stale (ctest runs it so), naming the file and the block.
 
@@ -25,10 +25,13 @@ MARKER = re.compile(r"<!-- generated: ")
 
 
 def fenced(path, indent):
-    """The file at `path` (relative to the repository) in a ```cpp fence, every line indented."""
+    """The file at `path` (relative to the repository) in a fenced block of its language, every
+    line indented."""
     lines = (ROOT / path).read_text(encoding="utf-8").rstrip("\n").split("\n")
     body = "".join((indent + line if line else "") + "\n" for line in lines)
-    return f"{indent}```cpp\n{body}{indent}```\n"
+    name = pathlib.PurePath(path).name
+    language = "cmake" if name == "CMakeLists.txt" or name.endswith(".cmake") else "cpp"
+    return f"{indent}```{language}\n{body}{indent}```\n"
 
 
 def main():

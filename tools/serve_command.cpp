@@ -3,6 +3,7 @@
 #include "stop_signal.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -139,11 +140,14 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
     return kExitBadInput;
   }
   const Scenario& sc = *loaded.scenario;
-  if (sc.robot.backend == BackendType::kArcos) {
+  if (!BackendTakes("simulated", sc.robot.backend)) {
+    std::vector<std::string> simulated;
+    for (const BackendTraits& traits : kBackendTraits) {
+      if (BackendTakes("simulated", traits.type)) simulated.emplace_back(traits.name);
+    }
     fmt::print(stderr,
-               "twistbench serve: {}: robot.backend is arcos; serve needs a simulated "
-               "robot (kinematic or bullet)\n",
-               c.scenario_file);
+               "twistbench serve: {}: robot.backend is {}; serve needs a simulated robot ({})\n",
+               c.scenario_file, BackendName(sc.robot.backend), fmt::join(simulated, ", "));
     return kExitBadInput;
   }
   const std::filesystem::path dir = !c.out_dir.empty()

@@ -22,4 +22,8 @@ struct PlantConfig {
   double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia
 };
 
+/// The scenario's plant for a physics engine: `plant_model` (the model file's with the parameter
+/// errors applied), the scenario's pose, step, sensors, seed, disturbances and inertia error.
+PlantConfig PlantConfigOf(const Scenario& scenario, const RobotModel& plant_model);
+
 }  // namespace twistbench

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <memory>
 #include <string>
-#include <string>
 #include <vector>
 
 #include "controller/metrics.hpp"
@@ -95,5 +94,9 @@ Backend MakeBackend(const Scenario& scenario, bool with_firmware = true);
 
 /// The plant's model: the believed one (the model file) with `parameter_errors` applied.
 RobotModel PlantModel(const Scenario& scenario);
+
+struct BackendFactory;
+/// The factory of a backend (its folder's `backend.cpp`; sim/hal/backend_factory.hpp).
+const BackendFactory& FactoryOf(BackendType type);
 
 }  // namespace twistbench

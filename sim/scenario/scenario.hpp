@@ -21,6 +21,7 @@
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
 #include "sim/firmware/firmware_limits.hpp"
+#include "sim/scenario/backend_types.hpp"  // generated from the backend folders
 #include "sim/scenario/disturbance.hpp"
 
 namespace twistbench {
@@ -129,39 +130,11 @@ struct RobotModel {
   }
 };
 
-enum class BackendType {
-  kKinematic,
-  kBullet,
-  kMujoco,  ///< the same robot in MuJoCo, the second physics engine (docs/mujoco.md)
-  kArcos,  ///< a robot (or MobileSim, or `twistbench serve`) over ARCOS: no simulated plant
-};
-
-/// What a backend is to the loader: its name in `robot.backend` and the words by which a key's
-/// declared `backends` (schema::Meta) names it. Besides its name: `simulated` when the runner
-/// steps a model of the robot (its clock is `physics_rate_hz`, its odometry counts encoder
-/// ticks, disturbances are injected into it); `engine` when that model has bodies and contacts
-/// (sensors, physics disturbances). A key declared for `engine` is taken by every physics
-/// engine, the one added next included. Its factory is sim/run/backends.cpp's.
-struct BackendTraits {
-  BackendType type;
-  const char* name;
-  std::string_view words;
-};
-
-inline constexpr BackendTraits kBackendTraits[] = {
-    {BackendType::kKinematic, "kinematic", "kinematic simulated"},
-    {BackendType::kBullet, "bullet", "bullet simulated engine"},
-    {BackendType::kMujoco, "mujoco", "mujoco simulated engine"},
-    {BackendType::kArcos, "arcos", "arcos"},
-};
-
-/// The row of `type`; a BackendType without its row fails TB_DEMAND the first time it is named.
+/// The row of `type`: generated with the enum, in its order, so every value has one.
 inline const BackendTraits& TraitsOf(BackendType type) {
-  for (const BackendTraits& traits : kBackendTraits) {
-    if (traits.type == type) return traits;
-  }
-  TB_DEMAND(false && "every BackendType has its row in kBackendTraits");
-  return kBackendTraits[0];
+  const auto at = static_cast<std::size_t>(type);
+  TB_DEMAND(at < std::size(kBackendTraits) && kBackendTraits[at].type == type);
+  return kBackendTraits[at];
 }
 
 /// The backend's name as written in `robot.backend`.
@@ -269,11 +242,8 @@ struct RobotSpec {
   void Serialize(Archive& a) {
     using schema::F;
     a.Visit(F(backend, {.key = "backend",
-                        .doc = "the unicycle of eq. (1), the Bullet rigid-body Pioneer "
-                               "([bullet.md](bullet.md)), the same Pioneer in MuJoCo "
-                               "([mujoco.md](mujoco.md)), or a robot (or `twistbench serve`, "
-                               "MobileSim) over ARCOS ([arcos.md](arcos.md))",
-                        .type = "`kinematic` | `bullet` | `mujoco` | `arcos`",
+                        .doc = kBackendDoc,
+                        .type = kBackendChoices,
                         .required = true,
                         .custom = true}));
     a.Visit(F(model_file, {.key = "model",

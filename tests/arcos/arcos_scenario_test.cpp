@@ -98,21 +98,21 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   EXPECT_EQ(Messages(r),
             (std::vector<std::string>{
                 At(12, 18,
-                   "physics_rate_hz: only with robot.backend: kinematic, bullet or mujoco "
+                   "physics_rate_hz: only with robot.backend: bullet, kinematic or mujoco "
                    "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
                 At(14, 3,
-                   "disturbances: only with robot.backend: kinematic, bullet or mujoco (got "
+                   "disturbances: only with robot.backend: bullet, kinematic or mujoco (got "
                    "a list with robot.backend: arcos): nothing is injected into a real "
                    "robot"),
                 At(15, 19,
-                   "parameter_errors: only with robot.backend: kinematic, bullet or mujoco "
+                   "parameter_errors: only with robot.backend: bullet, kinematic or mujoco "
                    "(got a map with robot.backend: arcos): nothing is injected into a real "
                    "robot")}));
   // a refused key written twice: the duplicate is reported, and neither copy is read
   EXPECT_EQ(Messages(Load(robot, "physics_rate_hz: 0\nphysics_rate_hz: 0\n")),
             (std::vector<std::string>{
                 At(12, 18,
-                   "physics_rate_hz: only with robot.backend: kinematic, bullet or mujoco "
+                   "physics_rate_hz: only with robot.backend: bullet, kinematic or mujoco "
                    "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
                 At(13, 1, "physics_rate_hz: duplicate key (first at line 12)")}));
   const LoadResult odometry =
@@ -128,7 +128,7 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
                    "pose, not encoder ticks: only ground_truth (the reported pose) is "
                    "possible (got odometry)"),
                 At(8, 57,
-                   "controller.odometry: only with robot.backend: kinematic, bullet or "
+                   "controller.odometry: only with robot.backend: bullet, kinematic or "
                    "mujoco (got a map with robot.backend: arcos): a real robot's pose is "
                    "its own odometry")}));
 }

@@ -606,7 +606,8 @@ TEST(DisturbanceLoaderTest, ChecksAgainstAnInvalidRestAreSkipped) {
   EXPECT_EQ(Messages(Load(yaml)),
             (std::vector<std::string>{
                 At(2, 13, "duration_s: must be > 0 (got -5)"),
-                At(4, 12, "robot.backend: must be one of kinematic, bullet, mujoco, arcos (got unicycle)"),
+                At(4, 12,
+                   "robot.backend: must be one of arcos, bullet, kinematic, mujoco (got unicycle)"),
                 At(11, 13, "controller.period_s: must be > 0 (got 0)"),
             }));
 }

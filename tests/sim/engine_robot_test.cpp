@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/config_fixtures.hpp"
+#include "common/engines.hpp"
 #include "common/pioneer_model.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/mujoco/mujoco_robot.hpp"
@@ -20,32 +21,19 @@ namespace {
 using testing::Measured;
 using testing::PioneerModel;
 
-enum class Engine { kBullet, kMujoco };
+using testing::EngineName;
 
-std::string EngineName(const ::testing::TestParamInfo<Engine>& info) {
-  return info.param == Engine::kBullet ? "bullet" : "mujoco";
-}
-
-class EngineRobotTest : public ::testing::TestWithParam<Engine> {
+class EngineRobotTest : public ::testing::TestWithParam<BackendType> {
  protected:
   void SetUp() override {
     config_.model = PioneerModel();
     Make();
   }
   void Make() {
-    if (GetParam() == Engine::kBullet) {
-      BulletRobotConfig c;
-      static_cast<PlantConfig&>(c) = config_;
-      auto robot = std::make_unique<BulletRobot>(c);
-      plant_ = robot.get();
-      robot_ = std::move(robot);
-    } else {
-      MujocoRobotConfig c;
-      static_cast<PlantConfig&>(c) = config_;
-      auto robot = std::make_unique<MujocoRobot>(c);
-      plant_ = robot.get();
-      robot_ = std::move(robot);
-    }
+    MadeRobot made = testing::MakeEngine(GetParam(), config_);
+    ASSERT_NE(made.plant, nullptr);
+    plant_ = made.plant;
+    robot_ = std::move(made.robot);
     ASSERT_TRUE(robot_->Configure().ok);
     ASSERT_TRUE(robot_->Activate().ok);
     trail_.clear();
@@ -53,7 +41,7 @@ class EngineRobotTest : public ::testing::TestWithParam<Engine> {
   }
   // what a measurement is called in the output: the engine's name first
   std::string Name(const std::string& what) const {
-    return std::string(GetParam() == Engine::kBullet ? "bullet" : "mujoco") + ": " + what;
+    return std::string(BackendName(GetParam())) + ": " + what;
   }
   void Note(const std::string& what, double value) const { Measured(Name(what).c_str(), value); }
   // holds a body twist for `seconds` at the default physics rate, recording the pose every
@@ -328,8 +316,8 @@ TEST(MujocoRobotTest, AnUnstableStepFailsEveryReadWithWhy) {
   EXPECT_GE(s.encoder_ticks[0], ticks[0]);  // never a tick from a reset or a NaN
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, EngineRobotTest,
-                         ::testing::Values(Engine::kBullet, Engine::kMujoco), EngineName);
+INSTANTIATE_TEST_SUITE_P(Engines, EngineRobotTest, ::testing::ValuesIn(testing::Engines()),
+                         EngineName);
 
 }  // namespace
 }  // namespace twistbench

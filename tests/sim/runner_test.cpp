@@ -503,3 +503,53 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
 
 }  // namespace
 }  // namespace twistbench
+
+// ---------------------------------------------------------------------------------------------
+// The backends' tables are generated from the folders: every sim/<name>/ with a backend.cpp is
+// a row of kBackendTraits and has its factory, and a factory makes what its words say.
+// ---------------------------------------------------------------------------------------------
+#include <filesystem>
+
+#include "sim/hal/backend_factory.hpp"
+
+namespace twistbench {
+namespace {
+
+TEST(BackendFactoryTest, EveryBackendFolderIsARowWithItsFactory) {
+  std::set<std::string> folders;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(TWISTBENCH_SOURCE_DIR) + "/sim")) {
+    if (std::filesystem::exists(entry.path() / "backend.cpp")) {
+      folders.insert(entry.path().filename().string());
+    }
+  }
+  std::set<std::string> rows;
+  for (const BackendTraits& traits : kBackendTraits) rows.insert(traits.name);
+  EXPECT_EQ(rows, folders);
+  EXPECT_GE(rows.size(), 4u);
+
+  LoadResult loaded =
+      LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_ideal.yaml");
+  ASSERT_TRUE(loaded.errors.empty());
+  for (const BackendTraits& traits : kBackendTraits) {
+    const BackendFactory& factory = FactoryOf(traits.type);
+    ASSERT_NE(factory.make, nullptr) << traits.name;
+    EXPECT_EQ(factory.make_engine != nullptr, IsPhysicsEngine(traits.type)) << traits.name;
+    EXPECT_FALSE(traits.doc.empty()) << traits.name;
+    Scenario scenario = *loaded.scenario;
+    scenario.robot.backend = traits.type;
+    MadeRobot made = factory.make(scenario, scenario.robot.model);
+    ASSERT_NE(made.robot, nullptr) << traits.name;
+    // a simulated backend's robot is the plant the runner steps; another has none
+    EXPECT_EQ(made.plant != nullptr, BackendTakes("simulated", traits.type)) << traits.name;
+    if (made.plant != nullptr) {
+      EXPECT_EQ(dynamic_cast<SimulatedPlant*>(made.robot.get()), made.plant) << traits.name;
+      const Pose2 start = made.plant->GroundTruthPose();
+      EXPECT_NEAR(start.x_m, scenario.robot.initial_pose.x_m, 1e-9) << traits.name;
+      EXPECT_NEAR(start.y_m, scenario.robot.initial_pose.y_m, 1e-9) << traits.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace twistbench

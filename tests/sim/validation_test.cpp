@@ -19,10 +19,9 @@
 #include <vector>
 
 #include "common/config_fixtures.hpp"
+#include "common/engines.hpp"
 #include "common/pioneer_model.hpp"
-#include "sim/bullet/bullet_robot.hpp"
 #include "sim/firmware/firmware_robot.hpp"
-#include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -41,18 +40,16 @@ constexpr double kCreepAllowMps = 2.5e-3;
 
 // The engine the current test runs on: every test runs on both (the fixture sets it before the
 // test body), and each figure it prints is named after it
-enum class Engine { kBullet, kMujoco };
-Engine g_engine = Engine::kBullet;
-const char* EngineName(Engine e) { return e == Engine::kBullet ? "bullet" : "mujoco"; }
+BackendType g_engine = BackendType::kBullet;
 
 void Measured(const std::string& what, double value) {
-  testing::Measured((std::string(EngineName(g_engine)) + ": " + what).c_str(), value);
+  testing::Measured((std::string(BackendName(g_engine)) + ": " + what).c_str(), value);
 }
 
-class ValidationTest : public ::testing::TestWithParam<Engine> {
+class ValidationTest : public ::testing::TestWithParam<BackendType> {
  protected:
   void SetUp() override { g_engine = GetParam(); }
-  static bool OnMujoco() { return g_engine == Engine::kMujoco; }
+  static bool OnMujoco() { return g_engine == BackendType::kMujoco; }
 };
 
 using testing::PioneerModel;
@@ -154,12 +151,9 @@ class Rig {
       : phys_(model) {
     config_.model = model;
     config_.disturbances = std::move(disturbances);
-    if (g_engine == Engine::kMujoco) {
-      MujocoRobotConfig c; static_cast<PlantConfig&>(c) = config_;
-      auto r = std::make_unique<MujocoRobot>(c); plant_ = r.get(); hal_ = std::move(r);
-    } else {
-      auto r = std::make_unique<BulletRobot>(config_); plant_ = r.get(); hal_ = std::move(r);
-    }
+    MadeRobot made = testing::MakeEngine(g_engine, config_);
+    plant_ = made.plant;
+    hal_ = std::move(made.robot);
     if (firmware) {
       firmware_ =
           std::make_unique<FirmwareRobot>(*hal_, *plant_, *firmware, model.geometry, kDt);
@@ -245,7 +239,7 @@ class Rig {
   }
 
   Physics phys_;
-  BulletRobotConfig config_;
+  PlantConfig config_;
   std::unique_ptr<RobotHardware> hal_;
   SimulatedPlant* plant_ = nullptr;
   std::unique_ptr<FirmwareRobot> firmware_;
@@ -903,11 +897,8 @@ TEST_P(ValidationTest, WheelSlipAtStartUpIsSmallUnderTheRampAndLargeOnAStep) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, ValidationTest,
-                         ::testing::Values(Engine::kBullet, Engine::kMujoco),
-                         [](const ::testing::TestParamInfo<Engine>& info) {
-                           return std::string(EngineName(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Engines, ValidationTest, ::testing::ValuesIn(testing::Engines()),
+                         testing::EngineName);
 
 }  // namespace
 }  // namespace twistbench

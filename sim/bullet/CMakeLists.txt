@@ -1,0 +1,7 @@
+# the Bullet Pioneer 3-DX; Bullet stays private to this target
+twistbench_add_backend(bullet
+  WORDS simulated engine
+  DOC "the Bullet rigid-body Pioneer ([bullet.md](bullet.md))"
+  SOURCES bullet_robot.cpp backend.cpp
+  LINK PUBLIC twistbench::sim_plant PRIVATE PkgConfig::BULLET
+)
