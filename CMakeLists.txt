@@ -56,6 +56,20 @@ endif()
 set(TWISTBENCH_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 include(GNUInstallDirs)
 
+# gyro_scale -> GyroScale: the names of what the generated tables list (control laws,
+# disturbance types, backends), from their files' and folders' names
+function(twistbench_camel_case name out)
+  string(REPLACE "_" ";" words ${name})
+  set(camel "")
+  foreach(word IN LISTS words)
+    string(SUBSTRING ${word} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${word} 1 -1 rest)
+    string(APPEND camel ${first}${rest})
+  endforeach()
+  set(${out} ${camel} PARENT_SCOPE)
+endfunction()
+
 add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(render)

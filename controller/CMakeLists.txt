@@ -1,11 +1,38 @@
 # controller/: pure computation, Eigen only (no I/O, no YAML, no Bullet).
+
+# the control laws: one file each in laws/, named as the law (smc_bl.cpp is controller.type:
+# smc_bl and defines SmcBlLaw()); their table (ControlLaws()) and controller.type's documented
+# choices (law_names.hpp) are generated from the file names, so a new law is its file
+file(GLOB TWISTBENCH_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/*.cpp)
+list(SORT TWISTBENCH_LAW_SOURCES)
+set(TWISTBENCH_LAW_DECLS "")
+set(TWISTBENCH_LAW_LIST "")
+set(TWISTBENCH_LAW_CHOICES "")
+foreach(source IN LISTS TWISTBENCH_LAW_SOURCES)
+  get_filename_component(law ${source} NAME_WE)
+  if(NOT law MATCHES "^[a-z][a-z0-9_]*$")
+    message(FATAL_ERROR "${source}: a control law's file is named in snake_case, as the law")
+  endif()
+  twistbench_camel_case(${law} camel)
+  string(APPEND TWISTBENCH_LAW_DECLS "const ControlLawInfo& ${camel}Law();  // ${law}.cpp\n")
+  string(APPEND TWISTBENCH_LAW_LIST "      ${camel}Law(),\n")
+  if(TWISTBENCH_LAW_CHOICES)
+    string(APPEND TWISTBENCH_LAW_CHOICES " | ")
+  endif()
+  string(APPEND TWISTBENCH_LAW_CHOICES "`${law}`")
+endforeach()
+set(TWISTBENCH_CONTROLLER_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(control_laws.cpp.in ${TWISTBENCH_CONTROLLER_GENERATED}/control_laws.cpp @ONLY)
+configure_file(law_names.hpp.in ${TWISTBENCH_CONTROLLER_GENERATED}/controller/law_names.hpp @ONLY)
+install(FILES ${TWISTBENCH_CONTROLLER_GENERATED}/controller/law_names.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/controller)
+
 add_library(twistbench_controller STATIC
   error_model.cpp
   tracking_controller.cpp
   control_law.cpp
-  laws/fl.cpp
-  laws/smc.cpp
-  laws/stsmc.cpp
+  ${TWISTBENCH_LAW_SOURCES}
+  ${TWISTBENCH_CONTROLLER_GENERATED}/control_laws.cpp
   metrics.cpp
   odometry.cpp
   velocity_profile.cpp
@@ -14,5 +41,6 @@ add_library(twistbench_controller STATIC
 )
 add_library(twistbench::controller ALIAS twistbench_controller)
 target_include_directories(twistbench_controller PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
+                           $<BUILD_INTERFACE:${TWISTBENCH_CONTROLLER_GENERATED}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_controller PUBLIC Eigen3::Eigen PRIVATE twistbench_warnings)

@@ -1,8 +1,10 @@
 #pragma once
 /// The law that makes u1 of eq. (11), behind one interface. TrackingController keeps what every
 /// law shares (the error model, s, ke, A, B^-1, the limits and the anti-windup); a law sees
-/// only s, per channel, and its own state. Each law is one file in controller/laws/ and one row
-/// of the table in control_law.cpp, which is the only list of their names.
+/// only s, per channel, and its own state. Each law is one file in controller/laws/, named as
+/// the law (`smc_bl.cpp` is `controller.type: smc_bl`), which defines its ControlLawInfo,
+/// `const ControlLawInfo& SmcBlLaw()` in namespace laws; the table of them (ControlLaws()) is
+/// generated from the file names (controller/CMakeLists.txt), the only list of the laws.
 
 #include <memory>
 #include <span>
@@ -32,7 +34,7 @@ struct ControlLawInfo {
   std::unique_ptr<ControlLaw> (*make)(const ControllerConfig&);
 };
 
-/// Every law, in the order scenarios, studies and the docs list them.
+/// Every law, in file-name order, as scenarios, studies and the docs list them.
 std::span<const ControlLawInfo> ControlLaws();
 
 /// The law of that name, or nullptr.

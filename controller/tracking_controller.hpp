@@ -9,6 +9,7 @@
 
 #include "controller/control_law.hpp"
 #include "controller/error_model.hpp"
+#include "controller/law_names.hpp"  // generated from controller/laws/
 #include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 
@@ -72,9 +73,8 @@ struct ControllerConfig {
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
     a.Visit(F(type, {.key = "type",
-                     .doc = "the law of u1: super twisting, the SMC sign law, SMC with a boundary "
-                            "layer, feedback linearisation (u1 = 0)",
-                     .type = "`stsmc` | `smc` | `smc_bl` | `fl`",
+                     .doc = "the law of u1 ([control laws](#control-laws))",
+                     .type = kControlLawChoices,
                      .required = true,
                      .custom = true}));
     a.Visit(F(period_s, {.key = "period_s", .unit = "s", .rule = Rule::kPositive,

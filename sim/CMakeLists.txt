@@ -25,19 +25,6 @@ add_library(twistbench::sim_firmware ALIAS twistbench_sim_firmware)
 target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
                       PRIVATE twistbench_warnings)
 
-# gyro_scale -> GyroScale, for the generated tables' names
-function(twistbench_camel_case name out)
-  string(REPLACE "_" ";" words ${name})
-  set(camel "")
-  foreach(word IN LISTS words)
-    string(SUBSTRING ${word} 0 1 first)
-    string(TOUPPER ${first} first)
-    string(SUBSTRING ${word} 1 -1 rest)
-    string(APPEND camel ${first}${rest})
-  endforeach()
-  set(${out} ${camel} PARENT_SCOPE)
-endfunction()
-
 # the backends: each folder with a backend.cpp is one (its robot, its factory in backend.cpp),
 # and its CMakeLists.txt makes its library with twistbench_add_backend(), which also gives its
 # row of the loader's table. BackendType, kBackendTraits (sim/scenario/backend_types.hpp) and

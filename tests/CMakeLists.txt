@@ -14,6 +14,8 @@ add_executable(twistbench_controller_tests
 target_include_directories(twistbench_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twistbench_controller_tests PRIVATE twistbench::controller GTest::gtest_main
                       twistbench_warnings)
+target_compile_definitions(twistbench_controller_tests PRIVATE
+  TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(twistbench_controller_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(twistbench_sim_tests

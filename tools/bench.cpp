@@ -65,10 +65,11 @@ void RunWholeScenario(benchmark::State& state, const tb::Scenario& sc) {
       simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// one controller update on a state that changes every call
-void BM_ControllerUpdate(benchmark::State& state) {
+// one controller update on a state that changes every call, one case per law:
+// BM_ControllerUpdate/stsmc, ...
+void BM_ControllerUpdate(benchmark::State& state, const char* law) {
   tb::ControllerConfig config;
-  config.type = tb::ControlLaws()[static_cast<std::size_t>(state.range(0))].name;
+  config.type = law;
   tb::TrackingController controller(config, tb::FormationConfig{}, tb::DriveGeometry{});
   tb::ReferenceSample ref;
   ref.v_mps = 0.4;
@@ -83,7 +84,13 @@ void BM_ControllerUpdate(benchmark::State& state) {
     t += 0.1;
   }
 }
-BENCHMARK(BM_ControllerUpdate)->ArgName("law")->DenseRange(0, 3);
+const bool kControllerUpdates = [] {
+  for (const tb::ControlLawInfo& law : tb::ControlLaws()) {
+    benchmark::RegisterBenchmark(("BM_ControllerUpdate/" + std::string(law.name)).c_str(),
+                                 BM_ControllerUpdate, law.name);
+  }
+  return true;
+}();
 
 // one physics step of the kinematic plant alone
 void BM_KinematicPlantStep(benchmark::State& state) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "controller/control_law.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/outputs/report.hpp"
 #include "render/renderer.hpp"
@@ -263,6 +264,13 @@ int Schema(const std::string& markdown) {
     fmt::print("{}", tb::ModelKeysMarkdown());
     return kExitOk;
   }
+  if (markdown == "laws") {
+    fmt::print("| `controller.type` | u1 |\n|---|---|\n");
+    for (const tb::ControlLawInfo& law : tb::ControlLaws()) {
+      fmt::print("| `{}` | {} |\n", law.name, cell(law.doc));
+    }
+    return kExitOk;
+  }
   if (markdown == "log") {
     fmt::print("| column | unit | meaning |\n|---|---|---|\n");
     for (const tb::LogColumn& c : tb::LogColumns()) {
@@ -282,6 +290,10 @@ int Schema(const std::string& markdown) {
   j["log_columns"] = nlohmann::ordered_json::array();
   for (const tb::LogColumn& c : tb::LogColumns()) {
     j["log_columns"].push_back({{"name", c.name}, {"unit", c.unit}, {"doc", c.doc}});
+  }
+  j["control_laws"] = nlohmann::ordered_json::array();
+  for (const tb::ControlLawInfo& law : tb::ControlLaws()) {
+    j["control_laws"].push_back({{"name", law.name}, {"doc", law.doc}});
   }
   fmt::print("{}\n", j.dump(2));
   return kExitOk;
@@ -336,12 +348,12 @@ int main(int argc, char** argv) {
       ->check(tb::cli::NonEmptyPath());
 
   CLI::App* schema = app.add_subcommand(
-      "schema", "Print the metrics and log.csv columns (JSON), or their Markdown tables");
+      "schema", "Print the metrics, log.csv columns and control laws (JSON), or their Markdown tables");
   std::string schema_markdown;
   schema->add_option("--markdown", schema_markdown,
-                     "metrics, log (docs/metrics.md), scenario or model (docs/scenario.md): a "
-                     "generated table")
-      ->check(CLI::IsMember({"metrics", "log", "scenario", "model"}));
+                     "metrics, log (docs/metrics.md), scenario, laws or model (docs/scenario.md): "
+                     "a generated table")
+      ->check(CLI::IsMember({"metrics", "log", "scenario", "laws", "model"}));
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
   const auto serve_command = tb::cli::AddServeCommand(app);

@@ -1,6 +1,6 @@
 // Feedback linearisation alone: u1 = 0, so de/dt = -ke e. The reference of what the sliding
 // terms add.
-#include "controller/laws/laws.hpp"
+#include "controller/control_law.hpp"
 
 namespace twistbench::laws {
 
@@ -13,8 +13,14 @@ class FeedbackLinearization final : public ControlLaw {
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeFeedbackLinearization(const ControllerConfig&) {
-  return std::make_unique<FeedbackLinearization>();
+const ControlLawInfo& FlLaw() {
+  static const ControlLawInfo law{
+      .name = "fl",
+      .doc = "feedback linearisation alone: u1 = 0",
+      .make = [](const ControllerConfig&) -> std::unique_ptr<ControlLaw> {
+        return std::make_unique<FeedbackLinearization>();
+      }};
+  return law;
 }
 
 }  // namespace twistbench::laws

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "controller/laws/laws.hpp"
+#include "controller/control_law.hpp"
 #include "controller/tracking_controller.hpp"
 
 namespace twistbench::laws {
@@ -29,8 +29,14 @@ class Stsmc final : public ControlLaw {
 
 }  // namespace
 
-std::unique_ptr<ControlLaw> MakeStsmc(const ControllerConfig& config) {
-  return std::make_unique<Stsmc>(config.k);
+const ControlLawInfo& StsmcLaw() {
+  static const ControlLawInfo law{
+      .name = "stsmc",
+      .doc = "super twisting, eqs. (12)-(13): u1 = -k1 sign(s) |s|^1/2 - k2 s + sigma",
+      .make = [](const ControllerConfig& config) -> std::unique_ptr<ControlLaw> {
+        return std::make_unique<Stsmc>(config.k);
+      }};
+  return law;
 }
 
 }  // namespace twistbench::laws

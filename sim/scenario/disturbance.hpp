@@ -4,7 +4,7 @@
 /// each type reads and does is its `DisturbanceKind`, one file per type in
 /// sim/scenario/disturbances/ (sim/scenario/disturbance_kind.hpp); its hooks are applied behind
 /// the HAL by sim/run/disturbed_robot.hpp (command and sensor paths, any backend), and the
-/// physics of the bullet-only types by the Bullet robot.
+/// physics of the physics types by the engine's robot (Bullet, MuJoCo).
 
 #include <any>
 #include <cmath>
@@ -90,8 +90,8 @@ struct ParameterError {
 struct ParameterErrors {
   std::optional<ParameterError> wheel_radius;  ///< both drive wheels' radius
   std::optional<ParameterError> track;         ///< wheel centre to wheel centre
-  std::optional<ParameterError> mass;          ///< the chassis mass (bullet)
-  std::optional<ParameterError> inertia;       ///< the chassis inertia, every axis (bullet)
+  std::optional<ParameterError> mass;          ///< the chassis mass (engines)
+  std::optional<ParameterError> inertia;       ///< the chassis inertia, every axis (engines)
   std::optional<ParameterError> d;             ///< the true offset of the controlled point
 };
 

@@ -125,7 +125,7 @@ struct DisturbanceKind {
   DisturbanceType type = DisturbanceType::kForce;
   const char* name = "";               ///< as written in YAML, `type: <name>`
   std::vector<std::string_view> keys;  ///< its keys besides `type` and `stream`
-  bool physics_only = false;           ///< acts on the physics: refused on the kinematic backend
+  bool physics_only = false;           ///< acts on the physics: needs a physics engine
   WindowKeys window = WindowKeys::kTimed;
 
   /// Reads the type's own keys into `spec.values`, the struct of its file (the window and
@@ -154,9 +154,9 @@ struct DisturbanceKind {
   /// Sensor path: the extra gyro angle integrated over a physics step of dt_s at t_s.
   double (*gyro_angle)(const DisturbanceSpec& spec, double t_s, double dt_s) = nullptr;
 
-  /// Physics (bullet): builds the entry's static bodies, once before the run.
+  /// Physics (engines): builds the entry's static bodies, once before the run.
   void (*build)(const DisturbanceSpec& spec, DisturbancePhysics& physics) = nullptr;
-  /// Physics (bullet): acts before each physics step at t_s, whatever the window (the hook
+  /// Physics (engines): acts before each physics step at t_s, whatever the window (the hook
   /// checks it: an impulse fires once, a payload is taken off at its end).
   void (*physics)(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
                   DisturbancePhysics& physics) = nullptr;

@@ -6,6 +6,7 @@
 
 #include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "sim/scenario/schema_archive.hpp"
 
 namespace twistbench {
 namespace {
@@ -91,6 +92,9 @@ TEST(ArcosScenarioTest, ArcosNeedsItsMapAndOnlyWithItsBackend) {
 TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   const char* robot =
       "  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n";
+  // the simulated backends, "bullet, kinematic or mujoco": the table's (a new one joins them)
+  const std::string only =
+      "only with robot.backend: " + scenario_internal::BackendsTaking("simulated") + " ";
   const LoadResult r = Load(robot,
                             "physics_rate_hz: 0\n"
                             "disturbances:\n  - {type: command_delay, periods: 1}\n"
@@ -98,22 +102,22 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   EXPECT_EQ(Messages(r),
             (std::vector<std::string>{
                 At(12, 18,
-                   "physics_rate_hz: only with robot.backend: bullet, kinematic or mujoco "
-                   "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
+                   "physics_rate_hz: " + only +
+                       "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
                 At(14, 3,
-                   "disturbances: only with robot.backend: bullet, kinematic or mujoco (got "
-                   "a list with robot.backend: arcos): nothing is injected into a real "
-                   "robot"),
+                   "disturbances: " + only +
+                       "(got a list with robot.backend: arcos): nothing is injected into a real "
+                       "robot"),
                 At(15, 19,
-                   "parameter_errors: only with robot.backend: bullet, kinematic or mujoco "
-                   "(got a map with robot.backend: arcos): nothing is injected into a real "
-                   "robot")}));
+                   "parameter_errors: " + only +
+                       "(got a map with robot.backend: arcos): nothing is injected into a real "
+                       "robot")}));
   // a refused key written twice: the duplicate is reported, and neither copy is read
   EXPECT_EQ(Messages(Load(robot, "physics_rate_hz: 0\nphysics_rate_hz: 0\n")),
             (std::vector<std::string>{
                 At(12, 18,
-                   "physics_rate_hz: only with robot.backend: bullet, kinematic or mujoco "
-                   "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
+                   "physics_rate_hz: " + only +
+                       "(got 0 with robot.backend: arcos): a real robot keeps its own time"),
                 At(13, 1, "physics_rate_hz: duplicate key (first at line 12)")}));
   const LoadResult odometry =
       LoadScenarioFromString(std::string("name: t\nduration_s: 10\nrobot:\n") + robot +
@@ -128,9 +132,9 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
                    "pose, not encoder ticks: only ground_truth (the reported pose) is "
                    "possible (got odometry)"),
                 At(8, 57,
-                   "controller.odometry: only with robot.backend: bullet, kinematic or "
-                   "mujoco (got a map with robot.backend: arcos): a real robot's pose is "
-                   "its own odometry")}));
+                   "controller.odometry: " + only +
+                       "(got a map with robot.backend: arcos): a real robot's pose is "
+                       "its own odometry")}));
 }
 
 }  // namespace

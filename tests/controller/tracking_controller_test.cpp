@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -178,7 +179,8 @@ TEST(TrackingControllerTest, BoundaryLayerIsLinearInsideTheLayer) {
 namespace twistbench {
 namespace {
 
-// the registry is the one list of laws: each name once, each factory makes its law
+// the registry is the one list of laws, generated from controller/laws/: a law per file, named
+// as its file, each name once, each factory makes its law
 TEST(ControlLawTest, RegistryNamesEveryLawOnceAndMakesIt) {
   const ControllerConfig config;
   std::vector<std::string> names;
@@ -190,7 +192,15 @@ TEST(ControlLawTest, RegistryNamesEveryLawOnceAndMakesIt) {
     ASSERT_NE(law, nullptr) << info.name;
     EXPECT_EQ(law->Output(0, 0.0), 0.0) << info.name;  // sign(0) = 0, no state yet
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"stsmc", "smc", "smc_bl", "fl"}));
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(TWISTBENCH_SOURCE_DIR) +
+                                                               "/controller/laws")) {
+    if (entry.path().extension() == ".cpp") files.push_back(entry.path().stem().string());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(names, files);
+  // the paper's two laws and the two baselines
+  EXPECT_EQ(names, (std::vector<std::string>{"fl", "smc", "smc_bl", "stsmc"}));
   EXPECT_EQ(FindControlLaw("pid"), nullptr);
 }
 

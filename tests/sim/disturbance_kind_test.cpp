@@ -73,7 +73,7 @@ TEST(DisturbanceKindTest, EachDocumentedRowNamesTheTypesKeysAndBackend) {
           << kind->name << ": " << key;
     }
     const std::string head = row->second.substr(0, row->second.find('|', 1));
-    EXPECT_EQ(head.find("(bullet") != std::string::npos, kind->physics_only) << kind->name;
+    EXPECT_EQ(head.find("(engine") != std::string::npos, kind->physics_only) << kind->name;
     EXPECT_EQ(head.find("static") != std::string::npos, kind->window == WindowKeys::kTerrain)
         << kind->name;
   }
@@ -115,8 +115,8 @@ TEST(DisturbanceKindTest, EachTypeIsTheFileOfItsName) {
   EXPECT_EQ(position, files);
 }
 
-// a bullet-only type acts through physics hooks only, any other type through the command or
-// sensor path only
+// a physics type (engines only) acts through physics hooks only, any other type through the
+// command or sensor path only
 TEST(DisturbanceKindTest, EveryTypeActsOnItsOwnPath) {
   for (const DisturbanceKind* kind : DisturbanceKinds()) {
     const bool command_or_sensor = kind->command != nullptr || kind->twist != nullptr ||

@@ -285,7 +285,7 @@ TEST(ScenarioLoaderTest, BadEnumListsTheChoices) {
                            "  type: pid\n";
   EXPECT_EQ(Messages(Load(yaml)),
             std::vector<std::string>{
-                At(10, 9, "controller.type: must be one of stsmc, smc, smc_bl, fl (got pid)")});
+                At(10, 9, "controller.type: must be one of fl, smc, smc_bl, stsmc (got pid)")});
 }
 
 TEST(ScenarioLoaderTest, CancelInitialErrorNeedsPositiveKe) {

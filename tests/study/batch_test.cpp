@@ -378,7 +378,8 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   const std::string f = file.string();
   ASSERT_EQ(messages.size(), 7u) << ::testing::PrintToString(messages);
   EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
-  EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of stsmc, smc, smc_bl, fl (got pid)");
+  EXPECT_EQ(messages[1],
+            f + ":3:22: controllers[1]: must be one of fl, smc, smc_bl, stsmc (got pid)");
   EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
   EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");

@@ -1,4 +1,4 @@
-// backlash: gear backlash between motor and wheel (bullet)
+// backlash: gear backlash between motor and wheel (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

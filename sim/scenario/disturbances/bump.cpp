@@ -1,4 +1,4 @@
-// bump: a static box on the floor, a step or a bump (bullet)
+// bump: a static box on the floor, a step or a bump (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

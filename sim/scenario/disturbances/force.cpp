@@ -1,4 +1,4 @@
-// force: a force at a point of the chassis (bullet)
+// force: a force at a point of the chassis (physics engines)
 
 #include <cmath>
 #include <numbers>

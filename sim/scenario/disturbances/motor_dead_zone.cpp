@@ -1,4 +1,4 @@
-// motor_dead_zone: motor voltages below a threshold give no torque (bullet)
+// motor_dead_zone: motor voltages below a threshold give no torque (physics engines)
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-// motor_failure: a motor gives no torque, the wheel runs free (bullet)
+// motor_failure: a motor gives no torque, the wheel runs free (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 

@@ -1,4 +1,4 @@
-// motor_torque_scale: a motor's current (torque) limit scaled (bullet)
+// motor_torque_scale: a motor's current (torque) limit scaled (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

@@ -1,4 +1,4 @@
-// payload: a mass fixed at an offset from the axle centre (bullet)
+// payload: a mass fixed at an offset from the axle centre (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

@@ -1,4 +1,4 @@
-// ramp: a static ramp, slope up, flat top, slope down (bullet)
+// ramp: a static ramp, slope up, flat top, slope down (physics engines)
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-// torque: a torque on the chassis (bullet)
+// torque: a torque on the chassis (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/wrench.hpp"
