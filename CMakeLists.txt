@@ -56,9 +56,13 @@ endif()
 set(TWISTBENCH_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 include(GNUInstallDirs)
 
-# gyro_scale -> GyroScale: the names of what the generated tables list (control laws,
-# disturbance types, backends), from their files' and folders' names
-function(twistbench_camel_case name out)
+# The C++ name of an entry of a generated table (control laws, disturbance types, backends) from
+# its file's or folder's name, gyro_scale -> GyroScale; a name not in snake_case stops the
+# configure, naming `what`
+function(twistbench_entry_name name what out)
+  if(NOT name MATCHES "^[a-z][a-z0-9_]*$")
+    message(FATAL_ERROR "${what}: its name, ${name}, is not in snake_case")
+  endif()
   string(REPLACE "_" ";" words ${name})
   set(camel "")
   foreach(word IN LISTS words)

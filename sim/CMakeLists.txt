@@ -38,9 +38,7 @@ target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
 # model has bodies and contacts); DOC is its line of `robot.backend` in docs/scenario.md.
 function(twistbench_add_backend name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "DOC" "WORDS;SOURCES;LINK")
-  if(NOT name MATCHES "^[a-z][a-z0-9_]*$")
-    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: a backend's name is snake_case: ${name}")
-  endif()
+  twistbench_entry_name(${name} "${CMAKE_CURRENT_SOURCE_DIR} (a backend)" camel)
   get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   if(NOT folder STREQUAL name)
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: the backend of folder ${folder} is named ${name}")
@@ -80,7 +78,7 @@ set(TWISTBENCH_BACKEND_LIBRARIES "")
 foreach(name IN LISTS TWISTBENCH_BACKENDS)
   get_property(words GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS)
   get_property(doc GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC)
-  twistbench_camel_case(${name} camel)
+  twistbench_entry_name(${name} "sim/${name}" camel)
   list(JOIN words " " words)
   string(STRIP "${name} ${words}" words)
   string(APPEND TWISTBENCH_BACKEND_ENUM "  k${camel},  ///< sim/${name}/\n")
@@ -98,12 +96,20 @@ foreach(name IN LISTS TWISTBENCH_BACKENDS)
   list(APPEND TWISTBENCH_BACKEND_LIBRARIES twistbench::sim_${name})
 endforeach()
 set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-configure_file(scenario/backend_types.hpp.in
-               ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/backend_types.hpp @ONLY)
-configure_file(run/backend_factories.cpp.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/backend_factories.cpp @ONLY)
-install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/backend_types.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/scenario)
+# a generated table from its templates (`sim/`-relative, ending in .in) and the caller's
+# variables: the header into the generated include folder (and the install), the source
+# beside it
+function(twistbench_generate_table header_in source_in)
+  string(REGEX REPLACE "\\.in$" "" header ${header_in})
+  string(REGEX REPLACE "\\.in$" "" source ${source_in})
+  get_filename_component(source ${source} NAME)
+  get_filename_component(folder ${header} DIRECTORY)
+  configure_file(${header_in} ${TWISTBENCH_GENERATED_INCLUDE}/sim/${header} @ONLY)
+  configure_file(${source_in} ${TWISTBENCH_GENERATED_INCLUDE}/${source} @ONLY)
+  install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/${header}
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/${folder})
+endfunction()
+twistbench_generate_table(scenario/backend_types.hpp.in run/backend_factories.cpp.in)
 
 
 # the scenario: YAML -> plain structs; one file per disturbance type under disturbances/. The
@@ -120,20 +126,12 @@ foreach(source IN LISTS TWISTBENCH_DISTURBANCE_SOURCES)
   if(type IN_LIST TWISTBENCH_DISTURBANCE_HELPERS)
     continue()
   endif()
-  if(NOT type MATCHES "^[a-z][a-z0-9_]*$")
-    message(FATAL_ERROR "${source}: a disturbance type's file is named in snake_case")
-  endif()
-  twistbench_camel_case(${type} camel)
+  twistbench_entry_name(${type} "${source} (a disturbance type)" camel)
   string(APPEND TWISTBENCH_DISTURBANCE_ENUM "  k${camel},  ///< ${type}.cpp\n")
   string(APPEND TWISTBENCH_DISTURBANCE_DECLS "const DisturbanceKind& ${camel}Kind();  // ${type}.cpp\n")
   string(APPEND TWISTBENCH_DISTURBANCE_LIST "      &${camel}Kind(),\n")
 endforeach()
-configure_file(scenario/disturbance_types.hpp.in
-               ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/disturbance_types.hpp @ONLY)
-configure_file(scenario/disturbance_kinds.cpp.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/disturbance_kinds.cpp @ONLY)
-install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/scenario/disturbance_types.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/scenario)
+twistbench_generate_table(scenario/disturbance_types.hpp.in scenario/disturbance_kinds.cpp.in)
 
 add_library(twistbench_sim_scenario STATIC
   scenario/disturbance.cpp
