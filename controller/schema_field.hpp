@@ -37,6 +37,10 @@ struct Meta {
   bool custom = false;
   /// A map documented as one row (`map {its keys}`) rather than a row per key.
   bool one_row = false;
+  /// A map that the loader's function for it reads (its keys' checks need one another, or it
+  /// has `custom` keys): the archive does not go into it. Any other map is read by the archive
+  /// with the map that holds it, key by key.
+  bool own_reader = false;
   /// Only with this value of the map's `type` key (a reference type); "" for every type.
   std::string_view only = "";
   /// Known, so that its message can say what replaced it, but no longer documented.

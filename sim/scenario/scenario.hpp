@@ -517,8 +517,8 @@ struct Scenario {
                                   .rule = Rule::kPositive,
                                   .doc = "the run ends as diverged beyond it"}));
     a.Visit(F(limits, {.key = "limits"}));
-    a.Visit(F(robot, {.key = "robot", .required = true}));
-    a.Visit(F(reference, {.key = "reference", .required = true}));
+    a.Visit(F(robot, {.key = "robot", .required = true, .own_reader = true}));
+    a.Visit(F(reference, {.key = "reference", .required = true, .own_reader = true}));
     a.Visit(F(formation, {.key = "formation"}));
     a.Section({.key = "controller", .required = true}, [&](auto& c) {
       controller.Serialize(c);
@@ -544,7 +544,7 @@ struct Scenario {
           });
     });
     a.Visit(F(metrics, {.key = "metrics"}));
-    a.Visit(F(output, {.key = "output"}));
+    a.Visit(F(output, {.key = "output", .own_reader = true}));
     a.Visit(F(disturbances, {.key = "disturbances",
                              .doc = "scheduled disturbances: [disturbances.md](disturbances.md)",
                              .type = "list of maps",
@@ -560,7 +560,7 @@ struct Scenario {
                                  .custom = true,
                                  .backends = "simulated",
                                  .refused_why = "nothing is injected into a real robot"}));
-    a.Visit(F(snapshots, {.key = "snapshots"}));
+    a.Visit(F(snapshots, {.key = "snapshots", .own_reader = true}));
   }
 };
 

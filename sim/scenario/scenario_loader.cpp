@@ -56,17 +56,9 @@ using scenario_internal::KnownKeys;
 using scenario_internal::MapReader;
 using scenario_internal::ReadNumber;
 using scenario_internal::ReadNumbersOf;
-using scenario_internal::ReadStruct;
 using scenario_internal::Source;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
-
-// a pose map {x_m, y_m, theta_deg} (Pose2::Serialize), each key optional
-void ReadPose(const MapReader& parent, std::string_view key, Pose2& out) {
-  if (const TreeNode* node = parent.Get(key)) {
-    ReadStruct(parent.errors(), *node, parent.Path(key), out);
-  }
-}
 
 // a file named relative to the scenario's folder: the name for messages (relative as the user
 // gave the scenario) and the absolute path
@@ -215,10 +207,7 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     }
   }
   ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, out.arcos);
-  // robot.bullet {solver_iterations}: how the Bullet world is solved
-  if (const TreeNode* node = robot.Get("bullet")) {
-    ReadStruct(errors, *node, robot.Path("bullet"), out.bullet);
-  }
+  ReadNumbersOf(robot, out);  // initial_pose, sensors, bullet (a map another backend refuses is gone)
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
     errors.Add(node->source, robot.Path("firmware_accel_limits"),
                fmt::format("replaced by robot.firmware: the real firmware's ramps and caps are "
@@ -226,9 +215,6 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                            "a map of trans_accel_mps2, rot_accel_radps2, ... to change them "
                            "(got {})",
                            Describe(*node)));
-  }
-  if (const TreeNode* node = robot.Get("sensors")) {
-    ReadStruct(errors, *node, robot.Path("sensors"), out.sensors);
   }
   if (const auto model = ReadPath(robot, "model", true, scenario_file)) {
     out.model_file = model->absolute;
@@ -268,7 +254,6 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
       }
     }
   }
-  ReadPose(robot, "initial_pose", out.initial_pose);
   out.firmware.limits = out.model.firmware;
   ReadFirmware(robot, backend_known ? std::optional(out.backend) : std::nullopt, out.firmware);
 }
@@ -396,8 +381,11 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     return is_type_known && *type == owner ? ref.Require(key) : ref.Get(key);
   };
 
+  // the numbers and maps of the file's type (of every type while it is unknown): initial_pose;
+  // v_max_mps, ..., ds_m (0.1 mm .. 1 m: finer asks the planner for more samples than a path
+  // needs), leg_spacing_m
+  ReadNumbersOf(ref, out, is_type_known ? ReferenceTypeName(*type) : std::string_view{});
   if (used(ReferenceType::kVelocityProfile)) {
-    ReadPose(ref, "initial_pose", out.initial_pose);
     if (const TreeNode* knots = required(ReferenceType::kVelocityProfile, "knots")) {
       ReadKnots(errors, *knots, ref.Path("knots"), out.knots);
     }
@@ -406,9 +394,6 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
       ReadWaypoints(errors, *points, ref.Path("waypoints_m"), out.waypoints_m);
     }
-    // v_max_mps, ..., ds_m (0.1 mm .. 1 m: finer asks the planner for more samples than a
-    // path needs), leg_spacing_m
-    ReadNumbersOf(ref, out, is_type_known ? ReferenceTypeName(*type) : std::string_view{});
     // the plan's size: the polyline's length (the spline's is about as long) over ds_m
     double length_m = 0.0;
     for (std::size_t i = 1; i < out.waypoints_m.size(); ++i) {
@@ -460,9 +445,6 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
                              "{}])",
                              out.ke[0], out.ke[1]));
     }
-  }
-  if (const TreeNode* node = ctl.Get("limits")) {
-    ReadStruct(errors, *node, ctl.Path("limits"), out.limits);
   }
 }
 
@@ -680,7 +662,6 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
           ? std::optional(out.duration_s)
           : std::nullopt;
   const bool rate_ok = clean(before_numbers, "physics_rate_hz");
-  if (const TreeNode* node = top.Get("limits")) ReadStruct(errors, *node, "limits", out.limits);
 
   // the robot and its model file
   bool backend_ok = false;
@@ -697,11 +678,6 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   if (const TreeNode* node = top.Require("reference")) {
     const MapReader ref(errors, *node, "reference", KnownKeys<Scenario>("reference"));
     if (ref.ok()) ReadReference(ref, file, out.reference);
-  }
-
-  // the formation, in degrees on input
-  if (const TreeNode* node = top.Get("formation")) {
-    ReadStruct(errors, *node, "formation", out.formation);
   }
 
   // the controller; its period must be a whole number of physics steps
@@ -784,17 +760,14 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 
-  // metrics
-  if (const TreeNode* node = top.Get("metrics")) {
-    const std::size_t before = errors.errors().size();
-    if (ReadStruct(errors, *node, "metrics", out.metrics)) {
-      // a transient as long as the run leaves no window to measure
-      const TreeNode* t = node->Find("transient_s");
-      if (t != nullptr && duration && clean(before, "metrics.transient_s") &&
-          !(out.metrics.transient_s < *duration)) {
-        errors.Add(t->source, "metrics.transient_s",
-                   fmt::format("must be below duration_s = {} (got {})", *duration, Describe(*t)));
-      }
+  // metrics (read with the top level's numbers): a transient as long as the run leaves no
+  // window to measure
+  if (const TreeNode* node = top.Get("metrics"); node != nullptr && node->kind == Kind::kMap) {
+    const TreeNode* t = node->Find("transient_s");
+    if (t != nullptr && duration && clean(before_numbers, "metrics.transient_s") &&
+        !(out.metrics.transient_s < *duration)) {
+      errors.Add(t->source, "metrics.transient_s",
+                 fmt::format("must be below duration_s = {} (got {})", *duration, Describe(*t)));
     }
   }
 

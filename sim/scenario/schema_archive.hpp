@@ -131,9 +131,10 @@ inline std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node,
 }
 
 /// Reads the numbers declared for one map that are present in it, keeping their rules; an
-/// absent key keeps the member's default (a required one is reported missing), and the named
-/// enums (schema::NamedEnum) by their names. Maps, strings, paths and `custom` keys are the
-/// loader's to read; so is a key of another type than `only` (when `only` is given).
+/// absent key keeps the member's default (a required one is reported missing), the named enums
+/// (schema::NamedEnum) by their names, and the maps it holds, key by key. Strings, paths,
+/// `custom` keys and `own_reader` maps are the loader's to read; so is a key of another type
+/// than `only` (when `only` is given).
 class ReadArchive {
  public:
   explicit ReadArchive(const MapReader& map, std::string_view only = std::string_view{})
@@ -181,12 +182,39 @@ class ReadArchive {
       *field.value = *v;
     }
   }
+  /// a map: read here, into the member, unless the loader reads it (`own_reader`, `custom`)
   template <typename T>
-  void Visit(const schema::Field<T>&) {}
+  void Visit(const schema::Field<T>& field) {
+    if constexpr (schema::Serializable<T>) {
+      if (const auto inner = Inner<T>(field.meta)) {
+        ReadArchive archive(*inner);
+        field.value->Serialize(archive);
+      }
+    } else if constexpr (schema::IsOptional<T>::value) {
+      if constexpr (schema::Serializable<typename T::value_type>) {
+        if (const auto inner = Inner<typename T::value_type>(field.meta)) {
+          ReadArchive archive(*inner);
+          field.value->emplace().Serialize(archive);
+        }
+      }
+    }
+  }
+  /// a Section is a map the loader reads (controller, controller.odometry, snapshots.camera)
   template <typename Fn>
   void Section(const schema::Meta&, Fn&&) {}
 
  private:
+  // the reader of the map `m` of schema S when the file has it and it is the archive's to read
+  template <typename S>
+  std::optional<MapReader> Inner(const schema::Meta& m) const {
+    if (Skip(m) || m.own_reader) return std::nullopt;
+    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    if (node == nullptr) return std::nullopt;
+    std::optional<MapReader> inner;
+    inner.emplace(map_.errors(), *node, map_.Path(m.key), KnownKeys<S>());
+    if (!inner->ok()) return std::nullopt;
+    return inner;
+  }
   bool Skip(const schema::Meta& m) const {
     return m.custom || m.retired || (!only_.empty() && !m.only.empty() && m.only != only_);
   }
@@ -210,16 +238,6 @@ void ReadNumbersOf(const MapReader& map, S& out, std::string_view only = std::st
   if (!map.ok()) return;
   ReadArchive archive(map, only);
   out.Serialize(archive);
-}
-
-/// Reads the map `node` at `path` into `out`: unknown keys reported, each declared number read.
-/// False when `node` is not a map.
-template <typename S>
-bool ReadStruct(ErrorList& errors, const TreeNode& node, std::string path, S& out) {
-  const MapReader map(errors, node, std::move(path), KnownKeys<S>());
-  if (!map.ok()) return false;
-  ReadNumbersOf(map, out);
-  return true;
 }
 
 template <typename T>

@@ -827,3 +827,84 @@ TEST(ScenarioLoaderLimitsTest, MessagesQuoteShortEscapedExcerpts) {
 
 }  // namespace
 }  // namespace twistbench
+
+// ---------------------------------------------------------------------------------------------
+// A map is read by the archive with the map that holds it, key by key: a new map of the file is
+// its struct and one line in its parent's Serialize, with no reader of its own; a map the
+// loader reads (`own_reader`) is left to it.
+// ---------------------------------------------------------------------------------------------
+#include "sim/scenario/schema_archive.hpp"
+
+namespace twistbench {
+namespace {
+
+struct ProbeInner {
+  double a_m = 1.0;
+  int n = 2;
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(a_m, {.key = "a_m", .unit = "m", .rule = schema::Rule::kPositive}));
+    a.Visit(schema::F(n, {.key = "n", .lo = 0, .hi = 9}));
+  }
+};
+
+struct ProbeOuter {
+  double x = 0.0;
+  ProbeInner inner;
+  std::optional<ProbeInner> maybe;
+  std::optional<ProbeInner> absent;
+  ProbeInner theirs;
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(x, {.key = "x"}));
+    a.Visit(schema::F(inner, {.key = "inner", .required = true}));
+    a.Visit(schema::F(maybe, {.key = "maybe"}));
+    a.Visit(schema::F(absent, {.key = "absent"}));
+    a.Visit(schema::F(theirs, {.key = "theirs", .own_reader = true}));
+  }
+};
+
+std::vector<std::string> ReadProbe(const std::string& yaml, ProbeOuter& out) {
+  scenario_internal::ErrorList errors;
+  const auto tree = scenario_internal::ParseYaml(yaml, "probe.yaml", errors);
+  EXPECT_TRUE(tree.has_value());
+  if (tree) {
+    const scenario_internal::MapReader top(errors, *tree, "",
+                                           scenario_internal::KnownKeys<ProbeOuter>());
+    scenario_internal::ReadNumbersOf(top, out);
+  }
+  std::vector<std::string> messages;
+  for (const ConfigError& e : errors.errors()) messages.push_back(e.Format());
+  std::sort(messages.begin(), messages.end());
+  return messages;
+}
+
+TEST(SchemaArchiveTest, AMapIsReadWithTheMapThatHoldsIt) {
+  ProbeOuter out;
+  EXPECT_EQ(ReadProbe("x: 3\ninner: {a_m: 2, n: 5}\nmaybe: {n: 7}\ntheirs: {a_m: 7}\n", out),
+            std::vector<std::string>{});
+  EXPECT_EQ(out.x, 3.0);
+  EXPECT_EQ(out.inner.a_m, 2.0);
+  EXPECT_EQ(out.inner.n, 5);
+  ASSERT_TRUE(out.maybe.has_value());
+  EXPECT_EQ(out.maybe->a_m, 1.0);  // its default
+  EXPECT_EQ(out.maybe->n, 7);
+  EXPECT_FALSE(out.absent.has_value());
+  EXPECT_EQ(out.theirs.a_m, 1.0);  // the loader's to read
+}
+
+TEST(SchemaArchiveTest, AMapsKeysGetTheirMessagesAtTheirPath) {
+  ProbeOuter out;
+  EXPECT_EQ(ReadProbe("inner: {a_m: -1, m: 1}\nmaybe: 4\n", out),
+            (std::vector<std::string>{
+                "probe.yaml:1:14: inner.a_m: must be > 0 (got -1)",
+                "probe.yaml:1:18: inner.m: unknown key (did you mean \"n\"?)",
+                "probe.yaml:2:8: maybe: expected a map (got 4)"}));
+  EXPECT_EQ(out.inner.a_m, 1.0);
+  EXPECT_FALSE(out.maybe.has_value());
+  EXPECT_EQ(ReadProbe("x: 1\n", out),
+            std::vector<std::string>{"probe.yaml:1:1: inner: missing required key"});
+}
+
+}  // namespace
+}  // namespace twistbench
