@@ -74,6 +74,21 @@ function(twistbench_entry_name name what out)
   set(${out} ${camel} PARENT_SCOPE)
 endfunction()
 
+# A generated table from its templates (source-root relative, ending in .in, filled with the
+# caller's variables): the header into the build's generated include folder (and the install,
+# at the same path), the source beside it.
+set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+function(twistbench_generate_table header_in source_in)
+  string(REGEX REPLACE "\\.in$" "" header ${header_in})
+  string(REGEX REPLACE "\\.in$" "" source ${source_in})
+  get_filename_component(source ${source} NAME)
+  get_filename_component(folder ${header} DIRECTORY)
+  configure_file(${PROJECT_SOURCE_DIR}/${header_in} ${TWISTBENCH_GENERATED_INCLUDE}/${header} @ONLY)
+  configure_file(${PROJECT_SOURCE_DIR}/${source_in} ${TWISTBENCH_GENERATED_INCLUDE}/${source} @ONLY)
+  install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/${header}
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/${folder})
+endfunction()
+
 add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(render)

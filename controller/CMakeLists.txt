@@ -18,18 +18,14 @@ foreach(source IN LISTS TWISTBENCH_LAW_SOURCES)
   endif()
   string(APPEND TWISTBENCH_LAW_CHOICES "`${law}`")
 endforeach()
-set(TWISTBENCH_CONTROLLER_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
-configure_file(control_laws.cpp.in ${TWISTBENCH_CONTROLLER_GENERATED}/control_laws.cpp @ONLY)
-configure_file(law_names.hpp.in ${TWISTBENCH_CONTROLLER_GENERATED}/controller/law_names.hpp @ONLY)
-install(FILES ${TWISTBENCH_CONTROLLER_GENERATED}/controller/law_names.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/controller)
+twistbench_generate_table(controller/law_names.hpp.in controller/control_laws.cpp.in)
 
 add_library(twistbench_controller STATIC
   error_model.cpp
   tracking_controller.cpp
   control_law.cpp
   ${TWISTBENCH_LAW_SOURCES}
-  ${TWISTBENCH_CONTROLLER_GENERATED}/control_laws.cpp
+  ${TWISTBENCH_GENERATED_INCLUDE}/control_laws.cpp
   metrics.cpp
   odometry.cpp
   velocity_profile.cpp
@@ -38,6 +34,6 @@ add_library(twistbench_controller STATIC
 )
 add_library(twistbench::controller ALIAS twistbench_controller)
 target_include_directories(twistbench_controller PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
-                           $<BUILD_INTERFACE:${TWISTBENCH_CONTROLLER_GENERATED}>
+                           $<BUILD_INTERFACE:${TWISTBENCH_GENERATED_INCLUDE}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_controller PUBLIC Eigen3::Eigen PRIVATE twistbench_warnings)

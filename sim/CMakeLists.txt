@@ -7,7 +7,7 @@ target_include_directories(twistbench_sim_io PUBLIC $<BUILD_INTERFACE:${TWISTBEN
 target_link_libraries(twistbench_sim_io PRIVATE fmt::fmt twistbench_warnings)
 
 # sim/: one library per concern; arrows point from run/ down to the backends and scenario/,
-# and from every backend down to hal/.
+# and from every backend down to hal/ and scenario/ (its factory reads the Scenario).
 add_library(twistbench_sim_hal STATIC hal/robot_hardware.cpp)
 add_library(twistbench::sim_hal ALIAS twistbench_sim_hal)
 target_include_directories(twistbench_sim_hal PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
@@ -32,13 +32,19 @@ target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
 # backend is its folder.
 #
 #   twistbench_add_backend(<name> WORDS <words...> DOC <one line> SOURCES <files...>
-#                          LINK <target_link_libraries arguments...>)
+#                          LINK <PUBLIC|PRIVATE targets...>)
 #
-# WORDS besides its name: `simulated` (the runner steps a model of the robot), `engine` (that
-# model has bodies and contacts); DOC is its line of `robot.backend` in docs/scenario.md.
+# The name is the folder's; WORDS besides it: `simulated` (the runner steps a model of the
+# robot), `engine` (that model has bodies and contacts); DOC is its line of `robot.backend` in
+# docs/scenario.md; SOURCES are its files but backend.cpp, which is added; LINK is what
+# target_link_libraries takes, in its keyword form (PUBLIC, PRIVATE).
 function(twistbench_add_backend name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "DOC" "WORDS;SOURCES;LINK")
   twistbench_entry_name(${name} "${CMAKE_CURRENT_SOURCE_DIR} (a backend)" camel)
+  if(name MATCHES "^(simulated|engine)$")
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: a backend is not named ${name}, a word "
+            "of the backends' table")
+  endif()
   get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   if(NOT folder STREQUAL name)
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: the backend of folder ${folder} is named ${name}")
@@ -51,7 +57,7 @@ function(twistbench_add_backend name)
   if(NOT arg_DOC OR arg_DOC MATCHES "[\"\\\\]")
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: a DOC without quotes or backslashes")
   endif()
-  add_library(twistbench_sim_${name} STATIC ${arg_SOURCES})
+  add_library(twistbench_sim_${name} STATIC ${arg_SOURCES} backend.cpp)
   add_library(twistbench::sim_${name} ALIAS twistbench_sim_${name})
   target_link_libraries(twistbench_sim_${name} ${arg_LINK})
   target_link_libraries(twistbench_sim_${name} PUBLIC twistbench::sim_hal
@@ -95,21 +101,7 @@ foreach(name IN LISTS TWISTBENCH_BACKENDS)
   string(APPEND TWISTBENCH_BACKEND_LIST "      &${camel}Backend(),\n")
   list(APPEND TWISTBENCH_BACKEND_LIBRARIES twistbench::sim_${name})
 endforeach()
-set(TWISTBENCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-# a generated table from its templates (`sim/`-relative, ending in .in) and the caller's
-# variables: the header into the generated include folder (and the install), the source
-# beside it
-function(twistbench_generate_table header_in source_in)
-  string(REGEX REPLACE "\\.in$" "" header ${header_in})
-  string(REGEX REPLACE "\\.in$" "" source ${source_in})
-  get_filename_component(source ${source} NAME)
-  get_filename_component(folder ${header} DIRECTORY)
-  configure_file(${header_in} ${TWISTBENCH_GENERATED_INCLUDE}/sim/${header} @ONLY)
-  configure_file(${source_in} ${TWISTBENCH_GENERATED_INCLUDE}/${source} @ONLY)
-  install(FILES ${TWISTBENCH_GENERATED_INCLUDE}/sim/${header}
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/sim/${folder})
-endfunction()
-twistbench_generate_table(scenario/backend_types.hpp.in run/backend_factories.cpp.in)
+twistbench_generate_table(sim/scenario/backend_types.hpp.in sim/run/backend_factories.cpp.in)
 
 
 # the scenario: YAML -> plain structs; one file per disturbance type under disturbances/. The
@@ -131,13 +123,14 @@ foreach(source IN LISTS TWISTBENCH_DISTURBANCE_SOURCES)
   string(APPEND TWISTBENCH_DISTURBANCE_DECLS "const DisturbanceKind& ${camel}Kind();  // ${type}.cpp\n")
   string(APPEND TWISTBENCH_DISTURBANCE_LIST "      &${camel}Kind(),\n")
 endforeach()
-twistbench_generate_table(scenario/disturbance_types.hpp.in scenario/disturbance_kinds.cpp.in)
+twistbench_generate_table(sim/scenario/disturbance_types.hpp.in
+                          sim/scenario/disturbance_kinds.cpp.in)
 
 add_library(twistbench_sim_scenario STATIC
   scenario/disturbance.cpp
   scenario/disturbance_loader.cpp
   ${TWISTBENCH_DISTURBANCE_SOURCES}
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/disturbance_kinds.cpp
+  ${TWISTBENCH_GENERATED_INCLUDE}/disturbance_kinds.cpp
   scenario/make_reference.cpp
   scenario/reference_csv.cpp
   scenario/scenario_loader.cpp
@@ -152,7 +145,7 @@ target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller twis
 
 add_library(twistbench_sim_run STATIC
   run/backends.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/backend_factories.cpp
+  ${TWISTBENCH_GENERATED_INCLUDE}/backend_factories.cpp
   run/disturbed_robot.cpp
   run/runner.cpp
   run/recorder.cpp

@@ -3,7 +3,6 @@
 #include "stop_signal.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -98,7 +97,9 @@ std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
   auto c = std::make_shared<ServeCommand>();
   c->serve = app.add_subcommand(
       "serve", "Serve the scenario's simulated robot over ARCOS (TCP) for ARIA programs");
-  c->serve->add_option("SCENARIO", c->scenario_file, "Scenario YAML file (kinematic or bullet)")
+  c->serve->add_option("SCENARIO", c->scenario_file,
+                       "Scenario YAML file of a simulated backend (" +
+                           BackendsTaking("simulated") + ")")
       ->required();
   c->serve->add_option("--port", c->port, "TCP port (0: any free port; default 8101)")
       ->check(CLI::Range(0, 65535));
@@ -141,13 +142,9 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   }
   const Scenario& sc = *loaded.scenario;
   if (!BackendTakes("simulated", sc.robot.backend)) {
-    std::vector<std::string> simulated;
-    for (const BackendTraits& traits : kBackendTraits) {
-      if (BackendTakes("simulated", traits.type)) simulated.emplace_back(traits.name);
-    }
     fmt::print(stderr,
                "twistbench serve: {}: robot.backend is {}; serve needs a simulated robot ({})\n",
-               c.scenario_file, BackendName(sc.robot.backend), fmt::join(simulated, ", "));
+               c.scenario_file, BackendName(sc.robot.backend), BackendsTaking("simulated"));
     return kExitBadInput;
   }
   const std::filesystem::path dir = !c.out_dir.empty()

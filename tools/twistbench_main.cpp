@@ -291,6 +291,13 @@ int Schema(const std::string& markdown) {
   for (const tb::LogColumn& c : tb::LogColumns()) {
     j["log_columns"].push_back({{"name", c.name}, {"unit", c.unit}, {"doc", c.doc}});
   }
+  j["backends"] = nlohmann::ordered_json::array();
+  for (const tb::BackendTraits& b : tb::kBackendTraits) {
+    j["backends"].push_back({{"name", b.name},
+                             {"simulated", tb::BackendTakes("simulated", b.type)},
+                             {"engine", tb::IsPhysicsEngine(b.type)},
+                             {"doc", b.doc}});
+  }
   j["control_laws"] = nlohmann::ordered_json::array();
   for (const tb::ControlLawInfo& law : tb::ControlLaws()) {
     j["control_laws"].push_back({{"name", law.name}, {"doc", law.doc}});
@@ -348,7 +355,7 @@ int main(int argc, char** argv) {
       ->check(tb::cli::NonEmptyPath());
 
   CLI::App* schema = app.add_subcommand(
-      "schema", "Print the metrics, log.csv columns and control laws (JSON), or their Markdown tables");
+      "schema", "Print the metrics, log.csv columns, control laws and backends (JSON), or their Markdown tables");
   std::string schema_markdown;
   schema->add_option("--markdown", schema_markdown,
                      "metrics, log (docs/metrics.md), scenario, laws or model (docs/scenario.md): "

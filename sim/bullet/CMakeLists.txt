@@ -2,6 +2,6 @@
 twistbench_add_backend(bullet
   WORDS simulated engine
   DOC "the Bullet rigid-body Pioneer ([bullet.md](bullet.md))"
-  SOURCES bullet_robot.cpp backend.cpp
+  SOURCES bullet_robot.cpp
   LINK PUBLIC twistbench::sim_plant PRIVATE PkgConfig::BULLET
 )

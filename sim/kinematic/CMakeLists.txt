@@ -2,5 +2,5 @@
 twistbench_add_backend(kinematic
   WORDS simulated
   DOC "the unicycle of eq. (1)"
-  SOURCES kinematic_robot.cpp backend.cpp
+  SOURCES kinematic_robot.cpp
 )

@@ -3,6 +3,6 @@
 twistbench_add_backend(mujoco
   WORDS simulated engine
   DOC "the same Pioneer in MuJoCo ([mujoco.md](mujoco.md))"
-  SOURCES mujoco_robot.cpp backend.cpp
+  SOURCES mujoco_robot.cpp
   LINK PUBLIC twistbench::sim_plant PRIVATE mujoco::mujoco fmt::fmt
 )

@@ -154,6 +154,19 @@ inline bool BackendTakes(std::string_view backends, BackendType type) {
   return false;
 }
 
+/// The names of the backends that take a key declared for `backends`, as the messages list
+/// them: "bullet or mujoco", "bullet, kinematic or mujoco".
+inline std::string BackendsTaking(std::string_view backends) {
+  std::string list;
+  std::string last;
+  for (const BackendTraits& traits : kBackendTraits) {
+    if (!BackendTakes(backends, traits.type)) continue;
+    if (!last.empty()) list += (list.empty() ? "" : ", ") + last;
+    last = traits.name;
+  }
+  return list.empty() ? last : list + " or " + last;
+}
+
 /// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
 inline bool IsPhysicsEngine(BackendType type) {
   return schema::ListNames(TraitsOf(type).words, "engine");
@@ -270,7 +283,7 @@ struct RobotSpec {
                .one_row = true}));
     a.Visit(F(firmware, {.key = "firmware_accel_limits", .custom = true, .retired = true}));
     a.Visit(F(sensors, {.key = "sensors",
-                        .doc = "`bullet` and `mujoco` only (refused elsewhere: the kinematic "
+                        .doc = "physics engines only (refused elsewhere: the kinematic "
                                "robot's sensors are ideal, a real robot's its own); noise drawn "
                                "from the scenario's `seed`",
                         .backends = "engine",
@@ -525,8 +538,8 @@ struct Scenario {
       c.Visit(F(feedback, {.key = "feedback",
                            .doc = "the pose the controller is given; `odometry` refused on "
                                   "`arcos` (no encoder ticks: the robot reports its pose)",
-                           .fallback = "ground truth on `kinematic`, odometry on `bullet` and "
-                                       "`mujoco`, the reported pose on `arcos`",
+                           .fallback = "odometry on a physics engine, ground truth on "
+                                       "`kinematic`, the reported pose on `arcos`",
                            .custom = true}));
       c.Section(
           {.key = "odometry",

@@ -167,10 +167,11 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
       errors.Add(node->source, path,
                  fmt::format("expected ideal or a map of {} (got {})",
                              fmt::join(KnownKeys<FirmwareLimits>(), ", "), Describe(*node)));
-    } else if (backend == BackendType::kArcos) {
+    } else if (backend && !BackendTakes("simulated", *backend)) {
       errors.Add(node->source, path,
-                 "a real robot's firmware always ramps: ideal is for simulated backends only "
-                 "(got ideal with robot.backend: arcos)");
+                 fmt::format("a real robot's firmware always ramps: ideal is for simulated "
+                             "backends only (got ideal with robot.backend: {})",
+                             BackendName(*backend)));
     } else {
       out.ideal = true;
     }
@@ -434,7 +435,7 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
     }
   }
 
-  ReadNumbersOf(ctl, out);  // period_s, d_m, ke, k, K, boundary_layer, integral_init
+  ReadNumbersOf(ctl, out);  // period_s, d_m, ke, k, K, boundary_layer, integral_init, limits
   if (const TreeNode* node = ctl.Get("integral_init")) {
     // s(0) = 0 divides e(0) by ke
     // (a ke that failed to read keeps its default, > 0)
@@ -654,7 +655,8 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     if (const auto seed = AsSeed(errors, *node, "seed")) out.seed = *seed;
   }
   // duration_s, physics_rate_hz (1 Hz .. 100 kHz: the plant's step count per period must stay
-  // a sane whole number), divergence_Lh_e_m
+  // a sane whole number), divergence_Lh_e_m, and the maps limits, formation (in degrees on
+  // input) and metrics
   const std::size_t before_numbers = errors.errors().size();
   ReadNumbersOf(top, out);
   const std::optional<double> duration =
@@ -726,7 +728,7 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
                              "a run keeps (got {})",
                              periods, kMaxPeriods, Describe(*node)));
     } else if (rate_ok && steps > kMaxPhysicsSteps &&
-               !(backend_ok && out.robot.backend == BackendType::kArcos)) {
+               !(backend_ok && !BackendTakes("simulated", out.robot.backend))) {
       errors.Add(node->source, "duration_s",
                  fmt::format("duration_s x physics_rate_hz = {:.6g} physics steps, more than the "
                              "{:g} a run may take (got {})",
@@ -743,13 +745,15 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   context.d_m = out.controller.d_m;
   // a real robot (arcos) reports its pose, not encoder ticks (physics_rate_hz, the odometry's
   // keys and what would be injected are refused by ReadScenario, and not here)
-  if (backend_ok && out.robot.backend == BackendType::kArcos) {
+  if (backend_ok && !BackendTakes("simulated", out.robot.backend)) {
     if (const TreeNode* ctl = top.Get("controller"); ctl != nullptr && ctl->kind == Kind::kMap) {
       const TreeNode* fb = ctl->Find("feedback");
       if (fb != nullptr && out.feedback == FeedbackSource::kOdometry) {
         errors.Add(fb->source, "controller.feedback",
-                   "robot.backend: arcos reports the robot's own pose, not encoder ticks: "
-                   "only ground_truth (the reported pose) is possible (got odometry)");
+                   fmt::format("robot.backend: {} reports the robot's own pose, not encoder "
+                               "ticks: only ground_truth (the reported pose) is possible (got "
+                               "odometry)",
+                               BackendName(out.robot.backend)));
       }
     }
   }

@@ -1,7 +1,9 @@
 #pragma once
 /// Internal to sim/scenario: the archives that a struct's `Serialize` (controller/schema_field.hpp)
 /// is visited with. `MapKeys` lists the keys of one map of the file, `ReadArchive` reads the
-/// numbers of one map with the loader's messages (loader_helpers.hpp), `ListDefaultsArchive`
+/// numbers, named enums and maps of one map with the loader's messages (loader_helpers.hpp),
+/// `BackendRefusals` refuses the keys the run's backend does not take, `ExplicitDefaults`
+/// states the defaults in the run's record, `ListDefaultsArchive`
 /// gives `--set` the defaults of the fixed-size lists, and `MarkdownArchive` writes the rows of
 /// docs/scenario.md's key table. The maps' own structure (which map holds which) comes from the
 /// visit: a field of a `Serializable` type, an optional one, or a `Section` is a map.
@@ -360,20 +362,6 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     }
   }
 };
-
-/// The names of the backends that take a key declared for `backends`: "bullet or mujoco".
-inline std::string BackendsTaking(std::string_view backends) {
-  std::vector<std::string> takers;
-  for (const BackendTraits& traits : kBackendTraits) {
-    if (BackendTakes(backends, traits.type)) takers.emplace_back(traits.name);
-  }
-  std::string list = takers.empty() ? std::string() : takers.back();
-  if (takers.size() > 1) {
-    takers.pop_back();
-    list = fmt::format("{} or {}", fmt::join(takers, ", "), list);
-  }
-  return list;
-}
 
 /// The backends' refusals, one rule for every key: a key whose declared `backends` do not take
 /// the run's backend is refused where the file writes it, "only with robot.backend: bullet or

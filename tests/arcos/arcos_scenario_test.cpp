@@ -6,7 +6,6 @@
 
 #include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "sim/scenario/schema_archive.hpp"
 
 namespace twistbench {
 namespace {
@@ -93,8 +92,7 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   const char* robot =
       "  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n";
   // the simulated backends, "bullet, kinematic or mujoco": the table's (a new one joins them)
-  const std::string only =
-      "only with robot.backend: " + scenario_internal::BackendsTaking("simulated") + " ";
+  const std::string only = "only with robot.backend: " + BackendsTaking("simulated") + " ";
   const LoadResult r = Load(robot,
                             "physics_rate_hz: 0\n"
                             "disturbances:\n  - {type: command_delay, periods: 1}\n"

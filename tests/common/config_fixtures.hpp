@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "controller/control_law.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::testing {
@@ -50,6 +51,23 @@ inline DisturbanceSpec Disturbance(std::string_view entry, int index = 0) {
 }
 
 /// Every error of a load, formatted.
+/// Every backend's name, or every control law's, as "must be one of" lists them: from their
+/// tables, so that a new backend or law changes no expected message.
+inline std::string BackendChoices() {
+  std::string names;
+  for (const BackendTraits& t : kBackendTraits) {
+    names += (names.empty() ? "" : ", ") + std::string(t.name);
+  }
+  return names;
+}
+inline std::string LawChoices() {
+  std::string names;
+  for (const ControlLawInfo& law : ControlLaws()) {
+    names += (names.empty() ? "" : ", ") + std::string(law.name);
+  }
+  return names;
+}
+
 inline std::vector<std::string> Messages(const LoadResult& result) {
   std::vector<std::string> messages;
   for (const ConfigError& error : result.errors) messages.push_back(error.Format());

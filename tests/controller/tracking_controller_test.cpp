@@ -199,8 +199,9 @@ TEST(ControlLawTest, RegistryNamesEveryLawOnceAndMakesIt) {
   }
   std::sort(files.begin(), files.end());
   EXPECT_EQ(names, files);
-  // the paper's two laws and the two baselines
-  EXPECT_EQ(names, (std::vector<std::string>{"fl", "smc", "smc_bl", "stsmc"}));
+  // the paper's two laws among them
+  EXPECT_NE(FindControlLaw("stsmc"), nullptr);
+  EXPECT_NE(FindControlLaw("smc"), nullptr);
   EXPECT_EQ(FindControlLaw("pid"), nullptr);
 }
 

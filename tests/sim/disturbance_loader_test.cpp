@@ -409,6 +409,16 @@ struct ErrorCase {
   const char* message;
 };
 
+// a message naming the physics engines, "<engines>" written for the table's list of them
+// ("bullet or mujoco"), so that a new engine changes no expected message
+std::string WithEngines(std::string message) {
+  const std::string token = "<engines>";
+  if (const std::size_t at = message.find(token); at != std::string::npos) {
+    message.replace(at, token.size(), BackendsTaking("engine"));
+  }
+  return message;
+}
+
 constexpr ErrorCase kEntryErrors[] = {
     // "frction" is one edit from friction_patch's `friction` and from encoder_slip's
     // `fraction`: the entry's own type's key is the one suggested
@@ -513,9 +523,9 @@ constexpr ErrorCase kEntryErrors[] = {
     {"AmplitudeNeedsFrequency", "kinematic", "{type: velocity_input, w_amplitude_radps: 0.1}", 12,
      5, "disturbances[0].frequency_hz: missing required key when an amplitude is not 0"},
     {"PhysicsOnlyOnKinematic", "kinematic", "{type: force, force_n: [0, 40, 0]}", 12, 12,
-     "disturbances[0].type: needs robot.backend: bullet or mujoco (got kinematic)"},
+     "disturbances[0].type: needs robot.backend: <engines> (got kinematic)"},
     {"MotorFaultOnKinematic", "kinematic", "{type: motor_failure, wheel: left}", 12, 12,
-     "disturbances[0].type: needs robot.backend: bullet or mujoco (got kinematic)"},
+     "disturbances[0].type: needs robot.backend: <engines> (got kinematic)"},
     {"AnisotropicPatchOnMujoco", "mujoco",
      "{type: friction_patch, polygon_m: [[0, 0], [1, 0], [1, 1]], friction: 0.3, "
      "lateral_friction: 0.1}",
@@ -531,7 +541,8 @@ TEST(DisturbanceLoaderTest, EachBadEntryGetsItsMessage) {
     SCOPED_TRACE(c.name);
     const LoadResult result = Load(WithEntry(c.backend, c.yaml));
     EXPECT_FALSE(result.scenario.has_value());
-    EXPECT_EQ(Messages(result), std::vector<std::string>{At(c.line, c.column, c.message)});
+    EXPECT_EQ(Messages(result),
+              std::vector<std::string>{At(c.line, c.column, WithEngines(c.message))});
   }
 }
 
@@ -550,9 +561,9 @@ constexpr ErrorCase kParameterErrors[] = {
     {"InertiaRelativeOnly", "bullet", "inertia: {}", 12, 12,
      "parameter_errors.inertia.relative: missing required key"},
     {"MassOnKinematic", "kinematic", "mass: {relative: 0.2}", 12, 3,
-     "parameter_errors.mass: needs robot.backend: bullet or mujoco (got kinematic)"},
+     "parameter_errors.mass: needs robot.backend: <engines> (got kinematic)"},
     {"InertiaOnKinematic", "kinematic", "inertia: {relative: 0.3}", 12, 3,
-     "parameter_errors.inertia: needs robot.backend: bullet or mujoco (got kinematic)"},
+     "parameter_errors.inertia: needs robot.backend: <engines> (got kinematic)"},
     {"UnknownParameter", "bullet", "wheel_radus: {relative: 0.05}", 12, 3,
      "parameter_errors.wheel_radus: unknown key (did you mean \"wheel_radius\"?)"},
 };
@@ -563,7 +574,8 @@ TEST(DisturbanceLoaderTest, EachBadParameterErrorGetsItsMessage) {
     const LoadResult result =
         Load(WithTail(c.backend, "parameter_errors:\n  " + std::string(c.yaml) + "\n"));
     EXPECT_FALSE(result.scenario.has_value());
-    EXPECT_EQ(Messages(result), std::vector<std::string>{At(c.line, c.column, c.message)});
+    EXPECT_EQ(Messages(result),
+              std::vector<std::string>{At(c.line, c.column, WithEngines(c.message))});
   }
 }
 
@@ -603,13 +615,14 @@ TEST(DisturbanceLoaderTest, ChecksAgainstAnInvalidRestAreSkipped) {
       "disturbances:\n"
       "  - {type: force, start_s: 100, force_n: [1, 0, 0]}\n"
       "  - {type: command_delay, periods: 1, jitter_s: 5}\n";
-  EXPECT_EQ(Messages(Load(yaml)),
-            (std::vector<std::string>{
-                At(2, 13, "duration_s: must be > 0 (got -5)"),
-                At(4, 12,
-                   "robot.backend: must be one of arcos, bullet, kinematic, mujoco (got unicycle)"),
-                At(11, 13, "controller.period_s: must be > 0 (got 0)"),
-            }));
+  EXPECT_EQ(
+      Messages(Load(yaml)),
+      (std::vector<std::string>{
+          At(2, 13, "duration_s: must be > 0 (got -5)"),
+          At(4, 12,
+             "robot.backend: must be one of " + testing::BackendChoices() + " (got unicycle)"),
+          At(11, 13, "controller.period_s: must be > 0 (got 0)"),
+      }));
 }
 
 TEST(DisturbanceLoaderTest, ReportsEveryErrorInFileOrder) {
@@ -624,17 +637,21 @@ TEST(DisturbanceLoaderTest, ReportsEveryErrorInFileOrder) {
                                     "  - {type: gyro_bias, bias_radps: 0.1, start_s: 61}\n"
                                     "parameter_errors:\n"
                                     "  inertia: {relative: -2}\n");
-  EXPECT_EQ(Messages(Load(yaml)),
-            (std::vector<std::string>{
-                At(12, 39, "disturbances[0].probability: must be in [0, 1] (got 2)"),
-                At(13, 11, "disturbances[1].type: needs robot.backend: bullet or mujoco (got kinematic)"),
-                At(16, 15, "disturbances[1].height_m: must be > 0 (got -0.1)"),
-                At(18, 49, "disturbances[2].start_s: starts after the run ends at 60 s (got 61)"),
-                At(20, 3, "parameter_errors.inertia: needs robot.backend: bullet or mujoco (got kinematic)"),
-                At(20, 23,
-                   "parameter_errors.inertia.relative: must be > -1 so that the plant value stays "
-                   "positive (got -2)"),
-            }));
+  EXPECT_EQ(
+      Messages(Load(yaml)),
+      (std::vector<std::string>{
+          At(12, 39, "disturbances[0].probability: must be in [0, 1] (got 2)"),
+          At(13, 11,
+             WithEngines("disturbances[1].type: needs robot.backend: <engines> (got kinematic)")),
+          At(16, 15, "disturbances[1].height_m: must be > 0 (got -0.1)"),
+          At(18, 49, "disturbances[2].start_s: starts after the run ends at 60 s (got 61)"),
+          At(20, 3,
+             WithEngines(
+                 "parameter_errors.inertia: needs robot.backend: <engines> (got kinematic)")),
+          At(20, 23,
+             "parameter_errors.inertia.relative: must be > -1 so that the plant value stays "
+             "positive (got -2)"),
+      }));
 }
 
 TEST(DisturbanceLoaderTest, SetOverridesReachEntries) {

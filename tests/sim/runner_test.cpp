@@ -467,7 +467,7 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     for (const ConfigError& e : base.errors) ADD_FAILURE() << e.Format();
     ASSERT_TRUE(base.errors.empty());
     std::string base_log, base_metrics;
-    if (backend != BackendType::kArcos) {
+    if (BackendTakes("simulated", backend)) {
       const RunResult r = RunScenario(*base.scenario);
       base_log = FormatLogCsv(r);
       base_metrics = FormatMetricsJson(*base.scenario, r);
@@ -486,7 +486,7 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
         continue;
       }
       ASSERT_TRUE(loaded.errors.empty()) << what << ": " << loaded.errors.front().Format();
-      if (backend == BackendType::kArcos || c.effect == Effect::kRecord) continue;
+      if (!BackendTakes("simulated", backend) || c.effect == Effect::kRecord) continue;
       const RunResult r = RunScenario(*loaded.scenario);
       if (c.default_on.count(backend)) {
         EXPECT_EQ(FormatLogCsv(r), base_log) << what << " is the default here";

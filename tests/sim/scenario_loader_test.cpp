@@ -284,8 +284,8 @@ TEST(ScenarioLoaderTest, BadEnumListsTheChoices) {
                            "controller:\n"
                            "  type: pid\n";
   EXPECT_EQ(Messages(Load(yaml)),
-            std::vector<std::string>{
-                At(10, 9, "controller.type: must be one of fl, smc, smc_bl, stsmc (got pid)")});
+            std::vector<std::string>{At(
+                10, 9, "controller.type: must be one of " + testing::LawChoices() + " (got pid)")});
 }
 
 TEST(ScenarioLoaderTest, CancelInitialErrorNeedsPositiveKe) {
@@ -665,8 +665,9 @@ TEST(ScenarioLoaderFirmwareTest, AnisotropicTyresAreRefusedOnMujoco) {
 }
 
 // keys a backend cannot honour are refused, never ignored
-// the backends' table (sim/scenario/scenario.hpp): one row per BackendType, names distinct,
-// each named by its own name; an engine is simulated; the loader's choices are the table's
+// the backends' table (generated from the folders: backend_types.hpp): one row per BackendType,
+// names distinct, each named by its own name; an engine is simulated; the loader's choices are the
+// table's
 TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
   std::set<int> types;
   std::set<std::string> names;
@@ -695,9 +696,10 @@ TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
   EXPECT_EQ(Messages(Load(sensors)),
             (std::vector<std::string>{
                 At(6, 12,
-                   "robot.sensors: only with robot.backend: bullet or mujoco (got a map with "
-                   "robot.backend: kinematic): the kinematic robot's sensors are ideal, a "
-                   "real robot's its own")}));
+                   "robot.sensors: only with robot.backend: " + BackendsTaking("engine") +
+                       " (got a map with robot.backend: kinematic): the kinematic robot's sensors "
+                       "are ideal, a "
+                       "real robot's its own")}));
   const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
                              std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(bullet)),

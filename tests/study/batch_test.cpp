@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "controller/control_law.hpp"
 #include "sim/study/compare.hpp"
 
 namespace twistbench {
@@ -378,8 +379,11 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   const std::string f = file.string();
   ASSERT_EQ(messages.size(), 7u) << ::testing::PrintToString(messages);
   EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
-  EXPECT_EQ(messages[1],
-            f + ":3:22: controllers[1]: must be one of fl, smc, smc_bl, stsmc (got pid)");
+  std::string laws;  // the registry's names, as the message lists them
+  for (const ControlLawInfo& law : ControlLaws()) {
+    laws += (laws.empty() ? "" : ", ") + std::string(law.name);
+  }
+  EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of " + laws + " (got pid)");
   EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
   EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
