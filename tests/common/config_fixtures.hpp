@@ -50,7 +50,6 @@ inline DisturbanceSpec Disturbance(std::string_view entry, int index = 0) {
   return spec;
 }
 
-/// Every error of a load, formatted.
 /// Every backend's name, or every control law's, as "must be one of" lists them: from their
 /// tables, so that a new backend or law changes no expected message.
 inline std::string BackendChoices() {
@@ -68,6 +67,7 @@ inline std::string LawChoices() {
   return names;
 }
 
+/// Every error of a load, formatted.
 inline std::vector<std::string> Messages(const LoadResult& result) {
   std::vector<std::string> messages;
   for (const ConfigError& error : result.errors) messages.push_back(error.Format());
