@@ -208,7 +208,8 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     }
   }
   ReadArcos(robot, backend_known && out.backend == BackendType::kArcos, out.arcos);
-  ReadNumbersOf(robot, out);  // initial_pose, sensors, bullet (a map another backend refuses is gone)
+  // initial_pose, sensors, bullet (a map the backend refuses was taken out of the tree)
+  ReadNumbersOf(robot, out);
   if (const TreeNode* node = robot.Get("firmware_accel_limits")) {
     errors.Add(node->source, robot.Path("firmware_accel_limits"),
                fmt::format("replaced by robot.firmware: the real firmware's ramps and caps are "
