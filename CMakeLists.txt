@@ -22,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# Boost.Math's normal distribution for the bootstrap's BCa intervals (header-only)
+find_package(Boost 1.74 REQUIRED)
 # Bullet in double precision: the pkg-config module carries -DBT_USE_DOUBLE_PRECISION, so every
 # target that sees a Bullet header gets the same definition (linked PRIVATE, sim/bullet only)
 find_package(PkgConfig REQUIRED)

@@ -175,13 +175,14 @@ add_library(twistbench_sim_study STATIC
   study/batch.cpp
   study/compare.cpp
   study/journal.cpp
+  study/paired_stats.cpp
   study/pool.cpp
   study/study.cpp
   study/tune.cpp
 )
 add_library(twistbench::sim_study ALIAS twistbench_sim_study)
 target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
-                      PRIVATE PkgConfig::NLOPT nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE PkgConfig::NLOPT nlohmann_json::nlohmann_json fmt::fmt Boost::headers
                               Threads::Threads twistbench_warnings)
 
 # a run's pictures: snapshot scenes built from its recorded rows and drawn by render/ (which

@@ -10,6 +10,7 @@ packages=(
   cmake make g++ pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev libbullet-dev libnlopt-cxx-dev libmujoco-dev libqhull-dev
+  libboost-math-dev
   libosmesa6-dev libassimp-dev libpng-dev python3-matplotlib python3-numpy
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
 )

@@ -185,6 +185,83 @@ const std::vector<std::string>& SummaryMetrics() {
 
 namespace {
 
+nlohmann::ordered_json IntervalJson(const Interval& i) {
+  const auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"estimate", number(i.estimate)}, {"lo", number(i.lo)}, {"hi", number(i.hi)}};
+}
+
+nlohmann::ordered_json StatisticsJson(const BootstrapConfig& c) {
+  return {{"level", c.level},
+          {"resamples", c.resamples},
+          {"method", c.method == BootstrapMethod::kBca ? "bca" : "percentile"},
+          {"pairing", "by draw: the same base, sweep point and sample (the same seed)"},
+          {"strata", "base and sweep point"}};
+}
+
+nlohmann::ordered_json ComparisonsJson(const StudyComparisons& compared) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ControllerComparison& c : compared.comparisons) {
+    const PairedComparison& p = c.result;
+    const auto number = [](double x) {
+      return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+    };
+    list.push_back({{"a", c.a},
+                    {"b", c.b},
+                    {"metric", c.metric},
+                    {"draws", p.draws},
+                    {"pairs", p.pairs},
+                    {"strata", p.strata},
+                    {"a_not_ok", p.a_not_ok},
+                    {"b_not_ok", p.b_not_ok},
+                    {"undefined", p.undefined},
+                    {"a_mean", number(p.a_mean)},
+                    {"b_mean", number(p.b_mean)},
+                    {"mean_diff", IntervalJson(p.mean_diff)},
+                    {"median_diff", IntervalJson(p.median_diff)},
+                    {"iqm_diff", IntervalJson(p.iqm_diff)},
+                    {"p_better", IntervalJson(p.p_better)},
+                    {"effect_size", p.effect_size},
+                    {"verdict", std::string(VerdictName(p.verdict))},
+                    {"pairs_to_settle", p.pairs_to_settle}});
+  }
+  return list;
+}
+
+std::string ComparisonsMarkdown(const StudyComparisons& compared, const BootstrapConfig& c,
+                                const std::vector<std::string>& shown) {
+  std::string md = fmt::format(
+      "## Paired comparisons\n\nA - B over the draws both met (same base, sweep point and "
+      "sample), {:g} % {} bootstrap intervals ({} resamples, stratified by base and sweep "
+      "point); lower is better; a verdict is `better` or `worse` only when the interval of the "
+      "mean difference excludes zero.\n\n",
+      100.0 * c.level, c.method == BootstrapMethod::kBca ? "BCa" : "percentile", c.resamples);
+  md += "| A vs B | metric | pairs | mean A - B [interval] | median A - B [interval] | "
+        "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|\n";
+  const auto interval = [](const Interval& i) {
+    if (!std::isfinite(i.estimate)) return std::string("-");
+    return fmt::format("{:.4g} [{:.4g}, {:.4g}]", i.estimate, i.lo, i.hi);
+  };
+  for (const ControllerComparison& cc : compared.comparisons) {
+    if (std::find(shown.begin(), shown.end(), cc.metric) == shown.end()) continue;
+    const PairedComparison& p = cc.result;
+    std::string verdict(VerdictName(p.verdict));
+    if (p.verdict == Verdict::kInconclusive && p.pairs_to_settle > 0) {
+      verdict += fmt::format(" (about {} pairs would settle it)", p.pairs_to_settle);
+    }
+    std::string pairs = fmt::format("{}", p.pairs);
+    if (p.a_not_ok + p.b_not_ok > 0) {
+      pairs += fmt::format(" ({} not ok: {} of A, {} of B)", p.draws - p.pairs - p.undefined,
+                           p.a_not_ok, p.b_not_ok);
+    }
+    md += fmt::format("| {} vs {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", cc.a, cc.b,
+                      cc.metric, pairs, interval(p.mean_diff), interval(p.median_diff),
+                      interval(p.p_better), p.effect_size, verdict);
+  }
+  return md;
+}
+
 // results.csv, summary.json and summary.md from every row (by id); the number of runs that
 // failed or diverged, or nothing when a file could not be written
 std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& dir,
@@ -287,6 +364,13 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     list.push_back(j);
   }
   summary["groups"] = list;
+  // paired comparisons between the controllers, over the draws every one of them met
+  if (study.controllers.size() >= 2) {
+    const StudyComparisons compared = CompareControllers(study, rows);
+    summary["statistics"] = StatisticsJson(study.statistics);
+    summary["comparisons"] = ComparisonsJson(compared);
+    md += "\n" + ComparisonsMarkdown(compared, study.statistics, shown);
+  }
   for (const auto& [name, text] : {std::pair<const char*, std::string>{"summary.json", summary.dump(2) + "\n"},
                                    {"summary.md", md}}) {
     if (std::string err = WriteFileAtomically(dir / name, text); !err.empty()) {
@@ -320,6 +404,62 @@ std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& m) {
   std::vector<std::pair<std::string, double>> values;
   for (const MetricInfo& info : MetricTable()) values.emplace_back(info.name, info.get(m));
   return values;
+}
+
+StudyComparisons CompareControllers(const StudySpec& study,
+                                    const std::map<int, std::string>& rows) {
+  StudyComparisons out;
+  const std::vector<std::string> metrics = MetricNames();
+  const std::size_t n_params = ParameterNames(study).size();
+  const std::size_t n_sweep = study.sweeps.size();
+  const std::size_t first_metric = 4 + n_params + 3;
+  // a draw: every field of a row but its id and controller (base, sample, parameters, seed)
+  struct Side {
+    bool ok = false;
+    std::vector<double> values;
+  };
+  std::map<std::vector<std::string>, std::map<std::string, Side>> draws;
+  std::map<std::vector<std::string>, int> strata;  // base and sweep point
+  std::vector<std::vector<std::string>> order;     // draws in the order of their first row
+  for (const auto& [id, line] : rows) {
+    const std::vector<std::string> f = csv::SplitLineTexts(line);
+    std::vector<std::string> draw = {f[1], f[3]};
+    draw.insert(draw.end(), f.begin() + 4, f.begin() + static_cast<long>(4 + n_params + 1));
+    std::vector<std::string> stratum = {f[1]};
+    stratum.insert(stratum.end(), f.begin() + 4, f.begin() + static_cast<long>(4 + n_sweep));
+    strata.emplace(stratum, static_cast<int>(strata.size()));
+    if (!draws.count(draw)) order.push_back(draw);
+    Side& side = draws[draw][f[2]];
+    side.ok = f[4 + n_params + 1] == "ok";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      side.values.push_back(std::strtod(f[first_metric + m].c_str(), nullptr));
+    }
+  }
+  const auto stratum_of = [&](const std::vector<std::string>& draw) {
+    std::vector<std::string> stratum = {draw[0]};
+    stratum.insert(stratum.end(), draw.begin() + 2, draw.begin() + static_cast<long>(2 + n_sweep));
+    return strata.at(stratum);
+  };
+  for (std::size_t i = 0; i < study.controllers.size(); ++i) {
+    for (std::size_t j = i + 1; j < study.controllers.size(); ++j) {
+      const std::string& a = study.controllers[i];
+      const std::string& b = study.controllers[j];
+      for (std::size_t m = 0; m < metrics.size(); ++m) {
+        std::vector<PairedDraw> paired;
+        for (const auto& draw : order) {
+          const auto& sides = draws.at(draw);
+          const auto sa = sides.find(a), sb = sides.find(b);
+          if (sa == sides.end() || sb == sides.end()) continue;  // a shard's part of a draw
+          paired.push_back({sa->second.values[m], sb->second.values[m], sa->second.ok,
+                            sb->second.ok, stratum_of(draw)});
+        }
+        BootstrapConfig config = study.statistics;
+        config.seed = ComparisonSeed(study.seed, a, b, metrics[m]);
+        out.comparisons.push_back({a, b, metrics[m], ComparePaired(paired, config)});
+      }
+    }
+  }
+  return out;
 }
 
 bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::string_view text,

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "controller/metrics.hpp"
+#include "sim/study/paired_stats.hpp"
 #include "sim/study/study.hpp"
 
 namespace twistbench {
@@ -82,6 +83,24 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options);
 bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::string_view text,
               int shard_index, int shard_count, std::map<int, std::string>& rows,
               std::string& why);
+
+/// A against B on one metric, over the draws of a study.
+struct ControllerComparison {
+  std::string a, b;         ///< controllers, in the study's order (a before b)
+  std::string metric;       ///< a name of the metric table
+  PairedComparison result;  ///< A - B, paired by draw
+};
+
+/// Every pair of the study's controllers on every metric of the table.
+struct StudyComparisons {
+  std::vector<ControllerComparison> comparisons;  ///< pairs in the study's order, then metrics
+};
+
+/// Compares every pair of the study's controllers over the draws in `rows` (results rows by
+/// id): a draw is a base, sweep point and sample, which every controller meets with the same
+/// seed; the strata are the bases and sweep points. The bootstrap follows `study.statistics`,
+/// seeded from the study's seed and the names compared, so the same rows give the same numbers.
+StudyComparisons CompareControllers(const StudySpec& study, const std::map<int, std::string>& rows);
 
 /// Combines the results of shard folders into `out_dir` exactly as an unsharded run writes
 /// them; bad input when a run is missing, found twice or of another study.

@@ -383,6 +383,39 @@ void ValidateRuns(const std::filesystem::path& file, const StudySpec& study,
 
 }  // namespace
 
+void ReadStatistics(ErrorList& errors, const TreeNode& node, BootstrapConfig& out) {
+  const MapReader map(errors, node, "statistics", {"level", "resamples", "method"});
+  if (!map.ok()) return;
+  if (const TreeNode* level = map.Get("level")) {
+    if (auto x = scenario_internal::AsNumber(errors, *level, "statistics.level", Bound::kAny)) {
+      if (*x > 0.5 && *x < 1.0) {
+        out.level = *x;
+      } else {
+        errors.Add(level->source, "statistics.level",
+                   fmt::format("must be in (0.5, 1) (got {})", scenario_internal::Describe(*level)));
+      }
+    }
+  }
+  if (const TreeNode* n = map.Get("resamples")) {
+    if (auto x = scenario_internal::AsNumber(errors, *n, "statistics.resamples", Bound::kAny)) {
+      if (*x >= 200 && *x <= 1e6 && *x == std::floor(*x)) {
+        out.resamples = static_cast<int>(*x);
+      } else {
+        errors.Add(n->source, "statistics.resamples",
+                   fmt::format("expected a whole number from 200 to 1000000 (got {})",
+                               scenario_internal::Describe(*n)));
+      }
+    }
+  }
+  if (const TreeNode* m = map.Get("method")) {
+    if (auto x = scenario_internal::AsEnum<BootstrapMethod>(
+            errors, *m, "statistics.method",
+            {{"bca", BootstrapMethod::kBca}, {"percentile", BootstrapMethod::kPercentile}})) {
+      out.method = *x;
+    }
+  }
+}
+
 StudyLoadResult LoadStudy(const std::filesystem::path& file) {
   StudyLoadResult result;
   ErrorList errors;
@@ -394,7 +427,7 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
     sources.seed = tree->source;
     const MapReader top(errors, *tree, "",
                         {"name", "seed", "base", "bases", "controllers", "sweeps", "monte_carlo",
-                         "overrides"});
+                         "overrides", "statistics"});
     if (top.ok()) {
       // name and seed
       if (const TreeNode* node = top.Require("name")) {
@@ -568,6 +601,10 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                         });
           }
         }
+      }
+      // statistics: {level, resamples, method}: how the summary's paired comparisons are made
+      if (const TreeNode* node = top.Get("statistics")) {
+        ReadStatistics(errors, *node, study.statistics);
       }
       // overrides: ["key=value", ...]
       if (const TreeNode* node = top.Get("overrides")) {

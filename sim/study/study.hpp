@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/scenario/scenario_loader.hpp"
+#include "sim/study/paired_stats.hpp"
 
 namespace twistbench {
 
@@ -38,6 +39,9 @@ struct StudySpec {
   int samples = 1;                            ///< Monte-Carlo samples per grid point
   std::vector<McParameter> monte_carlo;       ///< drawn per sample
   std::vector<std::string> overrides;         ///< "key=value" for every run
+  /// how the paired comparisons of the summary are computed (`statistics:`; the seed is
+  /// derived from `seed` and the names compared)
+  BootstrapConfig statistics;
 };
 
 /// One run of a study.
@@ -64,6 +68,16 @@ struct StudyLoadResult {
 /// `controller.type` beside `controllers`), a value twice in one sweep (1 and 1.0 are the same),
 /// a controller or a base twice; each message names the first occurrence and its line:col.
 StudyLoadResult LoadStudy(const std::filesystem::path& file);
+
+namespace scenario_internal {
+class ErrorList;
+struct TreeNode;
+}  // namespace scenario_internal
+
+/// Reads a `statistics:` map ({level: (0.5, 1), resamples: 200..1e6, method: bca | percentile})
+/// into `out`, reporting what is wrong at its file:line:col; studies and compare suites share it.
+void ReadStatistics(scenario_internal::ErrorList& errors, const scenario_internal::TreeNode& node,
+                    BootstrapConfig& out);
 
 /// Every run, in id order. The seed of a run and its sampled values depend on the study seed,
 /// the base, the grid point and the sample, not on the controller: every controller meets the

@@ -13,6 +13,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "controller/control_law.hpp"
 #include "sim/study/compare.hpp"
@@ -135,6 +136,63 @@ TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
 }
 
 // the Bullet robot in parallel workers: one world per run, the same bytes whatever -j
+// the summary compares every pair of controllers over the draws both met: its mean difference
+// is the mean of results.csv's per-draw differences, computed here from the rows themselves
+TEST_F(StudyTest, SummaryComparesControllersPairedByDraw) {
+  const StudySpec s = Study(kSmall);
+  ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "out")), 0);
+  const auto summary = nlohmann::json::parse(ReadFile(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["statistics"]["level"], 0.95);
+  EXPECT_EQ(summary["statistics"]["method"], "bca");
+  const nlohmann::json* found = nullptr;
+  for (const auto& c : summary["comparisons"]) {
+    if (c["a"] == "stsmc" && c["b"] == "smc" && c["metric"] == "rms_Lh_e_m") found = &c;
+  }
+  ASSERT_NE(found, nullptr);
+  const nlohmann::json& c = *found;
+  EXPECT_EQ(c["draws"], 6);
+  EXPECT_EQ(c["pairs"], 6);
+  EXPECT_EQ(c["strata"], 3);  // the sweep's three points, two samples each
+  // the rows: stsmc's run is followed by smc's on the same draw (id 2k, 2k + 1)
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream csv(ReadFile(dir_ / "out" / "results.csv"));
+  std::string line, header;
+  std::getline(csv, header);
+  std::size_t column = 0;
+  {
+    std::istringstream h(header);
+    std::string name;
+    for (std::size_t i = 0; std::getline(h, name, ','); ++i) {
+      if (name == "rms_Lh_e_m") column = i;
+    }
+  }
+  ASSERT_GT(column, 0u);
+  double sum = 0.0;
+  int wins = 0;
+  std::vector<double> values;
+  while (std::getline(csv, line)) {
+    std::istringstream l(line);
+    std::string field;
+    for (std::size_t i = 0; std::getline(l, field, ','); ++i) {
+      if (i == column) values.push_back(std::stod(field));
+    }
+  }
+  ASSERT_EQ(values.size(), 12u);
+  for (std::size_t k = 0; k < 12; k += 2) {
+    sum += values[k] - values[k + 1];
+    wins += values[k] < values[k + 1] ? 1 : 0;
+  }
+  EXPECT_NEAR(c["mean_diff"]["estimate"].get<double>(), sum / 6.0, 1e-12);
+  EXPECT_NEAR(c["p_better"]["estimate"].get<double>(), wins / 6.0, 1e-12);
+  EXPECT_LE(c["mean_diff"]["lo"].get<double>(), c["mean_diff"]["estimate"].get<double>());
+  EXPECT_GE(c["mean_diff"]["hi"].get<double>(), c["mean_diff"]["estimate"].get<double>());
+  const std::string verdict = c["verdict"];
+  EXPECT_EQ(verdict, c["mean_diff"]["hi"].get<double>() < 0.0   ? "better"
+                     : c["mean_diff"]["lo"].get<double>() > 0.0 ? "worse"
+                                                               : "inconclusive");
+  EXPECT_NE(ReadFile(dir_ / "out" / "summary.md").find("## Paired comparisons"), std::string::npos);
+}
+
 TEST_F(StudyTest, BulletResultsDoNotDependOnTheNumberOfWorkers) {
   const StudySpec s = Study(R"(
 name: bullet_small
@@ -372,12 +430,13 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
                          "sweeps:\n"
                          "  - {key: \"controller.k[0]\", valus: [1]}\n"
                          "monte_carlo: {samples: 2.5, parameters: [{key: seed, distribution: "
-                         "uniform, min: 2, max: 1}]}\n";
+                         "uniform, min: 2, max: 1}]}\n"
+                         "statistics: {level: 95, resamples: 10, method: t}\n";
   const StudyLoadResult r = LoadStudy(file);
   std::vector<std::string> messages;
   for (const ConfigError& e : r.errors) messages.push_back(e.Format());
   const std::string f = file.string();
-  ASSERT_EQ(messages.size(), 7u) << ::testing::PrintToString(messages);
+  ASSERT_EQ(messages.size(), 10u) << ::testing::PrintToString(messages);
   EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
   std::string laws;  // the registry's names, as the message lists them
   for (const ControlLawInfo& law : ControlLaws()) {
@@ -388,7 +447,11 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
   EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
   EXPECT_EQ(messages[5], f + ":6:90: monte_carlo.parameters[0].max: must be > min = 2 (got 1)");
-  EXPECT_EQ(messages[6], f + ":6:48: monte_carlo.parameters[0].key: every run's seed comes from "
+  EXPECT_EQ(messages[6], f + ":7:21: statistics.level: must be in (0.5, 1) (got 95)");
+  EXPECT_EQ(messages[7], f + ":7:36: statistics.resamples: expected a whole number from 200 to "
+                             "1000000 (got 10)");
+  EXPECT_EQ(messages[8], f + ":7:48: statistics.method: must be one of bca, percentile (got t)");
+  EXPECT_EQ(messages[9], f + ":6:48: monte_carlo.parameters[0].key: every run's seed comes from "
                              "the study's seed (got seed)");
 }
 

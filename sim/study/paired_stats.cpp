@@ -1,0 +1,277 @@
+#include "sim/study/paired_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
+namespace twistbench {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// splitmix64: a small generator whose stream is the same on every platform
+class Stream {
+ public:
+  explicit Stream(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  // an index in [0, n) (the modulo's bias is below 2^-40 for n < 2^24)
+  std::size_t Below(std::size_t n) { return static_cast<std::size_t>(Next() % n); }
+
+ private:
+  std::uint64_t state_;
+};
+
+// the statistic of values already sorted
+double SortedStatistic(Statistic statistic, const std::vector<double>& v) {
+  const std::size_t n = v.size();
+  if (n == 0) return kNaN;
+  switch (statistic) {
+    case Statistic::kMean:
+      return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
+    case Statistic::kMedian:
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    case Statistic::kIqm: {
+      // scipy's trim_mean(x, 0.25), as rliable computes the interquartile mean
+      const std::size_t cut = n / 4;
+      return std::accumulate(v.begin() + static_cast<long>(cut),
+                             v.end() - static_cast<long>(cut), 0.0) /
+             static_cast<double>(n - 2 * cut);
+    }
+  }
+  return kNaN;
+}
+
+double Of(Statistic statistic, std::vector<double>& v) {
+  if (statistic != Statistic::kMean) std::sort(v.begin(), v.end());
+  return SortedStatistic(statistic, v);
+}
+
+// the q-quantile of sorted values, interpolating linearly (type 7)
+double Quantile(const std::vector<double>& sorted, double q) {
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+}  // namespace
+
+double StatisticOf(Statistic statistic, std::vector<double> values) {
+  return Of(statistic, values);
+}
+
+Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Statistic statistic,
+                           const BootstrapConfig& config) {
+  std::vector<double> all;
+  for (const auto& s : strata) all.insert(all.end(), s.begin(), s.end());
+  Interval out;
+  {
+    std::vector<double> copy = all;
+    out.estimate = Of(statistic, copy);
+  }
+  if (all.empty()) return {kNaN, kNaN, kNaN};
+  out.lo = out.hi = out.estimate;
+  if (all.size() < 2) return out;
+
+  // the bootstrap distribution: every stratum resampled at its own size, then pooled
+  Stream stream(config.seed);
+  std::vector<double> theta(static_cast<std::size_t>(std::max(config.resamples, 1)));
+  std::vector<double> resample(all.size());
+  for (double& t : theta) {
+    std::size_t k = 0;
+    for (const auto& s : strata) {
+      for (std::size_t i = 0; i < s.size(); ++i) resample[k++] = s[stream.Below(s.size())];
+    }
+    t = Of(statistic, resample);
+  }
+  std::sort(theta.begin(), theta.end());
+  if (theta.front() == theta.back()) return out;  // no spread: the interval is the point
+  // the tail levels, expanded for small samples (Hesterberg's expanded percentile interval:
+  // z replaced by sqrt(n / (n - 1)) t_{n-1}, since the bootstrap's spread is that of a sample
+  // of n, which runs narrow: at n = 5 the plain 95 % interval covers a normal mean 83 % of the
+  // time)
+  const boost::math::normal normal;
+  const double n = static_cast<double>(all.size());
+  const double z_alpha = std::sqrt(n / (n - 1.0)) *
+                         boost::math::quantile(boost::math::students_t(n - 1.0),
+                                               0.5 * (1.0 - config.level));
+  const double alpha = boost::math::cdf(normal, z_alpha);
+  double q_lo = alpha, q_hi = 1.0 - alpha;
+
+  if (config.method == BootstrapMethod::kBca) {
+    // bias correction: where the estimate falls in its bootstrap distribution
+    const auto below = std::lower_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
+    const auto not_above = std::upper_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
+    const double share = (static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below)) /
+                         static_cast<double>(theta.size());
+    // acceleration: the skewness of the jackknife, each value left out in turn
+    std::vector<double> jack;
+    jack.reserve(all.size());
+    std::vector<double> rest(all.size() - 1);
+    for (std::size_t leave = 0; leave < all.size(); ++leave) {
+      std::copy(all.begin(), all.begin() + static_cast<long>(leave), rest.begin());
+      std::copy(all.begin() + static_cast<long>(leave) + 1, all.end(),
+                rest.begin() + static_cast<long>(leave));
+      jack.push_back(Of(statistic, rest));
+    }
+    const double jack_mean = std::accumulate(jack.begin(), jack.end(), 0.0) /
+                             static_cast<double>(jack.size());
+    double num = 0.0, den = 0.0;
+    for (double j : jack) {
+      const double d = jack_mean - j;
+      num += d * d * d;
+      den += d * d;
+    }
+    const double a = den > 0.0 ? num / (6.0 * std::pow(den, 1.5)) : 0.0;
+    // a share of 0 or 1 leaves no bias correction to make: the percentile interval then
+    if (share > 0.0 && share < 1.0) {
+      const double z0 = boost::math::quantile(normal, share);
+      const auto adjusted = [&](double z_q) {
+        const double z = z0 + z_q;
+        return boost::math::cdf(normal, z0 + z / (1.0 - a * z));
+      };
+      q_lo = adjusted(z_alpha);
+      q_hi = adjusted(-z_alpha);
+    }
+  }
+  out.lo = Quantile(theta, q_lo);
+  out.hi = Quantile(theta, q_hi);
+  return out;
+}
+
+std::string_view VerdictName(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kBetter:
+      return "better";
+    case Verdict::kWorse:
+      return "worse";
+    case Verdict::kInconclusive:
+      return "inconclusive";
+  }
+  return "inconclusive";
+}
+
+PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const BootstrapConfig& config) {
+  PairedComparison out;
+  out.draws = static_cast<int>(draws.size());
+  // strata in order of first appearance
+  std::vector<int> ids;
+  const auto index_of = [&](int stratum) {
+    const auto it = std::find(ids.begin(), ids.end(), stratum);
+    if (it != ids.end()) return static_cast<std::size_t>(it - ids.begin());
+    ids.push_back(stratum);
+    return ids.size() - 1;
+  };
+  std::vector<std::vector<double>> diffs, wins;
+  double sum_a = 0.0, sum_b = 0.0;
+  // the rank of one side's value: not ok below every ok run, never below every finite value
+  const auto rank = [](bool ok, double x) { return !ok ? 2 : std::isfinite(x) ? 0 : 1; };
+  for (const PairedDraw& d : draws) {
+    out.a_not_ok += d.a_ok ? 0 : 1;
+    out.b_not_ok += d.b_ok ? 0 : 1;
+    const std::size_t s = index_of(d.stratum);
+    diffs.resize(ids.size());
+    wins.resize(ids.size());
+    // P(A better): by rank, then by value
+    const int ra = rank(d.a_ok, d.a), rb = rank(d.b_ok, d.b);
+    double win = 0.5;
+    if (ra != rb) {
+      win = ra < rb ? 1.0 : 0.0;
+    } else if (ra == 0 && d.a != d.b) {
+      win = d.a < d.b ? 1.0 : 0.0;
+    }
+    wins[s].push_back(win);
+    if (!d.a_ok || !d.b_ok) continue;
+    if (!std::isfinite(d.a) || !std::isfinite(d.b)) {
+      ++out.undefined;
+      continue;
+    }
+    diffs[s].push_back(d.a - d.b);
+    sum_a += d.a;
+    sum_b += d.b;
+    ++out.pairs;
+  }
+  // a stratum of one pair cannot be resampled within: then the pairs are not stratified
+  const auto pool_if_thin = [](std::vector<std::vector<double>>& strata) {
+    std::erase_if(strata, [](const auto& v) { return v.empty(); });
+    if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
+      std::vector<double> all;
+      for (const auto& v : strata) all.insert(all.end(), v.begin(), v.end());
+      strata = {all};
+    }
+  };
+  pool_if_thin(diffs);
+  pool_if_thin(wins);
+  out.strata = static_cast<int>(diffs.size());
+  const double n = out.pairs;
+  out.a_mean = out.pairs ? sum_a / n : kNaN;
+  out.b_mean = out.pairs ? sum_b / n : kNaN;
+  // each statistic its own stream, so that adding one leaves the others' intervals as they were
+  BootstrapConfig c = config;
+  c.seed = config.seed ^ 0x6D65616EULL;
+  out.mean_diff = BootstrapInterval(diffs, Statistic::kMean, c);
+  c.seed = config.seed ^ 0x6D656469ULL;
+  out.median_diff = BootstrapInterval(diffs, Statistic::kMedian, c);
+  c.seed = config.seed ^ 0x69716DULL;
+  out.iqm_diff = BootstrapInterval(diffs, Statistic::kIqm, c);
+  c.seed = config.seed ^ 0x77696EULL;
+  out.p_better = BootstrapInterval(wins, Statistic::kMean, c);
+
+  // effect size d_z over the pairs
+  double ss = 0.0;
+  for (const auto& s : diffs) {
+    for (double x : s) ss += (x - out.mean_diff.estimate) * (x - out.mean_diff.estimate);
+  }
+  const double sd = out.pairs > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
+  out.effect_size = sd > 0.0 ? out.mean_diff.estimate / sd : 0.0;
+
+  const int enough = MinPairsForVerdict(config.level);
+  if (out.pairs >= enough && out.mean_diff.hi < 0.0) {
+    out.verdict = Verdict::kBetter;
+  } else if (out.pairs >= enough && out.mean_diff.lo > 0.0) {
+    out.verdict = Verdict::kWorse;
+  }
+  if (out.verdict == Verdict::kInconclusive && out.pairs >= 2) {
+    const double h = 0.5 * (out.mean_diff.hi - out.mean_diff.lo);
+    const double d = std::abs(out.mean_diff.estimate);
+    const int k = d > 0.0 && h > 0.0 ? PairsForHalfWidth(out.pairs, h, d) : -1;
+    out.pairs_to_settle = k < 0 ? -1 : std::max(enough, k);
+  }
+  return out;
+}
+
+int MinPairsForVerdict(double level) {
+  // the smallest n whose unanimous signs a two-sided sign test rejects: 2 0.5^n < 1 - level
+  int n = 1;
+  while (2.0 * std::pow(0.5, n) >= 1.0 - level && n < 64) ++n;
+  return n;
+}
+
+int PairsForHalfWidth(int pairs, double half_width, double target) {
+  if (!(target > 0.0) || !std::isfinite(half_width)) return -1;
+  const double n = std::ceil(static_cast<double>(pairs) * (half_width / target) * (half_width / target));
+  return n > 1e9 ? -1 : std::max(pairs, static_cast<int>(n));
+}
+
+std::uint64_t ComparisonSeed(std::uint64_t seed, std::string_view a, std::string_view b,
+                             std::string_view metric) {
+  // FNV-1a over the names, mixed with the seed
+  std::uint64_t h = 0xcbf29ce484222325ULL ^ seed;
+  for (std::string_view part : {a, b, metric}) {
+    for (unsigned char c : part) h = (h ^ c) * 0x100000001b3ULL;
+    h = (h ^ 0xFF) * 0x100000001b3ULL;
+  }
+  return h;
+}
+
+}  // namespace twistbench
