@@ -294,7 +294,73 @@ struct PyBatchResult {
   fs::path out;
   py::dict columns;
   py::list rows;
+  py::object summary;      // summary.json, parsed
+  py::list comparisons;    // summary.json's paired comparisons
 };
+
+// an interval as a dict
+py::dict IntervalDict(const tb::Interval& i) {
+  py::dict d;
+  d["estimate"] = i.estimate;
+  d["lo"] = i.lo;
+  d["hi"] = i.hi;
+  return d;
+}
+
+// twistbench.compare_paired: the study's paired statistics over any paired values
+py::dict ComparePairedValues(const std::vector<double>& a, const std::vector<double>& b,
+                             const py::object& strata, const py::object& a_ok,
+                             const py::object& b_ok, double level, int resamples,
+                             const std::string& method, std::uint64_t seed) {
+  if (a.size() != b.size()) throw py::value_error("a and b must have the same length");
+  const auto optional_list = [&](const py::object& o, const char* name, auto fallback) {
+    using T = decltype(fallback);
+    std::vector<T> v(a.size(), fallback);
+    if (!o.is_none()) {
+      v = o.cast<std::vector<T>>();
+      if (v.size() != a.size()) {
+        throw py::value_error(fmt::format("{} must have the length of a ({})", name, a.size()));
+      }
+    }
+    return v;
+  };
+  const std::vector<int> s = optional_list(strata, "strata", 0);
+  const std::vector<bool> oka = optional_list(a_ok, "a_ok", true);
+  const std::vector<bool> okb = optional_list(b_ok, "b_ok", true);
+  if (!(level > 0.5 && level < 1.0)) throw py::value_error("level must be in (0.5, 1)");
+  if (resamples < 200 || resamples > 1000000) {
+    throw py::value_error("resamples must be from 200 to 1000000");
+  }
+  if (method != "bca" && method != "percentile") {
+    throw py::value_error("method must be bca or percentile");
+  }
+  std::vector<tb::PairedDraw> draws;
+  for (std::size_t i = 0; i < a.size(); ++i) draws.push_back({a[i], b[i], oka[i], okb[i], s[i]});
+  tb::BootstrapConfig c;
+  c.level = level;
+  c.resamples = resamples;
+  c.method = method == "bca" ? tb::BootstrapMethod::kBca : tb::BootstrapMethod::kPercentile;
+  c.seed = seed;
+  const tb::PairedComparison p = tb::ComparePaired(draws, c);
+  py::dict d;
+  d["draws"] = p.draws;
+  d["pairs"] = p.pairs;
+  d["strata"] = p.strata;
+  d["a_not_ok"] = p.a_not_ok;
+  d["b_not_ok"] = p.b_not_ok;
+  d["undefined"] = p.undefined;
+  d["a_mean"] = p.a_mean;
+  d["b_mean"] = p.b_mean;
+  d["mean_diff"] = IntervalDict(p.mean_diff);
+  d["median_diff"] = IntervalDict(p.median_diff);
+  d["iqm_diff"] = IntervalDict(p.iqm_diff);
+  d["p_better"] = IntervalDict(p.p_better);
+  d["effect_size"] = p.effect_size;
+  d["verdict"] = std::string(tb::VerdictName(p.verdict));
+  d["pairs_to_settle"] = p.pairs_to_settle;
+  d["level"] = level;
+  return d;
+}
 
 PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
              const py::object& out) {
@@ -400,6 +466,13 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
     throw py::error_already_set();
   }
   std::tie(r.columns, r.rows) = ReadResults(options.out_dir / "results.csv");
+  {
+    std::ifstream in(options.out_dir / "summary.json", std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    r.summary = py::module_::import("json").attr("loads")(text.str());
+    if (r.summary.contains("comparisons")) r.comparisons = r.summary["comparisons"];
+  }
   return r;
 }
 
@@ -543,6 +616,9 @@ PYBIND11_MODULE(twistbench, m) {
       .def_readonly("out", &PyBatchResult::out, "the study's folder")
       .def_readonly("columns", &PyBatchResult::columns, "results.csv by column: lists")
       .def_readonly("rows", &PyBatchResult::rows, "results.csv by row: dicts")
+      .def_readonly("summary", &PyBatchResult::summary, "summary.json, parsed")
+      .def_readonly("comparisons", &PyBatchResult::comparisons,
+                    "summary.json's paired comparisons: every pair of controllers on every metric")
       .def("to_pandas", [](const PyBatchResult& r) {
         return py::module_::import("pandas").attr("DataFrame")(r.columns);
       }, "results.csv as a pandas.DataFrame (needs pandas)")
@@ -569,6 +645,14 @@ PYBIND11_MODULE(twistbench, m) {
         "every core) and returns its BatchResult. progress(dict) is called after each run. "
         "Ctrl-C or an exception in progress stops it after the runs in progress (KeyboardInterrupt, "
         "or that exception); resume=True continues from journal.csv.");
+  m.def("compare_paired", &ComparePairedValues, py::arg("a"), py::arg("b"), py::kw_only(),
+        py::arg("strata") = py::none(), py::arg("a_ok") = py::none(), py::arg("b_ok") = py::none(),
+        py::arg("level") = 0.95, py::arg("resamples") = 10000, py::arg("method") = "bca",
+        py::arg("seed") = 0,
+        "A against B over the same draws, as a study's summary compares controllers (lower is "
+        "better): the mean, median and IQM of a - b with bootstrap intervals (stratified by "
+        "strata), P(a better), d_z and a verdict: better, worse or inconclusive. a_ok, b_ok: "
+        "whether each run ended ok (default all). Returns a dict.");
   m.def("compare", &Compare, py::arg("suite"), py::kw_only(), py::arg("out") = py::none(),
         py::arg("jobs") = 0,
         "Runs a compare suite as `twistbench compare` does (out: runs/compare/NAME by default) and "

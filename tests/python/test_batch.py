@@ -111,3 +111,32 @@ def test_ctrl_c_stops_a_batch_cleanly(tmp_path):
     journal = (tmp_path / "journal.csv").read_text().splitlines()
     assert 2 <= len(journal) < 1 + 12
     assert not (tmp_path / "results.csv").exists()
+
+
+def test_batch_gives_the_summarys_paired_comparisons(tmp_path):
+    r = twistbench.batch(SMOKE, jobs=2, out=tmp_path / "py")
+    assert r.summary["study"] == "cluster_smoke"
+    c = next(c for c in r.comparisons if c["metric"] == "rms_Lh_e_m")
+    assert (c["a"], c["b"]) == ("stsmc", "smc")
+    # the mean difference is the mean of the per-draw differences of the rows
+    a = [row["rms_Lh_e_m"] for row in r.rows if row["controller"] == "stsmc"]
+    b = [row["rms_Lh_e_m"] for row in r.rows if row["controller"] == "smc"]
+    assert c["pairs"] == len(a) == 3
+    assert c["mean_diff"]["estimate"] == pytest.approx(sum(x - y for x, y in zip(a, b)) / 3)
+    assert c["verdict"] == "inconclusive"  # 3 pairs are fewer than any verdict is given from
+
+
+def test_compare_paired_decides_only_outside_its_interval():
+    better = twistbench.compare_paired([0.1 + 0.01 * i for i in range(10)], [0.5] * 10)
+    assert better["verdict"] == "better" and better["mean_diff"]["hi"] < 0
+    assert better["p_better"]["estimate"] == 1.0
+    same = twistbench.compare_paired([1.0 + d for d in (-0.1, 0.1) * 5], [1.0] * 10)
+    assert same["verdict"] == "inconclusive"
+    assert same["mean_diff"]["lo"] < 0 < same["mean_diff"]["hi"]
+    # a run not ok ranks last in P(a better) and is left out of the differences
+    lost = twistbench.compare_paired([0.1, 0.2], [0.3, 0.1], a_ok=[True, False])
+    assert (lost["pairs"], lost["a_not_ok"], lost["p_better"]["estimate"]) == (1, 1, 0.5)
+    with pytest.raises(ValueError, match="same length"):
+        twistbench.compare_paired([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match="level"):
+        twistbench.compare_paired([1.0], [1.0], level=1.5)
