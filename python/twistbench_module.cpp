@@ -248,7 +248,8 @@ std::pair<py::dict, py::list> ReadResults(const fs::path& file) {
     }
     return true;
   });
-  const std::vector<std::string> text_columns = {"base", "controller", "status", "reason"};
+  const std::vector<std::string> text_columns = {"base", "controller", "status", "reason",
+                                                 "warnings"};
   const std::vector<std::string> int_columns = {"run_id", "sample", "seed"};
   py::dict columns;
   for (std::size_t c = 0; c < header.size(); ++c) {
@@ -584,6 +585,8 @@ PYBIND11_MODULE(twistbench, m) {
       .def_property_readonly("status", [](const PyResult& r) { return tb::RunStatusName(r.run->status); },
                              "ok, failed, diverged or lost")
       .def_property_readonly("reason", [](const PyResult& r) { return r.run->reason; }, "why, when not ok")
+      .def_property_readonly("warnings", [](const PyResult& r) { return r.run->warnings; },
+                             "what an ok status does not say (wound_up: ...), a line each")
       .def_property_readonly("ok", [](const PyResult& r) { return r.run->status == tb::RunStatus::kOk; })
       .def_readonly("log", &PyResult::log,
                     "log.csv's columns by name: numpy float arrays (active_disturbances: str)")

@@ -196,7 +196,7 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   ErrorModel truth(sc.formation, true_d_m);
   RunResult result;
   // the client drives: serve cannot stop it, but a lost robot makes the record's status
-  LostDetector lost(sc.limits);
+  LostDetector lost(sc.limits, sc.formation.Lh_d_m);
   std::string lost_reason;
   const auto on_sample = [&](const arcos::ServerSample& s) {
     LogRow row;
@@ -247,6 +247,7 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   }
   result.metrics = ComputeMetrics(records, sc.metrics, config.sip_period_s);
   result.feedback_metrics = result.metrics;
+  result.warnings = RunWarnings(sc, result.rows);
   if (std::string err = WriteRunOutputs(dir, sc, loaded.effective_yaml, result); !err.empty()) {
     fmt::print(stderr, "twistbench: {}\n", err);
     return kExitRunFailed;

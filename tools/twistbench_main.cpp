@@ -45,6 +45,7 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
              sc.controller.type, tb::BackendName(sc.robot.backend), m.periods,
              sc.controller.period_s, tb::RunStatusName(r.status),
              r.reason.empty() ? "" : " (" + r.reason + ")");
+  for (const std::string& w : r.warnings) fmt::print("  warning: {}\n", w);
   fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("true errors, t >= {} s", sc.metrics.transient_s),
              "Lh_e [m]", "phi_e [rad]");
   auto line = [](const char* label, double a, double b, int digits) {

@@ -101,6 +101,7 @@ std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result)
   j["controller"] = scenario.controller.type;
   j["status"] = RunStatusName(result.status);
   j["reason"] = result.reason;
+  j["warnings"] = result.warnings;
   j["seed"] = scenario.seed;
   j["period_s"] = scenario.controller.period_s;
   j["physics_rate_hz"] = scenario.physics_rate_hz;

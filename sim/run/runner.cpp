@@ -27,15 +27,45 @@ const char* RunStatusName(RunStatus status) {
 }
 
 std::string LostDetector::Check(double t_s, double lh_e_m) {
-  if (!(std::abs(lh_e_m) > limits_.lost_Lh_e_m)) {
+  if (!(std::abs(lh_e_m) > threshold_m_)) {
     above_since_s_ = NAN;
     return {};
   }
   if (std::isnan(above_since_s_)) above_since_s_ = t_s;
   if (t_s - above_since_s_ < limits_.lost_after_s - 1e-9) return {};
-  return fmt::format("|Lh_e| stayed above limits.lost_Lh_e_m = {:g} m for {:g} s (from t = {:.6g} s "
-                     "to t = {:.6g} s)",
-                     limits_.lost_Lh_e_m, limits_.lost_after_s, above_since_s_, t_s);
+  const std::string which =
+      threshold_m_ < limits_.lost_Lh_e_m
+          ? fmt::format("limits.lost_Lh_d_ratio x Lh_d = {:g} m", threshold_m_)
+          : fmt::format("limits.lost_Lh_e_m = {:g} m", limits_.lost_Lh_e_m);
+  return fmt::format("|Lh_e| stayed above {} for {:g} s (from t = {:.6g} s to t = {:.6g} s)",
+                     which, limits_.lost_after_s, above_since_s_, t_s);
+}
+
+std::vector<std::string> RunWarnings(const Scenario& scenario, const std::vector<LogRow>& rows) {
+  std::vector<std::string> warnings;
+  if (rows.empty()) return warnings;
+  const RunLimits& limits = scenario.limits;
+  const FirmwareLimits& caps = scenario.robot.firmware.limits;
+  const double v_cap = limits.windup_ratio * caps.trans_vel_max_mps;
+  const double w_cap = limits.windup_ratio * caps.rot_vel_max_radps;
+  int beyond = 0;
+  double peak_v = 0.0, peak_w = 0.0;
+  for (const LogRow& row : rows) {
+    const double v = std::abs(row.control.command.v_mps), w = std::abs(row.control.command.w_radps);
+    beyond += v > v_cap || w > w_cap ? 1 : 0;
+    peak_v = std::max(peak_v, v);
+    peak_w = std::max(peak_w, w);
+  }
+  const double share = static_cast<double>(beyond) / static_cast<double>(rows.size());
+  if (beyond > 0 && share > limits.windup_share) {
+    warnings.push_back(fmt::format(
+        "wound_up: the command was beyond limits.windup_ratio = {:g} times the firmware's caps "
+        "({:g} m/s, {:g} rad/s) in {:.1f} % of the periods (limits.windup_share = {:g} %); peaks "
+        "|v_cmd| {:.3g} m/s, |w_cmd| {:.3g} rad/s",
+        limits.windup_ratio, caps.trans_vel_max_mps, caps.rot_vel_max_radps, 100.0 * share,
+        100.0 * limits.windup_share, peak_v, peak_w));
+  }
+  return warnings;
 }
 
 namespace {
@@ -117,7 +147,7 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
       : plant == nullptr                             ? FeedbackSource::kGroundTruth
       : IsPhysicsEngine(scenario.robot.backend)      ? FeedbackSource::kOdometry
                                                      : FeedbackSource::kGroundTruth;
-  LostDetector lost(scenario.limits);
+  LostDetector lost(scenario.limits, scenario.formation.Lh_d_m);
   auto fail = [&](RunStatus status, std::string why) {
     result.status = status;
     result.reason = std::move(why);
@@ -209,6 +239,7 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
     records[k].e = {result.rows[k].control.error.e(0), result.rows[k].control.error.e(1)};
   }
   result.feedback_metrics = ComputeMetrics(records, scenario.metrics, period_s);
+  result.warnings = RunWarnings(scenario, result.rows);
   return result;
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 /// The closed loop: the plant steps at physics_rate_hz, the controller runs every period_s
 /// with a zero-order hold, and the two meet only through the HAL.
 
@@ -46,18 +47,31 @@ const char* RunStatusName(RunStatus status);
 /// Watches the true |Lh_e| period by period for `limits:` (the runner, `twistbench serve`).
 class LostDetector {
  public:
-  explicit LostDetector(const RunLimits& limits) : limits_(limits) {}
+  /// `formation_Lh_m`: the formation's Lh_d, which lost_Lh_d_ratio scales (a formation of
+  /// Lh_d = 0, the controlled point on the robot, has the absolute threshold only).
+  LostDetector(const RunLimits& limits, double formation_Lh_m)
+      : limits_(limits),
+        threshold_m_(formation_Lh_m > 0.0 ? std::min(limits.lost_Lh_e_m,
+                                                     limits.lost_Lh_d_ratio * formation_Lh_m)
+                                          : limits.lost_Lh_e_m) {}
   /// The reason when the robot counts as lost at t_s with this |Lh_e| (from then on), else "".
   std::string Check(double t_s, double lh_e_m);
 
  private:
   RunLimits limits_;
+  double threshold_m_;          // the lower of the absolute and the formation's threshold
   double above_since_s_ = NAN;  // start of the current stretch above the threshold
 };
+
+/// What a run that may have ended ok still hides, a line each ("wound_up: ..."): commands
+/// beyond limits.windup_ratio times the firmware's caps in more than limits.windup_share of the
+/// periods. Empty when nothing is.
+std::vector<std::string> RunWarnings(const Scenario& scenario, const std::vector<LogRow>& rows);
 
 struct RunResult {
   RunStatus status = RunStatus::kOk;
   std::string reason;         ///< why, when not ok
+  std::vector<std::string> warnings;  ///< RunWarnings: what an ok status does not say
   std::vector<LogRow> rows;   ///< every period that was computed
   RunMetrics metrics;           ///< from the true errors (what is measured)
   RunMetrics feedback_metrics;  ///< the same from the errors the controller saw (its feedback)

@@ -444,17 +444,40 @@ struct SnapshotSpec {
 /// paper) from the virtual robot; an |Lh_e| above lost_Lh_e_m, more than three times that
 /// distance, held for lost_after_s (50 of the paper's periods, 2.5 m of reference travel at
 /// 0.5 m/s) is no transient: the run ends as `lost` (docs/scenario.md).
+///
+/// The threshold follows the formation too: |Lh_e| above lost_Lh_d_ratio times Lh_d counts as
+/// well, whichever threshold is lower, so a formation of 0.1 m is lost at 0.3 m, not at 1 m.
+///
+/// A run can also end `ok` while its controller has wound up far past what the robot can do: a
+/// command beyond windup_ratio times the firmware's cap (TransVelMax for |v_cmd|, RotVelMax for
+/// |w_cmd|, the model's or robot.firmware's, also under `ideal`, since a Pioneer passes no
+/// more) in more than windup_share of the periods is flagged: a `wound_up` warning.
 struct RunLimits {
-  double lost_Lh_e_m = 1.0;   ///< |Lh_e| above this counts towards lost
-  double lost_after_s = 5.0;  ///< ... when it lasts this long without a break
+  double lost_Lh_e_m = 1.0;      ///< |Lh_e| above this counts towards lost
+  double lost_Lh_d_ratio = 3.0;  ///< ... and so does |Lh_e| above this times Lh_d
+  double lost_after_s = 5.0;     ///< ... when it lasts this long without a break
+  double windup_ratio = 2.0;     ///< a command beyond this times the firmware's cap is wound up
+  double windup_share = 0.05;    ///< ... and the run is flagged when above it this share of periods
 
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
     a.Visit(F(lost_Lh_e_m, {.key = "lost_Lh_e_m", .unit = "m", .rule = Rule::kPositive,
                             .doc = "the true |Lh_e| above which a run counts towards lost"}));
+    a.Visit(F(lost_Lh_d_ratio,
+              {.key = "lost_Lh_d_ratio", .rule = Rule::kPositive,
+               .doc = "|Lh_e| above this times formation.Lh_d counts towards lost as well "
+                      "(the lower of the two thresholds applies)"}));
     a.Visit(F(lost_after_s, {.key = "lost_after_s", .unit = "s", .rule = Rule::kNonNegative,
                              .doc = "how long it must stay above for the run to be lost"}));
+    a.Visit(F(windup_ratio,
+              {.key = "windup_ratio", .rule = Rule::kIn, .lo = 1.0, .hi = 1e6,
+               .doc = "a command beyond this times the firmware's cap (TransVelMax, RotVelMax) "
+                      "counts as wound up"}));
+    a.Visit(F(windup_share,
+              {.key = "windup_share", .rule = Rule::kIn, .lo = 0.0, .hi = 1.0,
+               .doc = "a run whose commands are wound up in more than this share of its periods "
+                      "gets the warning `wound_up`"}));
   }
 };
 

@@ -48,7 +48,7 @@ std::vector<std::string> MetricNames() {
 std::string Header(const StudySpec& study) {
   std::string h = "run_id,base,controller,sample";
   for (const std::string& p : ParameterNames(study)) h.append(",").append(Quote(p));
-  h += ",seed,status,reason";
+  h += ",seed,status,reason,warnings";
   for (const std::string& m : MetricNames()) h.append(",").append(m);
   return h;
 }
@@ -66,13 +66,19 @@ std::string BaseName(const StudySpec& study, int base) {
 
 // one results row (without the newline)
 std::string Row(const StudySpec& study, const RunSpec& run, const std::string& status,
-                const std::string& reason, const RunMetrics* metrics) {
+                const std::string& reason, const RunMetrics* metrics,
+                const std::vector<std::string>& warnings = {}) {
   std::string row = fmt::format("{},{},{},{}", run.id, Quote(BaseName(study, run.base)),
                                 run.controller.empty() ? "base" : run.controller, run.sample);
   for (const std::string& v : run.parameter_values) row.append(",").append(Quote(v));
   std::string one_line = reason;
   std::replace(one_line.begin(), one_line.end(), '\n', ' ');
-  row += fmt::format(",{},{},{}", run.seed, status, Quote(one_line));
+  // the warnings' names ("wound_up"), separated by ';'
+  std::string names;
+  for (const std::string& w : warnings) {
+    names += (names.empty() ? "" : ";") + w.substr(0, w.find(':'));
+  }
+  row += fmt::format(",{},{},{},{}", run.seed, status, Quote(one_line), Quote(names));
   const auto table = MetricValues(metrics ? *metrics : RunMetrics{});
   for (const auto& [name, value] : table) row.append(",").append(metrics ? Num(value) : "nan");
   return row;
@@ -112,7 +118,7 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
   // the rest of the row as a run writes it: every field, a status, metrics that are numbers
   const std::vector<std::string> fields = csv::SplitLineTexts(line);
   const std::vector<std::string> names = MetricNames();
-  const std::size_t first_metric = 4 + n_params + 3;  // after seed, status, reason
+  const std::size_t first_metric = 4 + n_params + 4;  // after seed, status, reason, warnings
   if (fields.size() != first_metric + names.size()) {
     why = fmt::format("run {} has {} fields, not the {} of a results row", id, fields.size(),
                       first_metric + names.size());
@@ -278,11 +284,11 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
   const std::vector<std::string> metrics = MetricNames();
   const std::size_t n_params = ParameterNames(study).size();
   const std::size_t n_sweep = study.sweeps.size();
-  const std::size_t first_metric = 4 + n_params + 3;
+  const std::size_t first_metric = 4 + n_params + 4;
   struct Group {
     std::string controller;
     std::vector<std::string> point;
-    int runs = 0, ok = 0;
+    int runs = 0, ok = 0, flagged = 0;  // flagged: ok with a warning
     std::vector<std::vector<double>> values;
   };
   // groups in controller order, then in the sweep's own order of values
@@ -295,12 +301,13 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     return static_cast<int>(std::find(list.begin(), list.end(), c) - list.begin());
   };
   std::map<std::pair<int, std::vector<int>>, Group> groups;
-  int failures = 0;
+  int failures = 0, flagged = 0;
   for (const auto& [id, line] : rows) {
     const std::vector<std::string> f = csv::SplitLineTexts(line);
     const std::string& controller = f[2];
     const bool ok = f[4 + n_params + 1] == "ok";
     failures += ok ? 0 : 1;
+    flagged += ok && !f[4 + n_params + 3].empty() ? 1 : 0;
     std::vector<std::string> point(f.begin() + 4, f.begin() + 4 + static_cast<long>(n_sweep));
     std::vector<int> point_index;
     for (std::size_t i = 0; i < n_sweep; ++i) point_index.push_back(value_index(i, point[i]));
@@ -316,6 +323,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
       ++g.runs;
       if (!ok) continue;
       ++g.ok;
+      g.flagged += f[4 + n_params + 3].empty() ? 0 : 1;
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         g.values[m].push_back(std::strtod(f[first_metric + m].c_str(), nullptr));
       }
@@ -325,12 +333,14 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
   summary["study"] = study.name;
   summary["runs"] = rows.size();
   summary["failed"] = failures;
+  summary["flagged"] = flagged;  // ok, with a warning
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  std::string md = fmt::format("# {}: {} runs, {} failed or diverged\n\n", study.name, rows.size(), failures);
+  std::string md = fmt::format("# {}: {} runs, {} failed or diverged, {} ok with a warning\n\n",
+                               study.name, rows.size(), failures, flagged);
   const std::vector<std::string>& shown = SummaryMetrics();
-  md += "| controller | point | runs | success |";
+  md += "| controller | point | runs | success | ok with a warning |";
   for (const std::string& m : shown) md += fmt::format(" {} mean | std | median | p95 | max |", m);
-  md += "\n|---|---|---|---|";
+  md += "\n|---|---|---|---|---|";
   for (std::size_t i = 0; i < shown.size(); ++i) md += "---|---|---|---|---|";
   md += "\n";
   for (const auto& [key, g] : groups) {
@@ -341,6 +351,8 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     j["point"] = point;
     j["runs"] = g.runs;
     j["success_rate"] = g.runs ? static_cast<double>(g.ok) / g.runs : 0.0;
+    j["flagged"] = g.flagged;
+    j["clean_ok"] = g.ok - g.flagged;
     nlohmann::ordered_json ms;
     for (std::size_t m = 0; m < metrics.size(); ++m) ms[metrics[m]] = Stats(g.values[m]);
     j["metrics"] = ms;
@@ -348,8 +360,8 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     for (std::size_t i = 0; i < g.point.size(); ++i) {
       where += fmt::format("{}{}={}", i ? ", " : "", columns[4 + i], g.point[i]);
     }
-    md += fmt::format("| {} | {} | {} | {:.0f} % |", g.controller, where.empty() ? "all" : where,
-                      g.runs, 100.0 * j["success_rate"].get<double>());
+    md += fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller, where.empty() ? "all" : where,
+                      g.runs, 100.0 * j["success_rate"].get<double>(), g.flagged);
     for (const std::string& m : shown) {
       const auto& s = ms[m];
       if (!s.contains("mean")) {
@@ -412,7 +424,7 @@ StudyComparisons CompareControllers(const StudySpec& study,
   const std::vector<std::string> metrics = MetricNames();
   const std::size_t n_params = ParameterNames(study).size();
   const std::size_t n_sweep = study.sweeps.size();
-  const std::size_t first_metric = 4 + n_params + 3;
+  const std::size_t first_metric = 4 + n_params + 4;
   // a draw: every field of a row but its id and controller (base, sample, parameters, seed)
   struct Side {
     bool ok = false;
@@ -581,8 +593,9 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
       reason = fmt::format("exception: {}", e.what());
     }
     const bool ok = status == "ok";
-    const std::string line =
-        Row(study, r, status, reason, ok || !result.rows.empty() ? &result.metrics : nullptr);
+    const std::string line = Row(study, r, status, reason,
+                                 ok || !result.rows.empty() ? &result.metrics : nullptr,
+                                 result.warnings);
     std::lock_guard<std::mutex> guard(rows_mutex);
     if (!journal.Append(line)) write_error = true;
     done.emplace(r.id, line);

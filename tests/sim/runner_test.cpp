@@ -4,6 +4,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include "sim/run/recorder.hpp"
 #include "common/config_fixtures.hpp"
@@ -139,23 +140,37 @@ TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
   EXPECT_GT(std::abs(r.rows.back().control.error.e(0)), 3.0);
 }
 
+// the time a run's last row is after the start of its last stretch above `threshold_m`
+double TimeAbove(const RunResult& r, double threshold_m) {
+  double first_above = NAN;
+  for (const LogRow& row : r.rows) {
+    if (std::abs(row.true_error.e(0)) > threshold_m && std::isnan(first_above)) first_above = row.t_s;
+    if (std::abs(row.true_error.e(0)) <= threshold_m) first_above = NAN;
+  }
+  return r.rows.back().t_s - first_above;
+}
+
 // a robot capped at 0.1 m/s behind a 0.3 m/s reference falls back at 0.2 m/s: |Lh_e| passes
-// 1 m at about 4 s and stays above it, so the run ends as lost 5 s later (limits), long before
+// 3 Lh_d = 0.9 m and stays above it, so the run ends as lost 5 s later (limits), long before
 // it would diverge (50 m); with a lost_after_s longer than the run it completes as ok
 TEST(RunnerTest, ARobotThatFallsBehindEndsAsLost) {
   const std::vector<std::string> slow = {"controller.limits.v_max_mps=0.1"};
   const RunResult r = RunScenario(Load(kProfile, slow));
   ASSERT_EQ(r.status, RunStatus::kLost) << r.reason;
-  EXPECT_NE(r.reason.find("limits.lost_Lh_e_m = 1 m for 5 s"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("limits.lost_Lh_d_ratio x Lh_d = 0.9 m for 5 s"), std::string::npos)
+      << r.reason;
   EXPECT_STREQ(RunStatusName(r.status), "lost");
-  // the last row is the one that made it lost: 5 s after the first above 1 m
-  double first_above = NAN;
-  for (const LogRow& row : r.rows) {
-    if (std::abs(row.true_error.e(0)) > 1.0 && std::isnan(first_above)) first_above = row.t_s;
-    if (std::abs(row.true_error.e(0)) <= 1.0) first_above = NAN;
-  }
-  EXPECT_NEAR(r.rows.back().t_s - first_above, 5.0, 1e-9);
+  // the last row is the one that made it lost: 5 s after the first above 0.9 m
+  EXPECT_NEAR(TimeAbove(r, 0.9), 5.0, 1e-9);
   EXPECT_LT(r.rows.size(), 601u);
+  // where 3 Lh_d is above the absolute threshold, the absolute one applies: 1 m
+  std::vector<std::string> wide = slow;
+  wide.push_back("limits.lost_Lh_d_ratio=4");
+  const RunResult w = RunScenario(Load(kProfile, wide));
+  ASSERT_EQ(w.status, RunStatus::kLost) << w.reason;
+  EXPECT_NE(w.reason.find("limits.lost_Lh_e_m = 1 m for 5 s"), std::string::npos) << w.reason;
+  EXPECT_NEAR(TimeAbove(w, 1.0), 5.0, 1e-9);
+  EXPECT_GT(w.rows.size(), r.rows.size());  // it fell back further before it was declared
 
   std::vector<std::string> patient = slow;
   patient.push_back("limits.lost_after_s=100");
@@ -163,6 +178,43 @@ TEST(RunnerTest, ARobotThatFallsBehindEndsAsLost) {
   EXPECT_EQ(p.status, RunStatus::kOk) << p.reason;
   EXPECT_EQ(p.rows.size(), 601u);
   EXPECT_GT(std::abs(p.rows.back().true_error.e(0)), 5.0);
+}
+
+// a run the formation survives while its controller winds up: STSMC from behind and facing away
+// on the step into a turn, behind the real firmware, commands up to 16 times RotVelMax and ends
+// within 3 Lh_d of the formation, so it is not lost; it is flagged wound_up, and the paper's path
+// from its bundled start is not
+TEST(RunnerTest, AWoundUpRunIsFlagged) {
+  LoadResult loaded = LoadScenario(
+      std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/step_turn.yaml",
+      {"duration_s=25", "metrics.transient_s=10", "robot.initial_pose.x_m=-0.5",
+       "robot.initial_pose.theta_deg=180"});
+  ASSERT_TRUE(loaded.scenario);
+  const RunResult r = RunScenario(*loaded.scenario);
+  EXPECT_EQ(r.status, RunStatus::kOk) << r.reason;
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0].rfind("wound_up: the command was beyond limits.windup_ratio = 2 times "
+                                "the firmware's caps (1 m/s, 1.745 rad/s) in ", 0), 0u)
+      << r.warnings[0];
+  // the share the warning gives, counted here from the rows
+  const double cap_v = 2.0 * 1.0, cap_w = 2.0 * 1.745;
+  int beyond = 0;
+  for (const LogRow& row : r.rows) {
+    beyond += std::abs(row.control.command.v_mps) > cap_v ||
+              std::abs(row.control.command.w_radps) > cap_w;
+  }
+  EXPECT_GT(beyond, 0.5 * static_cast<double>(r.rows.size()));
+  EXPECT_NE(r.warnings[0].find(fmt::format("in {:.1f} % of the periods",
+                                           100.0 * beyond / static_cast<double>(r.rows.size()))),
+            std::string::npos) << r.warnings[0];
+  EXPECT_GT(r.metrics.peak_w_cmd_radps, 8.0 * 1.745);
+  // a share above the run's own is not flagged
+  loaded.scenario->limits.windup_share = 0.99;
+  EXPECT_TRUE(RunWarnings(*loaded.scenario, r.rows).empty());
+  // nor is the paper's path from its bundled start
+  LoadResult paper = LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml");
+  ASSERT_TRUE(paper.scenario);
+  EXPECT_TRUE(RunScenario(*paper.scenario).warnings.empty());
 }
 
 // the remedy for the firmware's ramps: the controller limits its own command rate to what the

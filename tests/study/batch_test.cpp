@@ -372,10 +372,11 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
   const std::string cut = row1.substr(0, row1.find(",ok,")) + "\n";
   EXPECT_NE(damaged(cut, "cut").find("fields, not the"), std::string::npos);
   std::string garbage = row1;
-  garbage.replace(garbage.find(",ok,") + 4 + 1, 0, "notanumber");  // after the empty reason
+  // after the empty reason and warnings
+  garbage.replace(garbage.find(",ok,") + 4 + 2, 0, "notanumber");
   EXPECT_NE(damaged(garbage, "garbage").find("is not a number"), std::string::npos);
   std::string huge = row1;
-  huge.replace(huge.find(",ok,") + 5, 0, "1e999");
+  huge.replace(huge.find(",ok,") + 6, 0, "1e999");
   EXPECT_NE(damaged(huge, "huge").find("is not a number"), std::string::npos);
   // an intact journal with nothing to say what its runs depended on is not resumed either
   fs::create_directories(dir_ / "bare");

@@ -172,11 +172,12 @@ TEST_F(CliTest, DivergingRunExitsOneAndKeepsItsLog) {
 
 TEST_F(CliTest, LostRunExitsOneAndSaysSo) {
   const fs::path out = dir_ / "lost";
-  // capped at 0.1 m/s behind a 0.5 m/s reference: more than 1 m behind for 5 s
+  // capped at 0.1 m/s behind a 0.5 m/s reference: more than 3 Lh_d behind for 5 s
   const CliResult r = RunCli("run --no-plots " + kPaper + " --out " + out.string() +
                              " --set controller.limits.v_max_mps=0.1");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("status lost (|Lh_e| stayed above limits.lost_Lh_e_m = 1 m for 5 s"),
+  EXPECT_NE(r.output.find("status lost (|Lh_e| stayed above limits.lost_Lh_d_ratio x Lh_d = "
+                          "0.9 m for 5 s"),
             std::string::npos)
       << r.output;
   EXPECT_NE(ReadFile(out / "metrics.json").find("\"status\": \"lost\""), std::string::npos);
