@@ -7,6 +7,7 @@ add_executable(twistbench_controller_tests
   controller/tracking_controller_test.cpp
   controller/metrics_test.cpp
   controller/odometry_test.cpp
+  controller/path_family_test.cpp
   controller/velocity_profile_test.cpp
   controller/waypoint_planner_test.cpp
   controller/table_reference_test.cpp

@@ -20,6 +20,7 @@
 #include "controller/schema_field.hpp"
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
+#include "controller/path_family.hpp"
 #include "sim/firmware/firmware_limits.hpp"
 #include "sim/scenario/backend_types.hpp"  // generated from the backend folders
 #include "sim/scenario/disturbance.hpp"
@@ -312,7 +313,8 @@ struct ReferenceSpec {
   ReferenceType type = ReferenceType::kWaypoints;
   Pose2 initial_pose;                         ///< velocity_profile: start of the virtual robot
   std::vector<VelocityKnot> knots;            ///< velocity_profile
-  std::vector<Eigen::Vector2d> waypoints_m;   ///< waypoints
+  std::vector<Eigen::Vector2d> waypoints_m;   ///< waypoints (given, or drawn from path_family)
+  std::optional<PathFamily> path_family;      ///< waypoints: drawn instead of given
   PlannerLimits limits;                       ///< waypoints
   std::filesystem::path file;                 ///< csv: absolute path
   std::vector<ReferenceSample> table;         ///< csv: the rows read from `file`
@@ -339,9 +341,16 @@ struct ReferenceSpec {
                             .doc = "at least 2 points, consecutive points distinct, each "
                                    "coordinate in [-1e6, 1e6] m",
                             .type = "list of `[x, y]`, m",
-                            .fallback = "required",
+                            .fallback = "required, unless `path_family`",
                             .custom = true,
                             .only = "waypoints"}));
+    a.Visit(F(path_family,
+              {.key = "path_family",
+               .doc = "instead of `waypoints_m`: the waypoints of a path drawn from a family of "
+                      "paths with sharp turns, by its `path_seed` (docs/scenario.md, \"Path "
+                      "families\")",
+               .fallback = "none",
+               .only = "waypoints"}));
     PlannerLimits& l = limits;
     a.Visit(F(l.v_max_mps, {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive,
                             .doc = "speed limit along the path", .only = "waypoints"}));

@@ -353,6 +353,30 @@ std::vector<std::string_view> ReferenceKeys(ReferenceType type) {
   return scenario_internal::KeysOfType<ReferenceSpec>("", ReferenceTypeName(type));
 }
 
+// a path family's ranges: what the generator needs of them (the archive read the numbers)
+bool CheckPathFamily(const MapReader& ref, const TreeNode& node, const PathFamily& f) {
+  ErrorList& errors = ref.errors();
+  const std::size_t before = errors.errors().size();
+  const auto at = [&](std::string_view key) {
+    for (std::size_t i = 0; i < node.keys.size(); ++i) {
+      if (node.keys[i] == key) return node.children[i].source;
+    }
+    return node.source;
+  };
+  const std::string path = ref.Path("path_family");
+  const auto range = [&](std::string_view key, const std::array<double, 2>& v, double max) {
+    if (v[0] > v[1] || v[1] > max) {
+      errors.Add(at(key), fmt::format("{}.{}", path, key),
+                 fmt::format("must be [min, max] with min <= max <= {:g} (got [{:g}, {:g}])", max,
+                             v[0], v[1]));
+    }
+  };
+  range("leg_m", f.leg_m, 1000.0);
+  range("turn_deg", f.turn_deg, 179.0);
+  range("change_deg", f.change_deg, 89.0);
+  return errors.errors().size() == before;
+}
+
 void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_file,
                    ReferenceSpec& out) {
   ErrorList& errors = ref.errors();
@@ -393,7 +417,18 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     }
   }
   if (used(ReferenceType::kWaypoints)) {
-    if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
+    // the waypoints are given, or drawn from a family of paths (read above, with the numbers)
+    const TreeNode* family = ref.Get("path_family");
+    if (family != nullptr && ref.Get("waypoints_m") != nullptr) {
+      errors.Add(family->source, ref.Path("path_family"),
+                 fmt::format("give waypoints_m or path_family, not both (waypoints_m at {}:{})",
+                             ref.Get("waypoints_m")->source.line,
+                             ref.Get("waypoints_m")->source.column));
+    } else if (family != nullptr) {
+      if (out.path_family && CheckPathFamily(ref, *family, *out.path_family)) {
+        out.waypoints_m = PathFamilyWaypoints(*out.path_family);
+      }
+    } else if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
       ReadWaypoints(errors, *points, ref.Path("waypoints_m"), out.waypoints_m);
     }
     // the plan's size: the polyline's length (the spline's is about as long) over ds_m

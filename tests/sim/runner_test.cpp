@@ -364,6 +364,12 @@ std::vector<KeyCase> KeyCases() {
       K("divergence_Lh_e_m", {"divergence_Lh_e_m=0.01"}, Effect::kLog, {}),
       K("limits.lost_Lh_e_m", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.5"}, Effect::kLog, {}),
       K("limits.lost_after_s", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.2"}, Effect::kLog, {}),
+      K("limits.lost_Lh_d_ratio", {"limits.lost_Lh_d_ratio=0.05", "limits.lost_after_s=0.5"},
+        Effect::kLog, {}),
+      K("limits.windup_ratio", {"limits.windup_ratio=1", "limits.windup_share=0"},
+        Effect::kMetrics, {}),
+      K("limits.windup_share", {"limits.windup_ratio=1", "limits.windup_share=0"},
+        Effect::kMetrics, {}),
       K("robot.backend", {}, Effect::kLog, {}),
       K("robot.model", {"robot.model=" + LightModelFile()}, Effect::kLog, {}),
       K("robot.initial_pose", {"robot.initial_pose.x_m=-1.2"}, Effect::kLog, {}),
@@ -433,10 +439,15 @@ std::vector<KeyCase> KeyCases() {
 // physics-only entries refused on the kinematic robot; ArcosScenarioTest: both refused on arcos).
 // The keys of the other reference types than the base file's waypoints are the reference's
 // shape, which no backend sees: their loading and their trajectories are tested in
-// tests/sim/scenario_loader_test.cpp and tests/controller/ (velocity profile, CSV table).
-const std::set<std::string> kCoveredElsewhere = {"disturbances", "parameter_errors",
-                                                 "reference.initial_pose", "reference.knots",
-                                                 "reference.file"};
+// tests/sim/scenario_loader_test.cpp and tests/controller/ (velocity profile, CSV table), as
+// are a path family's (the waypoints it draws: PathFamilyTest, ScenarioLoaderTest).
+const std::set<std::string> kCoveredElsewhere = {
+    "disturbances",           "parameter_errors",           "reference.initial_pose",
+    "reference.knots",        "reference.file",             "reference.path_family",
+    "reference.path_family.family", "reference.path_family.path_seed",
+    "reference.path_family.legs",   "reference.path_family.leg_m",
+    "reference.path_family.turn_deg", "reference.path_family.change_deg",
+    "reference.path_family.lane_m", "reference.path_family.radius_m"};
 
 std::string KeysBase(BackendType backend) {
   const std::string robot = BackendName(backend);

@@ -366,6 +366,38 @@ TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
              "reference.waypoints_m[1]: consecutive points must be distinct (got [1, 2] twice)")});
 }
 
+// a path drawn from a family: its waypoints are the generator's, and it is either that or
+// waypoints_m, with ranges the generator needs
+TEST(ScenarioLoaderTest, WaypointsDrawnFromAPathFamily) {
+  const LoadResult ok = Load(WithReference("reference:\n"
+                                           "  type: waypoints\n"
+                                           "  path_family: {family: lane_change, path_seed: 7}\n"));
+  ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
+  PathFamily f;
+  f.family = PathFamilyKind::kLaneChange;
+  f.path_seed = 7;
+  EXPECT_EQ(ok.scenario->reference.waypoints_m, PathFamilyWaypoints(f));
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: waypoints\n"
+                                        "  waypoints_m: [[0, 0], [1, 0]]\n"
+                                        "  path_family: {family: turns}\n"))),
+            std::vector<std::string>{At(9, 16, "reference.path_family: give waypoints_m or "
+                                               "path_family, not both (waypoints_m at 8:16)")});
+  EXPECT_EQ(Messages(Load(WithReference(
+                "reference:\n"
+                "  type: waypoints\n"
+                "  path_family: {family: loop, legs: 0, leg_m: [3, 1], change_deg: [10, 95]}\n"))),
+            (std::vector<std::string>{
+                At(8, 25, "reference.path_family.family: must be one of turns, lane_change, "
+                          "figure_eight (got loop)"),
+                At(8, 37, "reference.path_family.legs: must be a whole number in [1, 100] (got 0)"),
+                At(8, 47, "reference.path_family.leg_m: must be [min, max] with min <= max <= "
+                          "1000 (got [3, 1])"),
+                At(8, 67, "reference.path_family.change_deg: must be [min, max] with min <= max "
+                          "<= 89 (got [10, 95])"),
+            }));
+}
+
 TEST(ScenarioLoaderTest, MissingModelFile) {
   const std::string yaml =
       "name: t\n"
