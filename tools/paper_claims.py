@@ -28,6 +28,12 @@ LAWS = ["stsmc", "smc", "smc_bl", "fl"]
 PLANTS = {"ideal": ("the ideal unicycle (the paper's simulation)", SCENARIOS / "paper_path_ideal.yaml"),
           "bullet": ("the Bullet robot with the real firmware (its experiment)",
                      SCENARIOS / "paper_path_bullet.yaml")}
+# claim 7 also asks the unicycle behind the same firmware (what MobileSim, the paper's
+# simulator, is): the firmware's ramps are not the robot's dynamics
+PLANTS_7 = {"ideal": PLANTS["ideal"],
+            "kinematic": ("the unicycle behind the real firmware (MobileSim's kind)",
+                          SCENARIOS / "paper_path.yaml"),
+            "bullet": PLANTS["bullet"]}
 # chattering: the sign law held for one period switches at most every Ts = 0.1 s, a square wave
 # of period 2 Ts (5 Hz); the reference's own content is below 0.2 Hz (a corner takes seconds at
 # 0.5 rad/s^2). Energy of w_cmd above 1 Hz is therefore the controller's switching, not the path.
@@ -58,6 +64,7 @@ def number(row, key):
 
 def by_law(rows):
     out = {law: [] for law in LAWS}
+    out["rows"] = rows
     for r in rows:
         out[r["controller"]].append(r)
     return out
@@ -86,7 +93,7 @@ def hf_fraction(t, w):
 def run_studies(jobs, work):
     studies = {}
     for name in ["initial_errors_ideal", "initial_errors_bullet", "robustness_ideal",
-                 "robustness_bullet"]:
+                 "robustness_bullet", "paths_kinematic", "paths_bullet"]:
         result = twistbench.batch(SCENARIOS / "claims" / f"{name}.yaml", jobs=jobs,
                                   out=work / name)
         studies[name] = by_law(result.rows)
@@ -95,7 +102,7 @@ def run_studies(jobs, work):
 
 def run_paths():
     paths = {}
-    for plant, (_, scenario) in PLANTS.items():
+    for plant, (_, scenario) in PLANTS_7.items():
         for law in LAWS:
             paths[plant, law] = twistbench.run(scenario, {"controller.type": law})
     return paths
@@ -103,6 +110,56 @@ def run_paths():
 
 def verdict(yes, no):
     return "confirmed" if yes and not no else "refuted" if no and not yes else "depends"
+
+
+LEVEL = 0.95  # every interval's two-sided level
+
+
+def paired(group, a, b, key, seed):
+    """A against B over the draws of one study (the same sample: the same seed and plant), as
+    the study's summary compares them: the dict of twistbench.compare_paired."""
+    ra = {r["sample"]: r for r in group[a]}
+    rb = {r["sample"]: r for r in group[b]}
+    samples = sorted(set(ra) & set(rb))
+    return twistbench.compare_paired([number(ra[k], key) for k in samples],
+                                     [number(rb[k], key) for k in samples],
+                                     a_ok=[ra[k]["status"] == "ok" for k in samples],
+                                     b_ok=[rb[k]["status"] == "ok" for k in samples],
+                                     level=LEVEL, seed=seed)
+
+
+def interval(i, digits=4):
+    return f"{i['estimate']:.{digits}f} [{i['lo']:.{digits}f}, {i['hi']:.{digits}f}]"
+
+
+def p_verdict(c):
+    """From P(A better)'s interval: better above one half, worse below, else inconclusive (a
+    time never reached ranks below every time reached, so this works where means cannot)."""
+    i = c["p_better"]
+    if c["draws"] >= 6 and i["lo"] > 0.5:
+        return "better"
+    if c["draws"] >= 6 and i["hi"] < 0.5:
+        return "worse"
+    return "inconclusive"
+
+
+def settle(c):
+    n = c["pairs_to_settle"]
+    return f"; about {n} draws would settle it" if c["verdict"] == "inconclusive" and n > 0 else ""
+
+
+def tally(verdicts):
+    """A claim over several paired comparisons: confirmed when every one is better, refuted when
+    every one is worse, inconclusive when none is decided, depends otherwise."""
+    n = len(verdicts)
+    b, w = verdicts.count("better"), verdicts.count("worse")
+    if b == n:
+        return "confirmed"
+    if w == n:
+        return "refuted"
+    if b == 0 and w == 0:
+        return "inconclusive"
+    return "depends"
 
 
 def main():
@@ -129,9 +186,7 @@ def main():
                "| plant | law | runs | reaching s1 [s] | reaching s2 [s] | settling Lh_e [s] | settling phi_e [s] |",
                "|---|---|---|---|---|---|---|"]
     keys = ["reaching_time_s1_s", "reaching_time_s2_s", "settling_time_Lh_e_s", "settling_time_phi_e_s"]
-    better = worse = 0
     cells = {}
-    per_plant = {}
     for plant in PLANTS:
         group = studies[f"initial_errors_{plant}"]
         for law in LAWS:
@@ -139,20 +194,31 @@ def main():
             cells[plant, law] = medians
             section.append(f"| {plant} | {law} | {len(group[law])} | " +
                            " | ".join(fmt(m, 1) for m in medians) + " |")
-        b = sum(x < y for x, y in zip(cells[plant, "stsmc"], cells[plant, "smc"]))
-        w = sum(x > y for x, y in zip(cells[plant, "stsmc"], cells[plant, "smc"]))
-        per_plant[plant] = verdict(b == 4, w == 4)
-        better += b
-        worse += w
-    v1 = verdict(better == 8, worse == 8)
-    if v1 == "depends":
-        v1 = "depends on the plant: " + ", ".join(f"{per_plant[p]} on {p}" for p in PLANTS)
-    section += ["", f"STSMC's median is shorter than SMC's in {better} of the 8 (plant, time) "
-                f"pairs and longer in {worse}: **{v1}**."]
+    section += ["", f"STSMC against SMC, paired by initial error: P(STSMC's time is shorter), a time "
+                f"never reached counting as longer than any reached, with its {100 * LEVEL:g} % "
+                "BCa interval; shorter when the interval lies above one half, longer when below, "
+                "inconclusive otherwise.", "",
+                "| plant | time | draws | P(STSMC shorter) | mean STSMC - SMC [s] (pairs where both reach) | verdict |",
+                "|---|---|---|---|---|---|"]
+    v1s = []
+    for plant in PLANTS:
+        group = studies[f"initial_errors_{plant}"]
+        for i, k in enumerate(keys):
+            c = paired(group, "stsmc", "smc", k, seed=100 + i)
+            v = p_verdict(c)
+            v1s.append(v)
+            mean = interval(c["mean_diff"], 1) if c["pairs"] >= 2 else f"{c['pairs']} pairs"
+            word = {"better": "shorter", "worse": "longer"}.get(v, "inconclusive")
+            section.append(f"| {plant} | {k} | {c['draws']} | {interval(c['p_better'], 2)} | "
+                           f"{mean} | {word} |")
+    v1 = tally(v1s)
+    section += ["", f"STSMC shorter in {v1s.count('better')} of the 8 (plant, time) pairs, longer in "
+                f"{v1s.count('worse')}, inconclusive in {v1s.count('inconclusive')}: **{v1}**."]
     md += section + [""]
     rows.append(("reaching and settling times decrease against SMC",
-                 "`initial_errors_{ideal,bullet}`, median times",
-                 f"{better} of 8 shorter", f"{worse} of 8 shorter", v1))
+                 "`initial_errors_{ideal,bullet}`, P(shorter) paired by initial error",
+                 f"shorter in {v1s.count('better')} of 8", f"shorter in {v1s.count('worse')} of 8",
+                 f"{v1} ({v1s.count('inconclusive')} of 8 inconclusive)"))
 
     # 2. chattering is eliminated
     section = ["## 2. Chattering is eliminated", "",
@@ -179,17 +245,32 @@ def main():
                            f"{100 * hf:.2f} % |")
         s, c = tv[plant, "stsmc"], tv[plant, "smc"]
         ratio_ok &= bool(s[0] <= 0.5 * c[0] and s[1] <= 0.5 * c[1] and s[2] <= 0.5 * c[2])
-    # eliminated: no more high-frequency energy than fl, a law without a switching term, has on
-    # the same path (the corners' own share), within a quarter
-    eliminated = all(tv[p, "stsmc"][1] <= 1.25 * tv[p, "fl"][1] for p in PLANTS)
-    v2 = "confirmed" if ratio_ok and eliminated else "depends" if ratio_ok else "refuted"
-    section += ["", "Reduced when STSMC's TV (on the path and over the initial errors) and "
-                "high-frequency share are at most half of SMC's "
-                f"on both plants ({'yes' if ratio_ok else 'no'}); eliminated when STSMC's share "
-                f"above {HF_HZ:g} Hz is no more than 1.25 times fl's, a law with no switching "
-                f"term, on both ({'yes' if eliminated else 'no'}): "
+    # over the initial errors, paired: reduced against SMC; eliminated when STSMC's TV is within a
+    # quarter of fl's, a law with no switching term (an equivalence margin on the interval)
+    section += ["", f"The TV of w_cmd over the initial errors, paired by initial error, with "
+                f"{100 * LEVEL:g} % BCa intervals: against SMC (reduced when the interval of the "
+                "mean difference lies below zero), and against fl (eliminated when the interval "
+                "lies within a quarter of fl's mean TV on either side: an equivalence margin).", "",
+                "| plant | draws | mean STSMC - SMC [rad/s per s] | verdict | mean STSMC - fl | margin | within |",
+                "|---|---|---|---|---|---|---|"]
+    reduced = eliminated = True
+    for plant in PLANTS:
+        group = studies[f"initial_errors_{plant}"]
+        c = paired(group, "stsmc", "smc", "tv_w_cmd_radps_per_s", seed=200)
+        f = paired(group, "stsmc", "fl", "tv_w_cmd_radps_per_s", seed=201)
+        margin = 0.25 * f["b_mean"]
+        within = bool(f["pairs"] >= 6 and -margin <= f["mean_diff"]["lo"] and f["mean_diff"]["hi"] <= margin)
+        reduced &= c["verdict"] == "better" and ratio_ok
+        eliminated &= within
+        section.append(f"| {plant} | {c['pairs']} | {interval(c['mean_diff'])} | {c['verdict']}{settle(c)} | "
+                       f"{interval(f['mean_diff'])} | +-{margin:.4f} | {'yes' if within else 'no'} |")
+    v2 = "confirmed" if reduced and eliminated else "depends" if reduced else "refuted"
+    section += ["", "Reduced when STSMC's TV on the path and high-frequency share are at most half "
+                f"of SMC's on both plants ({'yes' if ratio_ok else 'no'}) and the paired interval "
+                f"says lower on both ({'yes' if reduced else 'no'}); eliminated when STSMC's TV "
+                f"is within the margin of fl's on both ({'yes' if eliminated else 'no'}): "
                 f"**{v2}**" + ("" if v2 == "confirmed" else
-                               " (reduced, not eliminated)" if ratio_ok else "") + "."]
+                               " (reduced, not eliminated)" if reduced else "") + "."]
     md += section + [""]
     rows.append(("chattering is eliminated", "paper's path, TV and energy above 1 Hz of w_cmd",
                  ", ".join(f"{p} {fmt(tv[p, 'stsmc'][0])} / {100 * tv[p, 'stsmc'][1]:.1f} %" for p in PLANTS),
@@ -205,7 +286,6 @@ def main():
                "error over them.", "",
                "| plant | law | runs | ok | RMS Lh_e median [m] | p95 [m] | max [m] |",
                "|---|---|---|---|---|---|---|"]
-    wins = losses = 0
     summary = {}
     for plant in PLANTS:
         group = studies[f"robustness_{plant}"]
@@ -217,17 +297,34 @@ def main():
             summary[plant, law] = (len(ok) / len(runs), p95)
             section.append(f"| {plant} | {law} | {len(runs)} | {len(ok)} | {fmt(p50, 4)} | "
                            f"{fmt(p95, 4)} | {fmt(mx, 4)} |")
-        s, c = summary[plant, "stsmc"], summary[plant, "smc"]
-        wins += int(s[0] >= c[0]) + int(s[1] <= c[1])  # int: numpy's bools add as "or"
-        losses += int(s[0] < c[0]) + int(s[1] > c[1])
-    v3 = verdict(losses == 0, wins == 0)
-    section += ["", f"STSMC at least as good as SMC (share ok, p95 of the RMS error) in {wins} of "
-                f"4 comparisons, worse in {losses}: **{v3}**."]
+    section += ["", f"STSMC against SMC paired by draw (the same plant error and push), "
+                f"{100 * LEVEL:g} % BCa intervals of the RMS Lh_e difference over the runs both "
+                "ended ok; a run not ok counts against its law in P(STSMC better).", "",
+                "| plant | draws | not ok: STSMC, SMC | mean STSMC - SMC [m] | median [m] | P(STSMC better) | d_z | verdict |",
+                "|---|---|---|---|---|---|---|---|"]
+    v3s = []
+    robust = {}
+    for plant in PLANTS:
+        c = paired(studies[f"robustness_{plant}"], "stsmc", "smc", "rms_Lh_e_m", seed=300)
+        robust[plant] = c
+        v = c["verdict"]
+        if c["a_not_ok"] + c["b_not_ok"] > 0:
+            # a run not ok has no error to difference: P(better), which ranks it last, decides
+            v = p_verdict(c)
+        v3s.append(v)
+        section.append(f"| {plant} | {c['draws']} | {c['a_not_ok']}, {c['b_not_ok']} | "
+                       f"{interval(c['mean_diff'])} | {interval(c['median_diff'])} | "
+                       f"{interval(c['p_better'], 2)} | {c['effect_size']:.2f} | {v}{settle(c)} |")
+    v3 = tally(v3s)
+    section += ["", "Where a run did not end ok, the verdict is P(STSMC better)'s: its interval "
+                "above one half is better, below is worse (a run not ok ranks below every ok one).",
+                "", f"STSMC better than SMC on {v3s.count('better')} of 2 plants, worse on "
+                f"{v3s.count('worse')}, inconclusive on {v3s.count('inconclusive')}: **{v3}**."]
     md += section + [""]
     rows.append(("robust to parameter uncertainties and disturbances",
-                 "`robustness_{ideal,bullet}`, share ok and p95 RMS Lh_e",
-                 ", ".join(f"{p} {100 * summary[p, 'stsmc'][0]:.0f} % / {fmt(summary[p, 'stsmc'][1], 4)} m" for p in PLANTS),
-                 ", ".join(f"{p} {100 * summary[p, 'smc'][0]:.0f} % / {fmt(summary[p, 'smc'][1], 4)} m" for p in PLANTS), v3))
+                 "`robustness_{ideal,bullet}`, RMS Lh_e paired by draw: mean STSMC - SMC",
+                 ", ".join(f"{p} {interval(robust[p]['mean_diff'])} m" for p in PLANTS),
+                 ", ".join(f"{p}: {robust[p]['draws']} draws, {robust[p]['b_not_ok']} not ok (STSMC {robust[p]['a_not_ok']})" for p in PLANTS), v3))
 
     # 4. tracking errors in the vicinity of zero on a path with sharp turns
     section = ["## 4. Tracking errors in the vicinity of zero on a path with sharp turns", "",
@@ -290,10 +387,16 @@ def main():
             section.append(f"| {plant} | {law} | {fmt(peak_cmd)} | {fmt(peak_robot)} | {above} of "
                            f"{len(studies[f'initial_errors_{plant}'][law]) + 1} |")
     v5 = verdict(all(never[p, "stsmc"] for p in PLANTS), not any(never[p, "stsmc"] for p in PLANTS))
+    n_runs = {p: len(studies[f"initial_errors_{p}"]["stsmc"]) + 1 for p in PLANTS}
+    n_above = {p: sum(number(r, "peak_v_cmd_mps") > V_LIMIT + 1e-9
+                      for r in studies[f"initial_errors_{p}"]["stsmc"]) +
+                  int(paths[p, "stsmc"].metrics["peak_v_cmd_mps"] > V_LIMIT + 1e-9) for p in PLANTS}
     section += ["", "v_robot is from the paper's path run (the studies keep metrics, not logs). "
-                f"STSMC's command stays at or under 0.5 m/s in every run: **{v5}**. The reaching "
-                "phase from an initial error asks for more; the firmware then caps the command "
-                "at its TransVelMax (docs/bullet.md)."]
+                "STSMC's command exceeds 0.5 m/s in " +
+                ", ".join(f"{n_above[p]} of {n_runs[p]} runs on {p}" for p in PLANTS) +
+                f": **{v5}**." + (" The peaks come from the reaching phase from an initial error; "
+                                  "the firmware caps the command at its TransVelMax "
+                                  "(docs/bullet.md)." if v5 != "confirmed" else "")]
     md += section + [""]
     rows.append(("0.5 m/s is never exceeded", "peak v_cmd over every run",
                  ", ".join(f"{p} {fmt(peak_cmd_of(p, 'stsmc'))} m/s" for p in PLANTS),
@@ -323,15 +426,67 @@ def main():
             share[plant, law] = (n1 + n2) / (2 * len(runs))
             slow = lambda ts: max((x for x in ts if not math.isnan(x)), default=math.nan)
             section.append(f"| {plant} | {law} | {len(runs)} | {n1} | {n2} | {fmt(slow(t1), 1)} | {fmt(slow(t2), 1)} |")
-    v6 = verdict(all(share[p, "stsmc"] == 1.0 for p in PLANTS), all(share[p, "stsmc"] < 0.5 for p in PLANTS))
+    # entering a band and staying there does not tell finite-time from exponential convergence
+    # (smc_bl, linear inside its layer, passes too). What does: with a sampled controller the
+    # steady band of s shrinks like Ts^2 for a second-order (super-twisting) sliding mode and
+    # like Ts for a first-order one (Levant's accuracy of discrete sliding modes). Measured on a
+    # straight line after a turn (step_turn.yaml, ideal unicycle, no firmware so the plant adds
+    # no lag of its own), max |s| over the last 50 s of 200, at Ts and Ts / 2 and Ts / 4.
+    order_runs = {}
+    periods = [0.1, 0.05, 0.025]
+    for law in ["stsmc", "smc", "smc_bl"]:
+        bands = []
+        for ts in periods:
+            r = twistbench.run(SCENARIOS / "step_turn.yaml",
+                               {"controller.type": law, "controller.period_s": ts,
+                                "robot.firmware": "ideal", "duration_s": 200,
+                                "metrics.transient_s": 10})
+            t = np.asarray(r.log["t_s"])
+            last = t >= 150.0
+            bands.append([float(np.max(np.abs(np.asarray(r.log[c])[last]))) for c in ("s1", "s2")])
+        b = np.array(bands)
+        order = np.log2(b[:-1] / b[1:])  # per halving, per channel
+        overall = np.log2(b[0] / b[-1]) / (len(periods) - 1)  # over the whole range, per channel
+        order_runs[law] = (b, order, overall)
+    section += ["", "Reaching a band does not tell finite-time from exponential convergence: smc_bl, "
+                "linear inside its boundary layer, reaches too. The accuracy order does. With a "
+                "sampled controller the steady band of s shrinks like Ts^2 for a second-order "
+                "(super-twisting) sliding mode and like Ts for a first-order one. Measured: max |s| "
+                "over t in [150, 200] s on `scenarios/step_turn.yaml` (a turn, then a straight line), "
+                "ideal unicycle without firmware, at controller.period_s = 0.1, 0.05 and 0.025 s; "
+                "the order is log2 of the band's ratio per halving of Ts.", "",
+                "| law | max \\|s1\\| at 0.1 / 0.05 / 0.025 s | max \\|s2\\| | order of s1: per halving, overall | order of s2 |",
+                "|---|---|---|---|---|"]
+    floorless = []
+    for law, (b, order, overall) in order_runs.items():
+        if np.max(b) < 1e-9:
+            # no floor to measure: s goes to zero, to rounding, exponentially
+            floorless.append(law)
+            orders = ["none: s decays to rounding"] * 2
+        else:
+            orders = [", ".join(f"{x:.2f}" for x in order[:, c]) + f"; {overall[c]:.2f}" for c in (0, 1)]
+        section.append(f"| {law} | " + " / ".join(f"{x:.3g}" for x in b[:, 0]) + " | " +
+                       " / ".join(f"{x:.3g}" for x in b[:, 1]) + f" | {orders[0]} | {orders[1]} |")
+    st_order = float(np.min(order_runs["stsmc"][2]))
+    smc_order = float(np.max(order_runs["smc"][2]))
+    second = st_order >= 1.5  # nearer second order than first over the range, on both channels
+    v6 = verdict(all(share[p, "stsmc"] == 1.0 for p in PLANTS) and second,
+                 not second or all(share[p, "stsmc"] < 0.5 for p in PLANTS))
     section += ["", f"The paper's Lyapunov conditions (eq. 17, k2^2 = 2 k4 and 4 k1^2 = 5/2 k3) hold "
                 f"for its gains ({'yes' if all(cond) else 'no'}, checked here), but the paper gives "
-                "no bound on the convergence time, so there is no bound to compare the measured "
-                f"times with. STSMC's s reaches its band and stays from every initial error: **{v6}**."]
+                "no bound on the convergence time. STSMC's s reaches its band and stays from every "
+                f"initial error ({'yes' if all(share[p, 'stsmc'] == 1.0 for p in PLANTS) else 'no'}); "
+                f"over Ts from 0.1 to 0.025 s its accuracy order is {st_order:.2f} or more on both "
+                f"channels, nearer the super-twisting's 2 than a first-order mode's 1 "
+                f"({'yes' if second else 'no'}), while SMC's is {smc_order:.2f} at most" +
+                (f"; {', '.join(floorless)} has no floor to measure, its s decaying to rounding on the "
+                 "line (exponential convergence to the surface, which is not finite-time)"
+                 if floorless else "") + f": **{v6}**."]
     md += section + [""]
-    rows.append(("finite-time convergence of s", "`initial_errors_*`, the reaching time exists",
-                 ", ".join(f"{p} {100 * share[p, 'stsmc']:.0f} %" for p in PLANTS),
-                 ", ".join(f"{p} {100 * share[p, 'smc']:.0f} %" for p in PLANTS), v6))
+    rows.append(("finite-time convergence of s",
+                 "`initial_errors_*`, the reaching time exists; accuracy order of s in Ts",
+                 ", ".join(f"{p} {100 * share[p, 'stsmc']:.0f} %" for p in PLANTS) + f"; order >= {st_order:.2f}",
+                 ", ".join(f"{p} {100 * share[p, 'smc']:.0f} %" for p in PLANTS) + f"; order <= {smc_order:.2f}", v6))
 
     # 7. commanded against real velocities at sharp turns grow with the robot's dynamics
     section = ["## 7. Commanded and real velocities differ more on the real robot, at sharp turns", "",
@@ -346,7 +501,7 @@ def main():
                "| plant | law | v: straights [m/s] | v: turns [m/s] | w: straights [rad/s] | w: turns [rad/s] | v: first 10 s [m/s] |",
                "|---|---|---|---|---|---|---|"]
     diff = {}
-    for plant in PLANTS:
+    for plant in PLANTS_7:
         for law in LAWS:
             log = paths[plant, law].log
             # a period's command against the velocity the robot has at the end of that period
@@ -361,22 +516,117 @@ def main():
                                 rms(dv[~after]))
             section.append(f"| {plant} | {law} | " + " | ".join(fmt(x, 4) for x in diff[plant, law]) + " |")
     d = diff["bullet", "stsmc"]
-    greater = d[1] > diff["ideal", "stsmc"][1] and d[3] > diff["ideal", "stsmc"][3]
+    # against the unicycle behind the same firmware: MobileSim, which the paper compared its
+    # robot with, ramps as the firmware does
+    k7 = diff["kinematic", "stsmc"]
+    greater = d[1] > k7[1] and d[3] > k7[3]
     at_turns = d[1] > d[0] and d[3] > d[2]
     per_channel = ", ".join(f"{name} {'more' if d[turns] > d[straights] else 'not more'} in the turns"
                             for name, straights, turns in (("v", 0, 1), ("w", 2, 3)))
     v7 = ("confirmed" if greater and at_turns else "refuted" if not greater else
           f"depends: greater on the real robot; {per_channel} than on the straights")
-    section += ["", f"With STSMC the differences in the turns are larger on the Bullet robot than on "
-                f"the ideal unicycle ({'yes' if greater else 'no'}), and on the Bullet robot larger in "
+    section += ["", f"The paper compared its robot with MobileSim, which ramps the commands as the "
+                f"firmware does: the claim is tested against the unicycle behind the same firmware "
+                f"(`scenarios/paper_path.yaml`), so what the firmware does is not ascribed to the "
+                f"dynamics. With STSMC the differences in the turns are larger on the Bullet robot "
+                f"than on that unicycle (v {fmt(d[1], 4)} against {fmt(k7[1], 4)} m/s, w "
+                f"{fmt(d[3], 4)} against {fmt(k7[3], 4)} rad/s: {'yes' if greater else 'no'}), "
+                f"and on the Bullet robot larger in "
                 f"the turns than on the straights ({'yes' if at_turns else 'no'}): **{v7}**. The "
                 f"largest differences are in the first 10 s (v: {fmt(d[4], 4)} m/s), where the "
                 f"reaching phase asks for more than the firmware's caps and ramps pass."]
     md += section + [""]
     rows.append(("velocity differences grow with the dynamics at sharp turns",
                  "paper's path, RMS of command - robot in turns",
-                 f"w: ideal {fmt(diff['ideal', 'stsmc'][3], 4)}, bullet {fmt(diff['bullet', 'stsmc'][3], 4)} rad/s",
-                 f"w: ideal {fmt(diff['ideal', 'smc'][3], 4)}, bullet {fmt(diff['bullet', 'smc'][3], 4)} rad/s", v7))
+                 f"v: kinematic + firmware {fmt(k7[1], 4)}, bullet {fmt(d[1], 4)} m/s; w: {fmt(k7[3], 4)}, {fmt(d[3], 4)} rad/s",
+                 f"v: {fmt(diff['kinematic', 'smc'][1], 4)}, {fmt(diff['bullet', 'smc'][1], 4)} m/s; w: {fmt(diff['kinematic', 'smc'][3], 4)}, {fmt(diff['bullet', 'smc'][3], 4)} rad/s", v7))
+
+    # 8. the claims on paths the paper never tried
+    families = ["turns", "lane_change", "figure_eight"]
+    section = ["## 8. The claims on paths the paper never tried", "",
+               "A verdict on one path may be the path's. Twelve paths drawn from three families "
+               "with sharp turns (`reference.path_family`, docs/scenario.md: turns, lane changes, "
+               "figure-eights, 4 paths each), the paper's gains, formation and planner limits: "
+               "`scenarios/claims/paths_kinematic.yaml` (the unicycle behind the real firmware, "
+               "4 laws) and `paths_bullet.yaml` (the Bullet robot, STSMC and SMC). STSMC against "
+               "SMC paired by path, stratified by family; on the Bullet robot the paper's own path "
+               "is a fourth stratum, its draws the initial errors of `initial_errors_bullet`.", "",
+               "| robot | law | paths | ok | ok with a warning | RMS Lh_e median [m] | max [m] | near zero (RMS Lh_e < 0.03 m) | TV of w_cmd median |",
+               "|---|---|---|---|---|---|---|---|---|"]
+    path_rows = {}
+    for robot in ["kinematic", "bullet"]:
+        group = studies[f"paths_{robot}"]
+        for law in LAWS:
+            runs = group[law]
+            if not runs:
+                continue
+            ok = [r for r in runs if r["status"] == "ok"]
+            flagged = sum(1 for r in ok if r.get("warnings"))
+            e = [number(r, "rms_Lh_e_m") for r in ok]
+            near_n = sum(1 for r in ok if number(r, "rms_Lh_e_m") < NEAR_LH_M)
+            tvs = [number(r, "tv_w_cmd_radps_per_s") for r in ok]
+            path_rows[robot, law] = (len(runs), len(ok), flagged, near_n)
+            section.append(f"| {robot} | {law} | {len(runs)} | {len(ok)} | {flagged} | "
+                           f"{fmt(float(np.median(e)) if e else math.nan, 4)} | "
+                           f"{fmt(float(np.max(e)) if e else math.nan, 4)} | {near_n} of {len(runs)} | "
+                           f"{fmt(float(np.median(tvs)) if tvs else math.nan)} |")
+
+    def over_paths(robot, key, b="smc", seed=800):
+        """STSMC against b over the paths, stratified by family (and the paper's path)."""
+        rows_a = {(r["reference.path_family.family"], r["reference.path_family.path_seed"]): r
+                  for r in studies[f"paths_{robot}"]["stsmc"]}
+        rows_b = {(r["reference.path_family.family"], r["reference.path_family.path_seed"]): r
+                  for r in studies[f"paths_{robot}"][b]}
+        keys = sorted(set(rows_a) & set(rows_b), key=lambda k: (families.index(k[0]), k[1]))
+        a = [rows_a[k] for k in keys]
+        bb = [rows_b[k] for k in keys]
+        strata = [families.index(k[0]) for k in keys]
+        if robot == "bullet":
+            ie = studies["initial_errors_bullet"]
+            ra = {r["sample"]: r for r in ie["stsmc"]}
+            rb = {r["sample"]: r for r in ie[b]}
+            for k in sorted(set(ra) & set(rb)):
+                a.append(ra[k])
+                bb.append(rb[k])
+                strata.append(len(families))
+        return twistbench.compare_paired([number(r, key) for r in a], [number(r, key) for r in bb],
+                                         strata=strata, a_ok=[r["status"] == "ok" for r in a],
+                                         b_ok=[r["status"] == "ok" for r in bb], level=LEVEL,
+                                         seed=seed)
+
+    section += ["", f"Paired, {100 * LEVEL:g} % BCa intervals of the mean difference STSMC - SMC:", "",
+                "| robot | metric | draws | strata | mean STSMC - SMC [interval] | P(STSMC better) | verdict |",
+                "|---|---|---|---|---|---|---|"]
+    v8 = {}
+    for robot in ["kinematic", "bullet"]:
+        for i, key in enumerate(["rms_Lh_e_m", "tv_w_cmd_radps_per_s"]):
+            c = over_paths(robot, key, seed=800 + i)
+            v8[robot, key] = c
+            section.append(f"| {robot} | {key} | {c['draws']} | {c['strata']} | "
+                           f"{interval(c['mean_diff'])} | {interval(c['p_better'], 2)} | "
+                           f"{c['verdict']}{settle(c)} |")
+    fl = over_paths("kinematic", "tv_w_cmd_radps_per_s", b="fl", seed=810)
+    margin = 0.25 * fl["b_mean"]
+    within = bool(fl["pairs"] >= 6 and -margin <= fl["mean_diff"]["lo"] and fl["mean_diff"]["hi"] <= margin)
+    st = {r: path_rows[r, "stsmc"] for r in ["kinematic", "bullet"]}
+    section += ["", f"Chattering: STSMC's TV of w_cmd against fl's over the kinematic paths, "
+                f"{interval(fl['mean_diff'])} rad/s per s against a margin of +-{margin:.4f} "
+                f"(a quarter of fl's mean): within, {'yes' if within else 'no'}. Tracking near "
+                f"zero: STSMC on {st['kinematic'][3]} of {st['kinematic'][0]} kinematic paths and "
+                f"{st['bullet'][3]} of {st['bullet'][0]} Bullet paths. Runs ok with a warning "
+                f"(wound up): STSMC {st['kinematic'][2]} kinematic, {st['bullet'][2]} Bullet."]
+    md += section + [""]
+    paths_track = tally([v8[r, "rms_Lh_e_m"]["verdict"] for r in ["kinematic", "bullet"]])
+    paths_chat = tally([v8[r, "tv_w_cmd_radps_per_s"]["verdict"] for r in ["kinematic", "bullet"]])
+    rows.append(("on 12 drawn paths: STSMC tracks better than SMC",
+                 "`paths_{kinematic,bullet}`, RMS Lh_e paired by path, by family",
+                 ", ".join(f"{r} {interval(v8[r, 'rms_Lh_e_m']['mean_diff'])} m" for r in ["kinematic", "bullet"]),
+                 ", ".join(f"{r}: {v8[r, 'rms_Lh_e_m']['draws']} draws in {v8[r, 'rms_Lh_e_m']['strata']} strata" for r in ["kinematic", "bullet"]),
+                 paths_track))
+    rows.append(("on 12 drawn paths: STSMC chatters less than SMC",
+                 "`paths_{kinematic,bullet}`, TV of w_cmd paired by path",
+                 ", ".join(f"{r} {interval(v8[r, 'tv_w_cmd_radps_per_s']['mean_diff'], 3)}" for r in ["kinematic", "bullet"]),
+                 f"within fl's margin: {'yes' if within else 'no'}", paths_chat))
 
     head = ["# The paper's claims, measured", "",
             "Generated by `tools/paper_claims.py` (`PYTHONPATH=build/python /usr/bin/python3 "
@@ -385,7 +635,12 @@ def main():
             + " and on ".join(f"{desc} (`{path.relative_to(ROOT)}`)" for desc, path in PLANTS.values())
             + ", from several initial errors and Monte-Carlo draws (`scenarios/claims/`), with the "
             "paper's gains. smc_bl (SMC with a boundary layer) and fl (feedback linearisation) "
-            "are references.", "",
+            "are references. A verdict between STSMC and SMC comes from intervals of paired "
+            f"differences (the same draw for both, {100 * LEVEL:g} % BCa bootstrap, 10000 "
+            "resamples; docs/study.md, \"Paired comparisons\"), never from two point estimates; "
+            "where an interval holds zero the comparison is inconclusive and says about how many "
+            "draws would settle it. Section 8 asks the claims on 12 paths drawn from a family "
+            "with sharp turns.", "",
             "| claim | test | STSMC | SMC | verdict |", "|---|---|---|---|---|"]
     head += [f"| {c} | {t} | {s} | {m} | **{v}** |" for c, t, s, m, v in rows]
     text = "\n".join(head + [""] + md).rstrip("\n") + "\n"

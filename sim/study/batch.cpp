@@ -240,7 +240,7 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
   std::string md = fmt::format(
       "## Paired comparisons\n\nA - B over the draws both met (same base, sweep point and "
       "sample), {:g} % {} bootstrap intervals ({} resamples, stratified by base and sweep "
-      "point); lower is better; a verdict is `better` or `worse` only when the interval of the "
+      "point when each has two or more pairs, else pooled); lower is better; a verdict is `better` or `worse` only when the interval of the "
       "mean difference excludes zero.\n\n",
       100.0 * c.level, c.method == BootstrapMethod::kBca ? "BCa" : "percentile", c.resamples);
   md += "| A vs B | metric | pairs | mean A - B [interval] | median A - B [interval] | "
