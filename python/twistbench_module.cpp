@@ -531,6 +531,32 @@ py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) 
   verdict["controllers"] = report.controllers;
   verdict["scenarios"] = scenarios;
   verdict["checks"] = checks;
+  // the distribution checks over the study's draws (None without a study)
+  if (!report.draws.study.empty()) {
+    py::list dist;
+    for (const tb::CompareDistributionResult& c : report.draws.checks) {
+      py::dict d;
+      d["check"] = c.text;
+      d["op"] = c.op;
+      d["draws"] = c.draws;
+      d["used"] = c.used;
+      d["strata"] = c.strata;
+      d["interval"] = IntervalDict(c.interval);
+      d["threshold"] = c.threshold;
+      d["passed"] = c.pass;
+      d["why"] = c.why;
+      dist.append(d);
+    }
+    py::dict draws;
+    draws["study"] = report.draws.study;
+    draws["runs"] = report.draws.runs;
+    draws["not_ok"] = report.draws.not_ok;
+    draws["level"] = report.draws.level;
+    draws["checks"] = dist;
+    verdict["draws"] = draws;
+  } else {
+    verdict["draws"] = py::none();
+  }
   verdict["markdown"] = result.markdown;
   verdict["messages"] = result.messages;
   verdict["out"] = dir;

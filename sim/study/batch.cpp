@@ -418,56 +418,53 @@ std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& m) {
   return values;
 }
 
-StudyComparisons CompareControllers(const StudySpec& study,
-                                    const std::map<int, std::string>& rows) {
-  StudyComparisons out;
+std::vector<StudyDraw> StudyDraws(const StudySpec& study, const std::map<int, std::string>& rows) {
   const std::vector<std::string> metrics = MetricNames();
   const std::size_t n_params = ParameterNames(study).size();
   const std::size_t n_sweep = study.sweeps.size();
   const std::size_t first_metric = 4 + n_params + 4;
   // a draw: every field of a row but its id and controller (base, sample, parameters, seed)
-  struct Side {
-    bool ok = false;
-    std::vector<double> values;
-  };
-  std::map<std::vector<std::string>, std::map<std::string, Side>> draws;
+  std::map<std::vector<std::string>, std::size_t> index;
   std::map<std::vector<std::string>, int> strata;  // base and sweep point
-  std::vector<std::vector<std::string>> order;     // draws in the order of their first row
+  std::vector<StudyDraw> draws;
   for (const auto& [id, line] : rows) {
     const std::vector<std::string> f = csv::SplitLineTexts(line);
     std::vector<std::string> draw = {f[1], f[3]};
     draw.insert(draw.end(), f.begin() + 4, f.begin() + static_cast<long>(4 + n_params + 1));
     std::vector<std::string> stratum = {f[1]};
     stratum.insert(stratum.end(), f.begin() + 4, f.begin() + static_cast<long>(4 + n_sweep));
-    strata.emplace(stratum, static_cast<int>(strata.size()));
-    if (!draws.count(draw)) order.push_back(draw);
-    Side& side = draws[draw][f[2]];
-    side.ok = f[4 + n_params + 1] == "ok";
+    const int s = strata.emplace(stratum, static_cast<int>(strata.size())).first->second;
+    const auto [at, added] = index.emplace(draw, draws.size());
+    if (added) draws.push_back(StudyDraw{s, {}});
+    StudyDraw::Run& run = draws[at->second].runs[f[2]];
+    run.ok = f[4 + n_params + 1] == "ok";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
-      side.values.push_back(std::strtod(f[first_metric + m].c_str(), nullptr));
+      run.metrics[metrics[m]] = std::strtod(f[first_metric + m].c_str(), nullptr);
     }
   }
-  const auto stratum_of = [&](const std::vector<std::string>& draw) {
-    std::vector<std::string> stratum = {draw[0]};
-    stratum.insert(stratum.end(), draw.begin() + 2, draw.begin() + static_cast<long>(2 + n_sweep));
-    return strata.at(stratum);
-  };
+  return draws;
+}
+
+StudyComparisons CompareControllers(const StudySpec& study,
+                                    const std::map<int, std::string>& rows) {
+  StudyComparisons out;
+  const std::vector<std::string> metrics = MetricNames();
+  const std::vector<StudyDraw> draws = StudyDraws(study, rows);
   for (std::size_t i = 0; i < study.controllers.size(); ++i) {
     for (std::size_t j = i + 1; j < study.controllers.size(); ++j) {
       const std::string& a = study.controllers[i];
       const std::string& b = study.controllers[j];
-      for (std::size_t m = 0; m < metrics.size(); ++m) {
+      for (const std::string& metric : metrics) {
         std::vector<PairedDraw> paired;
-        for (const auto& draw : order) {
-          const auto& sides = draws.at(draw);
-          const auto sa = sides.find(a), sb = sides.find(b);
-          if (sa == sides.end() || sb == sides.end()) continue;  // a shard's part of a draw
-          paired.push_back({sa->second.values[m], sb->second.values[m], sa->second.ok,
-                            sb->second.ok, stratum_of(draw)});
+        for (const StudyDraw& draw : draws) {
+          const auto ra = draw.runs.find(a), rb = draw.runs.find(b);
+          if (ra == draw.runs.end() || rb == draw.runs.end()) continue;  // a shard's part
+          paired.push_back({ra->second.metrics.at(metric), rb->second.metrics.at(metric),
+                            ra->second.ok, rb->second.ok, draw.stratum});
         }
         BootstrapConfig config = study.statistics;
-        config.seed = ComparisonSeed(study.seed, a, b, metrics[m]);
-        out.comparisons.push_back({a, b, metrics[m], ComparePaired(paired, config)});
+        config.seed = ComparisonSeed(study.seed, a, b, metric);
+        out.comparisons.push_back({a, b, metric, ComparePaired(paired, config)});
       }
     }
   }

@@ -84,6 +84,19 @@ bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::str
               int shard_index, int shard_count, std::map<int, std::string>& rows,
               std::string& why);
 
+/// One draw of a study (a base, sweep point and sample) with every controller's run of it.
+struct StudyDraw {
+  int stratum = 0;  ///< its base and sweep point, numbered in the order of the rows
+  struct Run {
+    bool ok = false;                        ///< the run ended ok
+    std::map<std::string, double> metrics;  ///< every metric (NaN: no value)
+  };
+  std::map<std::string, Run> runs;  ///< by controller
+};
+
+/// The draws of `rows` (results rows by id), in the order of their first row.
+std::vector<StudyDraw> StudyDraws(const StudySpec& study, const std::map<int, std::string>& rows);
+
 /// A against B on one metric, over the draws of a study.
 struct ControllerComparison {
   std::string a, b;         ///< controllers, in the study's order (a before b)

@@ -21,6 +21,8 @@
 #include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/batch.hpp"
+#include "sim/study/paired_stats.hpp"
+#include "sim/study/study.hpp"
 
 namespace twistbench {
 
@@ -118,6 +120,87 @@ class CheckParser {
   std::string why_;
 };
 
+// where `word` starts inside the string a node holds (a quoted string starts one later)
+scenario_internal::Source Inside(const TreeNode& n, std::size_t offset) {
+  scenario_internal::Source at = n.source;
+  at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+  return at;
+}
+
+// study: the study whose draws the distribution_checks are judged over; each check's
+// controllers must be the study's, its metrics the table's
+void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
+                            const std::filesystem::path& file, CompareSuite& suite,
+                            const std::vector<std::string>& metric_names) {
+  const TreeNode* study_node = top.Get("study");
+  const TreeNode* checks_node = top.Get("distribution_checks");
+  if ((study_node == nullptr) != (checks_node == nullptr)) {
+    const TreeNode* given = study_node != nullptr ? study_node : checks_node;
+    errors.Add(given->source, study_node != nullptr ? "study" : "distribution_checks",
+               study_node != nullptr ? "a study without distribution_checks judges nothing"
+                                     : "distribution_checks need a study: the draws they are "
+                                       "judged over");
+    return;
+  }
+  if (study_node == nullptr) return;
+  std::optional<StudySpec> study;
+  if (auto name = scenario_internal::AsString(errors, *study_node, "study")) {
+    const std::filesystem::path p =
+        (std::filesystem::path(*name).is_absolute() ? std::filesystem::path(*name)
+                                                    : file.parent_path() / *name)
+            .lexically_normal();
+    StudyLoadResult loaded = LoadStudy(p);
+    if (!loaded.study) {
+      errors.Add(study_node->source, "study",
+                 fmt::format("the study does not load: {} (got {})",
+                             loaded.errors.front().Format(), study_node->text));
+      return;
+    }
+    if (loaded.study->controllers.empty()) {
+      errors.Add(study_node->source, "study",
+                 fmt::format("the study names no controllers to compare (got {})",
+                             study_node->text));
+      return;
+    }
+    study = std::move(loaded.study);
+    suite.study = std::filesystem::absolute(p).lexically_normal();
+  }
+  scenario_internal::ForEachItem(errors, *checks_node, "distribution_checks",
+                                 [&](const TreeNode& n, const std::string& path) {
+    auto s = scenario_internal::AsString(errors, n, path);
+    if (!s) return;
+    std::string why;
+    std::size_t offset = 0;
+    auto check = ParseDistributionCheck(*s, why, offset);
+    if (!check) {
+      errors.Add(Inside(n, offset), path, fmt::format("{} (got {})", why, *s));
+      return;
+    }
+    std::vector<std::pair<std::string, std::string>> named;
+    if (!check->function.empty()) named.emplace_back(check->controller, check->metric);
+    for (const CheckTerm* t : {&check->paired.lhs, &check->paired.rhs}) {
+      named.insert(named.end(), t->metrics.begin(), t->metrics.end());
+    }
+    bool ok = true;
+    for (const auto& [controller, metric] : named) {
+      const scenario_internal::Source at = Inside(n, s->find(controller + "." + metric));
+      if (study && std::find(study->controllers.begin(), study->controllers.end(), controller) ==
+                       study->controllers.end()) {
+        errors.Add(at, path, fmt::format("controller {} is not one of the study's controllers, "
+                                         "{} (got {})",
+                                         controller, fmt::join(study->controllers, ", "), *s));
+        ok = false;
+      }
+      if (FindMetric(metric) == nullptr) {
+        errors.Add(at, path, fmt::format("unknown metric {}; the metrics are {} (got {})", metric,
+                                         fmt::join(metric_names, ", "), *s));
+        ok = false;
+      }
+    }
+    if (ok) suite.distribution_checks.push_back(std::move(*check));
+  });
+}
+
 std::optional<double> Value(const CheckTerm& t, const ControllerMetrics& metrics) {
   double v = t.number;
   for (std::size_t k = 0; k < t.metrics.size(); ++k) {
@@ -134,6 +217,65 @@ std::optional<double> Value(const CheckTerm& t, const ControllerMetrics& metrics
 
 std::optional<Check> ParseCheck(const std::string& text, std::string& why, std::size_t& offset) {
   return CheckParser(text).Parse(why, offset);
+}
+
+std::optional<DistributionCheck> ParseDistributionCheck(const std::string& text, std::string& why,
+                                                        std::size_t& offset) {
+  DistributionCheck d;
+  d.text = text;
+  // a statistic of one controller's metric: FUNCTION(controller.metric) OP number
+  std::size_t i = text.find_first_not_of(" \t");
+  const std::size_t open = text.find('(');
+  if (i != std::string::npos && open != std::string::npos) {
+    const std::string word = text.substr(i, open - i);
+    static const char* kFunctions[] = {"mean", "median", "iqm", "p95", "max"};
+    if (std::find_if(std::begin(kFunctions), std::end(kFunctions),
+                     [&](const char* f) { return word == f; }) != std::end(kFunctions)) {
+      const std::size_t close = text.find(')', open);
+      const std::string inner =
+          close == std::string::npos ? "" : text.substr(open + 1, close - open - 1);
+      const std::size_t dot = inner.find('.');
+      if (close == std::string::npos || dot == std::string::npos || dot == 0 ||
+          dot + 1 == inner.size() || inner.find_first_of(" \t") != std::string::npos) {
+        why = fmt::format("expected {}(controller.metric)", word);
+        offset = open + 1;
+        return std::nullopt;
+      }
+      d.function = word;
+      d.controller = inner.substr(0, dot);
+      d.metric = inner.substr(dot + 1);
+      // the rest: an operator and a number, through the check parser ("1 OP number")
+      std::string rest_why;
+      std::size_t rest_offset = 0;
+      const std::string rest = "1" + text.substr(close + 1);
+      const auto tail = ParseCheck(rest, rest_why, rest_offset);
+      if (!tail || !tail->rhs.metrics.empty() || tail->lhs.number != 1.0 ||
+          !tail->lhs.metrics.empty()) {
+        why = tail ? "expected a number after the operator" : rest_why;
+        offset = close + rest_offset;
+        return std::nullopt;
+      }
+      d.op = tail->op;
+      d.threshold = tail->rhs.number;
+    }
+  }
+  if (d.function.empty()) {
+    auto check = ParseCheck(text, why, offset);
+    if (!check) return std::nullopt;
+    d.op = check->op;
+    d.paired = std::move(*check);
+    if (d.paired.lhs.metrics.empty() && d.paired.rhs.metrics.empty()) {
+      why = "a distribution check names a controller.metric";
+      offset = 0;
+      return std::nullopt;
+    }
+  }
+  if (d.op == "==") {
+    why = "a distribution check compares with <, <=, > or >= (an interval never equals)";
+    offset = text.find("==");
+    return std::nullopt;
+  }
+  return d;
 }
 
 bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double& lhs, double& rhs) {
@@ -158,7 +300,8 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   std::vector<std::string> metric_names;
   for (const auto& [name, value] : MetricValues(RunMetrics{})) metric_names.push_back(name);
   if (const auto tree = scenario_internal::LoadYamlFile(file, errors)) {
-    const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks"});
+    const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks",
+                                            "study", "distribution_checks"});
     auto list = [&](const char* key, auto item) {
       if (const TreeNode* node = top.Require(key)) {
         scenario_internal::ForEachItem(errors, *node, key, item);
@@ -227,7 +370,9 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
                                                             scenario_internal::Describe(*node)));
         }
       }
-      list("checks", [&](const TreeNode& n, const std::string& path) {
+      // checks of single runs: required, unless the suite judges distributions instead
+      const bool runs_checked = top.Get("checks") != nullptr || top.Get("distribution_checks") == nullptr;
+      if (runs_checked) list("checks", [&](const TreeNode& n, const std::string& path) {
         auto s = scenario_internal::AsString(errors, n, path);
         if (!s) return;
         std::string why_check;
@@ -270,6 +415,7 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
         }
         suite.checks.push_back(std::move(*check));
       });
+      ReadDistributionChecks(errors, top, file, suite, metric_names);
     }
   }
   // the overrides must give a valid scenario with every controller: each problem once, where
@@ -306,6 +452,140 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   if (result.errors.empty()) result.suite = std::move(suite);
   return result;
 }
+
+namespace {
+
+// an earlier comparison's draws folder emptied of what a batch writes, or why it cannot be
+std::string ClearDrawsFolder(const std::filesystem::path& dir) {
+  static const std::set<std::string> kBatchFiles = {"journal.csv",  "fingerprint.txt", ".lock",
+                                                    "results.csv",  "summary.json",    "summary.md",
+                                                    "journal.csv.tmp"};
+  std::error_code ec;
+  if (!std::filesystem::exists(dir, ec)) return "";
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return fmt::format("{}: not a folder; a comparison writes its draws there", dir.string());
+  }
+  std::vector<std::filesystem::path> ours;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!kBatchFiles.count(name) || !entry.is_regular_file()) {
+      return fmt::format("{} holds {}, which a comparison's draws do not write: choose another --out",
+                         dir.string(), name);
+    }
+    ours.push_back(entry.path());
+  }
+  for (const auto& p : ours) std::filesystem::remove(p, ec);
+  return "";
+}
+
+Statistic StatisticNamed(const std::string& name) {
+  if (name == "median") return Statistic::kMedian;
+  if (name == "iqm") return Statistic::kIqm;
+  if (name == "p95") return Statistic::kP95;
+  if (name == "max") return Statistic::kMax;
+  return Statistic::kMean;
+}
+
+// every distribution check over the study's draws
+CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
+                        const std::map<int, std::string>& rows) {
+  CompareDraws out;
+  out.study = study.name;
+  out.runs = static_cast<int>(rows.size());
+  out.level = study.statistics.level;
+  const std::vector<StudyDraw> draws = StudyDraws(study, rows);
+  for (const StudyDraw& d : draws) {
+    for (const auto& [controller, run] : d.runs) out.not_ok += run.ok ? 0 : 1;
+  }
+  for (const DistributionCheck& check : suite.distribution_checks) {
+    CompareDistributionResult r;
+    r.text = check.text;
+    r.op = check.op;
+    BootstrapConfig config = study.statistics;
+    config.seed = ComparisonSeed(study.seed, "distribution", check.text, "");
+    const bool below = check.op == "<" || check.op == "<=";
+    const auto holds = [&](double bound, double threshold) {
+      if (check.op == "<") return bound < threshold;
+      if (check.op == "<=") return bound <= threshold;
+      if (check.op == ">") return bound > threshold;
+      return bound >= threshold;
+    };
+    if (check.function.empty()) {
+      // per draw both sides; the interval of their mean difference against zero
+      std::vector<PairedDraw> paired;
+      for (const StudyDraw& d : draws) {
+        ControllerMetrics metrics;
+        bool all = true, ok = true;
+        for (const CheckTerm* t : {&check.paired.lhs, &check.paired.rhs}) {
+          for (const auto& [controller, metric] : t->metrics) {
+            const auto run = d.runs.find(controller);
+            if (run == d.runs.end()) {
+              all = false;
+              continue;
+            }
+            ok = ok && run->second.ok;
+            metrics[controller] = run->second.metrics;
+          }
+        }
+        if (!all) continue;
+        ++r.draws;
+        const auto l = Value(check.paired.lhs, metrics), rr = Value(check.paired.rhs, metrics);
+        paired.push_back({l.value_or(NAN), rr.value_or(NAN), ok, ok, d.stratum});
+      }
+      const PairedComparison p = ComparePaired(paired, config);
+      r.used = p.pairs;
+      r.strata = p.strata;
+      r.interval = p.mean_diff;
+      const int enough = MinPairsForVerdict(config.level);
+      const double bound = below ? p.mean_diff.hi : p.mean_diff.lo;
+      r.pass = p.pairs >= enough && holds(bound, 0.0);
+      r.why = p.pairs < enough
+                  ? fmt::format("{} pairs; a verdict needs {} or more", p.pairs, enough)
+                  : fmt::format("mean(left - right) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: "
+                                "{} {} 0 {}",
+                                p.mean_diff.estimate, 100.0 * config.level, p.mean_diff.lo,
+                                p.mean_diff.hi, below ? "its upper bound" : "its lower bound",
+                                check.op, r.pass ? "holds" : "does not hold");
+    } else {
+      // the statistic of one controller's metric over the draws, by stratum
+      std::map<int, std::vector<double>> by_stratum;
+      for (const StudyDraw& d : draws) {
+        const auto run = d.runs.find(check.controller);
+        if (run == d.runs.end()) continue;
+        ++r.draws;
+        const double v = run->second.metrics.at(check.metric);
+        if (!run->second.ok || !std::isfinite(v)) continue;
+        by_stratum[d.stratum].push_back(v);
+        ++r.used;
+      }
+      std::vector<std::vector<double>> strata;
+      for (auto& [id, v] : by_stratum) strata.push_back(std::move(v));
+      if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
+        std::vector<double> all;
+        for (const auto& v : strata) all.insert(all.end(), v.begin(), v.end());
+        strata = {all};
+      }
+      r.strata = static_cast<int>(strata.size());
+      r.interval = BootstrapInterval(strata, StatisticNamed(check.function), config);
+      r.threshold = check.threshold;
+      const double bound = below ? r.interval.hi : r.interval.lo;
+      r.pass = r.used > 0 && r.used == r.draws && holds(bound, check.threshold);
+      r.why = r.used < r.draws
+                  ? fmt::format("{} of {} runs of {} have no value (not ok or never reached)",
+                                r.draws - r.used, r.draws, check.controller)
+                  : fmt::format("{}({}.{}) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: {} {} "
+                                "{:g} {}",
+                                check.function, check.controller, check.metric, r.interval.estimate,
+                                100.0 * config.level, r.interval.lo, r.interval.hi,
+                                below ? "its upper bound" : "its lower bound", check.op,
+                                check.threshold, r.pass ? "holds" : "does not hold");
+    }
+    out.checks.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
 
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel) {
@@ -384,6 +664,47 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     }
     report.scenarios.push_back(std::move(sr));
   }
+  // the draws of the distribution checks: the study as a batch into out_dir/draws
+  if (!suite.study.empty()) {
+    StudyLoadResult loaded = LoadStudy(suite.study);
+    if (!loaded.study) {
+      result.outcome = StudyOutcome::kBadInput;
+      for (const ConfigError& e : loaded.errors) result.messages.push_back(e.Format());
+      return result;
+    }
+    BatchOptions options;
+    options.jobs = jobs;
+    options.out_dir = out_dir / "draws";
+    options.cancel = cancel;
+    // a fresh batch: an earlier comparison's draws are run again (its files, the ones a batch
+    // writes, are removed first); a folder holding anything else is not taken over
+    if (std::string why = ClearDrawsFolder(options.out_dir); !why.empty()) {
+      result.outcome = StudyOutcome::kBadInput;
+      result.messages.push_back(std::move(why));
+      return result;
+    }
+    const StudyResult batch = RunBatch(*loaded.study, options);
+    if (batch.outcome == StudyOutcome::kCancelled) {
+      result.outcome = StudyOutcome::kCancelled;
+      result.messages.push_back("interrupted; nothing was compared");
+      return result;
+    }
+    if (batch.outcome == StudyOutcome::kBadInput || batch.outcome == StudyOutcome::kWriteError) {
+      result.outcome = batch.outcome;
+      result.messages = batch.messages;
+      return result;
+    }
+    std::map<int, std::string> rows;
+    std::string why;
+    const auto text = scenario_internal::ReadTextFile(options.out_dir / "results.csv", why);
+    if (!text || !ReadRows(*loaded.study, EnumerateRuns(*loaded.study), *text, 0, 1, rows, why)) {
+      result.outcome = StudyOutcome::kWriteError;
+      result.messages.push_back(fmt::format("{}: {}", (options.out_dir / "results.csv").string(), why));
+      return result;
+    }
+    report.draws = JudgeDraws(suite, *loaded.study, rows);
+    report.draws.folder = "draws";
+  }
   report.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
 
   result.markdown = CompareMarkdown(report);
@@ -409,6 +730,10 @@ bool ComparePasses(const CompareReport& report) {
     for (const CompareCheckResult& c : s.checks) {
       if (!c.pass) return false;
     }
+  }
+  if (report.draws.not_ok > 0) return false;
+  for (const CompareDistributionResult& c : report.draws.checks) {
+    if (!c.pass) return false;
   }
   return true;
 }
@@ -458,6 +783,29 @@ std::string CompareJson(const CompareReport& report) {
     scenarios.push_back(js);
   }
   j["scenarios"] = scenarios;
+  if (!report.draws.study.empty()) {
+    nlohmann::ordered_json d;
+    d["study"] = report.draws.study;
+    d["folder"] = report.draws.folder;
+    d["runs"] = report.draws.runs;
+    d["not_ok"] = report.draws.not_ok;
+    d["level"] = report.draws.level;
+    d["checks"] = nlohmann::ordered_json::array();
+    for (const CompareDistributionResult& c : report.draws.checks) {
+      d["checks"].push_back({{"text", c.text},
+                             {"op", c.op},
+                             {"draws", c.draws},
+                             {"used", c.used},
+                             {"strata", c.strata},
+                             {"estimate", number(c.interval.estimate)},
+                             {"lo", number(c.interval.lo)},
+                             {"hi", number(c.interval.hi)},
+                             {"threshold", c.threshold},
+                             {"pass", c.pass},
+                             {"why", c.why}});
+    }
+    j["draws"] = d;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -604,6 +952,23 @@ std::string CompareMarkdown(const CompareReport& report) {
       }
       md += fmt::format(" {:.4g} | {:.4g} | {} |\n", c.lhs, c.rhs, c.pass ? "pass" : "**FAIL**");
     }
+  }
+  if (!report.draws.study.empty()) {
+    const CompareDraws& d = report.draws;
+    md += fmt::format(
+        "\n## Distribution checks\n\nOver the draws of study {} ({} runs in `{}/`; {} not ok), "
+        "{:g} % bootstrap intervals: a paired check holds when the interval of mean(left - "
+        "right) lies on its side of zero, a statistic's when its far bound holds.\n\n"
+        "| check | draws | used | strata | estimate [interval] | threshold | result |\n"
+        "|---|---|---|---|---|---|---|\n",
+        MarkdownCell(d.study), d.runs, MarkdownCell(d.folder), d.not_ok, 100.0 * d.level);
+    for (const CompareDistributionResult& c : d.checks) {
+      md += fmt::format("| `{}` | {} | {} | {} | {:.4g} [{:.4g}, {:.4g}] | {:g} | {} |\n",
+                        c.text, c.draws, c.used, c.strata, c.interval.estimate, c.interval.lo,
+                        c.interval.hi, c.threshold,
+                        c.pass ? "pass" : "**FAIL** (" + MarkdownCell(c.why) + ")");
+    }
+    if (d.not_ok > 0) md += fmt::format("\n**FAIL**: {} runs of the draws did not end ok.\n", d.not_ok);
   }
   md += fmt::format("\n{}\n", ComparePasses(report) ? "All checks pass." : "Some checks FAIL.");
   return md;
@@ -764,6 +1129,47 @@ std::string CompareJunitXml(const CompareReport& report) {
     all_tests += tests;
     all_failures += failures;
     all_errors += errors;
+  }
+  // the distribution checks: a testsuite of their own, a testcase each (and one for the runs)
+  if (!report.draws.study.empty()) {
+    const CompareDraws& d = report.draws;
+    const std::string classname = report.suite + ".draws." + d.study;
+    std::string cases;
+    std::size_t failures = 0;
+    cases += fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"0.000\"",
+                         attr("every run of the draws ok"), attr(classname));
+    if (d.not_ok == 0) {
+      cases += "/>\n";
+    } else {
+      ++failures;
+      const std::string what = fmt::format("{} of {} runs did not end ok (see {}/results.csv)",
+                                           d.not_ok, d.runs, d.folder);
+      cases += fmt::format(">\n      <failure message=\"{}\" type=\"runs\">{}</failure>\n"
+                           "    </testcase>\n", attr(what), text(what + "\n"));
+    }
+    for (const CompareDistributionResult& c : d.checks) {
+      cases += fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"0.000\"",
+                           attr(c.text), attr(classname));
+      if (c.pass) {
+        cases += "/>\n";
+        continue;
+      }
+      ++failures;
+      const std::string body = fmt::format(
+          "check: {}\nstudy: {}\ndraws: {}, used: {}, strata: {}\nestimate: {}\ninterval: [{}, "
+          "{}] at {:g} %\nthreshold: {}\n{}\n",
+          c.text, d.study, c.draws, c.used, c.strata, c.interval.estimate, c.interval.lo,
+          c.interval.hi, 100.0 * d.level, c.threshold, c.why);
+      cases += fmt::format(">\n      <failure message=\"{}\" type=\"distribution check\">{}"
+                           "</failure>\n    </testcase>\n", attr(c.why), text(body));
+    }
+    const std::size_t tests = d.checks.size() + 1;
+    suites += fmt::format(
+        "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"0\" "
+        "time=\"0.000\">\n{}  </testsuite>\n",
+        attr(report.suite + ": draws of " + d.study), tests, failures, cases);
+    all_tests += tests;
+    all_failures += failures;
   }
   return fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"{}\" tests=\"{}\" "

@@ -15,6 +15,8 @@
 #include "sim/scenario/scenario_loader.hpp"
 
 #include "sim/study/batch.hpp"
+#include "sim/study/paired_stats.hpp"
+#include "sim/study/study.hpp"
 
 namespace twistbench {
 
@@ -40,6 +42,23 @@ using ControllerMetrics = std::map<std::string, std::map<std::string, double>>;
 /// Evaluates a check; false when it fails or a value is missing or not finite.
 bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double& lhs, double& rhs);
 
+/// A check judged over a study's draws rather than on one run: either paired, `A.m < B.m`
+/// (each side a product, as in a Check; per draw lhs - rhs, passing only when the interval of
+/// its mean lies on the check's side of zero), or a statistic of one controller's metric over
+/// the draws, `p95(stsmc.max_Lh_e_m) <= 0.2` (passing when the interval's far bound holds).
+struct DistributionCheck {
+  std::string text;
+  std::string op;                  ///< "<=", "<", ">=", ">"
+  std::string function;            ///< "" (paired), or mean, median, iqm, p95, max
+  Check paired;                    ///< the paired form
+  std::string controller, metric;  ///< the statistic's form
+  double threshold = 0.0;          ///< the statistic's form: the number it is compared with
+};
+
+/// Parses a distribution check; nullopt with `why` and the offset of the problem.
+std::optional<DistributionCheck> ParseDistributionCheck(const std::string& text, std::string& why,
+                                                        std::size_t& offset);
+
 struct CompareSuite {
   std::filesystem::path file;
   std::string name;
@@ -47,6 +66,9 @@ struct CompareSuite {
   std::vector<std::string> controllers;          ///< at least two
   std::vector<std::string> overrides;
   std::vector<Check> checks;
+  /// the study whose draws the distribution checks are judged over (absolute; empty: none)
+  std::filesystem::path study;
+  std::vector<DistributionCheck> distribution_checks;
 };
 
 struct CompareLoadResult {
@@ -82,16 +104,41 @@ struct CompareScenarioResult {
   std::vector<CompareCheckResult> checks;  ///< one per check, in the suite's order
 };
 
+/// One distribution check over the study's draws.
+struct CompareDistributionResult {
+  std::string text;        ///< the check as written
+  std::string op;          ///< "<=", "<", ">=", ">"
+  int draws = 0;           ///< draws with every run the check names
+  int used = 0;            ///< of them, the ones it is judged over (runs ok, values finite)
+  int strata = 0;          ///< strata resampled within
+  Interval interval;       ///< of mean(lhs - rhs) (paired), or of the statistic
+  double threshold = 0.0;  ///< 0 for a paired check (the difference is compared with zero)
+  bool pass = false;
+  std::string why;         ///< what it found, one line (why it fails, or that it holds)
+};
+
+/// The draws a suite's distribution checks are judged over.
+struct CompareDraws {
+  std::string study;   ///< the study's name ("" when the suite has none)
+  std::string folder;  ///< where its results are, from the comparison's folder ("draws")
+  int runs = 0;        ///< the study's runs
+  int not_ok = 0;      ///< runs that did not end ok (each fails the comparison)
+  double level = 0.95;
+  std::vector<CompareDistributionResult> checks;  ///< one per distribution check, in order
+};
+
 /// Everything a comparison found, in the suite's order: what compare.md, JUnit XML and the
 /// markdown table are written from.
 struct CompareReport {
   std::string suite;                             ///< the suite's name
   std::vector<std::string> controllers;          ///< the suite's controllers
   std::vector<CompareScenarioResult> scenarios;  ///< one per scenario
+  CompareDraws draws;                            ///< the distribution checks, if any
   double wall_time_s = 0.0;                      ///< wall-clock time of the whole comparison, s
 };
 
-/// True when every run ended ok and every check holds: compare's verdict.
+/// True when every run ended ok and every check holds (the draws' runs and distribution checks
+/// too): compare's verdict.
 bool ComparePasses(const CompareReport& report);
 
 struct CompareResult {
@@ -102,7 +149,7 @@ struct CompareResult {
 };
 
 /// Runs the suite on `jobs` workers (0: every core) and writes compare.md and compare.json into
-/// `out_dir`.
+/// `out_dir`; the study of the distribution checks runs as a batch into `out_dir`/draws.
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel = nullptr);
 

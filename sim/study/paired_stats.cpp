@@ -47,6 +47,14 @@ double SortedStatistic(Statistic statistic, const std::vector<double>& v) {
                              v.end() - static_cast<long>(cut), 0.0) /
              static_cast<double>(n - 2 * cut);
     }
+    case Statistic::kP95: {
+      const double pos = 0.95 * static_cast<double>(n - 1);
+      const auto lo = static_cast<std::size_t>(std::floor(pos));
+      const std::size_t hi = std::min(lo + 1, n - 1);
+      return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+    }
+    case Statistic::kMax:
+      return v.back();
   }
   return kNaN;
 }
@@ -81,7 +89,7 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Stati
   }
   if (all.empty()) return {kNaN, kNaN, kNaN};
   out.lo = out.hi = out.estimate;
-  if (all.size() < 2) return out;
+  if (all.size() < 2 || statistic == Statistic::kMax) return out;
 
   // the bootstrap distribution: every stratum resampled at its own size, then pooled
   Stream stream(config.seed);
@@ -108,7 +116,8 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Stati
   const double alpha = boost::math::cdf(normal, z_alpha);
   double q_lo = alpha, q_hi = 1.0 - alpha;
 
-  if (config.method == BootstrapMethod::kBca) {
+  // a quantile's jackknife is too coarse for BCa's acceleration: percentile intervals for p95
+  if (config.method == BootstrapMethod::kBca && statistic != Statistic::kP95) {
     // bias correction: where the estimate falls in its bootstrap distribution
     const auto below = std::lower_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
     const auto not_above = std::upper_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();

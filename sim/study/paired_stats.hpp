@@ -31,6 +31,8 @@ enum class Statistic {
   kMean,
   kMedian,
   kIqm,  ///< interquartile mean: the mean of the middle half (a quarter trimmed at each end)
+  kP95,  ///< the 95th percentile, interpolating linearly (its interval is always a percentile one)
+  kMax,  ///< the largest value (its "interval" is the value itself: no bootstrap can see beyond it)
 };
 
 /// A point estimate with its interval at BootstrapConfig::level.

@@ -246,7 +246,7 @@ TEST(ReportTest, RefusesFoldersAndFilesItCannotMakeAPageOf) {
 
 TEST(ReportTest, WriteReportWritesTheFileItNames) {
   const fs::path dir = Scratch("write");
-  Write(dir / "compare.json", CompareJson(CompareReport{"s", {"a", "b"}, {}, 0.0}));
+  Write(dir / "compare.json", CompareJson(CompareReport{"s", {"a", "b"}, {}, {}, 0.0}));
   const ReportResult r = WriteReport(dir, dir / "out" / "page.html");
   ASSERT_EQ(r.error, "");
   EXPECT_EQ(r.kind, FolderKind::kCompare);

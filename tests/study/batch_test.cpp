@@ -519,6 +519,110 @@ TEST_F(StudyTest, CompareExitsOneWhenACheckFails) {
   EXPECT_NE(ReadFile(dir_ / "a" / "compare.md").find("All checks pass."), std::string::npos);
 }
 
+// distribution checks are judged over a study's draws: a paired check by the interval of the
+// mean difference, a statistic by its interval's far bound; the estimate is the mean of the
+// per-draw differences of the draws' results.csv, computed here from the rows
+TEST_F(StudyTest, CompareJudgesDistributionChecksOverTheDraws) {
+  const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_draws.yaml";
+  std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
+                         "overrides: [duration_s=20, metrics.transient_s=5]\n"
+                         "study: draws.yaml\ndistribution_checks:\n"
+                         "  - stsmc.tv_w_cmd_radps_per_s < smc.tv_w_cmd_radps_per_s\n"
+                         "  - smc.tv_w_cmd_radps_per_s < stsmc.tv_w_cmd_radps_per_s\n"
+                         "  - max(stsmc.max_Lh_e_m) <= 10\n"
+                         "  - mean(stsmc.rms_Lh_e_m) <= 0.001\n";
+  CompareLoadResult loaded = LoadCompareSuite(file);
+  fs::remove(file);
+  for (const ConfigError& e : loaded.errors) ADD_FAILURE() << e.Format();
+  ASSERT_TRUE(loaded.suite);
+  const CompareResult r = RunCompare(*loaded.suite, dir_ / "out", 2);
+  EXPECT_EQ(r.outcome, StudyOutcome::kRunsFailed);
+  const CompareDraws& d = r.report.draws;
+  EXPECT_EQ(d.study, "ci_draws");
+  EXPECT_EQ(d.runs, 24);
+  ASSERT_EQ(d.checks.size(), 4u);
+  EXPECT_TRUE(d.checks[0].pass) << d.checks[0].why;
+  EXPECT_FALSE(d.checks[1].pass) << d.checks[1].why;
+  EXPECT_TRUE(d.checks[2].pass) << d.checks[2].why;
+  EXPECT_FALSE(d.checks[3].pass) << d.checks[3].why;
+  EXPECT_EQ(d.checks[0].draws, 12);
+  EXPECT_LT(d.checks[0].interval.hi, 0.0);
+  EXPECT_GT(d.checks[1].interval.lo, 0.0);
+  // the estimates from the rows: stsmc's run of a draw, then smc's (ids 2k, 2k + 1)
+  std::istringstream csv(ReadFile(dir_ / "out" / "draws" / "results.csv"));
+  std::string line, header;
+  std::getline(csv, header);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(header);
+    for (std::string name; std::getline(h, name, ',');) names.push_back(name);
+  }
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  std::vector<double> tv, max_lh;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::istringstream l(line);
+    for (std::string x; std::getline(l, x, ',');) f.push_back(x);
+    tv.push_back(std::stod(f[col("tv_w_cmd_radps_per_s")]));
+    max_lh.push_back(std::stod(f[col("max_Lh_e_m")]));
+  }
+  ASSERT_EQ(tv.size(), 24u);
+  double sum = 0.0, worst = 0.0;
+  for (std::size_t k = 0; k < 24; k += 2) {
+    sum += tv[k] - tv[k + 1];
+    worst = std::max(worst, max_lh[k]);
+  }
+  EXPECT_NEAR(d.checks[0].interval.estimate, sum / 12.0, 1e-12);
+  EXPECT_DOUBLE_EQ(d.checks[2].interval.estimate, worst);
+  EXPECT_DOUBLE_EQ(d.checks[2].interval.hi, worst);  // a max has no interval beyond itself
+  // the outputs show the intervals
+  const std::string md = ReadFile(dir_ / "out" / "compare.md");
+  EXPECT_NE(md.find("## Distribution checks"), std::string::npos) << md;
+  EXPECT_NE(md.find("**FAIL** (mean(stsmc.rms_Lh_e_m) = "), std::string::npos) << md;
+  const std::string xml = CompareJunitXml(r.report);
+  EXPECT_NE(xml.find("<testsuite name=\"t: draws of ci_draws\" tests=\"5\" failures=\"2\""),
+            std::string::npos)
+      << xml;
+  const auto json = nlohmann::json::parse(ReadFile(dir_ / "out" / "compare.json"));
+  EXPECT_EQ(json["draws"]["checks"][0]["pass"], true);
+  EXPECT_EQ(json["draws"]["checks"].size(), 4u);
+}
+
+TEST_F(StudyTest, BadDistributionChecksGetFileLineColumnErrors) {
+  const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_bad_draws.yaml";
+  std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
+                         "study: draws.yaml\ndistribution_checks:\n"
+                         "  - stsmc.rms_Lh_e_m == smc.rms_Lh_e_m\n"
+                         "  - p95(fl.rms_Lh_e_m) <= 1\n"
+                         "  - p95(stsmc rms) <= 1\n"
+                         "  - median(stsmc.rms_Lh_e_m) <= smc.rms_Lh_e_m\n";
+  const CompareLoadResult r = LoadCompareSuite(file);
+  std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
+                         "distribution_checks: [stsmc.rms_Lh_e_m < smc.rms_Lh_e_m]\n";
+  const CompareLoadResult no_study = LoadCompareSuite(file);
+  fs::remove(file);
+  std::vector<std::string> messages;
+  for (const ConfigError& e : r.errors) messages.push_back(e.Format());
+  const std::string f = file.string();
+  ASSERT_EQ(messages.size(), 4u) << ::testing::PrintToString(messages);
+  EXPECT_EQ(messages[0], f + ":6:22: distribution_checks[0]: a distribution check compares with "
+                             "<, <=, > or >= (an interval never equals) (got stsmc.rms_Lh_e_m == "
+                             "smc.rms_Lh_e_m)");
+  EXPECT_EQ(messages[1], f + ":7:9: distribution_checks[1]: controller fl is not one of the "
+                             "study's controllers, stsmc, smc (got p95(fl.rms_Lh_e_m) <= 1)");
+  EXPECT_EQ(messages[2], f + ":8:9: distribution_checks[2]: expected p95(controller.metric) (got "
+                             "p95(stsmc rms) <= 1)");
+  EXPECT_EQ(messages[3].rfind(f + ":9:28:", 0), 0u) << messages[3];
+  EXPECT_NE(messages[3].find("expected a number after the operator"), std::string::npos)
+      << messages[3];
+  ASSERT_EQ(no_study.errors.size(), 1u);
+  EXPECT_EQ(no_study.errors[0].Format(),
+            f + ":4:22: distribution_checks: distribution_checks need a study: the draws they "
+                "are judged over");
+}
+
 // a run that loses the robot fails the comparison even when no check names it; in a study it
 // is recorded as lost and counts against the success rate
 TEST_F(StudyTest, LostRunsFailCompareAndStudies) {

@@ -39,6 +39,18 @@ TEST(PairedStatsTest, StatisticsOfKnownValues) {
   // the middle half of 1..8 is 3..6 (two cut at each end)
   EXPECT_DOUBLE_EQ(StatisticOf(Statistic::kIqm, {8, 1, 2, 3, 4, 5, 6, 7}), 4.5);
   EXPECT_TRUE(std::isnan(StatisticOf(Statistic::kMean, {})));
+  // 0..20: the 95th percentile is at 19, the largest 20 (and its interval is itself)
+  std::vector<double> ramp;
+  for (int i = 0; i <= 20; ++i) ramp.push_back(20 - i);
+  EXPECT_DOUBLE_EQ(StatisticOf(Statistic::kP95, ramp), 19.0);
+  EXPECT_DOUBLE_EQ(StatisticOf(Statistic::kMax, ramp), 20.0);
+  const Interval max = BootstrapInterval({ramp}, Statistic::kMax, BootstrapConfig{});
+  EXPECT_EQ(max.lo, 20.0);
+  EXPECT_EQ(max.hi, 20.0);
+  const Interval p95 = BootstrapInterval({ramp}, Statistic::kP95, BootstrapConfig{});
+  EXPECT_LE(p95.lo, 19.0);
+  EXPECT_GE(p95.hi, 19.0);
+  EXPECT_LE(p95.hi, 20.0);
 }
 
 // the coverage of the 95 % interval of the mean difference, over many synthetic studies with a
