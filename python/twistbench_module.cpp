@@ -358,6 +358,7 @@ py::dict ComparePairedValues(const std::vector<double>& a, const std::vector<dou
   d["p_better"] = IntervalDict(p.p_better);
   d["effect_size"] = p.effect_size;
   d["verdict"] = std::string(tb::VerdictName(p.verdict));
+  d["verdict_from"] = p.by_p_better ? "p_better" : "mean_diff";
   d["pairs_to_settle"] = p.pairs_to_settle;
   d["level"] = level;
   return d;

@@ -19,6 +19,7 @@
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/study/batch.hpp"
+#include "sim/study/paired_stats.hpp"
 #include "sim/study/study.hpp"
 
 namespace tb = twistbench;
@@ -191,6 +192,21 @@ void BM_Study200Fingerprint(benchmark::State& state) {
   const tb::StudySpec study = Study200(state.range(0) == 1);
   for (auto _ : state) benchmark::DoNotOptimize(tb::StudyFingerprint(study));
 }
+// what a study's summary pays per paired comparison: the four bootstraps (mean, median, IQM,
+// P(better)) and their jackknifes, at the default 10,000 resamples, over `pairs` draws in four
+// strata; a 200-run, two-controller study makes one per metric of the table
+void BM_PairedComparison(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  std::vector<tb::PairedDraw> draws;
+  for (int i = 0; i < n; ++i) {
+    const double x = 0.001 * ((i * 7919) % 1000);
+    draws.push_back({0.1 + x, 0.1 + 0.9 * x + 0.01, true, true, i % 4});
+  }
+  tb::BootstrapConfig config;
+  for (auto _ : state) benchmark::DoNotOptimize(tb::ComparePaired(draws, config));
+}
+BENCHMARK(BM_PairedComparison)->ArgName("pairs")->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_Study200Fingerprint)->ArgName("bullet")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_Study200)

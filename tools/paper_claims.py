@@ -307,10 +307,8 @@ def main():
     for plant in PLANTS:
         c = paired(studies[f"robustness_{plant}"], "stsmc", "smc", "rms_Lh_e_m", seed=300)
         robust[plant] = c
+        # where a run is not ok, the study's verdict is already P(better)'s (docs/study.md)
         v = c["verdict"]
-        if c["a_not_ok"] + c["b_not_ok"] > 0:
-            # a run not ok has no error to difference: P(better), which ranks it last, decides
-            v = p_verdict(c)
         v3s.append(v)
         section.append(f"| {plant} | {c['draws']} | {c['a_not_ok']}, {c['b_not_ok']} | "
                        f"{interval(c['mean_diff'])} | {interval(c['median_diff'])} | "
@@ -532,9 +530,11 @@ def main():
                 f"than on that unicycle (v {fmt(d[1], 4)} against {fmt(k7[1], 4)} m/s, w "
                 f"{fmt(d[3], 4)} against {fmt(k7[3], 4)} rad/s: {'yes' if greater else 'no'}), "
                 f"and on the Bullet robot larger in "
-                f"the turns than on the straights ({'yes' if at_turns else 'no'}): **{v7}**. The "
-                f"largest differences are in the first 10 s (v: {fmt(d[4], 4)} m/s), where the "
-                f"reaching phase asks for more than the firmware's caps and ramps pass."]
+                f"the turns than on the straights ({'yes' if at_turns else 'no'}): **{v7}**. "
+                + (f"The largest differences are in the first 10 s (v: {fmt(d[4], 4)} m/s), where "
+                   f"the reaching phase asks for more than the firmware's caps and ramps pass."
+                   if d[4] > max(d[0], d[1]) else
+                   f"In the first 10 s v differs by {fmt(d[4], 4)} m/s.")]
     md += section + [""]
     rows.append(("velocity differences grow with the dynamics at sharp turns",
                  "paper's path, RMS of command - robot in turns",

@@ -515,6 +515,45 @@ std::string StudyReport(const fs::path& dir, int& images) {
                  : fmt::format("<details><summary>{}</summary>\n{}{}</details>\n", title, doc, t);
   }
   body += "</section>\n";
+
+  // the paired comparisons between controllers (summary.json's, for summary.md's metrics)
+  if (s.contains("comparisons") && s["comparisons"].is_array() && !s["comparisons"].empty()) {
+    nav += NavItem("paired", "Paired comparisons");
+    const Json& st = s.contains("statistics") ? s["statistics"] : Json::object();
+    body += "<section id=\"paired\">\n<h2>Paired comparisons</h2>\n";
+    body += fmt::format(
+        "<p>A &minus; B over the draws both met (the same base, sweep point and sample), with "
+        "{} % {} bootstrap intervals; lower is better. The verdict is <q>better</q> or "
+        "<q>worse</q> only when the interval of the mean difference excludes zero.</p>\n"
+        "<div class=\"scroll\"><table>\n<thead><tr><th class=\"text\">A vs B</th>"
+        "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A &minus; B [interval]</th>"
+        "<th>P(A better) [interval]</th><th>d<sub>z</sub></th><th class=\"text\">verdict</th>"
+        "</tr></thead>\n<tbody>\n",
+        Cell(Json(100.0 * st.value("level", 0.95))),
+        Html(st.value("method", std::string("bca")) == "bca" ? "BCa" : "percentile"));
+    const auto interval = [](const Json& i) {
+      if (!i.is_object() || !i.contains("estimate") || i["estimate"].is_null()) {
+        return std::string("&ndash;");
+      }
+      return fmt::format("{} [{}, {}]", Cell(i["estimate"]), Cell(i["lo"]), Cell(i["hi"]));
+    };
+    for (const Json& c : s["comparisons"]) {
+      if (!c.is_object() || !c.contains("metric") || !c["metric"].is_string()) continue;
+      const std::string metric = c["metric"].get<std::string>();
+      if (std::find(shown.begin(), shown.end(), metric) == shown.end()) continue;
+      const std::string verdict = c.value("verdict", std::string());
+      body += fmt::format(
+          "<tr><td class=\"text\">{} vs {}</td><td class=\"text\">{}</td>"
+          "<td class=\"text\"><code>{}</code></td>"
+          "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"text\">{}</td></tr>\n",
+          Html(c.value("a", std::string())), Html(c.value("b", std::string())),
+          Html(c.value("point", std::string("all"))), Html(metric),
+          Cell(c.value("pairs", Json(0))), interval(c.value("mean_diff", Json())),
+          interval(c.value("p_better", Json())), Cell(c.value("effect_size", Json(0.0))),
+          Html(verdict));
+    }
+    body += "</tbody>\n</table></div>\n</section>\n";
+  }
   return Page(fmt::format("twistbench: study {}", name), header, nav, body);
 }
 

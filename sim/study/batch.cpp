@@ -215,6 +215,7 @@ nlohmann::ordered_json ComparisonsJson(const StudyComparisons& compared) {
     };
     list.push_back({{"a", c.a},
                     {"b", c.b},
+                    {"point", c.point.empty() ? "all" : c.point},
                     {"metric", c.metric},
                     {"draws", p.draws},
                     {"pairs", p.pairs},
@@ -230,6 +231,7 @@ nlohmann::ordered_json ComparisonsJson(const StudyComparisons& compared) {
                     {"p_better", IntervalJson(p.p_better)},
                     {"effect_size", p.effect_size},
                     {"verdict", std::string(VerdictName(p.verdict))},
+                    {"verdict_from", p.by_p_better ? "p_better" : "mean_diff"},
                     {"pairs_to_settle", p.pairs_to_settle}});
   }
   return list;
@@ -243,8 +245,8 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
       "point when each has two or more pairs, else pooled); lower is better; a verdict is `better` or `worse` only when the interval of the "
       "mean difference excludes zero.\n\n",
       100.0 * c.level, c.method == BootstrapMethod::kBca ? "BCa" : "percentile", c.resamples);
-  md += "| A vs B | metric | pairs | mean A - B [interval] | median A - B [interval] | "
-        "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|\n";
+  md += "| A vs B | point | metric | pairs | mean A - B [interval] | median A - B [interval] | "
+        "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
   const auto interval = [](const Interval& i) {
     if (!std::isfinite(i.estimate)) return std::string("-");
     return fmt::format("{:.4g} [{:.4g}, {:.4g}]", i.estimate, i.lo, i.hi);
@@ -261,8 +263,8 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
       pairs += fmt::format(" ({} not ok: {} of A, {} of B)", p.draws - p.pairs - p.undefined,
                            p.a_not_ok, p.b_not_ok);
     }
-    md += fmt::format("| {} vs {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", cc.a, cc.b,
-                      cc.metric, pairs, interval(p.mean_diff), interval(p.median_diff),
+    md += fmt::format("| {} vs {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", cc.a, cc.b,
+                      cc.point.empty() ? "all" : cc.point, cc.metric, pairs, interval(p.mean_diff), interval(p.median_diff),
                       interval(p.p_better), p.effect_size, verdict);
   }
   return md;
@@ -435,7 +437,13 @@ std::vector<StudyDraw> StudyDraws(const StudySpec& study, const std::map<int, st
     stratum.insert(stratum.end(), f.begin() + 4, f.begin() + static_cast<long>(4 + n_sweep));
     const int s = strata.emplace(stratum, static_cast<int>(strata.size())).first->second;
     const auto [at, added] = index.emplace(draw, draws.size());
-    if (added) draws.push_back(StudyDraw{s, {}});
+    if (added) {
+      std::string point;
+      for (std::size_t i = 0; i < n_sweep; ++i) {
+        point += fmt::format("{}{}={}", i ? ", " : "", study.sweeps[i].key, f[4 + i]);
+      }
+      draws.push_back(StudyDraw{s, point, {}});
+    }
     StudyDraw::Run& run = draws[at->second].runs[f[2]];
     run.ok = f[4 + n_params + 1] == "ok";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
@@ -450,21 +458,40 @@ StudyComparisons CompareControllers(const StudySpec& study,
   StudyComparisons out;
   const std::vector<std::string> metrics = MetricNames();
   const std::vector<StudyDraw> draws = StudyDraws(study, rows);
+  // the sweep points in the order of their first draw
+  std::vector<std::string> points;
+  for (const StudyDraw& d : draws) {
+    if (!d.point.empty() && std::find(points.begin(), points.end(), d.point) == points.end()) {
+      points.push_back(d.point);
+    }
+  }
+  const auto compare = [&](const std::string& a, const std::string& b, const std::string& metric,
+                           const std::string& point) {
+    std::vector<PairedDraw> paired;
+    for (const StudyDraw& draw : draws) {
+      if (!point.empty() && draw.point != point) continue;
+      const auto ra = draw.runs.find(a), rb = draw.runs.find(b);
+      if (ra == draw.runs.end() || rb == draw.runs.end()) continue;  // a shard's part
+      paired.push_back({ra->second.metrics.at(metric), rb->second.metrics.at(metric),
+                        ra->second.ok, rb->second.ok, draw.stratum});
+    }
+    BootstrapConfig config = study.statistics;
+    config.seed = ComparisonSeed(study.seed, a, b, point.empty() ? metric : metric + "@" + point);
+    out.comparisons.push_back({a, b, point, metric, ComparePaired(paired, config)});
+  };
   for (std::size_t i = 0; i < study.controllers.size(); ++i) {
     for (std::size_t j = i + 1; j < study.controllers.size(); ++j) {
-      const std::string& a = study.controllers[i];
-      const std::string& b = study.controllers[j];
       for (const std::string& metric : metrics) {
-        std::vector<PairedDraw> paired;
-        for (const StudyDraw& draw : draws) {
-          const auto ra = draw.runs.find(a), rb = draw.runs.find(b);
-          if (ra == draw.runs.end() || rb == draw.runs.end()) continue;  // a shard's part
-          paired.push_back({ra->second.metrics.at(metric), rb->second.metrics.at(metric),
-                            ra->second.ok, rb->second.ok, draw.stratum});
+        compare(study.controllers[i], study.controllers[j], metric, "");
+      }
+    }
+  }
+  for (const std::string& point : points) {
+    for (std::size_t i = 0; i < study.controllers.size(); ++i) {
+      for (std::size_t j = i + 1; j < study.controllers.size(); ++j) {
+        for (const std::string& metric : SummaryMetrics()) {
+          compare(study.controllers[i], study.controllers[j], metric, point);
         }
-        BootstrapConfig config = study.statistics;
-        config.seed = ComparisonSeed(study.seed, a, b, metric);
-        out.comparisons.push_back({a, b, metric, ComparePaired(paired, config)});
       }
     }
   }

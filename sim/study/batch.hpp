@@ -86,7 +86,8 @@ bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::str
 
 /// One draw of a study (a base, sweep point and sample) with every controller's run of it.
 struct StudyDraw {
-  int stratum = 0;  ///< its base and sweep point, numbered in the order of the rows
+  int stratum = 0;    ///< its base and sweep point, numbered in the order of the rows
+  std::string point;  ///< its sweep point, "key=value, ..." ("" without sweeps)
   struct Run {
     bool ok = false;                        ///< the run ended ok
     std::map<std::string, double> metrics;  ///< every metric (NaN: no value)
@@ -100,11 +101,13 @@ std::vector<StudyDraw> StudyDraws(const StudySpec& study, const std::map<int, st
 /// A against B on one metric, over the draws of a study.
 struct ControllerComparison {
   std::string a, b;         ///< controllers, in the study's order (a before b)
+  std::string point;        ///< "" over every draw, else the sweep point's draws only
   std::string metric;       ///< a name of the metric table
   PairedComparison result;  ///< A - B, paired by draw
 };
 
-/// Every pair of the study's controllers on every metric of the table.
+/// Every pair of the study's controllers on every metric of the table over every draw, then,
+/// for a study with sweeps, on SummaryMetrics() at each sweep point.
 struct StudyComparisons {
   std::vector<ControllerComparison> comparisons;  ///< pairs in the study's order, then metrics
 };

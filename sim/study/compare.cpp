@@ -120,6 +120,12 @@ class CheckParser {
   std::string why_;
 };
 
+// a file a suite names: absolute, or relative to the suite's folder
+std::filesystem::path NextTo(const std::filesystem::path& suite_file, const std::string& name) {
+  const std::filesystem::path written(name);
+  return (written.is_absolute() ? written : suite_file.parent_path() / written).lexically_normal();
+}
+
 // where `word` starts inside the string a node holds (a quoted string starts one later)
 scenario_internal::Source Inside(const TreeNode& n, std::size_t offset) {
   scenario_internal::Source at = n.source;
@@ -145,10 +151,7 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
   if (study_node == nullptr) return;
   std::optional<StudySpec> study;
   if (auto name = scenario_internal::AsString(errors, *study_node, "study")) {
-    const std::filesystem::path p =
-        (std::filesystem::path(*name).is_absolute() ? std::filesystem::path(*name)
-                                                    : file.parent_path() / *name)
-            .lexically_normal();
+    const std::filesystem::path p = NextTo(file, *name);
     StudyLoadResult loaded = LoadStudy(p);
     if (!loaded.study) {
       errors.Add(study_node->source, "study",
@@ -314,10 +317,7 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
       list("scenarios", [&](const TreeNode& n, const std::string& path) {
         auto name = scenario_internal::AsString(errors, n, path);
         if (!name) return;
-        const std::filesystem::path p =
-            (std::filesystem::path(*name).is_absolute() ? std::filesystem::path(*name)
-                                                        : file.parent_path() / *name)
-                .lexically_normal();
+        const std::filesystem::path p = NextTo(file, *name);
         LoadResult loaded = LoadScenario(p);
         if (!loaded.scenario) {
           errors.Add(n.source, path, fmt::format("the scenario does not load: {} (got {})",

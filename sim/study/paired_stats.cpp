@@ -245,16 +245,26 @@ PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const Boots
   out.effect_size = sd > 0.0 ? out.mean_diff.estimate / sd : 0.0;
 
   const int enough = MinPairsForVerdict(config.level);
-  if (out.pairs >= enough && out.mean_diff.hi < 0.0) {
+  // a run not ok has no value to difference: where there is one, P(A better), which ranks it
+  // last, decides (above one half better, below worse); else the mean difference does
+  out.by_p_better = out.a_not_ok + out.b_not_ok > 0;
+  const Interval& decides = out.by_p_better ? out.p_better : out.mean_diff;
+  const double zero = out.by_p_better ? 0.5 : 0.0;
+  const int count = out.by_p_better ? out.draws : out.pairs;
+  const double sign = out.by_p_better ? -1.0 : 1.0;  // P above one half is A better
+  if (count >= enough && sign * (decides.hi - zero) < 0.0 && sign * (decides.lo - zero) < 0.0) {
     out.verdict = Verdict::kBetter;
-  } else if (out.pairs >= enough && out.mean_diff.lo > 0.0) {
+  } else if (count >= enough && sign * (decides.lo - zero) > 0.0 &&
+             sign * (decides.hi - zero) > 0.0) {
     out.verdict = Verdict::kWorse;
   }
-  if (out.verdict == Verdict::kInconclusive && out.pairs >= 2) {
-    const double h = 0.5 * (out.mean_diff.hi - out.mean_diff.lo);
-    const double d = std::abs(out.mean_diff.estimate);
-    const int k = d > 0.0 && h > 0.0 ? PairsForHalfWidth(out.pairs, h, d) : -1;
-    out.pairs_to_settle = k < 0 ? -1 : std::max(enough, k);
+  if (out.verdict == Verdict::kInconclusive && count >= 2) {
+    // the interval's reach from the estimate towards no difference, which must shrink below
+    // the estimate's distance from it (the interval need not be symmetric)
+    const double d = decides.estimate - zero;
+    const double h = d > 0.0 ? decides.estimate - decides.lo : decides.hi - decides.estimate;
+    const int k = d != 0.0 && h > 0.0 ? PairsForHalfWidth(count, h, std::abs(d)) : -1;
+    out.pairs_to_settle = k < 0 ? -1 : std::max({enough, count + 1, k});
   }
   return out;
 }

@@ -55,7 +55,7 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Stati
 
 /// A verdict between A and B on a metric where lower is better.
 enum class Verdict {
-  kBetter,        ///< the interval of mean(A - B) lies below zero
+  kBetter,        ///< the interval of mean(A - B) lies below zero (see PairedComparison::verdict)
   kWorse,         ///< it lies above zero
   kInconclusive,  ///< it contains zero, or there are fewer pairs than MinPairsForVerdict
 };
@@ -91,9 +91,13 @@ struct PairedComparison {
   /// ok one, a value never reached below every finite one; ties count one half.
   Interval p_better;
   double effect_size = 0.0;  ///< d_z: mean(A - B) / std(A - B) (0 when both are 0)
-  Verdict verdict = Verdict::kInconclusive;  ///< from mean_diff
-  /// When inconclusive, the pairs at which the current variance would make the interval's
-  /// half-width equal to |mean(A - B)| (n (h / |d|)^2, an estimate); -1 when the mean is 0.
+  /// From mean_diff; when a run of either is not ok (it has no value to difference), from
+  /// p_better instead: better when its interval lies above one half, worse below.
+  Verdict verdict = Verdict::kInconclusive;
+  bool by_p_better = false;  ///< the verdict is p_better's (a run was not ok)
+  /// When inconclusive, the pairs at which the current variance would make the deciding
+  /// interval's half-width equal to its distance from no difference (n (h / |d|)^2, an
+  /// estimate); -1 when there is no distance.
   int pairs_to_settle = 0;
 };
 

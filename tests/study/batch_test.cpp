@@ -146,8 +146,21 @@ TEST_F(StudyTest, SummaryComparesControllersPairedByDraw) {
   EXPECT_EQ(summary["statistics"]["method"], "bca");
   const nlohmann::json* found = nullptr;
   for (const auto& c : summary["comparisons"]) {
-    if (c["a"] == "stsmc" && c["b"] == "smc" && c["metric"] == "rms_Lh_e_m") found = &c;
+    if (c["a"] == "stsmc" && c["b"] == "smc" && c["metric"] == "rms_Lh_e_m" &&
+        c["point"] == "all") {
+      found = &c;
+    }
   }
+  // and at each sweep point, over its two samples
+  int at_points = 0;
+  for (const auto& c : summary["comparisons"]) {
+    if (c["metric"] != "rms_Lh_e_m" || c["point"] == "all") continue;
+    EXPECT_EQ(c["draws"], 2) << c["point"];
+    EXPECT_EQ(c["verdict"], "inconclusive");  // two pairs decide nothing
+    ++at_points;
+  }
+  EXPECT_EQ(at_points, 3);
+  EXPECT_EQ(summary["comparisons"][3 * 0]["point"], "all");
   ASSERT_NE(found, nullptr);
   const nlohmann::json& c = *found;
   EXPECT_EQ(c["draws"], 6);

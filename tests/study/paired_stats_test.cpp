@@ -179,6 +179,23 @@ TEST(PairedStatsTest, RunsNotOkRankLastAndLeaveTheDifferences) {
   EXPECT_EQ(p.undefined, 2);
   EXPECT_DOUBLE_EQ(p.p_better.estimate, (1 + 0 + 1 + 0 + 0.5) / 5.0);
   EXPECT_NEAR(p.mean_diff.estimate, 0.0, 1e-12);
+  EXPECT_TRUE(p.by_p_better);
+}
+
+// where runs are lost, the mean of the rest says nothing about them: P(A better) decides
+TEST(PairedStatsTest, LostRunsMakePBetterTheVerdict) {
+  std::vector<PairedDraw> draws;
+  // A is a little better on the 10 draws both finish, but is lost on 6 more that B finishes
+  for (int i = 0; i < 10; ++i) draws.push_back({0.10 + 0.001 * i, 0.11 + 0.001 * i});
+  for (int i = 0; i < 6; ++i) draws.push_back({0.5, 0.2, false, true});
+  const PairedComparison p = ComparePaired(draws, Config(6));
+  EXPECT_LT(p.mean_diff.hi, 0.0);  // the differences alone would say better
+  EXPECT_TRUE(p.by_p_better);
+  EXPECT_DOUBLE_EQ(p.p_better.estimate, 10.0 / 16.0);
+  EXPECT_EQ(p.verdict, Verdict::kInconclusive) << p.p_better.lo << " " << p.p_better.hi;
+  // lost on every draw: worse
+  std::vector<PairedDraw> all_lost(8, PairedDraw{0.5, 0.2, false, true});
+  EXPECT_EQ(ComparePaired(all_lost, Config(6)).verdict, Verdict::kWorse);
 }
 
 TEST(PairedStatsTest, TheSameSeedGivesTheSameInterval) {
@@ -192,6 +209,17 @@ TEST(PairedStatsTest, TheSameSeedGivesTheSameInterval) {
   EXPECT_NE(a.mean_diff.lo, c.mean_diff.lo);
   EXPECT_NE(ComparisonSeed(1, "stsmc", "smc", "rms_Lh_e_m"),
             ComparisonSeed(1, "smc", "stsmc", "rms_Lh_e_m"));
+}
+
+// an inconclusive comparison asks for more draws than it has, about as many as its variance
+// implies: with 10 draws of a difference of 0.05 +- 0.4 (d_z 0.125), the t test's rule of thumb
+// (n = (2 / d_z)^2 = 256 for a 95 % interval's reach to equal the mean) is the order to expect
+TEST(PairedStatsTest, AnInconclusiveComparisonSaysHowManyDrawsWouldSettleIt) {
+  std::mt19937_64 rng(1);  // a sample whose interval holds zero (most do: 0.05 is small)
+  const PairedComparison p = ComparePaired(NormalDraws(rng, 10, 0.05, 0.4), Config(5));
+  ASSERT_EQ(p.verdict, Verdict::kInconclusive);
+  EXPECT_GT(p.pairs_to_settle, 10);
+  EXPECT_LT(p.pairs_to_settle, 1000);
 }
 
 TEST(PairedStatsTest, DrawsForAPrecision) {
