@@ -24,8 +24,12 @@ class Stream {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     return z ^ (z >> 31);
   }
-  // an index in [0, n) (the modulo's bias is below 2^-40 for n < 2^24)
-  std::size_t Below(std::size_t n) { return static_cast<std::size_t>(Next() % n); }
+  // an index in [0, n) from 53 random bits scaled by n: one multiplication where a modulo is a
+  // division (the bootstrap's inner loop); IEEE arithmetic gives the same index everywhere
+  std::size_t Below(std::size_t n) {
+    const double u = static_cast<double>(Next() >> 11) * 0x1.0p-53;  // [0, 1)
+    return std::min(static_cast<std::size_t>(u * static_cast<double>(n)), n - 1);
+  }
 
  private:
   std::uint64_t state_;
@@ -59,9 +63,41 @@ double SortedStatistic(Statistic statistic, const std::vector<double>& v) {
   return kNaN;
 }
 
+// the statistic of values in any order, selecting rather than sorting (the bootstrap's inner
+// loop: nth_element is linear where a sort is n log n)
 double Of(Statistic statistic, std::vector<double>& v) {
-  if (statistic != Statistic::kMean) std::sort(v.begin(), v.end());
-  return SortedStatistic(statistic, v);
+  const std::size_t n = v.size();
+  if (n == 0) return kNaN;
+  const auto at = [&](std::size_t k) { return v.begin() + static_cast<long>(k); };
+  switch (statistic) {
+    case Statistic::kMean:
+      return SortedStatistic(statistic, v);
+    case Statistic::kMedian: {
+      std::nth_element(v.begin(), at(n / 2), v.end());
+      const double upper = v[n / 2];
+      return n % 2 ? upper : 0.5 * (*std::max_element(v.begin(), at(n / 2)) + upper);
+    }
+    case Statistic::kIqm: {
+      // the middle half: what lies between the cut-th and the (n - cut)-th smallest
+      const std::size_t cut = n / 4;
+      if (cut > 0) {
+        std::nth_element(v.begin(), at(cut), v.end());
+        std::nth_element(at(cut), at(n - cut), v.end());
+      }
+      return std::accumulate(at(cut), at(n - cut), 0.0) / static_cast<double>(n - 2 * cut);
+    }
+    case Statistic::kP95: {
+      const double pos = 0.95 * static_cast<double>(n - 1);
+      const auto lo = static_cast<std::size_t>(std::floor(pos));
+      std::nth_element(v.begin(), at(lo), v.end());
+      const double below = v[lo];
+      const double above = lo + 1 < n ? *std::min_element(at(lo + 1), v.end()) : below;
+      return below + (pos - static_cast<double>(lo)) * (above - below);
+    }
+    case Statistic::kMax:
+      return *std::max_element(v.begin(), v.end());
+  }
+  return kNaN;
 }
 
 // the q-quantile of sorted values, interpolating linearly (type 7)
