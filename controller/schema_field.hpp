@@ -1,5 +1,5 @@
 #pragma once
-/// The struct is the schema (issue #11, docs/extending.md): a config struct declares each of its
+/// The struct is the schema (docs/extending.md): a config struct declares each of its
 /// keys once, in a `template <typename Archive> void Serialize(Archive& a)` member that visits a
 /// `Field` per key (its YAML key, unit, the rule its value keeps, a one-line doc) in the order
 /// of the file's keys, and a `Section` per map of the file that is not a struct of its own.

@@ -452,7 +452,11 @@ def main():
                 "(super-twisting) sliding mode and like Ts for a first-order one. Measured: max |s| "
                 "over t in [150, 200] s on `scenarios/step_turn.yaml` (a turn, then a straight line), "
                 "ideal unicycle without firmware, at controller.period_s = 0.1, 0.05 and 0.025 s; "
-                "the order is log2 of the band's ratio per halving of Ts.", "",
+                "the order is log2 of the band's ratio per halving of Ts. One of its runs: "
+                "`build/tools/twistbench run scenarios/step_turn.yaml --set controller.type=stsmc "
+                "--set controller.period_s=0.05 --set robot.firmware=ideal --set duration_s=200 "
+                "--set metrics.transient_s=10`, then max |s1|, |s2| over t >= 150 s of its "
+                "log.csv.", "",
                 "| law | max \\|s1\\| at 0.1 / 0.05 / 0.025 s | max \\|s2\\| | order of s1: per halving, overall | order of s2 |",
                 "|---|---|---|---|---|"]
     floorless = []

@@ -378,6 +378,42 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     list.push_back(j);
   }
   summary["groups"] = list;
+  // performance profiles: per summary metric, the share of each controller's runs at or under
+  // each threshold (rliable's practice); a run not ok, or a value never reached, is under none
+  if (!study.controllers.empty()) {
+    nlohmann::ordered_json profiles = nlohmann::ordered_json::array();
+    for (const std::string& metric : shown) {
+      const std::size_t m = static_cast<std::size_t>(
+          std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
+      std::map<std::string, std::vector<double>> values;  // NaN: not ok or no value
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& [id, line] : rows) {
+        const std::vector<std::string> f = csv::SplitLineTexts(line);
+        const bool ok = f[4 + n_params + 1] == "ok";
+        const double v = ok ? std::strtod(f[first_metric + m].c_str(), nullptr) : NAN;
+        values[f[2]].push_back(v);
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+      if (!std::isfinite(lo)) continue;
+      constexpr int kSteps = 20;
+      nlohmann::ordered_json thresholds = nlohmann::ordered_json::array();
+      for (int k = 0; k <= kSteps; ++k) thresholds.push_back(lo + (hi - lo) * k / kSteps);
+      nlohmann::ordered_json shares = nlohmann::ordered_json::object();
+      for (const std::string& c : study.controllers) {
+        const auto& v = values[c];
+        nlohmann::ordered_json share = nlohmann::ordered_json::array();
+        for (const auto& t : thresholds) {
+          const auto under = std::count_if(v.begin(), v.end(), [&](double x) {
+            return std::isfinite(x) && x <= t.get<double>();
+          });
+          share.push_back(v.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(v.size()));
+        }
+        shares[c] = share;
+      }
+      profiles.push_back({{"metric", metric}, {"thresholds", thresholds}, {"share_at_or_under", shares}});
+    }
+    summary["profiles"] = profiles;
+  }
   // paired comparisons between the controllers, over the draws every one of them met
   if (study.controllers.size() >= 2) {
     const StudyComparisons compared = CompareControllers(study, rows);

@@ -163,6 +163,9 @@ void ForEachRun(const StudySpec& study, F visit) {
             case Distribution::kLogUniform:
               x = std::exp(std::log(p.a) + (std::log(p.b) - std::log(p.a)) * Uniform01(rng));
               break;
+            case Distribution::kUniformInteger:
+              x = std::min(p.b, p.a + std::floor((p.b - p.a + 1.0) * Uniform01(rng)));
+              break;
           }
           sampled.push_back(Text(x));
         }
@@ -569,7 +572,8 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                               errors, *dist, p.Path("distribution"),
                               {{"uniform", Distribution::kUniform},
                                {"normal", Distribution::kNormal},
-                               {"log_uniform", Distribution::kLogUniform}});
+                               {"log_uniform", Distribution::kLogUniform},
+                               {"uniform_integer", Distribution::kUniformInteger}});
                           if (!d) return;
                           out.distribution = *d;
                           if (*d == Distribution::kNormal) {
@@ -585,6 +589,16 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                             auto hi = scenario_internal::RequireNumber(p, "max", bound);
                             for (const char* k : {"mean", "std"}) {
                               if (p.Get(k)) errors.Add(p.Get(k)->source, p.Path(k), "not used by this distribution");
+                            }
+                            const bool whole = *d == Distribution::kUniformInteger;
+                            for (const auto& [k, v] : {std::pair{"min", lo}, std::pair{"max", hi}}) {
+                              if (whole && v && (*v != std::floor(*v) || std::abs(*v) > 1e9)) {
+                                errors.Add(p.Get(k)->source, p.Path(k),
+                                           fmt::format("expected a whole number from -1e9 to 1e9 "
+                                                       "for distribution uniform_integer (got {})",
+                                                       p.Get(k)->text));
+                                lo = hi = std::nullopt;
+                              }
                             }
                             if (lo && hi && !(*hi > *lo)) {
                               errors.Add(p.Get("max")->source, p.Path("max"),

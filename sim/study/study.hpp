@@ -13,7 +13,12 @@
 
 namespace twistbench {
 
-enum class Distribution { kUniform, kNormal, kLogUniform };
+enum class Distribution {
+  kUniform,
+  kNormal,
+  kLogUniform,
+  kUniformInteger,  ///< a whole number from min to max, each equally likely (a path_seed)
+};
 
 /// One axis of the sweep grid: a key path and the values it takes (YAML scalars, as text).
 struct SweepAxis {
@@ -25,8 +30,8 @@ struct SweepAxis {
 struct McParameter {
   std::string key;
   Distribution distribution = Distribution::kUniform;
-  double a = 0.0;  ///< uniform, log_uniform: min; normal: mean
-  double b = 0.0;  ///< uniform, log_uniform: max; normal: standard deviation
+  double a = 0.0;  ///< uniform, log_uniform, uniform_integer: min; normal: mean
+  double b = 0.0;  ///< uniform, log_uniform, uniform_integer: max; normal: standard deviation
 };
 
 struct StudySpec {

@@ -1,5 +1,5 @@
 // ARCOS packets against byte sequences worked by hand from the protocol description
-// (../shared/pioneer3dx.md): header FA FB, count, payload, checksum of big-endian pairs.
+// (docs/arcos.md, "Wire format"): header FA FB, count, payload, checksum of big-endian pairs.
 #include "sim/arcos/packet.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // every scenario file in scenarios/ and tests/data/, for bad values of every key that
 // docs/scenario.md documents (given with --set), and for each key of two full scenario files
 // given a bad value in the file, against tests/data/loader_messages.txt. A change of how keys are
-// declared or read (issue #11: the struct as the schema) must leave every line as it is:
+// declared or read (the struct as the schema) must leave every line as it is:
 // the same problems, in the same order, at the same file:line:col, with the same words. After
 // a deliberate change of a message, regenerate with
 //   TWISTBENCH_UPDATE_GOLDEN=1 build/tests/twistbench_sim_tests --gtest_filter='LoaderMessagesTest.*'

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -121,6 +122,32 @@ TEST_F(StudyTest, EnumeratesEveryCombinationWithSharedSamples) {
   }
 }
 
+// a path drawn per sample: uniform_integer gives whole numbers from min to max, each of them
+TEST_F(StudyTest, PathSeedsAreSampledAsWholeNumbers) {
+  const StudySpec s = Study(R"(
+name: paths
+base: ../path_family.yaml
+controllers: [stsmc, smc]
+monte_carlo:
+  samples: 40
+  parameters:
+    - {key: reference.path_family.path_seed, distribution: uniform_integer, min: 3, max: 6}
+)");
+  std::set<std::string> seen;
+  for (const RunSpec& r : EnumerateRuns(s)) seen.insert(r.parameter_values[0]);
+  EXPECT_EQ(seen, (std::set<std::string>{"3", "4", "5", "6"}));
+  const fs::path file = dir_ / "bad.yaml";
+  std::ofstream(file) << "name: bad\nbase: " << TWISTBENCH_SOURCE_DIR
+                      << "/scenarios/path_family.yaml\nmonte_carlo:\n  samples: 2\n  parameters:\n"
+                         "    - {key: reference.path_family.path_seed, distribution: "
+                         "uniform_integer, min: 0.5, max: 6}\n";
+  const StudyLoadResult bad = LoadStudy(file);
+  ASSERT_EQ(bad.errors.size(), 1u);
+  EXPECT_EQ(bad.errors[0].Format(),
+            file.string() + ":6:82: monte_carlo.parameters[0].min: expected a whole number from "
+                            "-1e9 to 1e9 for distribution uniform_integer (got 0.5)");
+}
+
 TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
   const StudySpec s = Study(kSmall);
   const BatchOptions one = Options(1, 0, 1, false, dir_ / "j1");
@@ -204,6 +231,21 @@ TEST_F(StudyTest, SummaryComparesControllersPairedByDraw) {
                      : c["mean_diff"]["lo"].get<double>() > 0.0 ? "worse"
                                                                : "inconclusive");
   EXPECT_NE(ReadFile(dir_ / "out" / "summary.md").find("## Paired comparisons"), std::string::npos);
+  // the performance profile: at its largest threshold every ok run is under it, and each share
+  // is the count of the rows at or under its threshold
+  const nlohmann::json* profile = nullptr;
+  for (const auto& p : summary["profiles"]) {
+    if (p["metric"] == "rms_Lh_e_m") profile = &p;
+  }
+  ASSERT_NE(profile, nullptr);
+  const auto& t = (*profile)["thresholds"];
+  ASSERT_EQ(t.size(), 21u);
+  EXPECT_DOUBLE_EQ((*profile)["share_at_or_under"]["stsmc"].back().get<double>(), 1.0);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    int under = 0;
+    for (std::size_t r = 0; r < 12; r += 2) under += values[r] <= t[k].get<double>() ? 1 : 0;
+    EXPECT_DOUBLE_EQ((*profile)["share_at_or_under"]["stsmc"][k].get<double>(), under / 6.0) << k;
+  }
 }
 
 TEST_F(StudyTest, BulletResultsDoNotDependOnTheNumberOfWorkers) {

@@ -532,7 +532,7 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
       << n.output;
 }
 
-// --- `twistbench serve` hardened (issue 12): a handshake timeout, an idle timeout, a cap on the
+// --- `twistbench serve` hardened: a handshake timeout, an idle timeout, a cap on the
 // record, and an unusable --out found before serving. Real serve processes on free loopback
 // ports, driven by a raw socket speaking ARCOS bytes worked by hand; every wait is bounded.
 
