@@ -1,7 +1,8 @@
 #pragma once
 /// A family of paths with sharp turns, drawn from a seed: the waypoints a `waypoints` reference
 /// plans, so that a study's verdict can be over paths as well as plants. Each member of a
-/// family is its `path_seed`; the same seed gives the same waypoints on every platform.
+/// family is its `path_seed`; the same seed gives the same waypoints wherever std::sin and
+/// std::cos round alike.
 
 #include <array>
 #include <cstdint>
@@ -15,7 +16,7 @@ namespace twistbench {
 
 enum class PathFamilyKind {
   kTurns,        ///< straight legs joined by corners of random side and angle
-  kLaneChange,   ///< straight legs in two lanes, each change a short diagonal at `turn_deg`
+  kLaneChange,   ///< straight legs in two lanes, each change a short diagonal at `change_deg`
   kFigureEight,  ///< laps of two loops of random radius, crossing at the start
 };
 
@@ -51,11 +52,11 @@ struct PathFamily {
                       .doc = "a leg's length, drawn uniformly from [min, max]; min <= max <= 1000"}));
     a.Visit(F(turn_deg,
               {.key = "turn_deg", .unit = "deg", .rule = Rule::kPositive,
-               .doc = "`turns`: a corner's angle, drawn uniformly from [min, max]; max < 180"}));
+               .doc = "`turns`: a corner's angle, drawn uniformly from [min, max]; max <= 179"}));
     a.Visit(F(change_deg,
               {.key = "change_deg", .unit = "deg", .rule = Rule::kPositive,
                .doc = "`lane_change`: a change's heading from the lanes' direction, drawn "
-                      "uniformly from [min, max]; max < 90"}));
+                      "uniformly from [min, max]; max <= 89"}));
     a.Visit(F(lane_m, {.key = "lane_m", .unit = "m", .rule = Rule::kIn, .lo = 0.05, .hi = 100.0,
                        .doc = "`lane_change`: the offset between the two lanes"}));
     a.Visit(F(radius_m, {.key = "radius_m", .unit = "m", .rule = Rule::kIn, .lo = 0.1, .hi = 100.0,

@@ -251,7 +251,7 @@ def main():
                 f"{100 * LEVEL:g} % BCa intervals: against SMC (reduced when the interval of the "
                 "mean difference lies below zero), and against fl (eliminated when the interval "
                 "lies within a quarter of fl's mean TV on either side: an equivalence margin).", "",
-                "| plant | draws | mean STSMC - SMC [rad/s per s] | verdict | mean STSMC - fl | margin | within |",
+                "| plant | pairs | mean STSMC - SMC [rad/s per s] | verdict | mean STSMC - fl | margin | within |",
                 "|---|---|---|---|---|---|---|"]
     reduced = eliminated = True
     for plant in PLANTS:
@@ -619,7 +619,38 @@ def main():
                 f"zero: STSMC on {st['kinematic'][3]} of {st['kinematic'][0]} kinematic paths and "
                 f"{st['bullet'][3]} of {st['bullet'][0]} Bullet paths. Runs ok with a warning "
                 f"(wound up): STSMC {st['kinematic'][2]} kinematic, {st['bullet'][2]} Bullet."]
+    # the times, the speed limit and the reaching of s on the paths too
+    section += ["", "Reaching and settling on the paths, STSMC against SMC paired by path: "
+                "P(STSMC's time is shorter), a time never reached counting as longer; and the "
+                "share of paths whose command exceeds 0.5 m/s, and on which s1 and s2 reach "
+                "their bands and stay.", "",
+                "| robot | time | draws | P(STSMC shorter) | verdict |", "|---|---|---|---|---|"]
+    times8 = []
+    for robot in ["kinematic", "bullet"]:
+        for i, key in enumerate(keys):
+            c = over_paths(robot, key, seed=820 + i)
+            v = p_verdict(c)
+            times8.append(v)
+            word = {"better": "shorter", "worse": "longer"}.get(v, "inconclusive")
+            section.append(f"| {robot} | {key} | {c['draws']} | {interval(c['p_better'], 2)} | {word} |")
+    section += ["", "| robot | law | paths above 0.5 m/s | s1 reaches | s2 reaches |",
+                "|---|---|---|---|---|"]
+    for robot in ["kinematic", "bullet"]:
+        for law in ["stsmc", "smc"]:
+            runs = studies[f"paths_{robot}"][law]
+            above = sum(number(r, "peak_v_cmd_mps") > V_LIMIT + 1e-9 for r in runs)
+            n1 = sum(not math.isnan(number(r, "reaching_time_s1_s")) for r in runs)
+            n2 = sum(not math.isnan(number(r, "reaching_time_s2_s")) for r in runs)
+            section.append(f"| {robot} | {law} | {above} of {len(runs)} | {n1} of {len(runs)} | "
+                           f"{n2} of {len(runs)} |")
+    section += ["", f"On the paths STSMC's times are shorter in {times8.count('better')} of the 8 "
+                f"(robot, time) pairs, longer in {times8.count('worse')}, inconclusive in "
+                f"{times8.count('inconclusive')}: **{tally(times8)}**."]
     md += section + [""]
+    rows.append(("on 12 drawn paths: reaching and settling times decrease against SMC",
+                 "`paths_{kinematic,bullet}`, P(shorter) paired by path",
+                 f"shorter in {times8.count('better')} of 8", f"shorter in {times8.count('worse')} of 8",
+                 f"{tally(times8)} ({times8.count('inconclusive')} of 8 inconclusive)"))
     paths_track = tally([v8[r, "rms_Lh_e_m"]["verdict"] for r in ["kinematic", "bullet"]])
     paths_chat = tally([v8[r, "tv_w_cmd_radps_per_s"]["verdict"] for r in ["kinematic", "bullet"]])
     rows.append(("on 12 drawn paths: STSMC tracks better than SMC",

@@ -14,7 +14,7 @@ import sys
 
 METRICS = [("rms_Lh_e_m", "RMS of Lh_e [m]"), ("rms_phi_e_rad", "RMS of phi_e [rad]"),
            ("tv_w_cmd_radps_per_s", "TV of w_cmd [rad/s per s]")]
-FIXED = {"run_id", "base", "controller", "sample", "seed", "status", "reason"}
+FIXED = {"run_id", "base", "controller", "sample", "seed", "status", "reason", "warnings"}
 
 
 def save(fig, path):

@@ -1,7 +1,7 @@
 # The claims over paths the paper never tried: 12 paths drawn from three families with sharp
 # turns (reference.path_family: turns, lane changes, figure-eights; 4 paths each), the paper's
 # gains and formation, the unicycle behind the real firmware (scenarios/path_family.yaml).
-# tools/paper_claims.py adds the paper's own path as a thirteenth stratum.
+# tools/paper_claims.py compares the laws paired by path, stratified by family.
 name: claims_paths_kinematic
 base: ../path_family.yaml
 seed: 105

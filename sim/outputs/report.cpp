@@ -524,7 +524,8 @@ std::string StudyReport(const fs::path& dir, int& images) {
     body += fmt::format(
         "<p>A &minus; B over the draws both met (the same base, sweep point and sample), with "
         "{} % {} bootstrap intervals; lower is better. The verdict is <q>better</q> or "
-        "<q>worse</q> only when the interval of the mean difference excludes zero.</p>\n"
+        "<q>worse</q> only when the interval of the mean difference excludes zero, or, where a "
+        "run is not ok or a value never reached, when P(A better)'s excludes one half.</p>\n"
         "<div class=\"scroll\"><table>\n<thead><tr><th class=\"text\">A vs B</th>"
         "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A &minus; B [interval]</th>"
         "<th>P(A better) [interval]</th><th>d<sub>z</sub></th><th class=\"text\">verdict</th>"
@@ -631,6 +632,32 @@ std::string CompareReportHtml(const fs::path& dir) {
       body += fmt::format("<td class=\"text\">{}</td></tr>\n", Html(m.unit));
     }
     body += "</tbody>\n</table></div>\n</details>\n</section>\n";
+  }
+  // the distribution checks over the suite's study, when it has one
+  if (j.contains("draws") && j["draws"].is_object()) {
+    const Json& d = j["draws"];
+    nav += "<li><a href=\"#draws\">distribution checks</a></li>";
+    body += fmt::format(
+        "<section id=\"draws\">\n<h2>Distribution checks</h2>\n<p>Over the draws of study "
+        "<code>{}</code> ({} runs, {} not ok), {} % bootstrap intervals.</p>\n<div "
+        "class=\"scroll\"><table>\n<thead><tr><th class=\"text\">check</th><th>draws</th>"
+        "<th>used</th><th>estimate [interval]</th><th>threshold</th><th class=\"text\">result"
+        "</th></tr></thead>\n<tbody>\n",
+        Cell(d.value("study", Json(""))), Cell(d.value("runs", Json(0))),
+        Cell(d.value("not_ok", Json(0))), Cell(Json(100.0 * d.value("level", 0.95))));
+    for (const Json& c : d.value("checks", Json::array())) {
+      if (!c.is_object()) continue;
+      const bool pass = c.value("pass", false);
+      body += fmt::format(
+          "<tr><td class=\"text\"><code>{}</code></td><td>{}</td><td>{}</td><td>{} [{}, {}]"
+          "</td><td>{}</td><td class=\"text\"><span class=\"{}\">{}</span> {}</td></tr>\n",
+          Cell(c.value("text", Json(""))), Cell(c.value("draws", Json(0))),
+          Cell(c.value("used", Json(0))), Cell(c.value("estimate", Json())),
+          Cell(c.value("lo", Json())), Cell(c.value("hi", Json())),
+          Cell(c.value("threshold", Json(0.0))), pass ? "ok" : "bad", pass ? "pass" : "FAIL",
+          Cell(c.value("why", Json(""))));
+    }
+    body += "</tbody>\n</table></div>\n</section>\n";
   }
   return Page(fmt::format("twistbench: compare {}", suite), header, nav, body);
 }

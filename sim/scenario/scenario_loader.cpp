@@ -437,9 +437,11 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
       length_m += (out.waypoints_m[i] - out.waypoints_m[i - 1]).norm();
     }
     if (const double samples = length_m / out.limits.ds_m; samples > kMaxPathSamples) {
-      const TreeNode* at = ref.Get("ds_m") != nullptr ? ref.Get("ds_m") : ref.Get("waypoints_m");
-      if (at != nullptr) {
-        errors.Add(at->source, ref.Path(ref.Get("ds_m") != nullptr ? "ds_m" : "waypoints_m"),
+      const char* key = ref.Get("ds_m") != nullptr         ? "ds_m"
+                        : ref.Get("waypoints_m") != nullptr ? "waypoints_m"
+                                                            : "path_family";
+      if (const TreeNode* at = ref.Get(key)) {
+        errors.Add(at->source, ref.Path(key),
                    fmt::format("the path is {:.6g} m long: {:.3g} samples of ds_m = {:g} m, more "
                                "than the {:g} a plan may have (raise ds_m)",
                                length_m, samples, out.limits.ds_m, kMaxPathSamples));

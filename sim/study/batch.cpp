@@ -242,8 +242,10 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
   std::string md = fmt::format(
       "## Paired comparisons\n\nA - B over the draws both met (same base, sweep point and "
       "sample), {:g} % {} bootstrap intervals ({} resamples, stratified by base and sweep "
-      "point when each has two or more pairs, else pooled); lower is better; a verdict is `better` or `worse` only when the interval of the "
-      "mean difference excludes zero.\n\n",
+      "point when each has two or more pairs, else pooled); lower is better. A verdict is "
+      "`better` or `worse` only when the interval of the mean difference excludes zero, or, "
+      "where a run is not ok or a value never reached, when P(A better)'s interval excludes "
+      "one half (a run not ok ranks last).\n\n",
       100.0 * c.level, c.method == BootstrapMethod::kBca ? "BCa" : "percentile", c.resamples);
   md += "| A vs B | point | metric | pairs | mean A - B [interval] | median A - B [interval] | "
         "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -397,7 +399,9 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
       if (!std::isfinite(lo)) continue;
       constexpr int kSteps = 20;
       nlohmann::ordered_json thresholds = nlohmann::ordered_json::array();
-      for (int k = 0; k <= kSteps; ++k) thresholds.push_back(lo + (hi - lo) * k / kSteps);
+      for (int k = 0; k <= kSteps; ++k) {
+        thresholds.push_back(k == kSteps ? hi : lo + (hi - lo) * k / kSteps);  // the worst, exactly
+      }
       nlohmann::ordered_json shares = nlohmann::ordered_json::object();
       for (const std::string& c : study.controllers) {
         const auto& v = values[c];

@@ -21,6 +21,7 @@
 #include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/batch.hpp"
+#include "sim/study/journal.hpp"
 #include "sim/study/paired_stats.hpp"
 #include "sim/study/study.hpp"
 
@@ -465,6 +466,10 @@ std::string ClearDrawsFolder(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir, ec)) {
     return fmt::format("{}: not a folder; a comparison writes its draws there", dir.string());
   }
+  // not while another comparison's batch holds it (the lock is released when this returns,
+  // before this comparison's batch takes it)
+  FolderLock lock;
+  if (std::string why; !lock.Take(dir, why)) return why;
   std::vector<std::filesystem::path> ours;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
@@ -474,7 +479,9 @@ std::string ClearDrawsFolder(const std::filesystem::path& dir) {
     }
     ours.push_back(entry.path());
   }
-  for (const auto& p : ours) std::filesystem::remove(p, ec);
+  for (const auto& p : ours) {
+    if (p.filename() != ".lock") std::filesystem::remove(p, ec);
+  }
   return "";
 }
 
@@ -538,8 +545,11 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
       r.interval = p.mean_diff;
       const int enough = MinPairsForVerdict(config.level);
       const double bound = below ? p.mean_diff.hi : p.mean_diff.lo;
-      r.pass = p.pairs >= enough && holds(bound, 0.0);
-      r.why = p.pairs < enough
+      r.pass = p.pairs >= enough && p.pairs == r.draws && holds(bound, 0.0);
+      r.why = p.pairs < r.draws
+                  ? fmt::format("{} of {} draws have no value of a side (a run not ok, a time "
+                                "never reached)", r.draws - p.pairs, r.draws)
+              : p.pairs < enough
                   ? fmt::format("{} pairs; a verdict needs {} or more", p.pairs, enough)
                   : fmt::format("mean(left - right) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: "
                                 "{} {} 0 {}",

@@ -178,16 +178,18 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Stati
       den += d * d;
     }
     const double a = den > 0.0 ? num / (6.0 * std::pow(den, 1.5)) : 0.0;
-    // a share of 0 or 1 leaves no bias correction to make: the percentile interval then
-    if (share > 0.0 && share < 1.0) {
-      const double z0 = boost::math::quantile(normal, share);
-      const auto adjusted = [&](double z_q) {
-        const double z = z0 + z_q;
-        return boost::math::cdf(normal, z0 + z / (1.0 - a * z));
-      };
-      q_lo = adjusted(z_alpha);
-      q_hi = adjusted(-z_alpha);
-    }
+    // the estimate at an end of its bootstrap distribution: the bias as large as B resamples
+    // can show, not none
+    const double b = static_cast<double>(theta.size());
+    const double z0 = boost::math::quantile(normal, std::clamp(share, 0.5 / b, 1.0 - 0.5 / b));
+    const auto adjusted = [&](double z_q) {
+      const double z = z0 + z_q;
+      // past the pole of the acceleration's correction the tail would flip: keep it in its tail
+      const double denominator = std::max(1.0 - a * z, 1e-3);
+      return boost::math::cdf(normal, z0 + z / denominator);
+    };
+    q_lo = adjusted(z_alpha);
+    q_hi = adjusted(-z_alpha);
   }
   out.lo = Quantile(theta, q_lo);
   out.hi = Quantile(theta, q_hi);
@@ -281,9 +283,10 @@ PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const Boots
   out.effect_size = sd > 0.0 ? out.mean_diff.estimate / sd : 0.0;
 
   const int enough = MinPairsForVerdict(config.level);
-  // a run not ok has no value to difference: where there is one, P(A better), which ranks it
-  // last, decides (above one half better, below worse); else the mean difference does
-  out.by_p_better = out.a_not_ok + out.b_not_ok > 0;
+  // a run not ok, or a value never reached, has no value to difference: where there is one,
+  // P(A better), which ranks it last, decides (above one half better, below worse); else the
+  // mean difference does
+  out.by_p_better = out.a_not_ok + out.b_not_ok + out.undefined > 0;
   const Interval& decides = out.by_p_better ? out.p_better : out.mean_diff;
   const double zero = out.by_p_better ? 0.5 : 0.0;
   const int count = out.by_p_better ? out.draws : out.pairs;

@@ -91,10 +91,11 @@ struct PairedComparison {
   /// ok one, a value never reached below every finite one; ties count one half.
   Interval p_better;
   double effect_size = 0.0;  ///< d_z: mean(A - B) / std(A - B) (0 when both are 0)
-  /// From mean_diff; when a run of either is not ok (it has no value to difference), from
-  /// p_better instead: better when its interval lies above one half, worse below.
+  /// From mean_diff; when a run of either is not ok or a value is never reached (no value to
+  /// difference), from p_better instead: better when its interval lies above one half, worse
+  /// below (over `draws`, not `pairs`, then).
   Verdict verdict = Verdict::kInconclusive;
-  bool by_p_better = false;  ///< the verdict is p_better's (a run was not ok)
+  bool by_p_better = false;  ///< the verdict is p_better's (a run was not ok, a value missing)
   /// When inconclusive, the pairs at which the current variance would make the deciding
   /// interval's half-width equal to its distance from no difference (n (h / |d|)^2, an
   /// estimate); -1 when there is no distance.
