@@ -342,24 +342,9 @@ py::dict ComparePairedValues(const std::vector<double>& a, const std::vector<dou
   c.resamples = resamples;
   c.method = method == "bca" ? tb::BootstrapMethod::kBca : tb::BootstrapMethod::kPercentile;
   c.seed = seed;
-  const tb::PairedComparison p = tb::ComparePaired(draws, c);
-  py::dict d;
-  d["draws"] = p.draws;
-  d["pairs"] = p.pairs;
-  d["strata"] = p.strata;
-  d["a_not_ok"] = p.a_not_ok;
-  d["b_not_ok"] = p.b_not_ok;
-  d["undefined"] = p.undefined;
-  d["a_mean"] = p.a_mean;
-  d["b_mean"] = p.b_mean;
-  d["mean_diff"] = IntervalDict(p.mean_diff);
-  d["median_diff"] = IntervalDict(p.median_diff);
-  d["iqm_diff"] = IntervalDict(p.iqm_diff);
-  d["p_better"] = IntervalDict(p.p_better);
-  d["effect_size"] = p.effect_size;
-  d["verdict"] = std::string(tb::VerdictName(p.verdict));
-  d["verdict_from"] = p.by_p_better ? "p_better" : "mean_diff";
-  d["pairs_to_settle"] = p.pairs_to_settle;
+  // the fields of summary.json's comparisons, from the one place that names them
+  py::dict d = py::module_::import("json").attr("loads")(
+      tb::PairedComparisonJson(tb::ComparePaired(draws, c)));
   d["level"] = level;
   return d;
 }

@@ -206,33 +206,39 @@ nlohmann::ordered_json StatisticsJson(const BootstrapConfig& c) {
           {"strata", "base and sweep point"}};
 }
 
+// a comparison's numbers, as summary.json and Python's compare_paired give them
+nlohmann::ordered_json PairedJson(const PairedComparison& p) {
+  const auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"draws", p.draws},
+          {"pairs", p.pairs},
+          {"strata", p.strata},
+          {"a_not_ok", p.a_not_ok},
+          {"b_not_ok", p.b_not_ok},
+          {"undefined", p.undefined},
+          {"a_mean", number(p.a_mean)},
+          {"b_mean", number(p.b_mean)},
+          {"mean_diff", IntervalJson(p.mean_diff)},
+          {"median_diff", IntervalJson(p.median_diff)},
+          {"iqm_diff", IntervalJson(p.iqm_diff)},
+          {"p_better", IntervalJson(p.p_better)},
+          {"effect_size", p.effect_size},
+          {"verdict", std::string(VerdictName(p.verdict))},
+          {"verdict_from", p.by_p_better ? "p_better" : "mean_diff"},
+          {"pairs_to_settle", p.pairs_to_settle}};
+}
+
 nlohmann::ordered_json ComparisonsJson(const StudyComparisons& compared) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const ControllerComparison& c : compared.comparisons) {
-    const PairedComparison& p = c.result;
-    const auto number = [](double x) {
-      return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-    };
-    list.push_back({{"a", c.a},
-                    {"b", c.b},
-                    {"point", c.point.empty() ? "all" : c.point},
-                    {"metric", c.metric},
-                    {"draws", p.draws},
-                    {"pairs", p.pairs},
-                    {"strata", p.strata},
-                    {"a_not_ok", p.a_not_ok},
-                    {"b_not_ok", p.b_not_ok},
-                    {"undefined", p.undefined},
-                    {"a_mean", number(p.a_mean)},
-                    {"b_mean", number(p.b_mean)},
-                    {"mean_diff", IntervalJson(p.mean_diff)},
-                    {"median_diff", IntervalJson(p.median_diff)},
-                    {"iqm_diff", IntervalJson(p.iqm_diff)},
-                    {"p_better", IntervalJson(p.p_better)},
-                    {"effect_size", p.effect_size},
-                    {"verdict", std::string(VerdictName(p.verdict))},
-                    {"verdict_from", p.by_p_better ? "p_better" : "mean_diff"},
-                    {"pairs_to_settle", p.pairs_to_settle}});
+    nlohmann::ordered_json j = {{"a", c.a},
+                                {"b", c.b},
+                                {"point", c.point.empty() ? "all" : c.point},
+                                {"metric", c.metric}};
+    const nlohmann::ordered_json fields = PairedJson(c.result);
+    for (const auto& [key, value] : fields.items()) j[key] = value;
+    list.push_back(std::move(j));
   }
   return list;
 }
@@ -491,6 +497,10 @@ std::vector<StudyDraw> StudyDraws(const StudySpec& study, const std::map<int, st
     }
   }
   return draws;
+}
+
+std::string PairedComparisonJson(const PairedComparison& comparison) {
+  return PairedJson(comparison).dump();
 }
 
 StudyComparisons CompareControllers(const StudySpec& study,

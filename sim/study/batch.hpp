@@ -118,6 +118,10 @@ struct StudyComparisons {
 /// seeded from the study's seed and the names compared, so the same rows give the same numbers.
 StudyComparisons CompareControllers(const StudySpec& study, const std::map<int, std::string>& rows);
 
+/// A comparison as one JSON object (draws, pairs, the intervals, verdict, ...), the fields of
+/// summary.json's `comparisons` after a, b, point and metric; a non-finite number is null.
+std::string PairedComparisonJson(const PairedComparison& comparison);
+
 /// Combines the results of shard folders into `out_dir` exactly as an unsharded run writes
 /// them; bad input when a run is missing, found twice or of another study.
 StudyResult MergeShards(const StudySpec& study, const std::filesystem::path& out_dir,

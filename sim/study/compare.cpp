@@ -570,12 +570,7 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
       }
       std::vector<std::vector<double>> strata;
       for (auto& [id, v] : by_stratum) strata.push_back(std::move(v));
-      if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
-        std::vector<double> all;
-        for (const auto& v : strata) all.insert(all.end(), v.begin(), v.end());
-        strata = {all};
-      }
-      r.strata = static_cast<int>(strata.size());
+      r.strata = static_cast<int>(PoolThinStrata(strata).size());
       r.interval = BootstrapInterval(strata, StatisticNamed(check.function), config);
       r.threshold = check.threshold;
       const double bound = below ? r.interval.hi : r.interval.lo;

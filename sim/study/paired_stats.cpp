@@ -114,8 +114,20 @@ double StatisticOf(Statistic statistic, std::vector<double> values) {
   return Of(statistic, values);
 }
 
-Interval BootstrapInterval(const std::vector<std::vector<double>>& strata, Statistic statistic,
+std::vector<std::vector<double>> PoolThinStrata(std::vector<std::vector<double>> strata) {
+  std::erase_if(strata, [](const auto& v) { return v.empty(); });
+  if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
+    std::vector<double> all;
+    for (const auto& v : strata) all.insert(all.end(), v.begin(), v.end());
+    strata = {std::move(all)};
+  }
+  return strata;
+}
+
+Interval BootstrapInterval(const std::vector<std::vector<double>>& given, Statistic statistic,
                            const BootstrapConfig& config) {
+  // a stratum of one value cannot be resampled within: then the values are not stratified
+  const std::vector<std::vector<double>> strata = PoolThinStrata(given);
   std::vector<double> all;
   for (const auto& s : strata) all.insert(all.end(), s.begin(), s.end());
   Interval out;
@@ -249,16 +261,8 @@ PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const Boots
     ++out.pairs;
   }
   // a stratum of one pair cannot be resampled within: then the pairs are not stratified
-  const auto pool_if_thin = [](std::vector<std::vector<double>>& strata) {
-    std::erase_if(strata, [](const auto& v) { return v.empty(); });
-    if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
-      std::vector<double> all;
-      for (const auto& v : strata) all.insert(all.end(), v.begin(), v.end());
-      strata = {all};
-    }
-  };
-  pool_if_thin(diffs);
-  pool_if_thin(wins);
+  diffs = PoolThinStrata(std::move(diffs));
+  wins = PoolThinStrata(std::move(wins));
   out.strata = static_cast<int>(diffs.size());
   const double n = out.pairs;
   out.a_mean = out.pairs ? sum_a / n : kNaN;

@@ -45,8 +45,13 @@ struct Interval {
 /// The statistic of the values (NaN when there are none).
 double StatisticOf(Statistic statistic, std::vector<double> values);
 
+/// The strata a bootstrap resamples within: the non-empty ones, or all of them pooled into one
+/// when any holds a single value (a stratum of one value cannot be resampled within).
+std::vector<std::vector<double>> PoolThinStrata(std::vector<std::vector<double>> strata);
+
 /// A bootstrap interval of `statistic` over the values of every stratum pooled, resampling
-/// each stratum with replacement at its own size (one stratum: the ordinary bootstrap). The
+/// each stratum of PoolThinStrata(strata) with replacement at its own size (one stratum: the
+/// ordinary bootstrap). The
 /// tail levels are expanded for small samples (Hesterberg's expanded percentile: z becomes
 /// sqrt(n / (n - 1)) t_{n-1}), then BCa-corrected. Values must be finite; empty strata are
 /// ignored; no value at all gives NaN.

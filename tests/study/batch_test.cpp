@@ -187,7 +187,7 @@ TEST_F(StudyTest, SummaryComparesControllersPairedByDraw) {
     ++at_points;
   }
   EXPECT_EQ(at_points, 3);
-  EXPECT_EQ(summary["comparisons"][3 * 0]["point"], "all");
+  EXPECT_EQ(summary["comparisons"][0]["point"], "all");  // the overall ones come first
   ASSERT_NE(found, nullptr);
   const nlohmann::json& c = *found;
   EXPECT_EQ(c["draws"], 6);
