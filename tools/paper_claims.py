@@ -13,6 +13,7 @@ nothing and exits 1 when the file on disk differs (a verdict or a number changed
 PaperClaimsAreCurrent.
 """
 import argparse
+import concurrent.futures
 import math
 import pathlib
 import sys
@@ -44,6 +45,9 @@ NEAR_LH_M, NEAR_PHI_RAD = 0.03, 0.1
 V_LIMIT = 0.5  # m/s, the paper's "maximum linear speed"
 # a sharp turn: the virtual robot turning faster than 0.2 rad/s
 TURN_RADPS = 0.2
+# the paths of scenarios/claims/paths_*.yaml
+FAMILIES = ["turns", "lane_change", "figure_eight"]
+PATH_SEEDS = [1, 2, 3, 4]
 
 
 def fmt(x, digits=3):
@@ -93,19 +97,44 @@ def hf_fraction(t, w):
 def run_studies(jobs, work):
     studies = {}
     for name in ["initial_errors_ideal", "initial_errors_bullet", "robustness_ideal",
-                 "robustness_bullet", "paths_kinematic", "paths_bullet"]:
+                 "robustness_bullet", "paths_kinematic", "paths_bullet",
+                 "robustness_paths_kinematic", "robustness_paths_bullet"]:
         result = twistbench.batch(SCENARIOS / "claims" / f"{name}.yaml", jobs=jobs,
                                   out=work / name)
         studies[name] = by_law(result.rows)
     return studies
 
 
-def run_paths():
-    paths = {}
-    for plant, (_, scenario) in PLANTS_7.items():
-        for law in LAWS:
-            paths[plant, law] = twistbench.run(scenario, {"controller.type": law})
-    return paths
+def run_all(jobs):
+    """The runs whose logs a claim reads: each law on the paper's path on every plant of claim 7,
+    and STSMC on the 12 paths of scenarios/claims/paths_*.yaml, kinematic and Bullet. Each run
+    is deterministic; the threads only change the order they finish in."""
+    work = {(plant, law): (scenario, {"controller.type": law})
+            for plant, (_, scenario) in PLANTS_7.items() for law in LAWS}
+    for robot in ["kinematic", "bullet"]:
+        for family in FAMILIES:
+            for seed in PATH_SEEDS:
+                work["path", robot, family, seed] = (
+                    SCENARIOS / "path_family.yaml",
+                    {"reference.path_family.family": family, "reference.path_family.path_seed": seed,
+                     "reference.path_family.legs": 6, "robot.backend": robot})
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs or 2)) as pool:
+        futures = {k: pool.submit(twistbench.run, scenario, overrides)
+                   for k, (scenario, overrides) in work.items()}
+        return {k: f.result() for k, f in futures.items()}
+
+
+def velocity_differences(log):
+    """RMS of command - robot velocity: v on the straights and in the turns after the transient,
+    w on the same, and v in the first 10 s. A period's command is set against the velocity the
+    robot has at the end of that period (log.csv's v_robot is the one before the command)."""
+    after = log["t_s"][:-1] >= 10.0
+    turn = after & (np.abs(log["wd_radps"][:-1]) > TURN_RADPS)
+    straight = after & ~turn
+    dv = log["v_cmd_mps"][:-1] - log["v_robot_mps"][1:]
+    dw = log["w_cmd_radps"][:-1] - log["w_robot_radps"][1:]
+    rms = lambda x: float(np.sqrt(np.mean(x ** 2))) if len(x) else math.nan
+    return rms(dv[straight]), rms(dv[turn]), rms(dw[straight]), rms(dw[turn]), rms(dv[~after])
 
 
 def verdict(yes, no):
@@ -171,7 +200,7 @@ def main():
 
     with tempfile.TemporaryDirectory(prefix="twistbench-claims-") as tmp:
         studies = run_studies(a.jobs, pathlib.Path(tmp))
-    paths = run_paths()
+    paths = run_all(a.jobs)
     md = []
     rows = []  # the summary table: claim, test, STSMC, SMC, verdict
 
@@ -505,17 +534,7 @@ def main():
     diff = {}
     for plant in PLANTS_7:
         for law in LAWS:
-            log = paths[plant, law].log
-            # a period's command against the velocity the robot has at the end of that period
-            # (log.csv's v_robot is the one before the period's command); after the transient
-            after = log["t_s"][:-1] >= 10.0
-            turn = after & (np.abs(log["wd_radps"][:-1]) > TURN_RADPS)
-            straight = after & ~turn
-            dv = log["v_cmd_mps"][:-1] - log["v_robot_mps"][1:]
-            dw = log["w_cmd_radps"][:-1] - log["w_robot_radps"][1:]
-            rms = lambda x: float(np.sqrt(np.mean(x ** 2))) if len(x) else math.nan
-            diff[plant, law] = (rms(dv[straight]), rms(dv[turn]), rms(dw[straight]), rms(dw[turn]),
-                                rms(dv[~after]))
+            diff[plant, law] = velocity_differences(paths[plant, law].log)
             section.append(f"| {plant} | {law} | " + " | ".join(fmt(x, 4) for x in diff[plant, law]) + " |")
     d = diff["bullet", "stsmc"]
     # against the unicycle behind the same firmware: MobileSim, which the paper compared its
@@ -546,7 +565,7 @@ def main():
                  f"v: {fmt(diff['kinematic', 'smc'][1], 4)}, {fmt(diff['bullet', 'smc'][1], 4)} m/s; w: {fmt(diff['kinematic', 'smc'][3], 4)}, {fmt(diff['bullet', 'smc'][3], 4)} rad/s", v7))
 
     # 8. the claims on paths the paper never tried
-    families = ["turns", "lane_change", "figure_eight"]
+    families = FAMILIES
     section = ["## 8. The claims on paths the paper never tried", "",
                "A verdict on one path may be the path's. Twelve paths drawn from three families "
                "with sharp turns (`reference.path_family`, docs/scenario.md: turns, lane changes, "
@@ -646,11 +665,92 @@ def main():
     section += ["", f"On the paths STSMC's times are shorter in {times8.count('better')} of the 8 "
                 f"(robot, time) pairs, longer in {times8.count('worse')}, inconclusive in "
                 f"{times8.count('inconclusive')}: **{tally(times8)}**."]
+
+    # claim 3 on the paths: each draw its own path, plant error and push
+    def draw_key(r):
+        return (r["reference.path_family.family"], r["reference.path_family.path_seed"], r["sample"])
+
+    def over_draws(group, key, seed):
+        """STSMC against SMC over a study's draws, paired by (path, sample), stratified by family."""
+        ra = {draw_key(r): r for r in group["stsmc"]}
+        rb = {draw_key(r): r for r in group["smc"]}
+        ks = sorted(set(ra) & set(rb), key=lambda k: (families.index(k[0]), str(k[1]), k[2]))
+        return twistbench.compare_paired([number(ra[k], key) for k in ks], [number(rb[k], key) for k in ks],
+                                         strata=[families.index(k[0]) for k in ks],
+                                         a_ok=[ra[k]["status"] == "ok" for k in ks],
+                                         b_ok=[rb[k]["status"] == "ok" for k in ks], level=LEVEL, seed=seed)
+
+    section += ["", "Robustness on the paths (`robustness_paths_kinematic`: wheel radius +-3 %, "
+                "track +-5 %; `robustness_paths_bullet`: wheel radius +-2 %, mass -10 .. +30 %, a "
+                "push of 0 .. 100 N for 0.2 s at 30 s): each draw a path of its own from one of the "
+                "three families (4 per family) with its own plant error, STSMC against SMC paired by "
+                "draw, stratified by family.", "",
+                "| robot | metric | draws | not ok: STSMC, SMC | mean STSMC - SMC [interval] | P(STSMC better) | verdict |",
+                "|---|---|---|---|---|---|---|"]
+    v3p = {}
+    for robot in ["kinematic", "bullet"]:
+        for i, key in enumerate(["rms_Lh_e_m", "max_Lh_e_m"]):
+            c = over_draws(studies[f"robustness_paths_{robot}"], key, seed=840 + 2 * (robot == "bullet") + i)
+            v3p[robot, key] = c
+            section.append(f"| {robot} | {key} | {c['draws']} | {c['a_not_ok']}, {c['b_not_ok']} | "
+                           f"{interval(c['mean_diff'])} | {interval(c['p_better'], 2)} | "
+                           f"{c['verdict']}{settle(c)} |")
+    v3p_rms = [v3p[r, "rms_Lh_e_m"]["verdict"] for r in ["kinematic", "bullet"]]
+    section += ["", f"On RMS Lh_e STSMC is better on {v3p_rms.count('better')} of the 2 robots, worse "
+                f"on {v3p_rms.count('worse')}, inconclusive on {v3p_rms.count('inconclusive')}: "
+                f"**{tally(v3p_rms)}**."]
+
+    # claim 7 on the paths: STSMC's logs on each of the 12 paths, kinematic and Bullet
+    pk = [FAMILIES.index(f) for f in FAMILIES for _ in PATH_SEEDS]
+    d7 = {robot: [velocity_differences(paths["path", robot, f, k].log) for f in FAMILIES for k in PATH_SEEDS]
+          for robot in ["kinematic", "bullet"]}
+
+    def more(a, b, seed):
+        """a - b > 0 over the paths, paired by path, stratified by family: more when the interval
+        of the mean difference lies above zero (compare_paired's `worse`: lower is better)."""
+        c = twistbench.compare_paired(a, b, strata=pk, level=LEVEL, seed=seed)
+        word = {"worse": "more", "better": "less"}.get(c["verdict"], "inconclusive")
+        return c, word
+
+    section += ["", "Claim 7 on the paths: STSMC's RMS of command - robot velocity in the turns "
+                "(the virtual robot turning faster than 0.2 rad/s) on the 12 paths, the Bullet "
+                "robot against the unicycle behind the same firmware, and on the Bullet robot the "
+                "turns against the straights; paired by path, stratified by family.", "",
+                "| quantity | mean, Bullet [unit] | mean difference [interval] | verdict |",
+                "|---|---|---|---|"]
+    c7 = {}
+    for i, (name, col, other, unit, label) in enumerate([
+            ("v", 1, None, "m/s", "Bullet - kinematic, v in the turns"),
+            ("w", 3, None, "rad/s", "Bullet - kinematic, w in the turns"),
+            ("v", 1, 0, "m/s", "Bullet, v: turns - straights"),
+            ("w", 3, 2, "rad/s", "Bullet, w: turns - straights")]):
+        a7 = [x[col] for x in d7["bullet"]]
+        b7 = [x[other] for x in d7["bullet"]] if other is not None else [x[col] for x in d7["kinematic"]]
+        c, word = more(a7, b7, seed=860 + i)
+        c7[i] = word
+        section.append(f"| {label} | {float(np.mean(a7)):.4f} {unit} | {interval(c['mean_diff'])} | {word}{settle(c)} |")
+    greater_p = c7[0] == "more" and c7[1] == "more"
+    turns_p = c7[2] == "more" and c7[3] == "more"
+    v7p = ("confirmed" if greater_p and turns_p else
+           "refuted" if all(c7[i] == "less" for i in c7) else
+           f"depends: {'greater' if greater_p else 'not greater'} on the Bullet robot; in the turns "
+           f"than on the straights v {c7[2]}, w {c7[3]}")
+    section += ["", f"Greater on the Bullet robot in v and w: {'yes' if greater_p else 'no'}; greater "
+                f"in the turns than on the straights: {'yes' if turns_p else 'no'}: **{v7p}**."]
     md += section + [""]
     rows.append(("on 12 drawn paths: reaching and settling times decrease against SMC",
                  "`paths_{kinematic,bullet}`, P(shorter) paired by path",
                  f"shorter in {times8.count('better')} of 8", f"shorter in {times8.count('worse')} of 8",
                  f"{tally(times8)} ({times8.count('inconclusive')} of 8 inconclusive)"))
+    rows.append(("on 12 drawn paths: robust to parameter uncertainties and disturbances",
+                 "`robustness_paths_{kinematic,bullet}`, RMS Lh_e paired by draw, by family",
+                 ", ".join(f"{r} {interval(v3p[r, 'rms_Lh_e_m']['mean_diff'])} m" for r in ["kinematic", "bullet"]),
+                 ", ".join(f"{r}: {v3p[r, 'rms_Lh_e_m']['draws']} draws, {v3p[r, 'rms_Lh_e_m']['b_not_ok']} not ok (STSMC {v3p[r, 'rms_Lh_e_m']['a_not_ok']})" for r in ["kinematic", "bullet"]),
+                 tally(v3p_rms)))
+    rows.append(("on 12 drawn paths: velocity differences grow with the dynamics at sharp turns",
+                 "STSMC on the 12 paths, RMS of command - robot in turns, paired by path",
+                 f"Bullet against kinematic: v {c7[0]}, w {c7[1]}; turns against straights: v {c7[2]}, w {c7[3]}",
+                 "not run (STSMC's logs only)", v7p))
     paths_track = tally([v8[r, "rms_Lh_e_m"]["verdict"] for r in ["kinematic", "bullet"]])
     paths_chat = tally([v8[r, "tv_w_cmd_radps_per_s"]["verdict"] for r in ["kinematic", "bullet"]])
     rows.append(("on 12 drawn paths: STSMC tracks better than SMC",
