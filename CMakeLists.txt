@@ -101,7 +101,7 @@ add_subdirectory(tools)
 get_property(TWISTBENCH_BACKENDS GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
 list(TRANSFORM TWISTBENCH_BACKENDS PREPEND sim_ OUTPUT_VARIABLE TWISTBENCH_BACKEND_LIBRARIES)
 set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_scenario sim_plant
-    ${TWISTBENCH_BACKEND_LIBRARIES} sim_run sim_study sim_outputs sim_report render)
+    ${TWISTBENCH_BACKEND_LIBRARIES} sim_run sim_study sim_identify sim_outputs sim_report render)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})
   list(APPEND TWISTBENCH_LIBRARY_TARGETS twistbench_${lib})

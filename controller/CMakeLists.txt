@@ -28,6 +28,7 @@ add_library(twistbench_controller STATIC
   ${TWISTBENCH_GENERATED_INCLUDE}/control_laws.cpp
   metrics.cpp
   odometry.cpp
+  excitation.cpp
   path_family.cpp
   velocity_profile.cpp
   waypoint_planner.cpp

@@ -81,6 +81,23 @@ inline double WrapAngle(double a_rad) {
   return r;
 }
 
+/// The unicycle of eq. (1) moved for dt at a held twist (v, w): exactly, along its arc (a line
+/// when w dt is below 1e-9 rad, by the second-order expansion of the arc, exact to ~1e-18).
+inline void MoveAlongArc(Pose2& pose, double v_mps, double w_radps, double dt_s) {
+  const double th0 = pose.theta_rad;
+  const double dth = w_radps * dt_s;
+  if (std::abs(dth) < 1e-9) {
+    const double thm = th0 + 0.5 * dth;
+    pose.x_m += v_mps * dt_s * std::cos(thm);
+    pose.y_m += v_mps * dt_s * std::sin(thm);
+  } else {
+    const double r = v_mps / w_radps;
+    pose.x_m += r * (std::sin(th0 + dth) - std::sin(th0));
+    pose.y_m += -r * (std::cos(th0 + dth) - std::cos(th0));
+  }
+  pose.theta_rad = WrapAngle(th0 + dth);
+}
+
 /// sign with sign(0) = 0 (the paper's switching functions need it).
 constexpr double Sign(double x) { return (x > 0.0) ? 1.0 : ((x < 0.0) ? -1.0 : 0.0); }
 

@@ -56,6 +56,16 @@ drive_coulomb_friction_nm: 0.08             # assumption: gearbox ~0.04 N m plus
 velocity_loop_kp_v_per_radps: 5
 velocity_loop_ki_v_per_rad: 50
 
+# --- the velocity response identified on real Pioneer 3-DX robots (robot.backend: dynamic):
+# De La Cruz and Carelli's model, dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1,
+# dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2, from commands sent through each robot's own
+# firmware. Two published sets, as the UFES AuRoRA platform ships them:
+#   Pioneer 3-DX:              [0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590]
+#   Pioneer 3-DX with a laser: [0.2604, 0.2509, -0.0005, 0.9965, 0.0026, 1.0768]
+# The first is used: this model carries no laser (9 kg). Time constants th1/th4 = 0.56 s for
+# v, th2/th6 = 0.20 s for w; steady-state gains 1/th4 = 1.05, 1/th6 = 0.94.
+dynamic_theta: [0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590]
+
 # --- the motion firmware (ARCOS): set-point ramps and caps, applied on every backend unless a
 # scenario says `robot.firmware: ideal` (sim/firmware/). ARIA's params/p3dx.p sets all six to 0,
 # "the parameters from robot flash will be used"; the P3-DX's flash defaults were not found in

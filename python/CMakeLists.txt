@@ -20,7 +20,7 @@ endif()
 get_property(backends GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
 list(TRANSFORM backends PREPEND sim_)
 foreach(lib controller sim_io sim_hal sim_firmware sim_scenario sim_plant ${backends}
-            sim_run sim_study sim_report)
+            sim_run sim_study sim_identify sim_report)
   set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()
 
@@ -28,7 +28,7 @@ pybind11_add_module(twistbench_python MODULE NO_EXTRAS twistbench_module.cpp)
 set_target_properties(twistbench_python PROPERTIES
   OUTPUT_NAME twistbench
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(twistbench_python PRIVATE twistbench::sim_study twistbench::sim_run
+target_link_libraries(twistbench_python PRIVATE twistbench::sim_study twistbench::sim_run twistbench::sim_identify
                       twistbench::sim_report twistbench::sim_io fmt::fmt twistbench_warnings)
 
 set(TWISTBENCH_PYTHON_INSTALL_DIR

@@ -30,6 +30,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "controller/metrics.hpp"
+#include "sim/identify/identify.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
 #include "sim/outputs/report.hpp"
@@ -300,6 +301,42 @@ struct PyBatchResult {
 };
 
 // an interval as a dict
+// twistbench.identify: a Result's rows, a run folder or a log.csv
+py::dict IdentifyRun(const py::object& run, double holdout) {
+  tb::identify::Samples samples;
+  std::string name, why;
+  if (py::isinstance<PyResult>(run)) {
+    const PyResult& r = run.cast<const PyResult&>();
+    for (const tb::LogRow& row : r.run->rows) {
+      samples.t_s.push_back(row.t_s);
+      samples.v_cmd_mps.push_back(row.control.command.v_mps);
+      samples.w_cmd_radps.push_back(row.control.command.w_radps);
+      samples.v_mps.push_back(row.robot_twist.v_mps);
+      samples.w_radps.push_back(row.robot_twist.w_radps);
+    }
+    name = r.scenario->scenario.name;
+  } else {
+    fs::path path(py::str(run).cast<std::string>());
+    if (fs::is_directory(path)) path /= "log.csv";
+    const auto read = tb::identify::ReadSamples(path, why);
+    if (!read) throw py::value_error(why);
+    samples = *read;
+    name = path.string();
+  }
+  tb::identify::Options options;
+  options.holdout = holdout;
+  std::optional<tb::identify::Fit> fit;
+  {
+    py::gil_scoped_release release;
+    fit = tb::identify::Identify(samples, options, why);
+  }
+  if (!fit) throw py::value_error(name + ": " + why);
+  py::dict d = py::module_::import("json").attr("loads")(tb::identify::FitJson(*fit, name));
+  d["v_pred_mps"] = fit->v_pred_mps;
+  d["w_pred_radps"] = fit->w_pred_radps;
+  return d;
+}
+
 py::dict IntervalDict(const tb::Interval& i) {
   py::dict d;
   d["estimate"] = i.estimate;
@@ -668,6 +705,11 @@ PYBIND11_MODULE(twistbench, m) {
         "better): the mean, median and IQM of a - b with bootstrap intervals (stratified by "
         "strata), P(a better), d_z and a verdict: better, worse or inconclusive. a_ok, b_ok: "
         "whether each run ended ok (default all). Returns a dict.");
+  m.def("identify", &IdentifyRun, py::arg("run"), py::kw_only(), py::arg("holdout") = 0.3,
+        "De La Cruz and Carelli's velocity model fitted to a run (a Result, a run folder or a "
+        "log.csv), as `twistbench identify` fits it: a dict of theta, std_error, identified, "
+        "tau_v_s, tau_w_s, gain_v, gain_w, nrmse and the predictions v_pred_mps, w_pred_radps. "
+        "ValueError when the log cannot be fitted.");
   m.def("compare", &Compare, py::arg("suite"), py::kw_only(), py::arg("out") = py::none(),
         py::arg("jobs") = 0,
         "Runs a compare suite as `twistbench compare` does (out: runs/compare/NAME by default) and "

@@ -185,6 +185,16 @@ target_link_libraries(twistbench_sim_study PUBLIC twistbench::sim_run
                       PRIVATE PkgConfig::NLOPT nlohmann_json::nlohmann_json fmt::fmt Boost::headers
                               Threads::Threads twistbench_warnings)
 
+# identification of the velocity response from a run's log.csv (`twistbench identify`):
+# Eigen's least squares
+add_library(twistbench_sim_identify STATIC identify/identify.cpp)
+add_library(twistbench::sim_identify ALIAS twistbench_sim_identify)
+target_include_directories(twistbench_sim_identify PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
+target_link_libraries(twistbench_sim_identify PUBLIC Eigen3::Eigen
+                      PRIVATE twistbench::sim_io nlohmann_json::nlohmann_json fmt::fmt
+                              twistbench_warnings)
+
 # a run's pictures: snapshot scenes built from its recorded rows and drawn by render/ (which
 # never sees sim types: the arrow points from here to it), and the plot scripts run as child
 # processes. The only sim library that sees render/.

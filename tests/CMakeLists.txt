@@ -11,6 +11,7 @@ add_executable(twistbench_controller_tests
   controller/velocity_profile_test.cpp
   controller/waypoint_planner_test.cpp
   controller/table_reference_test.cpp
+  controller/excitation_test.cpp
 )
 target_include_directories(twistbench_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twistbench_controller_tests PRIVATE twistbench::controller GTest::gtest_main
@@ -35,9 +36,11 @@ add_executable(twistbench_sim_tests
   sim/physics_accuracy_test.cpp
   sim/disturbance_test.cpp
   sim/drive_train_test.cpp
+  sim/dynamic_robot_test.cpp
+  sim/identify_test.cpp
 )
 target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet twistbench::sim_mujoco fmt::fmt GTest::gtest_main
+target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet twistbench::sim_mujoco twistbench::sim_dynamic twistbench::sim_identify fmt::fmt GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_sim_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -121,7 +124,7 @@ add_executable(twistbench_arcos_tests
   arcos/arcos_robot_test.cpp
 )
 target_include_directories(twistbench_arcos_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twistbench_arcos_tests PRIVATE twistbench::sim_arcos twistbench::sim_run util
+target_link_libraries(twistbench_arcos_tests PRIVATE twistbench::sim_arcos twistbench::sim_run twistbench::sim_identify util
                       GTest::gtest_main twistbench_warnings)
 target_compile_definitions(twistbench_arcos_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

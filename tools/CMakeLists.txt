@@ -1,6 +1,7 @@
 # the `twistbench` command line
-add_executable(twistbench twistbench_main.cpp study_commands.cpp serve_command.cpp)
-target_link_libraries(twistbench PRIVATE twistbench::sim_run twistbench::sim_study
+add_executable(twistbench twistbench_main.cpp study_commands.cpp serve_command.cpp
+               identify_command.cpp)
+target_link_libraries(twistbench PRIVATE twistbench::sim_run twistbench::sim_study twistbench::sim_identify
                       twistbench::sim_outputs twistbench::sim_report twistbench::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       twistbench_warnings)
 target_compile_definitions(twistbench PRIVATE TWISTBENCH_VERSION="${PROJECT_VERSION}"
@@ -14,7 +15,7 @@ endif()
 install(TARGETS twistbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the plot scripts, where the binary looks for them: share/twistbench/tools beside its folder,
 # in the build tree as once installed
-foreach(script plot_run.py plot_study.py plot_tune.py)
+foreach(script plot_run.py plot_study.py plot_tune.py plot_identify.py)
   configure_file(${script} ${CMAKE_BINARY_DIR}/share/twistbench/tools/${script} COPYONLY)
   install(PROGRAMS ${script} DESTINATION ${CMAKE_INSTALL_DATADIR}/twistbench/tools)
 endforeach()

@@ -20,6 +20,7 @@
 #include "sim/outputs/snapshots.hpp"
 #include "cli_checks.hpp"
 #include "study_commands.hpp"
+#include "identify_command.hpp"
 #include "serve_command.hpp"
 
 namespace tb = twistbench;
@@ -365,6 +366,7 @@ int main(int argc, char** argv) {
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
   const auto serve_command = tb::cli::AddServeCommand(app);
+  const auto identify_command = tb::cli::AddIdentifyCommand(app);
 
 #ifdef TWISTBENCH_HAVE_BENCHMARK
   CLI::App* bench = app.add_subcommand(
@@ -386,6 +388,7 @@ int main(int argc, char** argv) {
     if (schema->parsed()) return Schema(schema_markdown);
     if (auto code = tb::cli::RunStudyCommands(*study_commands)) return *code;
     if (auto code = tb::cli::RunServeCommand(*serve_command)) return *code;
+    if (auto code = tb::cli::RunIdentifyCommand(*identify_command)) return *code;
 #ifdef TWISTBENCH_HAVE_BENCHMARK
     if (bench->parsed()) return RunBenchmarks(bench->remaining());
 #endif

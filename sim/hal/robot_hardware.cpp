@@ -1,5 +1,8 @@
 #include "sim/hal/robot_hardware.hpp"
 
+#include <cmath>
+#include <numbers>
+
 #include "controller/check.hpp"
 
 namespace twistbench {
@@ -34,6 +37,21 @@ HalStatus RobotHardware::Read(double t_s, SensorState& out) {
 HalStatus RobotHardware::Write(double t_s, const WheelSpeeds& command) {
   if (state_ != State::kActive) return HalStatus::Error("write: robot is not active");
   return DoWrite(t_s, command);
+}
+
+void ReadIdealSensors(double t_s, const WheelSpeeds& wheels, double w_radps,
+                      double heading_unwrapped_rad, const Pose2& pose,
+                      const double (&wheel_angle_rad)[2], SensorState& s) {
+  s.t_s = t_s;
+  s.wheel_speeds = wheels;
+  s.gyro_z_radps = w_radps;
+  s.gyro_angle_rad = heading_unwrapped_rad;
+  s.has_reported_pose = true;
+  s.reported_pose = pose;
+  s.ticks_per_wheel_rev = 2.0 * std::numbers::pi * 1e6;
+  for (int i = 0; i < 2; ++i) {
+    s.encoder_ticks[i] = static_cast<std::int64_t>(std::llround(wheel_angle_rad[i] * 1e6));
+  }
 }
 
 }  // namespace twistbench

@@ -91,4 +91,11 @@ class SimulatedPlant {
   virtual PlantTelemetry Telemetry() const { return {}; }
 };
 
+/// The ideal sensors of a robot model without noise (the kinematic and dynamic robots): the
+/// wheel speeds, a gyro of the true rate and unwrapped heading, the exact pose, and encoders of
+/// the wheel angles [right, left] in ticks of 1e-6 rad.
+void ReadIdealSensors(double t_s, const WheelSpeeds& wheels, double w_radps,
+                      double heading_unwrapped_rad, const Pose2& pose,
+                      const double (&wheel_angle_rad)[2], SensorState& out);
+
 }  // namespace twistbench

@@ -1,5 +1,12 @@
 #include "sim/io/csv.hpp"
 
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
 namespace twistbench::csv {
 
 std::vector<Field> SplitLine(std::string_view line) {
@@ -41,6 +48,62 @@ std::string Quote(std::string_view text) {
     out += c;
   }
   return out + "\"";
+}
+
+Columns ReadColumns(const std::string& path, const std::vector<std::string>& names) {
+  Columns out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    out.error = fmt::format("{}: cannot be read", path);
+    return out;
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::vector<std::size_t> index;
+  std::size_t width = 0;
+  out.values.resize(names.size());
+  ForEachLine(text, [&](int number, std::string_view line) {
+    if (number == 1) {
+      const std::vector<std::string> header = SplitLineTexts(line);
+      width = header.size();
+      std::map<std::string, std::size_t, std::less<>> at;
+      for (std::size_t i = 0; i < header.size(); ++i) at.emplace(header[i], i);
+      std::string missing;
+      for (const std::string& name : names) {
+        const auto it = at.find(name);
+        if (it == at.end()) {
+          missing += missing.empty() ? name : ", " + name;
+        } else {
+          index.push_back(it->second);
+        }
+      }
+      if (!missing.empty()) out.error = fmt::format("{}:1:1: missing columns {}", path, missing);
+      return out.ok();
+    }
+    if (line.empty()) return true;
+    const std::vector<Field> fields = SplitLine(line);
+    if (fields.size() != width) {
+      out.error = fmt::format("{}:{}:1: expected {} fields (got {})", path, number, width,
+                              fields.size());
+      return false;
+    }
+    for (std::size_t c = 0; c < index.size(); ++c) {
+      const Field& f = fields[index[c]];
+      double value = 0.0;
+      const char* end = f.text.data() + f.text.size();
+      const auto [ptr, ec] = std::from_chars(f.text.data(), end, value);
+      if (ec != std::errc() || ptr != end) {
+        out.error = fmt::format("{}:{}:{}: {}: expected a number (got \"{}\")", path, number,
+                                f.column, names[c], f.text);
+        return false;
+      }
+      out.values[c].push_back(value);
+    }
+    return true;
+  });
+  if (out.ok() && text.empty()) out.error = fmt::format("{}: empty file", path);
+  return out;
 }
 
 }  // namespace twistbench::csv

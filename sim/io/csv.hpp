@@ -45,4 +45,16 @@ void ForEachLine(std::string_view text, Visit&& visit) {
   }
 }
 
+/// Numeric columns of a CSV file with a header line, by name.
+struct Columns {
+  std::vector<std::vector<double>> values;  ///< one per name asked for, a value per row
+  std::string error;                        ///< "FILE:LINE:COL: ..." when not ok
+  bool ok() const { return error.empty(); }
+};
+
+/// Reads the columns `names` of `path` (its first line the header; blank lines skipped). A
+/// missing column, a row of another width or a field that is not a number is an error naming
+/// the file, line and column.
+Columns ReadColumns(const std::string& path, const std::vector<std::string>& names);
+
 }  // namespace twistbench::csv

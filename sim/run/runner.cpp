@@ -147,6 +147,8 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
       : plant == nullptr                             ? FeedbackSource::kGroundTruth
       : IsPhysicsEngine(scenario.robot.backend)      ? FeedbackSource::kOdometry
                                                      : FeedbackSource::kGroundTruth;
+  // open loop (controller.feedback: none): no controller, no formation to lose
+  const bool open_loop = feedback == FeedbackSource::kNone;
   LostDetector lost(scenario.limits, scenario.formation.Lh_d_m);
   auto fail = [&](RunStatus status, std::string why) {
     result.status = status;
@@ -202,8 +204,16 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
     }
     row.feedback_pose = feedback == FeedbackSource::kOdometry ? row.odometry_pose : row.true_pose;
     row.reference = reference.Sample(t_s);
-    row.control = controller.Update(row.feedback_pose, row.reference);
     row.true_error = truth.Evaluate(row.true_pose, row.reference);
+    if (open_loop) {
+      // the reference's own velocity is the command: an excitation, for identification
+      row.control.error = row.true_error;
+      row.control.command = {row.reference.v_mps, row.reference.w_radps};
+      row.control.command_unsaturated = row.control.command;
+      row.control.wheels = WheelSpeedsFromTwist(row.control.command, scenario.robot.model.geometry);
+    } else {
+      row.control = controller.Update(row.feedback_pose, row.reference);
+    }
     row.active = ActiveDisturbances(scenario.disturbances, t_s, period_s);
     const bool finite = Finite(row.control) && row.true_error.e.allFinite();
     const double lh_e = row.true_error.e(0);
@@ -212,12 +222,12 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
       fail(RunStatus::kFailed, "non-finite error or command at t = " + std::to_string(t_s) + " s");
       break;
     }
-    if (std::abs(lh_e) > scenario.divergence_Lh_e_m) {
+    if (!open_loop && std::abs(lh_e) > scenario.divergence_Lh_e_m) {
       fail(RunStatus::kDiverged, "|Lh_e| exceeded divergence_Lh_e_m at t = " +
                                      std::to_string(t_s) + " s");
       break;
     }
-    if (std::string why = lost.Check(t_s, lh_e); !why.empty()) {
+    if (std::string why = open_loop ? std::string() : lost.Check(t_s, lh_e); !why.empty()) {
       fail(RunStatus::kLost, std::move(why));
       break;
     }

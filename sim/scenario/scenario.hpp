@@ -16,6 +16,7 @@
 #include "controller/check.hpp"
 #include "controller/error_model.hpp"
 #include "controller/metrics.hpp"
+#include "controller/excitation.hpp"
 #include "controller/reference.hpp"
 #include "controller/schema_field.hpp"
 #include "controller/tracking_controller.hpp"
@@ -69,6 +70,10 @@ struct RobotModel {
   double velocity_loop_kp_v_per_radps = 5.0;     ///< firmware PI, volts per wheel rad/s of error
   double velocity_loop_ki_v_per_rad = 50.0;      ///< firmware PI integral gain
   FirmwareLimits firmware;                       ///< the motion firmware's ramps and caps
+  /// De La Cruz and Carelli's velocity model, identified on real Pioneer 3-DX robots (robot.
+  /// backend: dynamic): th1..th6 of dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1,
+  /// dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2
+  std::array<double, 6> dynamic_theta = {0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590};
 
   /// The model file's keys: every one required, in the file's order.
   template <typename Archive>
@@ -124,6 +129,11 @@ struct RobotModel {
       "the firmware's wheel velocity PI: volts per wheel rad/s of error");
     m(velocity_loop_ki_v_per_rad, "velocity_loop_ki_v_per_rad", "V/rad", kNonNeg,
       "the velocity PI's integral gain");
+    a.Visit(F(dynamic_theta,
+              {.key = "dynamic_theta",
+               .doc = "th1..th6 of De La Cruz and Carelli's velocity model (`robot.backend: "
+                      "dynamic`, docs/identify.md): th1, th2, th4, th6 > 0",
+               .required = true}));
     firmware.Serialize(a, true);
     m(firmware.cycle_s, "firmware_cycle_s", "s", kPos,
       "the firmware's motion cycle: the ramps advance once per cycle, rounded to a whole "
@@ -198,6 +208,22 @@ struct BulletSpec {
   }
 };
 
+/// `robot.dynamic:` the velocity model's parameters (robot.backend: dynamic).
+struct DynamicSpec {
+  /// th1..th6: the model file's dynamic_theta unless given (this default, the model file's own,
+  /// is what `--set robot.dynamic.theta[i]=x` fills the other five with)
+  std::array<double, 6> theta = {0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590};
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(theta, {.key = "theta",
+                              .doc = "`dynamic` only (refused on another backend): th1..th6 of "
+                                     "the velocity model, th1, th2, th4, th6 > 0 (what "
+                                     "`twistbench identify` writes; docs/identify.md)",
+                              .fallback = "the model file's `dynamic_theta`"}));
+  }
+};
+
 /// `robot.arcos:` where the ARCOS robot is (robot.backend: arcos).
 struct ArcosSpec {
   std::string host = "127.0.0.1";  ///< host name or address
@@ -251,6 +277,7 @@ struct RobotSpec {
   Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
   ArcosSpec arcos;                   ///< robot.backend: arcos only
   BulletSpec bullet;                 ///< robot.backend: bullet only
+  DynamicSpec dynamic;               ///< robot.backend: dynamic only
 
   template <typename Archive>
   void Serialize(Archive& a) {
@@ -277,7 +304,8 @@ struct RobotSpec {
                       "into v and w (`sim/firmware/`). Each key optional (the model's value). "
                       "`ideal`: no ramps, no caps (the paper's eq. 1 on `kinematic`; refused on "
                       "`arcos`, whose firmware always ramps). On `arcos` a map is sent to the "
-                      "robot as SETA, SETRA, SETV, SETRV after OPEN",
+                      "robot as SETA, SETRA, SETV, SETRV after OPEN. On `dynamic` the default is the "
+                      "caps without the ramps: the identified lag holds its firmware's ramps",
                .type = "`ideal` | map `{keys}`",
                .fallback = "the model file's",
                .custom = true,
@@ -298,15 +326,17 @@ struct RobotSpec {
                       .one_row = true,
                       .backends = "arcos"}));
     a.Visit(F(bullet, {.key = "bullet", .backends = "bullet"}));
+    a.Visit(F(dynamic, {.key = "dynamic", .backends = "dynamic"}));
   }
 };
 
-enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv };
+enum class ReferenceType { kVelocityProfile, kWaypoints, kCsv, kMultisine };
 
-constexpr std::array<schema::Named<ReferenceType>, 3> YamlNames(ReferenceType) {
+constexpr std::array<schema::Named<ReferenceType>, 4> YamlNames(ReferenceType) {
   return {{{"waypoints", ReferenceType::kWaypoints},
            {"velocity_profile", ReferenceType::kVelocityProfile},
-           {"csv", ReferenceType::kCsv}}};
+           {"csv", ReferenceType::kCsv},
+           {"multisine", ReferenceType::kMultisine}}};
 }
 
 struct ReferenceSpec {
@@ -318,6 +348,8 @@ struct ReferenceSpec {
   PlannerLimits limits;                       ///< waypoints
   std::filesystem::path file;                 ///< csv: absolute path
   std::vector<ReferenceSample> table;         ///< csv: the rows read from `file`
+  MultisineSpec multisine;                    ///< multisine
+  double end_s = 0.0;                         ///< multisine: the run's duration_s (not a key)
 
   /// The keys of each type (`only`); a key of another type than the file's is an error.
   template <typename Archive>
@@ -384,6 +416,34 @@ struct ReferenceSpec {
                      .fallback = "required",
                      .custom = true,
                      .only = "csv"}));
+    MultisineSpec& m = multisine;
+    a.Visit(F(m.v_mean_mps, {.key = "v_mean_mps", .unit = "m/s",
+                             .doc = "the mean of v (an excitation: `controller.feedback: none` "
+                                    "sends it as the command; docs/identify.md)",
+                             .only = "multisine"}));
+    a.Visit(F(m.v_amplitude_mps, {.key = "v_amplitude_mps", .unit = "m/s",
+                                  .rule = Rule::kNonNegative,
+                                  .doc = "v stays within the mean +- this: each of the n sines "
+                                         "has a nth of it, with Schroeder's phases",
+                                  .only = "multisine"}));
+    a.Visit(F(m.w_mean_radps, {.key = "w_mean_radps", .unit = "rad/s", .doc = "the mean of w",
+                               .only = "multisine"}));
+    a.Visit(F(m.w_amplitude_radps, {.key = "w_amplitude_radps", .unit = "rad/s",
+                                    .rule = Rule::kNonNegative,
+                                    .doc = "w stays within the mean +- this (its phases in the "
+                                           "reverse order of v's)",
+                                    .only = "multisine"}));
+    a.Visit(F(m.frequencies_hz, {.key = "frequencies_hz",
+                                 .doc = "at least one, at most 1000, each > 0 and below half "
+                                        "the control rate 1 / (2 `controller.period_s`), "
+                                        "distinct",
+                                 .type = "list of numbers, Hz",
+                                 .fallback = "required",
+                                 .custom = true,
+                                 .only = "multisine"}));
+    a.Visit(F(m.start_s, {.key = "start_s", .unit = "s", .rule = Rule::kNonNegative,
+                          .doc = "v = w = 0 before it (the robot at rest), the signal from it on",
+                          .only = "multisine"}));
   }
 };
 
@@ -392,12 +452,14 @@ enum class FeedbackSource {
   kDefault,      ///< ground truth on the kinematic backend, odometry on Bullet and MuJoCo
   kGroundTruth,  ///< the simulator's true pose (not possible on a real robot)
   kOdometry,     ///< encoders fused with the gyro (controller/odometry.hpp)
+  kNone,         ///< open loop: the command is the reference's own (v_d, w_d), no controller
 };
 
 /// kDefault has no name: it is what a file that says nothing gets.
-constexpr std::array<schema::Named<FeedbackSource>, 2> YamlNames(FeedbackSource) {
-  return {
-      {{"odometry", FeedbackSource::kOdometry}, {"ground_truth", FeedbackSource::kGroundTruth}}};
+constexpr std::array<schema::Named<FeedbackSource>, 3> YamlNames(FeedbackSource) {
+  return {{{"odometry", FeedbackSource::kOdometry},
+           {"ground_truth", FeedbackSource::kGroundTruth},
+           {"none", FeedbackSource::kNone}}};
 }
 
 /// Where a snapshot's camera is.
@@ -569,7 +631,12 @@ struct Scenario {
       controller.Serialize(c);
       c.Visit(F(feedback, {.key = "feedback",
                            .doc = "the pose the controller is given; `odometry` refused on "
-                                  "`arcos` (no encoder ticks: the robot reports its pose)",
+                                  "`arcos` (no encoder ticks: the robot reports its pose). "
+                                  "`none`: open loop, for identification: each period sends the "
+                                  "reference's own v_d, w_d (a `velocity_profile` of steps, a "
+                                  "`multisine`), the controller is not run and the run is never "
+                                  "`lost` or `diverged` (docs/identify.md)",
+                           .type = "`odometry` | `ground_truth` | `none`",
                            .fallback = "odometry on a physics engine, ground truth on "
                                        "`kinematic`, the reported pose on `arcos`",
                            .custom = true}));

@@ -97,6 +97,15 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
     if (const auto name = AsString(errors, *node, "name")) model.name = *name;
   }
   ReadNumbersOf(map, model);
+  // the velocity model's masses and time constants are positive
+  const TreeNode* theta = map.Get("dynamic_theta");
+  for (const std::size_t i : {0U, 1U, 3U, 5U}) {
+    if (theta != nullptr && theta->kind == Kind::kList && theta->children.size() == 6 &&
+        !(model.dynamic_theta[i] > 0.0)) {
+      errors.Add(theta->children[i].source, IndexPath("dynamic_theta", i),
+                 fmt::format("th{} must be > 0 (got {})", i + 1, Describe(theta->children[i])));
+    }
+  }
 }
 
 // robot.arcos {host, port | device, baud, timeout_s, command, speed}: required with
@@ -160,6 +169,13 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, ArcosSpec& out) {
 void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, FirmwareSpec& out) {
   ErrorList& errors = robot.errors();
   const TreeNode* node = robot.Get("firmware");
+  if (node == nullptr && backend == BackendType::kDynamic) {
+    // the identified model was measured through its robot's firmware: its lag holds the ramps
+    // already, so by default only the caps sit in front of it (docs/identify.md)
+    out.limits.trans_accel_mps2 = out.limits.trans_decel_mps2 = INFINITY;
+    out.limits.rot_accel_radps2 = out.limits.rot_decel_radps2 = INFINITY;
+    return;
+  }
   if (node == nullptr) return;
   const std::string path = robot.Path("firmware");
   if (node->kind == Kind::kScalar) {
@@ -253,6 +269,23 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
                    fmt::format("must equal wheel_friction ({}) with robot.backend: mujoco, "
                                "whose contact friction is isotropic (got {})",
                                out.model.wheel_friction, Describe(*lateral)));
+      }
+    }
+  }
+  // the velocity model: robot.dynamic.theta, else the model file's (th1, th2, th4, th6 > 0:
+  // positive masses and time constants)
+  const TreeNode* dynamic = robot.Get("dynamic");
+  const TreeNode* theta = dynamic != nullptr && dynamic->kind == Kind::kMap
+                              ? dynamic->Find("theta")
+                              : nullptr;
+  if (theta == nullptr) out.dynamic.theta = out.model.dynamic_theta;
+  if (theta != nullptr && theta->kind == Kind::kList && theta->children.size() == 6) {
+    for (const int i : {0, 1, 3, 5}) {
+      if (!(out.dynamic.theta[static_cast<std::size_t>(i)] > 0.0)) {
+        errors.Add(theta->children[static_cast<std::size_t>(i)].source,
+                   IndexPath(robot.Path("dynamic.theta"), static_cast<std::size_t>(i)),
+                   fmt::format("th{} must be > 0 (got {})", i + 1,
+                               Describe(theta->children[static_cast<std::size_t>(i)])));
       }
     }
   }
@@ -377,6 +410,31 @@ bool CheckPathFamily(const MapReader& ref, const TreeNode& node, const PathFamil
   return errors.errors().size() == before;
 }
 
+// frequencies_hz: at least one, each > 0, distinct (the Nyquist bound needs the period: below)
+void ReadFrequencies(ErrorList& errors, const TreeNode& node, const std::string& path,
+                     std::vector<double>& out) {
+  constexpr std::size_t kMaxFrequencies = 1000;
+  if (node.kind != Kind::kList || node.children.empty() ||
+      node.children.size() > kMaxFrequencies) {
+    errors.Add(node.source, path,
+               fmt::format("expected a list of 1 to {} frequencies (got {})", kMaxFrequencies,
+                           node.kind == Kind::kList ? Items(node.children.size())
+                                                    : Describe(node)));
+    return;
+  }
+  for (std::size_t i = 0; i < node.children.size(); ++i) {
+    const TreeNode& item = node.children[i];
+    const auto f = AsNumber(errors, item, IndexPath(path, i), Bound::kPositive);
+    if (!f) continue;
+    if (std::find(out.begin(), out.end(), *f) != out.end()) {
+      errors.Add(item.source, IndexPath(path, i),
+                 fmt::format("a frequency twice (got {})", Describe(item)));
+      continue;
+    }
+    out.push_back(*f);
+  }
+}
+
 void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_file,
                    ReferenceSpec& out) {
   ErrorList& errors = ref.errors();
@@ -390,7 +448,8 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
   if (type) {
     const auto own = ReferenceKeys(*type);
     for (const ReferenceType other :
-         {ReferenceType::kVelocityProfile, ReferenceType::kWaypoints, ReferenceType::kCsv}) {
+         {ReferenceType::kVelocityProfile, ReferenceType::kWaypoints, ReferenceType::kCsv,
+          ReferenceType::kMultisine}) {
       if (other == *type) continue;
       for (const std::string_view key : ReferenceKeys(other)) {
         if (std::find(own.begin(), own.end(), key) != own.end()) continue;
@@ -446,6 +505,11 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
                                "than the {:g} a plan may have (raise ds_m)",
                                length_m, samples, out.limits.ds_m, kMaxPathSamples));
       }
+    }
+  }
+  if (used(ReferenceType::kMultisine)) {
+    if (const TreeNode* f = required(ReferenceType::kMultisine, "frequencies_hz")) {
+      ReadFrequencies(errors, *f, ref.Path("frequencies_hz"), out.multisine.frequencies_hz);
     }
   }
   if (used(ReferenceType::kCsv)) {
@@ -755,6 +819,24 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     }
   }
 
+  // a multisine is sampled by the controller's period: a sine above half its rate aliases
+  if (out.reference.type == ReferenceType::kMultisine && period_ok) {
+    const double nyquist_hz = 0.5 / out.controller.period_s;
+    const TreeNode* ref = top.Get("reference");
+    const TreeNode* f = ref != nullptr && ref->kind == Kind::kMap ? ref->Find("frequencies_hz")
+                                                                   : nullptr;
+    for (std::size_t i = 0; f != nullptr && f->kind == Kind::kList && i < f->children.size() &&
+                            i < out.reference.multisine.frequencies_hz.size();
+         ++i) {
+      if (out.reference.multisine.frequencies_hz[i] >= nyquist_hz) {
+        errors.Add(f->children[i].source, IndexPath("reference.frequencies_hz", i),
+                   fmt::format("must be below 1 / (2 controller.period_s) = {:g} Hz (got {})",
+                               nyquist_hz, Describe(f->children[i])));
+      }
+    }
+  }
+  if (duration) out.reference.end_s = *duration;
+
   // the work a run may ask for (docs/limits.md): its rows are kept in memory, its steps take time
   if (duration && period_ok) {
     const double periods = *duration / out.controller.period_s;
@@ -789,8 +871,8 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
       if (fb != nullptr && out.feedback == FeedbackSource::kOdometry) {
         errors.Add(fb->source, "controller.feedback",
                    fmt::format("robot.backend: {} reports the robot's own pose, not encoder "
-                               "ticks: only ground_truth (the reported pose) is possible (got "
-                               "odometry)",
+                               "ticks: only ground_truth (the reported pose) or none is possible "
+                               "(got odometry)",
                                BackendName(out.robot.backend)));
       }
     }

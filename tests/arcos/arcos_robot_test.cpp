@@ -29,6 +29,7 @@
 #include "sim/arcos/firmware.hpp"
 #include "sim/arcos/sip.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/identify/identify.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -384,6 +385,50 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeCloseToTheInProcessRun) {
   // and the serve recorded the run
   EXPECT_TRUE(std::filesystem::exists(out + "/log.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/metrics.json"));
+}
+
+// identification over the wire, as of a real robot: the open-loop steps sent by the arcos
+// backend to `serve`'s Bullet robot, the client's own log (the SIP's velocities) fitted. The
+// first 40 s at 4x real time: 10 s of wall clock. The wire adds 1 mm/s and 1 deg/s
+// quantisation and up to a SIP period of delay; the fit must still see the in-process robot's
+// lag within 0.15 s.
+TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
+  constexpr double kSpeed = 4.0;
+  const std::string steps = kSourceDir + "/scenarios/identify/steps.yaml";
+  const std::string duration = "duration_s=40";
+  const std::string out = ::testing::TempDir() + "arcos_serve_identify";
+  ServeProcess serve(steps, kSpeed, duration, out);
+  ASSERT_GT(serve.port(), 0);
+  LoadResult client = LoadScenario(
+      steps, {duration, "robot.backend=arcos", "robot.arcos.port=" + std::to_string(serve.port()),
+              "robot.arcos.speed=" + std::to_string(kSpeed)});
+  ASSERT_TRUE(client.errors.empty()) << client.errors.front().Format();
+  const RunResult wire = RunScenario(*client.scenario);
+  EXPECT_EQ(serve.Wait(10.0), 0);
+  ASSERT_EQ(wire.status, RunStatus::kOk) << wire.reason;
+  LoadResult local = LoadScenario(steps, {duration});
+  ASSERT_TRUE(local.errors.empty());
+  const RunResult in_process = RunScenario(*local.scenario);
+  const auto samples = [](const RunResult& r) {
+    identify::Samples s;
+    for (const LogRow& row : r.rows) {
+      s.t_s.push_back(row.t_s);
+      s.v_cmd_mps.push_back(row.control.command.v_mps);
+      s.w_cmd_radps.push_back(row.control.command.w_radps);
+      s.v_mps.push_back(row.robot_twist.v_mps);
+      s.w_radps.push_back(row.robot_twist.w_radps);
+    }
+    return s;
+  };
+  std::string why;
+  const auto a = identify::Identify(samples(wire), {}, why);
+  ASSERT_TRUE(a.has_value()) << why;
+  const auto b = identify::Identify(samples(in_process), {}, why);
+  ASSERT_TRUE(b.has_value()) << why;
+  EXPECT_NEAR(a->tau_v_s, b->tau_v_s, 0.15);
+  EXPECT_NEAR(a->tau_w_s, b->tau_w_s, 0.15);
+  EXPECT_NEAR(a->gain_v, b->gain_v, 0.05);
+  EXPECT_NEAR(a->gain_w, b->gain_w, 0.05);
 }
 
 // a client that falls behind (capped at 0.1 m/s on a 0.5 m/s reference) loses the robot: serve,

@@ -127,8 +127,8 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
             (std::vector<std::string>{
                 At(8, 37,
                    "controller.feedback: robot.backend: arcos reports the robot's own "
-                   "pose, not encoder ticks: only ground_truth (the reported pose) is "
-                   "possible (got odometry)"),
+                   "pose, not encoder ticks: only ground_truth (the reported pose) or "
+                   "none is possible (got odometry)"),
                 At(8, 57,
                    "controller.odometry: " + only +
                        "(got a map with robot.backend: arcos): a real robot's pose is "

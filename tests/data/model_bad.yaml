@@ -38,3 +38,4 @@ trans_vel_max_mps: 1.0
 rot_vel_max_radps: 1.745
 firmware_cycle_s: 0.005
 motor_rotor_inertia_kgm2: 6e-6
+dynamic_theta: [0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590]

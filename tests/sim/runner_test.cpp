@@ -366,26 +366,33 @@ std::vector<KeyCase> KeyCases() {
       K("limits.lost_after_s", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.2"}, Effect::kLog, {}),
       K("limits.lost_Lh_d_ratio", {"limits.lost_Lh_d_ratio=0.05", "limits.lost_after_s=0.5"},
         Effect::kLog, {}),
+      // the dynamic robot's lag keeps this short run's command within the caps (0.70 m/s,
+      // 0.48 rad/s at most): nothing to flag there, as on a run that never winds up
       K("limits.windup_ratio", {"limits.windup_ratio=1", "limits.windup_share=0"},
-        Effect::kMetrics, {}),
+        Effect::kMetrics, {}, "", {B::kDynamic}),
       K("limits.windup_share", {"limits.windup_ratio=1", "limits.windup_share=0"},
-        Effect::kMetrics, {}),
+        Effect::kMetrics, {}, "", {B::kDynamic}),
       K("robot.backend", {}, Effect::kLog, {}),
       K("robot.model", {"robot.model=" + LightModelFile()}, Effect::kLog, {}),
       K("robot.initial_pose", {"robot.initial_pose.x_m=-1.2"}, Effect::kLog, {}),
-      K("robot.firmware", {"robot.firmware=ideal"}, Effect::kLog, {B::kArcos}),
+      // on dynamic the default has no ramps (its identified lag holds them): within the caps,
+      // ideal changes nothing there
+      K("robot.firmware", {"robot.firmware=ideal"}, Effect::kLog, {B::kArcos}, "", {B::kDynamic}),
       K("robot.firmware", {"robot.firmware.rot_accel_radps2=0.5"}, Effect::kLog, {}),
-      K("robot.sensors", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog, {B::kKinematic, B::kArcos}),
+      K("robot.sensors", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog,
+        {B::kKinematic, B::kDynamic, B::kArcos}),
       K("robot.sensors.gyro_rate_hz", {"robot.sensors.gyro_rate_hz=50"}, Effect::kLog,
-        {B::kKinematic, B::kArcos}),
+        {B::kKinematic, B::kDynamic, B::kArcos}),
       K("robot.sensors.gyro_noise_std_radps", {"robot.sensors.gyro_noise_std_radps=0.01"},
-        Effect::kLog, {B::kKinematic, B::kArcos}),
+        Effect::kLog, {B::kKinematic, B::kDynamic, B::kArcos}),
       K("robot.sensors.gyro_bias_radps", {"robot.sensors.gyro_bias_radps=0.01"}, Effect::kLog,
-        {B::kKinematic, B::kArcos}),
+        {B::kKinematic, B::kDynamic, B::kArcos}),
       K("robot.arcos", {"robot.arcos.timeout_s=1"}, Effect::kLog,
-        {B::kKinematic, B::kBullet, B::kMujoco}),
+        {B::kKinematic, B::kDynamic, B::kBullet, B::kMujoco}),
       K("robot.bullet.solver_iterations", {"robot.bullet.solver_iterations=2"}, Effect::kLog,
-        {B::kKinematic, B::kMujoco, B::kArcos}),
+        {B::kKinematic, B::kDynamic, B::kMujoco, B::kArcos}),
+      K("robot.dynamic.theta", {"robot.dynamic.theta[0]=1.2"}, Effect::kLog,
+        {B::kKinematic, B::kBullet, B::kMujoco, B::kArcos}),
       // the reference's keys (per type: ReferenceKeys) are the same on every backend; one of them
       K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"}, Effect::kLog, {}),
       // the base path's first 2 s are its first, straight leg: the curvature limits act there
@@ -411,7 +418,8 @@ std::vector<KeyCase> KeyCases() {
       K("controller.feedback", {"controller.feedback=odometry"}, Effect::kLog, {B::kArcos}, "",
         {B::kBullet, B::kMujoco}),
       K("controller.feedback", {"controller.feedback=ground_truth"}, Effect::kLog, {}, "",
-        {B::kKinematic, B::kArcos}),
+        {B::kKinematic, B::kDynamic, B::kArcos}),
+      K("controller.feedback", {"controller.feedback=none"}, Effect::kLog, {}),
       K("controller.odometry.gyro_weight", {"controller.odometry.gyro_weight=0.3"}, Effect::kLog,
         {B::kArcos}),
       K("controller.limits", {"controller.limits.w_max_radps=0.3"}, Effect::kLog, {}),
@@ -440,14 +448,17 @@ std::vector<KeyCase> KeyCases() {
 // The keys of the other reference types than the base file's waypoints are the reference's
 // shape, which no backend sees: their loading and their trajectories are tested in
 // tests/sim/scenario_loader_test.cpp and tests/controller/ (velocity profile, CSV table), as
-// are a path family's (the waypoints it draws: PathFamilyTest, ScenarioLoaderTest).
+// are a path family's (the waypoints it draws: PathFamilyTest, ScenarioLoaderTest) and a
+// multisine's (ExcitationTest, ScenarioLoaderTest; an identification runs it: IdentifyTest).
 const std::set<std::string> kCoveredElsewhere = {
     "disturbances",           "parameter_errors",           "reference.initial_pose",
     "reference.knots",        "reference.file",             "reference.path_family",
     "reference.path_family.family", "reference.path_family.path_seed",
     "reference.path_family.legs",   "reference.path_family.leg_m",
     "reference.path_family.turn_deg", "reference.path_family.change_deg",
-    "reference.path_family.lane_m", "reference.path_family.radius_m"};
+    "reference.path_family.lane_m", "reference.path_family.radius_m",
+    "reference.v_mean_mps",   "reference.v_amplitude_mps",  "reference.w_mean_radps",
+    "reference.w_amplitude_radps", "reference.frequencies_hz", "reference.start_s"};
 
 std::string KeysBase(BackendType backend) {
   const std::string robot = BackendName(backend);

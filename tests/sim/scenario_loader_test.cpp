@@ -356,6 +356,47 @@ TEST(ScenarioLoaderTest, ReferenceKeyOfAnotherType) {
       std::vector<std::string>{At(9, 3, "reference.file: not used by reference type waypoints")});
 }
 
+// a multisine: its frequencies are checked one by one, and against the control rate
+TEST(ScenarioLoaderTest, MultisineFrequenciesBelowHalfTheControlRate) {
+  const LoadResult ok = Load(WithReference("reference:\n"
+                                           "  type: multisine\n"
+                                           "  v_mean_mps: 0.2\n"
+                                           "  v_amplitude_mps: 0.05\n"
+                                           "  frequencies_hz: [0.1, 0.5]\n"));
+  ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
+  EXPECT_EQ(ok.scenario->reference.multisine.frequencies_hz, (std::vector<double>{0.1, 0.5}));
+  EXPECT_EQ(ok.scenario->reference.end_s, 10.0);
+  EXPECT_EQ(
+      Messages(Load(WithReference("reference:\n"
+                                  "  type: multisine\n"
+                                  "  frequencies_hz: [0.1, 5, 0.1, -1]\n"))),
+      (std::vector<std::string>{
+          At(8, 25, "reference.frequencies_hz[1]: must be below 1 / (2 controller.period_s) = 5 "
+                    "Hz (got 5)"),
+          At(8, 28, "reference.frequencies_hz[2]: a frequency twice (got 0.1)"),
+          At(8, 33, "reference.frequencies_hz[3]: must be > 0 (got -1)")}));
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: multisine\n"
+                                        "  v_amplitude_mps: 0.1\n"))),
+            std::vector<std::string>{At(7, 3, "reference.frequencies_hz: missing required key")});
+}
+
+// robot.dynamic.theta: the model file's unless given; positive masses and time constants
+TEST(ScenarioLoaderTest, DynamicThetaIsTheModelFilesUnlessGiven) {
+  const std::string head =
+      "name: t\nduration_s: 10\nrobot:\n  backend: dynamic\n  model: ../../models/pioneer3dx.yaml\n";
+  const LoadResult ok = Load(head + std::string(kWaypoints) + "controller:\n  type: stsmc\n");
+  ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
+  EXPECT_EQ(ok.scenario->robot.dynamic.theta, ok.scenario->robot.model.dynamic_theta);
+  // the default firmware in front of it: the caps, no ramps
+  EXPECT_TRUE(std::isinf(ok.scenario->robot.firmware.limits.trans_accel_mps2));
+  EXPECT_EQ(ok.scenario->robot.firmware.limits.trans_vel_max_mps, 1.0);
+  const LoadResult given = Load(head + "  dynamic: {theta: [1, 0.5, 0, -2, 0, 1]}\n" +
+                                std::string(kWaypoints) + "controller:\n  type: stsmc\n");
+  EXPECT_EQ(Messages(given),
+            std::vector<std::string>{At(6, 32, "robot.dynamic.theta[3]: th4 must be > 0 (got -2)")});
+}
+
 TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
   EXPECT_EQ(
       Messages(Load(WithReference("reference:\n"
@@ -603,7 +644,7 @@ TEST(ScenarioLoaderBulletTest, FeedbackAndOdometryErrors) {
   const LoadResult r = Load(WithController("  feedback: gps\n  odometry: {gyro_weight: 1.5}\n"));
   EXPECT_EQ(Messages(r),
             (std::vector<std::string>{
-                At(11, 13, "controller.feedback: must be one of odometry, ground_truth (got gps)"),
+                At(11, 13, "controller.feedback: must be one of odometry, ground_truth, none (got gps)"),
                 At(12, 27, "controller.odometry.gyro_weight: must be in [0, 1] (got 1.5)")}));
 }
 
