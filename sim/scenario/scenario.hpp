@@ -442,7 +442,8 @@ struct ReferenceSpec {
                                  .custom = true,
                                  .only = "multisine"}));
     a.Visit(F(m.start_s, {.key = "start_s", .unit = "s", .rule = Rule::kNonNegative,
-                          .doc = "v = w = 0 before it (the robot at rest), the signal from it on",
+                          .doc = "v = w = 0 before it (the robot at rest), the signal from it "
+                                 "on; a multisine run lasts at most 20000 s",
                           .only = "multisine"}));
   }
 };

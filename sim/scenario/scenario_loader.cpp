@@ -836,6 +836,13 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     }
   }
   if (duration) out.reference.end_s = *duration;
+  // a multisine is a knot every 10 ms: at most 2e6 of them (48 MB), 20000 s of signal
+  constexpr double kMaxMultisineS = 2e4;
+  if (out.reference.type == ReferenceType::kMultisine && duration && *duration > kMaxMultisineS) {
+    errors.Add(top.Get("duration_s")->source, "duration_s",
+               fmt::format("a multisine reference is sampled every 10 ms: at most {:g} s (got {})",
+                           kMaxMultisineS, Describe(*top.Get("duration_s"))));
+  }
 
   // the work a run may ask for (docs/limits.md): its rows are kept in memory, its steps take time
   if (duration && period_ok) {

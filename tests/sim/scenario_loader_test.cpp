@@ -379,6 +379,12 @@ TEST(ScenarioLoaderTest, MultisineFrequenciesBelowHalfTheControlRate) {
                                         "  type: multisine\n"
                                         "  v_amplitude_mps: 0.1\n"))),
             std::vector<std::string>{At(7, 3, "reference.frequencies_hz: missing required key")});
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: multisine\n"
+                                        "  frequencies_hz: [0.1]\n"),
+                          {"duration_s=30000"})),
+            std::vector<std::string>{"--set:1:12: duration_s: a multisine reference is sampled "
+                                     "every 10 ms: at most 20000 s (got 30000)"});
 }
 
 // robot.dynamic.theta: the model file's unless given; positive masses and time constants
