@@ -55,6 +55,14 @@ if(TWISTBENCH_BUILD_TESTS)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # the cross-engine section of docs/validation.md is what tools/cross_engine.py measures (about
   # 50 s on 2 cores): fails when Bullet or MuJoCo, or their agreement, changes
+  # the identification section of docs/validation.md and the lag section of docs/identify.md
+  # are what tools/identification.py measures (about 10 s on 2 cores)
+  add_test(NAME IdentificationIsCurrent
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/identification.py --check --jobs 2)
+  set_tests_properties(IdentificationIsCurrent PROPERTIES
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   add_test(NAME CrossEngineIsCurrent
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/cross_engine.py --check --jobs 2)
   set_tests_properties(CrossEngineIsCurrent PROPERTIES

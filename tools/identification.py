@@ -1,0 +1,261 @@
+#!/usr/bin/python3
+"""How each robot answers a velocity command, against the two published Pioneer 3-DX models;
+and how actuator lag changes STSMC's and SMC's chattering.
+
+    PYTHONPATH=build/python /usr/bin/python3 tools/identification.py [--jobs 2] [--check]
+
+Runs the three excitations of scenarios/identify/ on the kinematic robot behind the firmware
+(its ramps alone), the Bullet and MuJoCo robots, and the `dynamic` backend with each published
+set (what those models answer), identifies every run (twistbench.identify), and measures:
+- a table of the identified time constants and gains;
+- the first v and w steps of steps.yaml (the time to 63 % and 90 % of the step);
+- gain and phase at each frequency of multisine.yaml, from the discrete Fourier transform of the
+  command and the velocity over five whole periods of the slowest sine (a Bode table and plot).
+It writes the identification section of docs/validation.md and, from
+scenarios/studies/lag_chattering.yaml, the lag section of docs/identify.md (STSMC against SMC
+paired by initial error at each lag). The plots go to docs/images/identify_steps.png and
+docs/images/identify_bode.png. --check writes nothing and exits 1 when a section differs (the
+runs are deterministic; the plots are not compared).
+"""
+import argparse
+import concurrent.futures
+import math
+import pathlib
+import re
+import sys
+import tempfile
+
+import numpy as np
+
+import twistbench
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios" / "identify"
+VALIDATION = ROOT / "docs" / "validation.md"
+IDENTIFY = ROOT / "docs" / "identify.md"
+V_BEGIN, V_END = ("<!-- identification: begin (tools/identification.py) -->",
+                  "<!-- identification: end -->")
+L_BEGIN, L_END = "<!-- lag: begin (tools/identification.py) -->", "<!-- lag: end -->"
+PUBLISHED = {"published (Pioneer 3-DX)": [0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590],
+             "published (with a laser)": [0.2604, 0.2509, -0.0005, 0.9965, 0.0026, 1.0768]}
+ROBOTS = {"kinematic + firmware (ramps only)": {"robot.backend": "kinematic"},
+          "Bullet": {"robot.backend": "bullet"},
+          "MuJoCo": {"robot.backend": "mujoco"}}
+for name, theta in PUBLISHED.items():
+    ROBOTS[name] = {"robot.backend": "dynamic",
+                    **{f"robot.dynamic.theta[{i}]": t for i, t in enumerate(theta)}}
+EXCITATIONS = ["steps", "multisine", "steps_large"]
+# the first v step of steps.yaml (0 -> 0.1 m/s at 2 s) and the first w step (0 -> 0.3 rad/s at 18 s)
+V_STEP, W_STEP = (2.0, 0.1), (18.0, 0.3)
+# multisine.yaml: the signal from 2 s; five whole periods of its slowest sine (20 s) after 22 s
+BODE_FROM_S, BODE_WINDOW_S = 22.0, 100.0
+FREQS = [float(f) for f in re.search(r"frequencies_hz: \[([^]]*)\]",
+                                     (SCENARIOS / "multisine.yaml").read_text()).group(1).split(",")]
+
+
+def run_all(jobs):
+    work = {(robot, exc): (SCENARIOS / f"{exc}.yaml", overrides)
+            for robot, overrides in ROBOTS.items() for exc in EXCITATIONS}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs or 2)) as pool:
+        futures = {k: pool.submit(twistbench.run, s, o) for k, (s, o) in work.items()}
+        return {k: f.result() for k, f in futures.items()}
+
+
+def fit_of(result):
+    try:
+        return twistbench.identify(result)
+    except ValueError as e:
+        # the reason after the log's name: "the w channel follows its command within one period"
+        return {"error": str(e).split(": ", 1)[-1].split(" (")[0]}
+
+
+def step_times(log, start_s, size, channel):
+    """The times after start_s at which the velocity first reaches 63 % and 90 % of the step,
+    at the log's periods (None: not within 4 s)."""
+    t = log["t_s"]
+    y = log["v_robot_mps" if channel == "v" else "w_robot_radps"]
+    out = []
+    for share in (0.632, 0.9):
+        hit = np.nonzero((t > start_s) & (t <= start_s + 4.0) & (y >= share * size))[0]
+        out.append(float(t[hit[0]] - start_s) if len(hit) else None)
+    return out
+
+
+def bode(log, channel):
+    """Gain and phase [deg] of velocity over command at each multisine frequency."""
+    t = log["t_s"]
+    u = log["v_cmd_mps" if channel == "v" else "w_cmd_radps"]
+    y = log["v_robot_mps" if channel == "v" else "w_robot_radps"]
+    window = (t >= BODE_FROM_S - 1e-9) & (t < BODE_FROM_S + BODE_WINDOW_S - 1e-9)
+    u, y = u[window] - np.mean(u[window]), y[window] - np.mean(y[window])
+    dt = float(t[1] - t[0])
+    freqs = np.fft.rfftfreq(len(u), dt)
+    U, Y = np.fft.rfft(u), np.fft.rfft(y)
+    out = {}
+    for f in FREQS:
+        k = int(np.argmin(np.abs(freqs - f)))
+        g = Y[k] / U[k]
+        out[f] = (float(abs(g)), float(np.degrees(np.angle(g))))
+    return out
+
+
+def fmt(x, d=3):
+    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{d}f}"
+
+
+def identification_section(runs, plot):
+    md = [V_BEGIN, "", "Generated by `tools/identification.py` (`PYTHONPATH=build/python "
+          "/usr/bin/python3 tools/identification.py`); ctest `IdentificationIsCurrent` fails when "
+          "a number changes. Each robot behind the real firmware (the `dynamic` rows: the "
+          "published models, which hold their own firmware's ramps, behind the caps), open loop, "
+          "identified with `twistbench identify` ([identify.md](identify.md)).", "",
+          "| excitation | robot | tau_v [s] | gain_v | tau_w [s] | gain_w | NRMSE v, w (held out) |",
+          "|---|---|---|---|---|---|---|"]
+    for exc in EXCITATIONS:
+        for robot in ROBOTS:
+            f = fit_of(runs[robot, exc])
+            if "error" in f:
+                md.append(f"| {exc} | {robot} | {f['error']} | | | | |")
+                continue
+            md.append(f"| {exc} | {robot} | {fmt(f['tau_v_s'])} | {fmt(f['gain_v'])} | "
+                      f"{fmt(f['tau_w_s'])} | {fmt(f['gain_w'])} | "
+                      f"{fmt(f['nrmse']['v_holdout'])}, {fmt(f['nrmse']['w_holdout'])} |")
+    md += ["", f"Step responses (`steps.yaml`): the first v step (0 -> {V_STEP[1]} m/s at "
+           f"{V_STEP[0]:g} s) and the first w step (0 -> {W_STEP[1]} rad/s at {W_STEP[0]:g} s), "
+           "the time to 63 % and to 90 % of the step, at the 0.1 s periods of the log:", "",
+           "| robot | v: 63 % [s] | v: 90 % [s] | w: 63 % [s] | w: 90 % [s] |", "|---|---|---|---|---|"]
+    for robot in ROBOTS:
+        log = runs[robot, "steps"].log
+        v, w = step_times(log, *V_STEP, "v"), step_times(log, *W_STEP, "w")
+        md.append(f"| {robot} | {fmt(v[0], 1)} | {fmt(v[1], 1)} | {fmt(w[0], 1)} | {fmt(w[1], 1)} |")
+    bodes = {robot: (bode(runs[robot, "multisine"].log, "v"), bode(runs[robot, "multisine"].log, "w"))
+             for robot in ROBOTS}
+    freqs = list(next(iter(bodes.values()))[0])
+    md += ["", f"Gain and phase (`multisine.yaml`, inside the firmware's ramps): velocity over "
+           f"command at each of its frequencies, from the Fourier transform over "
+           f"{BODE_WINDOW_S:g} s from t = {BODE_FROM_S:g} s (five whole periods of the slowest "
+           "sine), as gain / phase. The velocity of a row is read before that period's command, so "
+           "a robot that follows at once still shows one period of delay: -18 deg at 0.5 Hz, "
+           "-54 deg at 1.5 Hz (the kinematic row).",
+           "", "| robot | channel | " + " | ".join(f"{f:g} Hz" for f in freqs) + " |",
+           "|---|---|" + "---|" * len(freqs)]
+    for robot in ROBOTS:
+        for i, ch in enumerate(("v", "w")):
+            md.append(f"| {robot} | {ch} | " + " | ".join(
+                f"{bodes[robot][i][f][0]:.2f} / {bodes[robot][i][f][1]:.0f} deg" for f in freqs) + " |")
+    md += ["", "![step responses](images/identify_steps.png)", "",
+           "![gain and phase](images/identify_bode.png)", "", V_END]
+    if plot:
+        draw(runs, bodes, freqs)
+    return "\n".join(md)
+
+
+def draw(runs, bodes, freqs):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        print(f"no plots: {e}", file=sys.stderr)
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for robot in ROBOTS:
+        log = runs[robot, "steps"].log
+        for ax, (start, size), col in ((axes[0], V_STEP, "v_robot_mps"), (axes[1], W_STEP, "w_robot_radps")):
+            sel = (log["t_s"] >= start - 0.5) & (log["t_s"] <= start + 3.5)
+            ax.plot(log["t_s"][sel] - start, log[col][sel] / size, label=robot, lw=1.2)
+    for ax, title in zip(axes, ("v step (0 -> 0.1 m/s)", "w step (0 -> 0.3 rad/s)")):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("t after the step [s]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("share of the step")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "images" / "identify_steps.png", dpi=100)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    for robot in ROBOTS:
+        for i in range(2):
+            g = [bodes[robot][i][f][0] for f in freqs]
+            p = [bodes[robot][i][f][1] for f in freqs]
+            axes[0][i].semilogx(freqs, 20 * np.log10(g), marker="o", ms=3, label=robot)
+            axes[1][i].semilogx(freqs, p, marker="o", ms=3)
+    for i, ch in enumerate(("v", "w")):
+        axes[0][i].set_title(f"{ch}: velocity over command", fontsize=10)
+        axes[0][i].set_ylabel("gain [dB]")
+        axes[1][i].set_ylabel("phase [deg]")
+        axes[1][i].set_xlabel("frequency [Hz]")
+        for ax in (axes[0][i], axes[1][i]):
+            ax.grid(alpha=0.3, which="both")
+    axes[0][1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "images" / "identify_bode.png", dpi=100)
+
+
+def lag_section(jobs):
+    with tempfile.TemporaryDirectory(prefix="twistbench-lag-") as tmp:
+        rows = twistbench.batch(ROOT / "scenarios" / "studies" / "lag_chattering.yaml", jobs=jobs,
+                                out=pathlib.Path(tmp) / "lag").rows
+    k1, k2 = "robot.dynamic.theta[0]", "robot.dynamic.theta[1]"
+    th4, th6 = PUBLISHED["published (Pioneer 3-DX)"][3], PUBLISHED["published (Pioneer 3-DX)"][5]
+    points = sorted({(float(r[k1]), float(r[k2])) for r in rows})
+    md = [L_BEGIN, "", "Generated by `tools/identification.py` from "
+          "`scenarios/studies/lag_chattering.yaml`: the paper's path on the `dynamic` robot with "
+          "its time constants scaled, 6 initial errors per lag, the same for both laws. Medians "
+          "over the draws, and STSMC - SMC paired by initial error (mean, 95 % BCa interval).", "",
+          "| tau_v [s] | tau_w [s] | TV of w_cmd, STSMC | SMC | STSMC - SMC [interval] | RMS Lh_e [mm], STSMC | SMC | STSMC - SMC [mm] |",
+          "|---|---|---|---|---|---|---|---|"]
+    for i, (a, b) in enumerate(points):
+        at = [r for r in rows if float(r[k1]) == a and float(r[k2]) == b]
+        by = {law: {r["sample"]: r for r in at if r["controller"] == law} for law in ("stsmc", "smc")}
+        keys = sorted(set(by["stsmc"]) & set(by["smc"]))
+        cells = []
+        for j, (metric, scale, d) in enumerate((("tv_w_cmd_radps_per_s", 1, 3), ("rms_Lh_e_m", 1000, 1))):
+            sa = [float(by["stsmc"][k][metric]) * scale for k in keys]
+            sb = [float(by["smc"][k][metric]) * scale for k in keys]
+            c = twistbench.compare_paired(sa, sb, a_ok=[by["stsmc"][k]["status"] == "ok" for k in keys],
+                                          b_ok=[by["smc"][k]["status"] == "ok" for k in keys],
+                                          seed=900 + 2 * i + j)
+            m = c["mean_diff"]
+            cells += [f"{np.median(sa):.{d}f}", f"{np.median(sb):.{d}f}",
+                      f"{m['estimate']:.{d}f} [{m['lo']:.{d}f}, {m['hi']:.{d}f}] {c['verdict']}"]
+        md.append(f"| {a / th4:.2f} | {b / th6:.2f} | " + " | ".join(cells) + " |")
+    md += ["", L_END]
+    return "\n".join(md)
+
+
+def replace(text, begin, end, section):
+    i, j = text.index(begin), text.index(end) + len(end)
+    return text[:i] + section + text[j:]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=0)
+    ap.add_argument("--check", action="store_true")
+    a = ap.parse_args()
+    runs = run_all(a.jobs)
+    new = {VALIDATION: replace(VALIDATION.read_text(), V_BEGIN, V_END,
+                               identification_section(runs, plot=not a.check)),
+           IDENTIFY: replace(IDENTIFY.read_text(), L_BEGIN, L_END, lag_section(a.jobs))}
+    stale = [p for p, text in new.items() if p.read_text() != text]
+    if a.check:
+        if stale:
+            import difflib
+            for p in stale:
+                sys.stdout.writelines(difflib.unified_diff(p.read_text().splitlines(True),
+                                                           new[p].splitlines(True), str(p),
+                                                           "regenerated"))
+            print("not what tools/identification.py measures now: regenerate them")
+            return 1
+        print("docs/validation.md and docs/identify.md are current")
+        return 0
+    for p, text in new.items():
+        tmp = p.with_suffix(".md.tmp")
+        tmp.write_text(text)
+        tmp.replace(p)
+    print("wrote docs/validation.md, docs/identify.md, docs/images/identify_{steps,bode}.png")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
