@@ -13,7 +13,7 @@ set (what those models answer), identifies every run (twistbench.identify), and 
   command and the velocity over five whole periods of the slowest sine (a Bode table and plot).
 It writes the identification section of docs/validation.md and, from
 scenarios/studies/lag_chattering.yaml, the lag section of docs/identify.md (STSMC against SMC
-paired by initial error at each lag). The plots go to docs/images/identify_steps.png and
+paired by initial error at each lag, and the tuned gains on the same robot). The plots go to docs/images/identify_steps.png and
 docs/images/identify_bode.png. --check writes nothing and exits 1 when a section differs (the
 runs are deterministic; the plots are not compared).
 """
@@ -219,8 +219,50 @@ def lag_section(jobs):
             cells += [f"{np.median(sa):.{d}f}", f"{np.median(sb):.{d}f}",
                       f"{m['estimate']:.{d}f} [{m['lo']:.{d}f}, {m['hi']:.{d}f}] {c['verdict']}"]
         md.append(f"| {a / th4:.2f} | {b / th6:.2f} | " + " | ".join(cells) + " |")
-    md += ["", L_END]
+    md += tuned_rows(jobs) + ["", L_END]
     return "\n".join(md)
+
+
+def tuned_rows(jobs):
+    """The tuned gains (the README's table) against each other and against the paper's, on the
+    identified response: paired by base and draw."""
+    with tempfile.TemporaryDirectory(prefix="twistbench-holdout-") as tmp:
+        rows = {name: twistbench.batch(ROOT / "scenarios" / "tune" / f"holdout_dynamic_{name}.yaml",
+                                       jobs=jobs, out=pathlib.Path(tmp) / name).rows
+                for name in ("stsmc", "smc", "paper")}
+    runs = {"tuned STSMC": [r for r in rows["stsmc"]], "tuned SMC": [r for r in rows["smc"]],
+            "paper's STSMC": [r for r in rows["paper"] if r["controller"] == "stsmc"],
+            "paper's SMC": [r for r in rows["paper"] if r["controller"] == "smc"]}
+    by = {k: {(pathlib.Path(r["base"]).name, r["sample"]): r for r in v} for k, v in runs.items()}
+    md = ["", "The tuned gains of the README's table (rounded as there) on the same robot: "
+          "`scenarios/tune/holdout_dynamic_{stsmc,smc,paper}.yaml`, the paper's path and the step "
+          "into a turn, 8 draws each of the wheel radius and of th1, th2 (0.5 to 1.5 times the "
+          "published), no push (the model has no body to push). Paired by path and draw, "
+          "stratified by path; a run not ok ranks last in P(A better).", "",
+          "| A against B | path | runs | not ok: A, B | RMS Lh_e median A, B [mm] | mean A - B [mm] | P(A better) | verdict |",
+          "|---|---|---|---|---|---|---|---|"]
+    for i, (a, b) in enumerate((("tuned STSMC", "tuned SMC"), ("tuned STSMC", "paper's STSMC"),
+                                ("tuned SMC", "paper's SMC"), ("paper's STSMC", "paper's SMC"))):
+        for path in ("paper_path.yaml", "step_turn.yaml", None):
+            keys = sorted(k for k in set(by[a]) & set(by[b]) if path is None or k[0] == path)
+            va = [float(by[a][k]["rms_Lh_e_m"]) * 1000 for k in keys]
+            vb = [float(by[b][k]["rms_Lh_e_m"]) * 1000 for k in keys]
+            oka = [by[a][k]["status"] == "ok" for k in keys]
+            okb = [by[b][k]["status"] == "ok" for k in keys]
+            c = twistbench.compare_paired(va, vb,
+                                          strata=[0 if k[0] == "paper_path.yaml" else 1 for k in keys],
+                                          a_ok=oka, b_ok=okb, seed=950 + i)
+            m, pb = c["mean_diff"], c["p_better"]
+            mean = (f"{m['estimate']:.1f} [{m['lo']:.1f}, {m['hi']:.1f}]" if c["pairs"] >= 2
+                    else f"{c['pairs']} pairs")
+            med_a = np.median([v for v, o in zip(va, oka) if o]) if any(oka) else math.nan
+            med_b = np.median([v for v, o in zip(vb, okb) if o]) if any(okb) else math.nan
+            where = {"paper_path.yaml": "paper's path", "step_turn.yaml": "step into a turn",
+                     None: "both"}[path]
+            md.append(f"| {a} against {b} | {where} | {len(keys)} | {oka.count(False)}, "
+                      f"{okb.count(False)} | {fmt(med_a, 1)}, {fmt(med_b, 1)} | {mean} | "
+                      f"{pb['estimate']:.2f} [{pb['lo']:.2f}, {pb['hi']:.2f}] | {c['verdict']} |")
+    return md
 
 
 def replace(text, begin, end, section):
