@@ -111,6 +111,13 @@ BENCHMARK(BM_KinematicPlantStep);
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
 
+// the same on the dynamic robot (the identified velocity model, RK4 per physics step): set
+// against BM_PaperPathKinematicRun, the unicycle's cost
+void BM_PaperPathDynamicRun(benchmark::State& state) {
+  RunWholeScenario(state, PaperScenario("dynamic"));
+}
+BENCHMARK(BM_PaperPathDynamicRun)->Unit(benchmark::kMillisecond);
+
 // a raw 1 ms step of an engine's robot world: no drive train, no sensors, no controller (the
 // robot is first driven up to 0.5 m/s, then coasts; the solver's work is the same rows either
 // way)

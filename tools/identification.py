@@ -120,6 +120,20 @@ def identification_section(runs, plot):
             md.append(f"| {exc} | {robot} | {fmt(f['tau_v_s'])} | {fmt(f['gain_v'])} | "
                       f"{fmt(f['tau_w_s'])} | {fmt(f['gain_w'])} | "
                       f"{fmt(f['nrmse']['v_holdout'])}, {fmt(f['nrmse']['w_holdout'])} |")
+    md += ["", "th1..th6 as identified from `steps.yaml` beside the two published sets (the "
+           "`published` rows give their own th back):", "",
+           "| robot | th1 | th2 | th3 | th4 | th5 | th6 |", "|---|---|---|---|---|---|---|"]
+    for name, theta in PUBLISHED.items():
+        md.append(f"| {name}, as published | " + " | ".join(f"{t:.4f}" for t in theta) + " |")
+    for robot in ROBOTS:
+        f = fit_of(runs[robot, "steps"])
+        label = f"{robot}, run on `dynamic` and identified" if robot in PUBLISHED else robot
+        if "error" in f:
+            md.append(f"| {label} | {f['error']} | | | | | |")
+            continue
+        md.append(f"| {label} | " + " | ".join(
+            f"{t:.4f} +- {e:.4f}" if e is not None else f"{t:.4f}"
+            for t, e in zip(f["theta"], f["std_error"])) + " |")
     md += ["", f"Step responses (`steps.yaml`): the first v step (0 -> {V_STEP[1]} m/s at "
            f"{V_STEP[0]:g} s) and the first w step (0 -> {W_STEP[1]} rad/s at {W_STEP[0]:g} s), "
            "the time to 63 % and to 90 % of the step, at the 0.1 s periods of the log:", "",
