@@ -115,8 +115,9 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   const double dt_s = 1.0 / scenario.physics_rate_hz;
   const auto steps_per_period = static_cast<int>(std::llround(period_s * scenario.physics_rate_hz));
   // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
-  // a run keeps every period in memory: beyond kMaxPeriods (about 6 GB of rows) it is refused
-  constexpr double kMaxPeriods = 1e7;
+  // a run keeps every period in memory: beyond kMaxRunPeriods (about 600 MB of rows) it is
+  // refused, as the loader refuses it (a Scenario built in code is held to the same bound)
+  constexpr double kMaxPeriods = kMaxRunPeriods;
   const double periods = std::floor(scenario.duration_s / period_s + 1e-9);
   if (!(periods <= kMaxPeriods)) {
     result.status = RunStatus::kFailed;

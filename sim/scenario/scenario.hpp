@@ -208,6 +208,11 @@ struct BulletSpec {
   }
 };
 
+/// The most control periods a run may have: each keeps a row in memory (about 600 bytes), so
+/// 1e6 of them are about 600 MB. The loader refuses a longer run with file:line:col; the runner
+/// refuses a Scenario built in code beyond it (docs/limits.md).
+inline constexpr double kMaxRunPeriods = 1e6;
+
 /// `robot.dynamic:` the velocity model's parameters (robot.backend: dynamic).
 struct DynamicSpec {
   /// th1..th6: the model file's dynamic_theta unless given (this default, the model file's own,

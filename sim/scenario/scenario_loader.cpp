@@ -29,7 +29,7 @@ std::string ConfigError::Format() const {
 namespace {
 
 // bounds on the work one run may ask for (docs/limits.md)
-constexpr double kMaxPeriods = 1e6;        // rows kept in memory: about 600 MB
+constexpr double kMaxPeriods = kMaxRunPeriods;  // rows kept in memory: about 600 MB
 constexpr double kMaxPhysicsSteps = 2e8;   // about 30 min of the Bullet robot on this machine
 constexpr int kMaxSnapshots = 10000;
 // samples of a planned path (its length over reference.ds_m): planning 1e6 takes about 15 s
