@@ -41,6 +41,11 @@ endif()
 add_library(twistbench_warnings INTERFACE)
 target_compile_options(twistbench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+# CI's test build treats a warning as an error (tools/test.sh sets it)
+option(TWISTBENCH_WERROR "Warnings are errors" OFF)
+if(TWISTBENCH_WERROR)
+  target_compile_options(twistbench_warnings INTERFACE -Werror)
+endif()
 if(TWISTBENCH_SANITIZE)
   target_compile_options(twistbench_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer)

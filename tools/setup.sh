@@ -18,5 +18,6 @@ packages=(
 source "$TWISTBENCH_ROOT/tools/packages.sh"
 twistbench_install "${packages[@]}"
 
-cmake -S "$TWISTBENCH_ROOT" -B "$TWISTBENCH_BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# shellcheck disable=SC2086  # TWISTBENCH_CMAKE_ARGS: words, e.g. -DTWISTBENCH_WERROR=ON (tools/test.sh)
+cmake -S "$TWISTBENCH_ROOT" -B "$TWISTBENCH_BUILD" -DCMAKE_BUILD_TYPE=Release ${TWISTBENCH_CMAKE_ARGS:-} >/dev/null
 cmake --build "$TWISTBENCH_BUILD" -j2

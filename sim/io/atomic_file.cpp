@@ -78,7 +78,10 @@ std::string WriteFolderAtomically(const std::filesystem::path& dir,
   fs::create_directories(parent, ec);
   if (ec) return fmt::format("cannot create {}: {}", parent.string(), ec.message());
   // the new set, whole and on disk, in a folder of its own beside dir
-  std::string pattern = (parent / ("." + path.filename().string() + ".new-XXXXXX")).string();
+  std::string hidden = ".";
+  hidden += path.filename().string();
+  hidden += ".new-XXXXXX";
+  std::string pattern = (parent / hidden).string();
   if (::mkdtemp(pattern.data()) == nullptr) return Why("cannot create a folder beside", path);
   const fs::path fresh = pattern;
   const auto give_up = [&](std::string why) {

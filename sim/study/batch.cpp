@@ -76,7 +76,8 @@ std::string Row(const StudySpec& study, const RunSpec& run, const std::string& s
   // the warnings' names ("wound_up"), separated by ';'
   std::string names;
   for (const std::string& w : warnings) {
-    names += (names.empty() ? "" : ";") + w.substr(0, w.find(':'));
+    if (!names.empty()) names += ';';
+    names += w.substr(0, w.find(':'));
   }
   row += fmt::format(",{},{},{},{}", run.seed, status, Quote(one_line), Quote(names));
   const auto table = MetricValues(metrics ? *metrics : RunMetrics{});

@@ -57,8 +57,12 @@ TEST(ExcitationTest, AtRestBeforeItsStartThenAStepOntoTheSignal) {
   for (std::size_t i = 1; i < knots.size(); ++i) {
     EXPECT_GE(knots[i].t_s, knots[i - 1].t_s);
     if (knots[i].t_s == 2.0) ++at_start;
-    if (knots[i].t_s < 2.0) EXPECT_EQ(knots[i].v_mps, 0.0);
-    if (knots[i].t_s > 2.0) EXPECT_EQ(knots[i].v_mps, MultisineAt(s, knots[i].t_s).v_mps);
+    if (knots[i].t_s < 2.0) {
+      EXPECT_EQ(knots[i].v_mps, 0.0);
+    }
+    if (knots[i].t_s > 2.0) {
+      EXPECT_EQ(knots[i].v_mps, MultisineAt(s, knots[i].t_s).v_mps);
+    }
   }
   EXPECT_EQ(at_start, 2);  // the step: at rest, then the signal, both at start_s
   // a reference made of them gives the signal at the periods

@@ -54,7 +54,8 @@ std::vector<std::string> ScenarioFiles() {
   for (const char* dir : {"scenarios", "tests/data"}) {
     for (const auto& entry : fs::recursive_directory_iterator(kSource / dir)) {
       if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
-      const std::string text = "\n" + ReadText(entry.path());
+      std::string text = "\n";
+      text += ReadText(entry.path());
       if (text.find("\nduration_s:") == std::string::npos) continue;
       files.push_back(fs::relative(entry.path(), kSource).generic_string());
     }

@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
                                    {"disturbances[0].friction=0.02",
                                     "disturbances[0].lateral_friction=0.02"}},
                       AccuracyCase{"mujoco_paper_path", "paper_path_bullet.yaml", "mujoco"}),
-    [](const ::testing::TestParamInfo<AccuracyCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<AccuracyCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
 }  // namespace twistbench

@@ -756,8 +756,11 @@ TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
     EXPECT_TRUE(names.insert(t.name).second) << t.name;
     EXPECT_EQ(&TraitsOf(t.type), &t) << t.name;
     EXPECT_TRUE(BackendTakes(t.name, t.type)) << t.name;
-    if (IsPhysicsEngine(t.type)) EXPECT_TRUE(BackendTakes("simulated", t.type)) << t.name;
-    choices += (choices.empty() ? "" : ", ") + std::string(t.name);
+    if (IsPhysicsEngine(t.type)) {
+      EXPECT_TRUE(BackendTakes("simulated", t.type)) << t.name;
+    }
+    if (!choices.empty()) choices += ", ";
+    choices += t.name;
   }
   // the values of BackendType are 0, 1, ...: every one has its row
   EXPECT_EQ(*types.rbegin() + 1, static_cast<int>(types.size()));
@@ -829,8 +832,8 @@ TEST(ScenarioLoaderLimitsTest, RecursiveAliasesAndAliasBombsAreRefused) {
                                               "deeper than 64 levels (a recursive alias?)")});
   std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i < 9; ++i) {
-    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
-    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += fmt::format("a{}: &a{} [", i, i);
+    for (int k = 0; k < 10; ++k) bomb += fmt::format("{}*a{}", k ? ", " : "", i - 1);
     bomb += "]\n";
   }
   const std::vector<std::string> m = Messages(Load(bomb));
