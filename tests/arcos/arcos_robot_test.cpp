@@ -287,6 +287,9 @@ TEST(ArcosRobotTest, NoAnswerIsAClearError) {
 class ServeProcess {
  public:
   ServeProcess(const std::string& scenario, double speed, const std::string& set,
+               const std::string& out)
+      : ServeProcess(scenario, speed, std::vector<std::string>{set}, out) {}
+  ServeProcess(const std::string& scenario, double speed, const std::vector<std::string>& sets,
                const std::string& out) {
     int pipe_fds[2];
     if (pipe(pipe_fds) != 0) return;
@@ -295,9 +298,17 @@ class ServeProcess {
       dup2(pipe_fds[1], STDOUT_FILENO);
       close(pipe_fds[0]);
       const std::string speed_text = std::to_string(speed);
-      execl(TWISTBENCH_CLI, TWISTBENCH_CLI, "serve", scenario.c_str(), "--port", "0", "--speed",
-            speed_text.c_str(), "--set", set.c_str(), "--out", out.c_str(), "-q",
-            static_cast<char*>(nullptr));
+      std::vector<std::string> args = {TWISTBENCH_CLI, "serve", scenario, "--port", "0",
+                                       "--speed", speed_text};
+      for (const std::string& set : sets) {
+        args.push_back("--set");
+        args.push_back(set);
+      }
+      for (const char* a : {"--out", out.c_str(), "-q"}) args.emplace_back(a);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(TWISTBENCH_CLI, argv.data());
       _exit(127);
     }
     close(pipe_fds[1]);
@@ -388,16 +399,19 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeCloseToTheInProcessRun) {
 }
 
 // identification over the wire, as of a real robot: the open-loop steps sent by the arcos
-// backend to `serve`'s Bullet robot, the client's own log (the SIP's velocities) fitted. The
-// first 40 s at 4x real time: 10 s of wall clock. The wire adds 1 mm/s and 1 deg/s
-// quantisation and up to a SIP period of delay; the fit must still see the in-process robot's
-// lag within 0.15 s.
+// backend to `serve`'s robot, the client's own log (the SIP's velocities) fitted. The first 40 s
+// at 4x real time: 10 s of wall clock. The wire adds 1 mm/s and 1 deg/s quantisation and up to
+// a SIP period of delay; the fit must still see the in-process robot's lag within 0.15 s. The
+// served robot is the kinematic one behind the firmware: a Bullet robot under the sanitizers
+// falls behind the wall clock at 4x (its fitted lag then grew by 0.27 s), which is the
+// machine's pace, not the protocol's.
 TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
   constexpr double kSpeed = 4.0;
   const std::string steps = kSourceDir + "/scenarios/identify/steps.yaml";
   const std::string duration = "duration_s=40";
+  const std::string robot = "robot.backend=kinematic";
   const std::string out = ::testing::TempDir() + "arcos_serve_identify";
-  ServeProcess serve(steps, kSpeed, duration, out);
+  ServeProcess serve(steps, kSpeed, std::vector<std::string>{duration, robot}, out);
   ASSERT_GT(serve.port(), 0);
   LoadResult client = LoadScenario(
       steps, {duration, "robot.backend=arcos", "robot.arcos.port=" + std::to_string(serve.port()),
@@ -406,7 +420,7 @@ TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
   const RunResult wire = RunScenario(*client.scenario);
   EXPECT_EQ(serve.Wait(10.0), 0);
   ASSERT_EQ(wire.status, RunStatus::kOk) << wire.reason;
-  LoadResult local = LoadScenario(steps, {duration});
+  LoadResult local = LoadScenario(steps, {duration, robot});
   ASSERT_TRUE(local.errors.empty());
   const RunResult in_process = RunScenario(*local.scenario);
   const auto samples = [](const RunResult& r) {
