@@ -31,6 +31,11 @@ namespace twistbench {
 /// Physical model of the robot (models/pioneer3dx.yaml, where each value's source is given).
 /// Lengths along the robot's x axis are measured from the drive-axle centre, positive backwards
 /// where the name says "behind".
+/// De La Cruz and Carelli's velocity model identified on a real Pioneer 3-DX (no laser), as the
+/// UFES AuRoRA platform ships it: the model file's `dynamic_theta` (models/pioneer3dx.yaml).
+inline constexpr std::array<double, 6> kPioneer3dxDynamicTheta = {0.5338, 0.2168, -0.0134,
+                                                                  0.9560, -0.0843, 1.0590};
+
 struct RobotModel {
   std::string name;             ///< e.g. "pioneer3dx"
   DriveGeometry geometry;       ///< wheel radius and track
@@ -73,7 +78,7 @@ struct RobotModel {
   /// De La Cruz and Carelli's velocity model, identified on real Pioneer 3-DX robots (robot.
   /// backend: dynamic): th1..th6 of dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1,
   /// dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2
-  std::array<double, 6> dynamic_theta = {0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590};
+  std::array<double, 6> dynamic_theta = kPioneer3dxDynamicTheta;
 
   /// The model file's keys: every one required, in the file's order.
   template <typename Archive>
@@ -217,7 +222,7 @@ inline constexpr double kMaxRunPeriods = 1e6;
 struct DynamicSpec {
   /// th1..th6: the model file's dynamic_theta unless given (this default, the model file's own,
   /// is what `--set robot.dynamic.theta[i]=x` fills the other five with)
-  std::array<double, 6> theta = {0.5338, 0.2168, -0.0134, 0.9560, -0.0843, 1.0590};
+  std::array<double, 6> theta = kPioneer3dxDynamicTheta;
 
   template <typename Archive>
   void Serialize(Archive& a) {
