@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define TB_DEMAND(condition)                                                              \
-  do {                                                                                    \
-    if (!(condition)) {                                                                   \
+#define TB_DEMAND(condition)                                                                 \
+  do {                                                                                       \
+    if (!(condition)) {                                                                      \
       std::fprintf(stderr, "%s:%d: TB_DEMAND(%s) failed\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                       \
-    }                                                                                     \
+      std::abort();                                                                          \
+    }                                                                                        \
   } while (0)

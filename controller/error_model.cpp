@@ -62,8 +62,7 @@ Eigen::Matrix2d ErrorModel::B(const TrackingError& error, double d_m) {
   return b;
 }
 
-Twist2 ErrorModel::SolveCommand(const TrackingError& error, double d_m, double r0,
-                                double Lh_r1) {
+Twist2 ErrorModel::SolveCommand(const TrackingError& error, double d_m, double r0, double Lh_r1) {
   // B^-1 = [[cos g, -Lh sin g], [sin g / d, Lh cos g / d]] applied to [r0, r1]
   const double c = std::cos(error.gamma_rad);
   const double s = std::sin(error.gamma_rad);

@@ -9,27 +9,30 @@ namespace twistbench {
 
 /// Desired formation of the controlled point relative to the virtual robot.
 struct FormationConfig {
-  double Lh_d_m = 0.3;                            ///< Lh_d, desired distance
+  double Lh_d_m = 0.3;                  ///< Lh_d, desired distance
   double phi_d_rad = DegToRad(-135.0);  ///< phi_d, desired bearing
 
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(Lh_d_m, {.key = "Lh_d_m", .unit = "m", .rule = Rule::kNonNegative,
+    a.Visit(F(Lh_d_m, {.key = "Lh_d_m",
+                       .unit = "m",
+                       .rule = Rule::kNonNegative,
                        .doc = "Lh_d, the desired distance from the virtual robot"}));
-    a.Visit(F(phi_d_rad, {.key = "phi_d_deg", .unit = "deg", .doc = "phi_d, the desired bearing",
-                          .degrees = true}));
+    a.Visit(F(
+        phi_d_rad,
+        {.key = "phi_d_deg", .unit = "deg", .doc = "phi_d, the desired bearing", .degrees = true}));
   }
 };
 
 /// The error and geometry at one instant.
 struct TrackingError {
-  double Lx_m = 0.0;      ///< eq. (3), world frame
-  double Ly_m = 0.0;      ///< eq. (3), world frame
-  double theta_e_rad = 0.0;  ///< theta_d - theta_r, wrapped to (-pi, pi]
-  double Lh_m = 0.0;      ///< eq. (4), distance
-  double phi_rad = 0.0;   ///< eq. (4), bearing (held when Lh is ~0), wrapped
-  double gamma_rad = 0.0; ///< theta_d - theta_r + phi
+  double Lx_m = 0.0;                            ///< eq. (3), world frame
+  double Ly_m = 0.0;                            ///< eq. (3), world frame
+  double theta_e_rad = 0.0;                     ///< theta_d - theta_r, wrapped to (-pi, pi]
+  double Lh_m = 0.0;                            ///< eq. (4), distance
+  double phi_rad = 0.0;                         ///< eq. (4), bearing (held when Lh is ~0), wrapped
+  double gamma_rad = 0.0;                       ///< theta_d - theta_r + phi
   Eigen::Vector2d e = Eigen::Vector2d::Zero();  ///< [Lh_e, phi_e], phi_e wrapped to (-pi, pi]
   Eigen::Vector2d A = Eigen::Vector2d::Zero();  ///< eq. (9); A(1) is +-inf-free only if Lh > 0
   Eigen::Vector2d Lh_A = Eigen::Vector2d::Zero();  ///< [A0, Lh * A1]: finite at any Lh

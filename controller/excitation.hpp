@@ -18,11 +18,11 @@ namespace twistbench {
 /// start_s both are 0 (the robot at rest); from start_s on the signal holds, its means included.
 struct MultisineSpec {
   double v_mean_mps = 0.0;
-  double v_amplitude_mps = 0.0;   ///< >= 0
+  double v_amplitude_mps = 0.0;  ///< >= 0
   double w_mean_radps = 0.0;
-  double w_amplitude_radps = 0.0; ///< >= 0
+  double w_amplitude_radps = 0.0;      ///< >= 0
   std::vector<double> frequencies_hz;  ///< > 0, distinct, at least one
-  double start_s = 0.0;           ///< >= 0
+  double start_s = 0.0;                ///< >= 0
 };
 
 /// The command at t (v_mps, w_radps).

@@ -140,22 +140,22 @@ constexpr MetricInfo kMetrics[] = {
      "the reaching phase: the first `t_k` at which `|s1|` enters `reaching_band[0]` and then "
      "stays inside for `dwell_s` (default 2 s); `null` if no entry lasts. A sampled sign law "
      "zig-zags about `s = 0` with amplitude about `K Ts`, so the band must be larger than that "
-     "(default 0.02, twice `K Ts` for `K = 0.1`)", false,
-     [](const RunMetrics& m) { return m.channel[0].reaching_time_s; }},
+     "(default 0.02, twice `K Ts` for `K = 0.1`)",
+     false, [](const RunMetrics& m) { return m.channel[0].reaching_time_s; }},
     {"reaching_time_s2_s", "s", kWholeRun, "the same for `s2` and `reaching_band[1]`", false,
      [](const RunMetrics& m) { return m.channel[1].reaching_time_s; }},
     {"settling_time_Lh_e_s", "s", kWholeRun,
      "the first `t_k` at which `|Lh_e|` enters `settling_band[0]` (default 0.02 m) and then stays "
-     "inside for `dwell_s`; `null` if no entry lasts", true,
-     [](const RunMetrics& m) { return m.channel[0].settling_time_s; }},
+     "inside for `dwell_s`; `null` if no entry lasts",
+     true, [](const RunMetrics& m) { return m.channel[0].settling_time_s; }},
     {"settling_time_phi_e_s", "s", kWholeRun,
      "the same for `|phi_e|` and `settling_band[1]` (default 2 deg)", true,
      [](const RunMetrics& m) { return m.channel[1].settling_time_s; }},
     {"last_exit_s1_s", "s", kWholeRun,
      "the first `t_k` after which `|s1|` stays within `reaching_band[0]` to the end of the run "
      "(its last exit from the band); `null` if the last period is outside. On a path with "
-     "corners this is the last corner, not the reaching phase", false,
-     [](const RunMetrics& m) { return m.channel[0].s_last_exit_s; }},
+     "corners this is the last corner, not the reaching phase",
+     false, [](const RunMetrics& m) { return m.channel[0].s_last_exit_s; }},
     {"last_exit_s2_s", "s", kWholeRun, "the same for `s2` and `reaching_band[1]`", false,
      [](const RunMetrics& m) { return m.channel[1].s_last_exit_s; }},
     {"last_exit_Lh_e_s", "s", kWholeRun,

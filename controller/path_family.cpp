@@ -41,7 +41,8 @@ std::vector<Eigen::Vector2d> PathFamilyWaypoints(const PathFamily& f) {
       double heading = 0.0;
       for (int i = 0; i < f.legs; ++i) {
         points.push_back(points.back() + draw.Uniform(f.leg_m[0], f.leg_m[1]) * Heading(heading));
-        if (i + 1 < f.legs) heading += draw.Side() * Rad(draw.Uniform(f.turn_deg[0], f.turn_deg[1]));
+        if (i + 1 < f.legs)
+          heading += draw.Side() * Rad(draw.Uniform(f.turn_deg[0], f.turn_deg[1]));
       }
       break;
     }
@@ -50,7 +51,8 @@ std::vector<Eigen::Vector2d> PathFamilyWaypoints(const PathFamily& f) {
       const double other = draw.Side() * f.lane_m;
       double y = 0.0;
       for (int i = 0; i < f.legs; ++i) {
-        points.push_back(points.back() + Eigen::Vector2d(draw.Uniform(f.leg_m[0], f.leg_m[1]), 0.0));
+        points.push_back(points.back() +
+                         Eigen::Vector2d(draw.Uniform(f.leg_m[0], f.leg_m[1]), 0.0));
         if (i + 1 == f.legs) break;
         // the change: a diagonal at the drawn heading
         const double angle = Rad(draw.Uniform(f.change_deg[0], f.change_deg[1]));

@@ -32,7 +32,7 @@ struct PathFamily {
   PathFamilyKind family = PathFamilyKind::kTurns;  ///< the kind of path
   int path_seed = 0;                               ///< which path of the family
   int legs = 6;  ///< turns: legs; lane_change: legs (lane changes between them); figure_eight: laps
-  std::array<double, 2> leg_m = {1.5, 3.0};        ///< a leg's length: [min, max], m, uniform
+  std::array<double, 2> leg_m = {1.5, 3.0};  ///< a leg's length: [min, max], m, uniform
   /// turns: a corner's angle, [min, max], degrees as written (the generator turns them into
   /// radians)
   std::array<double, 2> turn_deg = {60.0, 150.0};
@@ -44,22 +44,42 @@ struct PathFamily {
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
     a.Visit(F(family, {.key = "family", .doc = "the kind of path"}));
-    a.Visit(F(path_seed, {.key = "path_seed", .lo = 0, .hi = 1000000000,
+    a.Visit(F(path_seed, {.key = "path_seed",
+                          .lo = 0,
+                          .hi = 1000000000,
                           .doc = "which path of the family: sweep it in a study for many paths"}));
-    a.Visit(F(legs, {.key = "legs", .lo = 1, .hi = 100,
-                     .doc = "`turns`, `lane_change`: the straight legs; `figure_eight`: the laps"}));
-    a.Visit(F(leg_m, {.key = "leg_m", .unit = "m", .rule = Rule::kPositive,
-                      .doc = "a leg's length, drawn uniformly from [min, max]; min <= max <= 1000"}));
+    a.Visit(
+        F(legs, {.key = "legs",
+                 .lo = 1,
+                 .hi = 100,
+                 .doc = "`turns`, `lane_change`: the straight legs; `figure_eight`: the laps"}));
+    a.Visit(
+        F(leg_m, {.key = "leg_m",
+                  .unit = "m",
+                  .rule = Rule::kPositive,
+                  .doc = "a leg's length, drawn uniformly from [min, max]; min <= max <= 1000"}));
     a.Visit(F(turn_deg,
-              {.key = "turn_deg", .unit = "deg", .rule = Rule::kPositive,
+              {.key = "turn_deg",
+               .unit = "deg",
+               .rule = Rule::kPositive,
                .doc = "`turns`: a corner's angle, drawn uniformly from [min, max]; max <= 179"}));
-    a.Visit(F(change_deg,
-              {.key = "change_deg", .unit = "deg", .rule = Rule::kPositive,
-               .doc = "`lane_change`: a change's heading from the lanes' direction, drawn "
-                      "uniformly from [min, max]; max <= 89"}));
-    a.Visit(F(lane_m, {.key = "lane_m", .unit = "m", .rule = Rule::kIn, .lo = 0.05, .hi = 100.0,
+    a.Visit(
+        F(change_deg, {.key = "change_deg",
+                       .unit = "deg",
+                       .rule = Rule::kPositive,
+                       .doc = "`lane_change`: a change's heading from the lanes' direction, drawn "
+                              "uniformly from [min, max]; max <= 89"}));
+    a.Visit(F(lane_m, {.key = "lane_m",
+                       .unit = "m",
+                       .rule = Rule::kIn,
+                       .lo = 0.05,
+                       .hi = 100.0,
                        .doc = "`lane_change`: the offset between the two lanes"}));
-    a.Visit(F(radius_m, {.key = "radius_m", .unit = "m", .rule = Rule::kIn, .lo = 0.1, .hi = 100.0,
+    a.Visit(F(radius_m, {.key = "radius_m",
+                         .unit = "m",
+                         .rule = Rule::kIn,
+                         .lo = 0.1,
+                         .hi = 100.0,
                          .doc = "`figure_eight`: a loop's radius before its scale, drawn from "
                                 "0.8 .. 1.2"}));
   }

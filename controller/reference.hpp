@@ -47,7 +47,7 @@ struct PlannerLimits {
   /// angular-acceleration limit of the reference, |d(kappa v)/dt| <= alpha_max (> 0, inf:
   /// none): set it within the firmware's RotAccel so the virtual robot's own w is feasible
   double alpha_max_radps2 = INFINITY;
-  double ds_m = 0.005;               ///< arc-length resolution of the planned path (> 0)
+  double ds_m = 0.005;  ///< arc-length resolution of the planned path (> 0)
   /// Legs longer than this get evenly spaced points inserted before the spline is fitted, so
   /// the path follows the polyline and its corners stay sharp (> 0; inf: a spline through the
   /// given points only, which rounds sparse corners into wide arcs).

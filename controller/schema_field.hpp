@@ -23,8 +23,8 @@ struct Meta {
   std::string_view key;        ///< as written in YAML
   std::string_view unit = "";  ///< SI unit (or deg), "" for a pure number
   Rule rule = Rule::kAny;
-  double lo = 0.0, hi = 0.0;   ///< the closed range of Rule::kIn, and of a whole number
-  std::string_view doc = "";   ///< one line (for a map: what it is, shown on its own row)
+  double lo = 0.0, hi = 0.0;  ///< the closed range of Rule::kIn, and of a whole number
+  std::string_view doc = "";  ///< one line (for a map: what it is, shown on its own row)
   /// The documented type when it is not a number, a list of numbers, a whole number or a map of
   /// its keys: "path", "string", "`a` | `b`".
   std::string_view type = "";
@@ -79,7 +79,9 @@ struct ProbeArchive {
 
 /// A map of the file whose keys are declared by `Serialize` (a struct of its own).
 template <typename T>
-concept Serializable = requires(T& t, ProbeArchive& a) { t.Serialize(a); };
+concept Serializable = requires(T& t, ProbeArchive& a) {
+  t.Serialize(a);
+};
 
 /// One YAML name of an enum's value.
 template <typename E>

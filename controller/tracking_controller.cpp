@@ -91,13 +91,12 @@ ControlOutput TrackingController::Update(const Pose2& robot, const ReferenceSamp
 
   // eq. (11) multiplied out: r = u1 - ke e - A, with Lh * r1 computed without a division
   const double r0 = out.u1[0] - config_.ke[0] * e(0) - out.error.Lh_A(0);
-  const double lh_r1 =
-      out.error.Lh_m * (out.u1[1] - config_.ke[1] * e(1)) - out.error.Lh_A(1);
+  const double lh_r1 = out.error.Lh_m * (out.u1[1] - config_.ke[1] * e(1)) - out.error.Lh_A(1);
   out.command_unsaturated = ErrorModel::SolveCommand(out.error, config_.d_m, r0, lh_r1);
 
   out.command = out.command_unsaturated;
-  out.saturated = Saturate(config_.limits, geometry_, last_command_, config_.period_s,
-                           out.command, out.wheels);
+  out.saturated =
+      Saturate(config_.limits, geometry_, last_command_, config_.period_s, out.command, out.wheels);
   last_command_ = out.command;
 
   // forward Euler after the command; frozen while saturated (anti-windup)

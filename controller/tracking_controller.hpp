@@ -41,18 +41,24 @@ struct CommandLimits {
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(v_max_mps, {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive,
-                          .doc = "|v_c| limit"}));
-    a.Visit(F(w_max_radps, {.key = "w_max_radps", .unit = "rad/s", .rule = Rule::kPositive,
-                            .doc = "|w_c| limit"}));
-    a.Visit(F(wheel_max_radps, {.key = "wheel_max_radps", .unit = "rad/s",
+    a.Visit(F(v_max_mps,
+              {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive, .doc = "|v_c| limit"}));
+    a.Visit(
+        F(w_max_radps,
+          {.key = "w_max_radps", .unit = "rad/s", .rule = Rule::kPositive, .doc = "|w_c| limit"}));
+    a.Visit(F(wheel_max_radps, {.key = "wheel_max_radps",
+                                .unit = "rad/s",
                                 .rule = Rule::kPositive,
                                 .doc = "each wheel's speed limit, both scaled together"}));
-    a.Visit(F(dv_max_mps2, {.key = "dv_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+    a.Visit(F(dv_max_mps2, {.key = "dv_max_mps2",
+                            .unit = "m/s^2",
+                            .rule = Rule::kPositive,
                             .doc = "limit on the change of v_c from one period to the next, "
                                    "per second: the firmware's TransAccel keeps the command "
                                    "within what the ramps pass"}));
-    a.Visit(F(dw_max_radps2, {.key = "dw_max_radps2", .unit = "rad/s^2", .rule = Rule::kPositive,
+    a.Visit(F(dw_max_radps2, {.key = "dw_max_radps2",
+                              .unit = "rad/s^2",
+                              .rule = Rule::kPositive,
                               .doc = "limit on the change of w_c per second (RotAccel)"}));
   }
 };
@@ -60,11 +66,11 @@ struct CommandLimits {
 /// Controller parameters; defaults are the paper's (Section IV).
 struct ControllerConfig {
   std::string type = "stsmc";  ///< the law of u1: a name of ControlLaws() (control_law.hpp)
-  double period_s = 0.1;                              ///< Ts, control period
-  double d_m = 0.2;                                   ///< d, offset of the controlled point
-  std::array<double, 2> ke = {1.25, 0.35};            ///< ke = diag(ke1, ke2), 1/s
+  double period_s = 0.1;       ///< Ts, control period
+  double d_m = 0.2;            ///< d, offset of the controlled point
+  std::array<double, 2> ke = {1.25, 0.35};              ///< ke = diag(ke1, ke2), 1/s
   std::array<double, 4> k = {0.05, 0.1, 0.004, 0.005};  ///< STSMC k1..k4
-  std::array<double, 2> smc_gain = {0.1, 0.1};        ///< K of the SMC laws, per channel
+  std::array<double, 2> smc_gain = {0.1, 0.1};          ///< K of the SMC laws, per channel
   std::array<double, 2> boundary_layer = {0.05, 0.05};  ///< Phi of smc_bl, per channel (> 0)
   IntegralInit integral_init = IntegralInit::kZero;
   CommandLimits limits;
@@ -77,17 +83,24 @@ struct ControllerConfig {
                      .type = kControlLawChoices,
                      .required = true,
                      .custom = true}));
-    a.Visit(F(period_s, {.key = "period_s", .unit = "s", .rule = Rule::kPositive,
+    a.Visit(F(period_s, {.key = "period_s",
+                         .unit = "s",
+                         .rule = Rule::kPositive,
                          .doc = "Ts, the control period"}));
-    a.Visit(F(d_m, {.key = "d_m", .unit = "m", .rule = Rule::kPositive,
+    a.Visit(F(d_m, {.key = "d_m",
+                    .unit = "m",
+                    .rule = Rule::kPositive,
                     .doc = "d, the offset of the controlled point"}));
-    a.Visit(F(ke, {.key = "ke", .unit = "1/s", .rule = Rule::kNonNegative,
+    a.Visit(F(ke, {.key = "ke",
+                   .unit = "1/s",
+                   .rule = Rule::kNonNegative,
                    .doc = "ke = diag(ke1, ke2) of s"}));
     a.Visit(F(k, {.key = "k", .rule = Rule::kNonNegative, .doc = "STSMC's k1..k4"}));
-    a.Visit(F(smc_gain, {.key = "K", .rule = Rule::kNonNegative,
-                         .doc = "K of the SMC laws, per channel"}));
-    a.Visit(F(boundary_layer, {.key = "boundary_layer", .rule = Rule::kPositive,
-                               .doc = "Phi of `smc_bl`, per channel"}));
+    a.Visit(F(smc_gain,
+              {.key = "K", .rule = Rule::kNonNegative, .doc = "K of the SMC laws, per channel"}));
+    a.Visit(F(
+        boundary_layer,
+        {.key = "boundary_layer", .rule = Rule::kPositive, .doc = "Phi of `smc_bl`, per channel"}));
     a.Visit(F(integral_init, {
                                  .key = "integral_init",
                                  .doc = "how the integral of s starts: zero, so s(0) = e(0) (the "
@@ -103,14 +116,14 @@ struct ControllerConfig {
 
 /// Everything one controller update computed, for the recorder.
 struct ControlOutput {
-  TrackingError error;                 ///< e and the geometry at t_k
-  std::array<double, 2> s{};           ///< sliding variable at t_k
-  std::array<double, 2> sigma{};       ///< the law's state at t_k (STSMC's sigma; else zero)
-  std::array<double, 2> u1{};          ///< the law's output
-  Twist2 command_unsaturated;          ///< u_c of eq. (11) before limits
-  Twist2 command;                      ///< u_c after limits (what is sent)
-  WheelSpeeds wheels;                  ///< eq. (18) of `command`
-  bool saturated = false;              ///< a limit was active this period
+  TrackingError error;            ///< e and the geometry at t_k
+  std::array<double, 2> s{};      ///< sliding variable at t_k
+  std::array<double, 2> sigma{};  ///< the law's state at t_k (STSMC's sigma; else zero)
+  std::array<double, 2> u1{};     ///< the law's output
+  Twist2 command_unsaturated;     ///< u_c of eq. (11) before limits
+  Twist2 command;                 ///< u_c after limits (what is sent)
+  WheelSpeeds wheels;             ///< eq. (18) of `command`
+  bool saturated = false;         ///< a limit was active this period
 };
 
 /// Discrete-time tracking controller. Call Update() once per period Ts with the feedback pose
@@ -118,8 +131,8 @@ struct ControlOutput {
 /// of the period is computed, and freeze while a limit is active (anti-windup).
 class TrackingController {
  public:
-  /// Preconditions: a registered law, period_s > 0, d_m > 0, ke >= 0 (> 0 with kCancelInitialError),
-  /// boundary_layer > 0, formation.Lh_d_m >= 0, geometry positive.
+  /// Preconditions: a registered law, period_s > 0, d_m > 0, ke >= 0 (> 0 with
+  /// kCancelInitialError), boundary_layer > 0, formation.Lh_d_m >= 0, geometry positive.
   TrackingController(const ControllerConfig& config, const FormationConfig& formation,
                      const DriveGeometry& geometry);
 

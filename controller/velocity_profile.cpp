@@ -17,7 +17,6 @@ namespace {
 // error of order (|w| h)^10 relative, i.e. round-off for any realistic yaw rate
 constexpr double kTableStep_s = 0.01;
 
-
 // v and w affine in time on [t0, next knot): v = v0 + dv (t - t0), w = w0 + dw (t - t0)
 struct Segment {
   double t0_s = 0.0;

@@ -16,7 +16,6 @@
 namespace twistbench {
 namespace {
 
-
 // longest piece of parameter one Gauss-Legendre rule integrates the arc length over; the speed
 // |dp/du| of a chord-length spline varies on the scale of its spans (metres), so the rule is
 // exact to round-off on pieces this short

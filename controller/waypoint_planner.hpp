@@ -1,8 +1,9 @@
 #pragma once
 /// Internals of PlanWaypoints() (controller/reference.hpp), exposed for plots and tests.
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "controller/reference.hpp"
 

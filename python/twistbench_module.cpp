@@ -101,11 +101,16 @@ std::vector<std::string> ToOverrides(const py::handle& overrides) {
 
 const char* OutcomeName(tb::StudyOutcome outcome) {
   switch (outcome) {
-    case tb::StudyOutcome::kOk: return "ok";
-    case tb::StudyOutcome::kRunsFailed: return "runs_failed";
-    case tb::StudyOutcome::kBadInput: return "bad_input";
-    case tb::StudyOutcome::kCancelled: return "cancelled";
-    case tb::StudyOutcome::kWriteError: return "write_error";
+    case tb::StudyOutcome::kOk:
+      return "ok";
+    case tb::StudyOutcome::kRunsFailed:
+      return "runs_failed";
+    case tb::StudyOutcome::kBadInput:
+      return "bad_input";
+    case tb::StudyOutcome::kCancelled:
+      return "cancelled";
+    case tb::StudyOutcome::kWriteError:
+      return "write_error";
   }
   return "?";
 }
@@ -139,7 +144,8 @@ py::dict MakeLog(const tb::RunResult& run) {
     if (column.get == nullptr) {
       // the text column, as log.csv writes it: indices joined by +
       py::list texts;
-      for (const tb::LogRow& row : run.rows) texts.append(fmt::format("{}", fmt::join(row.active, "+")));
+      for (const tb::LogRow& row : run.rows)
+        texts.append(fmt::format("{}", fmt::join(row.active, "+")));
       log[column.name] = texts;
       continue;
     }
@@ -255,8 +261,10 @@ std::pair<py::dict, py::list> ReadResults(const fs::path& file) {
   py::dict columns;
   for (std::size_t c = 0; c < header.size(); ++c) {
     const std::string& name = header[c];
-    const bool is_text = std::find(text_columns.begin(), text_columns.end(), name) != text_columns.end();
-    const bool is_int = std::find(int_columns.begin(), int_columns.end(), name) != int_columns.end();
+    const bool is_text =
+        std::find(text_columns.begin(), text_columns.end(), name) != text_columns.end();
+    const bool is_int =
+        std::find(int_columns.begin(), int_columns.end(), name) != int_columns.end();
     // a column is numeric when every non-empty field of it is a number
     bool numeric = !is_text;
     for (const auto& fields : lines) {
@@ -296,8 +304,8 @@ struct PyBatchResult {
   fs::path out;
   py::dict columns;
   py::list rows;
-  py::object summary;      // summary.json, parsed
-  py::list comparisons;    // summary.json's paired comparisons
+  py::object summary;    // summary.json, parsed
+  py::list comparisons;  // summary.json's paired comparisons
 };
 
 // an interval as a dict
@@ -421,7 +429,8 @@ PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
       run->status = tb::RunStatus::kFailed;
       run->reason = fmt::format("exception: {}", e.what());
     }
-    if (dir) write_error = tb::WriteRunOutputs(*dir, scenario->scenario, scenario->effective_yaml, *run);
+    if (dir)
+      write_error = tb::WriteRunOutputs(*dir, scenario->scenario, scenario->effective_yaml, *run);
   }
   if (!write_error.empty()) {
     PyErr_SetString(PyExc_OSError, write_error.c_str());
@@ -465,7 +474,8 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
     watch.Run([&] { result = tb::RunBatch(study, options); });
   } catch (py::error_already_set& e) {
     // Ctrl-C: the KeyboardInterrupt says what the CLI says (what is kept, how to resume)
-    if (!e.matches(PyExc_KeyboardInterrupt) || result.outcome != tb::StudyOutcome::kCancelled) throw;
+    if (!e.matches(PyExc_KeyboardInterrupt) || result.outcome != tb::StudyOutcome::kCancelled)
+      throw;
     const std::string text = fmt::format("{}", fmt::join(result.messages, "\n"));
     PyErr_SetString(PyExc_KeyboardInterrupt, text.c_str());
     throw py::error_already_set();
@@ -606,23 +616,32 @@ PYBIND11_MODULE(twistbench, m) {
   py::class_<PyScenario, std::shared_ptr<PyScenario>>(m, "Scenario",
                                                       "A loaded, valid scenario (load_scenario)")
       .def_property_readonly("name", [](const PyScenario& s) { return s.scenario.name; })
-      .def_property_readonly("file", [](const PyScenario& s) { return s.file; },
-                             "the file as it was named")
-      .def_property_readonly("duration_s", [](const PyScenario& s) { return s.scenario.duration_s; })
+      .def_property_readonly(
+          "file", [](const PyScenario& s) { return s.file; }, "the file as it was named")
+      .def_property_readonly("duration_s",
+                             [](const PyScenario& s) { return s.scenario.duration_s; })
       .def_property_readonly("seed", [](const PyScenario& s) { return s.scenario.seed; })
-      .def_property_readonly("controller", [](const PyScenario& s) { return s.scenario.controller.type; },
-                             "controller.type, as the scenario names it")
-      .def_property_readonly("period_s", [](const PyScenario& s) { return s.scenario.controller.period_s; })
-      .def_property_readonly("physics_rate_hz", [](const PyScenario& s) { return s.scenario.physics_rate_hz; })
-      .def_property_readonly("backend", [](const PyScenario& s) { return BackendName(s.scenario.robot.backend); },
-                             "robot.backend, as the scenario names it")
-      .def_property_readonly("transient_s", [](const PyScenario& s) { return s.scenario.metrics.transient_s; })
-      .def_property_readonly("disturbances", [](const PyScenario& s) { return s.scenario.disturbances.size(); },
-                             "how many disturbances the scenario schedules")
-      .def_property_readonly("overrides", [](const PyScenario& s) { return s.overrides; },
-                             "the overrides applied, as \"key=value\"")
-      .def_property_readonly("effective_yaml", [](const PyScenario& s) { return s.effective_yaml; },
-                             "the scenario after overrides, as scenario.yaml records it")
+      .def_property_readonly(
+          "controller", [](const PyScenario& s) { return s.scenario.controller.type; },
+          "controller.type, as the scenario names it")
+      .def_property_readonly("period_s",
+                             [](const PyScenario& s) { return s.scenario.controller.period_s; })
+      .def_property_readonly("physics_rate_hz",
+                             [](const PyScenario& s) { return s.scenario.physics_rate_hz; })
+      .def_property_readonly(
+          "backend", [](const PyScenario& s) { return BackendName(s.scenario.robot.backend); },
+          "robot.backend, as the scenario names it")
+      .def_property_readonly("transient_s",
+                             [](const PyScenario& s) { return s.scenario.metrics.transient_s; })
+      .def_property_readonly(
+          "disturbances", [](const PyScenario& s) { return s.scenario.disturbances.size(); },
+          "how many disturbances the scenario schedules")
+      .def_property_readonly(
+          "overrides", [](const PyScenario& s) { return s.overrides; },
+          "the overrides applied, as \"key=value\"")
+      .def_property_readonly(
+          "effective_yaml", [](const PyScenario& s) { return s.effective_yaml; },
+          "the scenario after overrides, as scenario.yaml records it")
       .def("__repr__", [](const PyScenario& s) {
         return fmt::format("<twistbench.Scenario {} ({}, {} backend, {} s)>", s.scenario.name,
                            s.scenario.controller.type, BackendName(s.scenario.robot.backend),
@@ -630,29 +649,40 @@ PYBIND11_MODULE(twistbench, m) {
       });
 
   py::class_<PyResult>(m, "Result", "One finished run (run)")
-      .def_property_readonly("scenario", [](const PyResult& r) { return std::const_pointer_cast<PyScenario>(r.scenario); })
-      .def_property_readonly("status", [](const PyResult& r) { return tb::RunStatusName(r.run->status); },
-                             "ok, failed, diverged or lost")
-      .def_property_readonly("reason", [](const PyResult& r) { return r.run->reason; }, "why, when not ok")
-      .def_property_readonly("warnings", [](const PyResult& r) { return r.run->warnings; },
-                             "what an ok status does not say (wound_up: ...), a line each")
-      .def_property_readonly("ok", [](const PyResult& r) { return r.run->status == tb::RunStatus::kOk; })
+      .def_property_readonly(
+          "scenario",
+          [](const PyResult& r) { return std::const_pointer_cast<PyScenario>(r.scenario); })
+      .def_property_readonly(
+          "status", [](const PyResult& r) { return tb::RunStatusName(r.run->status); },
+          "ok, failed, diverged or lost")
+      .def_property_readonly(
+          "reason", [](const PyResult& r) { return r.run->reason; }, "why, when not ok")
+      .def_property_readonly(
+          "warnings", [](const PyResult& r) { return r.run->warnings; },
+          "what an ok status does not say (wound_up: ...), a line each")
+      .def_property_readonly("ok",
+                             [](const PyResult& r) { return r.run->status == tb::RunStatus::kOk; })
       .def_readonly("log", &PyResult::log,
                     "log.csv's columns by name: numpy float arrays (active_disturbances: str)")
-      .def_property_readonly("metrics", [](const PyResult& r) { return MetricsDict(r.run->metrics, false); },
-                             "the true errors' metrics under metrics.json's names (NaN: never reached)")
-      .def_property_readonly("feedback_metrics",
-                             [](const PyResult& r) { return MetricsDict(r.run->feedback_metrics, true); },
-                             "the error metrics as the controller saw them (metrics.json's feedback_view)")
-      .def_property_readonly("metrics_json",
-                             [](const PyResult& r) { return tb::FormatMetricsJson(r.scenario->scenario, *r.run); },
-                             "metrics.json's text")
-      .def_property_readonly("log_csv", [](const PyResult& r) { return tb::FormatLogCsv(*r.run); },
-                             "log.csv's text")
-      .def_property_readonly("out", [](const PyResult& r) { return r.out; }, "the folder written, or None")
-      .def("to_pandas", [](const PyResult& r) {
-        return py::module_::import("pandas").attr("DataFrame")(r.log);
-      }, "the log as a pandas.DataFrame (needs pandas)")
+      .def_property_readonly(
+          "metrics", [](const PyResult& r) { return MetricsDict(r.run->metrics, false); },
+          "the true errors' metrics under metrics.json's names (NaN: never reached)")
+      .def_property_readonly(
+          "feedback_metrics",
+          [](const PyResult& r) { return MetricsDict(r.run->feedback_metrics, true); },
+          "the error metrics as the controller saw them (metrics.json's feedback_view)")
+      .def_property_readonly(
+          "metrics_json",
+          [](const PyResult& r) { return tb::FormatMetricsJson(r.scenario->scenario, *r.run); },
+          "metrics.json's text")
+      .def_property_readonly(
+          "log_csv", [](const PyResult& r) { return tb::FormatLogCsv(*r.run); }, "log.csv's text")
+      .def_property_readonly(
+          "out", [](const PyResult& r) { return r.out; }, "the folder written, or None")
+      .def(
+          "to_pandas",
+          [](const PyResult& r) { return py::module_::import("pandas").attr("DataFrame")(r.log); },
+          "the log as a pandas.DataFrame (needs pandas)")
       .def("__repr__", [](const PyResult& r) {
         return fmt::format("<twistbench.Result {} {}: {} periods>", r.scenario->scenario.name,
                            tb::RunStatusName(r.run->status), r.run->rows.size());
@@ -671,32 +701,37 @@ PYBIND11_MODULE(twistbench, m) {
       .def_readonly("summary", &PyBatchResult::summary, "summary.json, parsed")
       .def_readonly("comparisons", &PyBatchResult::comparisons,
                     "summary.json's paired comparisons: every pair of controllers on every metric")
-      .def("to_pandas", [](const PyBatchResult& r) {
-        return py::module_::import("pandas").attr("DataFrame")(r.columns);
-      }, "results.csv as a pandas.DataFrame (needs pandas)")
+      .def(
+          "to_pandas",
+          [](const PyBatchResult& r) {
+            return py::module_::import("pandas").attr("DataFrame")(r.columns);
+          },
+          "results.csv as a pandas.DataFrame (needs pandas)")
       .def("__len__", [](const PyBatchResult& r) { return py::len(r.rows); })
       .def("__repr__", [](const PyBatchResult& r) {
         return fmt::format("<twistbench.BatchResult {} {}: {} runs, {} failed>", r.study, r.outcome,
                            r.done, r.failed);
       });
 
-  m.def("load_scenario",
-        [](const py::object& path, const py::object& overrides) {
-          return std::make_shared<PyScenario>(Load(ToPath(path), ToOverrides(overrides)));
-        },
-        py::arg("path"), py::arg("overrides") = py::none(),
-        "Loads and validates a scenario. overrides: {\"key.path\": value} or [\"key.path=value\"], "
-        "as --set. Raises ScenarioError with every problem found.");
+  m.def(
+      "load_scenario",
+      [](const py::object& path, const py::object& overrides) {
+        return std::make_shared<PyScenario>(Load(ToPath(path), ToOverrides(overrides)));
+      },
+      py::arg("path"), py::arg("overrides") = py::none(),
+      "Loads and validates a scenario. overrides: {\"key.path\": value} or [\"key.path=value\"], "
+      "as --set. Raises ScenarioError with every problem found.");
   m.def("run", &Run, py::arg("scenario"), py::arg("overrides") = py::none(),
         py::arg("out") = py::none(),
         "Runs a scenario (a Scenario or a path) and returns its Result. out=DIR writes log.csv, "
         "metrics.json and scenario.yaml as `twistbench run --out DIR` does (no plots).");
-  m.def("batch", &Batch, py::arg("study"), py::kw_only(), py::arg("jobs") = 0,
-        py::arg("out") = py::none(), py::arg("progress") = py::none(), py::arg("resume") = false,
-        "Runs a study as `twistbench batch` does (out: runs/studies/NAME by default; jobs 0: "
-        "every core) and returns its BatchResult. progress(dict) is called after each run. "
-        "Ctrl-C or an exception in progress stops it after the runs in progress (KeyboardInterrupt, "
-        "or that exception); resume=True continues from journal.csv.");
+  m.def(
+      "batch", &Batch, py::arg("study"), py::kw_only(), py::arg("jobs") = 0,
+      py::arg("out") = py::none(), py::arg("progress") = py::none(), py::arg("resume") = false,
+      "Runs a study as `twistbench batch` does (out: runs/studies/NAME by default; jobs 0: "
+      "every core) and returns its BatchResult. progress(dict) is called after each run. "
+      "Ctrl-C or an exception in progress stops it after the runs in progress (KeyboardInterrupt, "
+      "or that exception); resume=True continues from journal.csv.");
   m.def("compare_paired", &ComparePairedValues, py::arg("a"), py::arg("b"), py::kw_only(),
         py::arg("strata") = py::none(), py::arg("a_ok") = py::none(), py::arg("b_ok") = py::none(),
         py::arg("level") = 0.95, py::arg("resamples") = 10000, py::arg("method") = "bca",
@@ -714,35 +749,43 @@ PYBIND11_MODULE(twistbench, m) {
         py::arg("jobs") = 0,
         "Runs a compare suite as `twistbench compare` does (out: runs/compare/NAME by default) and "
         "returns the verdict as a dict: passed, outcome, checks, scenarios, markdown.");
-  m.def("report",
-        [](const py::object& dir, const py::object& out) -> std::string {
-          const std::filesystem::path folder = ToPath(dir);
-          const std::filesystem::path file = out.is_none() ? std::filesystem::path() : ToPath(out);
-          tb::report::ReportResult r;
-          {
-            py::gil_scoped_release release;
-            r = tb::report::WriteReport(folder, file);
-          }
-          if (!r.error.empty()) {
-            if (r.bad_input) throw py::value_error(r.error);
-            PyErr_SetString(PyExc_OSError, r.error.c_str());
-            throw py::error_already_set();
-          }
-          return r.file.string();
-        },
-        py::arg("dir"), py::arg("out") = py::none(),
-        "Writes the page of a run, study, comparison or tune folder as `twistbench report DIR` does "
-        "(out: DIR/report.html by default) and returns its path. A folder that is none of those, "
-        "or malformed, raises ValueError naming the file.");
-  m.def("log_columns", [] {
-    py::list out;
-    for (const tb::LogColumn& c : tb::LogColumns()) out.append(py::make_tuple(c.name, c.unit, c.doc));
-    return out;
-  }, "log.csv's columns as (name, unit, doc)");
-  m.def("metric_names", [] {
-    std::vector<std::string> out;
-    for (const tb::MetricInfo& info : tb::MetricTable()) out.emplace_back(info.name);
-    return out;
-  }, "every metric's name, as metrics.json and results.csv write them");
+  m.def(
+      "report",
+      [](const py::object& dir, const py::object& out) -> std::string {
+        const std::filesystem::path folder = ToPath(dir);
+        const std::filesystem::path file = out.is_none() ? std::filesystem::path() : ToPath(out);
+        tb::report::ReportResult r;
+        {
+          py::gil_scoped_release release;
+          r = tb::report::WriteReport(folder, file);
+        }
+        if (!r.error.empty()) {
+          if (r.bad_input) throw py::value_error(r.error);
+          PyErr_SetString(PyExc_OSError, r.error.c_str());
+          throw py::error_already_set();
+        }
+        return r.file.string();
+      },
+      py::arg("dir"), py::arg("out") = py::none(),
+      "Writes the page of a run, study, comparison or tune folder as `twistbench report DIR` does "
+      "(out: DIR/report.html by default) and returns its path. A folder that is none of those, "
+      "or malformed, raises ValueError naming the file.");
+  m.def(
+      "log_columns",
+      [] {
+        py::list out;
+        for (const tb::LogColumn& c : tb::LogColumns())
+          out.append(py::make_tuple(c.name, c.unit, c.doc));
+        return out;
+      },
+      "log.csv's columns as (name, unit, doc)");
+  m.def(
+      "metric_names",
+      [] {
+        std::vector<std::string> out;
+        for (const tb::MetricInfo& info : tb::MetricTable()) out.emplace_back(info.name);
+        return out;
+      },
+      "every metric's name, as metrics.json and results.csv write them");
   m.attr("__version__") = "0.1.0";
 }

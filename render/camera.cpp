@@ -1,9 +1,10 @@
 #include "render/camera.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include <Eigen/LU>
 
 namespace twistbench::render {
 

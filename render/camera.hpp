@@ -2,11 +2,12 @@
 /// Cameras: a plain description (eye, target, up, projection), presets that make one (top-down
 /// orthographic, chase, free) and the matrices and pixel projection built from it with Eigen.
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "render/types.hpp"
 

@@ -1,7 +1,5 @@
 #include "render/image.hpp"
 
-#include "sim/io/atomic_file.hpp"
-
 #include <fcntl.h>
 #include <png.h>
 #include <unistd.h>
@@ -12,6 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#include "sim/io/atomic_file.hpp"
 
 namespace twistbench::render {
 
@@ -33,13 +33,15 @@ void OnPngWarning(png_structp /*png*/, png_const_charp /*msg*/) {}
 
 // appends libpng's output to a std::string
 void AppendPng(png_structp png, png_bytep data, png_size_t length) {
-  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
+  static_cast<std::string*>(png_get_io_ptr(png))
+      ->append(reinterpret_cast<const char*>(data), length);
 }
 void FlushNothing(png_structp /*png*/) {}
 
 // encodes into `out`; false and `sink->message` on error. Only trivially destructible locals
 // live across the setjmp.
-bool EncodePng(std::string* out, const Image& image, const PngOptions& options, PngErrorSink* sink) {
+bool EncodePng(std::string* out, const Image& image, const PngOptions& options,
+               PngErrorSink* sink) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, OnPngError, OnPngWarning);
   if (png == nullptr) {
     std::snprintf(sink->message, sizeof(sink->message), "cannot create the PNG writer");

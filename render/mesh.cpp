@@ -1,12 +1,12 @@
 #include "render/mesh.hpp"
 
+#include <algorithm>
+#include <system_error>
+
+#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-
-#include <algorithm>
-#include <assimp/Importer.hpp>
-#include <system_error>
 
 namespace twistbench::render {
 

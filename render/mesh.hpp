@@ -2,7 +2,6 @@
 /// Meshes read with assimp into plain triangle arrays, grouped by node and material, and a
 /// cache that loads each file once.
 
-#include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -10,6 +9,8 @@
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "render/types.hpp"
 

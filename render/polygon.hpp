@@ -1,9 +1,10 @@
 #pragma once
 /// Triangulation of simple polygons (the ground regions), by ear clipping.
 
-#include <Eigen/Core>
 #include <array>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace twistbench::render {
 

@@ -3,10 +3,11 @@
 /// y north, z up, metres, the ground is z = 0). No simulator types: the caller copies poses,
 /// paths, regions and mesh paths in.
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "render/camera.hpp"
 #include "render/types.hpp"

@@ -144,6 +144,9 @@ set_tests_properties(ConsumerProjectFindsTheInstalledPackage PROPERTIES TIMEOUT 
 add_test(NAME GeneratedDocsAreCurrent
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/generate_docs.py $<TARGET_FILE:twistbench> --check)
 
+# the tree's C++ is clang-formatted (.clang-format; tools/format.sh rewrites it)
+add_test(NAME SourcesAreClangFormatted COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
+
 # fuzz targets, replayed on their seeds and regression inputs
 add_subdirectory(fuzz)
 

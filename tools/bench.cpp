@@ -1,16 +1,16 @@
 // `twistbench bench`: Google Benchmark cases for the controller and the closed loop.
-#include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <cstdio>
-#include <map>
-#include <utility>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "controller/tracking_controller.hpp"
 #include "sim/bullet/bullet_robot.hpp"
@@ -62,8 +62,9 @@ void RunWholeScenario(benchmark::State& state, const tb::Scenario& sc) {
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   // wall time per physics step of the whole loop, to set beside the bare plant's step
-  state.counters["ns_per_physics_step"] = benchmark::Counter(
-      simulated_s * sc.physics_rate_hz * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_physics_step"] =
+      benchmark::Counter(simulated_s * sc.physics_rate_hz * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // one controller update on a state that changes every call, one case per law:
@@ -151,7 +152,11 @@ BENCHMARK(BM_MujocoRawStep);
 void BM_PaperPathBulletRun(benchmark::State& state) {
   RunWholeScenario(state, PaperScenario("bullet", static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_PaperPathBulletRun)->ArgName("rate_hz")->Arg(500)->Arg(1000)->Arg(2000)
+BENCHMARK(BM_PaperPathBulletRun)
+    ->ArgName("rate_hz")
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
     ->Unit(benchmark::kMillisecond);
 
 // the same on the MuJoCo robot at the default rate, against BM_MujocoRawStep
@@ -186,7 +191,8 @@ void BM_Study200(benchmark::State& state) {
     tb::BatchOptions options;
     options.jobs = jobs;
     options.out_dir = dir;
-    if (tb::RunBatch(study, options).outcome != tb::StudyOutcome::kOk) state.SkipWithError("the study failed");
+    if (tb::RunBatch(study, options).outcome != tb::StudyOutcome::kOk)
+      state.SkipWithError("the study failed");
     std::filesystem::remove_all(dir);
     runs += 200;
   }

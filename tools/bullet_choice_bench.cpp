@@ -4,8 +4,6 @@
 #include <benchmark/benchmark.h>
 
 // bullet's headers come in through -isystem; the guard keeps them quiet if that ever changes
-#include "sim/bullet/bullet_headers.hpp"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -14,32 +12,34 @@
 #include <numbers>
 #include <vector>
 
+#include "sim/bullet/bullet_headers.hpp"
+
 namespace {
 
 // rig geometry and masses (models/pioneer3dx.yaml, docs/bullet_choice.md); z up, x forward
-constexpr double kDt_s = 1e-3;                 // fixed physics step
-constexpr int kSolverIterations = 20;          // same for both worlds
+constexpr double kDt_s = 1e-3;         // fixed physics step
+constexpr int kSolverIterations = 20;  // same for both worlds
 constexpr double kGravity_mps2 = 9.81;
 constexpr double kChassisMass_kg = 8.0;
-constexpr double kChassisLength_m = 0.45;      // box x
-constexpr double kChassisWidth_m = 0.38;       // box y
-constexpr double kChassisHeight_m = 0.20;      // box z
+constexpr double kChassisLength_m = 0.45;  // box x
+constexpr double kChassisWidth_m = 0.38;   // box y
+constexpr double kChassisHeight_m = 0.20;  // box z
 constexpr double kComBehindAxle_m = 0.06;
 constexpr double kComHeight_m = 0.16;
 constexpr double kWheelMass_kg = 0.5;
 constexpr double kWheelRadius_m = 0.0975;
 constexpr double kWheelWidth_m = 0.045;
 constexpr double kTrack_m = 0.33;
-constexpr double kCasterMass_kg = 0.2;         // assumption: a small wheel and fork
+constexpr double kCasterMass_kg = 0.2;  // assumption: a small wheel and fork
 constexpr double kCasterRadius_m = 0.0375;
 constexpr double kCasterBehindAxle_m = 0.19;
-constexpr double kWheelFriction = 0.9;         // bullet multiplies the two bodies' values
+constexpr double kWheelFriction = 0.9;  // bullet multiplies the two bodies' values
 constexpr double kCasterFriction = 0.1;
 constexpr double kGroundFriction = 1.0;
-constexpr double kWheelMargin_m = 0.002;       // bullet's 0.04 default is wider than the wheel
-constexpr double kMaxWheelTorque_nm = 5.0;     // p2os Gazebo plugin
-constexpr double kPiKp = 2.0;                  // N m per rad/s of wheel speed error
-constexpr double kPiKi = 20.0;                 // N m per rad of integrated error
+constexpr double kWheelMargin_m = 0.002;    // bullet's 0.04 default is wider than the wheel
+constexpr double kMaxWheelTorque_nm = 5.0;  // p2os Gazebo plugin
+constexpr double kPiKp = 2.0;               // N m per rad/s of wheel speed error
+constexpr double kPiKi = 20.0;              // N m per rad of integrated error
 
 // frames: C chassis com frame, W world; the axle centre and the caster centre in C
 const btVector3 kP_CAxle(kComBehindAxle_m, 0.0, kWheelRadius_m - kComHeight_m);
@@ -87,8 +87,7 @@ btVector3 CasterInertia() {
 
 // the chassis pose at rest on level ground, axle above the origin
 btTransform InitialChassisPose() {
-  return btTransform(btQuaternion::getIdentity(),
-                     btVector3(-kComBehindAxle_m, 0.0, kComHeight_m));
+  return btTransform(btQuaternion::getIdentity(), btVector3(-kComBehindAxle_m, 0.0, kComHeight_m));
 }
 
 // the angle between two unit vectors, accurate near zero
@@ -172,9 +171,9 @@ class RigidRig final : public Rig {
                             btTransform(btQuaternion::getIdentity(), X_WC * WheelPivotInChassis(i)),
                             kWheelFriction);
     }
-    caster_ = MakeBody(kCasterMass_kg, CasterInertia(), caster_shape_.get(),
-                       btTransform(btQuaternion::getIdentity(), X_WC * kP_CCaster),
-                       kCasterFriction);
+    caster_ =
+        MakeBody(kCasterMass_kg, CasterInertia(), caster_shape_.get(),
+                 btTransform(btQuaternion::getIdentity(), X_WC * kP_CCaster), kCasterFriction);
 
     // joints; linked bodies do not collide (the wheels overlap the chassis box)
     for (int i = 0; i < 2; ++i) {
@@ -193,8 +192,8 @@ class RigidRig final : public Rig {
     // constraints, then bodies, then the world and what it uses
     world_->removeConstraint(ball_.get());
     for (auto& h : hinges_) world_->removeConstraint(h.get());
-    for (btRigidBody* b : {caster_.get(), wheels_[1].get(), wheels_[0].get(), chassis_.get(),
-                           ground_.get()}) {
+    for (btRigidBody* b :
+         {caster_.get(), wheels_[1].get(), wheels_[0].get(), chassis_.get(), ground_.get()}) {
       world_->removeRigidBody(b);
     }
     ball_.reset();
@@ -356,16 +355,15 @@ class MultiBodyRig final : public Rig {
 
   // from the colliders' poses, which bullet derives from the joint coordinates
   JointError CurrentJointError() const override {
-    return MeasureJointError(body_->getBaseWorldTransform(),
-                             {link_colliders_[0]->getWorldTransform(),
-                              link_colliders_[1]->getWorldTransform()},
-                             link_colliders_[2]->getWorldTransform());
+    return MeasureJointError(
+        body_->getBaseWorldTransform(),
+        {link_colliders_[0]->getWorldTransform(), link_colliders_[1]->getWorldTransform()},
+        link_colliders_[2]->getWorldTransform());
   }
 
  private:
   std::unique_ptr<btMultiBodyLinkCollider> MakeCollider(int link, btCollisionShape* shape,
-                                                        const btTransform& X_WL,
-                                                        double friction) {
+                                                        const btTransform& X_WL, double friction) {
     auto c = std::make_unique<btMultiBodyLinkCollider>(body_.get(), link);
     c->setCollisionShape(shape);
     c->setWorldTransform(X_WL);
@@ -469,7 +467,7 @@ struct Window {
   std::vector<AxlePose> poses;  // every 10 ms, first and last included
   double yaw_change_rad = 0.0;  // unwrapped
   std::array<double, 2> wheel_angle_change_rad{};
-  JointError max_joint_error;   // over the whole run
+  JointError max_joint_error;  // over the whole run
 };
 
 Window RunWindow(RigKind kind, WheelShape shape, double v_mps, double w_radps, double window_s) {
@@ -536,11 +534,11 @@ void ReportJointError(benchmark::State& state, const JointError& e) {
 }
 
 // benchmark names: /rigid and /multibody with the cylinder wheels, *_sphere_wheels with spheres
-#define TWISTBENCH_RIG_CASES(func, unit_opts)                                                    \
-  BENCHMARK_CAPTURE(func, rigid, RigKind::kRigid, WheelShape::kCylinder) unit_opts;              \
-  BENCHMARK_CAPTURE(func, multibody, RigKind::kMultiBody, WheelShape::kCylinder) unit_opts;      \
-  BENCHMARK_CAPTURE(func, rigid_sphere_wheels, RigKind::kRigid, WheelShape::kSphere) unit_opts;  \
-  BENCHMARK_CAPTURE(func, multibody_sphere_wheels, RigKind::kMultiBody, WheelShape::kSphere)     \
+#define TWISTBENCH_RIG_CASES(func, unit_opts)                                                   \
+  BENCHMARK_CAPTURE(func, rigid, RigKind::kRigid, WheelShape::kCylinder) unit_opts;             \
+  BENCHMARK_CAPTURE(func, multibody, RigKind::kMultiBody, WheelShape::kCylinder) unit_opts;     \
+  BENCHMARK_CAPTURE(func, rigid_sphere_wheels, RigKind::kRigid, WheelShape::kSphere) unit_opts; \
+  BENCHMARK_CAPTURE(func, multibody_sphere_wheels, RigKind::kMultiBody, WheelShape::kSphere)    \
   unit_opts
 
 // one 1 kHz step while driving straight at 0.5 m/s (after settling)
@@ -616,8 +614,7 @@ void BM_BulletRig_Turn(benchmark::State& state, RigKind kind, WheelShape shape) 
   for (auto _ : state) w = RunWindow(kind, shape, kV_mps, kW_radps, kWindow_s);
   const double expected_m = kV_mps / kW_radps;
   state.counters["radius_err_pct"] = 100.0 * (FitCircleRadius(w.poses) - expected_m) / expected_m;
-  state.counters["yaw_rate_err_pct"] =
-      100.0 * (w.yaw_change_rad / kWindow_s - kW_radps) / kW_radps;
+  state.counters["yaw_rate_err_pct"] = 100.0 * (w.yaw_change_rad / kWindow_s - kW_radps) / kW_radps;
   ReportJointError(state, w.max_joint_error);
 }
 TWISTBENCH_RIG_CASES(BM_BulletRig_Turn, ->Unit(benchmark::kMillisecond)->Iterations(1));
@@ -632,8 +629,8 @@ void BM_BulletRig_Spin(benchmark::State& state, RigKind kind, WheelShape shape) 
   state.counters["yaw_err_pct"] = 100.0 * (w.yaw_change_rad - expected_rad) / expected_rad;
   double wander_m = 0.0;
   for (const auto& p : w.poses) {
-    wander_m = std::max(wander_m, std::hypot(p.x_m - w.poses.front().x_m,
-                                             p.y_m - w.poses.front().y_m));
+    wander_m =
+        std::max(wander_m, std::hypot(p.x_m - w.poses.front().x_m, p.y_m - w.poses.front().y_m));
   }
   state.counters["axle_wander_m"] = wander_m;
   ReportJointError(state, w.max_joint_error);

@@ -12,7 +12,9 @@ namespace twistbench::cli {
 /// A path that must not be empty: `--out ''` used to fall back silently to the default.
 inline CLI::Validator NonEmptyPath() {
   return CLI::Validator(
-      [](std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); },
+      [](std::string& value) {
+        return value.empty() ? std::string("must not be empty") : std::string();
+      },
       "PATH");
 }
 
@@ -29,7 +31,7 @@ inline CLI::Validator FinitePositive() {
           return std::string("expected a number, got " + value);
         }
         return std::isfinite(x) && x > 0.0 ? std::string()
-                                            : std::string("must be finite and > 0, got " + value);
+                                           : std::string("must be finite and > 0, got " + value);
       },
       "NUMBER > 0");
 }

@@ -6,10 +6,10 @@
 
 #include <fmt/format.h>
 
+#include "cli_checks.hpp"
 #include "sim/identify/identify.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/outputs/plots.hpp"
-#include "cli_checks.hpp"
 
 namespace twistbench::cli {
 
@@ -42,11 +42,14 @@ std::shared_ptr<IdentifyCommand> AddIdentifyCommand(CLI::App& app) {
       "identify", "Fit the Pioneer's velocity model (De La Cruz-Carelli) to a run's log.csv");
   c->app->add_option("RUN_DIR", c->run_dir, "A run's output folder (its log.csv), or a log.csv")
       ->required();
-  c->app->add_option("--holdout", c->holdout,
-                     "Share of the rows at the end held out of the fit and predicted (default 0.3)")
+  c->app
+      ->add_option("--holdout", c->holdout,
+                   "Share of the rows at the end held out of the fit and predicted (default 0.3)")
       ->check(CLI::Range(0.0, 0.9));
-  c->app->add_option("--out", c->out_dir, "Folder for identify.json, identify.csv and the plot "
-                                          "(default: RUN_DIR)")
+  c->app
+      ->add_option("--out", c->out_dir,
+                   "Folder for identify.json, identify.csv and the plot "
+                   "(default: RUN_DIR)")
       ->check(NonEmptyPath());
   c->app->add_flag("-q,--quiet", c->quiet, "Print no table");
   c->app->add_flag("--no-plots", c->no_plots, "Do not draw plots/identify.png");

@@ -2,9 +2,10 @@
 // `twistbench identify RUN_DIR`: De La Cruz and Carelli's velocity model fitted to a run's
 // log.csv (sim/identify/). Added to the CLI like the study commands.
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <optional>
+
+#include <CLI/CLI.hpp>
 
 namespace twistbench::cli {
 

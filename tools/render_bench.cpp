@@ -1,5 +1,4 @@
 // `twistbench bench`: Google Benchmark cases for the off-screen renderer (render/).
-#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -8,11 +7,13 @@
 #include <string>
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
 #include "render/renderer.hpp"
+#include "sim/outputs/snapshots.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "sim/outputs/snapshots.hpp"
 
 namespace tbr = twistbench::render;
 
@@ -117,9 +118,8 @@ void BM_PaperPathSnapshots(benchmark::State& state) {
     return;
   }
   const twistbench::Scenario& sc = *loaded.scenario;
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      ("twistbench_snapshot_bench_" + std::to_string(getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("twistbench_snapshot_bench_" + std::to_string(getpid()));
   std::size_t images = 0;
   for (auto _ : state) {
     const twistbench::RunResult result = twistbench::RunScenario(sc);

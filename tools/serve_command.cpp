@@ -1,8 +1,5 @@
 #include "serve_command.hpp"
-#include "cli_checks.hpp"
-#include "stop_signal.hpp"
 
-#include <fmt/format.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -16,12 +13,16 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "cli_checks.hpp"
 #include "controller/error_model.hpp"
 #include "sim/arcos/arcos_server.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "stop_signal.hpp"
 
 namespace twistbench::cli {
 
@@ -97,9 +98,10 @@ std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
   auto c = std::make_shared<ServeCommand>();
   c->serve = app.add_subcommand(
       "serve", "Serve the scenario's simulated robot over ARCOS (TCP) for ARIA programs");
-  c->serve->add_option("SCENARIO", c->scenario_file,
-                       "Scenario YAML file of a simulated backend (" +
-                           BackendsTaking("simulated") + ")")
+  c->serve
+      ->add_option(
+          "SCENARIO", c->scenario_file,
+          "Scenario YAML file of a simulated backend (" + BackendsTaking("simulated") + ")")
       ->required();
   c->serve->add_option("--port", c->port, "TCP port (0: any free port; default 8101)")
       ->check(CLI::Range(0, 65535));

@@ -3,9 +3,10 @@
 // ARIA programs (and the arcos backend) drive the physics Pioneer. Added to the CLI like the
 // study commands.
 
-#include <CLI/CLI.hpp>
 #include <memory>
 #include <optional>
+
+#include <CLI/CLI.hpp>
 
 namespace twistbench::cli {
 

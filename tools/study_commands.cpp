@@ -3,22 +3,20 @@
 #include <unistd.h>
 
 #include <algorithm>
-
-#include "cli_checks.hpp"
-#include "stop_signal.hpp"
-
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "cli_checks.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/outputs/report.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 #include "sim/study/tune.hpp"
+#include "stop_signal.hpp"
 
 namespace twistbench::cli {
 
@@ -75,9 +73,11 @@ void PrintProgress(const BatchProgress& p) {
   static const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (tty) {
     const int width = 30;
-    const int fill = p.total ? static_cast<int>(width * p.finished / static_cast<double>(p.total)) : width;
-    fmt::print(stderr, "\r[{:<{}}] {}/{} runs, {} failed, ETA {:.0f} s   {}", std::string(fill, '#'),
-               width, p.finished, p.total, p.failed, p.eta_s, p.last ? "\n" : "");
+    const int fill =
+        p.total ? static_cast<int>(width * p.finished / static_cast<double>(p.total)) : width;
+    fmt::print(stderr, "\r[{:<{}}] {}/{} runs, {} failed, ETA {:.0f} s   {}",
+               std::string(fill, '#'), width, p.finished, p.total, p.failed, p.eta_s,
+               p.last ? "\n" : "");
   } else if (p.last || p.total < 20 ||
              p.finished % static_cast<int>(std::max<std::size_t>(1, p.total / 10)) == 0) {
     fmt::print(stderr, "twistbench batch: {}/{} runs, {} failed, ETA {:.0f} s\n", p.finished,
@@ -134,7 +134,8 @@ struct StudyCommands {
 
 std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   auto c = std::make_shared<StudyCommands>();
-  c->batch = app.add_subcommand("batch", "Run a study (sweeps, Monte-Carlo, controllers) on every core");
+  c->batch =
+      app.add_subcommand("batch", "Run a study (sweeps, Monte-Carlo, controllers) on every core");
   c->batch->add_option("STUDY", c->study_file, "Study YAML file")->required();
   c->batch->add_option("-j,--jobs", c->jobs, "Workers (default: every core)");
   c->batch->add_option("--out", c->out_dir, "Output folder (default: runs/studies/NAME)")
@@ -154,20 +155,23 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   c->compare->add_option("-j,--jobs", c->jobs, "Workers (default: every core)");
   c->compare->add_option("--out", c->compare_out, "Output folder (default: runs/compare/NAME)")
       ->check(NonEmptyPath());
-  c->compare->add_option("--junit", c->junit,
-                         "Also write JUnit XML (a testsuite per scenario, a testcase per run and "
-                         "per check) to FILE")
+  c->compare
+      ->add_option("--junit", c->junit,
+                   "Also write JUnit XML (a testsuite per scenario, a testcase per run and "
+                   "per check) to FILE")
       ->type_name("FILE")
       ->check(NonEmptyPath());
-  c->compare->add_option("--markdown", c->markdown,
-                         "Also write the side-by-side table and verdict (compare.md) to FILE, "
-                         "for a pull request or a job summary")
+  c->compare
+      ->add_option("--markdown", c->markdown,
+                   "Also write the side-by-side table and verdict (compare.md) to FILE, "
+                   "for a pull request or a job summary")
       ->type_name("FILE")
       ->check(NonEmptyPath());
   c->tune = app.add_subcommand(
       "tune", "Tune key paths to minimise an objective over a study's runs (NLopt)");
   c->tune->add_option("TUNE", c->tune_file, "Tune YAML file")->required();
-  c->tune->add_option("-j,--jobs", c->jobs, "Workers for each candidate's runs (default: every core)");
+  c->tune->add_option("-j,--jobs", c->jobs,
+                      "Workers for each candidate's runs (default: every core)");
   c->tune->add_option("--out", c->tune_out, "Output folder (default: runs/tune/NAME)")
       ->check(NonEmptyPath());
   c->tune->add_flag("--resume", c->resume, "Continue an interrupted tune from its history.csv");
@@ -200,10 +204,11 @@ int Tune(const StudyCommands& c) {
                                        : std::filesystem::path(c.tune_out);
   if (!c.quiet) {
     options.progress = [](const TuneProgress& p) {
-      fmt::print(stderr, "twistbench tune: {}/{} {}{}: objective {}; best {}\n", p.evaluations,
-                 p.budget, p.last->phase, p.replayed ? " (from history.csv)" : "",
-                 p.last->feasible ? fmt::format("{:.6g}", p.last->objective) : "infeasible",
-                 p.best ? fmt::format("{:.6g} at {}", p.best->objective, p.best->index) : "none yet");
+      fmt::print(
+          stderr, "twistbench tune: {}/{} {}{}: objective {}; best {}\n", p.evaluations, p.budget,
+          p.last->phase, p.replayed ? " (from history.csv)" : "",
+          p.last->feasible ? fmt::format("{:.6g}", p.last->objective) : "infeasible",
+          p.best ? fmt::format("{:.6g} at {}", p.best->objective, p.best->index) : "none yet");
     };
   }
   TuneResult result;
@@ -265,7 +270,8 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
                           used == static_cast<int>(c.shard.size()) &&
                           c.shard.find_first_not_of("0123456789/") == std::string::npos;
       if (!parsed || slash != '/' || n < 1 || n > 1000000 || i < 0 || i >= n) {
-        fmt::print(stderr, "twistbench batch: --shard expects i/N with 0 <= i < N (got {})\n", c.shard);
+        fmt::print(stderr, "twistbench batch: --shard expects i/N with 0 <= i < N (got {})\n",
+                   c.shard);
         return kBadInput;
       }
       options.shard_index = i;
@@ -293,9 +299,9 @@ std::optional<int> RunStudyCommands(const StudyCommands& c) {
       PrintErrors(loaded.errors, c.suite_file);
       return kBadInput;
     }
-    const std::filesystem::path out = c.compare_out.empty()
-                                          ? std::filesystem::path("runs") / "compare" / loaded.suite->name
-                                          : std::filesystem::path(c.compare_out);
+    const std::filesystem::path out =
+        c.compare_out.empty() ? std::filesystem::path("runs") / "compare" / loaded.suite->name
+                              : std::filesystem::path(c.compare_out);
     // the CI files are written after every run: refuse a path they cannot go to before running
     const CompareReportFiles files{c.junit, c.markdown};
     if (std::string why = ReportFileProblem(files, out); !why.empty()) {

@@ -5,6 +5,6 @@ set -euo pipefail
 export TWISTBENCH_CMAKE_ARGS="${TWISTBENCH_CMAKE_ARGS:-} -DTWISTBENCH_WERROR=ON"
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 # the report's pages are checked in a real browser (tests/tools/report_browser_check.py)
-twistbench_install chromium fonts-liberation
+twistbench_install chromium fonts-liberation clang-format-14 clang-tidy-14
 cd "$TWISTBENCH_BUILD"
 ctest --output-on-failure -j2 --timeout 600

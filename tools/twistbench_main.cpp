@@ -9,19 +9,19 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "controller/control_law.hpp"
+#include "identify_command.hpp"
+#include "render/renderer.hpp"
+#include "serve_command.hpp"
+#include "sim/io/atomic_file.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/outputs/report.hpp"
-#include "render/renderer.hpp"
-#include "sim/io/atomic_file.hpp"
+#include "sim/outputs/snapshots.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "sim/outputs/snapshots.hpp"
-#include "cli_checks.hpp"
 #include "study_commands.hpp"
-#include "identify_command.hpp"
-#include "serve_command.hpp"
 
 namespace tb = twistbench;
 
@@ -40,15 +40,16 @@ std::string Fixed(double x, int digits) {
   return fmt::format("{:.{}f}", x, digits);
 }
 
-void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::filesystem::path& dir) {
+void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r,
+                  const std::filesystem::path& dir) {
   const tb::RunMetrics& m = r.metrics;
-  fmt::print("{} ({}, {} backend): {} periods of {} s, status {}{}\n", sc.name,
-             sc.controller.type, tb::BackendName(sc.robot.backend), m.periods,
-             sc.controller.period_s, tb::RunStatusName(r.status),
-             r.reason.empty() ? "" : " (" + r.reason + ")");
+  fmt::print("{} ({}, {} backend): {} periods of {} s, status {}{}\n", sc.name, sc.controller.type,
+             tb::BackendName(sc.robot.backend), m.periods, sc.controller.period_s,
+             tb::RunStatusName(r.status), r.reason.empty() ? "" : " (" + r.reason + ")");
   for (const std::string& w : r.warnings) fmt::print("  warning: {}\n", w);
-  fmt::print("  {:<30}{:>14}{:>14}\n", fmt::format("true errors, t >= {} s", sc.metrics.transient_s),
-             "Lh_e [m]", "phi_e [rad]");
+  fmt::print("  {:<30}{:>14}{:>14}\n",
+             fmt::format("true errors, t >= {} s", sc.metrics.transient_s), "Lh_e [m]",
+             "phi_e [rad]");
   auto line = [](const char* label, double a, double b, int digits) {
     fmt::print("  {:<30}{:>14}{:>14}\n", label, Fixed(a, digits), Fixed(b, digits));
   };
@@ -66,13 +67,14 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r, const std::fil
   }
   fmt::print("  chattering: TV of v_cmd {:.4f} m/s per s, TV of w_cmd {:.4f} rad/s per s\n",
              m.tv_v_cmd_mps_per_s, m.tv_w_cmd_radps_per_s);
-  fmt::print("  effort: RMS v_cmd {:.3f} m/s, RMS w_cmd {:.3f} rad/s; peak |v| {:.3f} m/s, "
-             "peak |w| {:.3f} rad/s; saturated {:.1f} % of periods\n",
-             m.rms_v_cmd_mps, m.rms_w_cmd_radps, m.peak_v_cmd_mps, m.peak_w_cmd_radps, 100.0 * m.saturated_fraction);
+  fmt::print(
+      "  effort: RMS v_cmd {:.3f} m/s, RMS w_cmd {:.3f} rad/s; peak |v| {:.3f} m/s, "
+      "peak |w| {:.3f} rad/s; saturated {:.1f} % of periods\n",
+      m.rms_v_cmd_mps, m.rms_w_cmd_radps, m.peak_v_cmd_mps, m.peak_w_cmd_radps,
+      100.0 * m.saturated_fraction);
   fmt::print("  wrote {}/{{log.csv,metrics.json,scenario.yaml}}\n",
              std::filesystem::proximate(dir).string());
 }
-
 
 // the run's snapshots (after its outputs, from its rows): never changes the run's exit code
 void TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
@@ -135,9 +137,10 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
     return kExitBadInput;
   }
   const tb::Scenario& sc = *loaded.scenario;
-  const std::filesystem::path dir = !out.empty()                 ? std::filesystem::path(out)
-                                    : !sc.output.dir.empty()     ? sc.output.dir
-                                                                 : std::filesystem::path("runs") / sc.name;
+  const std::filesystem::path dir = !out.empty() ? std::filesystem::path(out)
+                                    : !sc.output.dir.empty()
+                                        ? sc.output.dir
+                                        : std::filesystem::path("runs") / sc.name;
   // the folder is replaced as a whole by the run's outputs: refuse one that is not a run's
   // before running, not after
   if (std::string why = tb::CheckReplaceableFolder(dir, tb::RunFolderEntries()); !why.empty()) {
@@ -166,9 +169,9 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
 struct RenderArgs {
   std::string run_dir;
   double at_s = 0.0;
-  std::string camera;      // empty: the scenario's snapshot camera, else top
-  std::vector<int> size;   // empty: the scenario's snapshot size, else 1280 x 720
-  std::string out;         // empty: RUN_DIR/snapshots/t..._CAMERA.png
+  std::string camera;     // empty: the scenario's snapshot camera, else top
+  std::vector<int> size;  // empty: the scenario's snapshot size, else 1280 x 720
+  std::string out;        // empty: RUN_DIR/snapshots/t..._CAMERA.png
 };
 
 // re-renders a finished run at one time from RUN_DIR/scenario.yaml and RUN_DIR/log.csv
@@ -212,14 +215,13 @@ int Render(const RenderArgs& args) {
   if (args.camera == "top") view.camera = tb::SnapshotCamera::kTop;
   if (args.camera == "chase") view.camera = tb::SnapshotCamera::kChase;
   if (args.size.size() == 2) view.size_px = {args.size[0], args.size[1]};
-  const fs::path png = !args.out.empty() ? fs::path(args.out)
-                                         : dir / "snapshots" /
-                                               tb::snapshots::SnapshotFileName(args.at_s,
-                                                                               view.camera);
+  const fs::path png =
+      !args.out.empty()
+          ? fs::path(args.out)
+          : dir / "snapshots" / tb::snapshots::SnapshotFileName(args.at_s, view.camera);
   tb::render::Renderer renderer;
-  const std::string error =
-      tb::snapshots::RenderSnapshot(sc, tb::snapshots::DesiredPath(sc), track.rows, args.at_s,
-                                    view, png, renderer);
+  const std::string error = tb::snapshots::RenderSnapshot(
+      sc, tb::snapshots::DesiredPath(sc), track.rows, args.at_s, view, png, renderer);
   if (!error.empty()) {
     fmt::print(stderr, "twistbench render: {}\n", error);
     return kExitRunFailed;
@@ -311,8 +313,9 @@ int Schema(const std::string& markdown) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"twistbench: trajectory-tracking control testbed for the Pioneer 3-DX "
-               "(super-twisting vs conventional sliding-mode control)"};
+  CLI::App app{
+      "twistbench: trajectory-tracking control testbed for the Pioneer 3-DX "
+      "(super-twisting vs conventional sliding-mode control)"};
   app.set_version_flag("--version", std::string("twistbench ") + TWISTBENCH_VERSION);
   app.require_subcommand(1);
 
@@ -323,7 +326,8 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   bool no_report = false;
   run->add_option("SCENARIO", scenario_file, "Scenario YAML file")->required();
-  run->add_option("--out", out_dir, "Output folder (default: the scenario's output.dir, else runs/NAME)")
+  run->add_option("--out", out_dir,
+                  "Output folder (default: the scenario's output.dir, else runs/NAME)")
       ->check(tb::cli::NonEmptyPath());
   run->add_option("--set", sets, "Override a scalar: key.path=value (repeatable)")
       ->allow_extra_args(false);
@@ -332,7 +336,8 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "Do not write the run's page (report.html)");
 
   CLI::App* report = app.add_subcommand(
-      "report", "Write one static HTML page (report.html) of a run, study, comparison or tune folder");
+      "report",
+      "Write one static HTML page (report.html) of a run, study, comparison or tune folder");
   std::string report_dir, report_out;
   report->add_option("DIR", report_dir, "A folder written by run, batch, merge, compare or tune")
       ->required();
@@ -345,23 +350,28 @@ int main(int argc, char** argv) {
   render->add_option("RUN_DIR", render_args.run_dir, "A run's output folder")->required();
   render->add_option("--at", render_args.at_s, "Time of the snapshot, s (the nearest period)")
       ->required();
-  render->add_option("--camera", render_args.camera,
-                     "top or chase (default: the scenario's snapshots.camera, else top)")
+  render
+      ->add_option("--camera", render_args.camera,
+                   "top or chase (default: the scenario's snapshots.camera, else top)")
       ->check(CLI::IsMember({"top", "chase"}));
-  render->add_option("--size", render_args.size,
-                     "Image width and height in pixels (default: the scenario's, else 1280 720)")
+  render
+      ->add_option("--size", render_args.size,
+                   "Image width and height in pixels (default: the scenario's, else 1280 720)")
       ->expected(2)
       ->check(CLI::Range(16, 8192));
-  render->add_option("--out", render_args.out,
-                     "PNG file (default RUN_DIR/snapshots/tTTT.Ts_CAMERA.png)")
+  render
+      ->add_option("--out", render_args.out,
+                   "PNG file (default RUN_DIR/snapshots/tTTT.Ts_CAMERA.png)")
       ->check(tb::cli::NonEmptyPath());
 
-  CLI::App* schema = app.add_subcommand(
-      "schema", "Print the metrics, log.csv columns, control laws and backends (JSON), or their Markdown tables");
+  CLI::App* schema = app.add_subcommand("schema",
+                                        "Print the metrics, log.csv columns, control laws and "
+                                        "backends (JSON), or their Markdown tables");
   std::string schema_markdown;
-  schema->add_option("--markdown", schema_markdown,
-                     "metrics, log (docs/metrics.md), scenario, laws or model (docs/scenario.md): "
-                     "a generated table")
+  schema
+      ->add_option("--markdown", schema_markdown,
+                   "metrics, log (docs/metrics.md), scenario, laws or model (docs/scenario.md): "
+                   "a generated table")
       ->check(CLI::IsMember({"metrics", "log", "scenario", "laws", "model"}));
 
   const auto study_commands = tb::cli::AddStudyCommands(app);

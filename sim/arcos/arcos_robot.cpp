@@ -5,8 +5,8 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
-#include <termios.h>
 #include <sys/socket.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,7 +42,8 @@ ArcosRobot::~ArcosRobot() {
 }
 
 std::string ArcosRobot::Where() const {
-  return config_.device.empty() ? config_.host + ":" + std::to_string(config_.port) : config_.device;
+  return config_.device.empty() ? config_.host + ":" + std::to_string(config_.port)
+                                : config_.device;
 }
 
 namespace {
@@ -133,8 +134,8 @@ bool ArcosRobot::Pump(double wait_s) {
   std::uint8_t chunk[4096];
   // bounded: at most 64 chunks, the rest at the next call
   for (int i = 0; i < 64; ++i) {
-    const ssize_t n = serial_ ? ::read(fd_, chunk, sizeof(chunk))
-                              : recv(fd_, chunk, sizeof(chunk), MSG_DONTWAIT);
+    const ssize_t n =
+        serial_ ? ::read(fd_, chunk, sizeof(chunk)) : recv(fd_, chunk, sizeof(chunk), MSG_DONTWAIT);
     if (n == 0) return false;
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) break;
@@ -243,9 +244,9 @@ HalStatus ArcosRobot::Handshake() {
     const auto mm = [](double si) { return static_cast<int>(std::lround(si * 1000.0)); };
     const auto deg = [](double rad) { return static_cast<int>(std::lround(RadToDeg(rad))); };
     const std::pair<std::uint8_t, int> settings[] = {
-        {kSetA, mm(l.trans_accel_mps2)},       {kSetA, -mm(l.trans_decel_mps2)},
-        {kSetRa, deg(l.rot_accel_radps2)},     {kSetRa, -deg(l.rot_decel_radps2)},
-        {kSetV, mm(l.trans_vel_max_mps)},      {kSetRv, deg(l.rot_vel_max_radps)}};
+        {kSetA, mm(l.trans_accel_mps2)},   {kSetA, -mm(l.trans_decel_mps2)},
+        {kSetRa, deg(l.rot_accel_radps2)}, {kSetRa, -deg(l.rot_decel_radps2)},
+        {kSetV, mm(l.trans_vel_max_mps)},  {kSetRv, deg(l.rot_vel_max_radps)}};
     for (const auto& [command, value] : settings) {
       if (HalStatus st = Send(EncodeIntCommand(command, value)); !st.ok) return st;
     }

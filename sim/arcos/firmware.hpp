@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "controller/types.hpp"
-#include "sim/firmware/motion_firmware.hpp"
 #include "sim/arcos/packet.hpp"
 #include "sim/arcos/sip.hpp"
+#include "sim/firmware/motion_firmware.hpp"
 
 namespace twistbench::arcos {
 
 struct FirmwareConfig {
-  DriveGeometry geometry;                 ///< converts (v, w) to wheel speeds and VEL2 to (v, w)
+  DriveGeometry geometry;  ///< converts (v, w) to wheel speeds and VEL2 to (v, w)
   /// TransAccel/TransDecel/RotAccel/RotDecel, TransVelMax/RotVelMax at the start of a
   /// session (SETA, SETRA, SETV, SETRV change them for the session)
   FirmwareLimits limits;

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "sim/bullet/bullet_headers.hpp"
-
 #include "controller/check.hpp"
+#include "sim/bullet/bullet_headers.hpp"
 #include "sim/plant/drive_train.hpp"
 #include "sim/plant/plant_bodies.hpp"
 #include "sim/plant/plant_sensors.hpp"
@@ -53,7 +52,7 @@ struct BulletRobot::Impl {
 
   // drive train and its set-points
   std::array<WheelDrive, 2> drives;
-  WheelSpeeds command;   // as written through the HAL: the velocity loops' set-points
+  WheelSpeeds command;  // as written through the HAL: the velocity loops' set-points
   std::array<double, 2> net_torque_nm{};
 
   // sensors
@@ -75,12 +74,13 @@ struct BulletRobot::Impl {
   std::vector<Entry> entries;
   std::vector<std::unique_ptr<btCollisionShape>> terrain_shapes;
   std::vector<std::unique_ptr<btRigidBody>> terrain;
-  btVector3 com_in_R;                       // chassis centre of mass in the robot frame
-  std::array<double, 3> friction_now{};     // wheels R, L and caster: current coefficient
+  btVector3 com_in_R;                    // chassis centre of mass in the robot frame
+  std::array<double, 3> friction_now{};  // wheels R, L and caster: current coefficient
   std::array<double, 3> lateral_now{};
 
   explicit Impl(const BulletRobotConfig& c)
-      : config(c), drives{WheelDrive(c.model), WheelDrive(c.model)},
+      : config(c),
+        drives{WheelDrive(c.model), WheelDrive(c.model)},
         sensors(c.model, c.sensors, c.physics_rate_hz, c.seed) {
     dt_s = 1.0 / c.physics_rate_hz;
     Build();
@@ -109,8 +109,8 @@ struct BulletRobot::Impl {
     }
     world.removeConstraint(caster_joint.get());
     for (auto& h : hinges) world.removeConstraint(h.get());
-    for (btRigidBody* b : {ground.get(), chassis.get(), caster.get(), wheels[0].get(),
-                           wheels[1].get()}) {
+    for (btRigidBody* b :
+         {ground.get(), chassis.get(), caster.get(), wheels[0].get(), wheels[1].get()}) {
       delete b->getMotionState();
       world.removeRigidBody(b);
     }
@@ -154,8 +154,8 @@ struct BulletRobot::Impl {
         V(bodies.box_half_m.x(), bodies.box_half_m.y(), bodies.box_half_m.z()));
     body_box->setMargin(kMargin);
     chassis_shape = std::make_unique<btCompoundShape>();
-    chassis_shape->addChildShape(btTransform(btQuaternion::getIdentity(), box_centre_in_R - com_in_R),
-                                 body_box.get());
+    chassis_shape->addChildShape(
+        btTransform(btQuaternion::getIdentity(), box_centre_in_R - com_in_R), body_box.get());
     btVector3 chassis_inertia;
     body_box->calculateLocalInertia(chassis_mass, chassis_inertia);  // uniform box about the COM
     chassis_inertia *= config.chassis_inertia_scale;
@@ -171,8 +171,8 @@ struct BulletRobot::Impl {
     const double disc_radial = bodies.wheel_disc_radial_kgm2;
     const double axial = bodies.wheel_disc_axial_kgm2 + bodies.rotor_at_wheel_kgm2;
     // at most a quarter of the chassis's smaller inertia moves (keeps it positive and physical)
-    const double moved = std::min(
-        axial - disc_radial, 0.25 * std::min(chassis_inertia.x(), chassis_inertia.z()));
+    const double moved =
+        std::min(axial - disc_radial, 0.25 * std::min(chassis_inertia.x(), chassis_inertia.z()));
     const btVector3 wheel_inertia(disc_radial + moved, axial, disc_radial + moved);
     chassis_inertia -= V(2.0 * moved, 0.0, 2.0 * moved);
     chassis = MakeBody(chassis_mass, chassis_shape.get(),
@@ -183,9 +183,9 @@ struct BulletRobot::Impl {
     wheel_shape = std::make_unique<btSphereShape>(r);
     for (int i : {kRight, kLeft}) {
       const double y = (i == kRight ? -0.5 : 0.5) * m.geometry.track_m;
-      wheels[i] = MakeBody(m.wheel_mass_kg, wheel_shape.get(),
-                           X_WR * btTransform(btQuaternion::getIdentity(), V(0, y, r)),
-                           wheel_inertia);
+      wheels[i] =
+          MakeBody(m.wheel_mass_kg, wheel_shape.get(),
+                   X_WR * btTransform(btQuaternion::getIdentity(), V(0, y, r)), wheel_inertia);
       wheels[i]->setFriction(m.wheel_friction);
       wheels[i]->setRollingFriction(m.wheel_rolling_friction_m);
       if (m.wheel_lateral_friction != m.wheel_friction) {
@@ -194,9 +194,8 @@ struct BulletRobot::Impl {
                                           btCollisionObject::CF_ANISOTROPIC_FRICTION);
       }
       // hinge about the axle (y in both frames); the pair does not collide
-      hinges[i] = std::make_unique<btHingeConstraint>(*chassis, *wheels[i],
-                                                      axle_in_chassis + V(0, y, 0), V(0, 0, 0),
-                                                      V(0, 1, 0), V(0, 1, 0));
+      hinges[i] = std::make_unique<btHingeConstraint>(
+          *chassis, *wheels[i], axle_in_chassis + V(0, y, 0), V(0, 0, 0), V(0, 1, 0), V(0, 1, 0));
       world.addConstraint(hinges[i].get(), true);
     }
 
@@ -370,11 +369,12 @@ struct BulletRobot::Impl {
                                                   e.shape.get(), inertia);
     e.body = std::make_unique<btRigidBody>(info);
     e.body->setActivationState(DISABLE_DEACTIVATION);
-    e.body->setLinearVelocity(chassis->getVelocityInLocalPoint(X_WP.getOrigin() -
-                                                               chassis->getCenterOfMassPosition()));
+    e.body->setLinearVelocity(
+        chassis->getVelocityInLocalPoint(X_WP.getOrigin() - chassis->getCenterOfMassPosition()));
     e.body->setAngularVelocity(chassis->getAngularVelocity());
     world.addRigidBody(e.body.get(), 0, 0);  // no collision group: it touches nothing
-    e.joint = std::make_unique<btFixedConstraint>(*chassis, *e.body, X_CP, btTransform::getIdentity());
+    e.joint =
+        std::make_unique<btFixedConstraint>(*chassis, *e.body, X_CP, btTransform::getIdentity());
     world.addConstraint(e.joint.get(), true);
   }
 
@@ -397,7 +397,9 @@ struct BulletRobot::Impl {
         if (manifold->getBody0() != parts[i] && manifold->getBody1() != parts[i]) continue;
         for (int j = 0; j < manifold->getNumContacts(); ++j) {
           manifold->getContactPoint(j).m_combinedFriction =
-              friction[i] * (manifold->getBody0() == parts[i] ? manifold->getBody1() : manifold->getBody0())->getFriction();
+              friction[i] *
+              (manifold->getBody0() == parts[i] ? manifold->getBody1() : manifold->getBody0())
+                  ->getFriction();
         }
       }
     }
@@ -440,7 +442,8 @@ struct BulletRobot::Impl {
       last_hinge_rad[i] = a;
     }
     ++step_count;
-    const btVector3 w_body = chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
+    const btVector3 w_body =
+        chassis->getAngularVelocity() * chassis->getWorldTransform().getBasis();
     sensors.Update(wheel_angle_rad, w_body.z());
   }
 
@@ -462,9 +465,7 @@ void BulletRobot::Step(double dt_s) {
   impl_->UpdateSensors();
 }
 
-void BulletRobot::StepBulletOnly(double dt_s) {
-  impl_->world.stepSimulation(dt_s, 0, dt_s);
-}
+void BulletRobot::StepBulletOnly(double dt_s) { impl_->world.stepSimulation(dt_s, 0, dt_s); }
 
 Pose2 BulletRobot::GroundTruthPose() const {
   const btVector3 p = impl_->AxlePosition();

@@ -32,8 +32,9 @@ void DynamicRobot::Step(double dt_s) {
   const Twist2 k2 = f(add(x0, k1, 0.5 * dt_s));
   const Twist2 k3 = f(add(x0, k2, 0.5 * dt_s));
   const Twist2 k4 = f(add(x0, k3, dt_s));
-  twist_ = {x0.v_mps + dt_s / 6.0 * (k1.v_mps + 2.0 * k2.v_mps + 2.0 * k3.v_mps + k4.v_mps),
-            x0.w_radps + dt_s / 6.0 * (k1.w_radps + 2.0 * k2.w_radps + 2.0 * k3.w_radps + k4.w_radps)};
+  twist_ = {
+      x0.v_mps + dt_s / 6.0 * (k1.v_mps + 2.0 * k2.v_mps + 2.0 * k3.v_mps + k4.v_mps),
+      x0.w_radps + dt_s / 6.0 * (k1.w_radps + 2.0 * k2.w_radps + 2.0 * k3.w_radps + k4.w_radps)};
   // the pose along the arc of the step's mean twist (the trapezoid of v and w)
   const double v = 0.5 * (x0.v_mps + twist_.v_mps);
   const double w = 0.5 * (x0.w_radps + twist_.w_radps);

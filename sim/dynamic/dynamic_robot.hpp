@@ -40,10 +40,10 @@ class DynamicRobot final : public RobotHardware, public SimulatedPlant {
   DriveGeometry geometry_;
   std::array<double, 6> theta_;
   Pose2 pose_;
-  Twist2 command_;  ///< (v_ref, w_ref) of the held wheel command
-  Twist2 twist_;    ///< the body's (v, w)
+  Twist2 command_;                          ///< (v_ref, w_ref) of the held wheel command
+  Twist2 twist_;                            ///< the body's (v, w)
   double wheel_angle_rad_[2] = {0.0, 0.0};  // [right, left], for the encoder state
-  double heading_unwrapped_rad_ = 0.0;       // for the ideal gyro
+  double heading_unwrapped_rad_ = 0.0;      // for the ideal gyro
 };
 
 }  // namespace twistbench

@@ -10,13 +10,13 @@
 namespace twistbench {
 
 struct FirmwareLimits {
-  double trans_accel_mps2 = 0.3;    ///< TransAccel: |v| set-point growth
-  double trans_decel_mps2 = 0.3;    ///< TransDecel: |v| set-point decay (and reversal)
-  double rot_accel_radps2 = 1.745;  ///< RotAccel: |w| set-point growth (100 deg/s^2)
-  double rot_decel_radps2 = 1.745;  ///< RotDecel: |w| set-point decay
-  double trans_vel_max_mps = 1.0;   ///< TransVelMax: cap on |v|
-  double rot_vel_max_radps = 1.745; ///< RotVelMax: cap on |w| (100 deg/s)
-  double cycle_s = 0.005;           ///< the firmware's motion cycle: the ramps advance per cycle
+  double trans_accel_mps2 = 0.3;     ///< TransAccel: |v| set-point growth
+  double trans_decel_mps2 = 0.3;     ///< TransDecel: |v| set-point decay (and reversal)
+  double rot_accel_radps2 = 1.745;   ///< RotAccel: |w| set-point growth (100 deg/s^2)
+  double rot_decel_radps2 = 1.745;   ///< RotDecel: |w| set-point decay
+  double trans_vel_max_mps = 1.0;    ///< TransVelMax: cap on |v|
+  double rot_vel_max_radps = 1.745;  ///< RotVelMax: cap on |w| (100 deg/s)
+  double cycle_s = 0.005;            ///< the firmware's motion cycle: the ramps advance per cycle
 
   /// The ramps and caps, the keys of a scenario's `robot.firmware` map and of the model file
   /// (where each is required, and `firmware_cycle_s` follows them).
@@ -25,7 +25,10 @@ struct FirmwareLimits {
     using schema::F;
     const auto k = [&](double& v, std::string_view key, std::string_view unit,
                        std::string_view doc) {
-      a.Visit(F(v, {.key = key, .unit = unit, .rule = schema::Rule::kPositive, .doc = doc,
+      a.Visit(F(v, {.key = key,
+                    .unit = unit,
+                    .rule = schema::Rule::kPositive,
+                    .doc = doc,
                     .required = required}));
     };
     k(trans_accel_mps2, "trans_accel_mps2", "m/s^2",

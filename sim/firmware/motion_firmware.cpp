@@ -34,10 +34,10 @@ Twist2 MotionFirmware::Update(double dt_s) {
   const FirmwareLimits& l = limits_;
   const double v = std::clamp(setpoint_.v_mps, -l.trans_vel_max_mps, l.trans_vel_max_mps);
   const double w = std::clamp(setpoint_.w_radps, -l.rot_vel_max_radps, l.rot_vel_max_radps);
-  velocity_.v_mps = FirmwareRamp(velocity_.v_mps, v, l.trans_accel_mps2 * dt_s,
-                                 l.trans_decel_mps2 * dt_s);
-  velocity_.w_radps = FirmwareRamp(velocity_.w_radps, w, l.rot_accel_radps2 * dt_s,
-                                   l.rot_decel_radps2 * dt_s);
+  velocity_.v_mps =
+      FirmwareRamp(velocity_.v_mps, v, l.trans_accel_mps2 * dt_s, l.trans_decel_mps2 * dt_s);
+  velocity_.w_radps =
+      FirmwareRamp(velocity_.w_radps, w, l.rot_accel_radps2 * dt_s, l.rot_decel_radps2 * dt_s);
   return velocity_;
 }
 

@@ -14,14 +14,14 @@ namespace twistbench {
 
 /// What the controller side may see of the robot at one read().
 struct SensorState {
-  double t_s = 0.0;                          ///< time of the reading
+  double t_s = 0.0;                             ///< time of the reading
   std::array<std::int64_t, 2> encoder_ticks{};  ///< [right, left] cumulative ticks
-  double ticks_per_wheel_rev = 0.0;          ///< encoder resolution (0: no encoders)
-  WheelSpeeds wheel_speeds;                  ///< wheel speed estimates
-  double gyro_z_radps = 0.0;                 ///< z gyro rate, latest sample
-  double gyro_angle_rad = 0.0;               ///< z gyro rate integrated since start (unwrapped)
-  bool has_reported_pose = false;            ///< the robot reports its own pose estimate
-  Pose2 reported_pose;                       ///< the robot's pose estimate (e.g. ARCOS SIP)
+  double ticks_per_wheel_rev = 0.0;             ///< encoder resolution (0: no encoders)
+  WheelSpeeds wheel_speeds;                     ///< wheel speed estimates
+  double gyro_z_radps = 0.0;                    ///< z gyro rate, latest sample
+  double gyro_angle_rad = 0.0;                  ///< z gyro rate integrated since start (unwrapped)
+  bool has_reported_pose = false;               ///< the robot reports its own pose estimate
+  Pose2 reported_pose;                          ///< the robot's pose estimate (e.g. ARCOS SIP)
 };
 
 /// Result of a lifecycle transition or a read/write.

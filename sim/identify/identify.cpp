@@ -31,9 +31,10 @@ std::optional<Channel> FitChannel(const Eigen::VectorXd& y, const Eigen::VectorX
   if (coupled) X.col(2) = q;
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
   if (qr.rank() < p || n <= p) {
-    why = fmt::format("the {} channel is not excited: its command and response carry too little "
-                      "to fit (rank {} of {})",
-                      name, qr.rank(), p);
+    why = fmt::format(
+        "the {} channel is not excited: its command and response carry too little "
+        "to fit (rank {} of {})",
+        name, qr.rank(), p);
     return std::nullopt;
   }
   const Eigen::VectorXd beta = qr.solve(y);
@@ -47,15 +48,17 @@ std::optional<Channel> FitChannel(const Eigen::VectorXd& y, const Eigen::VectorX
   ch.coupled = coupled;
   ch.cov.topLeftCorner(p, p) = s2 * xtx_inv;
   if (std::abs(ch.a) < 1e-6 && ch.b > 0.0) {
-    why = fmt::format("the {} channel follows its command within one period (v_(k+1) = {:.6g} "
-                      "u_k): no lag to fit at this period (an ideal robot)",
-                      name, ch.b);
+    why = fmt::format(
+        "the {} channel follows its command within one period (v_(k+1) = {:.6g} "
+        "u_k): no lag to fit at this period (an ideal robot)",
+        name, ch.b);
     return std::nullopt;
   }
   if (!(ch.a > 0.0 && ch.a < 1.0 && ch.b > 0.0)) {
-    why = fmt::format("the {} channel is not a stable first-order lag: v_(k+1) = {:.6g} v_k + "
-                      "{:.6g} u_k (a must be in (0, 1), b > 0)",
-                      name, ch.a, ch.b);
+    why = fmt::format(
+        "the {} channel is not a stable first-order lag: v_(k+1) = {:.6g} v_k + "
+        "{:.6g} u_k (a must be in (0, 1), b > 0)",
+        name, ch.a, ch.b);
     return std::nullopt;
   }
   return ch;
@@ -102,8 +105,8 @@ double Nrmse(const std::vector<double>& y, const std::vector<double>& pred, std:
 
 }  // namespace
 
-void Simulate(const std::array<double, 6>& th, const Samples& s, std::size_t begin,
-              std::size_t end, std::vector<double>& v_out, std::vector<double>& w_out) {
+void Simulate(const std::array<double, 6>& th, const Samples& s, std::size_t begin, std::size_t end,
+              std::vector<double>& v_out, std::vector<double>& w_out) {
   v_out.resize(s.t_s.size());
   w_out.resize(s.t_s.size());
   if (begin >= end) return;
@@ -141,7 +144,8 @@ std::optional<Fit> Identify(const Samples& s, const Options& options, std::strin
     why = fmt::format("the held-out share must be in [0, 1) (got {})", options.holdout);
     return std::nullopt;
   }
-  const auto holdout = static_cast<std::size_t>(std::floor(options.holdout * static_cast<double>(n)));
+  const auto holdout =
+      static_cast<std::size_t>(std::floor(options.holdout * static_cast<double>(n)));
   const std::size_t fit_rows = n - holdout;
   constexpr std::size_t kMinRows = 10;
   if (fit_rows < kMinRows || (holdout > 0 && holdout < kMinRows)) {
@@ -153,9 +157,10 @@ std::optional<Fit> Identify(const Samples& s, const Options& options, std::strin
   for (std::size_t k = 1; k < n; ++k) {
     const double dt = s.t_s[k] - s.t_s[k - 1];
     if (!(std::abs(dt - period) <= 1e-6 * period + 1e-9)) {
-      why = fmt::format("the rows are not evenly spaced: t = {} s follows t = {} s (the period "
-                        "is {} s)",
-                        s.t_s[k], s.t_s[k - 1], period);
+      why = fmt::format(
+          "the rows are not evenly spaced: t = {} s follows t = {} s (the period "
+          "is {} s)",
+          s.t_s[k], s.t_s[k - 1], period);
       return std::nullopt;
     }
   }
@@ -238,8 +243,9 @@ nlohmann::ordered_json Number(double x) {
 
 std::string FitJson(const Fit& fit, const std::string& log_name) {
   nlohmann::ordered_json j;
-  j["model"] = "De La Cruz and Carelli: dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1, "
-               "dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2";
+  j["model"] =
+      "De La Cruz and Carelli: dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1, "
+      "dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2";
   j["method"] = "least squares on the exact discretisation over each period (the command held)";
   j["log"] = log_name;
   j["period_s"] = fit.period_s;
@@ -260,10 +266,10 @@ std::string FitJson(const Fit& fit, const std::string& log_name) {
                 {"w_fit", Number(fit.nrmse_w_fit)},
                 {"v_holdout", Number(fit.nrmse_v_holdout)},
                 {"w_holdout", Number(fit.nrmse_w_holdout)}};
-  j["robot_dynamic"] = fmt::format("robot: {{backend: dynamic, dynamic: {{theta: [{:.6g}, {:.6g}, "
-                                   "{:.6g}, {:.6g}, {:.6g}, {:.6g}]}}}}",
-                                   fit.theta[0], fit.theta[1], fit.theta[2], fit.theta[3],
-                                   fit.theta[4], fit.theta[5]);
+  j["robot_dynamic"] = fmt::format(
+      "robot: {{backend: dynamic, dynamic: {{theta: [{:.6g}, {:.6g}, "
+      "{:.6g}, {:.6g}, {:.6g}, {:.6g}]}}}}",
+      fit.theta[0], fit.theta[1], fit.theta[2], fit.theta[3], fit.theta[4], fit.theta[5]);
   return j.dump(2) + "\n";
 }
 

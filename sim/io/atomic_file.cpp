@@ -1,14 +1,14 @@
 #include "sim/io/atomic_file.hpp"
 
 #include <fcntl.h>
-#include <stdio.h>  // renameat2, RENAME_EXCHANGE
+#include <stdio.h>   // renameat2, RENAME_EXCHANGE
 #include <stdlib.h>  // mkdtemp
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -58,9 +58,10 @@ std::string CheckReplaceableFolder(const std::filesystem::path& dir,
   for (const fs::directory_entry& entry : fs::directory_iterator(path, ec)) {
     const std::string name = entry.path().filename().string();
     if (std::find(replaceable.begin(), replaceable.end(), name) == replaceable.end()) {
-      return fmt::format("{} holds {}, which no earlier output there would: refusing to replace "
-                         "the folder; choose another",
-                         dir.string(), (entry.path().filename()).string());
+      return fmt::format(
+          "{} holds {}, which no earlier output there would: refusing to replace "
+          "the folder; choose another",
+          dir.string(), (entry.path().filename()).string());
     }
   }
   if (ec) return fmt::format("cannot read {}: {}", dir.string(), ec.message());

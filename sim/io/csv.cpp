@@ -84,8 +84,8 @@ Columns ReadColumns(const std::string& path, const std::vector<std::string>& nam
     if (line.empty()) return true;
     const std::vector<Field> fields = SplitLine(line);
     if (fields.size() != width) {
-      out.error = fmt::format("{}:{}:1: expected {} fields (got {})", path, number, width,
-                              fields.size());
+      out.error =
+          fmt::format("{}:{}:1: expected {} fields (got {})", path, number, width, fields.size());
       return false;
     }
     for (std::size_t c = 0; c < index.size(); ++c) {

@@ -29,7 +29,8 @@ HalStatus KinematicRobot::DoDeactivate() {
 
 HalStatus KinematicRobot::DoRead(double t_s, SensorState& s) {
   // ideal encoders: no quantisation on this backend
-  ReadIdealSensors(t_s, wheels_, twist_.w_radps, heading_unwrapped_rad_, pose_, wheel_angle_rad_, s);
+  ReadIdealSensors(t_s, wheels_, twist_.w_radps, heading_unwrapped_rad_, pose_, wheel_angle_rad_,
+                   s);
   return HalStatus::Ok();
 }
 

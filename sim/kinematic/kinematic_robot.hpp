@@ -24,10 +24,10 @@ class KinematicRobot final : public RobotHardware, public SimulatedPlant {
  private:
   DriveGeometry geometry_;
   Pose2 pose_;
-  WheelSpeeds wheels_;          // held command = actual wheel speeds
-  Twist2 twist_;                // body twist of wheels_
+  WheelSpeeds wheels_;                      // held command = actual wheel speeds
+  Twist2 twist_;                            // body twist of wheels_
   double wheel_angle_rad_[2] = {0.0, 0.0};  // [right, left], for the encoder state
-  double heading_unwrapped_rad_ = 0.0;       // for the ideal gyro
+  double heading_unwrapped_rad_ = 0.0;      // for the ideal gyro
 };
 
 }  // namespace twistbench

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <fmt/format.h>
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
 #include "controller/check.hpp"
@@ -56,9 +56,9 @@ struct MujocoRobot::Impl {
   mjData* d = nullptr;
 
   // ids in the compiled model
-  int chassis = -1;                      // body
-  int chassis_qpos = -1;                 // the free joint's first qpos
-  std::array<int, kParts> part_body{};   // wheels and caster
+  int chassis = -1;                     // body
+  int chassis_qpos = -1;                // the free joint's first qpos
+  std::array<int, kParts> part_body{};  // wheels and caster
   std::array<int, kParts> part_geom{};
   std::array<int, 2> wheel_qpos{}, wheel_dof{};
   int chassis_dof = -1;
@@ -67,7 +67,7 @@ struct MujocoRobot::Impl {
   WheelSpeeds command;  // as written through the HAL: the velocity loops' set-points
   PlantSensors sensors;
   long step_count = 0;
-  std::string failure;  // why the simulation can no longer go on (empty while it can)
+  std::string failure;         // why the simulation can no longer go on (empty while it can)
   bool model_changed = false;  // a hook changed a friction or a mass this step
 
   // physics disturbances and their state
@@ -85,7 +85,8 @@ struct MujocoRobot::Impl {
   int hulls = 0;
 
   explicit Impl(const MujocoRobotConfig& c)
-      : config(c), drives{WheelDrive(c.model), WheelDrive(c.model)},
+      : config(c),
+        drives{WheelDrive(c.model), WheelDrive(c.model)},
         sensors(c.model, c.sensors, c.physics_rate_hz, c.seed) {
     TB_DEMAND(c.physics_rate_hz > 0.0);
     TB_DEMAND(c.model.wheel_lateral_friction == c.model.wheel_friction);
@@ -209,10 +210,10 @@ struct MujocoRobot::Impl {
         fmt::arg("ix", N(chassis_inertia.x())), fmt::arg("iy", N(chassis_inertia.y())),
         fmt::arg("iz", N(chassis_inertia.z())), fmt::arg("boxx", N(box.x())),
         fmt::arg("hl", N(bodies.box_half_m.x())), fmt::arg("hw", N(bodies.box_half_m.y())),
-        fmt::arg("hh", N(bodies.box_half_m.z())),
-        fmt::arg("right", wheel("wheel_right", -b)), fmt::arg("left", wheel("wheel_left", b)),
-        fmt::arg("cx", N(caster.x())), fmt::arg("cz", N(caster.z())),
-        fmt::arg("cm", N(mo.caster_mass_kg)), fmt::arg("ci", N(caster_i)), fmt::arg("rc", N(rc)),
+        fmt::arg("hh", N(bodies.box_half_m.z())), fmt::arg("right", wheel("wheel_right", -b)),
+        fmt::arg("left", wheel("wheel_left", b)), fmt::arg("cx", N(caster.x())),
+        fmt::arg("cz", N(caster.z())), fmt::arg("cm", N(mo.caster_mass_kg)),
+        fmt::arg("ci", N(caster_i)), fmt::arg("rc", N(rc)),
         fmt::arg("cpart", part(mo.caster_friction, mo.caster_rolling_friction_m)),
         fmt::arg("payloads", payloads));
   }
@@ -347,8 +348,8 @@ struct MujocoRobot::Impl {
       const std::string name = fmt::format("hull{}", impl_.hulls++);
       std::string vertices;
       for (const Vec3& p : points_m) {
-        vertices += fmt::format("{}{} {} {}", vertices.empty() ? "" : " ", N(p.x()), N(p.y()),
-                                N(p.z()));
+        vertices +=
+            fmt::format("{}{} {} {}", vertices.empty() ? "" : " ", N(p.x()), N(p.y()), N(p.z()));
       }
       impl_.terrain_assets +=
           fmt::format("    <mesh name=\"{}\" vertex=\"{}\"/>\n", name, vertices);
@@ -408,8 +409,7 @@ struct MujocoRobot::Impl {
   }
 };
 
-MujocoRobot::MujocoRobot(const MujocoRobotConfig& config)
-    : impl_(std::make_unique<Impl>(config)) {}
+MujocoRobot::MujocoRobot(const MujocoRobotConfig& config) : impl_(std::make_unique<Impl>(config)) {}
 
 MujocoRobot::~MujocoRobot() = default;
 

@@ -112,11 +112,10 @@ PlotResult PlotRun(const fs::path& script, const fs::path& run_dir) {
     result.why = at == std::string::npos ? message : message.substr(at + kPrefix.size());
     return result;
   }
-  result.why = WIFEXITED(status)
-                   ? fmt::format("{} exited with {}: {}", script.filename().string(),
-                                 WEXITSTATUS(status), message)
-                   : fmt::format("{} was killed by signal {}", script.filename().string(),
-                                 WTERMSIG(status));
+  result.why = WIFEXITED(status) ? fmt::format("{} exited with {}: {}", script.filename().string(),
+                                               WEXITSTATUS(status), message)
+                                 : fmt::format("{} was killed by signal {}",
+                                               script.filename().string(), WTERMSIG(status));
   return result;
 }
 

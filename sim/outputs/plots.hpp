@@ -9,10 +9,10 @@ namespace twistbench::plots {
 
 /// What the plot script did.
 struct PlotResult {
-  bool ok = false;              ///< plots written into `dir`
-  std::filesystem::path dir;    ///< RUN_DIR/plots
-  int files = 0;                ///< PNG files in `dir` when ok
-  std::string why;              ///< when not ok: e.g. "matplotlib is not available to ..."
+  bool ok = false;            ///< plots written into `dir`
+  std::filesystem::path dir;  ///< RUN_DIR/plots
+  int files = 0;              ///< PNG files in `dir` when ok
+  std::string why;            ///< when not ok: e.g. "matplotlib is not available to ..."
 };
 
 /// A plot script by file name (plot_run.py, plot_study.py): in `share/twistbench/tools/` beside

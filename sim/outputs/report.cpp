@@ -136,8 +136,8 @@ Json ReadJson(const fs::path& path) {
   } catch (const Json::parse_error& e) {
     // e.byte is 1-based: the byte at which parsing stopped
     const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
-    throw Failure{fmt::format("{}:{}:{}: not valid JSON ({})", path.string(), line, column,
-                              e.what())};
+    throw Failure{
+        fmt::format("{}:{}:{}: not valid JSON ({})", path.string(), line, column, e.what())};
   }
 }
 
@@ -153,7 +153,8 @@ const Json& Field(const Json& j, const char* key, bool (Json::*is)() const noexc
   return v;
 }
 
-std::string Str(const Json& j, const char* key, const fs::path& file, const std::string& where = "") {
+std::string Str(const Json& j, const char* key, const fs::path& file,
+                const std::string& where = "") {
   return Field(j, key, &Json::is_string, "a string", file, where).get<std::string>();
 }
 
@@ -202,16 +203,18 @@ std::string ImageSection(const fs::path& dir, const char* title, const char* id,
                          const char* missing) {
   std::string gallery = Gallery(dir, images);
   if (gallery.empty()) {
-    return missing == nullptr ? ""
-                              : fmt::format("<section id=\"{}\">\n<h2>{}</h2>\n<p>{}</p>\n</section>\n",
-                                            id, title, missing);
+    return missing == nullptr
+               ? ""
+               : fmt::format("<section id=\"{}\">\n<h2>{}</h2>\n<p>{}</p>\n</section>\n", id, title,
+                             missing);
   }
   return fmt::format("<section id=\"{}\">\n<h2>{}</h2>\n{}</section>\n", id, title, gallery);
 }
 
 std::string StatusClass(const std::string& status) { return status == "ok" ? "ok" : "bad"; }
 
-constexpr const char* kStyle = R"(:root{--fg:#1b1f24;--muted:#57606a;--line:#d0d7de;--head:#f6f8fa;--ok:#1a7f37;--bad:#cf222e}
+constexpr const char* kStyle =
+    R"(:root{--fg:#1b1f24;--muted:#57606a;--line:#d0d7de;--head:#f6f8fa;--ok:#1a7f37;--bad:#cf222e}
 *{box-sizing:border-box}
 body{font:16px/1.5 system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;color:var(--fg);background:#fff;max-width:75rem;margin:0 auto;padding:1rem}
 header p,figcaption,footer{color:var(--muted)}
@@ -257,28 +260,31 @@ std::string RunReport(const fs::path& dir, int& images) {
   const std::string reason = Str(m, "reason", metrics_file);
   const Json& values = Field(m, "metrics", &Json::is_object, "an object", metrics_file);
   const Json empty = Json::object();
-  const Json& feedback = m.contains("feedback_view") && m["feedback_view"].is_object()
-                             ? m["feedback_view"]
-                             : empty;
+  const Json& feedback =
+      m.contains("feedback_view") && m["feedback_view"].is_object() ? m["feedback_view"] : empty;
 
   std::string header = fmt::format("<h1>Run {}</h1>\n", Html(name));
-  header += fmt::format(
-      "<p>Controller <code>{}</code>, status <span class=\"{}\">{}</span>{}</p>\n", Html(controller),
-      StatusClass(status), Html(status), reason.empty() ? "" : " (" + Html(reason) + ")");
+  header +=
+      fmt::format("<p>Controller <code>{}</code>, status <span class=\"{}\">{}</span>{}</p>\n",
+                  Html(controller), StatusClass(status), Html(status),
+                  reason.empty() ? "" : " (" + Html(reason) + ")");
   std::string facts;
-  for (const char* key : {"seed", "period_s", "physics_rate_hz", "duration_s", "periods",
-                          "transient_s"}) {
-    if (m.contains(key)) facts += fmt::format("{}<code>{}</code> {}", facts.empty() ? "" : ", ", key, Cell(m[key]));
+  for (const char* key :
+       {"seed", "period_s", "physics_rate_hz", "duration_s", "periods", "transient_s"}) {
+    if (m.contains(key))
+      facts += fmt::format("{}<code>{}</code> {}", facts.empty() ? "" : ", ", key, Cell(m[key]));
   }
   if (!facts.empty()) header += "<p>" + facts + "</p>\n";
 
   std::string nav = NavItem("metrics", "Metrics");
   std::string body = "<section id=\"metrics\">\n<h2>Metrics</h2>\n";
-  body += "<p>True errors after the transient; the feedback view is the same metric of the "
-          "errors as the controller saw them (odometry, sensors).</p>\n";
-  body += "<div class=\"scroll\"><table>\n<thead><tr><th>metric</th><th>value</th>"
-          "<th>feedback view</th><th class=\"text\">unit</th><th class=\"text\">definition</th>"
-          "</tr></thead>\n<tbody>\n";
+  body +=
+      "<p>True errors after the transient; the feedback view is the same metric of the "
+      "errors as the controller saw them (odometry, sensors).</p>\n";
+  body +=
+      "<div class=\"scroll\"><table>\n<thead><tr><th>metric</th><th>value</th>"
+      "<th>feedback view</th><th class=\"text\">unit</th><th class=\"text\">definition</th>"
+      "</tr></thead>\n<tbody>\n";
   for (const auto& [key, value] : values.items()) {
     const MetricInfo* info = FindMetric(key);
     body += fmt::format(
@@ -291,9 +297,10 @@ std::string RunReport(const fs::path& dir, int& images) {
 
   if (m.contains("disturbances") && m["disturbances"].is_array() && !m["disturbances"].empty()) {
     nav += NavItem("disturbances", "Disturbances");
-    body += "<section id=\"disturbances\">\n<h2>Disturbances</h2>\n<div class=\"scroll\"><table>\n"
-            "<thead><tr><th>#</th><th class=\"text\">type</th><th>start [s]</th><th>end [s]</th>"
-            "<th>active periods</th><th class=\"text\">zero magnitude</th></tr></thead>\n<tbody>\n";
+    body +=
+        "<section id=\"disturbances\">\n<h2>Disturbances</h2>\n<div class=\"scroll\"><table>\n"
+        "<thead><tr><th>#</th><th class=\"text\">type</th><th>start [s]</th><th>end [s]</th>"
+        "<th>active periods</th><th class=\"text\">zero magnitude</th></tr></thead>\n<tbody>\n";
     for (const Json& d : m["disturbances"]) {
       const auto get = [&](const char* key) { return d.contains(key) ? Cell(d[key]) : ""; };
       body += fmt::format(
@@ -310,7 +317,8 @@ std::string RunReport(const fs::path& dir, int& images) {
                                          "</code>, with Debian's python3-matplotlib).");
   nav += NavItem("plots", "Plots");
   body += plots;
-  const std::string shots = ImageSection(dir / "snapshots", "Snapshots", "snapshots", images, nullptr);
+  const std::string shots =
+      ImageSection(dir / "snapshots", "Snapshots", "snapshots", images, nullptr);
   if (!shots.empty()) nav += NavItem("snapshots", "Snapshots");
   body += shots;
 
@@ -333,8 +341,10 @@ std::string StudyReport(const fs::path& dir, int& images) {
   const Json s = ReadJson(summary_file);
   const std::string name = Str(s, "study", summary_file);
   const Json& groups = Field(s, "groups", &Json::is_array, "an array", summary_file);
-  const int runs = Field(s, "runs", &Json::is_number_integer, "an integer", summary_file).get<int>();
-  const int failed = Field(s, "failed", &Json::is_number_integer, "an integer", summary_file).get<int>();
+  const int runs =
+      Field(s, "runs", &Json::is_number_integer, "an integer", summary_file).get<int>();
+  const int failed =
+      Field(s, "failed", &Json::is_number_integer, "an integer", summary_file).get<int>();
 
   // controllers in the study's order; sweep points in the summary's order ("all" first), each
   // a value per sweep key
@@ -370,7 +380,8 @@ std::string StudyReport(const fs::path& dir, int& images) {
         values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
       }
     }
-    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
+    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end())
+      controllers.push_back(c);
     if (std::find(points.begin(), points.end(), values) == points.end()) points.push_back(values);
     cell[{values, c}] = &g;
   }
@@ -398,7 +409,8 @@ std::string StudyReport(const fs::path& dir, int& images) {
     out += "<thead><tr>";
     if (keys.empty()) out += "<th>point</th>";
     for (const std::string& k : keys) out += fmt::format("<th><code>{}</code></th>", Html(k));
-    for (const std::string& c : controllers) out += fmt::format("<th><code>{}</code></th>", Html(c));
+    for (const std::string& c : controllers)
+      out += fmt::format("<th><code>{}</code></th>", Html(c));
     out += "</tr></thead>\n<tbody>\n";
     for (const std::vector<std::string>& p : points) {
       out += "<tr>";
@@ -417,9 +429,10 @@ std::string StudyReport(const fs::path& dir, int& images) {
   std::string nav = NavItem("success", "Success") + NavItem("failed", "Failed runs") +
                     NavItem("plots", "Plots") + NavItem("summary", "Metrics");
   std::string body = "<section id=\"success\">\n<h2>Success rate</h2>\n";
-  body += "<p>Runs that ended <code>ok</code> (not failed, diverged or lost), per controller and "
-          "sweep point (<q>all</q>: every point), with the number of runs; the metrics below are "
-          "of those runs.</p>\n";
+  body +=
+      "<p>Runs that ended <code>ok</code> (not failed, diverged or lost), per controller and "
+      "sweep point (<q>all</q>: every point), with the number of runs; the metrics below are "
+      "of those runs.</p>\n";
   body += table("", [](const Json& g) {
     const double rate = g.value("success_rate", 0.0);
     return fmt::format("<span class=\"{}\">{:.0f} %</span> ({})", rate == 1.0 ? "ok" : "bad",
@@ -440,9 +453,10 @@ std::string StudyReport(const fs::path& dir, int& images) {
       columns = csv::SplitLineTexts(text);
       const auto found = std::find(columns.begin(), columns.end(), "seed");
       if (columns.size() < 4 || found == columns.end() || found + 2 >= columns.end()) {
-        throw Failure{fmt::format("{}:1:1: not a study's results (no run_id ... seed, status, "
-                                  "reason columns)",
-                                  results_file.string())};
+        throw Failure{
+            fmt::format("{}:1:1: not a study's results (no run_id ... seed, status, "
+                        "reason columns)",
+                        results_file.string())};
       }
       seed_at = static_cast<std::size_t>(found - columns.begin());
       return true;
@@ -485,9 +499,10 @@ std::string StudyReport(const fs::path& dir, int& images) {
                        "No plots in this folder (they need Debian's python3-matplotlib).");
 
   body += "<section id=\"summary\">\n<h2>Metrics per controller and sweep point</h2>\n";
-  body += "<p>Each cell: mean &plusmn; standard deviation over the runs that ended ok, then "
-          "median / 95th percentile / maximum. The first tables are <code>summary.md</code>'s; "
-          "every other metric of <code>summary.json</code> follows, folded.</p>\n";
+  body +=
+      "<p>Each cell: mean &plusmn; standard deviation over the runs that ended ok, then "
+      "median / 95th percentile / maximum. The first tables are <code>summary.md</code>'s; "
+      "every other metric of <code>summary.json</code> follows, folded.</p>\n";
   const std::vector<std::string>& shown = SummaryMetrics();
   std::vector<std::string> order = shown;
   if (!groups.empty()) {
@@ -509,7 +524,8 @@ std::string StudyReport(const fs::path& dir, int& images) {
       return fmt::format("{} &plusmn; {}<br><small>{} / {} / {}</small>", get("mean"), get("std"),
                          get("median"), get("p95"), get("max"));
     });
-    const std::string doc = info ? fmt::format("<p class=\"doc\">{}</p>\n", DocHtml(info->doc)) : "";
+    const std::string doc =
+        info ? fmt::format("<p class=\"doc\">{}</p>\n", DocHtml(info->doc)) : "";
     const bool open = std::find(shown.begin(), shown.end(), metric) != shown.end();
     body += open ? "<h3>" + title + "</h3>\n" + doc + t
                  : fmt::format("<details><summary>{}</summary>\n{}{}</details>\n", title, doc, t);
@@ -527,7 +543,8 @@ std::string StudyReport(const fs::path& dir, int& images) {
         "<q>worse</q> only when the interval of the mean difference excludes zero, or, where a "
         "run is not ok or a value never reached, when P(A better)'s excludes one half.</p>\n"
         "<div class=\"scroll\"><table>\n<thead><tr><th class=\"text\">A vs B</th>"
-        "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A &minus; B [interval]</th>"
+        "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A "
+        "&minus; B [interval]</th>"
         "<th>P(A better) [interval]</th><th>d<sub>z</sub></th><th class=\"text\">verdict</th>"
         "</tr></thead>\n<tbody>\n",
         Cell(Json(100.0 * st.value("level", 0.95))),
@@ -548,10 +565,9 @@ std::string StudyReport(const fs::path& dir, int& images) {
           "<td class=\"text\"><code>{}</code></td>"
           "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"text\">{}</td></tr>\n",
           Html(c.value("a", std::string())), Html(c.value("b", std::string())),
-          Html(c.value("point", std::string("all"))), Html(metric),
-          Cell(c.value("pairs", Json(0))), interval(c.value("mean_diff", Json())),
-          interval(c.value("p_better", Json())), Cell(c.value("effect_size", Json(0.0))),
-          Html(verdict));
+          Html(c.value("point", std::string("all"))), Html(metric), Cell(c.value("pairs", Json(0))),
+          interval(c.value("mean_diff", Json())), interval(c.value("p_better", Json())),
+          Cell(c.value("effect_size", Json(0.0))), Html(verdict));
     }
     body += "</tbody>\n</table></div>\n</section>\n";
   }
@@ -587,8 +603,9 @@ std::string CompareReportHtml(const fs::path& dir) {
     nav += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, Html(name));
     body += fmt::format("<section id=\"{}\">\n<h2><code>{}</code></h2>\n", id, Html(name));
     // its runs
-    body += "<div class=\"scroll\"><table>\n<caption>runs</caption>\n<thead><tr><th>controller</th>"
-            "<th class=\"text\">status</th><th>wall time [s]</th></tr></thead>\n<tbody>\n";
+    body +=
+        "<div class=\"scroll\"><table>\n<caption>runs</caption>\n<thead><tr><th>controller</th>"
+        "<th class=\"text\">status</th><th>wall time [s]</th></tr></thead>\n<tbody>\n";
     for (const Json& r : Field(s, "runs", &Json::is_array, "an array", file, where)) {
       const std::string status = r.value("status", "");
       const std::string reason = r.value("reason", "");
@@ -603,9 +620,10 @@ std::string CompareReportHtml(const fs::path& dir) {
     // its checks
     const Json& checks = Field(s, "checks", &Json::is_array, "an array", file, where);
     if (!checks.empty()) {
-      body += "<div class=\"scroll\"><table>\n<caption>checks</caption>\n<thead><tr>"
-              "<th>check</th><th>left side</th><th>right side</th><th class=\"text\">verdict</th>"
-              "</tr></thead>\n<tbody>\n";
+      body +=
+          "<div class=\"scroll\"><table>\n<caption>checks</caption>\n<thead><tr>"
+          "<th>check</th><th>left side</th><th>right side</th><th class=\"text\">verdict</th>"
+          "</tr></thead>\n<tbody>\n";
       for (const Json& c : checks) {
         const bool pass = c.value("pass", false);
         body += fmt::format(
@@ -618,8 +636,9 @@ std::string CompareReportHtml(const fs::path& dir) {
     }
     // its metrics side by side
     const Json& metrics = Field(s, "metrics", &Json::is_object, "an object", file, where);
-    body += "<details open><summary>metrics side by side</summary>\n<div class=\"scroll\"><table>\n"
-            "<thead><tr><th>metric</th>";
+    body +=
+        "<details open><summary>metrics side by side</summary>\n<div class=\"scroll\"><table>\n"
+        "<thead><tr><th>metric</th>";
     for (const Json& c : controllers) body += fmt::format("<th><code>{}</code></th>", Cell(c));
     body += "<th class=\"text\">unit</th></tr></thead>\n<tbody>\n";
     for (const MetricInfo& m : MetricTable()) {
@@ -689,8 +708,8 @@ std::string TuneReportHtml(const fs::path& dir, int& images) {
       const auto at = [&](const char* c) {
         const auto it = std::find(columns.begin(), columns.end(), c);
         if (it == columns.end()) {
-          throw Failure{fmt::format("{}:1:1: not a tune's history (no {} column)",
-                                    history_file.string(), c)};
+          throw Failure{
+              fmt::format("{}:1:1: not a tune's history (no {} column)", history_file.string(), c)};
         }
         return static_cast<std::size_t>(it - columns.begin());
       };
@@ -722,12 +741,14 @@ std::string TuneReportHtml(const fs::path& dir, int& images) {
                         finished ? "<span class=\"ok\">finished</span> (<code>best.yaml</code>)"
                                  : "<span class=\"bad\">not finished</span> (no "
                                    "<code>best.yaml</code>: continue with <code>--resume</code>)");
-  std::string nav = NavItem("best", "Best") + NavItem("plots", "Convergence") +
-                    NavItem("history", "History");
+  std::string nav =
+      NavItem("best", "Best") + NavItem("plots", "Convergence") + NavItem("history", "History");
   std::string body = "<section id=\"best\">\n<h2>Best</h2>\n";
   if (finished) {
-    body += "<p>The overrides (<code>--set</code>'s), the objective on the study tuned on, on "
-            "the held-out study, and of both untuned:</p>\n<pre>" + Html(best_yaml) + "</pre>\n";
+    body +=
+        "<p>The overrides (<code>--set</code>'s), the objective on the study tuned on, on "
+        "the held-out study, and of both untuned:</p>\n<pre>" +
+        Html(best_yaml) + "</pre>\n";
   } else if (best) {
     body += fmt::format("<p>So far: evaluation {}, objective {}.</p>\n", Html(rows[*best][0]),
                         Html(rows[*best][objective_at]));
@@ -737,21 +758,25 @@ std::string TuneReportHtml(const fs::path& dir, int& images) {
   body += "</section>\n";
   body += ImageSection(dir / "plots", "Convergence", "plots", images,
                        "No plot in this folder (it needs Debian's python3-matplotlib).");
-  body += "<section id=\"history\">\n<h2>History</h2>\n<p>Every evaluation in the order NLopt "
-          "asked (<code>history.csv</code>); the best is bold, infeasible ones are marked.</p>\n"
-          "<div class=\"scroll\"><table>\n<thead><tr>";
+  body +=
+      "<section id=\"history\">\n<h2>History</h2>\n<p>Every evaluation in the order NLopt "
+      "asked (<code>history.csv</code>); the best is bold, infeasible ones are marked.</p>\n"
+      "<div class=\"scroll\"><table>\n<thead><tr>";
   for (const std::string& c : columns) body += fmt::format("<th><code>{}</code></th>", Html(c));
   body += "</tr></thead>\n<tbody>\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const bool is_best = best && *best == i;
-    body += is_best ? "<tr class=\"ok\">" : rows[i][feasible_at] == "1" ? "<tr>" : "<tr class=\"bad\">";
+    body += is_best                       ? "<tr class=\"ok\">"
+            : rows[i][feasible_at] == "1" ? "<tr>"
+                                          : "<tr class=\"bad\">";
     for (std::size_t k = 0; k < rows[i].size(); ++k) {
       const std::string& t = rows[i][k];
       char* end = nullptr;
       const double v = std::strtod(t.c_str(), &end);
       const bool number = !t.empty() && end == t.c_str() + t.size() && k > 1;
-      body += "<td>" + (number && t.find_first_of(".eE") != std::string::npos
-                            ? Cell(Json(v)) : Html(t)) + "</td>";
+      body += "<td>" +
+              (number && t.find_first_of(".eE") != std::string::npos ? Cell(Json(v)) : Html(t)) +
+              "</td>";
     }
     body += "</tr>\n";
   }

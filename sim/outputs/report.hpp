@@ -1,8 +1,9 @@
 #pragma once
 /// `twistbench report DIR` (library twistbench::sim_report): one static HTML page for a run,
-/// study, comparison or tune folder, written from the folder's own files. The PNG files (plots, snapshots) are embedded as data
-/// URIs, so the page is one self-contained file: no network, no server, no script. Plain
-/// semantic HTML and a small stylesheet that reflows to a phone's width (docs/report.md).
+/// study, comparison or tune folder, written from the folder's own files. The PNG files (plots,
+/// snapshots) are embedded as data URIs, so the page is one self-contained file: no network, no
+/// server, no script. Plain semantic HTML and a small stylesheet that reflows to a phone's width
+/// (docs/report.md).
 
 #include <filesystem>
 #include <string>
@@ -21,17 +22,18 @@ enum class FolderKind {
 const char* FolderKindName(FolderKind kind);
 
 struct ReportResult {
-  std::string error;            ///< empty on success, else what went wrong, naming the file
-  bool bad_input = false;       ///< the folder is not one a report is made of, or its files are
-                                ///< malformed (exit 2); else a write error (exit 1)
+  std::string error;       ///< empty on success, else what went wrong, naming the file
+  bool bad_input = false;  ///< the folder is not one a report is made of, or its files are
+                           ///< malformed (exit 2); else a write error (exit 1)
   FolderKind kind = FolderKind::kRun;
-  std::filesystem::path file;   ///< the page written
-  int images = 0;               ///< PNG files embedded in it
+  std::filesystem::path file;  ///< the page written
+  int images = 0;              ///< PNG files embedded in it
 };
 
 /// The page of `dir`, the kind told by its files (metrics.json: a run; summary.json: a study;
-/// compare.json: a comparison; history.csv with fingerprint.txt: a tune, finished or not). `images` counts the PNG files embedded. On failure returns an
-/// empty string with `error` naming the file (and, for malformed JSON, its line and column).
+/// compare.json: a comparison; history.csv with fingerprint.txt: a tune, finished or not). `images`
+/// counts the PNG files embedded. On failure returns an empty string with `error` naming the file
+/// (and, for malformed JSON, its line and column).
 std::string ReportHtml(const std::filesystem::path& dir, FolderKind& kind, int& images,
                        std::string& error);
 

@@ -32,9 +32,9 @@ constexpr tbr::Rgba kSlopeColour{0.60f, 0.60f, 0.66f, 0.7f};
 constexpr tbr::Rgba kObstacleColour{0.55f, 0.55f, 0.60f, 1.0f};
 constexpr tbr::Rgba kPushColour{1.0f, 0.45f, 0.0f, 1.0f};
 constexpr double kPushArrowLength_m = 0.5;
-constexpr double kDesiredDash_m = 0.10;   // dash (and gap) of the desired path
-constexpr double kOdometryDash_m = 0.06;  // dash (and gap) of the odometry trail
-constexpr double kTopMargin_m = 0.8;  // around the run in a top view: the robot and 0.5 m
+constexpr double kDesiredDash_m = 0.10;       // dash (and gap) of the desired path
+constexpr double kOdometryDash_m = 0.06;      // dash (and gap) of the odometry trail
+constexpr double kTopMargin_m = 0.8;          // around the run in a top view: the robot and 0.5 m
 constexpr double kPushArrowStandoff_m = 0.3;  // tip this far from the point: outside the body
 
 tbr::PlanarPose Planar(const Pose2& p) { return tbr::PlanarPose{p.x_m, p.y_m, p.theta_rad}; }
@@ -89,9 +89,9 @@ void AddPushes(const Scenario& scenario, const TrackRow& row, tbr::Scene& scene)
     direction.normalize();
     const Eigen::Vector2d point_xy =
         Eigen::Vector2d(pose.x_m, pose.y_m) + Rotated(pose.theta_rad, push.point_R.head<2>());
-    const Eigen::Vector3d tip = Eigen::Vector3d(point_xy.x(), point_xy.y(),
-                                                std::max(push.point_R.z(), 0.05)) -
-                                kPushArrowStandoff_m * direction;
+    const Eigen::Vector3d tip =
+        Eigen::Vector3d(point_xy.x(), point_xy.y(), std::max(push.point_R.z(), 0.05)) -
+        kPushArrowStandoff_m * direction;
     tbr::Arrow arrow;
     arrow.origin_m = tip - kPushArrowLength_m * direction;
     arrow.direction = direction;
@@ -114,7 +114,8 @@ void AddDashed(const tbr::Polyline& line, double dash_m, std::vector<tbr::Polyli
   for (std::size_t i = 1; i < p.size(); ++i) {
     Eigen::Vector2d from = p[i - 1];
     double left = (p[i] - from).norm();
-    const Eigen::Vector2d along = left > 0.0 ? Eigen::Vector2d((p[i] - from) / left) : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d along =
+        left > 0.0 ? Eigen::Vector2d((p[i] - from) / left) : Eigen::Vector2d::Zero();
     // switch between dash and gap wherever the period ends within this segment
     while (left > 0.0 && s + left >= dash_m) {
       const double step = dash_m - s;
@@ -170,9 +171,9 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
   std::map<std::string, std::size_t, std::less<>> index;
   const std::vector<std::string> header = csv::SplitLineTexts(line);
   for (std::size_t i = 0; i < header.size(); ++i) index.emplace(header[i], i);
-  constexpr const char* kPoseColumns[] = {"t_s",      "x_m",      "y_m",           "theta_rad",
-                                          "x_odom_m", "y_odom_m", "theta_odom_rad", "xd_m",
-                                          "yd_m",     "thetad_rad"};
+  constexpr const char* kPoseColumns[] = {
+      "t_s",  "x_m",  "y_m",       "theta_rad", "x_odom_m", "y_odom_m", "theta_odom_rad",
+      "xd_m", "yd_m", "thetad_rad"};
   std::vector<std::size_t> columns;
   std::string missing;
   for (const char* name : kPoseColumns) {
@@ -184,7 +185,8 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
     }
   }
   const auto active = index.find("active_disturbances");
-  if (active == index.end()) missing += missing.empty() ? "active_disturbances" : ", active_disturbances";
+  if (active == index.end())
+    missing += missing.empty() ? "active_disturbances" : ", active_disturbances";
   if (!missing.empty()) {
     result.error = fmt::format("{}:1: missing columns {}", log_csv.string(), missing);
     return result;
@@ -204,18 +206,18 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const csv::Field& field = fields[columns[c]];
       if (!ParseDouble(field.text, v[c]) || !std::isfinite(v[c])) {
-        result.error = fmt::format("{}:{}:{}: {}: expected a finite number (got {})",
-                                   log_csv.string(), line_no, field.column, kPoseColumns[c],
-                                   field.text.empty() ? std::string("nothing")
-                                                      : scenario_internal::Excerpt(field.text));
+        result.error = fmt::format(
+            "{}:{}:{}: {}: expected a finite number (got {})", log_csv.string(), line_no,
+            field.column, kPoseColumns[c],
+            field.text.empty() ? std::string("nothing") : scenario_internal::Excerpt(field.text));
         return result;
       }
     }
     if (!result.rows.empty() && !(v[0] > result.rows.back().t_s)) {
-      result.error = fmt::format("{}:{}:{}: t_s: times must increase from row to row (got {} "
-                                 "after {})",
-                                 log_csv.string(), line_no, fields[columns[0]].column, v[0],
-                                 result.rows.back().t_s);
+      result.error = fmt::format(
+          "{}:{}:{}: t_s: times must increase from row to row (got {} "
+          "after {})",
+          log_csv.string(), line_no, fields[columns[0]].column, v[0], result.rows.back().t_s);
       return result;
     }
     // active_disturbances: indices joined by '+'
@@ -226,10 +228,11 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
       int entry = 0;
       const auto [end, err] = std::from_chars(joined.data() + from, joined.data() + to, entry);
       if (err != std::errc() || end != joined.data() + to) {
-        result.error = fmt::format("{}:{}:{}: active_disturbances: expected indices joined by + "
-                                   "(got {})",
-                                   log_csv.string(), line_no, fields[active->second].column,
-                                   scenario_internal::Excerpt(joined));
+        result.error = fmt::format(
+            "{}:{}:{}: active_disturbances: expected indices joined by + "
+            "(got {})",
+            log_csv.string(), line_no, fields[active->second].column,
+            scenario_internal::Excerpt(joined));
         return result;
       }
       acting.push_back(entry);
@@ -296,8 +299,8 @@ std::string SnapshotFileName(double t_s, SnapshotCamera camera) {
 }
 
 tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
-                      const std::vector<TrackRow>& rows, std::size_t row,
-                      const SnapshotSpec& view, const fs::path& mesh) {
+                      const std::vector<TrackRow>& rows, std::size_t row, const SnapshotSpec& view,
+                      const fs::path& mesh) {
   tbr::Scene scene;
   scene.width_px = view.size_px[0];
   scene.height_px = view.size_px[1];
@@ -357,9 +360,8 @@ tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2
 }
 
 std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
-                           const std::vector<TrackRow>& rows, double t_s,
-                           const SnapshotSpec& view, const fs::path& png_path,
-                           tbr::Renderer& renderer) {
+                           const std::vector<TrackRow>& rows, double t_s, const SnapshotSpec& view,
+                           const fs::path& png_path, tbr::Renderer& renderer) {
   const std::optional<std::size_t> row = NearestRow(rows, t_s, scenario.controller.period_s);
   if (!row) {
     if (rows.empty()) return "the log has no rows";

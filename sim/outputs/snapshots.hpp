@@ -22,10 +22,10 @@ namespace twistbench::snapshots {
 
 /// One control period as a snapshot needs it (a subset of log.csv's columns).
 struct TrackRow {
-  double t_s = 0.0;      ///< t_k
-  Pose2 true_pose;       ///< x_m, y_m, theta_rad
-  Pose2 odometry_pose;   ///< x_odom_m, y_odom_m, theta_odom_rad
-  Pose2 reference_pose;  ///< xd_m, yd_m, thetad_rad: the virtual robot
+  double t_s = 0.0;         ///< t_k
+  Pose2 true_pose;          ///< x_m, y_m, theta_rad
+  Pose2 odometry_pose;      ///< x_odom_m, y_odom_m, theta_odom_rad
+  Pose2 reference_pose;     ///< xd_m, yd_m, thetad_rad: the virtual robot
   std::vector<int> active;  ///< active_disturbances: the indices of the entries acting
 };
 
@@ -74,9 +74,8 @@ render::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vect
 /// Renders the row nearest to `t_s` into `png_path`. Returns an empty string or the reason
 /// there is no image ("render: mesh FILE: no such file", "t = 80 s is outside the log ...").
 std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
-                           const std::vector<TrackRow>& rows, double t_s,
-                           const SnapshotSpec& view, const std::filesystem::path& png_path,
-                           render::Renderer& renderer);
+                           const std::vector<TrackRow>& rows, double t_s, const SnapshotSpec& view,
+                           const std::filesystem::path& png_path, render::Renderer& renderer);
 
 /// What WriteSnapshots did.
 struct SnapshotsResult {

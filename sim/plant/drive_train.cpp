@@ -38,9 +38,9 @@ double WheelDrive::Step(double setpoint_radps, double wheel_speed_radps, double 
   const double motor_speed = gear_ratio_ * (wheel_speed_radps + gap_speed_radps_);
   const double limit_a = current_limit_a_ * faults.current_scale;
   const double current =
-      faults.failed ? 0.0
-                    : std::clamp((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a,
-                                 limit_a);
+      faults.failed
+          ? 0.0
+          : std::clamp((applied_v - kt_ * motor_speed) / resistance_ohm_, -limit_a, limit_a);
   motor_torque_nm_ = gear_ratio_ * kt_ * current;
 
   // backlash: torque passes only while the motor side presses against one end of the play;
@@ -64,8 +64,8 @@ double WheelDrive::Step(double setpoint_radps, double wheel_speed_radps, double 
   }
 
   // gearbox and bearing friction at the wheel
-  const double friction = viscous_ * wheel_speed_radps +
-                          coulomb_ * std::tanh(wheel_speed_radps / kCoulombSpeedRadps);
+  const double friction =
+      viscous_ * wheel_speed_radps + coulomb_ * std::tanh(wheel_speed_radps / kCoulombSpeedRadps);
   return motor_torque_nm_ - friction;
 }
 

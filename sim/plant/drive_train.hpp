@@ -23,7 +23,7 @@ class WheelDrive {
   void Reset() { integral_ = 0.0; }
 
   double motor_torque_nm() const { return motor_torque_nm_; }  ///< at the wheel, last step
-  double voltage_v() const { return voltage_v_; }               ///< applied, last step
+  double voltage_v() const { return voltage_v_; }              ///< applied, last step
   /// The largest torque the driver can give at the wheel: G k_t I_max.
   double max_torque_nm() const;
 
@@ -31,7 +31,7 @@ class WheelDrive {
   double gear_ratio_, battery_v_, kt_, resistance_ohm_, current_limit_a_;
   double viscous_, coulomb_, kp_, ki_;
   double rotor_inertia_at_wheel_;  // rotor inertia times gear_ratio^2, kg m^2
-  double integral_ = 0.0;  // of the speed error, rad
+  double integral_ = 0.0;          // of the speed error, rad
   // backlash: where the motor side sits in the play (at the wheel, relative to the wheel), and
   // its speed while it crosses the play
   double gap_rad_ = 0.0;

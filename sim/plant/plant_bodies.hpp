@@ -16,7 +16,7 @@ struct PlantBodies {
   /// the body's box: the footprint runs 0.210 m ahead and 0.301 m behind the axle (ARIA
   /// p3dx.p), so its centre sits 0.0455 m behind it, at the centre of mass's height
   Eigen::Vector3d box_centre_in_R;
-  Eigen::Vector3d box_half_m;          ///< half its length, width and height
+  Eigen::Vector3d box_half_m;           ///< half its length, width and height
   double wheel_disc_radial_kgm2 = 0.0;  ///< a drive wheel, a solid disc, about a diameter
   double wheel_disc_axial_kgm2 = 0.0;   ///< the same disc about the axle
   double rotor_at_wheel_kgm2 = 0.0;     ///< the motor rotor seen through the gear: J G^2

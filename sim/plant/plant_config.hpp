@@ -10,11 +10,11 @@
 namespace twistbench {
 
 struct PlantConfig {
-  RobotModel model;                    ///< physical parameters
-  Pose2 initial_pose;                  ///< axle centre on the floor at t = 0
+  RobotModel model;                                ///< physical parameters
+  Pose2 initial_pose;                              ///< axle centre on the floor at t = 0
   double physics_rate_hz = kDefaultPhysicsRateHz;  ///< the fixed step is 1 / physics_rate_hz
-  SensorSpec sensors;                  ///< gyro rate, noise, bias
-  std::uint64_t seed = 0;              ///< randomness of the sensors and disturbances
+  SensorSpec sensors;                              ///< gyro rate, noise, bias
+  std::uint64_t seed = 0;                          ///< randomness of the sensors and disturbances
   /// The scenario's disturbances; the robot runs the physics hooks of the physics ones
   /// (forces, terrain, payload, motor faults: sim/scenario/disturbance_kind.hpp) and ignores
   /// the rest.

@@ -60,7 +60,8 @@ HalStatus DisturbedRobot::DoRead(double t_s, SensorState& s) {
   // encoder slip and odometry noise: each wheel's rotation since the last read counted by a
   // factor (a random one for odometry noise, so that the error grows with distance)
   for (int i = 0; i < 2; ++i) {
-    const double delta = has_read_ ? static_cast<double>(s.encoder_ticks[i] - last_in_ticks_[i]) : 0.0;
+    const double delta =
+        has_read_ ? static_cast<double>(s.encoder_ticks[i] - last_in_ticks_[i]) : 0.0;
     if (!has_read_) counted_ticks_[i] = static_cast<double>(s.encoder_ticks[i]);
     double kept = 1.0;
     for (Entry& e : entries_) {

@@ -61,8 +61,8 @@ class DisturbedRobot final : public RobotHardware, public SimulatedPlant {
   bool has_velocity_input_ = false;
   std::deque<Pending> queue_;  // delayed commands, in release order
   WheelSpeeds held_;           // the command the robot acts on (before the velocity input)
-  std::array<std::int64_t, 2> last_in_ticks_{};   // backend ticks at the previous read
-  std::array<double, 2> counted_ticks_{};         // ticks after slip
+  std::array<std::int64_t, 2> last_in_ticks_{};  // backend ticks at the previous read
+  std::array<double, 2> counted_ticks_{};        // ticks after slip
   bool has_read_ = false;
   double gyro_extra_rad_ = 0.0;  // integrated bias and drift
 };

@@ -20,7 +20,6 @@ nlohmann::ordered_json Number(double x) {
   return x;
 }
 
-
 }  // namespace
 
 namespace {
@@ -31,7 +30,8 @@ constexpr LogColumn kColumns[] = {
     {"x_m", "m", "true pose of the axle centre in W", [](R r) { return r.true_pose.x_m; }},
     {"y_m", "m", "", [](R r) { return r.true_pose.y_m; }},
     {"theta_rad", "rad", "", [](R r) { return r.true_pose.theta_rad; }},
-    {"xd_m", "m", "the virtual robot's pose (the reference)", [](R r) { return r.reference.pose.x_m; }},
+    {"xd_m", "m", "the virtual robot's pose (the reference)",
+     [](R r) { return r.reference.pose.x_m; }},
     {"yd_m", "m", "", [](R r) { return r.reference.pose.y_m; }},
     {"thetad_rad", "rad", "", [](R r) { return r.reference.pose.theta_rad; }},
     {"vd_mps", "m/s", "the virtual robot's velocity", [](R r) { return r.reference.v_mps; }},
@@ -39,9 +39,11 @@ constexpr LogColumn kColumns[] = {
     {"x_fb_m", "m", "the pose the controller was given", [](R r) { return r.feedback_pose.x_m; }},
     {"y_fb_m", "m", "", [](R r) { return r.feedback_pose.y_m; }},
     {"theta_fb_rad", "rad", "", [](R r) { return r.feedback_pose.theta_rad; }},
-    {"Lh_m", "m", "true distance to the virtual robot (eq. 3)", [](R r) { return r.true_error.Lh_m; }},
+    {"Lh_m", "m", "true distance to the virtual robot (eq. 3)",
+     [](R r) { return r.true_error.Lh_m; }},
     {"phi_rad", "rad", "true bearing", [](R r) { return r.true_error.phi_rad; }},
-    {"Lh_e_m", "m", "true formation errors: what the metrics measure", [](R r) { return r.true_error.e(0); }},
+    {"Lh_e_m", "m", "true formation errors: what the metrics measure",
+     [](R r) { return r.true_error.e(0); }},
     {"phi_e_rad", "rad", "", [](R r) { return r.true_error.e(1); }},
     {"s1", "m", "sliding variable (eq. 14), the controller's", [](R r) { return r.control.s[0]; }},
     {"s2", "rad", "", [](R r) { return r.control.s[1]; }},
@@ -49,25 +51,34 @@ constexpr LogColumn kColumns[] = {
     {"sigma2", "rad/s", "", [](R r) { return r.control.sigma[1]; }},
     {"u1_1", "m/s", "the law's output u1", [](R r) { return r.control.u1[0]; }},
     {"u1_2", "rad/s", "", [](R r) { return r.control.u1[1]; }},
-    {"v_raw_mps", "m/s", "u_c of eq. (11) before the limits", [](R r) { return r.control.command_unsaturated.v_mps; }},
+    {"v_raw_mps", "m/s", "u_c of eq. (11) before the limits",
+     [](R r) { return r.control.command_unsaturated.v_mps; }},
     {"w_raw_radps", "rad/s", "", [](R r) { return r.control.command_unsaturated.w_radps; }},
-    {"v_cmd_mps", "m/s", "the command sent, after the limits", [](R r) { return r.control.command.v_mps; }},
+    {"v_cmd_mps", "m/s", "the command sent, after the limits",
+     [](R r) { return r.control.command.v_mps; }},
     {"w_cmd_radps", "rad/s", "", [](R r) { return r.control.command.w_radps; }},
-    {"wR_cmd_radps", "rad/s", "wheel commands of eq. (18)", [](R r) { return r.control.wheels.right_radps; }},
+    {"wR_cmd_radps", "rad/s", "wheel commands of eq. (18)",
+     [](R r) { return r.control.wheels.right_radps; }},
     {"wL_cmd_radps", "rad/s", "", [](R r) { return r.control.wheels.left_radps; }},
-    {"v_robot_mps", "m/s", "true body velocity (before this period's command)", [](R r) { return r.robot_twist.v_mps; }},
+    {"v_robot_mps", "m/s", "true body velocity (before this period's command)",
+     [](R r) { return r.robot_twist.v_mps; }},
     {"w_robot_radps", "rad/s", "", [](R r) { return r.robot_twist.w_radps; }},
-    {"saturated", "1", "1 when a controller limit acted", [](R r) { return r.control.saturated ? 1.0 : 0.0; }},
+    {"saturated", "1", "1 when a controller limit acted",
+     [](R r) { return r.control.saturated ? 1.0 : 0.0; }},
     {"x_odom_m", "m", "encoders + gyro dead reckoning", [](R r) { return r.odometry_pose.x_m; }},
     {"y_odom_m", "m", "", [](R r) { return r.odometry_pose.y_m; }},
     {"theta_odom_rad", "rad", "", [](R r) { return r.odometry_pose.theta_rad; }},
-    {"tauR_nm", "N m", "motor torque at each wheel (simulators only)", [](R r) { return r.telemetry.motor_torque_nm[0]; }},
+    {"tauR_nm", "N m", "motor torque at each wheel (simulators only)",
+     [](R r) { return r.telemetry.motor_torque_nm[0]; }},
     {"tauL_nm", "N m", "", [](R r) { return r.telemetry.motor_torque_nm[1]; }},
-    {"slipR", "1", "slip ratio (omega R - v_x) / max(|omega R|, |v_x|)", [](R r) { return r.telemetry.slip_ratio[0]; }},
+    {"slipR", "1", "slip ratio (omega R - v_x) / max(|omega R|, |v_x|)",
+     [](R r) { return r.telemetry.slip_ratio[0]; }},
     {"slipL", "1", "", [](R r) { return r.telemetry.slip_ratio[1]; }},
-    {"lat_slipR_mps", "m/s", "wheel-centre velocity along the axle", [](R r) { return r.telemetry.lateral_slip_mps[0]; }},
+    {"lat_slipR_mps", "m/s", "wheel-centre velocity along the axle",
+     [](R r) { return r.telemetry.lateral_slip_mps[0]; }},
     {"lat_slipL_mps", "m/s", "", [](R r) { return r.telemetry.lateral_slip_mps[1]; }},
-    {"Lh_e_fb_m", "m", "the formation errors as the controller saw them", [](R r) { return r.control.error.e(0); }},
+    {"Lh_e_fb_m", "m", "the formation errors as the controller saw them",
+     [](R r) { return r.control.error.e(0); }},
     {"phi_e_fb_rad", "rad", "", [](R r) { return r.control.error.e(1); }},
     {"active_disturbances", "", "indices of the disturbances acting, joined by +", nullptr},
 };
@@ -137,7 +148,7 @@ std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result)
 
 const std::vector<std::string>& RunFolderEntries() {
   static const std::vector<std::string> names = {"scenario.yaml", "log.csv", "metrics.json",
-                                                 "snapshots", "plots", "report.html"};
+                                                 "snapshots",     "plots",   "report.html"};
   return names;
 }
 

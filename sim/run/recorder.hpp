@@ -17,7 +17,7 @@ namespace twistbench {
 struct LogColumn {
   const char* name;  ///< e.g. "Lh_e_m": the quantity, then its unit
   const char* unit;
-  const char* doc;   ///< one line
+  const char* doc;  ///< one line
   double (*get)(const LogRow&);
 };
 

@@ -2,10 +2,10 @@
 
 #include <chrono>
 #include <cmath>
-
-#include <fmt/format.h>
 #include <optional>
 #include <thread>
+
+#include <fmt/format.h>
 
 #include "controller/odometry.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
@@ -37,8 +37,8 @@ std::string LostDetector::Check(double t_s, double lh_e_m) {
       threshold_m_ < limits_.lost_Lh_e_m
           ? fmt::format("limits.lost_Lh_d_ratio x Lh_d = {:g} m", threshold_m_)
           : fmt::format("limits.lost_Lh_e_m = {:g} m", limits_.lost_Lh_e_m);
-  return fmt::format("|Lh_e| stayed above {} for {:g} s (from t = {:.6g} s to t = {:.6g} s)",
-                     which, limits_.lost_after_s, above_since_s_, t_s);
+  return fmt::format("|Lh_e| stayed above {} for {:g} s (from t = {:.6g} s to t = {:.6g} s)", which,
+                     limits_.lost_after_s, above_since_s_, t_s);
 }
 
 std::vector<std::string> RunWarnings(const Scenario& scenario, const std::vector<LogRow>& rows) {
@@ -103,13 +103,13 @@ std::vector<int> ActiveDisturbances(const std::vector<DisturbanceSpec>& specs, d
 
 }  // namespace
 
-RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
-                        RobotHardware& robot, SimulatedPlant& plant) {
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+                        SimulatedPlant& plant) {
   return RunClosedLoop(scenario, reference, robot, &plant);
 }
 
-RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
-                        RobotHardware& robot, SimulatedPlant* plant) {
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+                        SimulatedPlant* plant) {
   RunResult result;
   const double period_s = scenario.controller.period_s;
   const double dt_s = 1.0 / scenario.physics_rate_hz;
@@ -121,9 +121,10 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   const double periods = std::floor(scenario.duration_s / period_s + 1e-9);
   if (!(periods <= kMaxPeriods)) {
     result.status = RunStatus::kFailed;
-    result.reason = fmt::format("duration_s / controller.period_s = {} periods, more than the {} a "
-                                "run may keep",
-                                periods, kMaxPeriods);
+    result.reason = fmt::format(
+        "duration_s / controller.period_s = {} periods, more than the {} a "
+        "run may keep",
+        periods, kMaxPeriods);
     return result;
   }
   const auto last_period = static_cast<long>(periods);
@@ -143,11 +144,11 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
   odometry_config.gyro_weight = scenario.odometry_gyro_weight;
   std::optional<Odometry> odometry;
   // without a plant (a real robot) the robot's reported pose stands in for the ground truth
-  const FeedbackSource feedback =
-      scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
-      : plant == nullptr                             ? FeedbackSource::kGroundTruth
-      : IsPhysicsEngine(scenario.robot.backend)      ? FeedbackSource::kOdometry
-                                                     : FeedbackSource::kGroundTruth;
+  const FeedbackSource feedback = scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
+                                  : plant == nullptr ? FeedbackSource::kGroundTruth
+                                  : IsPhysicsEngine(scenario.robot.backend)
+                                      ? FeedbackSource::kOdometry
+                                      : FeedbackSource::kGroundTruth;
   // open loop (controller.feedback: none): no controller, no formation to lose
   const bool open_loop = feedback == FeedbackSource::kNone;
   LostDetector lost(scenario.limits, scenario.formation.Lh_d_m);
@@ -224,8 +225,8 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
       break;
     }
     if (!open_loop && std::abs(lh_e) > scenario.divergence_Lh_e_m) {
-      fail(RunStatus::kDiverged, "|Lh_e| exceeded divergence_Lh_e_m at t = " +
-                                     std::to_string(t_s) + " s");
+      fail(RunStatus::kDiverged,
+           "|Lh_e| exceeded divergence_Lh_e_m at t = " + std::to_string(t_s) + " s");
       break;
     }
     if (std::string why = open_loop ? std::string() : lost.Check(t_s, lh_e); !why.empty()) {

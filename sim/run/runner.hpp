@@ -22,15 +22,15 @@ namespace twistbench {
 /// from them.
 struct LogRow {
   double t_s = 0.0;
-  Pose2 true_pose;          ///< ground truth at t_k (recorder only)
-  Pose2 feedback_pose;      ///< the pose the controller was given
-  Pose2 odometry_pose;      ///< encoders + gyro dead reckoning at t_k
-  TrackingError true_error; ///< the errors of the true pose (with the true d): what is measured
-  std::vector<int> active;  ///< indices of the disturbances acting at t_k, in scenario order
-  PlantTelemetry telemetry; ///< torques and slip at t_k (recorder only)
+  Pose2 true_pose;           ///< ground truth at t_k (recorder only)
+  Pose2 feedback_pose;       ///< the pose the controller was given
+  Pose2 odometry_pose;       ///< encoders + gyro dead reckoning at t_k
+  TrackingError true_error;  ///< the errors of the true pose (with the true d): what is measured
+  std::vector<int> active;   ///< indices of the disturbances acting at t_k, in scenario order
+  PlantTelemetry telemetry;  ///< torques and slip at t_k (recorder only)
   ReferenceSample reference;
   ControlOutput control;
-  Twist2 robot_twist;       ///< true body velocity at t_k (before this period's command)
+  Twist2 robot_twist;  ///< true body velocity at t_k (before this period's command)
 };
 
 /// How a run ended.
@@ -51,9 +51,9 @@ class LostDetector {
   /// Lh_d = 0, the controlled point on the robot, has the absolute threshold only).
   LostDetector(const RunLimits& limits, double formation_Lh_m)
       : limits_(limits),
-        threshold_m_(formation_Lh_m > 0.0 ? std::min(limits.lost_Lh_e_m,
-                                                     limits.lost_Lh_d_ratio * formation_Lh_m)
-                                          : limits.lost_Lh_e_m) {}
+        threshold_m_(formation_Lh_m > 0.0
+                         ? std::min(limits.lost_Lh_e_m, limits.lost_Lh_d_ratio * formation_Lh_m)
+                         : limits.lost_Lh_e_m) {}
   /// The reason when the robot counts as lost at t_s with this |Lh_e| (from then on), else "".
   std::string Check(double t_s, double lh_e_m);
 
@@ -70,23 +70,23 @@ std::vector<std::string> RunWarnings(const Scenario& scenario, const std::vector
 
 struct RunResult {
   RunStatus status = RunStatus::kOk;
-  std::string reason;         ///< why, when not ok
+  std::string reason;                 ///< why, when not ok
   std::vector<std::string> warnings;  ///< RunWarnings: what an ok status does not say
-  std::vector<LogRow> rows;   ///< every period that was computed
-  RunMetrics metrics;           ///< from the true errors (what is measured)
+  std::vector<LogRow> rows;           ///< every period that was computed
+  RunMetrics metrics;                 ///< from the true errors (what is measured)
   RunMetrics feedback_metrics;  ///< the same from the errors the controller saw (its feedback)
 };
 
 /// Runs the closed loop over `robot` (which must also be `plant`, or the plant behind it).
 /// Does not throw; a NaN, a HAL error or divergence ends the run with that status.
-RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
-                        RobotHardware& robot, SimulatedPlant& plant);
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+                        SimulatedPlant& plant);
 
 /// The same; with plant == nullptr (a real robot, the arcos backend) the periods are paced to
 /// the wall clock instead of stepping a plant, and the robot's reported pose is logged as the
 /// true pose (and is the ground-truth feedback).
-RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference,
-                        RobotHardware& robot, SimulatedPlant* plant);
+RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+                        SimulatedPlant* plant);
 
 /// Builds the scenario's reference and backend, and runs it.
 RunResult RunScenario(const Scenario& scenario);
@@ -95,12 +95,12 @@ RunResult RunScenario(const Scenario& scenario);
 /// motion firmware (unless `robot.firmware: ideal`) and seen through the command and sensor
 /// disturbances, as a HAL robot that is also a simulated plant.
 struct Backend {
-  std::unique_ptr<RobotHardware> inner;        ///< the backend itself
-  SimulatedPlant* inner_plant = nullptr;       ///< the same object seen as a plant
-  std::unique_ptr<FirmwareRobot> firmware;     ///< the backend behind the motion firmware
-  std::unique_ptr<DisturbedRobot> disturbed;   ///< the backend behind its disturbances
-  RobotHardware* robot = nullptr;              ///< what the runner talks to
-  SimulatedPlant* plant = nullptr;             ///< what the runner steps (none on arcos)
+  std::unique_ptr<RobotHardware> inner;       ///< the backend itself
+  SimulatedPlant* inner_plant = nullptr;      ///< the same object seen as a plant
+  std::unique_ptr<FirmwareRobot> firmware;    ///< the backend behind the motion firmware
+  std::unique_ptr<DisturbedRobot> disturbed;  ///< the backend behind its disturbances
+  RobotHardware* robot = nullptr;             ///< what the runner talks to
+  SimulatedPlant* plant = nullptr;            ///< what the runner steps (none on arcos)
 };
 /// With `with_firmware` false the motion firmware is left out even when the scenario has it
 /// (`twistbench serve` runs its own, the ARCOS firmware, in front of the backend).

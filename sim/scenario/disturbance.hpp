@@ -28,9 +28,9 @@ enum class WheelSelect { kRight, kLeft, kBoth };
 /// stream), and the type's own values, the struct its file declares.
 struct DisturbanceSpec {
   DisturbanceType type = DisturbanceType::kForce;
-  int index = 0;               ///< position in the list, for messages and the log
-  std::uint64_t stream = 0;    ///< random stream: a hash of the entry's own text (not its position)
-  double start_s = 0.0;        ///< start of the window
+  int index = 0;             ///< position in the list, for messages and the log
+  std::uint64_t stream = 0;  ///< random stream: a hash of the entry's own text (not its position)
+  double start_s = 0.0;      ///< start of the window
   double duration_s = INFINITY;  ///< length of the window; infinity: until the end of the run
   WheelSelect wheel = WheelSelect::kBoth;  ///< the wheels, for the types with a `wheel` key
 
@@ -82,7 +82,9 @@ std::vector<NamedValue> DisturbanceValues(const DisturbanceSpec& spec);
 struct ParameterError {
   bool relative = true;  ///< plant = believed * (1 + value); else plant = believed + value
   double value = 0.0;
-  double Apply(double believed) const { return relative ? believed * (1.0 + value) : believed + value; }
+  double Apply(double believed) const {
+    return relative ? believed * (1.0 + value) : believed + value;
+  }
 };
 
 /// `parameter_errors:` what the controller and the odometry believe (the model file and

@@ -6,13 +6,14 @@
 /// it and name no type. Physics hooks act through `DisturbancePhysics`, the primitives the Bullet
 /// robot offers (docs/extending.md).
 
-#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <random>
 #include <span>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance.hpp"

@@ -1,11 +1,11 @@
 #include "sim/scenario/disturbance_loader.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <map>
 #include <string>
 #include <utility>
+
+#include <fmt/format.h>
 
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

@@ -3,8 +3,6 @@
 /// share (a schema map, numbers in a range, fixed-size lists, enums, whole numbers), each
 /// reporting problems to an ErrorList in the `file:line:col: key.path: message (got X)` form.
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -17,6 +15,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "controller/control_law.hpp"
 #include "sim/scenario/yaml_tree.hpp"
@@ -266,8 +266,7 @@ inline std::optional<std::uint64_t> AsSeed(ErrorList& errors, const TreeNode& no
 /// study's sweep values, sampled values and controllers): what is wrong with one is reported
 /// where it was written. `LoadScenarioFromString(yaml, file, overrides)` is this with override i
 /// placed at "--set", line i + 1.
-LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml,
-                                           const std::filesystem::path& file,
+LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml, const std::filesystem::path& file,
                                            const std::vector<PlacedOverride>& overrides);
 
 /// A robot model file as read and parsed once.

@@ -1,14 +1,14 @@
 #include "sim/scenario/reference_csv.hpp"
 
-#include "sim/io/csv.hpp"
-#include "sim/scenario/yaml_tree.hpp"
-
-#include <fmt/format.h>
-
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <optional>
+
+#include <fmt/format.h>
+
+#include "sim/io/csv.hpp"
+#include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench::scenario_internal {
 namespace {

@@ -15,13 +15,13 @@
 
 #include "controller/check.hpp"
 #include "controller/error_model.hpp"
-#include "controller/metrics.hpp"
 #include "controller/excitation.hpp"
+#include "controller/metrics.hpp"
+#include "controller/path_family.hpp"
 #include "controller/reference.hpp"
 #include "controller/schema_field.hpp"
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
-#include "controller/path_family.hpp"
 #include "sim/firmware/firmware_limits.hpp"
 #include "sim/scenario/backend_types.hpp"  // generated from the backend folders
 #include "sim/scenario/disturbance.hpp"
@@ -33,23 +33,23 @@ namespace twistbench {
 /// where the name says "behind".
 /// De La Cruz and Carelli's velocity model identified on a real Pioneer 3-DX (no laser), as the
 /// UFES AuRoRA platform ships it: the model file's `dynamic_theta` (models/pioneer3dx.yaml).
-inline constexpr std::array<double, 6> kPioneer3dxDynamicTheta = {0.5338, 0.2168, -0.0134,
+inline constexpr std::array<double, 6> kPioneer3dxDynamicTheta = {0.5338, 0.2168,  -0.0134,
                                                                   0.9560, -0.0843, 1.0590};
 
 struct RobotModel {
-  std::string name;             ///< e.g. "pioneer3dx"
-  DriveGeometry geometry;       ///< wheel radius and track
-  double mass_kg = 9.0;         ///< total mass
-  double max_wheel_speed_radps = 12.3;  ///< no-load top wheel speed
-  double wheel_width_m = 0.045;         ///< drive-wheel tyre width
-  double caster_wheel_radius_m = 0.0375;   ///< rear caster wheel radius
-  double caster_swivel_behind_axle_m = 0.19;  ///< caster swivel axis behind the drive axle
-  double caster_trail_m = 0.026;        ///< caster wheel centre behind its swivel axis
-  double com_behind_axle_m = 0.06;      ///< centre of mass behind the drive axle
-  double com_height_m = 0.16;           ///< centre of mass above the floor
-  double body_length_m = 0.511;         ///< footprint length (bumpers included)
-  double body_width_m = 0.381;          ///< body width (without the wheels)
-  double body_height_m = 0.217;         ///< body height above the floor
+  std::string name;                            ///< e.g. "pioneer3dx"
+  DriveGeometry geometry;                      ///< wheel radius and track
+  double mass_kg = 9.0;                        ///< total mass
+  double max_wheel_speed_radps = 12.3;         ///< no-load top wheel speed
+  double wheel_width_m = 0.045;                ///< drive-wheel tyre width
+  double caster_wheel_radius_m = 0.0375;       ///< rear caster wheel radius
+  double caster_swivel_behind_axle_m = 0.19;   ///< caster swivel axis behind the drive axle
+  double caster_trail_m = 0.026;               ///< caster wheel centre behind its swivel axis
+  double com_behind_axle_m = 0.06;             ///< centre of mass behind the drive axle
+  double com_height_m = 0.16;                  ///< centre of mass above the floor
+  double body_length_m = 0.511;                ///< footprint length (bumpers included)
+  double body_width_m = 0.381;                 ///< body width (without the wheels)
+  double body_height_m = 0.217;                ///< body height above the floor
   double encoder_ticks_per_wheel_rev = 76600;  ///< quadrature counts per wheel revolution
 
   // masses (the chassis gets mass_kg less the wheels and the caster)
@@ -57,24 +57,24 @@ struct RobotModel {
   double caster_mass_kg = 0.2;  ///< the caster wheel and fork
 
   // contact with the floor (dimensionless coefficients, floor coefficient 1)
-  double wheel_friction = 0.9;           ///< drive tyre, along its rolling direction
-  double wheel_lateral_friction = 0.9;   ///< drive tyre, along the axle
-  double wheel_rolling_friction_m = 0.001;  ///< rolling-resistance lever arm of a drive wheel
-  double caster_friction = 0.5;          ///< caster tyre
+  double wheel_friction = 0.9;               ///< drive tyre, along its rolling direction
+  double wheel_lateral_friction = 0.9;       ///< drive tyre, along the axle
+  double wheel_rolling_friction_m = 0.001;   ///< rolling-resistance lever arm of a drive wheel
+  double caster_friction = 0.5;              ///< caster tyre
   double caster_rolling_friction_m = 0.001;  ///< rolling-resistance lever arm of the caster
 
   // drive train, per wheel: DC motor, gearbox and the firmware's velocity loop
-  double gear_ratio = 38.3;                      ///< motor turns per wheel turn
-  double battery_voltage_v = 12.0;               ///< supply, the limit of the motor voltage
-  double motor_torque_constant_nm_per_a = 0.025; ///< k_t (= back-EMF constant in V s/rad)
-  double motor_resistance_ohm = 2.3;             ///< winding resistance
-  double motor_current_limit_a = 5.2;            ///< driver current limit
-  double motor_rotor_inertia_kgm2 = 6e-6;        ///< rotor, seen at the wheel times gear_ratio^2
+  double gear_ratio = 38.3;                       ///< motor turns per wheel turn
+  double battery_voltage_v = 12.0;                ///< supply, the limit of the motor voltage
+  double motor_torque_constant_nm_per_a = 0.025;  ///< k_t (= back-EMF constant in V s/rad)
+  double motor_resistance_ohm = 2.3;              ///< winding resistance
+  double motor_current_limit_a = 5.2;             ///< driver current limit
+  double motor_rotor_inertia_kgm2 = 6e-6;         ///< rotor, seen at the wheel times gear_ratio^2
   double drive_viscous_friction_nm_per_radps = 0.005;  ///< at the wheel
   double drive_coulomb_friction_nm = 0.05;             ///< at the wheel
-  double velocity_loop_kp_v_per_radps = 5.0;     ///< firmware PI, volts per wheel rad/s of error
-  double velocity_loop_ki_v_per_rad = 50.0;      ///< firmware PI integral gain
-  FirmwareLimits firmware;                       ///< the motion firmware's ramps and caps
+  double velocity_loop_kp_v_per_radps = 5.0;  ///< firmware PI, volts per wheel rad/s of error
+  double velocity_loop_ki_v_per_rad = 50.0;   ///< firmware PI integral gain
+  FirmwareLimits firmware;                    ///< the motion firmware's ramps and caps
   /// De La Cruz and Carelli's velocity model, identified on real Pioneer 3-DX robots (robot.
   /// backend: dynamic): th1..th6 of dv/dt = (th3/th1) w^2 - (th4/th1) v + v_ref/th1,
   /// dw/dt = -(th5/th2) v w - (th6/th2) w + w_ref/th2
@@ -89,8 +89,11 @@ struct RobotModel {
                        std::string_view doc) {
       a.Visit(F(v, {.key = key, .unit = unit, .rule = rule, .doc = doc, .required = true}));
     };
-    a.Visit(F(name, {.key = "name", .doc = "the robot's name", .type = "string",
-                     .required = true, .custom = true}));
+    a.Visit(F(name, {.key = "name",
+                     .doc = "the robot's name",
+                     .type = "string",
+                     .required = true,
+                     .custom = true}));
     m(mass_kg, "mass_kg", "kg", kPos, "total mass");
     m(geometry.wheel_radius_m, "wheel_radius_m", "m", kPos, "R, the drive wheels' radius");
     m(geometry.track_m, "track_m", "m", kPos, "L, wheel centre to wheel centre");
@@ -205,11 +208,14 @@ struct BulletSpec {
 
   template <typename Archive>
   void Serialize(Archive& a) {
-    a.Visit(schema::F(solver_iterations,
-                      {.key = "solver_iterations", .lo = 1, .hi = 1000,
-                       .doc = "`bullet` only (refused on another backend): the sequential-impulse "
-                              "solver's iterations per step "
-                              "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be))"}));
+    a.Visit(
+        schema::F(solver_iterations,
+                  {.key = "solver_iterations",
+                   .lo = 1,
+                   .hi = 1000,
+                   .doc = "`bullet` only (refused on another backend): the sequential-impulse "
+                          "solver's iterations per step "
+                          "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be))"}));
   }
 };
 
@@ -269,12 +275,15 @@ struct SensorSpec {
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(gyro_rate_hz, {.key = "gyro_rate_hz", .unit = "Hz", .rule = Rule::kPositive,
-                             .doc = "gyro sample rate"}));
-    a.Visit(F(gyro_noise_std_radps, {.key = "gyro_noise_std_radps", .unit = "rad/s",
+    a.Visit(F(
+        gyro_rate_hz,
+        {.key = "gyro_rate_hz", .unit = "Hz", .rule = Rule::kPositive, .doc = "gyro sample rate"}));
+    a.Visit(F(gyro_noise_std_radps, {.key = "gyro_noise_std_radps",
+                                     .unit = "rad/s",
                                      .rule = Rule::kNonNegative,
                                      .doc = "white noise per sample, standard deviation"}));
-    a.Visit(F(gyro_bias_radps, {.key = "gyro_bias_radps", .unit = "rad/s", .doc = "constant bias"}));
+    a.Visit(
+        F(gyro_bias_radps, {.key = "gyro_bias_radps", .unit = "rad/s", .doc = "constant bias"}));
   }
 };
 
@@ -284,10 +293,10 @@ struct RobotSpec {
   RobotModel model;                  ///< loaded from model_file
   FirmwareSpec firmware;             ///< robot.firmware: the model's limits, overridden, or ideal
   SensorSpec sensors;
-  Pose2 initial_pose;                ///< pose of the robot (axle centre) at t = 0
-  ArcosSpec arcos;                   ///< robot.backend: arcos only
-  BulletSpec bullet;                 ///< robot.backend: bullet only
-  DynamicSpec dynamic;               ///< robot.backend: dynamic only
+  Pose2 initial_pose;   ///< pose of the robot (axle centre) at t = 0
+  ArcosSpec arcos;      ///< robot.backend: arcos only
+  BulletSpec bullet;    ///< robot.backend: bullet only
+  DynamicSpec dynamic;  ///< robot.backend: dynamic only
 
   template <typename Archive>
   void Serialize(Archive& a) {
@@ -307,19 +316,20 @@ struct RobotSpec {
                              .doc = "the robot's axle centre at t = 0; every key optional",
                              .fallback = "zeros",
                              .one_row = true}));
-    a.Visit(F(firmware,
-              {.key = "firmware",
-               .doc = "the robot's motion firmware on every backend: set-points ramped at the "
-                      "accelerations (> 0) and capped at the velocities (> 0), VEL2 recomposed "
-                      "into v and w (`sim/firmware/`). Each key optional (the model's value). "
-                      "`ideal`: no ramps, no caps (the paper's eq. 1 on `kinematic`; refused on "
-                      "`arcos`, whose firmware always ramps). On `arcos` a map is sent to the "
-                      "robot as SETA, SETRA, SETV, SETRV after OPEN. On `dynamic` the default is the "
-                      "caps without the ramps: the identified lag holds its firmware's ramps",
-               .type = "`ideal` | map `{keys}`",
-               .fallback = "the model file's",
-               .custom = true,
-               .one_row = true}));
+    a.Visit(
+        F(firmware,
+          {.key = "firmware",
+           .doc = "the robot's motion firmware on every backend: set-points ramped at the "
+                  "accelerations (> 0) and capped at the velocities (> 0), VEL2 recomposed "
+                  "into v and w (`sim/firmware/`). Each key optional (the model's value). "
+                  "`ideal`: no ramps, no caps (the paper's eq. 1 on `kinematic`; refused on "
+                  "`arcos`, whose firmware always ramps). On `arcos` a map is sent to the "
+                  "robot as SETA, SETRA, SETV, SETRV after OPEN. On `dynamic` the default is the "
+                  "caps without the ramps: the identified lag holds its firmware's ramps",
+           .type = "`ideal` | map `{keys}`",
+           .fallback = "the model file's",
+           .custom = true,
+           .one_row = true}));
     a.Visit(F(firmware, {.key = "firmware_accel_limits", .custom = true, .retired = true}));
     a.Visit(F(sensors, {.key = "sensors",
                         .doc = "physics engines only (refused elsewhere: the kinematic "
@@ -351,15 +361,15 @@ constexpr std::array<schema::Named<ReferenceType>, 4> YamlNames(ReferenceType) {
 
 struct ReferenceSpec {
   ReferenceType type = ReferenceType::kWaypoints;
-  Pose2 initial_pose;                         ///< velocity_profile: start of the virtual robot
-  std::vector<VelocityKnot> knots;            ///< velocity_profile
-  std::vector<Eigen::Vector2d> waypoints_m;   ///< waypoints (given, or drawn from path_family)
-  std::optional<PathFamily> path_family;      ///< waypoints: drawn instead of given
-  PlannerLimits limits;                       ///< waypoints
-  std::filesystem::path file;                 ///< csv: absolute path
-  std::vector<ReferenceSample> table;         ///< csv: the rows read from `file`
-  MultisineSpec multisine;                    ///< multisine
-  double end_s = 0.0;                         ///< multisine: the run's duration_s (not a key)
+  Pose2 initial_pose;                        ///< velocity_profile: start of the virtual robot
+  std::vector<VelocityKnot> knots;           ///< velocity_profile
+  std::vector<Eigen::Vector2d> waypoints_m;  ///< waypoints (given, or drawn from path_family)
+  std::optional<PathFamily> path_family;     ///< waypoints: drawn instead of given
+  PlannerLimits limits;                      ///< waypoints
+  std::filesystem::path file;                ///< csv: absolute path
+  std::vector<ReferenceSample> table;        ///< csv: the rows read from `file`
+  MultisineSpec multisine;                   ///< multisine
+  double end_s = 0.0;                        ///< multisine: the run's duration_s (not a key)
 
   /// The keys of each type (`only`); a key of another type than the file's is an error.
   template <typename Archive>
@@ -394,28 +404,46 @@ struct ReferenceSpec {
                .fallback = "none",
                .only = "waypoints"}));
     PlannerLimits& l = limits;
-    a.Visit(F(l.v_max_mps, {.key = "v_max_mps", .unit = "m/s", .rule = Rule::kPositive,
-                            .doc = "speed limit along the path", .only = "waypoints"}));
-    a.Visit(F(l.a_max_mps2, {.key = "a_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+    a.Visit(F(l.v_max_mps, {.key = "v_max_mps",
+                            .unit = "m/s",
+                            .rule = Rule::kPositive,
+                            .doc = "speed limit along the path",
+                            .only = "waypoints"}));
+    a.Visit(F(l.a_max_mps2, {.key = "a_max_mps2",
+                             .unit = "m/s^2",
+                             .rule = Rule::kPositive,
                              .doc = "tangential acceleration and deceleration limit",
                              .only = "waypoints"}));
-    a.Visit(F(l.w_max_radps, {.key = "w_max_radps", .unit = "rad/s", .rule = Rule::kPositive,
-                              .doc = "yaw-rate limit, |kappa| v <= w_max", .only = "waypoints"}));
-    a.Visit(F(l.a_lat_max_mps2, {.key = "a_lat_max_mps2", .unit = "m/s^2", .rule = Rule::kPositive,
+    a.Visit(F(l.w_max_radps, {.key = "w_max_radps",
+                              .unit = "rad/s",
+                              .rule = Rule::kPositive,
+                              .doc = "yaw-rate limit, |kappa| v <= w_max",
+                              .only = "waypoints"}));
+    a.Visit(F(l.a_lat_max_mps2, {.key = "a_lat_max_mps2",
+                                 .unit = "m/s^2",
+                                 .rule = Rule::kPositive,
                                  .doc = "lateral acceleration limit, kappa v^2 <= a_lat; leave "
                                         "it out for none",
                                  .only = "waypoints"}));
     a.Visit(F(l.alpha_max_radps2,
-              {.key = "alpha_max_radps2", .unit = "rad/s^2", .rule = Rule::kPositive,
+              {.key = "alpha_max_radps2",
+               .unit = "rad/s^2",
+               .rule = Rule::kPositive,
                .doc = "angular-acceleration limit of the reference, |d(kappa v)/dt|: set it "
                       "within the firmware's RotAccel so that the virtual robot's own w is "
                       "feasible; leave it out for none",
                .only = "waypoints"}));
-    a.Visit(F(l.ds_m, {.key = "ds_m", .unit = "m", .rule = Rule::kIn, .lo = 1e-4, .hi = 1.0,
+    a.Visit(F(l.ds_m, {.key = "ds_m",
+                       .unit = "m",
+                       .rule = Rule::kIn,
+                       .lo = 1e-4,
+                       .hi = 1.0,
                        .doc = "arc-length resolution of the planned path, at most 5e5 samples",
                        .only = "waypoints"}));
     a.Visit(F(l.leg_spacing_m,
-              {.key = "leg_spacing_m", .unit = "m", .rule = Rule::kPositive,
+              {.key = "leg_spacing_m",
+               .unit = "m",
+               .rule = Rule::kPositive,
                .doc = "legs longer than this get points inserted every `leg_spacing_m` before "
                       "the spline is fitted, so corners stay sharp and become slow turns (a "
                       "large value: a spline through the given points only)",
@@ -427,18 +455,22 @@ struct ReferenceSpec {
                      .custom = true,
                      .only = "csv"}));
     MultisineSpec& m = multisine;
-    a.Visit(F(m.v_mean_mps, {.key = "v_mean_mps", .unit = "m/s",
+    a.Visit(F(m.v_mean_mps, {.key = "v_mean_mps",
+                             .unit = "m/s",
                              .doc = "the mean of v (an excitation: `controller.feedback: none` "
                                     "sends it as the command; docs/identify.md)",
                              .only = "multisine"}));
-    a.Visit(F(m.v_amplitude_mps, {.key = "v_amplitude_mps", .unit = "m/s",
+    a.Visit(F(m.v_amplitude_mps, {.key = "v_amplitude_mps",
+                                  .unit = "m/s",
                                   .rule = Rule::kNonNegative,
                                   .doc = "v stays within the mean +- this: each of the n sines "
                                          "has a nth of it, with Schroeder's phases",
                                   .only = "multisine"}));
-    a.Visit(F(m.w_mean_radps, {.key = "w_mean_radps", .unit = "rad/s", .doc = "the mean of w",
-                               .only = "multisine"}));
-    a.Visit(F(m.w_amplitude_radps, {.key = "w_amplitude_radps", .unit = "rad/s",
+    a.Visit(
+        F(m.w_mean_radps,
+          {.key = "w_mean_radps", .unit = "rad/s", .doc = "the mean of w", .only = "multisine"}));
+    a.Visit(F(m.w_amplitude_radps, {.key = "w_amplitude_radps",
+                                    .unit = "rad/s",
                                     .rule = Rule::kNonNegative,
                                     .doc = "w stays within the mean +- this (its phases in the "
                                            "reverse order of v's)",
@@ -451,7 +483,9 @@ struct ReferenceSpec {
                                  .fallback = "required",
                                  .custom = true,
                                  .only = "multisine"}));
-    a.Visit(F(m.start_s, {.key = "start_s", .unit = "s", .rule = Rule::kNonNegative,
+    a.Visit(F(m.start_s, {.key = "start_s",
+                          .unit = "s",
+                          .rule = Rule::kNonNegative,
                           .doc = "v = w = 0 before it (the robot at rest), the signal from it "
                                  "on; a multisine run lasts at most 20000 s",
                           .only = "multisine"}));
@@ -489,7 +523,7 @@ struct SnapshotSpec {
   Eigen::Vector3d eye_m = Eigen::Vector3d::Zero();     ///< free camera: position in W
   Eigen::Vector3d target_m = Eigen::Vector3d::Zero();  ///< free camera: point at the centre, W
   double fov_rad = 0.7853981633974483;                 ///< free camera: vertical field of view
-  std::array<int, 2> size_px = {1280, 720};           ///< image [width, height], 16 .. 8192
+  std::array<int, 2> size_px = {1280, 720};            ///< image [width, height], 16 .. 8192
 
   template <typename Archive>
   void Serialize(Archive& a) {
@@ -499,7 +533,9 @@ struct SnapshotSpec {
                         .type = "list of numbers, s",
                         .fallback = "none",
                         .custom = true}));
-    a.Visit(F(every_s, {.key = "every_s", .unit = "s", .rule = Rule::kPositive,
+    a.Visit(F(every_s, {.key = "every_s",
+                        .unit = "s",
+                        .rule = Rule::kPositive,
                         .doc = "at 0, every_s, 2 every_s, ... <= `duration_s`; not with "
                                "`times_s` (one of the two is required)",
                         .fallback = "none",
@@ -517,8 +553,11 @@ struct SnapshotSpec {
                 c.Visit(F(target_m, {.key = "target_m", .custom = true}));
                 c.Visit(F(fov_rad, {.key = "fov_deg", .custom = true}));
               });
-    a.Visit(F(size_px, {.key = "size_px", .doc = "each in [16, 8192]; `--set snapshots.size_px[0]=320` works without the key in the file",
-                        .type = "2 whole numbers `[width, height]`", .custom = true}));
+    a.Visit(F(size_px, {.key = "size_px",
+                        .doc = "each in [16, 8192]; `--set snapshots.size_px[0]=320` works without "
+                               "the key in the file",
+                        .type = "2 whole numbers `[width, height]`",
+                        .custom = true}));
   }
 };
 
@@ -544,20 +583,31 @@ struct RunLimits {
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(lost_Lh_e_m, {.key = "lost_Lh_e_m", .unit = "m", .rule = Rule::kPositive,
+    a.Visit(F(lost_Lh_e_m, {.key = "lost_Lh_e_m",
+                            .unit = "m",
+                            .rule = Rule::kPositive,
                             .doc = "the true |Lh_e| above which a run counts towards lost"}));
     a.Visit(F(lost_Lh_d_ratio,
-              {.key = "lost_Lh_d_ratio", .rule = Rule::kPositive,
+              {.key = "lost_Lh_d_ratio",
+               .rule = Rule::kPositive,
                .doc = "|Lh_e| above this times formation.Lh_d counts towards lost as well "
                       "(the lower of the two thresholds applies)"}));
-    a.Visit(F(lost_after_s, {.key = "lost_after_s", .unit = "s", .rule = Rule::kNonNegative,
+    a.Visit(F(lost_after_s, {.key = "lost_after_s",
+                             .unit = "s",
+                             .rule = Rule::kNonNegative,
                              .doc = "how long it must stay above for the run to be lost"}));
     a.Visit(F(windup_ratio,
-              {.key = "windup_ratio", .rule = Rule::kIn, .lo = 1.0, .hi = 1e6,
+              {.key = "windup_ratio",
+               .rule = Rule::kIn,
+               .lo = 1.0,
+               .hi = 1e6,
                .doc = "a command beyond this times the firmware's cap (TransVelMax, RotVelMax) "
                       "counts as wound up"}));
     a.Visit(F(windup_share,
-              {.key = "windup_share", .rule = Rule::kIn, .lo = 0.0, .hi = 1.0,
+              {.key = "windup_share",
+               .rule = Rule::kIn,
+               .lo = 0.0,
+               .hi = 1.0,
                .doc = "a run whose commands are wound up in more than this share of its periods "
                       "gets the warning `wound_up`"}));
   }
@@ -583,11 +633,12 @@ struct OutputSpec {
 inline constexpr double kDefaultPhysicsRateHz = 2000.0;
 
 struct Scenario {
-  std::filesystem::path file;     ///< the scenario file it was loaded from
-  std::string name;               ///< required, [A-Za-z0-9_.-]+
-  double duration_s = 0.0;        ///< required, > 0
-  std::uint64_t seed = 0;         ///< randomness of the run
-  double physics_rate_hz = kDefaultPhysicsRateHz;  ///< plant step rate; period_s a whole number of steps
+  std::filesystem::path file;  ///< the scenario file it was loaded from
+  std::string name;            ///< required, [A-Za-z0-9_.-]+
+  double duration_s = 0.0;     ///< required, > 0
+  std::uint64_t seed = 0;      ///< randomness of the run
+  double physics_rate_hz =
+      kDefaultPhysicsRateHz;      ///< plant step rate; period_s a whole number of steps
   double divergence_Lh_e_m = 50;  ///< |Lh_e| beyond this ends the run as diverged
   RunLimits limits;               ///< when the robot counts as lost
   RobotSpec robot;
@@ -611,8 +662,8 @@ struct Scenario {
                      .type = "string",
                      .required = true,
                      .custom = true}));
-    a.Visit(F(duration_s, {.key = "duration_s", .unit = "s", .rule = Rule::kPositive,
-                           .required = true}));
+    a.Visit(F(duration_s,
+              {.key = "duration_s", .unit = "s", .rule = Rule::kPositive, .required = true}));
     a.Visit(F(seed, {.key = "seed",
                      .doc = "0 .. 2^64-1, decimal: the draws of the run (noise, random "
                             "disturbances)",
@@ -631,7 +682,8 @@ struct Scenario {
                       "time)",
                .backends = "simulated",
                .refused_why = "a real robot keeps its own time"}));
-    a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m", .unit = "m",
+    a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m",
+                                  .unit = "m",
                                   .rule = Rule::kPositive,
                                   .doc = "the run ends as diverged beyond it"}));
     a.Visit(F(limits, {.key = "limits"}));

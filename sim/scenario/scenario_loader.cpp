@@ -1,8 +1,5 @@
 #include "sim/scenario/scenario_loader.hpp"
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -12,6 +9,9 @@
 #include <set>
 #include <tuple>
 #include <utility>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sim/scenario/disturbance_loader.hpp"
 #include "sim/scenario/loader_helpers.hpp"
@@ -30,7 +30,7 @@ namespace {
 
 // bounds on the work one run may ask for (docs/limits.md)
 constexpr double kMaxPeriods = kMaxRunPeriods;  // rows kept in memory: about 600 MB
-constexpr double kMaxPhysicsSteps = 2e8;   // about 30 min of the Bullet robot on this machine
+constexpr double kMaxPhysicsSteps = 2e8;        // about 30 min of the Bullet robot on this machine
 constexpr int kMaxSnapshots = 10000;
 // samples of a planned path (its length over reference.ds_m): planning 1e6 takes about 15 s
 constexpr double kMaxPathSamples = 5e5;
@@ -114,8 +114,9 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, ArcosSpec& out) {
   ErrorList& errors = robot.errors();
   const TreeNode* node = robot.Get("arcos");
   if (node == nullptr) {
-    if (backend_is_arcos) errors.Add(robot.node().source, robot.Path("arcos"),
-                                     "missing required key (robot.backend is arcos)");
+    if (backend_is_arcos)
+      errors.Add(robot.node().source, robot.Path("arcos"),
+                 "missing required key (robot.backend is arcos)");
     return;
   }
   if (!backend_is_arcos) return;
@@ -249,9 +250,9 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
       fresh.errors = std::move(parse_errors.errors());
     }
     const scenario_internal::ParsedModel& parsed =
-        models == nullptr           ? fresh
-        : cached != models->end()   ? cached->second
-                                    : models->emplace(key, std::move(fresh)).first->second;
+        models == nullptr         ? fresh
+        : cached != models->end() ? cached->second
+                                  : models->emplace(key, std::move(fresh)).first->second;
     for (const ConfigError& e : parsed.errors) errors.errors().push_back(e);
     if (!parsed.why.empty()) {
       errors.Add(robot.Get("model")->source, robot.Path("model"),
@@ -275,9 +276,8 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
   // the velocity model: robot.dynamic.theta, else the model file's (th1, th2, th4, th6 > 0:
   // positive masses and time constants)
   const TreeNode* dynamic = robot.Get("dynamic");
-  const TreeNode* theta = dynamic != nullptr && dynamic->kind == Kind::kMap
-                              ? dynamic->Find("theta")
-                              : nullptr;
+  const TreeNode* theta =
+      dynamic != nullptr && dynamic->kind == Kind::kMap ? dynamic->Find("theta") : nullptr;
   if (theta == nullptr) out.dynamic.theta = out.model.dynamic_theta;
   if (theta != nullptr && theta->kind == Kind::kList && theta->children.size() == 6) {
     for (const int i : {0, 1, 3, 5}) {
@@ -414,12 +414,11 @@ bool CheckPathFamily(const MapReader& ref, const TreeNode& node, const PathFamil
 void ReadFrequencies(ErrorList& errors, const TreeNode& node, const std::string& path,
                      std::vector<double>& out) {
   constexpr std::size_t kMaxFrequencies = 1000;
-  if (node.kind != Kind::kList || node.children.empty() ||
-      node.children.size() > kMaxFrequencies) {
-    errors.Add(node.source, path,
-               fmt::format("expected a list of 1 to {} frequencies (got {})", kMaxFrequencies,
-                           node.kind == Kind::kList ? Items(node.children.size())
-                                                    : Describe(node)));
+  if (node.kind != Kind::kList || node.children.empty() || node.children.size() > kMaxFrequencies) {
+    errors.Add(
+        node.source, path,
+        fmt::format("expected a list of 1 to {} frequencies (got {})", kMaxFrequencies,
+                    node.kind == Kind::kList ? Items(node.children.size()) : Describe(node)));
     return;
   }
   for (std::size_t i = 0; i < node.children.size(); ++i) {
@@ -447,9 +446,8 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
   const auto used = [&](ReferenceType owner) { return !type || *type == owner; };
   if (type) {
     const auto own = ReferenceKeys(*type);
-    for (const ReferenceType other :
-         {ReferenceType::kVelocityProfile, ReferenceType::kWaypoints, ReferenceType::kCsv,
-          ReferenceType::kMultisine}) {
+    for (const ReferenceType other : {ReferenceType::kVelocityProfile, ReferenceType::kWaypoints,
+                                      ReferenceType::kCsv, ReferenceType::kMultisine}) {
       if (other == *type) continue;
       for (const std::string_view key : ReferenceKeys(other)) {
         if (std::find(own.begin(), own.end(), key) != own.end()) continue;
@@ -479,10 +477,10 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     // the waypoints are given, or drawn from a family of paths (read above, with the numbers)
     const TreeNode* family = ref.Get("path_family");
     if (family != nullptr && ref.Get("waypoints_m") != nullptr) {
-      errors.Add(family->source, ref.Path("path_family"),
-                 fmt::format("give waypoints_m or path_family, not both (waypoints_m at {}:{})",
-                             ref.Get("waypoints_m")->source.line,
-                             ref.Get("waypoints_m")->source.column));
+      errors.Add(
+          family->source, ref.Path("path_family"),
+          fmt::format("give waypoints_m or path_family, not both (waypoints_m at {}:{})",
+                      ref.Get("waypoints_m")->source.line, ref.Get("waypoints_m")->source.column));
     } else if (family != nullptr) {
       if (out.path_family && CheckPathFamily(ref, *family, *out.path_family)) {
         out.waypoints_m = PathFamilyWaypoints(*out.path_family);
@@ -496,7 +494,7 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
       length_m += (out.waypoints_m[i] - out.waypoints_m[i - 1]).norm();
     }
     if (const double samples = length_m / out.limits.ds_m; samples > kMaxPathSamples) {
-      const char* key = ref.Get("ds_m") != nullptr         ? "ds_m"
+      const char* key = ref.Get("ds_m") != nullptr          ? "ds_m"
                         : ref.Get("waypoints_m") != nullptr ? "waypoints_m"
                                                             : "path_family";
       if (const TreeNode* at = ref.Get(key)) {
@@ -563,8 +561,8 @@ void ReadFeedback(const MapReader& ctl, Scenario& out) {
   if (const TreeNode* node = ctl.Get("odometry")) {
     const MapReader odometry(errors, *node, ctl.Path("odometry"),
                              KnownKeys<Scenario>("controller.odometry"));
-    if (odometry.ok() && ReadNumber(odometry, "gyro_weight", out.odometry_gyro_weight,
-                                    Bound::kNonNegative) &&
+    if (odometry.ok() &&
+        ReadNumber(odometry, "gyro_weight", out.odometry_gyro_weight, Bound::kNonNegative) &&
         out.odometry_gyro_weight > 1.0) {
       const TreeNode* w = odometry.Get("gyro_weight");
       errors.Add(w->source, odometry.Path("gyro_weight"),
@@ -602,8 +600,8 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
       if (!t) continue;
       if (*t < 0.0 || (duration_s && *t > *duration_s)) {
         errors.Add(item.source, IndexPath(path, i),
-                   duration_s ? fmt::format("must be in [0, duration_s = {}] (got {})",
-                                            *duration_s, Describe(item))
+                   duration_s ? fmt::format("must be in [0, duration_s = {}] (got {})", *duration_s,
+                                            Describe(item))
                               : fmt::format("must be >= 0 (got {})", Describe(item)));
         continue;
       }
@@ -666,10 +664,10 @@ void ReadSnapshots(const TreeNode& node, std::optional<double> duration_s, Error
   if (const TreeNode* size = map.Get("size_px")) {
     const std::string path = map.Path("size_px");
     if (size->kind != Kind::kList || size->children.size() != 2) {
-      errors.Add(size->source, path,
-                 fmt::format("expected a list of 2 numbers [width, height] (got {})",
-                             size->kind == Kind::kList ? Items(size->children.size())
-                                                       : Describe(*size)));
+      errors.Add(
+          size->source, path,
+          fmt::format("expected a list of 2 numbers [width, height] (got {})",
+                      size->kind == Kind::kList ? Items(size->children.size()) : Describe(*size)));
     } else {
       const auto w = AsWholeNumber(errors, size->children[0], IndexPath(path, 0), 16, 8192);
       const auto h = AsWholeNumber(errors, size->children[1], IndexPath(path, 1), 16, 8192);
@@ -823,8 +821,8 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   if (out.reference.type == ReferenceType::kMultisine && period_ok) {
     const double nyquist_hz = 0.5 / out.controller.period_s;
     const TreeNode* ref = top.Get("reference");
-    const TreeNode* f = ref != nullptr && ref->kind == Kind::kMap ? ref->Find("frequencies_hz")
-                                                                   : nullptr;
+    const TreeNode* f =
+        ref != nullptr && ref->kind == Kind::kMap ? ref->Find("frequencies_hz") : nullptr;
     for (std::size_t i = 0; f != nullptr && f->kind == Kind::kList && i < f->children.size() &&
                             i < out.reference.multisine.frequencies_hz.size();
          ++i) {
@@ -850,10 +848,11 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     const double steps = *duration * out.physics_rate_hz;
     const TreeNode* node = top.Get("duration_s");
     if (periods > kMaxPeriods) {
-      errors.Add(node->source, "duration_s",
-                 fmt::format("duration_s / controller.period_s = {:.6g} periods, more than the {:g} "
-                             "a run keeps (got {})",
-                             periods, kMaxPeriods, Describe(*node)));
+      errors.Add(
+          node->source, "duration_s",
+          fmt::format("duration_s / controller.period_s = {:.6g} periods, more than the {:g} "
+                      "a run keeps (got {})",
+                      periods, kMaxPeriods, Describe(*node)));
     } else if (rate_ok && steps > kMaxPhysicsSteps &&
                !(backend_ok && !BackendTakes("simulated", out.robot.backend))) {
       errors.Add(node->source, "duration_s",
@@ -996,8 +995,7 @@ void LoadTree(TreeNode& tree, const std::filesystem::path& file,
 
 }  // namespace
 
-LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml,
-                                           const std::filesystem::path& file,
+LoadResult LoadScenarioWithPlacedOverrides(std::string_view yaml, const std::filesystem::path& file,
                                            const std::vector<PlacedOverride>& overrides) {
   LoadResult result;
   ErrorList errors;

@@ -27,8 +27,8 @@ struct ConfigError {
 struct LoadResult {
   std::optional<Scenario> scenario;  ///< set only when errors is empty
   std::vector<ConfigError> errors;
-  std::string effective_yaml;        ///< the scenario after overrides, its omitted numbers stated
-                                     ///< (for the record: docs/scenario.md, Overrides)
+  std::string effective_yaml;  ///< the scenario after overrides, its omitted numbers stated
+                               ///< (for the record: docs/scenario.md, Overrides)
 };
 
 /// docs/scenario.md's key table (`twistbench schema --markdown scenario`), written from the

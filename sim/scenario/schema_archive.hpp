@@ -8,9 +8,6 @@
 /// docs/scenario.md's key table. The maps' own structure (which map holds which) comes from the
 /// visit: a field of a `Serializable` type, an optional one, or a `Section` is a map.
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +19,9 @@
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "controller/schema_field.hpp"
 #include "controller/types.hpp"
@@ -169,8 +169,8 @@ class ReadArchive {
     if (Skip(m)) return;
     const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
     if (node == nullptr) return;
-    if (const auto v = AsWholeNumber(map_.errors(), *node, map_.Path(m.key),
-                                     static_cast<int>(m.lo), static_cast<int>(m.hi))) {
+    if (const auto v = AsWholeNumber(map_.errors(), *node, map_.Path(m.key), static_cast<int>(m.lo),
+                                     static_cast<int>(m.hi))) {
       *field.value = *v;
     }
   }
@@ -225,9 +225,12 @@ class ReadArchive {
   }
   static Bound BoundOf(schema::Rule rule) {
     switch (rule) {
-      case schema::Rule::kPositive: return Bound::kPositive;
-      case schema::Rule::kNonNegative: return Bound::kNonNegative;
-      default: return Bound::kAny;
+      case schema::Rule::kPositive:
+        return Bound::kPositive;
+      case schema::Rule::kNonNegative:
+        return Bound::kNonNegative;
+      default:
+        return Bound::kAny;
     }
   }
   const MapReader& map_;
@@ -243,7 +246,10 @@ void ReadNumbersOf(const MapReader& map, S& out, std::string_view only = std::st
 }
 
 template <typename T>
-concept FixedArray = requires { std::tuple_size<T>::value; } && requires(T t) { t[0]; };
+concept FixedArray = requires {
+  std::tuple_size<T>::value;
+}
+&&requires(T t) { t[0]; };
 
 /// The defaults of the schema's fixed-size lists by key path (controller.k, snapshots.size_px),
 /// for overrides such as `controller.k[1]=0.2` of a list the file does not have.
@@ -292,7 +298,8 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
       }
       if (fallback.empty()) {
         std::vector<std::string> texts;
-        for (const auto v : *field.value) texts.push_back(fmt::format("{:.6g}", static_cast<double>(v)));
+        for (const auto v : *field.value)
+          texts.push_back(fmt::format("{:.6g}", static_cast<double>(v)));
         fallback = fmt::format("[{}]", fmt::join(texts, ", "));
       }
       rule = RuleText(m, true);
@@ -322,7 +329,8 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     if (m.required) fallback = "required";
     std::string text = rule;
     if (!m.doc.empty()) text = text.empty() ? std::string(m.doc) : text + "; " + std::string(m.doc);
-    if (!m.only.empty()) text = fmt::format("`{}` only{}{}", m.only, text.empty() ? "" : ": ", text);
+    if (!m.only.empty())
+      text = fmt::format("`{}` only{}{}", m.only, text.empty() ? "" : ": ", text);
     Row(m, type, fallback, text);
   }
   /// a map documented in one row is not walked
@@ -355,10 +363,14 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   static std::string RuleText(const schema::Meta& m, bool each) {
     const std::string prefix = each ? "each " : "";
     switch (m.rule) {
-      case schema::Rule::kPositive: return prefix + "> 0";
-      case schema::Rule::kNonNegative: return prefix + ">= 0";
-      case schema::Rule::kIn: return fmt::format("{}in [{:g}, {:g}]", prefix, m.lo, m.hi);
-      default: return "";
+      case schema::Rule::kPositive:
+        return prefix + "> 0";
+      case schema::Rule::kNonNegative:
+        return prefix + ">= 0";
+      case schema::Rule::kIn:
+        return fmt::format("{}in [{:g}, {:g}]", prefix, m.lo, m.hi);
+      default:
+        return "";
     }
   }
 };
@@ -453,7 +465,8 @@ class ExplicitDefaults {
       Into(field.meta, true, [&] { field.value->Serialize(*this); });
     } else if constexpr (schema::IsOptional<T>::value) {
       if constexpr (schema::Serializable<typename T::value_type>) {
-        if (field.value->has_value()) Into(field.meta, false, [&] { (*field.value)->Serialize(*this); });
+        if (field.value->has_value())
+          Into(field.meta, false, [&] { (*field.value)->Serialize(*this); });
       }
     }
   }

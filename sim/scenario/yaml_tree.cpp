@@ -1,8 +1,5 @@
 #include "sim/scenario/yaml_tree.hpp"
 
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -10,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 #include <utility>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 namespace twistbench::scenario_internal {
 namespace {
@@ -39,13 +39,13 @@ TreeNode Convert(const YAML::Node& node, const std::string& file, const Source& 
   if (++budget.nodes > kMaxYamlNodes || budget.depth >= kMaxYamlDepth) {
     budget.exceeded = true;
     // the path of a cycle grows without end: its first steps say where
-    errors.Add(out.source, path.size() > 40 ? fmt::format("{}...", path.substr(0, 40)) : path,
-               budget.nodes > kMaxYamlNodes
-                   ? fmt::format("the document expands to more than {} nodes (aliases that "
-                                 "repeat aliases?)",
-                                 kMaxYamlNodes)
-                   : fmt::format("nested deeper than {} levels (a recursive alias?)",
-                                 kMaxYamlDepth));
+    errors.Add(
+        out.source, path.size() > 40 ? fmt::format("{}...", path.substr(0, 40)) : path,
+        budget.nodes > kMaxYamlNodes
+            ? fmt::format("the document expands to more than {} nodes (aliases that "
+                          "repeat aliases?)",
+                          kMaxYamlNodes)
+            : fmt::format("nested deeper than {} levels (a recursive alias?)", kMaxYamlDepth));
     return out;
   }
   ++budget.depth;
@@ -298,8 +298,8 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
   // the value starts after the '='
   Source at_value = at_path;
   if (eq != std::string_view::npos) at_value.column = static_cast<int>(eq) + 2;
-  ApplyPlacedOverride(PlacedOverride{std::string(override_text), at_path, at_value},
-                      list_defaults, root, errors);
+  ApplyPlacedOverride(PlacedOverride{std::string(override_text), at_path, at_value}, list_defaults,
+                      root, errors);
 }
 
 std::optional<std::string> CanonicalKeyPath(std::string_view path) {
@@ -370,9 +370,9 @@ void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_
   // goes well
   const PathStep& first = steps->front();
   if (root.kind != TreeNode::Kind::kMap && root.kind != TreeNode::Kind::kNull) {
-    errors.Add(at_path, std::string(path_text),
-               fmt::format("is not a map, cannot set {} in it (got {})", first.key,
-                           Describe(root)));
+    errors.Add(
+        at_path, std::string(path_text),
+        fmt::format("is not a map, cannot set {} in it (got {})", first.key, Describe(root)));
     return;
   }
   TreeNode* const existing = root.Find(first.key);
@@ -389,9 +389,9 @@ void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_
         node->source = at_path;
       }
       if (node->kind != TreeNode::Kind::kMap) {
-        errors.Add(at_path, walked,
-                   fmt::format("is not a map, cannot set {} in it (got {})", step.key,
-                               Describe(*node)));
+        errors.Add(
+            at_path, walked,
+            fmt::format("is not a map, cannot set {} in it (got {})", step.key, Describe(*node)));
         return;
       }
       walked = JoinPath(walked, step.key);

@@ -23,7 +23,6 @@ inline constexpr int kMaxYamlDepth = 64;
 inline constexpr std::size_t kMaxYamlNodes = 200'000;
 inline constexpr std::uintmax_t kMaxTextFileBytes = 64ull << 20;
 
-
 /// Where a node (or a key) was written.
 struct Source {
   std::string file;  ///< as the user named it, or "--set"

@@ -1,18 +1,16 @@
 #include "sim/study/batch.hpp"
-#include <cerrno>
-#include <cstring>
-#include <sys/file.h>
-
-#include "sim/study/pool.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -27,13 +25,13 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
-#include "sim/study/journal.hpp"
 #include "sim/run/runner.hpp"
+#include "sim/study/journal.hpp"
+#include "sim/study/pool.hpp"
 
 namespace twistbench {
 
 namespace {
-
 
 using csv::Quote;
 
@@ -55,9 +53,10 @@ std::string Header(const StudySpec& study) {
 
 // a folder's fingerprint.txt that is not the study's: what differs (FingerprintDiffers)
 std::string NotThisStudys(const std::filesystem::path& file, const std::string& differs) {
-  return fmt::format("{}: not this study's (the study file, its bases, the files they read or a "
-                     "default they run with changed: {})",
-                     file.string(), differs);
+  return fmt::format(
+      "{}: not this study's (the study file, its bases, the files they read or a "
+      "default they run with changed: {})",
+      file.string(), differs);
 }
 
 std::string BaseName(const StudySpec& study, int base) {
@@ -112,8 +111,10 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
   const std::vector<std::string> expected =
       RowIdentity(Row(study, runs[id], "", "", nullptr), n_params);
   if (RowIdentity(line, n_params) != expected) {
-    why = fmt::format("run {} was made by another version of the study (its base, controller, "
-                      "parameters or seed differ)", id);
+    why = fmt::format(
+        "run {} was made by another version of the study (its base, controller, "
+        "parameters or seed differ)",
+        id);
     return false;
   }
   // the rest of the row as a run writes it: every field, a status, metrics that are numbers
@@ -143,7 +144,6 @@ bool CheckRow(const StudySpec& study, const std::vector<RunSpec>& runs, const st
   return true;
 }
 
-
 // summary statistics of the finite values
 nlohmann::ordered_json Stats(const std::vector<double>& v) {
   nlohmann::ordered_json j;
@@ -156,8 +156,9 @@ nlohmann::ordered_json Stats(const std::vector<double>& v) {
 }  // namespace
 
 double AggregateValue(const std::string& function, std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
-               values.end());
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(values.begin(), values.end());
   const double n = static_cast<double>(values.size());
@@ -233,10 +234,8 @@ nlohmann::ordered_json PairedJson(const PairedComparison& p) {
 nlohmann::ordered_json ComparisonsJson(const StudyComparisons& compared) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const ControllerComparison& c : compared.comparisons) {
-    nlohmann::ordered_json j = {{"a", c.a},
-                                {"b", c.b},
-                                {"point", c.point.empty() ? "all" : c.point},
-                                {"metric", c.metric}};
+    nlohmann::ordered_json j = {
+        {"a", c.a}, {"b", c.b}, {"point", c.point.empty() ? "all" : c.point}, {"metric", c.metric}};
     const nlohmann::ordered_json fields = PairedJson(c.result);
     for (const auto& [key, value] : fields.items()) j[key] = value;
     list.push_back(std::move(j));
@@ -254,8 +253,9 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
       "where a run is not ok or a value never reached, when P(A better)'s interval excludes "
       "one half (a run not ok ranks last).\n\n",
       100.0 * c.level, c.method == BootstrapMethod::kBca ? "BCa" : "percentile", c.resamples);
-  md += "| A vs B | point | metric | pairs | mean A - B [interval] | median A - B [interval] | "
-        "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "| A vs B | point | metric | pairs | mean A - B [interval] | median A - B [interval] | "
+      "P(A better) [interval] | d_z | verdict |\n|---|---|---|---|---|---|---|---|---|\n";
   const auto interval = [](const Interval& i) {
     if (!std::isfinite(i.estimate)) return std::string("-");
     return fmt::format("{:.4g} [{:.4g}, {:.4g}]", i.estimate, i.lo, i.hi);
@@ -273,8 +273,8 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
                            p.a_not_ok, p.b_not_ok);
     }
     md += fmt::format("| {} vs {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", cc.a, cc.b,
-                      cc.point.empty() ? "all" : cc.point, cc.metric, pairs, interval(p.mean_diff), interval(p.median_diff),
-                      interval(p.p_better), p.effect_size, verdict);
+                      cc.point.empty() ? "all" : cc.point, cc.metric, pairs, interval(p.mean_diff),
+                      interval(p.median_diff), interval(p.p_better), p.effect_size, verdict);
   }
   return md;
 }
@@ -282,7 +282,8 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
 // results.csv, summary.json and summary.md from every row (by id); the number of runs that
 // failed or diverged, or nothing when a file could not be written
 std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& dir,
-           const std::map<int, std::string>& rows, std::vector<std::string>& messages) {
+                          const std::map<int, std::string>& rows,
+                          std::vector<std::string>& messages) {
   const std::string header = Header(study);
   std::string csv = header + "\n";
   for (const auto& [id, line] : rows) csv += line + "\n";
@@ -323,8 +324,8 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     std::vector<int> point_index;
     for (std::size_t i = 0; i < n_sweep; ++i) point_index.push_back(value_index(i, point[i]));
     const int c = controller_index(controller);
-    std::vector<std::pair<std::pair<int, std::vector<int>>, std::vector<std::string>>> keys =
-        {{{c, {}}, {}}};
+    std::vector<std::pair<std::pair<int, std::vector<int>>, std::vector<std::string>>> keys = {
+        {{c, {}}, {}}};
     if (n_sweep > 0) keys.push_back({{c, point_index}, point});
     for (const auto& [key, values] : keys) {
       Group& g = groups[key];
@@ -371,8 +372,9 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     for (std::size_t i = 0; i < g.point.size(); ++i) {
       where += fmt::format("{}{}={}", i ? ", " : "", columns[4 + i], g.point[i]);
     }
-    md += fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller, where.empty() ? "all" : where,
-                      g.runs, 100.0 * j["success_rate"].get<double>(), g.flagged);
+    md +=
+        fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller, where.empty() ? "all" : where,
+                    g.runs, 100.0 * j["success_rate"].get<double>(), g.flagged);
     for (const std::string& m : shown) {
       const auto& s = ms[m];
       if (!s.contains("mean")) {
@@ -417,11 +419,13 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
           const auto under = std::count_if(v.begin(), v.end(), [&](double x) {
             return std::isfinite(x) && x <= t.get<double>();
           });
-          share.push_back(v.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(v.size()));
+          share.push_back(v.empty() ? 0.0
+                                    : static_cast<double>(under) / static_cast<double>(v.size()));
         }
         shares[c] = share;
       }
-      profiles.push_back({{"metric", metric}, {"thresholds", thresholds}, {"share_at_or_under", shares}});
+      profiles.push_back(
+          {{"metric", metric}, {"thresholds", thresholds}, {"share_at_or_under", shares}});
     }
     summary["profiles"] = profiles;
   }
@@ -432,8 +436,9 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     summary["comparisons"] = ComparisonsJson(compared);
     md += "\n" + ComparisonsMarkdown(compared, study.statistics, shown);
   }
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"summary.json", summary.dump(2) + "\n"},
-                                   {"summary.md", md}}) {
+  for (const auto& [name, text] :
+       {std::pair<const char*, std::string>{"summary.json", summary.dump(2) + "\n"},
+        {"summary.md", md}}) {
     if (std::string err = WriteFileAtomically(dir / name, text); !err.empty()) {
       messages.push_back(err);
       return std::nullopt;
@@ -523,8 +528,8 @@ StudyComparisons CompareControllers(const StudySpec& study,
       if (!point.empty() && draw.point != point) continue;
       const auto ra = draw.runs.find(a), rb = draw.runs.find(b);
       if (ra == draw.runs.end() || rb == draw.runs.end()) continue;  // a shard's part
-      paired.push_back({ra->second.metrics.at(metric), rb->second.metrics.at(metric),
-                        ra->second.ok, rb->second.ok, draw.stratum});
+      paired.push_back({ra->second.metrics.at(metric), rb->second.metrics.at(metric), ra->second.ok,
+                        rb->second.ok, draw.stratum});
     }
     BootstrapConfig config = study.statistics;
     config.seed = ComparisonSeed(study.seed, a, b, point.empty() ? metric : metric + "@" + point);
@@ -608,15 +613,16 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {
-    return fail(StudyOutcome::kBadInput, fmt::format("cannot create {}: {}",
-                                                     options.out_dir.string(), ec.message()));
+    return fail(StudyOutcome::kBadInput,
+                fmt::format("cannot create {}: {}", options.out_dir.string(), ec.message()));
   }
   FolderLock lock;
   std::string why;
   if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
-  Journal journal([&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
-    return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);
-  });
+  Journal journal(
+      [&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
+        return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);
+      });
   // the journal is this study's only if what its runs depend on is the same (fingerprint.txt)
   const std::filesystem::path journal_file = options.out_dir / "journal.csv";
   const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
@@ -648,10 +654,11 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
     if (!options.progress) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    progress.eta_s = progress.finished > 0
-                         ? elapsed / progress.finished *
-                               static_cast<double>(todo.size() - static_cast<std::size_t>(progress.finished))
-                         : 0.0;
+    progress.eta_s =
+        progress.finished > 0
+            ? elapsed / progress.finished *
+                  static_cast<double>(todo.size() - static_cast<std::size_t>(progress.finished))
+            : 0.0;
     progress.last = last;
     options.progress(progress);
   };
@@ -668,9 +675,9 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
       reason = fmt::format("exception: {}", e.what());
     }
     const bool ok = status == "ok";
-    const std::string line = Row(study, r, status, reason,
-                                 ok || !result.rows.empty() ? &result.metrics : nullptr,
-                                 result.warnings);
+    const std::string line =
+        Row(study, r, status, reason, ok || !result.rows.empty() ? &result.metrics : nullptr,
+            result.warnings);
     std::lock_guard<std::mutex> guard(rows_mutex);
     if (!journal.Append(line)) write_error = true;
     done.emplace(r.id, line);

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -53,18 +53,18 @@ struct StudyResult {
 
 /// Where a batch is, after each finished run and once at the end.
 struct BatchProgress {
-  int finished = 0;      ///< runs finished in this invocation
+  int finished = 0;  ///< runs finished in this invocation
   int failed = 0;
-  std::size_t total = 0; ///< runs to do in this invocation
+  std::size_t total = 0;  ///< runs to do in this invocation
   double eta_s = 0.0;
-  bool last = false;     ///< the final call
+  bool last = false;  ///< the final call
 };
 
 struct BatchOptions {
-  int jobs = 0;             ///< workers; 0: every core
-  int shard_index = 0;      ///< this slice: the runs whose id % shard_count == shard_index
+  int jobs = 0;         ///< workers; 0: every core
+  int shard_index = 0;  ///< this slice: the runs whose id % shard_count == shard_index
   int shard_count = 1;
-  bool resume = false;      ///< continue a journal left by an interrupted run
+  bool resume = false;  ///< continue a journal left by an interrupted run
   std::filesystem::path out_dir;
   const std::atomic<bool>* cancel = nullptr;  ///< set it to stop after the runs in progress
   std::function<void(const BatchProgress&)> progress;  ///< called from the workers, serialised
@@ -81,8 +81,7 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options);
 /// by run id; false with `why` ("line 7: run 3 has 12 fields, ...") at the first bad line. An
 /// empty text has no rows. `batch --resume` and `merge` read through it.
 bool ReadRows(const StudySpec& study, const std::vector<RunSpec>& runs, std::string_view text,
-              int shard_index, int shard_count, std::map<int, std::string>& rows,
-              std::string& why);
+              int shard_index, int shard_count, std::map<int, std::string>& rows, std::string& why);
 
 /// One draw of a study (a base, sweep point and sample) with every controller's run of it.
 struct StudyDraw {

@@ -1,7 +1,5 @@
 #include "sim/study/compare.hpp"
 
-#include "sim/study/pool.hpp"
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -23,6 +21,7 @@
 #include "sim/study/batch.hpp"
 #include "sim/study/journal.hpp"
 #include "sim/study/paired_stats.hpp"
+#include "sim/study/pool.hpp"
 #include "sim/study/study.hpp"
 
 namespace twistbench {
@@ -88,8 +87,8 @@ class CheckParser {
       return true;
     }
     const std::size_t start = i_;
-    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' ||
-                              s_[i_] == '.')) {
+    while (i_ < s_.size() &&
+           (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' || s_[i_] == '.')) {
       ++i_;
     }
     const std::string word = s_.substr(start, i_ - start);
@@ -156,53 +155,55 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
     StudyLoadResult loaded = LoadStudy(p);
     if (!loaded.study) {
       errors.Add(study_node->source, "study",
-                 fmt::format("the study does not load: {} (got {})",
-                             loaded.errors.front().Format(), study_node->text));
+                 fmt::format("the study does not load: {} (got {})", loaded.errors.front().Format(),
+                             study_node->text));
       return;
     }
     if (loaded.study->controllers.empty()) {
-      errors.Add(study_node->source, "study",
-                 fmt::format("the study names no controllers to compare (got {})",
-                             study_node->text));
+      errors.Add(
+          study_node->source, "study",
+          fmt::format("the study names no controllers to compare (got {})", study_node->text));
       return;
     }
     study = std::move(loaded.study);
     suite.study = std::filesystem::absolute(p).lexically_normal();
   }
-  scenario_internal::ForEachItem(errors, *checks_node, "distribution_checks",
-                                 [&](const TreeNode& n, const std::string& path) {
-    auto s = scenario_internal::AsString(errors, n, path);
-    if (!s) return;
-    std::string why;
-    std::size_t offset = 0;
-    auto check = ParseDistributionCheck(*s, why, offset);
-    if (!check) {
-      errors.Add(Inside(n, offset), path, fmt::format("{} (got {})", why, *s));
-      return;
-    }
-    std::vector<std::pair<std::string, std::string>> named;
-    if (!check->function.empty()) named.emplace_back(check->controller, check->metric);
-    for (const CheckTerm* t : {&check->paired.lhs, &check->paired.rhs}) {
-      named.insert(named.end(), t->metrics.begin(), t->metrics.end());
-    }
-    bool ok = true;
-    for (const auto& [controller, metric] : named) {
-      const scenario_internal::Source at = Inside(n, s->find(controller + "." + metric));
-      if (study && std::find(study->controllers.begin(), study->controllers.end(), controller) ==
-                       study->controllers.end()) {
-        errors.Add(at, path, fmt::format("controller {} is not one of the study's controllers, "
-                                         "{} (got {})",
-                                         controller, fmt::join(study->controllers, ", "), *s));
-        ok = false;
-      }
-      if (FindMetric(metric) == nullptr) {
-        errors.Add(at, path, fmt::format("unknown metric {}; the metrics are {} (got {})", metric,
-                                         fmt::join(metric_names, ", "), *s));
-        ok = false;
-      }
-    }
-    if (ok) suite.distribution_checks.push_back(std::move(*check));
-  });
+  scenario_internal::ForEachItem(
+      errors, *checks_node, "distribution_checks", [&](const TreeNode& n, const std::string& path) {
+        auto s = scenario_internal::AsString(errors, n, path);
+        if (!s) return;
+        std::string why;
+        std::size_t offset = 0;
+        auto check = ParseDistributionCheck(*s, why, offset);
+        if (!check) {
+          errors.Add(Inside(n, offset), path, fmt::format("{} (got {})", why, *s));
+          return;
+        }
+        std::vector<std::pair<std::string, std::string>> named;
+        if (!check->function.empty()) named.emplace_back(check->controller, check->metric);
+        for (const CheckTerm* t : {&check->paired.lhs, &check->paired.rhs}) {
+          named.insert(named.end(), t->metrics.begin(), t->metrics.end());
+        }
+        bool ok = true;
+        for (const auto& [controller, metric] : named) {
+          const scenario_internal::Source at = Inside(n, s->find(controller + "." + metric));
+          if (study && std::find(study->controllers.begin(), study->controllers.end(),
+                                 controller) == study->controllers.end()) {
+            errors.Add(at, path,
+                       fmt::format("controller {} is not one of the study's controllers, "
+                                   "{} (got {})",
+                                   controller, fmt::join(study->controllers, ", "), *s));
+            ok = false;
+          }
+          if (FindMetric(metric) == nullptr) {
+            errors.Add(at, path,
+                       fmt::format("unknown metric {}; the metrics are {} (got {})", metric,
+                                   fmt::join(metric_names, ", "), *s));
+            ok = false;
+          }
+        }
+        if (ok) suite.distribution_checks.push_back(std::move(*check));
+      });
 }
 
 std::optional<double> Value(const CheckTerm& t, const ControllerMetrics& metrics) {
@@ -304,8 +305,9 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   std::vector<std::string> metric_names;
   for (const auto& [name, value] : MetricValues(RunMetrics{})) metric_names.push_back(name);
   if (const auto tree = scenario_internal::LoadYamlFile(file, errors)) {
-    const MapReader top(errors, *tree, "", {"name", "scenarios", "controllers", "overrides", "checks",
-                                            "study", "distribution_checks"});
+    const MapReader top(errors, *tree, "",
+                        {"name", "scenarios", "controllers", "overrides", "checks", "study",
+                         "distribution_checks"});
     auto list = [&](const char* key, auto item) {
       if (const TreeNode* node = top.Require(key)) {
         scenario_internal::ForEachItem(errors, *node, key, item);
@@ -321,8 +323,9 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
         const std::filesystem::path p = NextTo(file, *name);
         LoadResult loaded = LoadScenario(p);
         if (!loaded.scenario) {
-          errors.Add(n.source, path, fmt::format("the scenario does not load: {} (got {})",
-                                                 loaded.errors.front().Format(), n.text));
+          errors.Add(n.source, path,
+                     fmt::format("the scenario does not load: {} (got {})",
+                                 loaded.errors.front().Format(), n.text));
           return;
         }
         const std::filesystem::path absolute = std::filesystem::absolute(p).lexically_normal();
@@ -367,55 +370,60 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
             placed_overrides.push_back(scenario_internal::PlaceOverrideString(node->children[i]));
           }
         } else {
-          errors.Add(node->source, "overrides", fmt::format("expected a list (got {})",
-                                                            scenario_internal::Describe(*node)));
+          errors.Add(node->source, "overrides",
+                     fmt::format("expected a list (got {})", scenario_internal::Describe(*node)));
         }
       }
       // checks of single runs: required, unless the suite judges distributions instead
-      const bool runs_checked = top.Get("checks") != nullptr || top.Get("distribution_checks") == nullptr;
-      if (runs_checked) list("checks", [&](const TreeNode& n, const std::string& path) {
-        auto s = scenario_internal::AsString(errors, n, path);
-        if (!s) return;
-        std::string why_check;
-        std::size_t offset = 0;
-        auto check = ParseCheck(*s, why_check, offset);
-        // the column of the problem inside the string (a quoted string starts one later)
-        scenario_internal::Source at = n.source;
-        at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
-        if (!check) {
-          errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
-          return;
-        }
-        for (const CheckTerm* t : {&check->lhs, &check->rhs}) {
-          for (const auto& [controller, metric] : t->metrics) {
-            const std::size_t where = s->find(controller + "." + metric);
-            scenario_internal::Source m = n.source;
-            m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
-            if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
-                suite.controllers.end()) {
-              errors.Add(m, path, fmt::format("controller {} is not in controllers (got {})",
-                                              controller, *s));
-            }
-            if (FindMetric(metric) == nullptr) {
-              // the names this table replaced say what they became
-              static const std::pair<const char*, const char*> kRenamed[] = {
-                  {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
-                  {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
-                  {"effort_v_mps", "rms_v_cmd_mps"},
-                  {"effort_w_radps", "rms_w_cmd_radps"},
-                  {"peak_v_mps", "peak_v_cmd_mps"},
-                  {"peak_w_radps", "peak_w_cmd_radps"}};
-              std::string renamed;
-              for (const auto& [old_name, new_name] : kRenamed) {
-                if (metric == old_name) renamed = fmt::format(" ({} is now {})", old_name, new_name);
+      const bool runs_checked =
+          top.Get("checks") != nullptr || top.Get("distribution_checks") == nullptr;
+      if (runs_checked)
+        list("checks", [&](const TreeNode& n, const std::string& path) {
+          auto s = scenario_internal::AsString(errors, n, path);
+          if (!s) return;
+          std::string why_check;
+          std::size_t offset = 0;
+          auto check = ParseCheck(*s, why_check, offset);
+          // the column of the problem inside the string (a quoted string starts one later)
+          scenario_internal::Source at = n.source;
+          at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+          if (!check) {
+            errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
+            return;
+          }
+          for (const CheckTerm* t : {&check->lhs, &check->rhs}) {
+            for (const auto& [controller, metric] : t->metrics) {
+              const std::size_t where = s->find(controller + "." + metric);
+              scenario_internal::Source m = n.source;
+              m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
+              if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
+                  suite.controllers.end()) {
+                errors.Add(
+                    m, path,
+                    fmt::format("controller {} is not in controllers (got {})", controller, *s));
               }
-              errors.Add(m, path, fmt::format("unknown metric {}{}; the metrics are {} (got {})",
-                                              metric, renamed, fmt::join(metric_names, ", "), *s));
+              if (FindMetric(metric) == nullptr) {
+                // the names this table replaced say what they became
+                static const std::pair<const char*, const char*> kRenamed[] = {
+                    {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
+                    {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
+                    {"effort_v_mps", "rms_v_cmd_mps"},
+                    {"effort_w_radps", "rms_w_cmd_radps"},
+                    {"peak_v_mps", "peak_v_cmd_mps"},
+                    {"peak_w_radps", "peak_w_cmd_radps"}};
+                std::string renamed;
+                for (const auto& [old_name, new_name] : kRenamed) {
+                  if (metric == old_name)
+                    renamed = fmt::format(" ({} is now {})", old_name, new_name);
+                }
+                errors.Add(m, path,
+                           fmt::format("unknown metric {}{}; the metrics are {} (got {})", metric,
+                                       renamed, fmt::join(metric_names, ", "), *s));
+              }
             }
           }
-        }
-        suite.checks.push_back(std::move(*check));
-      });
+          suite.checks.push_back(std::move(*check));
+        });
       ReadDistributionChecks(errors, top, file, suite, metric_names);
     }
   }
@@ -441,8 +449,8 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
           const std::string what = e.message.substr(0, e.message.rfind(" (got "));
           if (!seen.emplace(e.file, e.line, e.column, e.key_path, what).second) continue;
           if (e.file != file.string()) {
-            e.message += fmt::format("; with controller {} of {}", suite.controllers[c],
-                                     file.string());
+            e.message +=
+                fmt::format("; with controller {} of {}", suite.controllers[c], file.string());
           }
           errors.errors().push_back(std::move(e));
         }
@@ -458,9 +466,9 @@ namespace {
 
 // an earlier comparison's draws folder emptied of what a batch writes, or why it cannot be
 std::string ClearDrawsFolder(const std::filesystem::path& dir) {
-  static const std::set<std::string> kBatchFiles = {"journal.csv",  "fingerprint.txt", ".lock",
-                                                    "results.csv",  "summary.json",    "summary.md",
-                                                    "journal.csv.tmp"};
+  static const std::set<std::string> kBatchFiles = {
+      "journal.csv",  "fingerprint.txt", ".lock",          "results.csv",
+      "summary.json", "summary.md",      "journal.csv.tmp"};
   std::error_code ec;
   if (!std::filesystem::exists(dir, ec)) return "";
   if (!std::filesystem::is_directory(dir, ec)) {
@@ -474,8 +482,9 @@ std::string ClearDrawsFolder(const std::filesystem::path& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (!kBatchFiles.count(name) || !entry.is_regular_file()) {
-      return fmt::format("{} holds {}, which a comparison's draws do not write: choose another --out",
-                         dir.string(), name);
+      return fmt::format(
+          "{} holds {}, which a comparison's draws do not write: choose another --out",
+          dir.string(), name);
     }
     ours.push_back(entry.path());
   }
@@ -546,16 +555,18 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
       const int enough = MinPairsForVerdict(config.level);
       const double bound = below ? p.mean_diff.hi : p.mean_diff.lo;
       r.pass = p.pairs >= enough && p.pairs == r.draws && holds(bound, 0.0);
-      r.why = p.pairs < r.draws
-                  ? fmt::format("{} of {} draws have no value of a side (a run not ok, a time "
-                                "never reached)", r.draws - p.pairs, r.draws)
-              : p.pairs < enough
-                  ? fmt::format("{} pairs; a verdict needs {} or more", p.pairs, enough)
-                  : fmt::format("mean(left - right) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: "
-                                "{} {} 0 {}",
-                                p.mean_diff.estimate, 100.0 * config.level, p.mean_diff.lo,
-                                p.mean_diff.hi, below ? "its upper bound" : "its lower bound",
-                                check.op, r.pass ? "holds" : "does not hold");
+      r.why =
+          p.pairs < r.draws ? fmt::format(
+                                  "{} of {} draws have no value of a side (a run not ok, a time "
+                                  "never reached)",
+                                  r.draws - p.pairs, r.draws)
+          : p.pairs < enough ? fmt::format("{} pairs; a verdict needs {} or more", p.pairs, enough)
+                             : fmt::format(
+                                   "mean(left - right) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: "
+                                   "{} {} 0 {}",
+                                   p.mean_diff.estimate, 100.0 * config.level, p.mean_diff.lo,
+                                   p.mean_diff.hi, below ? "its upper bound" : "its lower bound",
+                                   check.op, r.pass ? "holds" : "does not hold");
     } else {
       // the statistic of one controller's metric over the draws, by stratum
       std::map<int, std::vector<double>> by_stratum;
@@ -578,12 +589,13 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
       r.why = r.used < r.draws
                   ? fmt::format("{} of {} runs of {} have no value (not ok or never reached)",
                                 r.draws - r.used, r.draws, check.controller)
-                  : fmt::format("{}({}.{}) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: {} {} "
-                                "{:g} {}",
-                                check.function, check.controller, check.metric, r.interval.estimate,
-                                100.0 * config.level, r.interval.lo, r.interval.hi,
-                                below ? "its upper bound" : "its lower bound", check.op,
-                                check.threshold, r.pass ? "holds" : "does not hold");
+                  : fmt::format(
+                        "{}({}.{}) = {:.4g}, {:g} % interval [{:.4g}, {:.4g}]: {} {} "
+                        "{:g} {}",
+                        check.function, check.controller, check.metric, r.interval.estimate,
+                        100.0 * config.level, r.interval.lo, r.interval.hi,
+                        below ? "its upper bound" : "its lower bound", check.op, check.threshold,
+                        r.pass ? "holds" : "does not hold");
     }
     out.checks.push_back(std::move(r));
   }
@@ -704,7 +716,8 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     const auto text = scenario_internal::ReadTextFile(options.out_dir / "results.csv", why);
     if (!text || !ReadRows(*loaded.study, EnumerateRuns(*loaded.study), *text, 0, 1, rows, why)) {
       result.outcome = StudyOutcome::kWriteError;
-      result.messages.push_back(fmt::format("{}: {}", (options.out_dir / "results.csv").string(), why));
+      result.messages.push_back(
+          fmt::format("{}: {}", (options.out_dir / "results.csv").string(), why));
       return result;
     }
     report.draws = JudgeDraws(suite, *loaded.study, rows);
@@ -716,8 +729,9 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
   result.outcome = ComparePasses(report) ? StudyOutcome::kOk : StudyOutcome::kRunsFailed;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"compare.md", result.markdown},
-                                   {"compare.json", CompareJson(report)}}) {
+  for (const auto& [name, text] :
+       {std::pair<const char*, std::string>{"compare.md", result.markdown},
+        {"compare.json", CompareJson(report)}}) {
     if (std::string err = WriteFileAtomically(out_dir / name, text); !err.empty()) {
       result.outcome = StudyOutcome::kWriteError;
       result.messages.push_back(err);
@@ -968,12 +982,13 @@ std::string CompareMarkdown(const CompareReport& report) {
         "|---|---|---|---|---|---|---|\n",
         MarkdownCell(d.study), d.runs, MarkdownCell(d.folder), d.not_ok, 100.0 * d.level);
     for (const CompareDistributionResult& c : d.checks) {
-      md += fmt::format("| `{}` | {} | {} | {} | {:.4g} [{:.4g}, {:.4g}] | {:g} | {} |\n",
-                        c.text, c.draws, c.used, c.strata, c.interval.estimate, c.interval.lo,
-                        c.interval.hi, c.threshold,
-                        c.pass ? "pass" : "**FAIL** (" + MarkdownCell(c.why) + ")");
+      md +=
+          fmt::format("| `{}` | {} | {} | {} | {:.4g} [{:.4g}, {:.4g}] | {:g} | {} |\n", c.text,
+                      c.draws, c.used, c.strata, c.interval.estimate, c.interval.lo, c.interval.hi,
+                      c.threshold, c.pass ? "pass" : "**FAIL** (" + MarkdownCell(c.why) + ")");
     }
-    if (d.not_ok > 0) md += fmt::format("\n**FAIL**: {} runs of the draws did not end ok.\n", d.not_ok);
+    if (d.not_ok > 0)
+      md += fmt::format("\n**FAIL**: {} runs of the draws did not end ok.\n", d.not_ok);
   }
   md += fmt::format("\n{}\n", ComparePasses(report) ? "All checks pass." : "Some checks FAIL.");
   return md;
@@ -1149,8 +1164,10 @@ std::string CompareJunitXml(const CompareReport& report) {
       ++failures;
       const std::string what = fmt::format("{} of {} runs did not end ok (see {}/results.csv)",
                                            d.not_ok, d.runs, d.folder);
-      cases += fmt::format(">\n      <failure message=\"{}\" type=\"runs\">{}</failure>\n"
-                           "    </testcase>\n", attr(what), text(what + "\n"));
+      cases += fmt::format(
+          ">\n      <failure message=\"{}\" type=\"runs\">{}</failure>\n"
+          "    </testcase>\n",
+          attr(what), text(what + "\n"));
     }
     for (const CompareDistributionResult& c : d.checks) {
       cases += fmt::format("    <testcase name=\"{}\" classname=\"{}\" time=\"0.000\"",
@@ -1165,8 +1182,10 @@ std::string CompareJunitXml(const CompareReport& report) {
           "{}] at {:g} %\nthreshold: {}\n{}\n",
           c.text, d.study, c.draws, c.used, c.strata, c.interval.estimate, c.interval.lo,
           c.interval.hi, 100.0 * d.level, c.threshold, c.why);
-      cases += fmt::format(">\n      <failure message=\"{}\" type=\"distribution check\">{}"
-                           "</failure>\n    </testcase>\n", attr(c.why), text(body));
+      cases += fmt::format(
+          ">\n      <failure message=\"{}\" type=\"distribution check\">{}"
+          "</failure>\n    </testcase>\n",
+          attr(c.why), text(body));
     }
     const std::size_t tests = d.checks.size() + 1;
     suites += fmt::format(

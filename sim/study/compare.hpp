@@ -13,7 +13,6 @@
 
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-
 #include "sim/study/batch.hpp"
 #include "sim/study/paired_stats.hpp"
 #include "sim/study/study.hpp"
@@ -22,9 +21,9 @@ namespace twistbench {
 
 /// One side of a check: a product of factors, each a number or controller.metric.
 struct CheckTerm {
-  double number = 1.0;                                        ///< the constant factor
+  double number = 1.0;                                       ///< the constant factor
   std::vector<std::pair<std::string, std::string>> metrics;  ///< (controller, metric) factors
-  std::vector<bool> divide;                                    ///< per metric factor: divides
+  std::vector<bool> divide;                                  ///< per metric factor: divides
 };
 
 struct Check {
@@ -80,10 +79,10 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file);
 
 /// One run of a suite: one scenario with one controller.
 struct CompareRun {
-  std::string controller;            ///< the controller's name, as in the suite
+  std::string controller;             ///< the controller's name, as in the suite
   RunStatus status = RunStatus::kOk;  ///< how the run ended
-  std::string reason;                ///< why, when not ok
-  double wall_time_s = 0.0;          ///< wall-clock time of the run, s
+  std::string reason;                 ///< why, when not ok
+  double wall_time_s = 0.0;           ///< wall-clock time of the run, s
 };
 
 /// One check on one scenario.
@@ -114,7 +113,7 @@ struct CompareDistributionResult {
   Interval interval;       ///< of mean(lhs - rhs) (paired), or of the statistic
   double threshold = 0.0;  ///< 0 for a paired check (the difference is compared with zero)
   bool pass = false;
-  std::string why;         ///< what it found, one line (why it fails, or that it holds)
+  std::string why;  ///< what it found, one line (why it fails, or that it holds)
 };
 
 /// The draws a suite's distribution checks are judged over.

@@ -34,9 +34,10 @@ bool FolderLock::Take(const std::filesystem::path& dir, std::string& why) {
     const ssize_t n = ::pread(fd_, holder, sizeof(holder) - 1, 0);
     std::string pid = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "?";
     pid.erase(std::remove(pid.begin(), pid.end(), '\n'), pid.end());
-    why = fmt::format("{} is in use by another batch or tune (pid {}): wait for it, or choose "
-                      "another --out",
-                      dir.string(), pid);
+    why = fmt::format(
+        "{} is in use by another batch or tune (pid {}): wait for it, or choose "
+        "another --out",
+        dir.string(), pid);
     return false;
   }
   const std::string me = std::to_string(::getpid()) + "\n";
@@ -91,8 +92,14 @@ std::string FingerprintDiffers(const std::filesystem::path& file, const std::str
   if (old == fingerprint) return "";
   if (old.empty()) return "it is missing";
   std::vector<std::string> a, b;
-  csv::ForEachLine(old, [&](int, std::string_view l) { a.emplace_back(l); return true; });
-  csv::ForEachLine(fingerprint, [&](int, std::string_view l) { b.emplace_back(l); return true; });
+  csv::ForEachLine(old, [&](int, std::string_view l) {
+    a.emplace_back(l);
+    return true;
+  });
+  csv::ForEachLine(fingerprint, [&](int, std::string_view l) {
+    b.emplace_back(l);
+    return true;
+  });
   std::size_t k = 0;
   while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
   return fmt::format("it has \"{}\", this one \"{}\"", k < a.size() ? a[k] : "",

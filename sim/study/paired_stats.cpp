@@ -47,8 +47,8 @@ double SortedStatistic(Statistic statistic, const std::vector<double>& v) {
     case Statistic::kIqm: {
       // scipy's trim_mean(x, 0.25), as rliable computes the interquartile mean
       const std::size_t cut = n / 4;
-      return std::accumulate(v.begin() + static_cast<long>(cut),
-                             v.end() - static_cast<long>(cut), 0.0) /
+      return std::accumulate(v.begin() + static_cast<long>(cut), v.end() - static_cast<long>(cut),
+                             0.0) /
              static_cast<double>(n - 2 * cut);
     }
     case Statistic::kP95: {
@@ -158,9 +158,9 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& given, Statis
   // time)
   const boost::math::normal normal;
   const double n = static_cast<double>(all.size());
-  const double z_alpha = std::sqrt(n / (n - 1.0)) *
-                         boost::math::quantile(boost::math::students_t(n - 1.0),
-                                               0.5 * (1.0 - config.level));
+  const double z_alpha =
+      std::sqrt(n / (n - 1.0)) *
+      boost::math::quantile(boost::math::students_t(n - 1.0), 0.5 * (1.0 - config.level));
   const double alpha = boost::math::cdf(normal, z_alpha);
   double q_lo = alpha, q_hi = 1.0 - alpha;
 
@@ -168,9 +168,11 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& given, Statis
   if (config.method == BootstrapMethod::kBca && statistic != Statistic::kP95) {
     // bias correction: where the estimate falls in its bootstrap distribution
     const auto below = std::lower_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
-    const auto not_above = std::upper_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
-    const double share = (static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below)) /
-                         static_cast<double>(theta.size());
+    const auto not_above =
+        std::upper_bound(theta.begin(), theta.end(), out.estimate) - theta.begin();
+    const double share =
+        (static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below)) /
+        static_cast<double>(theta.size());
     // acceleration: the skewness of the jackknife, each value left out in turn
     std::vector<double> jack;
     jack.reserve(all.size());
@@ -181,8 +183,8 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& given, Statis
                 rest.begin() + static_cast<long>(leave));
       jack.push_back(Of(statistic, rest));
     }
-    const double jack_mean = std::accumulate(jack.begin(), jack.end(), 0.0) /
-                             static_cast<double>(jack.size());
+    const double jack_mean =
+        std::accumulate(jack.begin(), jack.end(), 0.0) / static_cast<double>(jack.size());
     double num = 0.0, den = 0.0;
     for (double j : jack) {
       const double d = jack_mean - j;
@@ -220,7 +222,8 @@ std::string_view VerdictName(Verdict verdict) {
   return "inconclusive";
 }
 
-PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const BootstrapConfig& config) {
+PairedComparison ComparePaired(const std::vector<PairedDraw>& draws,
+                               const BootstrapConfig& config) {
   PairedComparison out;
   out.draws = static_cast<int>(draws.size());
   // strata in order of first appearance
@@ -321,7 +324,8 @@ int MinPairsForVerdict(double level) {
 
 int PairsForHalfWidth(int pairs, double half_width, double target) {
   if (!(target > 0.0) || !std::isfinite(half_width)) return -1;
-  const double n = std::ceil(static_cast<double>(pairs) * (half_width / target) * (half_width / target));
+  const double n =
+      std::ceil(static_cast<double>(pairs) * (half_width / target) * (half_width / target));
   return n > 1e9 ? -1 : std::max(pairs, static_cast<int>(n));
 }
 

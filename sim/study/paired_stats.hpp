@@ -14,7 +14,7 @@
 namespace twistbench {
 
 enum class BootstrapMethod {
-  kBca,         ///< bias-corrected and accelerated (Efron 1987; the jackknife gives the acceleration)
+  kBca,  ///< bias-corrected and accelerated (Efron 1987; the jackknife gives the acceleration)
   kPercentile,  ///< the plain percentile interval
 };
 
@@ -81,13 +81,13 @@ struct PairedDraw {
 
 /// A against B over the same draws.
 struct PairedComparison {
-  int draws = 0;         ///< every draw given
-  int pairs = 0;         ///< draws where both runs ended ok with a finite value: the differences
-  int strata = 0;        ///< strata resampled within (1 when a stratum has a single pair)
-  int a_not_ok = 0;      ///< draws where A's run did not end ok
-  int b_not_ok = 0;      ///< draws where B's run did not end ok
-  int undefined = 0;     ///< both ok, but a value is not finite (left out of the differences)
-  double a_mean = 0.0;   ///< means over the pairs
+  int draws = 0;        ///< every draw given
+  int pairs = 0;        ///< draws where both runs ended ok with a finite value: the differences
+  int strata = 0;       ///< strata resampled within (1 when a stratum has a single pair)
+  int a_not_ok = 0;     ///< draws where A's run did not end ok
+  int b_not_ok = 0;     ///< draws where B's run did not end ok
+  int undefined = 0;    ///< both ok, but a value is not finite (left out of the differences)
+  double a_mean = 0.0;  ///< means over the pairs
   double b_mean = 0.0;
   Interval mean_diff;    ///< mean of A - B over the pairs
   Interval median_diff;  ///< median of A - B

@@ -1,11 +1,11 @@
 #include "sim/study/study.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <cmath>
 #include <map>
 #include <optional>
 #include <random>
@@ -26,12 +26,12 @@ namespace twistbench {
 namespace {
 
 using scenario_internal::Bound;
+using scenario_internal::EmitYaml;
 using scenario_internal::ErrorList;
 using scenario_internal::ForEachItem;
 using scenario_internal::MapReader;
 using scenario_internal::PlacedOverride;
 using scenario_internal::Source;
-using scenario_internal::EmitYaml;
 using scenario_internal::TreeNode;
 using Kind = TreeNode::Kind;
 
@@ -225,8 +225,7 @@ void CheckKeysSetOnce(const TreeNode& top, const StudySpec& study, const StudySo
     if (added) return;
     // within one list a duplicate, across two lists the same key set twice
     const Setter& was = first->second;
-    const bool same_list =
-        was.path.substr(0, was.path.find('[')) == path.substr(0, path.find('['));
+    const bool same_list = was.path.substr(0, was.path.find('[')) == path.substr(0, path.find('['));
     errors.Add(at, path,
                fmt::format("{} {} at {} (got {})", same_list ? "duplicate of" : "also set by",
                            was.path, At(was.at), got));
@@ -292,10 +291,10 @@ void CheckRunCount(const TreeNode& top, const StudySpec& study, ErrorList& error
     names.push_back(f.path);
     counts.push_back(fmt::format("{:g}", f.n));
     if (runs > kMaxStudyRuns && f.node != nullptr) {
-      errors.Add(f.node->source, f.path,
-                 fmt::format("{} = {} = {:g} runs or more, more than the {:g} a study may have",
-                             fmt::join(names, " x "), fmt::join(counts, " x "), runs,
-                             kMaxStudyRuns));
+      errors.Add(
+          f.node->source, f.path,
+          fmt::format("{} = {} = {:g} runs or more, more than the {:g} a study may have",
+                      fmt::join(names, " x "), fmt::join(counts, " x "), runs, kMaxStudyRuns));
       return;
     }
   }
@@ -321,10 +320,10 @@ void ValidateRuns(const std::filesystem::path& file, const StudySpec& study,
     ErrorList base_errors;
     auto tree = scenario_internal::LoadYamlFile(study.bases[b], base_errors);
     if (!tree || !base_errors.empty()) {
-      errors.Add(sources.bases[b],
-                 study.bases.size() == 1 ? "base" : scenario_internal::IndexPath("bases", b),
-                 fmt::format("the base scenario changed while loading (got {})",
-                             study.bases[b].string()));
+      errors.Add(
+          sources.bases[b],
+          study.bases.size() == 1 ? "base" : scenario_internal::IndexPath("bases", b),
+          fmt::format("the base scenario changed while loading (got {})", study.bases[b].string()));
       return;
     }
     trees.push_back(std::move(*tree));
@@ -394,8 +393,9 @@ void ReadStatistics(ErrorList& errors, const TreeNode& node, BootstrapConfig& ou
       if (*x > 0.5 && *x < 1.0) {
         out.level = *x;
       } else {
-        errors.Add(level->source, "statistics.level",
-                   fmt::format("must be in (0.5, 1) (got {})", scenario_internal::Describe(*level)));
+        errors.Add(
+            level->source, "statistics.level",
+            fmt::format("must be in (0.5, 1) (got {})", scenario_internal::Describe(*level)));
       }
     }
   }
@@ -491,20 +491,23 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       }
       // controllers
       if (const TreeNode* node = top.Get("controllers")) {
-        ForEachItem(errors, *node, "controllers", [&](const TreeNode& item, const std::string& path) {
-          auto type = scenario_internal::AsControlLaw(errors, item, path);
-          if (!type) return;
-          const auto first = std::find(study.controllers.begin(), study.controllers.end(), *type);
-          if (first != study.controllers.end()) {
-            const auto i = static_cast<std::size_t>(first - study.controllers.begin());
-            errors.Add(item.source, path,
-                       fmt::format("duplicate of controllers[{}] at {} (got {})", i,
-                                   At(sources.controllers[i]), scenario_internal::Describe(item)));
-            return;
-          }
-          study.controllers.push_back(*type);
-          sources.controllers.push_back(item.source);
-        });
+        ForEachItem(
+            errors, *node, "controllers", [&](const TreeNode& item, const std::string& path) {
+              auto type = scenario_internal::AsControlLaw(errors, item, path);
+              if (!type) return;
+              const auto first =
+                  std::find(study.controllers.begin(), study.controllers.end(), *type);
+              if (first != study.controllers.end()) {
+                const auto i = static_cast<std::size_t>(first - study.controllers.begin());
+                errors.Add(
+                    item.source, path,
+                    fmt::format("duplicate of controllers[{}] at {} (got {})", i,
+                                At(sources.controllers[i]), scenario_internal::Describe(item)));
+                return;
+              }
+              study.controllers.push_back(*type);
+              sources.controllers.push_back(item.source);
+            });
       }
       // sweeps: [{key, values: [...]}, ...]
       if (const TreeNode* node = top.Get("sweeps")) {
@@ -517,26 +520,26 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
           SeenValues seen;
           if (auto key = ReadKey(errors, axis)) out.key = *key;
           if (const TreeNode* values = axis.Require("values")) {
-            ForEachItem(errors, *values, axis.Path("values"),
-                        [&](const TreeNode& v, const std::string& vpath) {
-                          if (v.kind != Kind::kScalar) {
-                            errors.Add(v.source, vpath,
-                                       fmt::format("expected a scalar (got {})",
-                                                   scenario_internal::Describe(v)));
-                            return;
-                          }
-                          // a value twice would run each of its runs twice
-                          if (const auto i = seen.FindOrAdd(v.text, out.values.size())) {
-                            errors.Add(v.source, vpath,
-                                       fmt::format("duplicate of {} at {} (got {})",
-                                                   value_paths[*i], At(value_sources[*i]),
-                                                   scenario_internal::Describe(v)));
-                            return;
-                          }
-                          out.values.push_back(v.text);
-                          value_sources.push_back(v.source);
-                          value_paths.push_back(vpath);
-                        });
+            ForEachItem(
+                errors, *values, axis.Path("values"),
+                [&](const TreeNode& v, const std::string& vpath) {
+                  if (v.kind != Kind::kScalar) {
+                    errors.Add(
+                        v.source, vpath,
+                        fmt::format("expected a scalar (got {})", scenario_internal::Describe(v)));
+                    return;
+                  }
+                  // a value twice would run each of its runs twice
+                  if (const auto i = seen.FindOrAdd(v.text, out.values.size())) {
+                    errors.Add(v.source, vpath,
+                               fmt::format("duplicate of {} at {} (got {})", value_paths[*i],
+                                           At(value_sources[*i]), scenario_internal::Describe(v)));
+                    return;
+                  }
+                  out.values.push_back(v.text);
+                  value_sources.push_back(v.source);
+                  value_paths.push_back(vpath);
+                });
           }
           const TreeNode* key = axis.Get("key");
           sources.sweep_keys.push_back(key != nullptr ? key->source : item.source);
@@ -559,60 +562,64 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
             }
           }
           if (const TreeNode* params = mc.Require("parameters")) {
-            ForEachItem(errors, *params, "monte_carlo.parameters",
-                        [&](const TreeNode& item, const std::string& path) {
-                          const MapReader p(errors, item, path,
-                                            {"key", "distribution", "min", "max", "mean", "std"});
-                          if (!p.ok()) return;
-                          McParameter out;
-                          if (auto key = ReadKey(errors, p)) out.key = *key;
-                          const TreeNode* dist = p.Require("distribution");
-                          if (dist == nullptr) return;
-                          auto d = scenario_internal::AsEnum<Distribution>(
-                              errors, *dist, p.Path("distribution"),
-                              {{"uniform", Distribution::kUniform},
-                               {"normal", Distribution::kNormal},
-                               {"log_uniform", Distribution::kLogUniform},
-                               {"uniform_integer", Distribution::kUniformInteger}});
-                          if (!d) return;
-                          out.distribution = *d;
-                          if (*d == Distribution::kNormal) {
-                            auto mean = scenario_internal::RequireNumber(p, "mean", Bound::kAny);
-                            auto sd = scenario_internal::RequireNumber(p, "std", Bound::kNonNegative);
-                            for (const char* k : {"min", "max"}) {
-                              if (p.Get(k)) errors.Add(p.Get(k)->source, p.Path(k), "not used by distribution normal");
-                            }
-                            if (mean && sd) out.a = *mean, out.b = *sd;
-                          } else {
-                            const Bound bound = *d == Distribution::kLogUniform ? Bound::kPositive : Bound::kAny;
-                            auto lo = scenario_internal::RequireNumber(p, "min", bound);
-                            auto hi = scenario_internal::RequireNumber(p, "max", bound);
-                            for (const char* k : {"mean", "std"}) {
-                              if (p.Get(k)) errors.Add(p.Get(k)->source, p.Path(k), "not used by this distribution");
-                            }
-                            const bool whole = *d == Distribution::kUniformInteger;
-                            for (const auto& [k, v] : {std::pair{"min", lo}, std::pair{"max", hi}}) {
-                              if (whole && v && (*v != std::floor(*v) || std::abs(*v) > 1e9)) {
-                                errors.Add(p.Get(k)->source, p.Path(k),
-                                           fmt::format("expected a whole number from -1e9 to 1e9 "
-                                                       "for distribution uniform_integer (got {})",
-                                                       p.Get(k)->text));
-                                lo = hi = std::nullopt;
-                              }
-                            }
-                            if (lo && hi && !(*hi > *lo)) {
-                              errors.Add(p.Get("max")->source, p.Path("max"),
-                                         fmt::format("must be > min = {} (got {})", *lo, *hi));
-                            } else if (lo && hi) {
-                              out.a = *lo, out.b = *hi;
-                            }
-                          }
-                          const TreeNode* key = p.Get("key");
-                          sources.mc_keys.push_back(key != nullptr ? key->source : item.source);
-                          sources.mc_key_texts.push_back(key != nullptr ? key->text : "");
-                          sources.mc_items.push_back(item.source);
-                          study.monte_carlo.push_back(out);
-                        });
+            ForEachItem(
+                errors, *params, "monte_carlo.parameters",
+                [&](const TreeNode& item, const std::string& path) {
+                  const MapReader p(errors, item, path,
+                                    {"key", "distribution", "min", "max", "mean", "std"});
+                  if (!p.ok()) return;
+                  McParameter out;
+                  if (auto key = ReadKey(errors, p)) out.key = *key;
+                  const TreeNode* dist = p.Require("distribution");
+                  if (dist == nullptr) return;
+                  auto d = scenario_internal::AsEnum<Distribution>(
+                      errors, *dist, p.Path("distribution"),
+                      {{"uniform", Distribution::kUniform},
+                       {"normal", Distribution::kNormal},
+                       {"log_uniform", Distribution::kLogUniform},
+                       {"uniform_integer", Distribution::kUniformInteger}});
+                  if (!d) return;
+                  out.distribution = *d;
+                  if (*d == Distribution::kNormal) {
+                    auto mean = scenario_internal::RequireNumber(p, "mean", Bound::kAny);
+                    auto sd = scenario_internal::RequireNumber(p, "std", Bound::kNonNegative);
+                    for (const char* k : {"min", "max"}) {
+                      if (p.Get(k))
+                        errors.Add(p.Get(k)->source, p.Path(k), "not used by distribution normal");
+                    }
+                    if (mean && sd) out.a = *mean, out.b = *sd;
+                  } else {
+                    const Bound bound =
+                        *d == Distribution::kLogUniform ? Bound::kPositive : Bound::kAny;
+                    auto lo = scenario_internal::RequireNumber(p, "min", bound);
+                    auto hi = scenario_internal::RequireNumber(p, "max", bound);
+                    for (const char* k : {"mean", "std"}) {
+                      if (p.Get(k))
+                        errors.Add(p.Get(k)->source, p.Path(k), "not used by this distribution");
+                    }
+                    const bool whole = *d == Distribution::kUniformInteger;
+                    for (const auto& [k, v] : {std::pair{"min", lo}, std::pair{"max", hi}}) {
+                      if (whole && v && (*v != std::floor(*v) || std::abs(*v) > 1e9)) {
+                        errors.Add(p.Get(k)->source, p.Path(k),
+                                   fmt::format("expected a whole number from -1e9 to 1e9 "
+                                               "for distribution uniform_integer (got {})",
+                                               p.Get(k)->text));
+                        lo = hi = std::nullopt;
+                      }
+                    }
+                    if (lo && hi && !(*hi > *lo)) {
+                      errors.Add(p.Get("max")->source, p.Path("max"),
+                                 fmt::format("must be > min = {} (got {})", *lo, *hi));
+                    } else if (lo && hi) {
+                      out.a = *lo, out.b = *hi;
+                    }
+                  }
+                  const TreeNode* key = p.Get("key");
+                  sources.mc_keys.push_back(key != nullptr ? key->source : item.source);
+                  sources.mc_key_texts.push_back(key != nullptr ? key->text : "");
+                  sources.mc_items.push_back(item.source);
+                  study.monte_carlo.push_back(out);
+                });
           }
         }
       }
@@ -722,8 +729,8 @@ std::string StudyFingerprint(const StudySpec& study, std::string_view which) {
     const Scenario& sc = *loaded.scenario;
     files.insert(sc.robot.model_file);
     if (sc.reference.type == ReferenceType::kCsv) files.insert(sc.reference.file);
-    records = Fnv1a(Portable(Portable(loaded.effective_yaml, sc.robot.model_file), sc.reference.file),
-                    records);
+    records = Fnv1a(
+        Portable(Portable(loaded.effective_yaml, sc.robot.model_file), sc.reference.file), records);
   }
   std::string f = fmt::format("{} {}: {} runs, {:016x}\n", which, study.file.filename().string(),
                               runs.size(), h);

@@ -35,15 +35,15 @@ struct McParameter {
 };
 
 struct StudySpec {
-  std::filesystem::path file;                 ///< the study file
-  std::string name;                           ///< [A-Za-z0-9_.-]+
-  std::uint64_t seed = 0;                     ///< seeds every run and every sample
-  std::vector<std::filesystem::path> bases;   ///< base scenarios (absolute)
-  std::vector<std::string> controllers;       ///< controller.type values; empty: the bases' own
-  std::vector<SweepAxis> sweeps;              ///< the grid, first axis slowest
-  int samples = 1;                            ///< Monte-Carlo samples per grid point
-  std::vector<McParameter> monte_carlo;       ///< drawn per sample
-  std::vector<std::string> overrides;         ///< "key=value" for every run
+  std::filesystem::path file;                ///< the study file
+  std::string name;                          ///< [A-Za-z0-9_.-]+
+  std::uint64_t seed = 0;                    ///< seeds every run and every sample
+  std::vector<std::filesystem::path> bases;  ///< base scenarios (absolute)
+  std::vector<std::string> controllers;      ///< controller.type values; empty: the bases' own
+  std::vector<SweepAxis> sweeps;             ///< the grid, first axis slowest
+  int samples = 1;                           ///< Monte-Carlo samples per grid point
+  std::vector<McParameter> monte_carlo;      ///< drawn per sample
+  std::vector<std::string> overrides;        ///< "key=value" for every run
   /// how the paired comparisons of the summary are computed (`statistics:`; the seed is
   /// derived from `seed` and the names compared)
   BootstrapConfig statistics;
@@ -56,8 +56,8 @@ struct RunSpec {
   std::string controller;  ///< "" when the base's own
   int sample = 0;          ///< Monte-Carlo sample
   std::vector<std::string> parameter_values;  ///< the sweep values, then the sampled values
-  std::uint64_t seed = 0;  ///< the scenario seed of the run
-  std::vector<std::string> overrides;  ///< everything set on the base, in order
+  std::uint64_t seed = 0;                     ///< the scenario seed of the run
+  std::vector<std::string> overrides;         ///< everything set on the base, in order
 };
 
 struct StudyLoadResult {
@@ -95,8 +95,8 @@ std::vector<std::string> ParameterNames(const StudySpec& study);
 /// What the runs of `study` depend on, a line each (`which` names the study): their bases,
 /// overrides and seeds; their records, the numbers each runs with, its overrides and defaults
 /// included (LoadResult::effective_yaml, its file paths as file names); and the files they
-/// read, by content. A batch or tune resumed on a folder must have the same (fingerprint.txt), so that
-/// no folder mixes runs of two versions of a scenario, or of two versions' defaults.
+/// read, by content. A batch or tune resumed on a folder must have the same (fingerprint.txt), so
+/// that no folder mixes runs of two versions of a scenario, or of two versions' defaults.
 std::string StudyFingerprint(const StudySpec& study, std::string_view which = "study");
 
 }  // namespace twistbench

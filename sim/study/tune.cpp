@@ -143,7 +143,8 @@ class ExpressionParser {
   }
   int Primary() {
     Skip();
-    if (pos_ >= text_.size()) return Fail("expected a number, an aggregate such as mean(rms_Lh_e_m), or (");
+    if (pos_ >= text_.size())
+      return Fail("expected a number, an aggregate such as mean(rms_Lh_e_m), or (");
     const char c = text_[pos_];
     if (c == '(') {
       ++pos_;
@@ -156,7 +157,8 @@ class ExpressionParser {
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
       double value = 0.0;
-      const auto [end, ec] = std::from_chars(text_.data() + pos_, text_.data() + text_.size(), value);
+      const auto [end, ec] =
+          std::from_chars(text_.data() + pos_, text_.data() + text_.size(), value);
       if (ec != std::errc() || !std::isfinite(value)) return Fail("not a finite number");
       pos_ = static_cast<std::size_t>(end - text_.data());
       return Add({'c', value, -1, -1, -1});
@@ -175,7 +177,8 @@ class ExpressionParser {
                                 fmt::join(functions, ", ")));
       }
       Skip();
-      if (pos_ >= text_.size() || text_[pos_] != '(') return Fail(fmt::format("expected ( after {}", function));
+      if (pos_ >= text_.size() || text_[pos_] != '(')
+        return Fail(fmt::format("expected ( after {}", function));
       ++pos_;
       Skip();
       const std::size_t metric_at = pos_;
@@ -189,9 +192,8 @@ class ExpressionParser {
       ++pos_;
       const Aggregate a{function, metric};
       auto& list = out_.aggregates_;
-      auto found = std::find_if(list.begin(), list.end(), [&](const Aggregate& b) {
-        return !(a < b) && !(b < a);
-      });
+      auto found = std::find_if(list.begin(), list.end(),
+                                [&](const Aggregate& b) { return !(a < b) && !(b < a); });
       if (found == list.end()) {
         list.push_back(a);
         found = list.end() - 1;
@@ -293,7 +295,6 @@ std::optional<Constraint> ParseConstraint(std::string_view text, std::string& wh
   return c;
 }
 
-
 // ---- the tune file ----
 
 namespace {
@@ -337,12 +338,12 @@ std::optional<StudySpec> ReadStudy(ErrorList& errors, const std::filesystem::pat
   if (!name) return std::nullopt;
   StudyLoadResult loaded = LoadStudy(Beside(file, *name));
   if (!loaded.study) {
-    errors.Add(node.source, path,
-               fmt::format("the study does not load: {}{} (got {})", loaded.errors.front().Format(),
-                           loaded.errors.size() > 1
-                               ? fmt::format(" and {} more", loaded.errors.size() - 1)
-                               : "",
-                           node.text));
+    errors.Add(
+        node.source, path,
+        fmt::format(
+            "the study does not load: {}{} (got {})", loaded.errors.front().Format(),
+            loaded.errors.size() > 1 ? fmt::format(" and {} more", loaded.errors.size() - 1) : "",
+            node.text));
     return std::nullopt;
   }
   return std::move(loaded.study);
@@ -374,8 +375,8 @@ std::string LoadsAt(const StudySpec& study, const std::string& key, double value
     overrides.push_back(key + "=" + Exact(value));
     const LoadResult loaded = LoadScenario(base, overrides);
     if (!loaded.scenario) {
-      return fmt::format("{}={} does not load on {}: {}", key, Exact(value), base.filename().string(),
-                         loaded.errors.front().message);
+      return fmt::format("{}={} does not load on {}: {}", key, Exact(value),
+                         base.filename().string(), loaded.errors.front().message);
     }
   }
   return "";
@@ -392,9 +393,9 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
   std::optional<TreeNode> tree = si::LoadYamlFile(file, errors);
   bool have_study = false;
   if (tree) {
-    const MapReader top(errors, *tree, "",
-                        {"name", "study", "holdout", "parameters", "objective", "constraints",
-                         "optimizer"});
+    const MapReader top(
+        errors, *tree, "",
+        {"name", "study", "holdout", "parameters", "objective", "constraints", "optimizer"});
     if (top.ok()) {
       if (const TreeNode* n = top.Require("name")) {
         if (auto name = si::AsString(errors, *n, "name")) {
@@ -404,7 +405,8 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
           if (valid) {
             tune.name = *name;
           } else {
-            errors.Add(n->source, "name", fmt::format("expected letters, digits, _ - . (got {})", *name));
+            errors.Add(n->source, "name",
+                       fmt::format("expected letters, digits, _ - . (got {})", *name));
           }
         }
       }
@@ -414,7 +416,8 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
           have_study = true;
         }
       }
-      if (const TreeNode* n = top.Get("holdout")) tune.holdout = ReadStudy(errors, file, *n, "holdout");
+      if (const TreeNode* n = top.Get("holdout"))
+        tune.holdout = ReadStudy(errors, file, *n, "holdout");
 
       // an expression in a YAML string: its problem's column in the file
       const auto column_of = [](const TreeNode& n, std::size_t offset) {
@@ -434,39 +437,44 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
         }
       }
       if (const TreeNode* n = top.Get("constraints")) {
-        si::ForEachItem(errors, *n, "constraints", [&](const TreeNode& item, const std::string& path) {
-          auto text = si::AsString(errors, item, path);
-          if (!text) return;
-          std::string why;
-          std::size_t offset = 0;
-          if (auto c = ParseConstraint(*text, why, offset)) {
-            tune.constraints.push_back(std::move(*c));
-          } else {
-            errors.Add(column_of(item, offset), path, fmt::format("{} (got {})", why, *text));
-          }
-        });
+        si::ForEachItem(
+            errors, *n, "constraints", [&](const TreeNode& item, const std::string& path) {
+              auto text = si::AsString(errors, item, path);
+              if (!text) return;
+              std::string why;
+              std::size_t offset = 0;
+              if (auto c = ParseConstraint(*text, why, offset)) {
+                tune.constraints.push_back(std::move(*c));
+              } else {
+                errors.Add(column_of(item, offset), path, fmt::format("{} (got {})", why, *text));
+              }
+            });
       }
       if (const TreeNode* n = top.Get("optimizer")) {
         const MapReader opt(errors, *n, "optimizer",
                             {"global", "global_evaluations", "local", "local_evaluations", "seed"});
         if (opt.ok()) {
           if (const TreeNode* g = opt.Get("global")) {
-            if (auto a = si::AsOneOf<std::string>(errors, *g, "optimizer.global", GlobalAlgorithms())) {
+            if (auto a =
+                    si::AsOneOf<std::string>(errors, *g, "optimizer.global", GlobalAlgorithms())) {
               tune.global.algorithm = *a;
             }
           }
           if (const TreeNode* l = opt.Get("local")) {
-            if (auto a = si::AsOneOf<std::string>(errors, *l, "optimizer.local", LocalAlgorithms())) {
+            if (auto a =
+                    si::AsOneOf<std::string>(errors, *l, "optimizer.local", LocalAlgorithms())) {
               tune.local.algorithm = *a;
             }
           }
           double global = tune.global.evaluations, local = tune.local.evaluations;
           ReadNumberIn(opt, "global_evaluations", global, 1, 100000);
           ReadNumberIn(opt, "local_evaluations", local, 1, 100000);
-          for (const auto& [key, value] : {std::pair<const char*, double>{"global_evaluations", global},
-                                          {"local_evaluations", local}}) {
+          for (const auto& [key, value] :
+               {std::pair<const char*, double>{"global_evaluations", global},
+                {"local_evaluations", local}}) {
             if (const TreeNode* v = opt.Get(key); v && value != std::floor(value)) {
-              errors.Add(v->source, opt.Path(key), fmt::format("expected a whole number (got {})", v->text));
+              errors.Add(v->source, opt.Path(key),
+                         fmt::format("expected a whole number (got {})", v->text));
             }
           }
           tune.global.evaluations = static_cast<int>(global);
@@ -475,64 +483,71 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
             if (auto seed = si::AsSeed(errors, *s, "optimizer.seed")) tune.seed = *seed;
           }
           if (tune.global.algorithm == "none" && tune.local.algorithm == "none") {
-            errors.Add(n->source, "optimizer", "global and local are both none: nothing would be tried");
+            errors.Add(n->source, "optimizer",
+                       "global and local are both none: nothing would be tried");
           }
         }
       }
       if (const TreeNode* n = top.Require("parameters")) {
-        si::ForEachItem(errors, *n, "parameters", [&](const TreeNode& item, const std::string& path) {
-          const MapReader p(errors, item, path, {"key", "min", "max", "scale", "start"});
-          if (!p.ok()) return;
-          TuneParameter param;
-          const TreeNode* key = p.Require("key");
-          const auto min = RequireNumber(p, "min", Bound::kAny);
-          const auto max = RequireNumber(p, "max", Bound::kAny);
-          if (key == nullptr || !min || !max) return;
-          auto k = si::AsString(errors, *key, p.Path("key"));
-          if (!k) return;
-          param.key = *k;
-          param.min = *min;
-          param.max = *max;
-          if (const TreeNode* s = p.Get("scale")) {
-            auto scale = si::AsEnum<bool>(errors, *s, p.Path("scale"), {{"linear", false}, {"log", true}});
-            if (!scale) return;
-            param.log = *scale;
-          }
-          if (param.min >= param.max) {
-            errors.Add(p.Get("max")->source, p.Path("max"),
-                       fmt::format("must be above min {} (got {})", Exact(param.min), Exact(param.max)));
-            return;
-          }
-          if (param.log && param.min <= 0.0) {
-            errors.Add(p.Get("min")->source, p.Path("min"),
-                       fmt::format("scale log needs min > 0 (got {})", Exact(param.min)));
-            return;
-          }
-          if (p.Get("start") != nullptr) {
-            double start = 0.0;
-            if (!ReadNumberIn(p, "start", start, param.min, param.max)) return;
-            param.start = start;
-          }
-          for (const TuneParameter& other : tune.parameters) {
-            if (other.key == param.key) {
-              errors.Add(key->source, p.Path("key"), fmt::format("tuned twice (got {})", param.key));
-              return;
-            }
-          }
-          if (have_study) {
-            std::string why = Conflict(tune.study, param.key, "tuned");
-            if (why.empty() && tune.holdout) why = Conflict(*tune.holdout, param.key, "holdout");
-            if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
-            if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
-            if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
-            if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.max);
-            if (!why.empty()) {
-              errors.Add(key->source, p.Path("key"), fmt::format("{} (got {})", why, param.key));
-              return;
-            }
-          }
-          tune.parameters.push_back(std::move(param));
-        });
+        si::ForEachItem(
+            errors, *n, "parameters", [&](const TreeNode& item, const std::string& path) {
+              const MapReader p(errors, item, path, {"key", "min", "max", "scale", "start"});
+              if (!p.ok()) return;
+              TuneParameter param;
+              const TreeNode* key = p.Require("key");
+              const auto min = RequireNumber(p, "min", Bound::kAny);
+              const auto max = RequireNumber(p, "max", Bound::kAny);
+              if (key == nullptr || !min || !max) return;
+              auto k = si::AsString(errors, *key, p.Path("key"));
+              if (!k) return;
+              param.key = *k;
+              param.min = *min;
+              param.max = *max;
+              if (const TreeNode* s = p.Get("scale")) {
+                auto scale = si::AsEnum<bool>(errors, *s, p.Path("scale"),
+                                              {{"linear", false}, {"log", true}});
+                if (!scale) return;
+                param.log = *scale;
+              }
+              if (param.min >= param.max) {
+                errors.Add(p.Get("max")->source, p.Path("max"),
+                           fmt::format("must be above min {} (got {})", Exact(param.min),
+                                       Exact(param.max)));
+                return;
+              }
+              if (param.log && param.min <= 0.0) {
+                errors.Add(p.Get("min")->source, p.Path("min"),
+                           fmt::format("scale log needs min > 0 (got {})", Exact(param.min)));
+                return;
+              }
+              if (p.Get("start") != nullptr) {
+                double start = 0.0;
+                if (!ReadNumberIn(p, "start", start, param.min, param.max)) return;
+                param.start = start;
+              }
+              for (const TuneParameter& other : tune.parameters) {
+                if (other.key == param.key) {
+                  errors.Add(key->source, p.Path("key"),
+                             fmt::format("tuned twice (got {})", param.key));
+                  return;
+                }
+              }
+              if (have_study) {
+                std::string why = Conflict(tune.study, param.key, "tuned");
+                if (why.empty() && tune.holdout)
+                  why = Conflict(*tune.holdout, param.key, "holdout");
+                if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
+                if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
+                if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
+                if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.max);
+                if (!why.empty()) {
+                  errors.Add(key->source, p.Path("key"),
+                             fmt::format("{} (got {})", why, param.key));
+                  return;
+                }
+              }
+              tune.parameters.push_back(std::move(param));
+            });
       }
     }
   }
@@ -551,9 +566,8 @@ std::vector<Aggregate> UsedAggregates(const TuneSpec& tune) {
   for (const Constraint& c : tune.constraints) {
     for (const Expression* side : {&c.lhs, &c.rhs}) {
       for (const Aggregate& a : side->aggregates()) {
-        if (std::find_if(used.begin(), used.end(), [&](const Aggregate& b) {
-              return !(a < b) && !(b < a);
-            }) == used.end()) {
+        if (std::find_if(used.begin(), used.end(),
+                         [&](const Aggregate& b) { return !(a < b) && !(b < a); }) == used.end()) {
           used.push_back(a);
         }
       }
@@ -629,7 +643,8 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
       e.violation += v;
     }
   }
-  e.feasible = e.not_ok == 0 && std::isfinite(e.objective) && constraints_known && e.violation == 0.0;
+  e.feasible =
+      e.not_ok == 0 && std::isfinite(e.objective) && constraints_known && e.violation == 0.0;
   e.penalized = e.feasible ? e.objective
                            : kPenalty * (1.0 + e.not_ok + std::min(e.violation, 1e6) +
                                          (std::isfinite(e.objective) ? 0.0 : 1.0));
@@ -650,7 +665,6 @@ std::vector<std::string> HistoryColumns(const TuneSpec& tune, const std::vector<
   for (const Aggregate& a : used) c.push_back(AggregateName(a));
   return c;
 }
-
 
 std::string HistoryLine(const TuneEvaluation& e, const std::vector<Aggregate>& used) {
   std::vector<std::string> f = {std::to_string(e.index), e.phase};
@@ -686,7 +700,8 @@ TuneEvaluation ParseHistoryLine(const std::vector<std::string>& f, std::size_t n
   for (std::size_t p = 0; p < n_params; ++p) e.x.push_back(ReadExact(f[i++]));
   e.runs = ReadCount(f[i++]);
   e.not_ok = ReadCount(f[i++]);
-  if (f[i] != "0" && f[i] != "1") throw std::runtime_error(fmt::format("feasible is 0 or 1 (got {})", f[i]));
+  if (f[i] != "0" && f[i] != "1")
+    throw std::runtime_error(fmt::format("feasible is 0 or 1 (got {})", f[i]));
   e.feasible = f[i++] == "1";
   e.objective = ReadExact(f[i++]);
   e.violation = ReadExact(f[i++]);
@@ -716,8 +731,9 @@ std::string Fingerprint(const TuneSpec& tune) {
     f += fmt::format("parameter {} [{}, {}] {} start {}\n", p.key, Exact(p.min), Exact(p.max),
                      p.log ? "log" : "linear", p.start ? Exact(*p.start) : "none");
   }
-  f += fmt::format("optimizer {} {} then {} {}, seed {}\n", tune.global.algorithm,
-                   tune.global.evaluations, tune.local.algorithm, tune.local.evaluations, tune.seed);
+  f +=
+      fmt::format("optimizer {} {} then {} {}, seed {}\n", tune.global.algorithm,
+                  tune.global.evaluations, tune.local.algorithm, tune.local.evaluations, tune.seed);
   // not the holdout: it runs once, on the best, after the history
   return f + StudyFingerprint(tune.study, "study");
 }
@@ -738,9 +754,10 @@ std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
     if (!e) return std::string("null");
     const std::string value = std::isfinite(e->objective) ? Exact(e->objective) : "null";
     return e->feasible ? value
-                       : fmt::format("{}  # infeasible: {} of {} runs not ok, constraints violated "
-                                     "by {}",
-                                     value, e->not_ok, e->runs, Exact(e->violation));
+                       : fmt::format(
+                             "{}  # infeasible: {} of {} runs not ok, constraints violated "
+                             "by {}",
+                             value, e->not_ok, e->runs, Exact(e->violation));
   };
   y += fmt::format("holdout_objective: {}\n", number(r.holdout));
   y += fmt::format("baseline_objective: {}\n", number(r.baseline));
@@ -772,35 +789,39 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   const std::vector<Aggregate> used = UsedAggregates(tune);
   const std::vector<std::string> columns = HistoryColumns(tune, used);
   std::string header;
-  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + csv::Quote(columns[i]);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    header += (i ? "," : "") + csv::Quote(columns[i]);
   std::vector<TuneEvaluation> replay;
-  Journal journal([&](std::string_view text, std::map<int, std::string>& done, std::string& reason) {
-    bool ok = true;
-    csv::ForEachLine(text, [&](int line, std::string_view l) {
-      if (line == 1) {
-        if (l != header) {
-          reason = "its header is not this tune's (the parameters or the objective changed): "
-                   "choose another --out";
-          ok = false;
-        }
+  Journal journal(
+      [&](std::string_view text, std::map<int, std::string>& done, std::string& reason) {
+        bool ok = true;
+        csv::ForEachLine(text, [&](int line, std::string_view l) {
+          if (line == 1) {
+            if (l != header) {
+              reason =
+                  "its header is not this tune's (the parameters or the objective changed): "
+                  "choose another --out";
+              ok = false;
+            }
+            return ok;
+          }
+          if (l.empty()) return true;
+          const std::vector<std::string> f = csv::SplitLineTexts(l);
+          try {
+            if (f.size() != columns.size())
+              throw std::runtime_error(fmt::format("{} fields", f.size()));
+            TuneEvaluation e = ParseHistoryLine(f, tune.parameters.size(), used);
+            if (e.index != line - 2) throw std::runtime_error("evaluations out of order");
+            done.emplace(e.index, std::string(l));
+            replay.push_back(std::move(e));
+          } catch (const std::exception& ex) {
+            reason = fmt::format("line {}: {}", line, ex.what());
+            ok = false;
+          }
+          return ok;
+        });
         return ok;
-      }
-      if (l.empty()) return true;
-      const std::vector<std::string> f = csv::SplitLineTexts(l);
-      try {
-        if (f.size() != columns.size()) throw std::runtime_error(fmt::format("{} fields", f.size()));
-        TuneEvaluation e = ParseHistoryLine(f, tune.parameters.size(), used);
-        if (e.index != line - 2) throw std::runtime_error("evaluations out of order");
-        done.emplace(e.index, std::string(l));
-        replay.push_back(std::move(e));
-      } catch (const std::exception& ex) {
-        reason = fmt::format("line {}: {}", line, ex.what());
-        ok = false;
-      }
-      return ok;
-    });
-    return ok;
-  });
+      });
   // the history is this tune's only if what it depends on is the same (fingerprint.txt)
   const std::filesystem::path history_file = options.out_dir / "history.csv";
   const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
@@ -856,7 +877,8 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
         throw nlopt::forced_stop();
       }
       try {
-        e = EvaluateCandidate(tune, tune.study, TuneOverrides(tune, x), options.jobs, options.cancel);
+        e = EvaluateCandidate(tune, tune.study, TuneOverrides(tune, x), options.jobs,
+                              options.cancel);
       } catch (const std::exception& ex) {
         stop_reason = ex.what();
         throw nlopt::forced_stop();
@@ -869,7 +891,8 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
       e.phase = phase;
       e.x = x;
       if (!journal.Append(HistoryLine(e, used))) {
-        stop_reason = fmt::format("cannot append to {}", (options.out_dir / "history.csv").string());
+        stop_reason =
+            fmt::format("cannot append to {}", (options.out_dir / "history.csv").string());
         throw nlopt::forced_stop();
       }
     }
@@ -935,7 +958,8 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
                                 });
     }
     if (from != nullptr) {
-      for (std::size_t i = 0; i < n; ++i) start[i] = std::clamp(ToUnit(tune.parameters[i], from->x[i]), 0.0, 1.0);
+      for (std::size_t i = 0; i < n; ++i)
+        start[i] = std::clamp(ToUnit(tune.parameters[i], from->x[i]), 0.0, 1.0);
     }
     finished = run_phase(tune.local, start);
   }
@@ -946,7 +970,7 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
                               out.history.size(), (options.out_dir / "history.csv").string()));
     }
     return fail(stop_reason.find("cannot append") == 0 ? StudyOutcome::kWriteError
-                                                      : StudyOutcome::kBadInput,
+                                                       : StudyOutcome::kBadInput,
                 stop_reason);
   }
   if (replay.size() > out.history.size()) {
@@ -967,8 +991,10 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
     const std::vector<std::string> best_overrides = TuneOverrides(tune, out.best->x);
     out.baseline = EvaluateCandidate(tune, tune.study, {}, options.jobs, options.cancel);
     if (tune.holdout) {
-      out.holdout = EvaluateCandidate(tune, *tune.holdout, best_overrides, options.jobs, options.cancel);
-      out.baseline_holdout = EvaluateCandidate(tune, *tune.holdout, {}, options.jobs, options.cancel);
+      out.holdout =
+          EvaluateCandidate(tune, *tune.holdout, best_overrides, options.jobs, options.cancel);
+      out.baseline_holdout =
+          EvaluateCandidate(tune, *tune.holdout, {}, options.jobs, options.cancel);
     }
   } catch (const std::exception& e) {
     return fail(StudyOutcome::kBadInput, e.what());

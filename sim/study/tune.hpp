@@ -45,9 +45,9 @@ class Expression {
 
  private:
   struct Node {
-    char op = 0;             ///< '+', '-', '*', '/', 'n' (negate), 'c' (constant), 'a' (aggregate)
-    double value = 0.0;      ///< 'c'
-    int aggregate = -1;      ///< 'a': index into aggregates_
+    char op = 0;         ///< '+', '-', '*', '/', 'n' (negate), 'c' (constant), 'a' (aggregate)
+    double value = 0.0;  ///< 'c'
+    int aggregate = -1;  ///< 'a': index into aggregates_
     int left = -1, right = -1;
   };
   double Eval(int node, const std::vector<double>& values) const;
@@ -81,21 +81,22 @@ struct TuneParameter {
 
 /// An NLopt method by name, with its budget.
 struct TunePhase {
-  std::string algorithm;  ///< global: crs2, direct, isres, none; local: bobyqa, neldermead, sbplx, none
-  int evaluations = 0;    ///< its budget (maxeval)
+  std::string
+      algorithm;  ///< global: crs2, direct, isres, none; local: bobyqa, neldermead, sbplx, none
+  int evaluations = 0;  ///< its budget (maxeval)
 };
 
 struct TuneSpec {
   std::filesystem::path file;
   std::string name;
-  StudySpec study;                    ///< every candidate runs it
-  std::optional<StudySpec> holdout;   ///< the best is run on it once, to check overfitting
+  StudySpec study;                   ///< every candidate runs it
+  std::optional<StudySpec> holdout;  ///< the best is run on it once, to check overfitting
   std::vector<TuneParameter> parameters;
   Expression objective;
   std::vector<Constraint> constraints;
   TunePhase global{"crs2", 40};
   TunePhase local{"bobyqa", 30};
-  std::uint64_t seed = 1;             ///< NLopt's random seed (crs2, isres)
+  std::uint64_t seed = 1;  ///< NLopt's random seed (crs2, isres)
 };
 
 struct TuneLoadResult {
@@ -111,15 +112,15 @@ TuneLoadResult LoadTune(const std::filesystem::path& file);
 
 /// One candidate evaluated on a study.
 struct TuneEvaluation {
-  int index = 0;                     ///< 0-based, in the order NLopt asked
-  std::string phase;                 ///< the global or local algorithm's name
-  std::vector<double> x;             ///< the parameters' values
-  int runs = 0, not_ok = 0;          ///< the study's runs, those not ok (failed, diverged, lost)
+  int index = 0;             ///< 0-based, in the order NLopt asked
+  std::string phase;         ///< the global or local algorithm's name
+  std::vector<double> x;     ///< the parameters' values
+  int runs = 0, not_ok = 0;  ///< the study's runs, those not ok (failed, diverged, lost)
   std::map<Aggregate, double> aggregates;
-  double objective = 0.0;            ///< the objective (NaN when it could not be computed)
-  double violation = 0.0;            ///< the constraints' summed violation
-  bool feasible = false;             ///< every run ok, objective finite, every constraint holds
-  double penalized = 0.0;            ///< what NLopt minimises: objective, or a penalty above any
+  double objective = 0.0;  ///< the objective (NaN when it could not be computed)
+  double violation = 0.0;  ///< the constraints' summed violation
+  bool feasible = false;   ///< every run ok, objective finite, every constraint holds
+  double penalized = 0.0;  ///< what NLopt minimises: objective, or a penalty above any
 };
 
 /// A candidate's value on `study` with `overrides` added to every run: its runs on the worker
@@ -133,11 +134,11 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
 std::vector<std::string> TuneOverrides(const TuneSpec& tune, const std::vector<double>& x);
 
 struct TuneProgress {
-  int evaluations = 0;        ///< done so far (replayed ones included)
-  int budget = 0;             ///< global + local evaluations
+  int evaluations = 0;  ///< done so far (replayed ones included)
+  int budget = 0;       ///< global + local evaluations
   const TuneEvaluation* last = nullptr;
   const TuneEvaluation* best = nullptr;  ///< the best feasible one so far, or nullptr
-  bool replayed = false;      ///< `last` came from the journal
+  bool replayed = false;                 ///< `last` came from the journal
 };
 
 struct TuneOptions {

@@ -5,13 +5,12 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
-#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -19,17 +18,19 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <mutex>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "sim/arcos/arcos_server.hpp"
 #include "sim/arcos/firmware.hpp"
 #include "sim/arcos/sip.hpp"
-#include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/identify/identify.hpp"
+#include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -197,7 +198,8 @@ TEST(ArcosRobotTest, DrivesARobotOverASerialPort) {
       while (auto payload = receiver.Next()) {
         ++commands_seen;
         for (const Bytes& packet : firmware.Handle(*payload, t, 0.0)) {
-          ASSERT_EQ(write(master, packet.data(), packet.size()), static_cast<ssize_t>(packet.size()));
+          ASSERT_EQ(write(master, packet.data(), packet.size()),
+                    static_cast<ssize_t>(packet.size()));
         }
       }
       // every 100 ms: move by the firmware's velocity and report it
@@ -298,8 +300,8 @@ class ServeProcess {
       dup2(pipe_fds[1], STDOUT_FILENO);
       close(pipe_fds[0]);
       const std::string speed_text = std::to_string(speed);
-      std::vector<std::string> args = {TWISTBENCH_CLI, "serve", scenario, "--port", "0",
-                                       "--speed", speed_text};
+      std::vector<std::string> args = {TWISTBENCH_CLI, "serve",   scenario, "--port", "0",
+                                       "--speed",      speed_text};
       for (const std::string& set : sets) {
         args.push_back("--set");
         args.push_back(set);

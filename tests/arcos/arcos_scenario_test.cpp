@@ -1,8 +1,8 @@
 // `robot.backend: arcos` and `robot.arcos:` in the strict loader: whole messages, file:line:col.
-#include <gtest/gtest.h>
-
 #include <string>
 #include <string_view>
+
+#include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -51,8 +51,9 @@ TEST(ArcosScenarioTest, LoadsASerialDevice) {
   EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n"
                           "  arcos: {device: /dev/ttyS0, baud: 1234, host: x}\n")),
             (std::vector<std::string>{
-                At(6, 37, "robot.arcos.baud: must be one of 9600, 19200, 38400, 57600, 115200 "
-                          "(got 1234)"),
+                At(6, 37,
+                   "robot.arcos.baud: must be one of 9600, 19200, 38400, 57600, 115200 "
+                   "(got 1234)"),
                 At(6, 49, "robot.arcos.host: not used with a serial device (got x)")}));
   EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n"
                           "  arcos: {baud: 9600}\n")),

@@ -4,8 +4,6 @@
 // closed after its timeout; the record stops at its cap. Every loop is bounded in count and time.
 #include "sim/arcos/arcos_server.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +13,8 @@
 #include <random>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "arcos/loopback_client.hpp"
 #include "sim/arcos/commands.hpp"

@@ -2,10 +2,10 @@
 // (docs/arcos.md, "Wire format"): header FA FB, count, payload, checksum of big-endian pairs.
 #include "sim/arcos/packet.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "sim/arcos/commands.hpp"
 #include "sim/arcos/sip.hpp"

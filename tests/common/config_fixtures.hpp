@@ -28,7 +28,8 @@ inline std::string At(int line, int column, std::string_view rest) {
 /// error fails the calling test.
 inline Scenario LoadAsBundledScenario(const std::string& yaml,
                                       const std::vector<std::string>& overrides = {}) {
-  LoadResult r = LoadScenarioFromString(yaml, kSourceDir + "/scenarios/test_inline.yaml", overrides);
+  LoadResult r =
+      LoadScenarioFromString(yaml, kSourceDir + "/scenarios/test_inline.yaml", overrides);
   for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
   return r.scenario.value();
 }

@@ -3,10 +3,10 @@
 // engine tests run on each, built through its folder's factory, so a new engine is tested with
 // no line of its own.
 
-#include <gtest/gtest.h>
-
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "sim/hal/backend_factory.hpp"
 #include "sim/plant/plant_config.hpp"

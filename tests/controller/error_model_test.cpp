@@ -44,8 +44,7 @@ TEST(ErrorModelTest, DerivativeMatchesFiniteDifferencesOfKinematics) {
         mp.Evaluate(MoveUnicycle(robot, vr, wr, h), Ref(MoveUnicycle(virt, vd, wd, h), vd, wd));
     const TrackingError em =
         mm.Evaluate(MoveUnicycle(robot, vr, wr, -h), Ref(MoveUnicycle(virt, vd, wd, -h), vd, wd));
-    const Eigen::Vector2d fd((ep.e(0) - em.e(0)) / (2 * h),
-                             WrapAngle(ep.e(1) - em.e(1)) / (2 * h));
+    const Eigen::Vector2d fd((ep.e(0) - em.e(0)) / (2 * h), WrapAngle(ep.e(1) - em.e(1)) / (2 * h));
     const Eigen::Vector2d model_rate = e0.A + ErrorModel::B(e0, kD) * Eigen::Vector2d(vr, wr);
     EXPECT_NEAR(fd(0), model_rate(0), 1e-6) << "trial " << trial;
     EXPECT_NEAR(fd(1), model_rate(1), 1e-6 / e0.Lh_m) << "trial " << trial;
@@ -59,8 +58,8 @@ TEST(ErrorModelTest, DeterminantOfBIsDOverLh) {
   std::uniform_real_distribution<double> pos(-2.0, 2.0), ang(-M_PI, M_PI);
   for (int trial = 0; trial < 100; ++trial) {
     ErrorModel model(FormationConfig{}, kD);
-    const TrackingError e =
-        model.Evaluate({pos(rng), pos(rng), ang(rng)}, Ref({pos(rng), pos(rng), ang(rng)}, 0.3, 0.1));
+    const TrackingError e = model.Evaluate({pos(rng), pos(rng), ang(rng)},
+                                           Ref({pos(rng), pos(rng), ang(rng)}, 0.3, 0.1));
     ASSERT_GT(e.Lh_m, 1e-6);
     EXPECT_NEAR(ErrorModel::B(e, kD).determinant(), kD / e.Lh_m, 1e-12 * (1.0 + kD / e.Lh_m));
   }
@@ -72,8 +71,8 @@ TEST(ErrorModelTest, SolveCommandInvertsB) {
   std::uniform_real_distribution<double> pos(-2.0, 2.0), ang(-M_PI, M_PI), r(-1.0, 1.0);
   for (int trial = 0; trial < 100; ++trial) {
     ErrorModel model(FormationConfig{}, kD);
-    const TrackingError e =
-        model.Evaluate({pos(rng), pos(rng), ang(rng)}, Ref({pos(rng), pos(rng), ang(rng)}, 0.3, 0.1));
+    const TrackingError e = model.Evaluate({pos(rng), pos(rng), ang(rng)},
+                                           Ref({pos(rng), pos(rng), ang(rng)}, 0.3, 0.1));
     const Eigen::Vector2d rhs(r(rng), r(rng));
     const Twist2 u = ErrorModel::SolveCommand(e, kD, rhs(0), e.Lh_m * rhs(1));
     const Eigen::Vector2d back = ErrorModel::B(e, kD) * Eigen::Vector2d(u.v_mps, u.w_radps);

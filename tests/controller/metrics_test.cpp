@@ -34,8 +34,8 @@ TEST(MetricsTest, ReachingTimeIsTheFirstEntryThatLastsTheDwell) {
   for (int k = 0; k < 10; ++k) r[k].s = {s0[k], s1[k]};
   MetricsConfig config;  // dwell 2 s, band 0.02
   RunMetrics m = ComputeMetrics(r, config, 1.0);
-  EXPECT_DOUBLE_EQ(m.channel[0].reaching_time_s, 3.0);  // t = 1 left at t = 2; 3, 4, 5 stay
-  EXPECT_DOUBLE_EQ(m.channel[0].s_last_exit_s, 7.0);    // back out at t = 6
+  EXPECT_DOUBLE_EQ(m.channel[0].reaching_time_s, 3.0);    // t = 1 left at t = 2; 3, 4, 5 stay
+  EXPECT_DOUBLE_EQ(m.channel[0].s_last_exit_s, 7.0);      // back out at t = 6
   EXPECT_TRUE(std::isnan(m.channel[1].reaching_time_s));  // inside for 1 s when the run ends
   EXPECT_DOUBLE_EQ(m.channel[1].s_last_exit_s, 8.0);
   config.dwell_s = 0.0;  // the first sample inside

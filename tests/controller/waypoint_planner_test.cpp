@@ -1,13 +1,13 @@
 #include "controller/waypoint_planner.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <numbers>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "controller/reference.hpp"
 
@@ -161,15 +161,16 @@ TEST(WaypointPlannerTest, NeverExceedsSpeedYawRateLateralOrTangentialLimits) {
 // reference at 1 ms, where the spline's curvature between the 5 mm samples adds to it; the
 // other limits still hold
 TEST(WaypointPlannerTest, AngularAccelerationLimitHoldsOnThePapersPath) {
-  const std::vector<Eigen::Vector2d> points = {{0, 0},  {3, 0},   {4, 2.5}, {7, 2.5}, {10, 0.5},
-                                               {10, 5}, {6, 6},   {2, 5.5}, {0, 3}};
+  const std::vector<Eigen::Vector2d> points = {{0, 0},  {3, 0}, {4, 2.5}, {7, 2.5}, {10, 0.5},
+                                               {10, 5}, {6, 6}, {2, 5.5}, {0, 3}};
   PlannerLimits limits = Limits();
   const double unlimited_end = PlanWaypoints(points, limits)->EndTime();
   limits.alpha_max_radps2 = 0.5;
   const WaypointPlan plan = ComputeWaypointPlan(points, limits);
   double chord_peak = 0.0;
   for (std::size_t j = 0; j + 1 < plan.t_s.size(); ++j) {
-    const double dw = plan.kappa_radpm[j + 1] * plan.v_mps[j + 1] - plan.kappa_radpm[j] * plan.v_mps[j];
+    const double dw =
+        plan.kappa_radpm[j + 1] * plan.v_mps[j + 1] - plan.kappa_radpm[j] * plan.v_mps[j];
     chord_peak = std::max(chord_peak, std::abs(dw) / (plan.t_s[j + 1] - plan.t_s[j]));
     EXPECT_LE(plan.v_mps[j], plan.v_limit_mps[j] * (1.0 + 1e-12));
   }
@@ -189,9 +190,10 @@ TEST(WaypointPlannerTest, AngularAccelerationLimitHoldsOnThePapersPath) {
     if (w.size() >= 100) peak_ts = std::max(peak_ts, std::abs(s.w_radps - w[w.size() - 100]) / 0.1);
     w.push_back(s.w_radps);
   }
-  std::printf("[ measured ] peak |dw/dt| of the reference at 1 ms = %.6g, over 0.1 s = %.6g "
-              "rad/s^2\n",
-              peak, peak_ts);
+  std::printf(
+      "[ measured ] peak |dw/dt| of the reference at 1 ms = %.6g, over 0.1 s = %.6g "
+      "rad/s^2\n",
+      peak, peak_ts);
   // within 1.25 mm the spline's curvature can bend more than between the points checked
   // (observed 1.41 times at 1 ms); over a period that averages out to within 1 % (observed 0.5 %)
   EXPECT_LE(peak_ts, 0.5 * 1.01);

@@ -17,9 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   constexpr std::string_view kSet = "--set ";
   while (text.substr(0, kSet.size()) == kSet) {
     const std::size_t end = text.find('\n');
-    overrides.emplace_back(text.substr(kSet.size(), end == std::string_view::npos
-                                                        ? std::string_view::npos
-                                                        : end - kSet.size()));
+    overrides.emplace_back(text.substr(
+        kSet.size(), end == std::string_view::npos ? std::string_view::npos : end - kSet.size()));
     text = end == std::string_view::npos ? std::string_view() : text.substr(end + 1);
   }
   const twistbench::LoadResult loaded = twistbench::LoadScenarioFromString(

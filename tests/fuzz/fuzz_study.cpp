@@ -20,7 +20,8 @@ namespace {
 // <tmp>/twistbench-fuzz-<pid>/scenarios/studies/input.yaml, beside links to the bundled files
 fs::path StudyPath() {
   static const fs::path path = [] {
-    const fs::path root = fs::temp_directory_path() / ("twistbench-fuzz-" + std::to_string(getpid()));
+    const fs::path root =
+        fs::temp_directory_path() / ("twistbench-fuzz-" + std::to_string(getpid()));
     const fs::path source = TWISTBENCH_SOURCE_DIR;
     for (const char* folder : {"scenarios", "models"}) {
       for (const auto& entry : fs::recursive_directory_iterator(source / folder)) {
@@ -35,7 +36,8 @@ fs::path StudyPath() {
     }
     std::atexit([] {
       std::error_code ec;
-      fs::remove_all(fs::temp_directory_path() / ("twistbench-fuzz-" + std::to_string(getpid())), ec);
+      fs::remove_all(fs::temp_directory_path() / ("twistbench-fuzz-" + std::to_string(getpid())),
+                     ec);
     });
     return root / "scenarios" / "studies" / "input.yaml";
   }();

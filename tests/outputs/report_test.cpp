@@ -2,11 +2,11 @@
 // what a reader must find on it, what must be escaped, and the folders it refuses.
 #include "sim/outputs/report.hpp"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "sim/study/compare.hpp"
 
@@ -22,8 +22,8 @@ void Write(const fs::path& path, const std::string& text) {
 
 // a scratch folder of the test's own, empty
 fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("twistbench_report_test_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("twistbench_report_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -37,9 +37,10 @@ std::size_t Count(const std::string& text, const std::string& what) {
 
 // a whole PNG as the page checks it: the signature, an IHDR chunk (a 1 x 1 image) first and the
 // IEND chunk last; embedded as is (the page does not decode images)
-const std::string kPng = std::string("\x89PNG\r\n\x1a\n", 8) +
-                         std::string("\0\0\0\x0dIHDR\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0\x90\x77\x53\xde", 25) +
-                         std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+const std::string kPng =
+    std::string("\x89PNG\r\n\x1a\n", 8) +
+    std::string("\0\0\0\x0dIHDR\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0\x90\x77\x53\xde", 25) +
+    std::string("\0\0\0\0IEND\xae\x42\x60\x82", 12);
 
 TEST(ReportTest, Base64MatchesRfc4648) {
   // RFC 4648 section 10
@@ -65,7 +66,7 @@ TEST(ReportTest, RunPageHasStatusMetricsImagesAndTheScenarioEscaped) {
   Write(dir / "plots" / "error_Lh.png", kPng);
   Write(dir / "plots" / "notes.png", "not an image");
   Write(dir / "plots" / "cut.png", kPng.substr(0, kPng.size() - 5));  // a write cut short
-  Write(dir / "plots" / ".error_phi.png.tmp.png", kPng);            // a plot script's temporary
+  Write(dir / "plots" / ".error_phi.png.tmp.png", kPng);              // a plot script's temporary
   Write(dir / "snapshots" / "t000.0s_top.png", kPng);
 
   FolderKind kind = FolderKind::kStudy;
@@ -127,8 +128,9 @@ TEST(ReportTest, StudyPageTabulatesEachPointAndListsTheFailedRunsWithTheirReason
   EXPECT_NE(html.find("No plots in this folder"), std::string::npos);
   // the success table: a column for the sweep key and one per controller; a point a controller
   // lacks is an empty cell
-  EXPECT_NE(html.find("<th><code>k</code></th><th><code>stsmc</code></th><th><code>smc</code></th>"),
-            std::string::npos);
+  EXPECT_NE(
+      html.find("<th><code>k</code></th><th><code>stsmc</code></th><th><code>smc</code></th>"),
+      std::string::npos);
   EXPECT_NE(html.find("<tr><td>2</td><td><span class=\"bad\">0 %</span> (1)</td><td></td></tr>"),
             std::string::npos);
   EXPECT_NE(html.find("<td>0.25 &plusmn; 0.01<br><small>0.25 / 0.26 / 0.26</small></td>"),
@@ -193,9 +195,11 @@ TEST(ReportTest, TunePageShowsTheBestTheHistoryAndWhetherItFinished) {
   EXPECT_NE(html.find("3 evaluations, 2 feasible"), std::string::npos);
   EXPECT_NE(html.find("not finished"), std::string::npos);
   EXPECT_NE(html.find("So far: evaluation 2, objective 0.125."), std::string::npos);
-  EXPECT_NE(html.find("<tr class=\"ok\"><td>2</td><td>bobyqa</td><td>1.75</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"ok\"><td>2</td><td>bobyqa</td><td>1.75</td>"),
+            std::string::npos);
   EXPECT_NE(html.find("<tr class=\"bad\"><td>1</td>"), std::string::npos);  // infeasible
-  Write(dir / "best.yaml", "# twistbench tune t\nname: gains\noverrides:\n  - \"controller.ke[0]=1.75\"\n");
+  Write(dir / "best.yaml",
+        "# twistbench tune t\nname: gains\noverrides:\n  - \"controller.ke[0]=1.75\"\n");
   html = ReportHtml(dir, kind, images, error);
   ASSERT_EQ(error, "");
   EXPECT_NE(html.find("<h1>Tune gains</h1>"), std::string::npos);
@@ -218,7 +222,8 @@ TEST(ReportTest, RefusesFoldersAndFilesItCannotMakeAPageOf) {
   const fs::path bad = Scratch("bad_json");
   Write(bad / "metrics.json", "{\n  \"scenario\": \"x\",\n  \"status\": ok\n}\n");
   EXPECT_EQ(ReportHtml(bad, kind, images, error), "");
-  EXPECT_NE(error.find((bad / "metrics.json").string() + ":3:13: not valid JSON"), std::string::npos)
+  EXPECT_NE(error.find((bad / "metrics.json").string() + ":3:13: not valid JSON"),
+            std::string::npos)
       << error;
 
   // a key missing or of the wrong type: named, with its path

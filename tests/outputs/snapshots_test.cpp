@@ -1,8 +1,6 @@
 // The `snapshots:` scenario key and the scene builder of sim/outputs/snapshots.cpp.
 #include "sim/outputs/snapshots.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,8 +9,10 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/run/recorder.hpp"
+#include <gtest/gtest.h>
+
 #include "common/config_fixtures.hpp"
+#include "sim/run/recorder.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::snapshots {
@@ -69,8 +69,8 @@ TEST(SnapshotSpecTest, DefaultsToTopAt1280x720) {
 }
 
 TEST(SnapshotSpecTest, OverridesCreateTheKeyAndIndexTheSize) {
-  const LoadResult r = Load("", {"snapshots.every_s=5", "snapshots.size_px[1]=200",
-                                 "snapshots.camera=chase"});
+  const LoadResult r =
+      Load("", {"snapshots.every_s=5", "snapshots.size_px[1]=200", "snapshots.camera=chase"});
   ASSERT_TRUE(r.errors.empty()) << Messages(r).front();
   const SnapshotSpec& s = *r.scenario->snapshots;
   EXPECT_EQ(s.every_s, 5.0);
@@ -80,11 +80,12 @@ TEST(SnapshotSpecTest, OverridesCreateTheKeyAndIndexTheSize) {
 
 TEST(SnapshotSpecTest, TimesAndEveryExcludeEachOther) {
   EXPECT_EQ(Messages(Load("snapshots: {times_s: [1], every_s: 2}\n")),
-            std::vector<std::string>{At(7, 36, "snapshots.every_s: give times_s or every_s, not "
-                                               "both (got every_s: 2 with times_s)")});
-  EXPECT_EQ(Messages(Load("snapshots: {camera: top}\n")),
-            std::vector<std::string>{
-                At(7, 12, "snapshots: expected times_s or every_s (got neither)")});
+            std::vector<std::string>{At(7, 36,
+                                        "snapshots.every_s: give times_s or every_s, not "
+                                        "both (got every_s: 2 with times_s)")});
+  EXPECT_EQ(
+      Messages(Load("snapshots: {camera: top}\n")),
+      std::vector<std::string>{At(7, 12, "snapshots: expected times_s or every_s (got neither)")});
 }
 
 TEST(SnapshotSpecTest, TimesMustLieInTheRun) {
@@ -95,12 +96,12 @@ TEST(SnapshotSpecTest, TimesMustLieInTheRun) {
   EXPECT_EQ(Messages(Load("snapshots: {times_s: []}\n")),
             std::vector<std::string>{
                 At(7, 22, "snapshots.times_s: expected at least one time (got an empty list)")});
-  EXPECT_EQ(Messages(Load("snapshots: {times_s: 5}\n")),
-            std::vector<std::string>{
-                At(7, 22, "snapshots.times_s: expected a list of times (got 5)")});
-  EXPECT_EQ(Messages(Load("snapshots: {times_s: [soon]}\n")),
-            std::vector<std::string>{
-                At(7, 23, "snapshots.times_s[0]: expected a number (got soon)")});
+  EXPECT_EQ(
+      Messages(Load("snapshots: {times_s: 5}\n")),
+      std::vector<std::string>{At(7, 22, "snapshots.times_s: expected a list of times (got 5)")});
+  EXPECT_EQ(
+      Messages(Load("snapshots: {times_s: [soon]}\n")),
+      std::vector<std::string>{At(7, 23, "snapshots.times_s[0]: expected a number (got soon)")});
 }
 
 TEST(SnapshotSpecTest, EveryMustBePositive) {
@@ -109,11 +110,11 @@ TEST(SnapshotSpecTest, EveryMustBePositive) {
 }
 
 TEST(SnapshotSpecTest, SizeMustBeTwoWholeNumbersIn16To8192) {
-  EXPECT_EQ(Messages(Load("snapshots: {every_s: 1, size_px: [8, 9000]}\n")),
-            (std::vector<std::string>{
-                At(7, 35, "snapshots.size_px[0]: must be a whole number in [16, 8192] (got 8)"),
-                At(7, 38,
-                   "snapshots.size_px[1]: must be a whole number in [16, 8192] (got 9000)")}));
+  EXPECT_EQ(
+      Messages(Load("snapshots: {every_s: 1, size_px: [8, 9000]}\n")),
+      (std::vector<std::string>{
+          At(7, 35, "snapshots.size_px[0]: must be a whole number in [16, 8192] (got 8)"),
+          At(7, 38, "snapshots.size_px[1]: must be a whole number in [16, 8192] (got 9000)")}));
   EXPECT_EQ(Messages(Load("snapshots: {every_s: 1, size_px: [320.5, 240]}\n")),
             std::vector<std::string>{At(
                 7, 35, "snapshots.size_px[0]: must be a whole number in [16, 8192] (got 320.5)")});
@@ -140,8 +141,7 @@ TEST(SnapshotSpecTest, CameraIsAPresetOrAFreeCamera) {
           At(9, 60, "snapshots.camera.fov_deg: must be in (0, 180) (got 180)"),
           At(9, 65, "snapshots.camera.fov: unknown key")}));
   EXPECT_EQ(Messages(Load("snapshots: {every_s: 1, camera: {eye_m: [0, 0, 1]}}\n")),
-            std::vector<std::string>{
-                At(7, 33, "snapshots.camera.target_m: missing required key")});
+            std::vector<std::string>{At(7, 33, "snapshots.camera.target_m: missing required key")});
 }
 
 TEST(SnapshotSpecTest, UnknownKeySuggestsTheNearest) {
@@ -191,7 +191,8 @@ TEST(SnapshotsTest, SceneShowsPathsRobotsTerrainAndActivePushes) {
   for (int k = 0; k <= 100; ++k) {
     const double t = 0.1 * k;
     rows.push_back({t, Pose2{0.3 * t, 0.01, 0.0}, Pose2{0.3 * t, 0.02, 0.0},
-                    Pose2{0.3 * t + 0.2, 0.0, 0.0}, k == 50 ? std::vector<int>{3} : std::vector<int>{}});
+                    Pose2{0.3 * t + 0.2, 0.0, 0.0},
+                    k == 50 ? std::vector<int>{3} : std::vector<int>{}});
   }
   const std::vector<Eigen::Vector2d> desired = DesiredPath(sc);
   EXPECT_EQ(desired.size(), 101u);  // 10 s at 0.1 s, both ends
@@ -271,7 +272,8 @@ TEST(SnapshotsTest, LogCsvWithABadValueOrTimesGoingBackIsRefusedAtItsPlace) {
             log + ":3:7: y_m: expected a finite number (got nan)");
   EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,0,\n0.1,0,0,0,0,0,0,0,0,1e999,\n"),
             log + ":3:21: thetad_rad: expected a finite number (got 1e999)");
-  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,,\n"), log + ":2:19: thetad_rad: expected a finite number (got nothing)");
+  EXPECT_EQ(read("0,0,0,0,0,0,0,0,0,,\n"),
+            log + ":2:19: thetad_rad: expected a finite number (got nothing)");
   // times that go back (rows sorted the wrong way) are named, not reported as "0 .. 75 s"
   EXPECT_EQ(read("0.2,0,0,0,0,0,0,0,0,0,\n0.1,0,0,0,0,0,0,0,0,0,\n"),
             log + ":3:1: t_s: times must increase from row to row (got 0.1 after 0.2)");

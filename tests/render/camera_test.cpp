@@ -1,9 +1,9 @@
 #include "render/camera.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 namespace twistbench::render {
 namespace {

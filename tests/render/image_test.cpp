@@ -1,8 +1,8 @@
 #include "render/image.hpp"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "tests/render/test_paths.hpp"
 

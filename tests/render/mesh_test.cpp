@@ -1,10 +1,10 @@
 #include "render/mesh.hpp"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "tests/render/test_paths.hpp"
 

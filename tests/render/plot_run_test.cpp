@@ -1,10 +1,11 @@
 // tools/plot_run.py run as the CLI runs it: /usr/bin/python3 with Debian's matplotlib
-#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "render/image.hpp"
 #include "tests/render/test_paths.hpp"

@@ -1,8 +1,8 @@
 #include "render/polygon.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace twistbench::render {
 namespace {

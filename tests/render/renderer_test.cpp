@@ -1,12 +1,12 @@
 #include "render/renderer.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "tests/render/test_paths.hpp"
 

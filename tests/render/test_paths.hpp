@@ -1,10 +1,10 @@
 #pragma once
 // paths the render tests share: the source tree's files and a fresh scratch folder per test
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace twistbench::render::testing {
 

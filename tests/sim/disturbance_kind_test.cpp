@@ -4,15 +4,15 @@
 
 #include "sim/scenario/disturbance_kind.hpp"
 
-#include <fmt/format.h>
-#include <gtest/gtest.h>
-
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
 
 namespace twistbench {
 namespace {

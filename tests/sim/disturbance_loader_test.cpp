@@ -1,7 +1,5 @@
 #include "sim/scenario/disturbance_loader.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +7,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
 #include "sim/scenario/disturbance.hpp"

@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "common/config_fixtures.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/run/disturbed_robot.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -40,7 +40,9 @@ const LogRow& At(const RunResult& r, double t) {
   return r.rows.at(static_cast<std::size_t>(std::llround(t / 0.1)));
 }
 
-void Measured(const char* what, double value) { std::printf("[ measured ] %s = %.6g\n", what, value); }
+void Measured(const char* what, double value) {
+  std::printf("[ measured ] %s = %.6g\n", what, value);
+}
 
 // a 100 N push along +y for 0.2 s: more than the tyres' and the caster's lateral friction
 // (0.9 x 88 N at most), so the robot slides sideways before the controller brings it back (a
@@ -84,7 +86,8 @@ TEST(DisturbanceTest, LowFrictionPatchRaisesSlip) {
     int n = 0;
     for (const LogRow& row : r.rows) {
       if (row.true_pose.x_m < 1.2 || row.true_pose.x_m > 2.8) continue;
-      sum += std::abs(row.telemetry.lateral_slip_mps[0]) + std::abs(row.telemetry.lateral_slip_mps[1]);
+      sum +=
+          std::abs(row.telemetry.lateral_slip_mps[0]) + std::abs(row.telemetry.lateral_slip_mps[1]);
       ++n;
     }
     return sum / std::max(n, 1);
@@ -116,7 +119,8 @@ TEST(DisturbanceTest, PayloadRaisesWheelTorques) {
     return sum / n;
   };
   std::string yaml = kStraight;
-  yaml.replace(yaml.find("[[0, 0.3, 0]]"), 13, "[[0, 0, 0], [1, 0, 0], [1.5, 0.5, 0], [3, 0.5, 0]]");
+  yaml.replace(yaml.find("[[0, 0.3, 0]]"), 13,
+               "[[0, 0, 0], [1, 0, 0], [1.5, 0.5, 0], [3, 0.5, 0]]");
   yaml.replace(yaml.find("x_m: -0.412132"), 14, "x_m: -0.412132");
   Scenario sc = Load(yaml, {"controller.feedback=ground_truth", "duration_s=3"});
   const RunResult light = RunScenario(sc);
@@ -169,7 +173,8 @@ TEST(DisturbanceTest, VelocityInputBiasOnKinematic) {
   Scenario sc = Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"});
   sc.disturbances.push_back(
       Disturbance("{type: velocity_input, start_s: 5, duration_s: 1, v_bias_mps: 0.1}"));
-  const RunResult calm = RunScenario(Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"}));
+  const RunResult calm =
+      RunScenario(Load(kStraight, {"robot.backend=kinematic", "controller.type=fl"}));
   const RunResult biased = RunScenario(sc);
   // 0.1 m/s for 1 s: 10 cm ahead at 6 s, less what the controller has taken back by then
   const double ahead = At(biased, 6.0).true_pose.x_m - At(calm, 6.0).true_pose.x_m;
@@ -268,11 +273,12 @@ TEST(DisturbanceTest, EncoderFaultsShowInTheTicks) {
 
 // gyro drift: the bias grows linearly, so the heading error grows with the square of time
 TEST(DisturbanceTest, GyroDriftGrowsQuadratically) {
-  Scenario sc = Load(kStraight, {"robot.backend=kinematic", "duration_s=10",
-                                 "controller.feedback=ground_truth"});
+  Scenario sc = Load(
+      kStraight, {"robot.backend=kinematic", "duration_s=10", "controller.feedback=ground_truth"});
   sc.disturbances.push_back(Disturbance("{type: gyro_drift, drift_radps_per_s: 0.002}"));
   const RunResult r = RunScenario(sc);
-  // heading error = drift t^2 / 2 = 0.1 rad at 10 s (the ground-truth loop keeps the truth on track)
+  // heading error = drift t^2 / 2 = 0.1 rad at 10 s (the ground-truth loop keeps the truth on
+  // track)
   const LogRow& last = r.rows.back();
   EXPECT_NEAR(last.odometry_pose.theta_rad - last.true_pose.theta_rad, 0.1, 2e-3);
 }

@@ -62,7 +62,8 @@ TEST(DynamicRobotTest, AStepFromMotionDecaysFromWhereItWas) {
   for (int k = 1; k <= 1000; ++k) {
     spin.Step(1e-3);
     EXPECT_NEAR(spin.GroundTruthTwist().w_radps,
-                0.8 / kTheta[5] * (1.0 - std::exp(-1e-3 * k / tau_w)), 1e-10);  // RK4, h/tau = 1/200
+                0.8 / kTheta[5] * (1.0 - std::exp(-1e-3 * k / tau_w)),
+                1e-10);  // RK4, h/tau = 1/200
   }
 }
 

@@ -1,11 +1,11 @@
 // The simulated robot on each physics engine (Bullet, MuJoCo): the same checks against first
 // principles and the model file's data, from rest and from motion, on both.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
 #include "common/engines.hpp"
@@ -53,8 +53,8 @@ class EngineRobotTest : public ::testing::TestWithParam<BackendType> {
     for (long k = 0; k < steps; ++k) {
       plant_->Step(1.0 / config_.physics_rate_hz);
       const PlantTelemetry t = plant_->Telemetry();
-      peak_torque_ = std::max(
-          {peak_torque_, std::abs(t.motor_torque_nm[0]), std::abs(t.motor_torque_nm[1])});
+      peak_torque_ =
+          std::max({peak_torque_, std::abs(t.motor_torque_nm[0]), std::abs(t.motor_torque_nm[1])});
       if (k % every == 0) trail_.push_back(plant_->GroundTruthPose());
     }
   }
@@ -209,8 +209,8 @@ TEST_P(EngineRobotTest, CasterNeverBlocksATurn) {
 TEST_P(EngineRobotTest, EncodersCountForwardInWholeTicks) {
   Drive({0.3, 0.0}, 2.0);
   const SensorState s = Read(2.0);
-  const double expected = 0.3 * 2.0 / config_.model.geometry.wheel_radius_m /
-                          (2.0 * M_PI) * config_.model.encoder_ticks_per_wheel_rev;
+  const double expected = 0.3 * 2.0 / config_.model.geometry.wheel_radius_m / (2.0 * M_PI) *
+                          config_.model.encoder_ticks_per_wheel_rev;
   for (int i = 0; i < 2; ++i) {
     EXPECT_GT(s.encoder_ticks[i], 0);
     EXPECT_NEAR(static_cast<double>(s.encoder_ticks[i]), expected, 0.02 * expected);

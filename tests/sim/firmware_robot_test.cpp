@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include "common/pioneer_model.hpp"
-
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -19,7 +18,6 @@ using testing::Measured;
 using testing::PioneerModel;
 
 const DriveGeometry kGeometry{0.0975, 0.33};
-
 
 FirmwareLimits Limits() {
   FirmwareLimits l;
@@ -119,7 +117,6 @@ TEST(FirmwareRobotTest, KinematicRobotFollowsTheRampExactly) {
   EXPECT_EQ(robot.GroundTruthTwist().v_mps, 0.0);
   EXPECT_FALSE(robot.Write(3.0, {NAN, 0.0}).ok);
 }
-
 
 // on the Bullet robot a 0.6 m/s step takes v / a = 2 s at the model's 0.3 m/s^2: half of it
 // after 1 s, within the velocity loop's lag (~50 ms: 0.3 m/s^2 x 0.05 s = 0.015 m/s); without

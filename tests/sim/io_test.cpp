@@ -1,9 +1,4 @@
 // sim/io: the one CSV reader and the all-or-nothing outputs (a file, a folder of files).
-#include "sim/io/atomic_file.hpp"
-#include "sim/io/csv.hpp"
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +6,11 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/csv.hpp"
 
 namespace twistbench {
 namespace {
@@ -78,7 +78,8 @@ class FolderTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("twistbench_folder_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            ("twistbench_folder_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -137,8 +138,10 @@ TEST_F(FolderTest, AFolderThatIsNotASetIsRefusedAndKept) {
   const fs::path before = fs::current_path();
   fs::create_directories(root_ / "cwd" / "inner");
   fs::current_path(root_ / "cwd" / "inner");
-  EXPECT_EQ(CheckReplaceableFolder(".", kRun), ". is the current folder or holds it: choose another");
-  EXPECT_EQ(CheckReplaceableFolder("..", kRun), ".. is the current folder or holds it: choose another");
+  EXPECT_EQ(CheckReplaceableFolder(".", kRun),
+            ". is the current folder or holds it: choose another");
+  EXPECT_EQ(CheckReplaceableFolder("..", kRun),
+            ".. is the current folder or holds it: choose another");
   fs::current_path(before);
   EXPECT_EQ(CheckReplaceableFolder(root_ / "absent", kRun), "");
 }

@@ -5,7 +5,8 @@
 // declared or read (the struct as the schema) must leave every line as it is:
 // the same problems, in the same order, at the same file:line:col, with the same words. After
 // a deliberate change of a message, regenerate with
-//   TWISTBENCH_UPDATE_GOLDEN=1 build/tests/twistbench_sim_tests --gtest_filter='LoaderMessagesTest.*'
+//   TWISTBENCH_UPDATE_GOLDEN=1 build/tests/twistbench_sim_tests
+//   --gtest_filter='LoaderMessagesTest.*'
 // and say in the commit why it changed. Paths are written relative to the source folder.
 #include <algorithm>
 #include <cstdlib>
@@ -182,7 +183,8 @@ TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
   ASSERT_EQ(ReadText(kSource / "scenarios" / "paper_path_bullet.yaml").find("physics_rate_hz"),
             std::string::npos);
   EXPECT_NE(b.find(fmt::format("\nphysics_rate_hz: {}\n", kDefaultPhysicsRateHz)),
-            std::string::npos) << b;
+            std::string::npos)
+      << b;
   EXPECT_NE(b.find("\n  bullet:\n    solver_iterations: 10\n"), std::string::npos) << b;
   EXPECT_NE(b.find("\n  sensors:\n    gyro_rate_hz: 100\n"), std::string::npos) << b;
   EXPECT_NE(b.find("\n  phi_d_deg: -135\n"), std::string::npos) << b;
@@ -211,11 +213,13 @@ TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
   EXPECT_EQ(a.find("v_max_mps"), std::string::npos) << a;
   EXPECT_EQ(a.find("timeout_s"), std::string::npos) << a;
   EXPECT_NE(a.find("\n  period_s: 0.1\n"), std::string::npos) << a;
-  const LoadResult arcos_again = LoadScenarioFromString(a, kSource / "scenarios" / "arcos_record.yaml");
+  const LoadResult arcos_again =
+      LoadScenarioFromString(a, kSource / "scenarios" / "arcos_record.yaml");
   EXPECT_TRUE(arcos_again.errors.empty()) << a;
   // a velocity profile starts its virtual robot at a stated pose
   EXPECT_NE(a.find("\n  initial_pose:\n    x_m: 0\n    y_m: 0\n    theta_deg: 0\n"),
-            std::string::npos) << a;
+            std::string::npos)
+      << a;
 
   // a default that means "not given" is not stated: snapshots at times_s get no every_s: 0
   const fs::path paper = kSource / "scenarios" / "paper_path.yaml";

@@ -47,8 +47,9 @@ TEST_P(MujocoScenarioTest, RunsOnMujoco) {
 INSTANTIATE_TEST_SUITE_P(Bundled, MujocoScenarioTest, ::testing::ValuesIn(BundledScenarios()),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string name = p.param.substr(0, p.param.size() - 5);
-                           std::replace_if(name.begin(), name.end(),
-                                           [](char c) { return !std::isalnum(c); }, '_');
+                           std::replace_if(
+                               name.begin(), name.end(), [](char c) { return !std::isalnum(c); },
+                               '_');
                            return name;
                          });
 

@@ -25,8 +25,8 @@ namespace {
 
 struct AccuracyCase {
   const char* name;
-  const char* file;     // under scenarios/
-  const char* backend;  // robot.backend
+  const char* file;                         // under scenarios/
+  const char* backend;                      // robot.backend
   std::vector<std::string> overrides = {};  // what the study sets (tools/physics_manoeuvres.py)
 };
 
@@ -66,9 +66,12 @@ TEST_P(PhysicsAccuracyTest, DefaultStaysWithinItsMeasuredAccuracyOfTheFinestSett
   const auto near = [](double x, double y, double floor) {
     return std::abs(x - y) <= std::max(0.02 * std::abs(y), floor);
   };
-  EXPECT_TRUE(near(m.channel[0].rms, f.channel[0].rms, 1e-3)) << m.channel[0].rms << " vs " << f.channel[0].rms;
-  EXPECT_TRUE(near(m.channel[0].max_abs, f.channel[0].max_abs, 1e-3)) << m.channel[0].max_abs << " vs " << f.channel[0].max_abs;
-  EXPECT_TRUE(near(m.channel[1].rms, f.channel[1].rms, 2e-3)) << m.channel[1].rms << " vs " << f.channel[1].rms;
+  EXPECT_TRUE(near(m.channel[0].rms, f.channel[0].rms, 1e-3))
+      << m.channel[0].rms << " vs " << f.channel[0].rms;
+  EXPECT_TRUE(near(m.channel[0].max_abs, f.channel[0].max_abs, 1e-3))
+      << m.channel[0].max_abs << " vs " << f.channel[0].max_abs;
+  EXPECT_TRUE(near(m.channel[1].rms, f.channel[1].rms, 2e-3))
+      << m.channel[1].rms << " vs " << f.channel[1].rms;
   EXPECT_TRUE(near(m.tv_w_cmd_radps_per_s, f.tv_w_cmd_radps_per_s, 1e-2))
       << m.tv_w_cmd_radps_per_s << " vs " << f.tv_w_cmd_radps_per_s;
 }
@@ -80,7 +83,8 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{"bullet_spin", "physics/spin.yaml", "bullet"},
                       AccuracyCase{"bullet_circle", "physics/circle.yaml", "bullet"},
                       AccuracyCase{"bullet_straight_stop", "physics/straight_stop.yaml", "bullet"},
-                      AccuracyCase{"bullet_friction_patch", "disturbances/friction_patch.yaml",
+                      AccuracyCase{"bullet_friction_patch",
+                                   "disturbances/friction_patch.yaml",
                                    "bullet",
                                    {"disturbances[0].friction=0.02",
                                     "disturbances[0].lateral_friction=0.02"}},

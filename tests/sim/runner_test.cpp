@@ -3,11 +3,11 @@
 #include <cmath>
 #include <string>
 
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
-#include "sim/run/recorder.hpp"
 #include "common/config_fixtures.hpp"
+#include "sim/run/recorder.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
@@ -82,8 +82,9 @@ TEST(RunnerTest, SmcConvergesOnVelocityProfile) {
 class PaperPathTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PaperPathTest, TracksTheWaypointPathAfterReaching) {
-  LoadResult loaded = LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_ideal.yaml",
-                                   {std::string("controller.type=") + GetParam()});
+  LoadResult loaded =
+      LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_ideal.yaml",
+                   {std::string("controller.type=") + GetParam()});
   ASSERT_TRUE(loaded.scenario.has_value());
   const RunResult r = RunScenario(*loaded.scenario);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
@@ -119,8 +120,8 @@ TEST(RunnerTest, ZeroOrderHoldBetweenPeriods) {
   const RunResult r = RunScenario(sc);
   ASSERT_EQ(r.rows.size(), 3u);
   const Twist2 held = TwistFromWheelSpeeds(r.rows[0].control.wheels, sc.robot.model.geometry);
-  EXPECT_NEAR(r.rows[1].true_pose.theta_rad - r.rows[0].true_pose.theta_rad,
-              held.w_radps * 0.1, 1e-12);
+  EXPECT_NEAR(r.rows[1].true_pose.theta_rad - r.rows[0].true_pose.theta_rad, held.w_radps * 0.1,
+              1e-12);
   EXPECT_NEAR(r.rows[1].robot_twist.v_mps, held.v_mps, 1e-12);
 }
 
@@ -144,7 +145,8 @@ TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
 double TimeAbove(const RunResult& r, double threshold_m) {
   double first_above = NAN;
   for (const LogRow& row : r.rows) {
-    if (std::abs(row.true_error.e(0)) > threshold_m && std::isnan(first_above)) first_above = row.t_s;
+    if (std::abs(row.true_error.e(0)) > threshold_m && std::isnan(first_above))
+      first_above = row.t_s;
     if (std::abs(row.true_error.e(0)) <= threshold_m) first_above = NAN;
   }
   return r.rows.back().t_s - first_above;
@@ -185,16 +187,18 @@ TEST(RunnerTest, ARobotThatFallsBehindEndsAsLost) {
 // within 3 Lh_d of the formation, so it is not lost; it is flagged wound_up, and the paper's path
 // from its bundled start is not
 TEST(RunnerTest, AWoundUpRunIsFlagged) {
-  LoadResult loaded = LoadScenario(
-      std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/step_turn.yaml",
-      {"duration_s=25", "metrics.transient_s=10", "robot.initial_pose.x_m=-0.5",
-       "robot.initial_pose.theta_deg=180"});
+  LoadResult loaded =
+      LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/step_turn.yaml",
+                   {"duration_s=25", "metrics.transient_s=10", "robot.initial_pose.x_m=-0.5",
+                    "robot.initial_pose.theta_deg=180"});
   ASSERT_TRUE(loaded.scenario);
   const RunResult r = RunScenario(*loaded.scenario);
   EXPECT_EQ(r.status, RunStatus::kOk) << r.reason;
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_EQ(r.warnings[0].rfind("wound_up: the command was beyond limits.windup_ratio = 2 times "
-                                "the firmware's caps (1 m/s, 1.745 rad/s) in ", 0), 0u)
+                                "the firmware's caps (1 m/s, 1.745 rad/s) in ",
+                                0),
+            0u)
       << r.warnings[0];
   // the share the warning gives, counted here from the rows
   const double cap_v = 2.0 * 1.0, cap_w = 2.0 * 1.745;
@@ -206,13 +210,15 @@ TEST(RunnerTest, AWoundUpRunIsFlagged) {
   EXPECT_GT(beyond, 0.5 * static_cast<double>(r.rows.size()));
   EXPECT_NE(r.warnings[0].find(fmt::format("in {:.1f} % of the periods",
                                            100.0 * beyond / static_cast<double>(r.rows.size()))),
-            std::string::npos) << r.warnings[0];
+            std::string::npos)
+      << r.warnings[0];
   EXPECT_GT(r.metrics.peak_w_cmd_radps, 8.0 * 1.745);
   // a share above the run's own is not flagged
   loaded.scenario->limits.windup_share = 0.99;
   EXPECT_TRUE(RunWarnings(*loaded.scenario, r.rows).empty());
   // nor is the paper's path from its bundled start
-  LoadResult paper = LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml");
+  LoadResult paper =
+      LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path.yaml");
   ASSERT_TRUE(paper.scenario);
   EXPECT_TRUE(RunScenario(*paper.scenario).warnings.empty());
 }
@@ -220,9 +226,8 @@ TEST(RunnerTest, AWoundUpRunIsFlagged) {
 // the remedy for the firmware's ramps: the controller limits its own command rate to what the
 // firmware passes, and freezes the integral and sigma while it does
 TEST(RunnerTest, CommandRateLimitsBoundEachPeriodsChange) {
-  const RunResult r =
-      RunScenario(Load(kProfile, {"controller.limits.dv_max_mps2=0.3",
-                                  "controller.limits.dw_max_radps2=1.745"}));
+  const RunResult r = RunScenario(Load(
+      kProfile, {"controller.limits.dv_max_mps2=0.3", "controller.limits.dw_max_radps2=1.745"}));
   ASSERT_EQ(r.status, RunStatus::kOk) << r.reason;
   Twist2 last;
   int limited = 0;
@@ -274,8 +279,9 @@ TEST(BulletRunTest, StsmcTracksPaperPathOnBullet) {
   double odometry_error = 0.0;
   for (const LogRow& row : r.rows) {
     EXPECT_EQ(row.feedback_pose.x_m, row.odometry_pose.x_m);
-    odometry_error = std::max(odometry_error, std::hypot(row.odometry_pose.x_m - row.true_pose.x_m,
-                                                         row.odometry_pose.y_m - row.true_pose.y_m));
+    odometry_error =
+        std::max(odometry_error, std::hypot(row.odometry_pose.x_m - row.true_pose.x_m,
+                                            row.odometry_pose.y_m - row.true_pose.y_m));
   }
   EXPECT_LT(odometry_error, 0.02);
 }
@@ -332,23 +338,24 @@ namespace {
 enum class Effect {
   kLog,      // the log changes
   kMetrics,  // metrics.json changes (a metrics setting)
-  kRecord,   // what is recorded about the run, not the run: name, seed without draws, output, snapshots
+  kRecord,   // what is recorded about the run, not the run: name, seed without draws, output,
+             // snapshots
 };
 
 struct KeyCase {
-  std::string key;                          // the documented key it covers
-  std::vector<std::string> overrides;       // how the test sets it
+  std::string key;                     // the documented key it covers
+  std::vector<std::string> overrides;  // how the test sets it
   Effect effect;
-  std::set<BackendType> refused_on;         // backends that must refuse it
-  std::string yaml_extra;                   // appended to the base file (keys --set cannot make)
-  std::set<BackendType> default_on;         // where the value set is the default: no change
+  std::set<BackendType> refused_on;  // backends that must refuse it
+  std::string yaml_extra;            // appended to the base file (keys --set cannot make)
+  std::set<BackendType> default_on;  // where the value set is the default: no change
 };
 
 KeyCase K(std::string key, std::vector<std::string> overrides, Effect effect,
           std::set<BackendType> refused_on = {}, std::string yaml_extra = "",
           std::set<BackendType> default_on = {}) {
-  return {std::move(key), std::move(overrides), effect, std::move(refused_on),
-          std::move(yaml_extra), std::move(default_on)};
+  return {std::move(key),        std::move(overrides),  effect,
+          std::move(refused_on), std::move(yaml_extra), std::move(default_on)};
 }
 
 // a lighter robot for robot.model: the bundled file with another mass and wheel radius
@@ -362,16 +369,18 @@ std::vector<KeyCase> KeyCases() {
       K("seed", {"seed=7"}, Effect::kRecord, {}),
       K("physics_rate_hz", {"physics_rate_hz=500"}, Effect::kLog, {B::kArcos}),
       K("divergence_Lh_e_m", {"divergence_Lh_e_m=0.01"}, Effect::kLog, {}),
-      K("limits.lost_Lh_e_m", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.5"}, Effect::kLog, {}),
-      K("limits.lost_after_s", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.2"}, Effect::kLog, {}),
+      K("limits.lost_Lh_e_m", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.5"}, Effect::kLog,
+        {}),
+      K("limits.lost_after_s", {"limits.lost_Lh_e_m=0.01", "limits.lost_after_s=0.2"}, Effect::kLog,
+        {}),
       K("limits.lost_Lh_d_ratio", {"limits.lost_Lh_d_ratio=0.05", "limits.lost_after_s=0.5"},
         Effect::kLog, {}),
       // the dynamic robot's lag keeps this short run's command within the caps (0.70 m/s,
       // 0.48 rad/s at most): nothing to flag there, as on a run that never winds up
-      K("limits.windup_ratio", {"limits.windup_ratio=1", "limits.windup_share=0"},
-        Effect::kMetrics, {}, "", {B::kDynamic}),
-      K("limits.windup_share", {"limits.windup_ratio=1", "limits.windup_share=0"},
-        Effect::kMetrics, {}, "", {B::kDynamic}),
+      K("limits.windup_ratio", {"limits.windup_ratio=1", "limits.windup_share=0"}, Effect::kMetrics,
+        {}, "", {B::kDynamic}),
+      K("limits.windup_share", {"limits.windup_ratio=1", "limits.windup_share=0"}, Effect::kMetrics,
+        {}, "", {B::kDynamic}),
       K("robot.backend", {}, Effect::kLog, {}),
       K("robot.model", {"robot.model=" + LightModelFile()}, Effect::kLog, {}),
       K("robot.initial_pose", {"robot.initial_pose.x_m=-1.2"}, Effect::kLog, {}),
@@ -394,7 +403,8 @@ std::vector<KeyCase> KeyCases() {
       K("robot.dynamic.theta", {"robot.dynamic.theta[0]=1.2"}, Effect::kLog,
         {B::kKinematic, B::kBullet, B::kMujoco, B::kArcos}),
       // the reference's keys (per type: ReferenceKeys) are the same on every backend; one of them
-      K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"}, Effect::kLog, {}),
+      K("reference.type", {"reference.v_max_mps=0.3", "reference.alpha_max_radps2=0.2"},
+        Effect::kLog, {}),
       // the base path's first 2 s are its first, straight leg: the curvature limits act there
       // only when they are tight
       K("reference.waypoints_m", {"reference.waypoints_m[1][1]=0.5"}, Effect::kLog, {}),
@@ -413,8 +423,10 @@ std::vector<KeyCase> KeyCases() {
       K("controller.ke", {"controller.ke[0]=2"}, Effect::kLog, {}),
       K("controller.k", {"controller.k[0]=0.5"}, Effect::kLog, {}),
       K("controller.K", {"controller.type=smc", "controller.K[0]=0.3"}, Effect::kLog, {}),
-      K("controller.boundary_layer", {"controller.type=smc_bl", "controller.boundary_layer[0]=0.5"}, Effect::kLog, {}),
-      K("controller.integral_init", {"controller.integral_init=cancel_initial_error"}, Effect::kLog, {}),
+      K("controller.boundary_layer", {"controller.type=smc_bl", "controller.boundary_layer[0]=0.5"},
+        Effect::kLog, {}),
+      K("controller.integral_init", {"controller.integral_init=cancel_initial_error"}, Effect::kLog,
+        {}),
       K("controller.feedback", {"controller.feedback=odometry"}, Effect::kLog, {B::kArcos}, "",
         {B::kBullet, B::kMujoco}),
       K("controller.feedback", {"controller.feedback=ground_truth"}, Effect::kLog, {}, "",
@@ -426,20 +438,23 @@ std::vector<KeyCase> KeyCases() {
       K("controller.limits", {"controller.limits.dw_max_radps2=0.5"}, Effect::kLog, {}),
       K("controller.limits.v_max_mps", {"controller.limits.v_max_mps=0.2"}, Effect::kLog, {}),
       K("controller.limits.w_max_radps", {"controller.limits.w_max_radps=0.3"}, Effect::kLog, {}),
-      K("controller.limits.wheel_max_radps", {"controller.limits.wheel_max_radps=3"},
-        Effect::kLog, {}),
+      K("controller.limits.wheel_max_radps", {"controller.limits.wheel_max_radps=3"}, Effect::kLog,
+        {}),
       K("controller.limits.dv_max_mps2", {"controller.limits.dv_max_mps2=0.1"}, Effect::kLog, {}),
       K("controller.limits.dw_max_radps2", {"controller.limits.dw_max_radps2=0.5"}, Effect::kLog,
         {}),
       K("metrics.transient_s", {"metrics.transient_s=1"}, Effect::kMetrics, {}),
       K("metrics.settling_band", {"metrics.settling_band[0]=5"}, Effect::kMetrics, {}),
       K("metrics.reaching_band", {"metrics.reaching_band[0]=5"}, Effect::kMetrics, {}),
-      K("metrics.dwell_s", {"metrics.reaching_band[0]=5", "metrics.dwell_s=0.5"}, Effect::kMetrics, {}),
+      K("metrics.dwell_s", {"metrics.reaching_band[0]=5", "metrics.dwell_s=0.5"}, Effect::kMetrics,
+        {}),
       K("output.dir", {"output.dir=/tmp/elsewhere"}, Effect::kRecord, {}),
-      K("snapshots.times_s", {"snapshots.times_s[0]=1.5"}, Effect::kRecord, {}, "snapshots: {times_s: [1]}\n"),
+      K("snapshots.times_s", {"snapshots.times_s[0]=1.5"}, Effect::kRecord, {},
+        "snapshots: {times_s: [1]}\n"),
       K("snapshots.every_s", {"snapshots.every_s=1"}, Effect::kRecord, {}),
       K("snapshots.camera", {"snapshots.every_s=1", "snapshots.camera=chase"}, Effect::kRecord, {}),
-      K("snapshots.size_px", {"snapshots.every_s=1", "snapshots.size_px[0]=320"}, Effect::kRecord, {}),
+      K("snapshots.size_px", {"snapshots.every_s=1", "snapshots.size_px[0]=320"}, Effect::kRecord,
+        {}),
   };
 }
 
@@ -450,15 +465,26 @@ std::vector<KeyCase> KeyCases() {
 // tests/sim/scenario_loader_test.cpp and tests/controller/ (velocity profile, CSV table), as
 // are a path family's (the waypoints it draws: PathFamilyTest, ScenarioLoaderTest) and a
 // multisine's (ExcitationTest, ScenarioLoaderTest; an identification runs it: IdentifyTest).
-const std::set<std::string> kCoveredElsewhere = {
-    "disturbances",           "parameter_errors",           "reference.initial_pose",
-    "reference.knots",        "reference.file",             "reference.path_family",
-    "reference.path_family.family", "reference.path_family.path_seed",
-    "reference.path_family.legs",   "reference.path_family.leg_m",
-    "reference.path_family.turn_deg", "reference.path_family.change_deg",
-    "reference.path_family.lane_m", "reference.path_family.radius_m",
-    "reference.v_mean_mps",   "reference.v_amplitude_mps",  "reference.w_mean_radps",
-    "reference.w_amplitude_radps", "reference.frequencies_hz", "reference.start_s"};
+const std::set<std::string> kCoveredElsewhere = {"disturbances",
+                                                 "parameter_errors",
+                                                 "reference.initial_pose",
+                                                 "reference.knots",
+                                                 "reference.file",
+                                                 "reference.path_family",
+                                                 "reference.path_family.family",
+                                                 "reference.path_family.path_seed",
+                                                 "reference.path_family.legs",
+                                                 "reference.path_family.leg_m",
+                                                 "reference.path_family.turn_deg",
+                                                 "reference.path_family.change_deg",
+                                                 "reference.path_family.lane_m",
+                                                 "reference.path_family.radius_m",
+                                                 "reference.v_mean_mps",
+                                                 "reference.v_amplitude_mps",
+                                                 "reference.w_mean_radps",
+                                                 "reference.w_amplitude_radps",
+                                                 "reference.frequencies_hz",
+                                                 "reference.start_s"};
 
 std::string KeysBase(BackendType backend) {
   const std::string robot = BackendName(backend);
@@ -466,8 +492,9 @@ std::string KeysBase(BackendType backend) {
                      "\n  model: ../models/pioneer3dx.yaml\n"
                      "  initial_pose: {x_m: -0.8, y_m: -0.5, theta_deg: 20}\n";
   if (backend == BackendType::kArcos) yaml += "  arcos: {port: 8101}\n";
-  yaml += "reference: {type: waypoints, waypoints_m: [[0, 0], [3, 0], [4, 2.5]]}\n"
-          "controller: {type: stsmc}\n";
+  yaml +=
+      "reference: {type: waypoints, waypoints_m: [[0, 0], [3, 0], [4, 2.5]]}\n"
+      "controller: {type: stsmc}\n";
   return yaml;
 }
 
@@ -530,7 +557,8 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     text << in.rdbuf();
     std::string model = text.str();
     model = std::regex_replace(model, std::regex("\nmass_kg: 9 "), "\nmass_kg: 6 ");
-    model = std::regex_replace(model, std::regex("\nwheel_radius_m: 0.0975"), "\nwheel_radius_m: 0.09");
+    model =
+        std::regex_replace(model, std::regex("\nwheel_radius_m: 0.0975"), "\nwheel_radius_m: 0.09");
     std::ofstream(LightModelFile()) << model;
   }
   const std::string file = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/test_keys.yaml";
@@ -568,7 +596,8 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
         EXPECT_NE(FormatLogCsv(r), base_log) << what << " changed nothing in the log";
       } else {
         EXPECT_EQ(FormatLogCsv(r), base_log) << what;
-        EXPECT_NE(FormatMetricsJson(*loaded.scenario, r), base_metrics) << what << " changed no metric";
+        EXPECT_NE(FormatMetricsJson(*loaded.scenario, r), base_metrics)
+            << what << " changed no metric";
       }
     }
   }

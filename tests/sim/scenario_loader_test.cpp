@@ -1,24 +1,23 @@
-#include <sys/stat.h>
-
-#include <fstream>
-
-#include <fmt/format.h>
-
-#include "common/config_fixtures.hpp"
 #include "sim/scenario/scenario_loader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
 
-#include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
+#include <fstream>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "common/config_fixtures.hpp"
+#include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 namespace {
@@ -358,23 +357,24 @@ TEST(ScenarioLoaderTest, ReferenceKeyOfAnotherType) {
 
 // a multisine: its frequencies are checked one by one, and against the control rate
 TEST(ScenarioLoaderTest, MultisineFrequenciesBelowHalfTheControlRate) {
-  const LoadResult ok = Load(WithReference("reference:\n"
-                                           "  type: multisine\n"
-                                           "  v_mean_mps: 0.2\n"
-                                           "  v_amplitude_mps: 0.05\n"
-                                           "  frequencies_hz: [0.1, 0.5]\n"));
+  const LoadResult ok =
+      Load(WithReference("reference:\n"
+                         "  type: multisine\n"
+                         "  v_mean_mps: 0.2\n"
+                         "  v_amplitude_mps: 0.05\n"
+                         "  frequencies_hz: [0.1, 0.5]\n"));
   ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
   EXPECT_EQ(ok.scenario->reference.multisine.frequencies_hz, (std::vector<double>{0.1, 0.5}));
   EXPECT_EQ(ok.scenario->reference.end_s, 10.0);
-  EXPECT_EQ(
-      Messages(Load(WithReference("reference:\n"
-                                  "  type: multisine\n"
-                                  "  frequencies_hz: [0.1, 5, 0.1, -1]\n"))),
-      (std::vector<std::string>{
-          At(8, 25, "reference.frequencies_hz[1]: must be below 1 / (2 controller.period_s) = 5 "
-                    "Hz (got 5)"),
-          At(8, 28, "reference.frequencies_hz[2]: a frequency twice (got 0.1)"),
-          At(8, 33, "reference.frequencies_hz[3]: must be > 0 (got -1)")}));
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: multisine\n"
+                                        "  frequencies_hz: [0.1, 5, 0.1, -1]\n"))),
+            (std::vector<std::string>{
+                At(8, 25,
+                   "reference.frequencies_hz[1]: must be below 1 / (2 controller.period_s) = 5 "
+                   "Hz (got 5)"),
+                At(8, 28, "reference.frequencies_hz[2]: a frequency twice (got 0.1)"),
+                At(8, 33, "reference.frequencies_hz[3]: must be > 0 (got -1)")}));
   EXPECT_EQ(Messages(Load(WithReference("reference:\n"
                                         "  type: multisine\n"
                                         "  v_amplitude_mps: 0.1\n"))),
@@ -390,7 +390,8 @@ TEST(ScenarioLoaderTest, MultisineFrequenciesBelowHalfTheControlRate) {
 // robot.dynamic.theta: the model file's unless given; positive masses and time constants
 TEST(ScenarioLoaderTest, DynamicThetaIsTheModelFilesUnlessGiven) {
   const std::string head =
-      "name: t\nduration_s: 10\nrobot:\n  backend: dynamic\n  model: ../../models/pioneer3dx.yaml\n";
+      "name: t\nduration_s: 10\nrobot:\n  backend: dynamic\n  model: "
+      "../../models/pioneer3dx.yaml\n";
   const LoadResult ok = Load(head + std::string(kWaypoints) + "controller:\n  type: stsmc\n");
   ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
   EXPECT_EQ(ok.scenario->robot.dynamic.theta, ok.scenario->robot.model.dynamic_theta);
@@ -399,8 +400,8 @@ TEST(ScenarioLoaderTest, DynamicThetaIsTheModelFilesUnlessGiven) {
   EXPECT_EQ(ok.scenario->robot.firmware.limits.trans_vel_max_mps, 1.0);
   const LoadResult given = Load(head + "  dynamic: {theta: [1, 0.5, 0, -2, 0, 1]}\n" +
                                 std::string(kWaypoints) + "controller:\n  type: stsmc\n");
-  EXPECT_EQ(Messages(given),
-            std::vector<std::string>{At(6, 32, "robot.dynamic.theta[3]: th4 must be > 0 (got -2)")});
+  EXPECT_EQ(Messages(given), std::vector<std::string>{
+                                 At(6, 32, "robot.dynamic.theta[3]: th4 must be > 0 (got -2)")});
 }
 
 TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
@@ -416,9 +417,10 @@ TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
 // a path drawn from a family: its waypoints are the generator's, and it is either that or
 // waypoints_m, with ranges the generator needs
 TEST(ScenarioLoaderTest, WaypointsDrawnFromAPathFamily) {
-  const LoadResult ok = Load(WithReference("reference:\n"
-                                           "  type: waypoints\n"
-                                           "  path_family: {family: lane_change, path_seed: 7}\n"));
+  const LoadResult ok =
+      Load(WithReference("reference:\n"
+                         "  type: waypoints\n"
+                         "  path_family: {family: lane_change, path_seed: 7}\n"));
   ASSERT_TRUE(ok.scenario) << ::testing::PrintToString(Messages(ok));
   PathFamily f;
   f.family = PathFamilyKind::kLaneChange;
@@ -428,20 +430,24 @@ TEST(ScenarioLoaderTest, WaypointsDrawnFromAPathFamily) {
                                         "  type: waypoints\n"
                                         "  waypoints_m: [[0, 0], [1, 0]]\n"
                                         "  path_family: {family: turns}\n"))),
-            std::vector<std::string>{At(9, 16, "reference.path_family: give waypoints_m or "
-                                               "path_family, not both (waypoints_m at 8:16)")});
+            std::vector<std::string>{At(9, 16,
+                                        "reference.path_family: give waypoints_m or "
+                                        "path_family, not both (waypoints_m at 8:16)")});
   EXPECT_EQ(Messages(Load(WithReference(
                 "reference:\n"
                 "  type: waypoints\n"
                 "  path_family: {family: loop, legs: 0, leg_m: [3, 1], change_deg: [10, 95]}\n"))),
             (std::vector<std::string>{
-                At(8, 25, "reference.path_family.family: must be one of turns, lane_change, "
-                          "figure_eight (got loop)"),
+                At(8, 25,
+                   "reference.path_family.family: must be one of turns, lane_change, "
+                   "figure_eight (got loop)"),
                 At(8, 37, "reference.path_family.legs: must be a whole number in [1, 100] (got 0)"),
-                At(8, 47, "reference.path_family.leg_m: must be [min, max] with min <= max <= "
-                          "1000 (got [3, 1])"),
-                At(8, 67, "reference.path_family.change_deg: must be [min, max] with min <= max "
-                          "<= 89 (got [10, 95])"),
+                At(8, 47,
+                   "reference.path_family.leg_m: must be [min, max] with min <= max <= "
+                   "1000 (got [3, 1])"),
+                At(8, 67,
+                   "reference.path_family.change_deg: must be [min, max] with min <= max "
+                   "<= 89 (got [10, 95])"),
             }));
 }
 
@@ -611,7 +617,6 @@ TEST(ScenarioLoaderTest, SetUnknownKeyReportedAgainstSet) {
                                 "--set:1:1: controller.bogus: unknown key"}));
 }
 
-
 }  // namespace
 }  // namespace twistbench
 
@@ -622,8 +627,9 @@ namespace {
 TEST(ScenarioLoaderBulletTest, LoadsBulletRobotKeys) {
   std::string yaml = std::string(kHead);
   yaml.replace(yaml.find("kinematic"), 9, "bullet");
-  yaml += "  firmware: {trans_accel_mps2: 0.5, rot_vel_max_radps: 2}\n"
-          "  sensors: {gyro_rate_hz: 200, gyro_noise_std_radps: 0.001, gyro_bias_radps: -0.002}\n";
+  yaml +=
+      "  firmware: {trans_accel_mps2: 0.5, rot_vel_max_radps: 2}\n"
+      "  sensors: {gyro_rate_hz: 200, gyro_noise_std_radps: 0.001, gyro_bias_radps: -0.002}\n";
   yaml += std::string(kWaypoints) +
           "controller:\n  type: stsmc\n  feedback: ground_truth\n  odometry: {gyro_weight: 0.25}\n";
   const LoadResult r = Load(yaml);
@@ -648,10 +654,11 @@ TEST(ScenarioLoaderBulletTest, LoadsBulletRobotKeys) {
 
 TEST(ScenarioLoaderBulletTest, FeedbackAndOdometryErrors) {
   const LoadResult r = Load(WithController("  feedback: gps\n  odometry: {gyro_weight: 1.5}\n"));
-  EXPECT_EQ(Messages(r),
-            (std::vector<std::string>{
-                At(11, 13, "controller.feedback: must be one of odometry, ground_truth, none (got gps)"),
-                At(12, 27, "controller.odometry.gyro_weight: must be in [0, 1] (got 1.5)")}));
+  EXPECT_EQ(
+      Messages(r),
+      (std::vector<std::string>{
+          At(11, 13, "controller.feedback: must be one of odometry, ground_truth, none (got gps)"),
+          At(12, 27, "controller.odometry.gyro_weight: must be in [0, 1] (got 1.5)")}));
 }
 
 TEST(ScenarioLoaderBulletTest, SensorErrors) {
@@ -661,13 +668,14 @@ TEST(ScenarioLoaderBulletTest, SensorErrors) {
       head + "  sensors: {gyro_rate_hz: 0, gyro_noise_std_radps: -1, gyro_bais_radps: 0}\n" +
           std::string(kWaypoints).substr(0) + "controller:\n  type: stsmc\n",
       kFile);
-  EXPECT_EQ(Messages(r),
-            (std::vector<std::string>{
-                At(6, 27, "robot.sensors.gyro_rate_hz: must be > 0 (got 0)"),
-                At(6, 52, "robot.sensors.gyro_noise_std_radps: must be >= 0 (got -1)"),
-                At(6, 56, "robot.sensors.gyro_bais_radps: unknown key (did you mean \"gyro_bias_radps\"?)")}));
+  EXPECT_EQ(
+      Messages(r),
+      (std::vector<std::string>{
+          At(6, 27, "robot.sensors.gyro_rate_hz: must be > 0 (got 0)"),
+          At(6, 52, "robot.sensors.gyro_noise_std_radps: must be >= 0 (got -1)"),
+          At(6, 56,
+             "robot.sensors.gyro_bais_radps: unknown key (did you mean \"gyro_bias_radps\"?)")}));
 }
-
 
 // the firmware: the model's limits by default on every simulated backend, `ideal` for none
 TEST(ScenarioLoaderFirmwareTest, DefaultsToTheModelsFirmware) {
@@ -698,22 +706,22 @@ TEST(ScenarioLoaderFirmwareTest, IdealAndItsErrors) {
                    "rot_vel_max_radps (got perfect)")}));
   yaml = std::string(kHead) + "  firmware: {rot_accel_radps2: 0, trans_vel_max: 1}\n" +
          std::string(kWaypoints) + "controller: {type: stsmc}\n";
-  EXPECT_EQ(Messages(Load(yaml)),
-            (std::vector<std::string>{
-                At(6, 32, "robot.firmware.rot_accel_radps2: must be > 0 (got 0)"),
-                At(6, 35, "robot.firmware.trans_vel_max: unknown key")}));
+  EXPECT_EQ(
+      Messages(Load(yaml)),
+      (std::vector<std::string>{At(6, 32, "robot.firmware.rot_accel_radps2: must be > 0 (got 0)"),
+                                At(6, 35, "robot.firmware.trans_vel_max: unknown key")}));
 }
 
 TEST(ScenarioLoaderFirmwareTest, TheOldRampSwitchSaysWhatReplacedIt) {
   const std::string yaml = std::string(kHead) + "  firmware_accel_limits: true\n" +
                            std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(yaml)),
-            (std::vector<std::string>{At(
-                6, 26,
-                "robot.firmware_accel_limits: replaced by robot.firmware: the real firmware's "
-                "ramps and caps are the default on every backend; write `firmware: ideal` for "
-                "none, or a map of trans_accel_mps2, rot_accel_radps2, ... to change them (got "
-                "true)")}));
+            (std::vector<std::string>{
+                At(6, 26,
+                   "robot.firmware_accel_limits: replaced by robot.firmware: the real firmware's "
+                   "ramps and caps are the default on every backend; write `firmware: ideal` for "
+                   "none, or a map of trans_accel_mps2, rot_accel_radps2, ... to change them (got "
+                   "true)")}));
 }
 
 // MuJoCo's contact friction is isotropic: a model whose tyres grip differently along the axle
@@ -768,8 +776,8 @@ TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
       "name: t\nduration_s: 1\nrobot: {backend: webots, model: ../../models/pioneer3dx.yaml}\n"
       "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\ncontroller: {type: stsmc}\n";
   EXPECT_EQ(Messages(Load(yaml)),
-            std::vector<std::string>{At(3, 18, "robot.backend: must be one of " + choices +
-                                                   " (got webots)")});
+            std::vector<std::string>{
+                At(3, 18, "robot.backend: must be one of " + choices + " (got webots)")});
 }
 
 TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
@@ -784,16 +792,18 @@ TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
                        "real robot's its own")}));
   const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
                              std::string(kWaypoints) + "controller: {type: stsmc}\n";
-  EXPECT_EQ(Messages(Load(bullet)),
-            (std::vector<std::string>{
-                At(6, 11, "robot.bullet: only with robot.backend: bullet (got a map with "
-                          "robot.backend: kinematic)")}));
+  EXPECT_EQ(
+      Messages(Load(bullet)),
+      (std::vector<std::string>{At(6, 11,
+                                   "robot.bullet: only with robot.backend: bullet (got a map with "
+                                   "robot.backend: kinematic)")}));
   std::string on_mujoco = bullet;
   on_mujoco.replace(on_mujoco.find("kinematic"), 9, "mujoco");
-  EXPECT_EQ(Messages(Load(on_mujoco)),
-            (std::vector<std::string>{
-                At(6, 11, "robot.bullet: only with robot.backend: bullet (got a map with "
-                          "robot.backend: mujoco)")}));
+  EXPECT_EQ(
+      Messages(Load(on_mujoco)),
+      (std::vector<std::string>{At(6, 11,
+                                   "robot.bullet: only with robot.backend: bullet (got a map with "
+                                   "robot.backend: mujoco)")}));
   std::string on_bullet = bullet;
   on_bullet.replace(on_bullet.find("kinematic"), 9, "bullet");
   const LoadResult loaded = Load(on_bullet);
@@ -807,8 +817,9 @@ TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
   arcos.replace(arcos.find("kinematic"), 9, "arcos    ");
   EXPECT_EQ(Messages(Load(arcos)),
             (std::vector<std::string>{
-                At(7, 13, "robot.firmware: a real robot's firmware always ramps: ideal is for "
-                          "simulated backends only (got ideal with robot.backend: arcos)")}));
+                At(7, 13,
+                   "robot.firmware: a real robot's firmware always ramps: ideal is for "
+                   "simulated backends only (got ideal with robot.backend: arcos)")}));
 }
 
 TEST(ScenarioLoaderTest, LostLimits) {
@@ -828,8 +839,9 @@ TEST(ScenarioLoaderTest, LostLimits) {
 // a cycle (it overflowed the stack), aliases of aliases multiply (2.8 GB, then an abort)
 TEST(ScenarioLoaderLimitsTest, RecursiveAliasesAndAliasBombsAreRefused) {
   EXPECT_EQ(Messages(Load("a: &a [*a]\n")),
-            std::vector<std::string>{At(1, 4, "a[0][0][0][0][0][0][0][0][0][0][0][0][0]...: nested "
-                                              "deeper than 64 levels (a recursive alias?)")});
+            std::vector<std::string>{At(1, 4,
+                                        "a[0][0][0][0][0][0][0][0][0][0][0][0][0]...: nested "
+                                        "deeper than 64 levels (a recursive alias?)")});
   std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i < 9; ++i) {
     bomb += fmt::format("a{}: &a{} [", i, i);
@@ -878,8 +890,8 @@ TEST(ScenarioLoaderLimitsTest, WorkIsBoundedAtLoadTime) {
                 .find("reference.waypoints_m[1]: each coordinate must be in [-1e+06, 1e+06] m"),
             std::string::npos);
   // a 1000 km leg at 0.1 mm: 1e10 samples of a plan (bad_alloc, or minutes) refused at load
-  const std::vector<std::string> path =
-      Messages(Load(WithController(""), {"reference.waypoints_m[1][0]=1e6", "reference.ds_m=1e-4"}));
+  const std::vector<std::string> path = Messages(
+      Load(WithController(""), {"reference.waypoints_m[1][0]=1e6", "reference.ds_m=1e-4"}));
   ASSERT_EQ(path.size(), 1u);
   EXPECT_NE(path[0].find("--set:2:16: reference.ds_m: the path is "), std::string::npos) << path[0];
   EXPECT_NE(path[0].find("more than the 500000 a plan may have (raise ds_m)"), std::string::npos)
@@ -980,10 +992,9 @@ TEST(SchemaArchiveTest, AMapIsReadWithTheMapThatHoldsIt) {
 TEST(SchemaArchiveTest, AMapsKeysGetTheirMessagesAtTheirPath) {
   ProbeOuter out;
   EXPECT_EQ(ReadProbe("inner: {a_m: -1, m: 1}\nmaybe: 4\n", out),
-            (std::vector<std::string>{
-                "probe.yaml:1:14: inner.a_m: must be > 0 (got -1)",
-                "probe.yaml:1:18: inner.m: unknown key (did you mean \"n\"?)",
-                "probe.yaml:2:8: maybe: expected a map (got 4)"}));
+            (std::vector<std::string>{"probe.yaml:1:14: inner.a_m: must be > 0 (got -1)",
+                                      "probe.yaml:1:18: inner.m: unknown key (did you mean \"n\"?)",
+                                      "probe.yaml:2:8: maybe: expected a map (got 4)"}));
   EXPECT_EQ(out.inner.a_m, 1.0);
   EXPECT_FALSE(out.maybe.has_value());
   EXPECT_EQ(ReadProbe("x: 1\n", out),

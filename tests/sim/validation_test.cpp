@@ -3,11 +3,8 @@
 // sourced geometry and masses of models/pioneer3dx.yaml) or against first principles computed
 // here from the model file's constants, never against an earlier run of the code. Each prints
 // its figures ("[ measured ] ...", the numbers in the doc) and says where its tolerance comes
-// from. The robot is driven as the runner drives it: the plant at the default physics rate, behind the
-// motion firmware (sim/firmware/) or alone (`robot.firmware: ideal`).
-#include <fmt/format.h>
-#include <gtest/gtest.h>
-
+// from. The robot is driven as the runner drives it: the plant at the default physics rate, behind
+// the motion firmware (sim/firmware/) or alone (`robot.firmware: ideal`).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +14,9 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
 #include "common/engines.hpp"
@@ -28,7 +28,7 @@ namespace twistbench {
 namespace {
 
 constexpr double kDt = 1.0 / kDefaultPhysicsRateHz;  // physics step, s: the runner's default
-constexpr double kG = 9.81;   // the Bullet world's gravity, m/s^2
+constexpr double kG = 9.81;                          // the Bullet world's gravity, m/s^2
 
 // How far a tyre's tread may creep over the floor while it transmits the ramps' traction
 // (~1.7 N a wheel, 6 % of its friction): a rubber tyre's longitudinal slip stiffness is some
@@ -69,10 +69,11 @@ struct Physics {
     caster_behind = m.caster_swivel_behind_axle_m + m.caster_trail_m;
     com_behind = (chassis * m.com_behind_axle_m + m.caster_mass_kg * caster_behind) / mass;
     com_height = (chassis * m.com_height_m + 2.0 * m.wheel_mass_kg * r +
-                  m.caster_mass_kg * m.caster_wheel_radius_m) / mass;
+                  m.caster_mass_kg * m.caster_wheel_radius_m) /
+                 mass;
     // a drive wheel's inertia about its axle as built: the disc plus the rotor through the gear
-    wheel_axial = 0.5 * m.wheel_mass_kg * r * r +
-                  m.motor_rotor_inertia_kgm2 * m.gear_ratio * m.gear_ratio;
+    wheel_axial =
+        0.5 * m.wheel_mass_kg * r * r + m.motor_rotor_inertia_kgm2 * m.gear_ratio * m.gear_ratio;
     // static loads, from the moments about the wheels' contact line
     caster_load = mass * kG * com_behind / caster_behind;
     wheels_load = mass * kG - caster_load;
@@ -132,7 +133,8 @@ struct Physics {
   // the wheel's spin while it slides: its saturated drive's net torque equals F r / 2
   double SlidingWheelSpeed() const {
     return (beta * model.battery_voltage_v - model.drive_coulomb_friction_nm -
-            0.5 * SlidingTractionN() * r) / damping;
+            0.5 * SlidingTractionN() * r) /
+           damping;
   }
 
   RobotModel model;
@@ -142,7 +144,8 @@ struct Physics {
 
 // ---------------------------------------------------------------------------------------------
 // The robot: the Bullet plant, alone (firmware ideal) or behind the motion firmware, stepped at
-// the default physics rate; the chassis pitch and the treads' speeds derived from what the public API gives
+// the default physics rate; the chassis pitch and the treads' speeds derived from what the public
+// API gives
 // ---------------------------------------------------------------------------------------------
 class Rig {
  public:
@@ -155,8 +158,7 @@ class Rig {
     plant_ = made.plant;
     hal_ = std::move(made.robot);
     if (firmware) {
-      firmware_ =
-          std::make_unique<FirmwareRobot>(*hal_, *plant_, *firmware, model.geometry, kDt);
+      firmware_ = std::make_unique<FirmwareRobot>(*hal_, *plant_, *firmware, model.geometry, kDt);
     }
     EXPECT_TRUE(Hal().Configure().ok);
     EXPECT_TRUE(Hal().Activate().ok);
@@ -347,10 +349,10 @@ TEST_P(ValidationTest, TopSpeedIsTheMotorsNoLoadSpeedAndTheFirmwareCapsIt) {
 // floor under the ramp's traction.
 // Tolerances: the slope within 1 % (past the loop's transients, time constants <= 0.09 s, the
 // lag is constant along the ramp); the treads' lag within 1 ms (the drive holds its torque over
-// each physics step, 0.5 ms at the default rate); the body's lag between the treads' and the treads' plus the creep
-// allowance over the ramp's slope (2.5 mm/s / 0.3 m/s^2 = 8.3 ms); the ramp's end overshoots by
-// under 2 a / K_v (the integrator's charge along the ramp is worth a / K_v of speed error); the
-// new speed is held to 0.2 %.
+// each physics step, 0.5 ms at the default rate); the body's lag between the treads' and the
+// treads' plus the creep allowance over the ramp's slope (2.5 mm/s / 0.3 m/s^2 = 8.3 ms); the
+// ramp's end overshoots by under 2 a / K_v (the integrator's charge along the ramp is worth a / K_v
+// of speed error); the new speed is held to 0.2 %.
 TEST_P(ValidationTest, StepResponseFollowsTheRampsFromRestAndFromMotion) {
   const RobotModel model = PioneerModel();
   const Physics ph(model);
@@ -468,12 +470,13 @@ TEST_P(ValidationTest, SpinInPlaceRampsAtRotAccelAndCapsAtRotVelMax) {
 // 4. Turning circle
 // ---------------------------------------------------------------------------------------------
 // From a straight run at 0.3 m/s, w = 0.3 rad/s added: a circle of radius v / w = 1 m. A full
-// turn is recorded every 10 physics steps (5 ms at the default rate) once the rotation's ramp (0.17 s) has settled; the centre is the
-// mean of the points (evenly spaced on the circle), the radius each point's distance from it.
-// Tolerance: 1 % on every point. The radius scales with the track the wheels really turn on
-// (w = R (wR - wL) / track): the sources' tracks spread by 12 % (p2os 0.316 m, Webots 0.33 m,
-// 0.357 m effective from ARIA's DiffConvFactor), and 1 % is a twelfth of that spread; the
-// centripetal force (0.8 N) is 1.5 % of the wheels' lateral friction, so they do not slide.
+// turn is recorded every 10 physics steps (5 ms at the default rate) once the rotation's ramp (0.17
+// s) has settled; the centre is the mean of the points (evenly spaced on the circle), the radius
+// each point's distance from it. Tolerance: 1 % on every point. The radius scales with the track
+// the wheels really turn on (w = R (wR - wL) / track): the sources' tracks spread by 12 % (p2os
+// 0.316 m, Webots 0.33 m, 0.357 m effective from ARIA's DiffConvFactor), and 1 % is a twelfth of
+// that spread; the centripetal force (0.8 N) is 1.5 % of the wheels' lateral friction, so they do
+// not slide.
 TEST_P(ValidationTest, TurningCircleHasRadiusVOverW) {
   const RobotModel model = PioneerModel();
   Rig rig(model, model.firmware);
@@ -513,10 +516,10 @@ TEST_P(ValidationTest, TurningCircleHasRadiusVOverW) {
 // only at m g d / (m h + 2 I / R) = 3.2 m/s^2 (CoM 5.7 cm behind the axle and 15.0 cm up, the
 // wheels' slowing spin included; g d / h = 3.7 m/s^2 without it), ten times TransDecel.
 // Tolerances: the distance within the creep allowance over the braking time (2.5 mm/s x 3.3 s)
-// plus a physics step's worth of speed (0.5 mm at the default rate): 9 mm; |pitch| under 0.05 deg (the caster keeps 21
-// of its 23 N; 0.05 deg lifts it by 0.2 mm); no heading change over 0.1 deg nor drift sideways
-// over 1 mm (the braking is symmetric). The pitch is derived from the wheels' slip and encoders
-// (Rig::PitchRad); the two wheels' estimates agree within 0.01 deg.
+// plus a physics step's worth of speed (0.5 mm at the default rate): 9 mm; |pitch| under 0.05 deg
+// (the caster keeps 21 of its 23 N; 0.05 deg lifts it by 0.2 mm); no heading change over 0.1 deg
+// nor drift sideways over 1 mm (the braking is symmetric). The pitch is derived from the wheels'
+// slip and encoders (Rig::PitchRad); the two wheels' estimates agree within 0.01 deg.
 TEST_P(ValidationTest, BrakingFromTopSpeedAtTransDecelStopsInVSquaredOverTwoA) {
   const RobotModel model = PioneerModel();
   const Physics ph(model);

@@ -75,10 +75,10 @@ class StudyTest : public ::testing::Test {
 
   // a study file in the scenarios/studies folder's place, so relative bases resolve
   StudySpec Study(const std::string& body) {
-    const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "studies" /
-                          ("test_" + std::string(::testing::UnitTest::GetInstance()
-                                                     ->current_test_info()
-                                                     ->name()) + ".yaml");
+    const fs::path file =
+        fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "studies" /
+        ("test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+         ".yaml");
     std::ofstream(file) << body;
     StudyLoadResult r = LoadStudy(file);
     fs::remove(file);
@@ -144,8 +144,9 @@ monte_carlo:
   const StudyLoadResult bad = LoadStudy(file);
   ASSERT_EQ(bad.errors.size(), 1u);
   EXPECT_EQ(bad.errors[0].Format(),
-            file.string() + ":6:82: monte_carlo.parameters[0].min: expected a whole number from "
-                            "-1e9 to 1e9 for distribution uniform_integer (got 0.5)");
+            file.string() +
+                ":6:82: monte_carlo.parameters[0].min: expected a whole number from "
+                "-1e9 to 1e9 for distribution uniform_integer (got 0.5)");
 }
 
 TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
@@ -158,7 +159,8 @@ TEST_F(StudyTest, ResultsDoNotDependOnTheNumberOfWorkers) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 13);
   EXPECT_EQ(a, ReadFile(dir_ / "j2" / "results.csv"));
   EXPECT_EQ(ReadFile(dir_ / "j1" / "summary.json"), ReadFile(dir_ / "j2" / "summary.json"));
-  EXPECT_NE(ReadFile(dir_ / "j1" / "summary.md").find("| stsmc | all | 6 | 100 % |"), std::string::npos)
+  EXPECT_NE(ReadFile(dir_ / "j1" / "summary.md").find("| stsmc | all | 6 | 100 % |"),
+            std::string::npos)
       << ReadFile(dir_ / "j1" / "summary.md");
 }
 
@@ -229,7 +231,7 @@ TEST_F(StudyTest, SummaryComparesControllersPairedByDraw) {
   const std::string verdict = c["verdict"];
   EXPECT_EQ(verdict, c["mean_diff"]["hi"].get<double>() < 0.0   ? "better"
                      : c["mean_diff"]["lo"].get<double>() > 0.0 ? "worse"
-                                                               : "inconclusive");
+                                                                : "inconclusive");
   EXPECT_NE(ReadFile(dir_ / "out" / "summary.md").find("## Paired comparisons"), std::string::npos);
   // the performance profile: at its largest threshold every ok run is under it, and each share
   // is the count of the rows at or under its threshold
@@ -284,7 +286,8 @@ TEST_F(StudyTest, ResumeRefusesAJournalOfAnotherVersionOfItsBase) {
                (source / "models" / "pioneer3dx.yaml").string());
   const fs::path base = dir_ / "base.yaml";
   std::ofstream(base) << text;
-  const StudySpec s = Study("name: fp\nbase: " + base.string() + "\n"
+  const StudySpec s = Study("name: fp\nbase: " + base.string() +
+                            "\n"
                             "overrides: [duration_s=12]\n"
                             "sweeps:\n  - {key: \"controller.ke[0]\", values: [0.8, 1.25]}\n");
   ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "a")), 0);
@@ -346,7 +349,7 @@ TEST_F(StudyTest, ShardsMergedEqualTheUnshardedRun) {
 
 // kill -9 in the middle, then --resume: every run exactly once, the same results as a clean run
 TEST_F(StudyTest, ResumeAfterKillLosesAndDuplicatesNothing) {
-  const StudySpec s = Study(std::string(kSmall) );
+  const StudySpec s = Study(std::string(kSmall));
   ASSERT_EQ(RunBatchCode(s, Options(1, 0, 1, false, dir_ / "clean")), 0);
   const fs::path out = dir_ / "killed";
   const pid_t child = fork();
@@ -412,7 +415,8 @@ TEST_F(StudyTest, ResumeAndMergeRefuseDamagedRows) {
   ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "whole")), 0);
   const std::string results = ReadFile(dir_ / "whole" / "results.csv");
   const std::string header = results.substr(0, results.find('\n') + 1);
-  const std::string row1 = results.substr(header.size(), results.find('\n', header.size()) + 1 - header.size());
+  const std::string row1 =
+      results.substr(header.size(), results.find('\n', header.size()) + 1 - header.size());
   const auto damaged = [&](const std::string& row, const char* name) {
     const fs::path out = dir_ / name;
     fs::create_directories(out);
@@ -493,7 +497,8 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   for (const ConfigError& e : r.errors) messages.push_back(e.Format());
   const std::string f = file.string();
   ASSERT_EQ(messages.size(), 10u) << ::testing::PrintToString(messages);
-  EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u) << messages[0];
+  EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u)
+      << messages[0];
   std::string laws;  // the registry's names, as the message lists them
   for (const ControlLawInfo& law : ControlLaws()) {
     laws += (laws.empty() ? "" : ", ") + std::string(law.name);
@@ -501,7 +506,8 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of " + laws + " (got pid)");
   EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
-  EXPECT_EQ(messages[4], f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
+  EXPECT_EQ(messages[4],
+            f + ":6:24: monte_carlo.samples: expected a whole number from 1 to 1000000 (got 2.5)");
   EXPECT_EQ(messages[5], f + ":6:90: monte_carlo.parameters[0].max: must be > min = 2 (got 1)");
   EXPECT_EQ(messages[6], f + ":7:21: statistics.level: must be in (0.5, 1) (got 95)");
   EXPECT_EQ(messages[7], f + ":7:36: statistics.resamples: expected a whole number from 200 to "
@@ -529,7 +535,8 @@ sweeps:
 TEST(CompareCheckTest, VerdictOnKnownMetrics) {
   std::string why;
   std::size_t at = 0;
-  const auto check = ParseCheck("stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s", why, at);
+  const auto check =
+      ParseCheck("stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s", why, at);
   ASSERT_TRUE(check.has_value()) << why;
   ControllerMetrics m;
   m["stsmc"]["tv_w_cmd_radps_per_s"] = 0.4;
@@ -562,14 +569,19 @@ TEST_F(StudyTest, CompareExitsOneWhenACheckFails) {
   auto suite = [&](const std::string& check) {
     const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_suite.yaml";
     std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
-                           "overrides: [duration_s=20, metrics.transient_s=5]\nchecks:\n  - " << check << "\n";
+                           "overrides: [duration_s=20, metrics.transient_s=5]\nchecks:\n  - "
+                        << check << "\n";
     CompareLoadResult r = LoadCompareSuite(file);
     fs::remove(file);
     for (const ConfigError& e : r.errors) ADD_FAILURE() << e.Format();
     return r.suite.value();
   };
-  EXPECT_EQ(CompareCode(suite("stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s"), dir_ / "a", 2), 0);
-  EXPECT_EQ(CompareCode(suite("smc.tv_w_cmd_radps_per_s <= stsmc.tv_w_cmd_radps_per_s"), dir_ / "b", 2), 1);
+  EXPECT_EQ(CompareCode(suite("stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s"),
+                        dir_ / "a", 2),
+            0);
+  EXPECT_EQ(
+      CompareCode(suite("smc.tv_w_cmd_radps_per_s <= stsmc.tv_w_cmd_radps_per_s"), dir_ / "b", 2),
+      1);
   EXPECT_NE(ReadFile(dir_ / "b" / "compare.md").find("**FAIL**"), std::string::npos);
   EXPECT_NE(ReadFile(dir_ / "a" / "compare.md").find("All checks pass."), std::string::npos);
 }
@@ -646,7 +658,8 @@ TEST_F(StudyTest, CompareJudgesDistributionChecksOverTheDraws) {
 }
 
 TEST_F(StudyTest, BadDistributionChecksGetFileLineColumnErrors) {
-  const fs::path file = fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_bad_draws.yaml";
+  const fs::path file =
+      fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "ci" / "test_bad_draws.yaml";
   std::ofstream(file) << "name: t\nscenarios: [../step_turn.yaml]\ncontrollers: [stsmc, smc]\n"
                          "study: draws.yaml\ndistribution_checks:\n"
                          "  - stsmc.rms_Lh_e_m == smc.rms_Lh_e_m\n"
@@ -693,8 +706,9 @@ TEST_F(StudyTest, LostRunsFailCompareAndStudies) {
   ASSERT_TRUE(r.suite.has_value());
   EXPECT_EQ(CompareCode(*r.suite, dir_ / "c", 2), 1);
   const std::string md = ReadFile(dir_ / "c" / "compare.md");
-  EXPECT_NE(md.find("| every run ok | ../step_turn.yaml | lost | lost | - | - | **FAIL** (stsmc lost"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| every run ok | ../step_turn.yaml | lost | lost | - | - | **FAIL** (stsmc lost"),
+      std::string::npos)
       << md;
 
   const StudySpec s = Study(R"(

@@ -2,7 +2,6 @@
 // (no run), whole outputs matched; the escaping they rely on; the files written and refused.
 #include "sim/study/compare.hpp"
 
-#include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cmath>
@@ -10,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "sim/io/atomic_file.hpp"
 

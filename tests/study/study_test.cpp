@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 const char* kBase =
     "name: base\n"
     "duration_s: 20\n"
-    "robot: {backend: kinematic, model: " TWISTBENCH_SOURCE_DIR "/models/pioneer3dx.yaml}\n"
+    "robot: {backend: kinematic, model: " TWISTBENCH_SOURCE_DIR
+    "/models/pioneer3dx.yaml}\n"
     "reference: {type: velocity_profile, knots: [[0, 0.3, 0]]}\n"
     "controller:\n"
     "  type: stsmc\n"
@@ -137,7 +138,8 @@ TEST_F(LoadStudyTest, ErrorInTheBaseNamesTheRunThatMeetsIt) {
                    "  - {key: duration_s, values: [20, 4]}\n"),
             Messages{base_.string() +
                      ":8:24: metrics.transient_s: must be below duration_s = 4 (got 5); in run 2 "
-                     "of " + file_ + ": duration_s=4, controller.type=stsmc"});
+                     "of " +
+                     file_ + ": duration_s=4, controller.type=stsmc"});
 }
 
 TEST_F(LoadStudyTest, KeysValuesControllersAndBasesGivenTwiceAreRefused) {
@@ -161,7 +163,8 @@ TEST_F(LoadStudyTest, KeysValuesControllersAndBasesGivenTwiceAreRefused) {
           file_ + ":3:27: controllers[2]: duplicate of controllers[0] at 3:15 (got stsmc)",
           file_ + ":7:44: sweeps[1].values[1]: duplicate of sweeps[1].values[0] at 7:41 (got 1.0)",
           file_ + ":7:49: sweeps[1].values[2]: duplicate of sweeps[1].values[0] at 7:41 (got 1e0)",
-          file_ + ":7:11: sweeps[1].key: duplicate of sweeps[0].key at 6:11 (got controller.ke[00])",
+          file_ +
+              ":7:11: sweeps[1].key: duplicate of sweeps[0].key at 6:11 (got controller.ke[00])",
           file_ + ":8:11: sweeps[2].key: also set by overrides[0] at 4:13 (got controller.d_m)",
           file_ + ":9:11: sweeps[3].key: every run's controller comes from controllers at 3:14 "
                   "(got controller.type)",
@@ -191,21 +194,25 @@ TEST_F(LoadStudyTest, TooManyRunsAreRefusedAtTheListThatTakesTheCountOver) {
                    "base: base.yaml\n"
                    "sweeps:\n"
                    "  - key: controller.ke[0]\n"
-                   "    values: [" + values_400 + "]\n"
+                   "    values: [" +
+                   values_400 +
+                   "]\n"
                    "  - key: controller.ke[1]\n"
-                   "    values: [" + values_300 + "]\n"),
+                   "    values: [" +
+                   values_300 + "]\n"),
             Messages{file_ + ":7:13: sweeps[1].values: base x sweeps[0].values x sweeps[1].values "
                              "= 1 x 400 x 300 = 120000 runs or more, more than the 100000 a study "
                              "may have"});
-  EXPECT_EQ(Errors("name: s\n"
-                   "base: base.yaml\n"
-                   "controllers: [stsmc]\n"
-                   "monte_carlo:\n"
-                   "  samples: 1000000\n"
-                   "  parameters: [{key: controller.d_m, distribution: uniform, min: 0.1, max: 0.2}]\n"),
-            Messages{file_ + ":5:12: monte_carlo.samples: base x controllers x monte_carlo.samples "
-                             "= 1 x 1 x 1e+06 = 1e+06 runs or more, more than the 100000 a study "
-                             "may have"});
+  EXPECT_EQ(
+      Errors("name: s\n"
+             "base: base.yaml\n"
+             "controllers: [stsmc]\n"
+             "monte_carlo:\n"
+             "  samples: 1000000\n"
+             "  parameters: [{key: controller.d_m, distribution: uniform, min: 0.1, max: 0.2}]\n"),
+      Messages{file_ + ":5:12: monte_carlo.samples: base x controllers x monte_carlo.samples "
+                       "= 1 x 1 x 1e+06 = 1e+06 runs or more, more than the 100000 a study "
+                       "may have"});
 }
 
 // compare suites: a controller twice is refused; an override's problem is reported once at the

@@ -2,8 +2,6 @@
 // test problem whose optimum is known from geometry, and resuming to the uninterrupted result.
 #include "sim/study/tune.hpp"
 
-#include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -12,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace twistbench {
 namespace {
@@ -44,7 +44,8 @@ Expression Parse(const std::string& text) {
 }
 
 TEST(TuneExpressionTest, EvaluatesAggregatesWithPrecedenceAndParentheses) {
-  const Expression e = Parse("mean(rms_Lh_e_m) + 2*std(rms_Lh_e_m) - -0.5 * (1 + max(peak_v_cmd_mps)) / 4");
+  const Expression e =
+      Parse("mean(rms_Lh_e_m) + 2*std(rms_Lh_e_m) - -0.5 * (1 + max(peak_v_cmd_mps)) / 4");
   ASSERT_EQ(e.aggregates().size(), 3u);
   EXPECT_EQ(e.aggregates()[0].function, "mean");
   EXPECT_EQ(e.aggregates()[1].metric, "rms_Lh_e_m");
@@ -86,7 +87,8 @@ TEST(TuneExpressionTest, ConstraintsMeasureHowFarTheyAreFromHolding) {
   EXPECT_TRUE(std::isnan(c->Violation({})));
   const auto g = ParseConstraint("mean(rms_Lh_e_m) > 2 * mean(rms_phi_e_rad)", why, offset);
   ASSERT_TRUE(g.has_value()) << why;
-  EXPECT_DOUBLE_EQ(g->Violation({{{"mean", "rms_Lh_e_m"}, 1.0}, {{"mean", "rms_phi_e_rad"}, 1.0}}), 1.0);
+  EXPECT_DOUBLE_EQ(g->Violation({{{"mean", "rms_Lh_e_m"}, 1.0}, {{"mean", "rms_phi_e_rad"}, 1.0}}),
+                   1.0);
   EXPECT_FALSE(ParseConstraint("mean(rms_Lh_e_m)", why, offset).has_value());
   EXPECT_NE(why.find("expected a comparison"), std::string::npos);
   EXPECT_FALSE(ParseConstraint("1 < mean(rms_Lh_e_m) < 2", why, offset).has_value());
@@ -101,7 +103,7 @@ TEST(TuneExpressionTest, AggregatesAreTheStudySummarys) {
   EXPECT_DOUBLE_EQ(AggregateValue("mean", v), 2.5);
   EXPECT_DOUBLE_EQ(AggregateValue("std", v), std::sqrt(5.0 / 3.0));  // sample std, NaN skipped
   EXPECT_DOUBLE_EQ(AggregateValue("median", v), 2.5);
-  EXPECT_DOUBLE_EQ(AggregateValue("p95", v), 3.0 + 0.85 * 1.0);      // linear interpolation
+  EXPECT_DOUBLE_EQ(AggregateValue("p95", v), 3.0 + 0.85 * 1.0);  // linear interpolation
   EXPECT_DOUBLE_EQ(AggregateValue("min", v), 1.0);
   EXPECT_DOUBLE_EQ(AggregateValue("max", v), 4.0);
   EXPECT_DOUBLE_EQ(AggregateValue("std", {7.0}), 0.0);
@@ -142,15 +144,24 @@ TEST_F(TuneFileTest, EveryProblemIsReportedAtItsLineAndColumn) {
   ASSERT_FALSE(r.tune.has_value());
   const std::string m = Messages(r);
   const std::string f = file.string();
-  EXPECT_NE(m.find(f + ":4:48: parameters[0].max: must be above min 1 (got -1)"), std::string::npos) << m;
-  EXPECT_NE(m.find(f + ":5:35: parameters[1].min: scale log needs min > 0 (got 0)"), std::string::npos) << m;
-  EXPECT_NE(m.find(f + ":6:11: parameters[2].key: controller.no_such_key=0 does not load on line_ideal.yaml"),
-            std::string::npos) << m;
-  EXPECT_NE(m.find(f + ":7:54: parameters[3].scale: must be one of linear, log (got cubic)"), std::string::npos) << m;
+  EXPECT_NE(m.find(f + ":4:48: parameters[0].max: must be above min 1 (got -1)"), std::string::npos)
+      << m;
+  EXPECT_NE(m.find(f + ":5:35: parameters[1].min: scale log needs min > 0 (got 0)"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(
+      m.find(f +
+             ":6:11: parameters[2].key: controller.no_such_key=0 does not load on line_ideal.yaml"),
+      std::string::npos)
+      << m;
+  EXPECT_NE(m.find(f + ":7:54: parameters[3].scale: must be one of linear, log (got cubic)"),
+            std::string::npos)
+      << m;
   // the objective's error points at the character: its value starts at column 12, sdt 23 later
   EXPECT_NE(m.find(f + ":8:35: objective: unknown function sdt"), std::string::npos) << m;
   EXPECT_NE(m.find(f + ":9:39: constraints[0]: expected a number"), std::string::npos) << m;
-  EXPECT_NE(m.find(f + ":10:12: optimizer: global and local are both none"), std::string::npos) << m;
+  EXPECT_NE(m.find(f + ":10:12: optimizer: global and local are both none"), std::string::npos)
+      << m;
   EXPECT_NE(m.find(f + ":10:46: optimizer.seed: expected a whole number"), std::string::npos) << m;
 }
 
@@ -164,8 +175,10 @@ TEST_F(TuneFileTest, AKeyTheStudySetsOrAStudyThatDoesNotLoadIsRefused) {
       "objective: mean(rms_Lh_e_m)\n");
   const std::string m = Messages(LoadTune(file));
   EXPECT_NE(m.find(":3:10: holdout: the study does not load: "), std::string::npos) << m;
-  EXPECT_NE(m.find(":5:11: parameters[0].key: the tuned study overrides it (duration_s=300) (got duration_s)"),
-            std::string::npos) << m;
+  EXPECT_NE(m.find(":5:11: parameters[0].key: the tuned study overrides it (duration_s=300) (got "
+                   "duration_s)"),
+            std::string::npos)
+      << m;
 }
 
 // the robot's start on the ideal straight line: the tune must find the formation point, which
@@ -190,7 +203,8 @@ TEST(TuneTest, FindsTheFormationPointAsTheBestStart) {
   EXPECT_GT(r.baseline->objective, 100 * r.best->objective);  // the file's start, (-0.8, -0.5)
   // every candidate is journaled, one line each
   const std::string history = ReadFile(options.out_dir / "history.csv");
-  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), static_cast<long>(r.history.size()) + 1);
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'),
+            static_cast<long>(r.history.size()) + 1);
   const std::string best = ReadFile(options.out_dir / "best.yaml");
   EXPECT_NE(best.find("  - \"robot.initial_pose.x_m="), std::string::npos) << best;
 }

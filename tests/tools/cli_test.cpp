@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -62,7 +61,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("twistbench_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("twistbench_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -123,8 +123,9 @@ TEST_F(CliTest, TwoRunsGiveByteIdenticalLogs) {
 }
 
 TEST_F(CliTest, SetOverridesAScalar) {
-  const CliResult r = RunCli("run -q --no-plots " + kPaper + " --out " + (dir_ / "smc").string() +
-                             " --set controller.type=smc --set duration_s=5 --set metrics.transient_s=0");
+  const CliResult r =
+      RunCli("run -q --no-plots " + kPaper + " --out " + (dir_ / "smc").string() +
+             " --set controller.type=smc --set duration_s=5 --set metrics.transient_s=0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string metrics = ReadFile(dir_ / "smc" / "metrics.json");
   EXPECT_NE(metrics.find("\"controller\": \"smc\""), std::string::npos) << metrics;
@@ -148,8 +149,8 @@ TEST_F(CliTest, BadInputExitsTwoAndCreatesNoOutput) {
       << r.output;
   EXPECT_FALSE(fs::exists(out));
   // a bad --set value is reported against the override, with the same validation
-  const CliResult s = RunCli("run " + kPaper + " --out " + out.string() +
-                             " --set controller.d_m=0");
+  const CliResult s =
+      RunCli("run " + kPaper + " --out " + out.string() + " --set controller.d_m=0");
   EXPECT_EQ(s.exit_code, 2) << s.output;
   EXPECT_NE(s.output.find("--set:1:"), std::string::npos) << s.output;
   EXPECT_NE(s.output.find("controller.d_m"), std::string::npos) << s.output;
@@ -236,8 +237,9 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
   ASSERT_GT(child, 0);
   const CliResult second = RunCli("batch " + study.string() + " -j 1 -q --out " + out.string());
   EXPECT_EQ(second.exit_code, 2) << second.output;
-  EXPECT_NE(second.output.find("is in use by another batch or tune (pid " + std::to_string(child) + ")"),
-            std::string::npos)
+  EXPECT_NE(
+      second.output.find("is in use by another batch or tune (pid " + std::to_string(child) + ")"),
+      std::string::npos)
       << second.output;
   int status = 0;
   waitpid(child, &status, 0);
@@ -257,7 +259,8 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
 // by the kill is dropped) and ends with the history and best.yaml of a tune never interrupted,
 // byte for byte; a malformed objective is exit 2 at its file:line:col
 TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
-  const fs::path tune = fs::path(TWISTBENCH_SOURCE_DIR) / "tests" / "data" / "tune" / "initial_pose_slow.yaml";
+  const fs::path tune =
+      fs::path(TWISTBENCH_SOURCE_DIR) / "tests" / "data" / "tune" / "initial_pose_slow.yaml";
   const fs::path whole = dir_ / "whole", killed = dir_ / "killed";
   const CliResult first = RunCli("tune " + tune.string() + " -j 2 -q --out " + whole.string());
   ASSERT_EQ(first.exit_code, 0) << first.output;
@@ -287,7 +290,8 @@ TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
   EXPECT_LT(cut.size(), ReadFile(whole / "history.csv").size());
 
   EXPECT_EQ(RunCli("tune " + tune.string() + " -q --out " + killed.string()).exit_code, 2);
-  const CliResult resumed = RunCli("tune " + tune.string() + " -j 1 -q --resume --out " + killed.string());
+  const CliResult resumed =
+      RunCli("tune " + tune.string() + " -j 1 -q --resume --out " + killed.string());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_EQ(ReadFile(killed / "history.csv"), ReadFile(whole / "history.csv"));
   EXPECT_EQ(ReadFile(killed / "best.yaml"), ReadFile(whole / "best.yaml"));
@@ -298,7 +302,8 @@ TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
                         "objective: mean(rms_Lh_e_m) +* 2\n";
   const CliResult refused = RunCli("tune " + bad.string() + " --out " + (dir_ / "bad").string());
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.output.find(bad.string() + ":4:30: objective: unexpected '*'"), std::string::npos)
+  EXPECT_NE(refused.output.find(bad.string() + ":4:30: objective: unexpected '*'"),
+            std::string::npos)
       << refused.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
@@ -309,12 +314,14 @@ TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
 // renamed its PNG over /dev/full (here a FIFO and a folder stand in for a device)
 TEST_F(CliTest, RenderRefusesToReplaceWhatIsNotAFile) {
   const fs::path run = dir_ / "run";
-  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper + " --set duration_s=2 --set metrics.transient_s=0 --out " + run.string())
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper +
+                   " --set duration_s=2 --set metrics.transient_s=0 --out " + run.string())
                 .exit_code,
             0);
   const fs::path fifo = dir_ / "fifo.png";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const CliResult r = RunCli("render " + run.string() + " --at 1 --size 16 16 --out " + fifo.string());
+  const CliResult r =
+      RunCli("render " + run.string() + " --at 1 --size 16 16 --out " + fifo.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("exists and is not a regular file: refusing to replace it"),
             std::string::npos)
@@ -328,19 +335,19 @@ TEST_F(CliTest, RenderRefusesToReplaceWhatIsNotAFile) {
   EXPECT_TRUE(fs::is_directory(dir_ / "folder.png"));
   // a regular file is replaced as before
   std::ofstream(dir_ / "old.png") << "old";
-  EXPECT_EQ(RunCli("render " + run.string() + " --at 1 --size 16 16 --out " +
-                   (dir_ / "old.png").string())
-                .exit_code,
-            0);
+  EXPECT_EQ(
+      RunCli("render " + run.string() + " --at 1 --size 16 16 --out " + (dir_ / "old.png").string())
+          .exit_code,
+      0);
   EXPECT_GT(fs::file_size(dir_ / "old.png"), 3u);
 }
 
-const std::string kPush =
-    std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/disturbances/push.yaml";
+const std::string kPush = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/disturbances/push.yaml";
 // the push (100 N along +y at t = 30 s on the Bullet robot), snapshots at 0 and 30 s, 320x240
 const std::string kPushWithSnapshots =
-    kPush + " --set duration_s=31 --set snapshots.every_s=30 --set snapshots.camera=chase"
-            " --set snapshots.size_px[0]=320 --set snapshots.size_px[1]=240";
+    kPush +
+    " --set duration_s=31 --set snapshots.every_s=30 --set snapshots.camera=chase"
+    " --set snapshots.size_px[0]=320 --set snapshots.size_px[1]=240";
 
 // a copy of `src` with `from` replaced by `to` (once), written to `dst`
 void WriteEdited(const fs::path& src, const fs::path& dst, const std::string& from,
@@ -377,20 +384,20 @@ TEST_F(CliTest, SnapshotsArePngsOfTheRequestedSizeNamedWithTimeAndCamera) {
     EXPECT_GT(NonUniformShare(png.image), 0.5) << name;
   }
   // nothing else in the folder (no temporary files)
-  EXPECT_EQ(std::distance(fs::directory_iterator(out / "snapshots"), fs::directory_iterator()),
-            2);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "snapshots"), fs::directory_iterator()), 2);
 }
 
 TEST_F(CliTest, SnapshotsNeverChangeTheLog) {
-  const std::string run = "run -q --no-plots " + kPaper + " --set duration_s=10 --set metrics.transient_s=0";
+  const std::string run =
+      "run -q --no-plots " + kPaper + " --set duration_s=10 --set metrics.transient_s=0";
   ASSERT_EQ(RunCli(run + " --out " + (dir_ / "none").string()).exit_code, 0);
   const CliResult r = RunCli(run + " --out " + (dir_ / "shots").string() +
                              " --set snapshots.every_s=2 --set snapshots.size_px[0]=160"
                              " --set snapshots.size_px[1]=120");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "shots" / "snapshots"),
-                          fs::directory_iterator()),
-            6);  // 0, 2, ..., 10 s
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(dir_ / "shots" / "snapshots"), fs::directory_iterator()),
+      6);  // 0, 2, ..., 10 s
   const std::string log = ReadFile(dir_ / "none" / "log.csv");
   EXPECT_GT(log.size(), 10000u);
   EXPECT_EQ(log, ReadFile(dir_ / "shots" / "log.csv"));
@@ -400,10 +407,15 @@ TEST_F(CliTest, SnapshotsNeverChangeTheLog) {
 // a run into an earlier run's folder replaces it as a set: the earlier run's snapshots go with
 // it; a folder that is not a run's is refused before anything runs, and kept as it was
 TEST_F(CliTest, ARunReplacesAnEarlierRunsFolderWholeAndNothingElse) {
-  const std::string run = "run -q --no-plots " + kPaper + " --set duration_s=4 --set metrics.transient_s=0";
+  const std::string run =
+      "run -q --no-plots " + kPaper + " --set duration_s=4 --set metrics.transient_s=0";
   const fs::path out = dir_ / "run";
-  ASSERT_EQ(RunCli(run + " --set snapshots.every_s=2 --set snapshots.size_px[0]=32"
-                         " --set snapshots.size_px[1]=24 --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(RunCli(run +
+                   " --set snapshots.every_s=2 --set snapshots.size_px[0]=32"
+                   " --set snapshots.size_px[1]=24 --out " +
+                   out.string())
+                .exit_code,
+            0);
   ASSERT_TRUE(fs::exists(out / "snapshots" / "t002.0s_top.png"));
   ASSERT_EQ(RunCli(run + " --set controller.type=smc --out " + out.string()).exit_code, 0);
   EXPECT_FALSE(fs::exists(out / "snapshots"));  // not the earlier run's images beside this log
@@ -425,8 +437,7 @@ TEST_F(CliTest, ARunReplacesAnEarlierRunsFolderWholeAndNothingElse) {
 
 TEST_F(CliTest, RenderReproducesTheInRunSnapshotPixelForPixel) {
   const fs::path out = dir_ / "push";
-  ASSERT_EQ(RunCli("run -q --no-plots " + kPushWithSnapshots + " --out " + out.string())
-                .exit_code,
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPushWithSnapshots + " --out " + out.string()).exit_code,
             0);
   // the push acts at 30 s: its arrow is in both images
   for (const char* at : {"30", "0"}) {
@@ -453,19 +464,19 @@ TEST_F(CliTest, RenderReproducesTheInRunSnapshotPixelForPixel) {
   const CliResult top = RunCli("render " + out.string() + " --at 12.34 --camera top --out " +
                                (dir_ / "top.png").string());
   ASSERT_EQ(top.exit_code, 0) << top.output;
-  EXPECT_NE(top.output.find("(t = 12.3 s, camera top, 320x240)"), std::string::npos)
-      << top.output;
+  EXPECT_NE(top.output.find("(t = 12.3 s, camera top, 320x240)"), std::string::npos) << top.output;
 }
 
 TEST_F(CliTest, RenderRejectsBadInputWithExitTwo) {
   const CliResult none = RunCli("render " + (dir_ / "nope").string() + " --at 1");
   EXPECT_EQ(none.exit_code, 2);
-  EXPECT_NE(none.output.find("twistbench render: " + (dir_ / "nope").string() +
-                             ": no such run folder"),
-            std::string::npos)
+  EXPECT_NE(
+      none.output.find("twistbench render: " + (dir_ / "nope").string() + ": no such run folder"),
+      std::string::npos)
       << none.output;
   const fs::path out = dir_ / "short";
-  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper + " --set duration_s=2 --set metrics.transient_s=0 --out " + out.string())
+  ASSERT_EQ(RunCli("run -q --no-plots " + kPaper +
+                   " --set duration_s=2 --set metrics.transient_s=0 --out " + out.string())
                 .exit_code,
             0);
   const CliResult late = RunCli("render " + out.string() + " --at 2.2");
@@ -492,9 +503,10 @@ TEST_F(CliTest, RunWithoutAMeshSaysWhyAndSucceeds) {
   const fs::path scenario = dir_ / "scenario.yaml";
   WriteEdited(kPaper, scenario, "../models/pioneer3dx.yaml",
               (dir_ / "models" / "pioneer3dx.yaml").string());
-  const CliResult r = RunCli("run -q --no-plots " + scenario.string() +
-                             " --set duration_s=1 --set metrics.transient_s=0 --set snapshots.every_s=1 --out " +
-                             (dir_ / "out").string());
+  const CliResult r =
+      RunCli("run -q --no-plots " + scenario.string() +
+             " --set duration_s=1 --set metrics.transient_s=0 --set snapshots.every_s=1 --out " +
+             (dir_ / "out").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("no snapshots: render: mesh " +
                           (dir_ / "models" / "pioneer3dx.obj").string() + ": no such file"),
@@ -512,8 +524,9 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
                            "exit 3\n";
   fs::permissions(python, fs::perms::owner_all);
   setenv("TWISTBENCH_PLOT_PYTHON", python.c_str(), 1);
-  const CliResult r = RunCli("run -q " + kPaper + " --set duration_s=1 --set metrics.transient_s=0 --out " +
-                             (dir_ / "out").string());
+  const CliResult r =
+      RunCli("run -q " + kPaper + " --set duration_s=1 --set metrics.transient_s=0 --out " +
+             (dir_ / "out").string());
   unsetenv("TWISTBENCH_PLOT_PYTHON");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("no plots: matplotlib is not available to /usr/bin/python3 (No "
@@ -522,8 +535,9 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
       << r.output;
   // no interpreter at all
   setenv("TWISTBENCH_PLOT_PYTHON", (dir_ / "no_python").c_str(), 1);
-  const CliResult n = RunCli("run -q " + kPaper + " --set duration_s=1 --set metrics.transient_s=0 --out " +
-                             (dir_ / "out2").string());
+  const CliResult n =
+      RunCli("run -q " + kPaper + " --set duration_s=1 --set metrics.transient_s=0 --out " +
+             (dir_ / "out2").string());
   unsetenv("TWISTBENCH_PLOT_PYTHON");
   EXPECT_EQ(n.exit_code, 0) << n.output;
   EXPECT_NE(n.output.find("no plots: cannot run " + (dir_ / "no_python").string() +
@@ -535,7 +549,6 @@ TEST_F(CliTest, RunWithoutMatplotlibSaysWhyAndSucceeds) {
 // --- `twistbench serve` hardened: a handshake timeout, an idle timeout, a cap on the
 // record, and an unusable --out found before serving. Real serve processes on free loopback
 // ports, driven by a raw socket speaking ARCOS bytes worked by hand; every wait is bounded.
-
 
 using Bytes = std::vector<unsigned char>;
 using SteadyClock = std::chrono::steady_clock;
@@ -803,7 +816,6 @@ TEST_F(CliTest, ServeEndsAtMaxRowsAndWritesWhatItRecorded) {
                       "duration_s = 60 s\""),
             std::string::npos);
 }
-
 
 // compare --junit and --markdown: a path no file can be written to is refused with exit 2
 // before anything runs (no --out folder appears), naming the option; so are two options naming

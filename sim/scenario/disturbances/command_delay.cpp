@@ -1,9 +1,9 @@
 // command_delay: commands reach the robot n periods late, plus jitter (any backend)
 
-#include <fmt/format.h>
-
 #include <climits>
 #include <cstdint>
+
+#include <fmt/format.h>
 
 #include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"

@@ -2,11 +2,12 @@
 /// Internal to sim/scenario: what the files of the disturbance types (one per file in this
 /// folder, gathered by the generated `DisturbanceKinds()`) share.
 
-#include <Eigen/Core>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance_kind.hpp"

@@ -1,9 +1,9 @@
 #include "sim/scenario/disturbances/reading.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 
 namespace twistbench::scenario_internal {
 namespace {

@@ -2,10 +2,11 @@
 /// Internal to sim/scenario: the helpers the disturbance types' readers share (strict, every
 /// problem reported at its file:line:col, as the rest of the scenario loader).
 
-#include <Eigen/Core>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance.hpp"

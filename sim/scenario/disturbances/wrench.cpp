@@ -1,12 +1,12 @@
 #include "sim/scenario/disturbances/wrench.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include <fmt/format.h>
 
 #include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
