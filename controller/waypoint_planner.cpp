@@ -337,7 +337,8 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& waypoin
   std::vector<Eigen::Vector2d> out;
   for (std::size_t k = 0; k < waypoints_m.size(); ++k) {
     if (k > 0) {
-      const Eigen::Vector2d a = waypoints_m[k - 1], b = waypoints_m[k];
+      const Eigen::Vector2d& a = waypoints_m[k - 1];
+      const Eigen::Vector2d& b = waypoints_m[k];
       const double pieces = std::isfinite(spacing_m) ? std::ceil((b - a).norm() / spacing_m) : 1.0;
       for (int j = 1; j < static_cast<int>(pieces); ++j) out.push_back(a + (b - a) * (j / pieces));
     }

@@ -1,6 +1,6 @@
 # durable file output (all-or-nothing writes), for the runs, the studies and the renderer; no
 # sim types, so render/ may use it too
-add_library(twistbench_sim_io STATIC io/atomic_file.cpp io/csv.cpp)
+add_library(twistbench_sim_io STATIC io/atomic_file.cpp io/csv.cpp io/escape.cpp)
 add_library(twistbench::sim_io ALIAS twistbench_sim_io)
 target_include_directories(twistbench_sim_io PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
@@ -174,6 +174,7 @@ target_link_libraries(twistbench_sim_plant PUBLIC twistbench::sim_hal twistbench
 add_library(twistbench_sim_study STATIC
   study/batch.cpp
   study/compare.cpp
+  study/expression.cpp
   study/journal.cpp
   study/paired_stats.cpp
   study/pool.cpp

@@ -15,6 +15,7 @@
 #include "render/renderer.hpp"
 #include "serve_command.hpp"
 #include "sim/io/atomic_file.hpp"
+#include "sim/io/escape.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/outputs/report.hpp"
 #include "sim/outputs/snapshots.hpp"
@@ -246,13 +247,7 @@ int Report(const std::string& dir, const std::string& out) {
 // the output vocabulary from its tables: JSON for programs (plot scripts, notebooks), or the
 // Markdown tables that docs/metrics.md holds (a test checks the doc against them)
 int Schema(const std::string& markdown) {
-  // a table cell: pipes escaped
-  const auto cell = [](std::string text) {
-    for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) {
-      text.replace(at, 1, "\\|");
-    }
-    return text;
-  };
+  const auto cell = [](std::string_view text) { return tb::MarkdownCell(text); };
   if (markdown == "metrics") {
     fmt::print("| metric | unit | definition | window |\n|---|---|---|---|\n");
     for (const tb::MetricInfo& m : tb::MetricTable()) {

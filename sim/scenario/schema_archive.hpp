@@ -25,6 +25,7 @@
 
 #include "controller/schema_field.hpp"
 #include "controller/types.hpp"
+#include "sim/io/escape.hpp"
 #include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -338,14 +339,7 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   std::string rows;
 
  private:
-  static std::string Cell(std::string_view text) {
-    std::string out;
-    for (const char c : text) {
-      if (c == '|') out += '\\';
-      out += c;
-    }
-    return out;
-  }
+  static std::string Cell(std::string_view text) { return MarkdownCell(text); }
   void Row(const schema::Meta& m, std::string_view type, std::string_view fallback,
            std::string_view rule) {
     if (with_default_) {

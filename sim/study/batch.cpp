@@ -25,6 +25,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/io/escape.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/study/journal.hpp"
 #include "sim/study/pool.hpp"
@@ -273,8 +274,9 @@ std::string ComparisonsMarkdown(const StudyComparisons& compared, const Bootstra
                            p.a_not_ok, p.b_not_ok);
     }
     md += fmt::format("| {} vs {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} |\n", cc.a, cc.b,
-                      cc.point.empty() ? "all" : cc.point, cc.metric, pairs, interval(p.mean_diff),
-                      interval(p.median_diff), interval(p.p_better), p.effect_size, verdict);
+                      MarkdownCell(cc.point.empty() ? "all" : cc.point), cc.metric, pairs,
+                      interval(p.mean_diff), interval(p.median_diff), interval(p.p_better),
+                      p.effect_size, verdict);
   }
   return md;
 }
@@ -348,7 +350,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
   summary["flagged"] = flagged;  // ok, with a warning
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   std::string md = fmt::format("# {}: {} runs, {} failed or diverged, {} ok with a warning\n\n",
-                               study.name, rows.size(), failures, flagged);
+                               MarkdownCell(study.name), rows.size(), failures, flagged);
   const std::vector<std::string>& shown = SummaryMetrics();
   md += "| controller | point | runs | success | ok with a warning |";
   for (const std::string& m : shown) md += fmt::format(" {} mean | std | median | p95 | max |", m);
@@ -372,9 +374,9 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     for (std::size_t i = 0; i < g.point.size(); ++i) {
       where += fmt::format("{}{}={}", i ? ", " : "", columns[4 + i], g.point[i]);
     }
-    md +=
-        fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller, where.empty() ? "all" : where,
-                    g.runs, 100.0 * j["success_rate"].get<double>(), g.flagged);
+    md += fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller,
+                      MarkdownCell(where.empty() ? "all" : where), g.runs,
+                      100.0 * j["success_rate"].get<double>(), g.flagged);
     for (const std::string& m : shown) {
       const auto& s = ms[m];
       if (!s.contains("mean")) {

@@ -32,93 +32,52 @@ using scenario_internal::ErrorList;
 using scenario_internal::MapReader;
 using scenario_internal::TreeNode;
 
-// a tiny recursive-descent reader over one check
-class CheckParser {
- public:
-  explicit CheckParser(const std::string& s) : s_(s) {}
-  std::optional<Check> Parse(std::string& why, std::size_t& offset) {
-    Check c;
-    c.text = s_;
-    if (!Term(c.lhs)) return Fail(why, offset);
-    Skip();
-    for (const char* op : {"<=", ">=", "==", "<", ">"}) {
-      if (s_.compare(i_, std::string(op).size(), op) == 0) {
-        c.op = op;
-        i_ += c.op.size();
-        break;
-      }
-    }
-    if (c.op.empty()) {
-      why_ = "expected one of <=, <, >=, >, ==";
-      return Fail(why, offset);
-    }
-    if (!Term(c.rhs)) return Fail(why, offset);
-    Skip();
-    if (i_ != s_.size()) {
-      why_ = "unexpected text after the check";
-      return Fail(why, offset);
-    }
-    return c;
-  }
+constexpr const char* kStatistics[] = {"mean", "median", "iqm", "p95", "max"};
 
- private:
-  std::optional<Check> Fail(std::string& why, std::size_t& offset) {
-    why = why_;
-    offset = i_;
-    return std::nullopt;
+// a check's atoms: controller.metric (whether the controller and the metric exist is the
+// suite's to say, with the names it knows); with `statistics`, also STATISTIC(controller.metric)
+ExpressionLanguage CheckLanguage(bool statistics) {
+  return {.term = "a number or controller.metric",
+          .check = [statistics](const Atom& a) -> std::optional<AtomProblem> {
+            const std::size_t dot = a.name.find('.');
+            const bool named = dot != std::string::npos && dot > 0 && dot + 1 < a.name.size();
+            if (!a.function.empty()) {
+              if (!statistics) return AtomProblem{"expected a number or controller.metric"};
+              if (std::find_if(std::begin(kStatistics), std::end(kStatistics), [&](const char* f) {
+                    return a.function == f;
+                  }) == std::end(kStatistics)) {
+                return AtomProblem{fmt::format("unknown statistic {}: expected one of {}",
+                                               a.function, fmt::join(kStatistics, ", "))};
+              }
+              if (!named)
+                return AtomProblem{fmt::format("expected {}(controller.metric)", a.function), true};
+              return std::nullopt;
+            }
+            if (!named) return AtomProblem{"expected a number or controller.metric"};
+            return std::nullopt;
+          }};
+}
+
+// every (controller, metric) a comparison reads, left side first, as written
+std::vector<std::pair<std::string, std::string>> Named(const Comparison& c) {
+  std::vector<std::pair<std::string, std::string>> named;
+  for (const Expression* e : {&c.lhs, &c.rhs}) {
+    for (const Atom& a : e->atoms()) named.push_back(ControllerMetricOf(a));
   }
-  void Skip() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool Factor(CheckTerm& t, bool divide) {
-    Skip();
-    if (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
-                           s_[i_] == '-' || s_[i_] == '+')) {
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(s_.substr(i_), &used);
-      } catch (...) {
-        why_ = "expected a number or controller.metric";
-        return false;
-      }
-      i_ += used;
-      t.number = divide ? t.number / x : t.number * x;
-      return true;
-    }
-    const std::size_t start = i_;
-    while (i_ < s_.size() &&
-           (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' || s_[i_] == '.')) {
-      ++i_;
-    }
-    const std::string word = s_.substr(start, i_ - start);
-    const std::size_t dot = word.find('.');
-    if (dot == std::string::npos || dot == 0 || dot + 1 == word.size()) {
-      i_ = start;
-      why_ = "expected a number or controller.metric";
-      return false;
-    }
-    t.metrics.emplace_back(word.substr(0, dot), word.substr(dot + 1));
-    t.divide.push_back(divide);
-    return true;
-  }
-  bool Term(CheckTerm& t) {
-    if (!Factor(t, false)) return false;
-    for (;;) {
-      Skip();
-      if (i_ < s_.size() && (s_[i_] == '*' || s_[i_] == '/')) {
-        const bool divide = s_[i_] == '/';
-        ++i_;
-        if (!Factor(t, divide)) return false;
-      } else {
-        return true;
-      }
-    }
-  }
-  const std::string& s_;
-  std::size_t i_ = 0;
-  std::string why_;
-};
+  return named;
+}
+
+// an expression's value over one scenario's (or draw's) metrics: NaN when a value is missing or
+// not finite
+double Value(const Expression& e, const ControllerMetrics& metrics) {
+  return e.Evaluate([&](const Atom& a) -> double {
+    const auto [controller, metric] = ControllerMetricOf(a);
+    const auto c = metrics.find(controller);
+    if (c == metrics.end()) return NAN;
+    const auto m = c->second.find(metric);
+    return m == c->second.end() || !std::isfinite(m->second) ? NAN : m->second;
+  });
+}
 
 // a file a suite names: absolute, or relative to the suite's folder
 std::filesystem::path NextTo(const std::filesystem::path& suite_file, const std::string& name) {
@@ -179,11 +138,8 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
           errors.Add(Inside(n, offset), path, fmt::format("{} (got {})", why, *s));
           return;
         }
-        std::vector<std::pair<std::string, std::string>> named;
+        std::vector<std::pair<std::string, std::string>> named = Named(check->paired);
         if (!check->function.empty()) named.emplace_back(check->controller, check->metric);
-        for (const CheckTerm* t : {&check->paired.lhs, &check->paired.rhs}) {
-          named.insert(named.end(), t->metrics.begin(), t->metrics.end());
-        }
         bool ok = true;
         for (const auto& [controller, metric] : named) {
           const scenario_internal::Source at = Inside(n, s->find(controller + "." + metric));
@@ -206,76 +162,53 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
       });
 }
 
-std::optional<double> Value(const CheckTerm& t, const ControllerMetrics& metrics) {
-  double v = t.number;
-  for (std::size_t k = 0; k < t.metrics.size(); ++k) {
-    const auto c = metrics.find(t.metrics[k].first);
-    if (c == metrics.end()) return std::nullopt;
-    const auto m = c->second.find(t.metrics[k].second);
-    if (m == c->second.end() || !std::isfinite(m->second)) return std::nullopt;
-    v = t.divide[k] ? v / m->second : v * m->second;
-  }
-  return v;
-}
-
 }  // namespace
 
 std::optional<Check> ParseCheck(const std::string& text, std::string& why, std::size_t& offset) {
-  return CheckParser(text).Parse(why, offset);
+  return ParseComparison(text, CheckLanguage(false), AllComparators(), why, offset);
+}
+
+std::pair<std::string, std::string> ControllerMetricOf(const Atom& atom) {
+  const std::size_t dot = atom.name.find('.');
+  if (dot == std::string::npos) return {atom.name, ""};
+  return {atom.name.substr(0, dot), atom.name.substr(dot + 1)};
 }
 
 std::optional<DistributionCheck> ParseDistributionCheck(const std::string& text, std::string& why,
                                                         std::size_t& offset) {
+  auto c = ParseComparison(text, CheckLanguage(true), AllComparators(), why, offset);
+  if (!c) return std::nullopt;
   DistributionCheck d;
   d.text = text;
-  // a statistic of one controller's metric: FUNCTION(controller.metric) OP number
-  std::size_t i = text.find_first_not_of(" \t");
-  const std::size_t open = text.find('(');
-  if (i != std::string::npos && open != std::string::npos) {
-    const std::string word = text.substr(i, open - i);
-    static const char* kFunctions[] = {"mean", "median", "iqm", "p95", "max"};
-    if (std::find_if(std::begin(kFunctions), std::end(kFunctions),
-                     [&](const char* f) { return word == f; }) != std::end(kFunctions)) {
-      const std::size_t close = text.find(')', open);
-      const std::string inner =
-          close == std::string::npos ? "" : text.substr(open + 1, close - open - 1);
-      const std::size_t dot = inner.find('.');
-      if (close == std::string::npos || dot == std::string::npos || dot == 0 ||
-          dot + 1 == inner.size() || inner.find_first_of(" \t") != std::string::npos) {
-        why = fmt::format("expected {}(controller.metric)", word);
-        offset = open + 1;
-        return std::nullopt;
-      }
-      d.function = word;
-      d.controller = inner.substr(0, dot);
-      d.metric = inner.substr(dot + 1);
-      // the rest: an operator and a number, through the check parser ("1 OP number")
-      std::string rest_why;
-      std::size_t rest_offset = 0;
-      const std::string rest = "1" + text.substr(close + 1);
-      const auto tail = ParseCheck(rest, rest_why, rest_offset);
-      if (!tail || !tail->rhs.metrics.empty() || tail->lhs.number != 1.0 ||
-          !tail->lhs.metrics.empty()) {
-        why = tail ? "expected a number after the operator" : rest_why;
-        offset = close + rest_offset;
-        return std::nullopt;
-      }
-      d.op = tail->op;
-      d.threshold = tail->rhs.number;
+  d.op = c->op;
+  const auto has_statistic = [](const Expression& e) {
+    return std::any_of(e.atoms().begin(), e.atoms().end(),
+                       [](const Atom& a) { return !a.function.empty(); });
+  };
+  if (has_statistic(c->lhs) || has_statistic(c->rhs)) {
+    // a statistic of one controller's metric, compared with a number
+    if (!c->lhs.IsAtom() || c->lhs.atoms()[0].function.empty()) {
+      why = "a statistic stands alone on the left: STATISTIC(controller.metric) OP number";
+      offset = text.find_first_not_of(" \t");
+      return std::nullopt;
     }
-  }
-  if (d.function.empty()) {
-    auto check = ParseCheck(text, why, offset);
-    if (!check) return std::nullopt;
-    d.op = check->op;
-    d.paired = std::move(*check);
-    if (d.paired.lhs.metrics.empty() && d.paired.rhs.metrics.empty()) {
+    if (!c->rhs.atoms().empty()) {
+      why = "expected a number after the operator";
+      offset = text.find(c->rhs.text(), text.find(ComparatorText(c->op)));
+      return std::nullopt;
+    }
+    d.function = c->lhs.atoms()[0].function;
+    std::tie(d.controller, d.metric) = ControllerMetricOf(c->lhs.atoms()[0]);
+    d.threshold = c->rhs.Evaluate([](const Atom&) { return NAN; });
+  } else {
+    if (c->lhs.atoms().empty() && c->rhs.atoms().empty()) {
       why = "a distribution check names a controller.metric";
       offset = 0;
       return std::nullopt;
     }
+    d.paired = std::move(*c);
   }
-  if (d.op == "==") {
+  if (d.op == Comparator::kEqual) {
     why = "a distribution check compares with <, <=, > or >= (an interval never equals)";
     offset = text.find("==");
     return std::nullopt;
@@ -284,15 +217,9 @@ std::optional<DistributionCheck> ParseDistributionCheck(const std::string& text,
 }
 
 bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double& lhs, double& rhs) {
-  const auto l = Value(check.lhs, metrics), r = Value(check.rhs, metrics);
-  lhs = l.value_or(NAN);
-  rhs = r.value_or(NAN);
-  if (!l || !r) return false;
-  if (check.op == "<=") return *l <= *r;
-  if (check.op == "<") return *l < *r;
-  if (check.op == ">=") return *l >= *r;
-  if (check.op == ">") return *l > *r;
-  return *l == *r;
+  lhs = Value(check.lhs, metrics);
+  rhs = Value(check.rhs, metrics);
+  return Holds(check.op, lhs, rhs);
 }
 
 CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
@@ -391,35 +318,33 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
             errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
             return;
           }
-          for (const CheckTerm* t : {&check->lhs, &check->rhs}) {
-            for (const auto& [controller, metric] : t->metrics) {
-              const std::size_t where = s->find(controller + "." + metric);
-              scenario_internal::Source m = n.source;
-              m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
-              if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
-                  suite.controllers.end()) {
-                errors.Add(
-                    m, path,
-                    fmt::format("controller {} is not in controllers (got {})", controller, *s));
+          for (const auto& [controller, metric] : Named(*check)) {
+            const std::size_t where = s->find(controller + "." + metric);
+            scenario_internal::Source m = n.source;
+            m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
+            if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
+                suite.controllers.end()) {
+              errors.Add(
+                  m, path,
+                  fmt::format("controller {} is not in controllers (got {})", controller, *s));
+            }
+            if (FindMetric(metric) == nullptr) {
+              // the names this table replaced say what they became
+              static const std::pair<const char*, const char*> kRenamed[] = {
+                  {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
+                  {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
+                  {"effort_v_mps", "rms_v_cmd_mps"},
+                  {"effort_w_radps", "rms_w_cmd_radps"},
+                  {"peak_v_mps", "peak_v_cmd_mps"},
+                  {"peak_w_radps", "peak_w_cmd_radps"}};
+              std::string renamed;
+              for (const auto& [old_name, new_name] : kRenamed) {
+                if (metric == old_name)
+                  renamed = fmt::format(" ({} is now {})", old_name, new_name);
               }
-              if (FindMetric(metric) == nullptr) {
-                // the names this table replaced say what they became
-                static const std::pair<const char*, const char*> kRenamed[] = {
-                    {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
-                    {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
-                    {"effort_v_mps", "rms_v_cmd_mps"},
-                    {"effort_w_radps", "rms_w_cmd_radps"},
-                    {"peak_v_mps", "peak_v_cmd_mps"},
-                    {"peak_w_radps", "peak_w_cmd_radps"}};
-                std::string renamed;
-                for (const auto& [old_name, new_name] : kRenamed) {
-                  if (metric == old_name)
-                    renamed = fmt::format(" ({} is now {})", old_name, new_name);
-                }
-                errors.Add(m, path,
-                           fmt::format("unknown metric {}{}; the metrics are {} (got {})", metric,
-                                       renamed, fmt::join(metric_names, ", "), *s));
-              }
+              errors.Add(m, path,
+                         fmt::format("unknown metric {}{}; the metrics are {} (got {})", metric,
+                                     renamed, fmt::join(metric_names, ", "), *s));
             }
           }
           suite.checks.push_back(std::move(*check));
@@ -516,15 +441,12 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
   for (const DistributionCheck& check : suite.distribution_checks) {
     CompareDistributionResult r;
     r.text = check.text;
-    r.op = check.op;
+    r.op = std::string(ComparatorText(check.op));
     BootstrapConfig config = study.statistics;
     config.seed = ComparisonSeed(study.seed, "distribution", check.text, "");
-    const bool below = check.op == "<" || check.op == "<=";
+    const bool below = IsBelow(check.op);
     const auto holds = [&](double bound, double threshold) {
-      if (check.op == "<") return bound < threshold;
-      if (check.op == "<=") return bound <= threshold;
-      if (check.op == ">") return bound > threshold;
-      return bound >= threshold;
+      return Holds(check.op, bound, threshold);
     };
     if (check.function.empty()) {
       // per draw both sides; the interval of their mean difference against zero
@@ -532,21 +454,19 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
       for (const StudyDraw& d : draws) {
         ControllerMetrics metrics;
         bool all = true, ok = true;
-        for (const CheckTerm* t : {&check.paired.lhs, &check.paired.rhs}) {
-          for (const auto& [controller, metric] : t->metrics) {
-            const auto run = d.runs.find(controller);
-            if (run == d.runs.end()) {
-              all = false;
-              continue;
-            }
-            ok = ok && run->second.ok;
-            metrics[controller] = run->second.metrics;
+        for (const auto& [controller, metric] : Named(check.paired)) {
+          const auto run = d.runs.find(controller);
+          if (run == d.runs.end()) {
+            all = false;
+            continue;
           }
+          ok = ok && run->second.ok;
+          metrics[controller] = run->second.metrics;
         }
         if (!all) continue;
         ++r.draws;
-        const auto l = Value(check.paired.lhs, metrics), rr = Value(check.paired.rhs, metrics);
-        paired.push_back({l.value_or(NAN), rr.value_or(NAN), ok, ok, d.stratum});
+        paired.push_back({Value(check.paired.lhs, metrics), Value(check.paired.rhs, metrics), ok,
+                          ok, d.stratum});
       }
       const PairedComparison p = ComparePaired(paired, config);
       r.used = p.pairs;
@@ -566,7 +486,7 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
                                    "{} {} 0 {}",
                                    p.mean_diff.estimate, 100.0 * config.level, p.mean_diff.lo,
                                    p.mean_diff.hi, below ? "its upper bound" : "its lower bound",
-                                   check.op, r.pass ? "holds" : "does not hold");
+                                   ComparatorText(check.op), r.pass ? "holds" : "does not hold");
     } else {
       // the statistic of one controller's metric over the draws, by stratum
       std::map<int, std::vector<double>> by_stratum;
@@ -594,8 +514,8 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
                         "{:g} {}",
                         check.function, check.controller, check.metric, r.interval.estimate,
                         100.0 * config.level, r.interval.lo, r.interval.hi,
-                        below ? "its upper bound" : "its lower bound", check.op, check.threshold,
-                        r.pass ? "holds" : "does not hold");
+                        below ? "its upper bound" : "its lower bound", ComparatorText(check.op),
+                        check.threshold, r.pass ? "holds" : "does not hold");
     }
     out.checks.push_back(std::move(r));
   }
@@ -664,17 +584,15 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     for (const Check& check : suite.checks) {
       CompareCheckResult cr;
       cr.text = check.text;
-      cr.op = check.op;
+      cr.op = std::string(ComparatorText(check.op));
       cr.pass = EvaluateCheck(check, sr.metrics, cr.lhs, cr.rhs);
-      for (const CheckTerm* t : {&check.lhs, &check.rhs}) {
-        for (const auto& [controller, metric] : t->metrics) {
-          if (std::find(cr.metrics.begin(), cr.metrics.end(), metric) == cr.metrics.end()) {
-            cr.metrics.push_back(metric);
-          }
-          const bool ok = sr.metrics.count(controller) != 0;
-          if (!ok && std::find(cr.not_ok.begin(), cr.not_ok.end(), controller) == cr.not_ok.end()) {
-            cr.not_ok.push_back(controller);
-          }
+      for (const auto& [controller, metric] : Named(check)) {
+        if (std::find(cr.metrics.begin(), cr.metrics.end(), metric) == cr.metrics.end()) {
+          cr.metrics.push_back(metric);
+        }
+        const bool ok = sr.metrics.count(controller) != 0;
+        if (!ok && std::find(cr.not_ok.begin(), cr.not_ok.end(), controller) == cr.not_ok.end()) {
+          cr.not_ok.push_back(controller);
         }
       }
       sr.checks.push_back(std::move(cr));
@@ -887,38 +805,6 @@ std::string ControllerValues(const CompareScenarioResult& s, const CompareCheckR
 
 }  // namespace
 
-std::string MarkdownCell(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char ch = text[i];
-    switch (ch) {
-      case '|':
-        out += "\\|";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '\r':
-        if (i + 1 < text.size() && text[i + 1] == '\n') break;  // one space for CR LF
-        out += ' ';
-        break;
-      case '\n':
-        out += ' ';
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 std::string CompareMarkdown(const CompareReport& report) {
   std::string md = fmt::format("# compare: {}\n\n", MarkdownCell(report.suite));
   const std::string heads = [&] {
@@ -992,78 +878,6 @@ std::string CompareMarkdown(const CompareReport& report) {
   }
   md += fmt::format("\n{}\n", ComparePasses(report) ? "All checks pass." : "Some checks FAIL.");
   return md;
-}
-
-std::string XmlEscape(std::string_view text, bool attribute) {
-  static constexpr const char* kReplacement = "\xEF\xBF\xBD";  // U+FFFD
-  std::string out;
-  out.reserve(text.size());
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char b = byte(i);
-    if (b < 0x80) {
-      switch (b) {
-        case '&':
-          out += "&amp;";
-          break;
-        case '<':
-          out += "&lt;";
-          break;
-        case '>':
-          out += "&gt;";
-          break;
-        case '"':
-          out += "&quot;";
-          break;
-        case '\'':
-          out += "&apos;";
-          break;
-        case '\t':
-          out += attribute ? "&#9;" : "\t";
-          break;
-        case '\n':
-          out += attribute ? "&#10;" : "\n";
-          break;
-        case '\r':
-          out += "&#13;";
-          break;  // a literal one would be read as a line break
-        default:
-          if (b < 0x20) {
-            out += kReplacement;  // no C0 control but these three exists in XML 1.0
-          } else {
-            out += static_cast<char>(b);
-          }
-      }
-      ++i;
-      continue;
-    }
-    // a UTF-8 sequence: its length from the lead byte, then continuation bytes, no overlong
-    // form, no surrogate, nothing above U+10FFFF
-    const std::size_t n = b >= 0xC2 && b <= 0xDF   ? 2
-                          : b >= 0xE0 && b <= 0xEF ? 3
-                          : b >= 0xF0 && b <= 0xF4 ? 4
-                                                   : 0;
-    char32_t cp = n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
-    bool valid = n != 0 && i + n <= text.size();
-    for (std::size_t k = 1; valid && k < n; ++k) {
-      const unsigned char c = byte(i + k);
-      valid = (c & 0xC0) == 0x80;
-      cp = (cp << 6) | (c & 0x3F);
-    }
-    if (valid) {
-      valid = !(n == 3 && cp < 0x800) && !(n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) &&
-              !(cp >= 0xD800 && cp <= 0xDFFF) && cp != 0xFFFE && cp != 0xFFFF;
-    }
-    if (valid) {
-      out.append(text.substr(i, n));
-      i += n;
-    } else {
-      out += kReplacement;
-      ++i;  // resynchronise on the next byte
-    }
-  }
-  return out;
 }
 
 std::string CompareJunitXml(const CompareReport& report) {

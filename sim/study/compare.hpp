@@ -11,29 +11,25 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/io/escape.hpp"  // MarkdownCell, XmlEscape: what compare's files are escaped by
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/study/batch.hpp"
+#include "sim/study/expression.hpp"
 #include "sim/study/paired_stats.hpp"
 #include "sim/study/study.hpp"
 
 namespace twistbench {
 
-/// One side of a check: a product of factors, each a number or controller.metric.
-struct CheckTerm {
-  double number = 1.0;                                       ///< the constant factor
-  std::vector<std::pair<std::string, std::string>> metrics;  ///< (controller, metric) factors
-  std::vector<bool> divide;                                  ///< per metric factor: divides
-};
-
-struct Check {
-  std::string text;
-  CheckTerm lhs, rhs;
-  std::string op;  ///< "<=", "<", ">=", ">", "=="
-};
+/// A check of one scenario's runs: a comparison (sim/study/expression.hpp) of expressions whose
+/// atoms are `controller.metric`, such as `stsmc.rms_Lh_e_m <= 0.5 * smc.rms_Lh_e_m`.
+using Check = Comparison;
 
 /// Parses a check. On failure returns nullopt with `why` and the offset of the problem.
 std::optional<Check> ParseCheck(const std::string& text, std::string& why, std::size_t& offset);
+
+/// The controller and the metric an atom `controller.metric` names.
+std::pair<std::string, std::string> ControllerMetricOf(const Atom& atom);
 
 /// metrics[controller][metric] of one scenario.
 using ControllerMetrics = std::map<std::string, std::map<std::string, double>>;
@@ -42,16 +38,16 @@ using ControllerMetrics = std::map<std::string, std::map<std::string, double>>;
 bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double& lhs, double& rhs);
 
 /// A check judged over a study's draws rather than on one run: either paired, `A.m < B.m`
-/// (each side a product, as in a Check; per draw lhs - rhs, passing only when the interval of
-/// its mean lies on the check's side of zero), or a statistic of one controller's metric over
+/// (each side an expression, as in a Check; per draw lhs - rhs, passing only when the interval
+/// of its mean lies on the check's side of zero), or a statistic of one controller's metric over
 /// the draws, `p95(stsmc.max_Lh_e_m) <= 0.2` (passing when the interval's far bound holds).
 struct DistributionCheck {
   std::string text;
-  std::string op;                  ///< "<=", "<", ">=", ">"
-  std::string function;            ///< "" (paired), or mean, median, iqm, p95, max
-  Check paired;                    ///< the paired form
-  std::string controller, metric;  ///< the statistic's form
-  double threshold = 0.0;          ///< the statistic's form: the number it is compared with
+  Comparator op = Comparator::kLessEqual;  ///< never ==: an interval never equals
+  std::string function;                    ///< "" (paired), or mean, median, iqm, p95, max
+  Check paired;                            ///< the paired form
+  std::string controller, metric;          ///< the statistic's form
+  double threshold = 0.0;                  ///< the statistic's form: the number it is compared with
 };
 
 /// Parses a distribution check; nullopt with `why` and the offset of the problem.
@@ -169,14 +165,6 @@ std::string CompareJson(const CompareReport& report);
 /// controller's value of the metrics it names and both sides; an <error> when a run it names
 /// did not end ok). Times in seconds: a run's wall-clock time, a scenario's the sum of its runs.
 std::string CompareJunitXml(const CompareReport& report);
-
-/// `text` as XML character data (`attribute`: as an attribute value, in double quotes): & < >
-/// " ' escaped (and tab, newline, carriage return in an attribute); a byte that is not valid
-/// UTF-8 and a character XML 1.0 cannot carry (C0 controls, U+FFFE, U+FFFF) become U+FFFD.
-std::string XmlEscape(std::string_view text, bool attribute);
-
-/// `text` as one cell of a markdown table: | escaped, & < > as entities, line breaks as spaces.
-std::string MarkdownCell(std::string_view text);
 
 /// The files compare writes for CI systems besides compare.md; an empty path: not written.
 struct CompareReportFiles {

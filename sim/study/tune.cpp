@@ -32,11 +32,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // far it is from feasible, so a derivative-free method is led back
 constexpr double kPenalty = 1e6;
 
-const std::vector<std::string>& AggregateFunctions() {
-  static const std::vector<std::string> names = {"mean", "std", "median", "p95", "min", "max"};
-  return names;
-}
-
 // a number as history.csv and the overrides write it: the shortest text that reads back as the
 // same double, so a replayed evaluation is bit for bit the one journaled
 std::string Exact(double x) {
@@ -59,251 +54,81 @@ double ReadExact(const std::string& text) {
   return x;
 }
 
-std::string AggregateName(const Aggregate& a) { return a.function + "(" + a.metric + ")"; }
-
 }  // namespace
 
 // ---- expressions ----
 
-class ExpressionParser {
- public:
-  ExpressionParser(std::string_view text, Expression& out) : text_(text), out_(out) {}
+const std::vector<std::string>& AggregateFunctions() {
+  static const std::vector<std::string> names = {"mean", "std", "median", "p95", "min", "max"};
+  return names;
+}
 
-  bool Parse(std::string& why, std::size_t& offset) {
-    out_.text_ = std::string(text_);
-    const int root = Sum();
-    if (root >= 0) {
-      Skip();
-      if (pos_ < text_.size()) Fail("unexpected text after the expression");
-    }
-    if (!why_.empty()) {
-      why = why_;
-      offset = fail_at_;
-      return false;
-    }
-    out_.root_ = root;
-    return true;
-  }
+namespace {
 
- private:
-  void Skip() {
-    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-  }
-  int Fail(std::string why) {
-    if (why_.empty()) {
-      why_ = std::move(why);
-      fail_at_ = pos_;
-    }
-    return -1;
-  }
-  int Add(Expression::Node n) {
-    out_.nodes_.push_back(n);
-    return static_cast<int>(out_.nodes_.size()) - 1;
-  }
-  int Sum() {
-    int left = Product();
-    while (left >= 0) {
-      Skip();
-      if (pos_ >= text_.size() || (text_[pos_] != '+' && text_[pos_] != '-')) break;
-      const char op = text_[pos_++];
-      const int right = Product();
-      if (right < 0) return -1;
-      left = Add({op, 0.0, -1, left, right});
-    }
-    return left;
-  }
-  int Product() {
-    int left = Unary();
-    while (left >= 0) {
-      Skip();
-      if (pos_ >= text_.size() || (text_[pos_] != '*' && text_[pos_] != '/')) break;
-      const char op = text_[pos_++];
-      const int right = Unary();
-      if (right < 0) return -1;
-      left = Add({op, 0.0, -1, left, right});
-    }
-    return left;
-  }
-  int Unary() {
-    Skip();
-    if (pos_ < text_.size() && text_[pos_] == '-') {
-      ++pos_;
-      const int inner = Unary();
-      return inner < 0 ? -1 : Add({'n', 0.0, -1, inner, -1});
-    }
-    return Primary();
-  }
-  std::string_view Word() {
-    const std::size_t start = pos_;
-    while (pos_ < text_.size() &&
-           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) {
-      ++pos_;
-    }
-    return text_.substr(start, pos_ - start);
-  }
-  int Primary() {
-    Skip();
-    if (pos_ >= text_.size())
-      return Fail("expected a number, an aggregate such as mean(rms_Lh_e_m), or (");
-    const char c = text_[pos_];
-    if (c == '(') {
-      ++pos_;
-      const int inner = Sum();
-      if (inner < 0) return -1;
-      Skip();
-      if (pos_ >= text_.size() || text_[pos_] != ')') return Fail("expected )");
-      ++pos_;
-      return inner;
-    }
-    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      double value = 0.0;
-      const auto [end, ec] =
-          std::from_chars(text_.data() + pos_, text_.data() + text_.size(), value);
-      if (ec != std::errc() || !std::isfinite(value)) return Fail("not a finite number");
-      pos_ = static_cast<std::size_t>(end - text_.data());
-      return Add({'c', value, -1, -1, -1});
-    }
-    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
-      const std::size_t start = pos_;
-      const std::string function(Word());
-      const auto& functions = AggregateFunctions();
-      if (std::find(functions.begin(), functions.end(), function) == functions.end()) {
-        pos_ = start;
-        if (FindMetric(function) != nullptr) {
-          return Fail(fmt::format("a metric needs an aggregate over the runs: {}({}) ({})",
-                                  functions.front(), function, fmt::join(functions, ", ")));
+// the tune's atoms: FUNCTION(metric), an aggregate over the runs
+const ExpressionLanguage& TuneLanguage() {
+  static const ExpressionLanguage language{
+      .term = "a number, an aggregate such as mean(rms_Lh_e_m), or (",
+      .check = [](const Atom& a) -> std::optional<AtomProblem> {
+        const auto& functions = AggregateFunctions();
+        const bool known =
+            std::find(functions.begin(), functions.end(), a.function) != functions.end();
+        if (a.function.empty()) {
+          if (FindMetric(a.name) != nullptr) {
+            return AtomProblem{fmt::format("a metric needs an aggregate over the runs: {}({}) ({})",
+                                           functions.front(), a.name, fmt::join(functions, ", "))};
+          }
+          if (std::find(functions.begin(), functions.end(), a.name) != functions.end()) {
+            return AtomProblem{fmt::format("expected ( after {}", a.name)};
+          }
+          return AtomProblem{fmt::format("unknown function {}: expected one of {}", a.name,
+                                         fmt::join(functions, ", "))};
         }
-        return Fail(fmt::format("unknown function {}: expected one of {}", function,
-                                fmt::join(functions, ", ")));
-      }
-      Skip();
-      if (pos_ >= text_.size() || text_[pos_] != '(')
-        return Fail(fmt::format("expected ( after {}", function));
-      ++pos_;
-      Skip();
-      const std::size_t metric_at = pos_;
-      const std::string metric(Word());
-      if (FindMetric(metric) == nullptr) {
-        pos_ = metric_at;
-        return Fail(fmt::format("unknown metric '{}' (twistbench schema lists them)", metric));
-      }
-      Skip();
-      if (pos_ >= text_.size() || text_[pos_] != ')') return Fail("expected )");
-      ++pos_;
-      const Aggregate a{function, metric};
-      auto& list = out_.aggregates_;
-      auto found = std::find_if(list.begin(), list.end(),
-                                [&](const Aggregate& b) { return !(a < b) && !(b < a); });
-      if (found == list.end()) {
-        list.push_back(a);
-        found = list.end() - 1;
-      }
-      return Add({'a', 0.0, static_cast<int>(found - list.begin()), -1, -1});
-    }
-    return Fail(fmt::format("unexpected '{}'", c));
-  }
-
-  std::string_view text_;
-  Expression& out_;
-  std::size_t pos_ = 0;
-  std::string why_;
-  std::size_t fail_at_ = 0;
-};
-
-std::optional<Expression> Expression::Parse(std::string_view text, std::string& why,
-                                            std::size_t& offset) {
-  Expression e;
-  ExpressionParser parser(text, e);
-  if (!parser.Parse(why, offset)) return std::nullopt;
-  return e;
+        if (!known) {
+          return AtomProblem{fmt::format("unknown function {}: expected one of {}", a.function,
+                                         fmt::join(functions, ", "))};
+        }
+        if (FindMetric(a.name) == nullptr) {
+          return AtomProblem{
+              fmt::format("unknown metric '{}' (twistbench schema lists them)", a.name), true};
+        }
+        return std::nullopt;
+      }};
+  return language;
 }
 
-double Expression::Eval(int node, const std::vector<double>& values) const {
-  const Node& n = nodes_[static_cast<std::size_t>(node)];
-  switch (n.op) {
-    case 'c':
-      return n.value;
-    case 'a':
-      return values[static_cast<std::size_t>(n.aggregate)];
-    case 'n':
-      return -Eval(n.left, values);
-    case '+':
-      return Eval(n.left, values) + Eval(n.right, values);
-    case '-':
-      return Eval(n.left, values) - Eval(n.right, values);
-    case '*':
-      return Eval(n.left, values) * Eval(n.right, values);
-    case '/':
-      return Eval(n.left, values) / Eval(n.right, values);
-  }
-  return kNaN;
-}
+}  // namespace
 
-double Expression::Evaluate(const std::map<Aggregate, double>& values) const {
-  if (root_ < 0) return kNaN;
-  std::vector<double> v;
-  for (const Aggregate& a : aggregates_) {
-    const auto found = values.find(a);
-    v.push_back(found == values.end() ? kNaN : found->second);
-  }
-  return Eval(root_, v);
+std::optional<Expression> ParseObjective(std::string_view text, std::string& why,
+                                         std::size_t& offset) {
+  return Expression::Parse(text, TuneLanguage(), why, offset);
 }
 
 double Constraint::Violation(const std::map<Aggregate, double>& values) const {
   const double a = lhs.Evaluate(values), b = rhs.Evaluate(values);
   if (std::isnan(a) || std::isnan(b)) return kNaN;
-  const bool holds = op == "<=" ? a <= b : op == "<" ? a < b : op == ">=" ? a >= b : a > b;
   // a strict comparison that fails on equality is broken, by the least that counts
-  return holds ? 0.0 : std::max(std::abs(a - b), std::numeric_limits<double>::min());
+  return Holds(op, a, b) ? 0.0 : std::max(std::abs(a - b), std::numeric_limits<double>::min());
 }
 
 std::optional<Constraint> ParseConstraint(std::string_view text, std::string& why,
                                           std::size_t& offset) {
-  // the one comparison, outside parentheses
-  std::size_t at = std::string_view::npos, length = 0;
-  int depth = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
-    if (depth != 0 || (c != '<' && c != '>')) continue;
-    if (at != std::string_view::npos) {
-      why = "a second comparison: a constraint is one expression, <=, <, >= or >, and another";
-      offset = i;
-      return std::nullopt;
-    }
-    at = i;
-    length = i + 1 < text.size() && text[i + 1] == '=' ? 2 : 1;
-    i += length - 1;
-  }
-  if (at == std::string_view::npos) {
-    why = "expected a comparison: <=, <, >= or >";
-    offset = text.size();
-    return std::nullopt;
-  }
-  Constraint c;
-  c.text = std::string(text);
-  c.op = std::string(text.substr(at, length));
-  auto lhs = Expression::Parse(text.substr(0, at), why, offset);
-  if (!lhs) return std::nullopt;
-  auto rhs = Expression::Parse(text.substr(at + length), why, offset);
-  if (!rhs) {
-    offset += at + length;
-    return std::nullopt;
-  }
-  c.lhs = std::move(*lhs);
-  c.rhs = std::move(*rhs);
-  return c;
+  auto c = ParseComparison(text, TuneLanguage(), InequalityComparators(), why, offset);
+  if (!c) return std::nullopt;
+  Constraint constraint;
+  static_cast<Comparison&>(constraint) = std::move(*c);
+  return constraint;
 }
 
 // ---- the tune file ----
-
-namespace {
 
 namespace si = scenario_internal;
 using si::Bound;
 using si::ErrorList;
 using si::MapReader;
 using si::TreeNode;
+
+namespace {
 
 const std::vector<std::pair<std::string, std::string>>& GlobalAlgorithms() {
   static const std::vector<std::pair<std::string, std::string>> names = {
@@ -429,7 +254,7 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
         if (auto text = si::AsString(errors, *n, "objective")) {
           std::string why;
           std::size_t offset = 0;
-          if (auto e = Expression::Parse(*text, why, offset)) {
+          if (auto e = ParseObjective(*text, why, offset)) {
             tune.objective = std::move(*e);
           } else {
             errors.Add(column_of(*n, offset), "objective", fmt::format("{} (got {})", why, *text));
@@ -562,10 +387,10 @@ namespace {
 
 // every aggregate the objective and the constraints use, each once, in order
 std::vector<Aggregate> UsedAggregates(const TuneSpec& tune) {
-  std::vector<Aggregate> used = tune.objective.aggregates();
+  std::vector<Aggregate> used = tune.objective.atoms();
   for (const Constraint& c : tune.constraints) {
     for (const Expression* side : {&c.lhs, &c.rhs}) {
-      for (const Aggregate& a : side->aggregates()) {
+      for (const Aggregate& a : side->atoms()) {
         if (std::find_if(used.begin(), used.end(),
                          [&](const Aggregate& b) { return !(a < b) && !(b < a); }) == used.end()) {
           used.push_back(a);
@@ -631,7 +456,7 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
     for (const auto& [name, value] : MetricValues(r->metrics)) values[name].push_back(value);
   }
   const std::vector<Aggregate> used = UsedAggregates(tune);
-  for (const Aggregate& a : used) e.aggregates[a] = AggregateValue(a.function, values[a.metric]);
+  for (const Aggregate& a : used) e.aggregates[a] = AggregateValue(a.function, values[a.name]);
   e.objective = tune.objective.Evaluate(e.aggregates);
   bool constraints_known = true;
   for (const Constraint& c : tune.constraints) {
@@ -662,7 +487,7 @@ std::vector<std::string> HistoryColumns(const TuneSpec& tune, const std::vector<
   for (const char* name : {"runs", "not_ok", "feasible", "objective", "violation", "penalized"}) {
     c.emplace_back(name);
   }
-  for (const Aggregate& a : used) c.push_back(AggregateName(a));
+  for (const Aggregate& a : used) c.push_back(a.Text());
   return c;
 }
 

@@ -18,51 +18,26 @@
 #include <vector>
 
 #include "sim/study/batch.hpp"
+#include "sim/study/expression.hpp"
 #include "sim/study/study.hpp"
 
 namespace twistbench {
 
-/// An aggregate of one metric over a study's runs: mean(rms_Lh_e_m), p95(tv_w_cmd_radps_per_s).
-struct Aggregate {
-  std::string function;  ///< mean, std, median, p95, min, max
-  std::string metric;    ///< a name of MetricTable()
-  bool operator<(const Aggregate& o) const {
-    return std::tie(function, metric) < std::tie(o.function, o.metric);
-  }
-};
+/// An aggregate of one metric over a study's runs, mean(rms_Lh_e_m), p95(tv_w_cmd_radps_per_s):
+/// an atom of the tune's expressions (sim/study/expression.hpp), its function one of
+/// AggregateFunctions() and its name a metric of MetricTable().
+using Aggregate = Atom;
 
-/// An arithmetic expression of aggregates and numbers: + - * /, unary minus, parentheses.
-class Expression {
- public:
-  /// Parses `text`; on failure nullopt with `why` and the 0-based offset of the problem.
-  static std::optional<Expression> Parse(std::string_view text, std::string& why,
+/// mean, std, median, p95, min, max.
+const std::vector<std::string>& AggregateFunctions();
+
+/// Parses an objective: an expression of aggregates and numbers. On failure nullopt with `why`
+/// and the 0-based offset of the problem.
+std::optional<Expression> ParseObjective(std::string_view text, std::string& why,
                                          std::size_t& offset);
-  /// Its value for these aggregate values (NaN when one is missing).
-  double Evaluate(const std::map<Aggregate, double>& values) const;
-  /// The aggregates it uses, each once, in order of appearance.
-  const std::vector<Aggregate>& aggregates() const { return aggregates_; }
-  const std::string& text() const { return text_; }
 
- private:
-  struct Node {
-    char op = 0;         ///< '+', '-', '*', '/', 'n' (negate), 'c' (constant), 'a' (aggregate)
-    double value = 0.0;  ///< 'c'
-    int aggregate = -1;  ///< 'a': index into aggregates_
-    int left = -1, right = -1;
-  };
-  double Eval(int node, const std::vector<double>& values) const;
-  std::vector<Node> nodes_;
-  std::vector<Aggregate> aggregates_;
-  int root_ = -1;
-  std::string text_;
-  friend class ExpressionParser;
-};
-
-/// `lhs op rhs` with op one of <=, <, >=, >.
-struct Constraint {
-  std::string text;
-  Expression lhs, rhs;
-  std::string op;
+/// `lhs op rhs` over aggregates, with op one of <=, <, >=, >.
+struct Constraint : Comparison {
   /// How far it is from holding: 0 when it holds, else |lhs - rhs| (NaN stays NaN).
   double Violation(const std::map<Aggregate, double>& values) const;
 };

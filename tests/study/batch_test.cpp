@@ -680,9 +680,9 @@ TEST_F(StudyTest, BadDistributionChecksGetFileLineColumnErrors) {
                              "smc.rms_Lh_e_m)");
   EXPECT_EQ(messages[1], f + ":7:9: distribution_checks[1]: controller fl is not one of the "
                              "study's controllers, stsmc, smc (got p95(fl.rms_Lh_e_m) <= 1)");
-  EXPECT_EQ(messages[2], f + ":8:9: distribution_checks[2]: expected p95(controller.metric) (got "
-                             "p95(stsmc rms) <= 1)");
-  EXPECT_EQ(messages[3].rfind(f + ":9:28:", 0), 0u) << messages[3];
+  EXPECT_EQ(messages[2], f + ":8:15: distribution_checks[2]: expected ) (got p95(stsmc rms) <= 1)");
+  // at the right side, which is not a number
+  EXPECT_EQ(messages[3].rfind(f + ":9:33:", 0), 0u) << messages[3];
   EXPECT_NE(messages[3].find("expected a number after the operator"), std::string::npos)
       << messages[3];
   ASSERT_EQ(no_study.errors.size(), 1u);
@@ -730,13 +730,13 @@ TEST(CompareCheckTest, SyntaxErrorsPointAtTheProblem) {
   std::string why;
   std::size_t at = 0;
   EXPECT_FALSE(ParseCheck("stsmc.rms_Lh_e_m =< 1", why, at).has_value());
-  EXPECT_EQ(why, "expected one of <=, <, >=, >, ==");
+  EXPECT_EQ(why, "expected a comparison: one of <=, <, >=, >, ==");
   EXPECT_EQ(at, 17u);
   EXPECT_FALSE(ParseCheck("stsmc <= 1", why, at).has_value());
   EXPECT_EQ(why, "expected a number or controller.metric");
   EXPECT_EQ(at, 0u);
   EXPECT_FALSE(ParseCheck("stsmc.rms_Lh_e_m <= 1 extra", why, at).has_value());
-  EXPECT_EQ(why, "unexpected text after the check");
+  EXPECT_EQ(why, "unexpected text after the comparison");
 }
 
 }  // namespace

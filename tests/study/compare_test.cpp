@@ -83,8 +83,11 @@ TEST(CompareReportTest, XmlEscapesMarkupQuotesAndWhatXmlCannotCarry) {
 }
 
 TEST(CompareReportTest, MarkdownCellEscapesPipesMarkupAndLineBreaks) {
-  EXPECT_EQ(MarkdownCell("|Lh_e| > 1 & <b>\r\nnext\nline"),
-            "\\|Lh_e\\| &gt; 1 &amp; &lt;b&gt; next line");
+  EXPECT_EQ(MarkdownCell("|Lh_e| > 1 & <b>\r\nnext\nline &amp; <= 2"),
+            "\\|Lh_e\\| > 1 & &lt;b> next line &amp;amp; <= 2");
+  // what could open HTML is made plain, nothing else: the docs' `> 0` and `<=` stay as written
+  EXPECT_EQ(MarkdownCell("</b> <!-- &#60; a<b"), "&lt;/b> &lt;!-- &amp;#60; a&lt;b");
+  EXPECT_EQ(MarkdownCell("`a|b`"), "`a\\|b`");
   EXPECT_EQ(MarkdownCell("rms_Lh_e_m 0.05"), "rms_Lh_e_m 0.05");
 }
 
@@ -159,19 +162,19 @@ TEST(CompareReportTest, MarkdownOfAReport) {
 | every run ok | ../x&amp;y.yaml | ok | ok | - | - | pass |
 | `stsmc.rms_Lh_e_m <= smc.rms_Lh_e_m` | ../x&amp;y.yaml | 0.1 | 0.1235 | 0.1 | 0.1235 | pass |
 | `stsmc.rms_Lh_e_m < 0.01` | ../x&amp;y.yaml | 0.1 | 0.1235 | 0.1 | 0.01 | **FAIL** |
-| every run ok | sub/z.yaml | ok | lost | - | - | **FAIL** (smc lost (\|Lh_e\| &gt; 1 m for 5 s)) |
+| every run ok | sub/z.yaml | ok | lost | - | - | **FAIL** (smc lost (\|Lh_e\| > 1 m for 5 s)) |
 | `stsmc.rms_Lh_e_m <= smc.rms_Lh_e_m` | sub/z.yaml | 1e-05 | lost | 1e-05 | nan | **FAIL** |
 
 Some checks FAIL.
 )");
-  EXPECT_EQ(md.rfind("# compare: a&lt;b &amp; \"c\"\n\n## ../x&amp;y.yaml\n\n| metric | stsmc | "
+  EXPECT_EQ(md.rfind("# compare: a&lt;b & \"c\"\n\n## ../x&amp;y.yaml\n\n| metric | stsmc | "
                      "smc |\n|---|---|---|\n",
                      0),
             0u)
       << md;
   EXPECT_NE(md.find("| rms_Lh_e_m | 0.1 | 0.1235 |\n"), std::string::npos) << md;
   EXPECT_NE(md.find("| max_Lh_e_m | - | - |\n"), std::string::npos) << md;  // not in the report
-  EXPECT_NE(md.find("## sub/z.yaml\n\nNot ok: smc lost (\\|Lh_e\\| &gt; 1 m for 5 s)\n\n"),
+  EXPECT_NE(md.find("## sub/z.yaml\n\nNot ok: smc lost (\\|Lh_e\\| > 1 m for 5 s)\n\n"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| rms_Lh_e_m | 1e-05 | - |\n"), std::string::npos) << md;

@@ -38,7 +38,7 @@ fs::path Scratch(const std::string& name) {
 Expression Parse(const std::string& text) {
   std::string why;
   std::size_t offset = 0;
-  auto e = Expression::Parse(text, why, offset);
+  auto e = ParseObjective(text, why, offset);
   EXPECT_TRUE(e.has_value()) << why << " at " << offset;
   return e.value_or(Expression{});
 }
@@ -46,23 +46,23 @@ Expression Parse(const std::string& text) {
 TEST(TuneExpressionTest, EvaluatesAggregatesWithPrecedenceAndParentheses) {
   const Expression e =
       Parse("mean(rms_Lh_e_m) + 2*std(rms_Lh_e_m) - -0.5 * (1 + max(peak_v_cmd_mps)) / 4");
-  ASSERT_EQ(e.aggregates().size(), 3u);
-  EXPECT_EQ(e.aggregates()[0].function, "mean");
-  EXPECT_EQ(e.aggregates()[1].metric, "rms_Lh_e_m");
+  ASSERT_EQ(e.atoms().size(), 3u);
+  EXPECT_EQ(e.atoms()[0].function, "mean");
+  EXPECT_EQ(e.atoms()[1].name, "rms_Lh_e_m");
   const std::map<Aggregate, double> v = {{{"mean", "rms_Lh_e_m"}, 0.1},
                                          {{"std", "rms_Lh_e_m"}, 0.02},
                                          {{"max", "peak_v_cmd_mps"}, 0.6}};
   EXPECT_DOUBLE_EQ(e.Evaluate(v), 0.1 + 2 * 0.02 + 0.5 * 1.6 / 4);
   EXPECT_TRUE(std::isnan(Parse("mean(rms_phi_e_rad)").Evaluate(v)));  // a value it lacks
   // each aggregate once, however often it is written
-  EXPECT_EQ(Parse("mean(rms_Lh_e_m) * mean(rms_Lh_e_m)").aggregates().size(), 1u);
+  EXPECT_EQ(Parse("mean(rms_Lh_e_m) * mean(rms_Lh_e_m)").atoms().size(), 1u);
 }
 
 TEST(TuneExpressionTest, ErrorsPointAtTheCharacterAtFault) {
   const auto fails = [](const std::string& text, const std::string& what, std::size_t at) {
     std::string why;
     std::size_t offset = 99;
-    EXPECT_FALSE(Expression::Parse(text, why, offset).has_value()) << text;
+    EXPECT_FALSE(ParseObjective(text, why, offset).has_value()) << text;
     EXPECT_NE(why.find(what), std::string::npos) << text << ": " << why;
     EXPECT_EQ(offset, at) << text << ": " << why;
   };
@@ -81,7 +81,7 @@ TEST(TuneExpressionTest, ConstraintsMeasureHowFarTheyAreFromHolding) {
   std::size_t offset = 0;
   const auto c = ParseConstraint("max(peak_v_cmd_mps) <= 0.5", why, offset);
   ASSERT_TRUE(c.has_value()) << why;
-  EXPECT_EQ(c->op, "<=");
+  EXPECT_EQ(c->op, Comparator::kLessEqual);
   EXPECT_EQ(c->Violation({{{"max", "peak_v_cmd_mps"}, 0.4}}), 0.0);
   EXPECT_DOUBLE_EQ(c->Violation({{{"max", "peak_v_cmd_mps"}, 0.7}}), 0.2);
   EXPECT_TRUE(std::isnan(c->Violation({})));
@@ -236,7 +236,7 @@ TEST(TuneTest, ResumeAfterACancelEndsWhereAnUninterruptedTuneEnds) {
   TuneSpec changed = *loaded.tune;
   std::string why;
   std::size_t offset = 0;
-  changed.objective = *Expression::Parse("mean(rms_Lh_e_m) + 3 * mean(rms_phi_e_rad)", why, offset);
+  changed.objective = *ParseObjective("mean(rms_Lh_e_m) + 3 * mean(rms_phi_e_rad)", why, offset);
   const TuneResult refused = RunTune(changed, TuneOptions{part.out_dir, 0, true, nullptr, {}});
   EXPECT_EQ(refused.outcome, StudyOutcome::kBadInput);
   ASSERT_FALSE(refused.messages.empty());
