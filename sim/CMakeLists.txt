@@ -140,7 +140,7 @@ add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
 target_include_directories(twistbench_sim_scenario PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<BUILD_INTERFACE:${TWISTBENCH_GENERATED_INCLUDE}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
-target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller twistbench::sim_firmware
+target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller
                       PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)
 
 add_library(twistbench_sim_run STATIC

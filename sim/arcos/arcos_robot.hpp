@@ -11,8 +11,8 @@
 
 #include "sim/arcos/packet.hpp"
 #include "sim/arcos/sip.hpp"
-#include "sim/firmware/firmware_limits.hpp"
 #include "sim/hal/robot_hardware.hpp"
+#include "sim/scenario/firmware_limits.hpp"
 
 namespace twistbench::arcos {
 
@@ -35,12 +35,16 @@ struct ArcosRobotConfig {
   /// sent after OPEN as SETA/SETA-/SETRA/SETRA-/SETV/SETRV (mm/s^2, deg/s^2, mm/s, deg/s);
   /// none: the robot keeps the limits in its flash
   std::optional<FirmwareLimits> firmware_limits;
+  /// the robot's clock in times real time (`robot.arcos.speed`): the runner paces periods to it
+  double speed = 1.0;
 };
 
 class ArcosRobot final : public RobotHardware {
  public:
   explicit ArcosRobot(ArcosRobotConfig config) : config_(std::move(config)) {}
   ~ArcosRobot() override;
+
+  double WallClockSpeed() const override { return config_.speed; }
 
   /// The SYNC2 reply's robot name, class and subclass (after Configure()).
   const std::string& robot_name() const { return name_; }

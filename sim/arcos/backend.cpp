@@ -22,6 +22,7 @@ MadeRobot Make(const Scenario& scenario, const RobotModel& /*plant_model*/) {
   config.geometry = scenario.robot.model.geometry;
   config.initial_pose = scenario.robot.initial_pose;
   if (scenario.robot.firmware.given) config.firmware_limits = scenario.robot.firmware.limits;
+  config.speed = spec.speed;
   MadeRobot m;
   m.robot = std::make_unique<arcos::ArcosRobot>(config);
   return m;

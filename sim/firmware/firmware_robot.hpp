@@ -21,6 +21,7 @@ class FirmwareRobot final : public RobotHardware, public SimulatedPlant {
   Pose2 GroundTruthPose() const override { return plant_.GroundTruthPose(); }
   Twist2 GroundTruthTwist() const override { return plant_.GroundTruthTwist(); }
   PlantTelemetry Telemetry() const override { return plant_.Telemetry(); }
+  double WallClockSpeed() const override { return robot_.WallClockSpeed(); }
 
   const MotionFirmware& firmware() const { return firmware_; }
   int steps_per_cycle() const { return steps_per_cycle_; }

@@ -7,7 +7,7 @@
 /// time-driven; one piece of code serves every backend and `twistbench serve`.
 
 #include "controller/types.hpp"
-#include "sim/firmware/firmware_limits.hpp"
+#include "sim/scenario/firmware_limits.hpp"
 
 namespace twistbench {
 

@@ -58,6 +58,12 @@ class RobotHardware {
 
   State state() const { return state_; }
 
+  /// How fast the robot's own clock runs, in times real time, for the runner to pace the
+  /// periods to the wall clock: 0 for a model the runner steps (no pacing; the default), 1 for
+  /// a real robot, more for a simulator serving faster than real time. A robot in front of
+  /// another (the firmware, the disturbances) reports the one behind it.
+  virtual double WallClockSpeed() const { return 0.0; }
+
  protected:
   virtual HalStatus DoConfigure() { return HalStatus::Ok(); }
   virtual HalStatus DoActivate() { return HalStatus::Ok(); }

@@ -209,7 +209,7 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
         result.error = fmt::format(
             "{}:{}:{}: {}: expected a finite number (got {})", log_csv.string(), line_no,
             field.column, kPoseColumns[c],
-            field.text.empty() ? std::string("nothing") : scenario_internal::Excerpt(field.text));
+            field.text.empty() ? std::string("nothing") : yaml_read::Excerpt(field.text));
         return result;
       }
     }
@@ -231,8 +231,7 @@ TrackReadResult ReadTrack(const fs::path& log_csv) {
         result.error = fmt::format(
             "{}:{}:{}: active_disturbances: expected indices joined by + "
             "(got {})",
-            log_csv.string(), line_no, fields[active->second].column,
-            scenario_internal::Excerpt(joined));
+            log_csv.string(), line_no, fields[active->second].column, yaml_read::Excerpt(joined));
         return result;
       }
       acting.push_back(entry);

@@ -29,6 +29,7 @@ class DisturbedRobot final : public RobotHardware, public SimulatedPlant {
   Pose2 GroundTruthPose() const override { return plant_.GroundTruthPose(); }
   Twist2 GroundTruthTwist() const override { return plant_.GroundTruthTwist(); }
   PlantTelemetry Telemetry() const override { return plant_.Telemetry(); }
+  double WallClockSpeed() const override { return robot_.WallClockSpeed(); }
 
  protected:
   HalStatus DoConfigure() override { return robot_.Configure(); }

@@ -168,13 +168,14 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, Ro
   }
 
   const auto wall0 = std::chrono::steady_clock::now();
+  // a real robot keeps its own time: the periods are paced to the wall clock, times its speed
+  const double pace = robot.WallClockSpeed();
   for (long k = 0; k <= last_period; ++k) {
     const double t_s = static_cast<double>(k) * period_s;
-    // a real robot keeps its own time: pace the periods to the wall clock (times its speed)
-    if (plant == nullptr) {
-      std::this_thread::sleep_until(
-          wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                      std::chrono::duration<double>(t_s / scenario.robot.arcos.speed)));
+    if (pace > 0.0) {
+      std::this_thread::sleep_until(wall0 +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(t_s / pace)));
     }
     // read -> feedback -> controller -> write, through the HAL only
     SensorState sensors;

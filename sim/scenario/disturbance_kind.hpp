@@ -20,10 +20,10 @@
 
 namespace twistbench {
 
-namespace scenario_internal {
+namespace yaml_read {
 class MapReader;
 struct DisturbanceContext;
-}  // namespace scenario_internal
+}  // namespace yaml_read
 
 /// Which window keys a type has and who reads them.
 enum class WindowKeys {
@@ -131,8 +131,7 @@ struct DisturbanceKind {
 
   /// Reads the type's own keys into `spec.values`, the struct of its file (the window and
   /// `wheel` are read before, unless kByProfile). Null: a type without values of its own.
-  void (*read)(const scenario_internal::MapReader& map,
-               const scenario_internal::DisturbanceContext& context,
+  void (*read)(const yaml_read::MapReader& map, const yaml_read::DisturbanceContext& context,
                DisturbanceSpec& spec) = nullptr;
   /// Its values by name (`DisturbanceValues`); `ValuesOf<T>` of its struct (null: none).
   std::vector<NamedValue> (*values)(const DisturbanceSpec& spec) = nullptr;

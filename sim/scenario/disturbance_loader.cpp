@@ -9,10 +9,10 @@
 
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbances/reading.hpp"
-#include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/schema_archive.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 namespace {
 
 using Kind = TreeNode::Kind;
@@ -202,4 +202,4 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
   }
 }
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

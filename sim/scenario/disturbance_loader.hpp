@@ -12,7 +12,7 @@
 #include "sim/scenario/scenario.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// What the rest of the scenario says, for the checks that depend on it. An empty optional
 /// means that value was invalid (already reported), so the checks on it are skipped.
@@ -35,4 +35,4 @@ void ReadDisturbances(const TreeNode& node, const DisturbanceContext& context, E
 void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context, ErrorList& errors,
                          ParameterErrors& out);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

@@ -10,7 +10,7 @@
 #include "sim/io/csv.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 namespace {
 
 constexpr std::array<std::string_view, 6> kColumns = {"t_s",       "x_m",   "y_m",
@@ -105,4 +105,4 @@ std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::
   return rows;
 }
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

@@ -8,7 +8,7 @@
 #include "controller/types.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// The header a reference CSV file must start with, exactly.
 inline constexpr std::string_view kReferenceCsvHeader = "t_s,x_m,y_m,theta_rad,v_mps,w_radps";
@@ -20,4 +20,4 @@ inline constexpr std::string_view kReferenceCsvHeader = "t_s,x_m,y_m,theta_rad,v
 std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::string& file,
                                               ErrorList& errors);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

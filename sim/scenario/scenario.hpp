@@ -22,9 +22,9 @@
 #include "controller/schema_field.hpp"
 #include "controller/tracking_controller.hpp"
 #include "controller/types.hpp"
-#include "sim/firmware/firmware_limits.hpp"
 #include "sim/scenario/backend_types.hpp"  // generated from the backend folders
 #include "sim/scenario/disturbance.hpp"
+#include "sim/scenario/firmware_limits.hpp"
 
 namespace twistbench {
 

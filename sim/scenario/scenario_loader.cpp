@@ -14,9 +14,9 @@
 #include <fmt/ranges.h>
 
 #include "sim/scenario/disturbance_loader.hpp"
-#include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/reference_csv.hpp"
 #include "sim/scenario/schema_archive.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
@@ -39,25 +39,25 @@ constexpr double kMaxPathSamples = 5e5;
 
 namespace {
 
-using scenario_internal::AsEnum;
-using scenario_internal::AsNumber;
-using scenario_internal::AsNumberList;
-using scenario_internal::AsOneOf;
-using scenario_internal::AsSeed;
-using scenario_internal::AsString;
-using scenario_internal::AsWholeNumber;
-using scenario_internal::BackendRefusals;
-using scenario_internal::Bound;
-using scenario_internal::Describe;
-using scenario_internal::ErrorList;
-using scenario_internal::IndexPath;
-using scenario_internal::Items;
-using scenario_internal::KnownKeys;
-using scenario_internal::MapReader;
-using scenario_internal::ReadNumber;
-using scenario_internal::ReadNumbersOf;
-using scenario_internal::Source;
-using scenario_internal::TreeNode;
+using yaml_read::AsEnum;
+using yaml_read::AsNumber;
+using yaml_read::AsNumberList;
+using yaml_read::AsOneOf;
+using yaml_read::AsSeed;
+using yaml_read::AsString;
+using yaml_read::AsWholeNumber;
+using yaml_read::BackendRefusals;
+using yaml_read::Bound;
+using yaml_read::Describe;
+using yaml_read::ErrorList;
+using yaml_read::IndexPath;
+using yaml_read::Items;
+using yaml_read::KnownKeys;
+using yaml_read::MapReader;
+using yaml_read::ReadNumber;
+using yaml_read::ReadNumbersOf;
+using yaml_read::Source;
+using yaml_read::TreeNode;
 using Kind = TreeNode::Kind;
 
 // a file named relative to the scenario's folder: the name for messages (relative as the user
@@ -213,7 +213,7 @@ std::optional<BackendType> NamedBackend(const TreeNode& root) {
 }
 
 void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_file,
-               scenario_internal::ModelCache* models, RobotSpec& out) {
+               yaml_read::ModelCache* models, RobotSpec& out) {
   ErrorList& errors = robot.errors();
   bool backend_known = false;
   if (const TreeNode* node = robot.Require("backend")) {
@@ -239,17 +239,16 @@ void ReadRobot(const MapReader& robot, const std::filesystem::path& scenario_fil
     out.model_file = model->absolute;
     // read and parsed once per cache (a study's runs share their model)
     const std::string key = model->absolute.string() + '\n' + model->display;
-    const auto cached =
-        models != nullptr ? models->find(key) : scenario_internal::ModelCache::iterator{};
-    scenario_internal::ParsedModel fresh;
+    const auto cached = models != nullptr ? models->find(key) : yaml_read::ModelCache::iterator{};
+    yaml_read::ParsedModel fresh;
     if (models == nullptr || cached == models->end()) {
       ErrorList parse_errors;
-      if (const auto text = scenario_internal::ReadTextFile(model->absolute, fresh.why)) {
-        fresh.tree = scenario_internal::ParseYaml(*text, model->display, parse_errors);
+      if (const auto text = yaml_read::ReadTextFile(model->absolute, fresh.why)) {
+        fresh.tree = yaml_read::ParseYaml(*text, model->display, parse_errors);
       }
       fresh.errors = std::move(parse_errors.errors());
     }
-    const scenario_internal::ParsedModel& parsed =
+    const yaml_read::ParsedModel& parsed =
         models == nullptr         ? fresh
         : cached != models->end() ? cached->second
                                   : models->emplace(key, std::move(fresh)).first->second;
@@ -383,7 +382,7 @@ std::string_view ReferenceTypeName(ReferenceType type) {
 
 // the keys each reference type uses (besides `type`)
 std::vector<std::string_view> ReferenceKeys(ReferenceType type) {
-  return scenario_internal::KeysOfType<ReferenceSpec>("", ReferenceTypeName(type));
+  return yaml_read::KeysOfType<ReferenceSpec>("", ReferenceTypeName(type));
 }
 
 // a path family's ranges: what the generator needs of them (the archive read the numbers)
@@ -515,13 +514,13 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     if (const auto file = ReadPath(ref, "file", csv, scenario_file)) {
       out.file = file->absolute;
       std::string why;
-      const auto text = scenario_internal::ReadTextFile(file->absolute, why);
+      const auto text = yaml_read::ReadTextFile(file->absolute, why);
       if (!text) {
         errors.Add(ref.Get("file")->source, ref.Path("file"),
                    fmt::format("cannot read {}: {} (got {})", file->display, why,
                                Describe(*ref.Get("file"))));
       } else {
-        out.table = scenario_internal::ReadReferenceCsv(*text, file->display, errors);
+        out.table = yaml_read::ReadReferenceCsv(*text, file->display, errors);
       }
     }
   }
@@ -530,7 +529,7 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
 void ReadController(const MapReader& ctl, ControllerConfig& out) {
   ErrorList& errors = ctl.errors();
   if (const TreeNode* node = ctl.Require("type")) {
-    if (const auto type = scenario_internal::AsControlLaw(errors, *node, ctl.Path("type"))) {
+    if (const auto type = yaml_read::AsControlLaw(errors, *node, ctl.Path("type"))) {
       out.type = *type;
     }
   }
@@ -704,12 +703,12 @@ void Erase(TreeNode& root, std::string_view path) {
 }
 
 void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
-                      scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out);
+                      yaml_read::ModelCache* models, ErrorList& errors, Scenario& out);
 
 // the keys the backend does not take are refused by one rule (their declared `backends`) and
 // taken out of what is read, so that none is read or gets a second error
 void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
-                  scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
+                  yaml_read::ModelCache* models, ErrorList& errors, Scenario& out) {
   if (const std::optional<BackendType> backend = NamedBackend(root)) {
     BackendRefusals refusals(root, *backend, errors);
     Scenario probe;
@@ -725,7 +724,7 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
 }
 
 void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
-                      scenario_internal::ModelCache* models, ErrorList& errors, Scenario& out) {
+                      yaml_read::ModelCache* models, ErrorList& errors, Scenario& out) {
   const MapReader top(errors, root, "", KnownKeys<Scenario>());
   if (!top.ok()) return;
 
@@ -863,7 +862,7 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   }
 
   // disturbances and parameter errors, checked against the robot, the run and the controller
-  scenario_internal::DisturbanceContext context;
+  yaml_read::DisturbanceContext context;
   if (backend_ok) context.backend = out.robot.backend;
   context.duration_s = duration;
   if (period_ok) context.period_s = out.controller.period_s;
@@ -884,10 +883,10 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     }
   }
   if (const TreeNode* node = top.Get("disturbances")) {
-    scenario_internal::ReadDisturbances(*node, context, errors, out.disturbances);
+    yaml_read::ReadDisturbances(*node, context, errors, out.disturbances);
   }
   if (const TreeNode* node = top.Get("parameter_errors")) {
-    scenario_internal::ReadParameterErrors(*node, context, errors, out.parameter_errors);
+    yaml_read::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
 
   // metrics (read with the top level's numbers): a transient as long as the run leaves no
@@ -917,9 +916,9 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
 }
 
 // the defaults of the schema's fixed-size lists, for overrides such as controller.k[1]=0.2
-scenario_internal::ListDefaults MakeListDefaults() {
+yaml_read::ListDefaults MakeListDefaults() {
   Scenario probe;
-  scenario_internal::ListDefaultsArchive archive;
+  yaml_read::ListDefaultsArchive archive;
   probe.Serialize(archive);
   return std::move(archive.defaults);
 }
@@ -951,7 +950,7 @@ void SortErrors(std::vector<ConfigError>& errors, const std::string& scenario_fi
 LoadResult LoadScenarioFromString(std::string_view yaml, const std::filesystem::path& file,
                                   const std::vector<std::string>& overrides) {
   // the i-th override is line i of "--set"; its value starts after the '='
-  std::vector<scenario_internal::PlacedOverride> placed;
+  std::vector<yaml_read::PlacedOverride> placed;
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     const Source at{"--set", static_cast<int>(i) + 1, 1};
     Source value_at = at;
@@ -960,10 +959,10 @@ LoadResult LoadScenarioFromString(std::string_view yaml, const std::filesystem::
     }
     placed.push_back({overrides[i], at, value_at});
   }
-  return scenario_internal::LoadScenarioWithPlacedOverrides(yaml, file, placed);
+  return yaml_read::LoadScenarioWithPlacedOverrides(yaml, file, placed);
 }
 
-namespace scenario_internal {
+namespace yaml_read {
 
 namespace {
 
@@ -1018,18 +1017,18 @@ LoadResult CheckParsedScenario(TreeNode tree, const std::filesystem::path& file,
   return result;
 }
 
-}  // namespace scenario_internal
+}  // namespace yaml_read
 
 std::string ScenarioKeysMarkdown() {
   Scenario probe;
-  scenario_internal::MarkdownArchive archive(true);
+  yaml_read::MarkdownArchive archive(true);
   probe.Serialize(archive);
   return "| key | type, unit | default | rule |\n|---|---|---|---|\n" + archive.rows;
 }
 
 std::string ModelKeysMarkdown() {
   RobotModel probe;
-  scenario_internal::MarkdownArchive archive(false);
+  yaml_read::MarkdownArchive archive(false);
   probe.Serialize(archive);
   return "| key | type, unit | rule |\n|---|---|---|\n" + archive.rows;
 }
@@ -1037,7 +1036,7 @@ std::string ModelKeysMarkdown() {
 LoadResult LoadScenario(const std::filesystem::path& file,
                         const std::vector<std::string>& overrides) {
   std::string why;
-  const auto text = scenario_internal::ReadTextFile(file, why);
+  const auto text = yaml_read::ReadTextFile(file, why);
   if (!text) {
     LoadResult result;
     result.errors.push_back(

@@ -1,7 +1,7 @@
 #pragma once
 /// Internal to sim/scenario: the archives that a struct's `Serialize` (controller/schema_field.hpp)
 /// is visited with. `MapKeys` lists the keys of one map of the file, `ReadArchive` reads the
-/// numbers, named enums and maps of one map with the loader's messages (loader_helpers.hpp),
+/// numbers, named enums and maps of one map with the loader's messages (yaml_reader.hpp),
 /// `BackendRefusals` refuses the keys the run's backend does not take, `ExplicitDefaults`
 /// states the defaults in the run's record, `ListDefaultsArchive`
 /// gives `--set` the defaults of the fixed-size lists, and `MarkdownArchive` writes the rows of
@@ -26,10 +26,10 @@
 #include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 #include "sim/io/escape.hpp"
-#include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/scenario.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// Walks a schema keeping the key path of the map it is in; `Derived` sees each key with
 /// `Key(meta, field)` and the walk descends into the maps.
@@ -547,4 +547,4 @@ class ExplicitDefaults {
   BackendType backend_;
 };
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

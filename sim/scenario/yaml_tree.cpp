@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 namespace {
 
 constexpr std::string_view kSetFile = "--set";
@@ -514,4 +514,4 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

@@ -1,8 +1,8 @@
 #pragma once
-/// Internal to sim/scenario: a YAML document as a plain tree in which every node remembers
+/// A YAML document as a plain tree in which every node remembers
 /// where it came from (file:line:col, 1-based), so that --set overrides can be merged into it
 /// and every error can point at its source. Also the collector of ConfigErrors and the strict
-/// scalar parsers the loaders share.
+/// scalar parsers the loaders share (sim/scenario/yaml_reader.hpp reads its maps and lists).
 
 #include <cstdint>
 #include <filesystem>
@@ -15,7 +15,7 @@
 
 #include "sim/scenario/scenario_loader.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// Bounds on what one YAML document may be (docs/scenario.md): nesting depth, nodes after
 /// alias expansion, and the size of any file read as text (scenarios, models, CSV references).
@@ -126,4 +126,4 @@ NumberParse ParseNumber(std::string_view text, double& value);
 /// Levenshtein distance between two strings.
 std::size_t EditDistance(std::string_view a, std::string_view b);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

@@ -16,7 +16,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/journal.hpp"
@@ -28,9 +28,9 @@ namespace twistbench {
 
 namespace {
 
-using scenario_internal::ErrorList;
-using scenario_internal::MapReader;
-using scenario_internal::TreeNode;
+using yaml_read::ErrorList;
+using yaml_read::MapReader;
+using yaml_read::TreeNode;
 
 constexpr const char* kStatistics[] = {"mean", "median", "iqm", "p95", "max"};
 
@@ -86,8 +86,8 @@ std::filesystem::path NextTo(const std::filesystem::path& suite_file, const std:
 }
 
 // where `word` starts inside the string a node holds (a quoted string starts one later)
-scenario_internal::Source Inside(const TreeNode& n, std::size_t offset) {
-  scenario_internal::Source at = n.source;
+yaml_read::Source Inside(const TreeNode& n, std::size_t offset) {
+  yaml_read::Source at = n.source;
   at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
   return at;
 }
@@ -109,7 +109,7 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
   }
   if (study_node == nullptr) return;
   std::optional<StudySpec> study;
-  if (auto name = scenario_internal::AsString(errors, *study_node, "study")) {
+  if (auto name = yaml_read::AsString(errors, *study_node, "study")) {
     const std::filesystem::path p = NextTo(file, *name);
     StudyLoadResult loaded = LoadStudy(p);
     if (!loaded.study) {
@@ -127,9 +127,9 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
     study = std::move(loaded.study);
     suite.study = std::filesystem::absolute(p).lexically_normal();
   }
-  scenario_internal::ForEachItem(
+  yaml_read::ForEachItem(
       errors, *checks_node, "distribution_checks", [&](const TreeNode& n, const std::string& path) {
-        auto s = scenario_internal::AsString(errors, n, path);
+        auto s = yaml_read::AsString(errors, n, path);
         if (!s) return;
         std::string why;
         std::size_t offset = 0;
@@ -142,7 +142,7 @@ void ReadDistributionChecks(ErrorList& errors, const MapReader& top,
         if (!check->function.empty()) named.emplace_back(check->controller, check->metric);
         bool ok = true;
         for (const auto& [controller, metric] : named) {
-          const scenario_internal::Source at = Inside(n, s->find(controller + "." + metric));
+          const yaml_read::Source at = Inside(n, s->find(controller + "." + metric));
           if (study && std::find(study->controllers.begin(), study->controllers.end(),
                                  controller) == study->controllers.end()) {
             errors.Add(at, path,
@@ -226,26 +226,26 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
   CompareLoadResult result;
   ErrorList errors;
   CompareSuite suite;
-  std::vector<scenario_internal::Source> scenario_sources, controller_sources;
-  std::vector<scenario_internal::PlacedOverride> placed_overrides;
+  std::vector<yaml_read::Source> scenario_sources, controller_sources;
+  std::vector<yaml_read::PlacedOverride> placed_overrides;
   suite.file = std::filesystem::absolute(file).lexically_normal();
   std::vector<std::string> metric_names;
   for (const auto& [name, value] : MetricValues(RunMetrics{})) metric_names.push_back(name);
-  if (const auto tree = scenario_internal::LoadYamlFile(file, errors)) {
+  if (const auto tree = yaml_read::LoadYamlFile(file, errors)) {
     const MapReader top(errors, *tree, "",
                         {"name", "scenarios", "controllers", "overrides", "checks", "study",
                          "distribution_checks"});
     auto list = [&](const char* key, auto item) {
       if (const TreeNode* node = top.Require(key)) {
-        scenario_internal::ForEachItem(errors, *node, key, item);
+        yaml_read::ForEachItem(errors, *node, key, item);
       }
     };
     if (top.ok()) {
       if (const TreeNode* node = top.Require("name")) {
-        if (auto n = scenario_internal::AsString(errors, *node, "name")) suite.name = *n;
+        if (auto n = yaml_read::AsString(errors, *node, "name")) suite.name = *n;
       }
       list("scenarios", [&](const TreeNode& n, const std::string& path) {
-        auto name = scenario_internal::AsString(errors, n, path);
+        auto name = yaml_read::AsString(errors, n, path);
         if (!name) return;
         const std::filesystem::path p = NextTo(file, *name);
         LoadResult loaded = LoadScenario(p);
@@ -261,7 +261,7 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
             errors.Add(n.source, path,
                        fmt::format("duplicate of scenarios[{}] at {}:{} (got {})", i,
                                    scenario_sources[i].line, scenario_sources[i].column,
-                                   scenario_internal::Describe(n)));
+                                   yaml_read::Describe(n)));
             return;
           }
         }
@@ -269,14 +269,14 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
         scenario_sources.push_back(n.source);
       });
       list("controllers", [&](const TreeNode& n, const std::string& path) {
-        auto c = scenario_internal::AsControlLaw(errors, n, path);
+        auto c = yaml_read::AsControlLaw(errors, n, path);
         if (!c) return;
         for (std::size_t i = 0; i < suite.controllers.size(); ++i) {
           if (suite.controllers[i] == *c) {
             errors.Add(n.source, path,
                        fmt::format("duplicate of controllers[{}] at {}:{} (got {})", i,
                                    controller_sources[i].line, controller_sources[i].column,
-                                   scenario_internal::Describe(n)));
+                                   yaml_read::Describe(n)));
             return;
           }
         }
@@ -290,15 +290,15 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
       if (const TreeNode* node = top.Get("overrides")) {
         if (node->kind == TreeNode::Kind::kList) {
           for (std::size_t i = 0; i < node->children.size(); ++i) {
-            auto o = scenario_internal::AsString(errors, node->children[i],
-                                                 scenario_internal::IndexPath("overrides", i));
+            auto o = yaml_read::AsString(errors, node->children[i],
+                                         yaml_read::IndexPath("overrides", i));
             if (!o) continue;
             suite.overrides.push_back(*o);
-            placed_overrides.push_back(scenario_internal::PlaceOverrideString(node->children[i]));
+            placed_overrides.push_back(yaml_read::PlaceOverrideString(node->children[i]));
           }
         } else {
           errors.Add(node->source, "overrides",
-                     fmt::format("expected a list (got {})", scenario_internal::Describe(*node)));
+                     fmt::format("expected a list (got {})", yaml_read::Describe(*node)));
         }
       }
       // checks of single runs: required, unless the suite judges distributions instead
@@ -306,13 +306,13 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
           top.Get("checks") != nullptr || top.Get("distribution_checks") == nullptr;
       if (runs_checked)
         list("checks", [&](const TreeNode& n, const std::string& path) {
-          auto s = scenario_internal::AsString(errors, n, path);
+          auto s = yaml_read::AsString(errors, n, path);
           if (!s) return;
           std::string why_check;
           std::size_t offset = 0;
           auto check = ParseCheck(*s, why_check, offset);
           // the column of the problem inside the string (a quoted string starts one later)
-          scenario_internal::Source at = n.source;
+          yaml_read::Source at = n.source;
           at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
           if (!check) {
             errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
@@ -320,7 +320,7 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
           }
           for (const auto& [controller, metric] : Named(*check)) {
             const std::size_t where = s->find(controller + "." + metric);
-            scenario_internal::Source m = n.source;
+            yaml_read::Source m = n.source;
             m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
             if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
                 suite.controllers.end()) {
@@ -358,17 +358,17 @@ CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
     std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
     for (const auto& p : suite.scenarios) {
       std::string why;
-      const auto text = scenario_internal::ReadTextFile(p, why);
+      const auto text = yaml_read::ReadTextFile(p, why);
       if (!text) {
         errors.Add({file.string(), 1, 1}, "scenarios",
                    fmt::format("cannot read {}: {}", p.string(), why));
         continue;
       }
       for (std::size_t c = 0; c < suite.controllers.size(); ++c) {
-        std::vector<scenario_internal::PlacedOverride> o = placed_overrides;
+        std::vector<yaml_read::PlacedOverride> o = placed_overrides;
         o.push_back({"controller.type=" + suite.controllers[c], controller_sources[c],
                      controller_sources[c]});
-        LoadResult loaded = scenario_internal::LoadScenarioWithPlacedOverrides(*text, p, o);
+        LoadResult loaded = yaml_read::LoadScenarioWithPlacedOverrides(*text, p, o);
         for (ConfigError& e : loaded.errors) {
           // once per place, key and what is wrong, whatever the value
           const std::string what = e.message.substr(0, e.message.rfind(" (got "));
@@ -631,7 +631,7 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     }
     std::map<int, std::string> rows;
     std::string why;
-    const auto text = scenario_internal::ReadTextFile(options.out_dir / "results.csv", why);
+    const auto text = yaml_read::ReadTextFile(options.out_dir / "results.csv", why);
     if (!text || !ReadRows(*loaded.study, EnumerateRuns(*loaded.study), *text, 0, 1, rows, why)) {
       result.outcome = StudyOutcome::kWriteError;
       result.messages.push_back(

@@ -17,9 +17,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-constexpr Comparator kAll[] = {Comparator::kLessEqual, Comparator::kLess,
-                               Comparator::kGreaterEqual, Comparator::kGreater,
-                               Comparator::kEqual};
+constexpr Comparator kAll[] = {Comparator::kLessEqual, Comparator::kLess, Comparator::kGreaterEqual,
+                               Comparator::kGreater, Comparator::kEqual};
 
 bool IsNameChar(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '.';
@@ -169,7 +168,8 @@ class ExpressionParser {
       atom.function = std::move(atom.name);
       name_at = pos_;
       atom.name = std::string(Name());
-      if (atom.name.empty()) return Failed(fmt::format("expected a name inside {}(", atom.function));
+      if (atom.name.empty())
+        return Failed(fmt::format("expected a name inside {}(", atom.function));
       Skip();
       if (pos_ >= text_.size() || text_[pos_] != ')') return Failed("expected )");
       ++pos_;
@@ -307,8 +307,9 @@ std::optional<Comparison> ParseComparison(std::string_view text, const Expressio
     if (!op) {
       expected();
     } else if (std::find(allowed.begin(), allowed.end(), *op) == allowed.end()) {
-      parser.Fail(fmt::format("{} is not one of {} here", ComparatorText(*op), fmt::join(names, ", ")),
-                  text.find_first_not_of(" \t", op_at));
+      parser.Fail(
+          fmt::format("{} is not one of {} here", ComparatorText(*op), fmt::join(names, ", ")),
+          text.find_first_not_of(" \t", op_at));
     } else if (c.op = *op; parser.Read(c.rhs)) {
       if (parser.AtComparatorChar()) {
         parser.Fail("a second comparison: a check is one expression, an operator and another");

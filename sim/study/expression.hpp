@@ -1,7 +1,8 @@
 #pragma once
 /// The one expression language of the files that judge runs: `tune`'s objective and constraints
 /// (`mean(rms_Lh_e_m) + 2 * std(rms_Lh_e_m)`, `max(max_Lh_e_m) <= 1`) and `compare`'s checks
-/// (`stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s`, `p95(stsmc.max_Lh_e_m) <= 0.9`).
+/// (`stsmc.tv_w_cmd_radps_per_s <= 0.5 * smc.tv_w_cmd_radps_per_s`, `p95(stsmc.max_Lh_e_m) <=
+/// 0.9`).
 ///
 /// An expression is numbers and atoms joined by + - * /, with unary signs and parentheses; an
 /// atom is a name (letters, digits, `_` and `.`), bare or as `function(name)`. A comparison is two

@@ -17,22 +17,22 @@
 #include <fmt/ranges.h>
 
 #include "controller/check.hpp"
-#include "sim/scenario/loader_helpers.hpp"
 #include "sim/scenario/random_stream.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 
 namespace {
 
-using scenario_internal::Bound;
-using scenario_internal::EmitYaml;
-using scenario_internal::ErrorList;
-using scenario_internal::ForEachItem;
-using scenario_internal::MapReader;
-using scenario_internal::PlacedOverride;
-using scenario_internal::Source;
-using scenario_internal::TreeNode;
+using yaml_read::Bound;
+using yaml_read::EmitYaml;
+using yaml_read::ErrorList;
+using yaml_read::ForEachItem;
+using yaml_read::MapReader;
+using yaml_read::PlacedOverride;
+using yaml_read::Source;
+using yaml_read::TreeNode;
 using Kind = TreeNode::Kind;
 
 // where each of a study's values was written, parallel to the lists of its StudySpec (complete
@@ -68,14 +68,14 @@ bool ValidKeyPath(const std::string& key) {
 std::optional<std::string> ReadKey(ErrorList& errors, const MapReader& map) {
   const TreeNode* node = map.Require("key");
   if (node == nullptr) return std::nullopt;
-  auto key = scenario_internal::AsString(errors, *node, map.Path("key"));
+  auto key = yaml_read::AsString(errors, *node, map.Path("key"));
   if (!key) return std::nullopt;
   // one spelling of each key ("k[01]" is "k[1]"), so that a key set twice is seen
-  const auto canonical = scenario_internal::CanonicalKeyPath(*key);
+  const auto canonical = yaml_read::CanonicalKeyPath(*key);
   if (!ValidKeyPath(*key) || !canonical) {
     errors.Add(node->source, map.Path("key"),
                fmt::format("expected a key path such as controller.k[1] (got {})",
-                           scenario_internal::Describe(*node)));
+                           yaml_read::Describe(*node)));
     return std::nullopt;
   }
   return canonical;
@@ -84,7 +84,7 @@ std::optional<std::string> ReadKey(ErrorList& errors, const MapReader& map) {
 // the number a sweep value is, or nullopt when it is not a number
 std::optional<double> NumberOf(const std::string& text) {
   double x = 0.0;
-  if (scenario_internal::ParseNumber(text, x) != scenario_internal::NumberParse::kOk) {
+  if (yaml_read::ParseNumber(text, x) != yaml_read::NumberParse::kOk) {
     return std::nullopt;
   }
   return x;
@@ -233,19 +233,18 @@ void CheckKeysSetOnce(const TreeNode& top, const StudySpec& study, const StudySo
   // in the order a run applies them: overrides, sweeps, then draws
   for (std::size_t i = 0; i < study.overrides.size(); ++i) {
     const std::string& text = study.overrides[i];
-    const auto key = scenario_internal::CanonicalKeyPath(text.substr(0, text.find('=')));
+    const auto key = yaml_read::CanonicalKeyPath(text.substr(0, text.find('=')));
     if (key) {
-      add(*key, scenario_internal::IndexPath("overrides", i), sources.overrides[i].key_at, text);
+      add(*key, yaml_read::IndexPath("overrides", i), sources.overrides[i].key_at, text);
     }
   }
   for (std::size_t i = 0; i < study.sweeps.size(); ++i) {
-    add(study.sweeps[i].key, scenario_internal::IndexPath("sweeps", i) + ".key",
-        sources.sweep_keys[i], sources.sweep_key_texts[i]);
+    add(study.sweeps[i].key, yaml_read::IndexPath("sweeps", i) + ".key", sources.sweep_keys[i],
+        sources.sweep_key_texts[i]);
   }
   for (std::size_t i = 0; i < study.monte_carlo.size(); ++i) {
-    add(study.monte_carlo[i].key,
-        scenario_internal::IndexPath("monte_carlo.parameters", i) + ".key", sources.mc_keys[i],
-        sources.mc_key_texts[i]);
+    add(study.monte_carlo[i].key, yaml_read::IndexPath("monte_carlo.parameters", i) + ".key",
+        sources.mc_keys[i], sources.mc_key_texts[i]);
   }
 }
 
@@ -276,7 +275,7 @@ void CheckRunCount(const TreeNode& top, const StudySpec& study, ErrorList& error
   if (const TreeNode* sweeps = top.Find("sweeps")) {
     for (std::size_t i = 0; i < study.sweeps.size(); ++i) {
       factors.push_back({sweeps->children[i].Find("values"),
-                         scenario_internal::IndexPath("sweeps", i) + ".values",
+                         yaml_read::IndexPath("sweeps", i) + ".values",
                          static_cast<double>(study.sweeps[i].values.size())});
     }
   }
@@ -318,17 +317,16 @@ void ValidateRuns(const std::filesystem::path& file, const StudySpec& study,
   std::vector<TreeNode> trees;
   for (std::size_t b = 0; b < study.bases.size(); ++b) {
     ErrorList base_errors;
-    auto tree = scenario_internal::LoadYamlFile(study.bases[b], base_errors);
+    auto tree = yaml_read::LoadYamlFile(study.bases[b], base_errors);
     if (!tree || !base_errors.empty()) {
       errors.Add(
-          sources.bases[b],
-          study.bases.size() == 1 ? "base" : scenario_internal::IndexPath("bases", b),
+          sources.bases[b], study.bases.size() == 1 ? "base" : yaml_read::IndexPath("bases", b),
           fmt::format("the base scenario changed while loading (got {})", study.bases[b].string()));
       return;
     }
     trees.push_back(std::move(*tree));
   }
-  scenario_internal::ModelCache models;
+  yaml_read::ModelCache models;
   std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
   std::vector<ConfigError> found;
   ForEachRun(study, [&](RunSpec&& r, const RunIndex& index) {
@@ -350,8 +348,7 @@ void ValidateRuns(const std::filesystem::path& file, const StudySpec& study,
     TB_DEMAND(next == r.overrides.size());
 
     const auto b = static_cast<std::size_t>(r.base);
-    LoadResult loaded =
-        scenario_internal::CheckParsedScenario(trees[b], study.bases[b], placed, models);
+    LoadResult loaded = yaml_read::CheckParsedScenario(trees[b], study.bases[b], placed, models);
     for (ConfigError& e : loaded.errors) {
       // once per place, key and what is wrong, whatever the value (a drawn value differs from
       // sample to sample); the first run that meets it is named
@@ -389,29 +386,28 @@ void ReadStatistics(ErrorList& errors, const TreeNode& node, BootstrapConfig& ou
   const MapReader map(errors, node, "statistics", {"level", "resamples", "method"});
   if (!map.ok()) return;
   if (const TreeNode* level = map.Get("level")) {
-    if (auto x = scenario_internal::AsNumber(errors, *level, "statistics.level", Bound::kAny)) {
+    if (auto x = yaml_read::AsNumber(errors, *level, "statistics.level", Bound::kAny)) {
       if (*x > 0.5 && *x < 1.0) {
         out.level = *x;
       } else {
-        errors.Add(
-            level->source, "statistics.level",
-            fmt::format("must be in (0.5, 1) (got {})", scenario_internal::Describe(*level)));
+        errors.Add(level->source, "statistics.level",
+                   fmt::format("must be in (0.5, 1) (got {})", yaml_read::Describe(*level)));
       }
     }
   }
   if (const TreeNode* n = map.Get("resamples")) {
-    if (auto x = scenario_internal::AsNumber(errors, *n, "statistics.resamples", Bound::kAny)) {
+    if (auto x = yaml_read::AsNumber(errors, *n, "statistics.resamples", Bound::kAny)) {
       if (*x >= 200 && *x <= 1e6 && *x == std::floor(*x)) {
         out.resamples = static_cast<int>(*x);
       } else {
         errors.Add(n->source, "statistics.resamples",
                    fmt::format("expected a whole number from 200 to 1000000 (got {})",
-                               scenario_internal::Describe(*n)));
+                               yaml_read::Describe(*n)));
       }
     }
   }
   if (const TreeNode* m = map.Get("method")) {
-    if (auto x = scenario_internal::AsEnum<BootstrapMethod>(
+    if (auto x = yaml_read::AsEnum<BootstrapMethod>(
             errors, *m, "statistics.method",
             {{"bca", BootstrapMethod::kBca}, {"percentile", BootstrapMethod::kPercentile}})) {
       out.method = *x;
@@ -422,7 +418,7 @@ void ReadStatistics(ErrorList& errors, const TreeNode& node, BootstrapConfig& ou
 StudyLoadResult LoadStudy(const std::filesystem::path& file) {
   StudyLoadResult result;
   ErrorList errors;
-  const auto tree = scenario_internal::LoadYamlFile(file, errors);
+  const auto tree = yaml_read::LoadYamlFile(file, errors);
   StudySpec study;
   StudySources sources;
   study.file = std::filesystem::absolute(file).lexically_normal();
@@ -434,26 +430,26 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
     if (top.ok()) {
       // name and seed
       if (const TreeNode* node = top.Require("name")) {
-        if (auto name = scenario_internal::AsString(errors, *node, "name")) {
+        if (auto name = yaml_read::AsString(errors, *node, "name")) {
           const bool ok = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
             return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
           });
           if (ok) {
             study.name = *name;
           } else {
-            errors.Add(node->source, "name",
-                       fmt::format("must match [A-Za-z0-9_.-]+ (got {})",
-                                   scenario_internal::Describe(*node)));
+            errors.Add(
+                node->source, "name",
+                fmt::format("must match [A-Za-z0-9_.-]+ (got {})", yaml_read::Describe(*node)));
           }
         }
       }
       if (const TreeNode* node = top.Get("seed")) {
-        if (auto seed = scenario_internal::AsSeed(errors, *node, "seed")) study.seed = *seed;
+        if (auto seed = yaml_read::AsSeed(errors, *node, "seed")) study.seed = *seed;
         sources.seed = node->source;
       }
       // the base scenarios, relative to the study file, each loading cleanly
       auto add_base = [&](const TreeNode& node, const std::string& path) {
-        auto name = scenario_internal::AsString(errors, node, path);
+        auto name = yaml_read::AsString(errors, node, path);
         if (!name) return;
         const std::filesystem::path p = std::filesystem::path(*name).is_absolute()
                                             ? std::filesystem::path(*name)
@@ -471,7 +467,7 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
           if (study.bases[i] == absolute) {
             errors.Add(node.source, path,
                        fmt::format("duplicate of bases[{}] at {} (got {})", i, At(sources.bases[i]),
-                                   scenario_internal::Describe(node)));
+                                   yaml_read::Describe(node)));
             return;
           }
         }
@@ -493,16 +489,15 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       if (const TreeNode* node = top.Get("controllers")) {
         ForEachItem(
             errors, *node, "controllers", [&](const TreeNode& item, const std::string& path) {
-              auto type = scenario_internal::AsControlLaw(errors, item, path);
+              auto type = yaml_read::AsControlLaw(errors, item, path);
               if (!type) return;
               const auto first =
                   std::find(study.controllers.begin(), study.controllers.end(), *type);
               if (first != study.controllers.end()) {
                 const auto i = static_cast<std::size_t>(first - study.controllers.begin());
-                errors.Add(
-                    item.source, path,
-                    fmt::format("duplicate of controllers[{}] at {} (got {})", i,
-                                At(sources.controllers[i]), scenario_internal::Describe(item)));
+                errors.Add(item.source, path,
+                           fmt::format("duplicate of controllers[{}] at {} (got {})", i,
+                                       At(sources.controllers[i]), yaml_read::Describe(item)));
                 return;
               }
               study.controllers.push_back(*type);
@@ -524,16 +519,15 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                 errors, *values, axis.Path("values"),
                 [&](const TreeNode& v, const std::string& vpath) {
                   if (v.kind != Kind::kScalar) {
-                    errors.Add(
-                        v.source, vpath,
-                        fmt::format("expected a scalar (got {})", scenario_internal::Describe(v)));
+                    errors.Add(v.source, vpath,
+                               fmt::format("expected a scalar (got {})", yaml_read::Describe(v)));
                     return;
                   }
                   // a value twice would run each of its runs twice
                   if (const auto i = seen.FindOrAdd(v.text, out.values.size())) {
                     errors.Add(v.source, vpath,
                                fmt::format("duplicate of {} at {} (got {})", value_paths[*i],
-                                           At(value_sources[*i]), scenario_internal::Describe(v)));
+                                           At(value_sources[*i]), yaml_read::Describe(v)));
                     return;
                   }
                   out.values.push_back(v.text);
@@ -552,7 +546,7 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       if (const TreeNode* node = top.Get("monte_carlo")) {
         const MapReader mc(errors, *node, "monte_carlo", {"samples", "parameters"});
         if (mc.ok()) {
-          if (auto n = scenario_internal::RequireNumber(mc, "samples", Bound::kPositive)) {
+          if (auto n = yaml_read::RequireNumber(mc, "samples", Bound::kPositive)) {
             if (*n != std::floor(*n) || *n > 1e6) {
               errors.Add(mc.Get("samples")->source, "monte_carlo.samples",
                          fmt::format("expected a whole number from 1 to 1000000 (got {})",
@@ -572,7 +566,7 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                   if (auto key = ReadKey(errors, p)) out.key = *key;
                   const TreeNode* dist = p.Require("distribution");
                   if (dist == nullptr) return;
-                  auto d = scenario_internal::AsEnum<Distribution>(
+                  auto d = yaml_read::AsEnum<Distribution>(
                       errors, *dist, p.Path("distribution"),
                       {{"uniform", Distribution::kUniform},
                        {"normal", Distribution::kNormal},
@@ -581,8 +575,8 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                   if (!d) return;
                   out.distribution = *d;
                   if (*d == Distribution::kNormal) {
-                    auto mean = scenario_internal::RequireNumber(p, "mean", Bound::kAny);
-                    auto sd = scenario_internal::RequireNumber(p, "std", Bound::kNonNegative);
+                    auto mean = yaml_read::RequireNumber(p, "mean", Bound::kAny);
+                    auto sd = yaml_read::RequireNumber(p, "std", Bound::kNonNegative);
                     for (const char* k : {"min", "max"}) {
                       if (p.Get(k))
                         errors.Add(p.Get(k)->source, p.Path(k), "not used by distribution normal");
@@ -591,8 +585,8 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
                   } else {
                     const Bound bound =
                         *d == Distribution::kLogUniform ? Bound::kPositive : Bound::kAny;
-                    auto lo = scenario_internal::RequireNumber(p, "min", bound);
-                    auto hi = scenario_internal::RequireNumber(p, "max", bound);
+                    auto lo = yaml_read::RequireNumber(p, "min", bound);
+                    auto hi = yaml_read::RequireNumber(p, "max", bound);
                     for (const char* k : {"mean", "std"}) {
                       if (p.Get(k))
                         errors.Add(p.Get(k)->source, p.Path(k), "not used by this distribution");
@@ -630,12 +624,12 @@ StudyLoadResult LoadStudy(const std::filesystem::path& file) {
       // overrides: ["key=value", ...]
       if (const TreeNode* node = top.Get("overrides")) {
         ForEachItem(errors, *node, "overrides", [&](const TreeNode& item, const std::string& path) {
-          auto o = scenario_internal::AsString(errors, item, path);
+          auto o = yaml_read::AsString(errors, item, path);
           if (o && o->find('=') == std::string::npos) {
             errors.Add(item.source, path, fmt::format("expected key.path=value (got {})", *o));
           } else if (o) {
             study.overrides.push_back(*o);
-            sources.overrides.push_back(scenario_internal::PlaceOverrideString(item));
+            sources.overrides.push_back(yaml_read::PlaceOverrideString(item));
           }
         });
       }

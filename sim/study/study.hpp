@@ -74,14 +74,14 @@ struct StudyLoadResult {
 /// a controller or a base twice; each message names the first occurrence and its line:col.
 StudyLoadResult LoadStudy(const std::filesystem::path& file);
 
-namespace scenario_internal {
+namespace yaml_read {
 class ErrorList;
 struct TreeNode;
-}  // namespace scenario_internal
+}  // namespace yaml_read
 
 /// Reads a `statistics:` map ({level: (0.5, 1), resamples: 200..1e6, method: bca | percentile})
 /// into `out`, reporting what is wrong at its file:line:col; studies and compare suites share it.
-void ReadStatistics(scenario_internal::ErrorList& errors, const scenario_internal::TreeNode& node,
+void ReadStatistics(yaml_read::ErrorList& errors, const yaml_read::TreeNode& node,
                     BootstrapConfig& out);
 
 /// Every run, in id order. The seed of a run and its sampled values depend on the study seed,

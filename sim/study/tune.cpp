@@ -18,7 +18,7 @@
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/journal.hpp"
 #include "sim/study/pool.hpp"
@@ -122,7 +122,7 @@ std::optional<Constraint> ParseConstraint(std::string_view text, std::string& wh
 
 // ---- the tune file ----
 
-namespace si = scenario_internal;
+namespace si = yaml_read;
 using si::Bound;
 using si::ErrorList;
 using si::MapReader;
@@ -210,7 +210,7 @@ std::string LoadsAt(const StudySpec& study, const std::string& key, double value
 }  // namespace
 
 TuneLoadResult LoadTune(const std::filesystem::path& file) {
-  using namespace scenario_internal;
+  using namespace yaml_read;
   TuneLoadResult result;
   ErrorList errors;
   TuneSpec tune;

@@ -7,8 +7,8 @@
 #include "sim/scenario/yaml_tree.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  twistbench::scenario_internal::ErrorList errors;
-  (void)twistbench::scenario_internal::ReadReferenceCsv(
+  twistbench::yaml_read::ErrorList errors;
+  (void)twistbench::yaml_read::ReadReferenceCsv(
       std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.csv", errors);
   for (const twistbench::ConfigError& e : errors.errors()) (void)e.Format();
   return 0;

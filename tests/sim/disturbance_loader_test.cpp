@@ -19,11 +19,11 @@
 namespace twistbench {
 namespace {
 
-using scenario_internal::Profile;
 using testing::At;
 using testing::kData;
 using testing::kSourceDir;
 using testing::Messages;
+using yaml_read::Profile;
 const std::string& kFile = testing::kInlineFile;
 
 // a valid 60 s scenario on `backend` (lines 1-10) followed by `tail` from line 11
@@ -286,13 +286,12 @@ TEST(DisturbanceLoaderTest, StreamIsTheHashOfTheEntryText) {
   const std::vector<DisturbanceSpec>& d = all.scenario->disturbances;
 
   // FNV-1a of the entry as EmitYaml writes it (the reference values of FNV-1a 64)
-  EXPECT_EQ(scenario_internal::Fnv1a64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(scenario_internal::Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
-  scenario_internal::ErrorList errors;
-  const auto entry =
-      scenario_internal::ParseYaml("{type: command_drop, probability: 0.1}", "x", errors);
+  EXPECT_EQ(yaml_read::Fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(yaml_read::Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  yaml_read::ErrorList errors;
+  const auto entry = yaml_read::ParseYaml("{type: command_drop, probability: 0.1}", "x", errors);
   ASSERT_TRUE(entry.has_value());
-  EXPECT_EQ(d[14].stream, scenario_internal::Fnv1a64(scenario_internal::EmitYaml(*entry)));
+  EXPECT_EQ(d[14].stream, yaml_read::Fnv1a64(yaml_read::EmitYaml(*entry)));
 
   // every entry its own stream
   for (std::size_t i = 0; i < d.size(); ++i) {

@@ -519,7 +519,7 @@ TEST(BackendKeysTest, EveryDocumentedKeyIsCovered) {
 }
 
 // the `backends` each key's declaration names (sim/scenario/scenario.hpp), by key path
-class DeclaredBackends : public scenario_internal::SchemaWalk<DeclaredBackends> {
+class DeclaredBackends : public yaml_read::SchemaWalk<DeclaredBackends> {
  public:
   template <typename T>
   void Key(const schema::Meta& m, const T&) {
@@ -643,8 +643,14 @@ TEST(BackendFactoryTest, EveryBackendFolderIsARowWithItsFactory) {
     scenario.robot.backend = traits.type;
     MadeRobot made = factory.make(scenario, scenario.robot.model);
     ASSERT_NE(made.robot, nullptr) << traits.name;
-    // a simulated backend's robot is the plant the runner steps; another has none
+    // a simulated backend's robot is the plant the runner steps; another has none, and keeps
+    // its own time, which the runner paces the periods to (robot.arcos.speed)
     EXPECT_EQ(made.plant != nullptr, BackendTakes("simulated", traits.type)) << traits.name;
+    EXPECT_EQ(made.robot->WallClockSpeed(), made.plant != nullptr ? 0.0 : 1.0) << traits.name;
+    if (made.plant == nullptr) {
+      scenario.robot.arcos.speed = 2.5;
+      EXPECT_EQ(factory.make(scenario, scenario.robot.model).robot->WallClockSpeed(), 2.5);
+    }
     if (made.plant != nullptr) {
       EXPECT_EQ(dynamic_cast<SimulatedPlant*>(made.robot.get()), made.plant) << traits.name;
       const Pose2 start = made.plant->GroundTruthPose();

@@ -917,7 +917,7 @@ TEST(ScenarioLoaderLimitsTest, MessagesQuoteShortEscapedExcerpts) {
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0], csv + ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (got " +
                       std::string(40, 'A') + "...)");
-  EXPECT_EQ(scenario_internal::Excerpt("a\tb\xff"), "a\\x09b\\xff");
+  EXPECT_EQ(yaml_read::Excerpt("a\tb\xff"), "a\\x09b\\xff");
   std::filesystem::remove(csv);
 }
 
@@ -961,13 +961,12 @@ struct ProbeOuter {
 };
 
 std::vector<std::string> ReadProbe(const std::string& yaml, ProbeOuter& out) {
-  scenario_internal::ErrorList errors;
-  const auto tree = scenario_internal::ParseYaml(yaml, "probe.yaml", errors);
+  yaml_read::ErrorList errors;
+  const auto tree = yaml_read::ParseYaml(yaml, "probe.yaml", errors);
   EXPECT_TRUE(tree.has_value());
   if (tree) {
-    const scenario_internal::MapReader top(errors, *tree, "",
-                                           scenario_internal::KnownKeys<ProbeOuter>());
-    scenario_internal::ReadNumbersOf(top, out);
+    const yaml_read::MapReader top(errors, *tree, "", yaml_read::KnownKeys<ProbeOuter>());
+    yaml_read::ReadNumbersOf(top, out);
   }
   std::vector<std::string> messages;
   for (const ConfigError& e : errors.errors()) messages.push_back(e.Format());

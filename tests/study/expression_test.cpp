@@ -33,7 +33,7 @@ TEST(ExpressionTest, ArithmeticHasPrecedenceSignsAndParentheses) {
   EXPECT_DOUBLE_EQ(Parse("1 - 2 - 3").Evaluate(v), -4.0);
   EXPECT_DOUBLE_EQ(Parse("- -a.x + +1").Evaluate(v), 3.0);
   EXPECT_DOUBLE_EQ(Parse("a.x * f(y) - 1e-1").Evaluate(v), 5.9);
-  EXPECT_DOUBLE_EQ(Parse("f (y)").Evaluate(v), 3.0);  // a space before the parenthesis
+  EXPECT_DOUBLE_EQ(Parse("f (y)").Evaluate(v), 3.0);        // a space before the parenthesis
   EXPECT_TRUE(std::isnan(Parse("a.x + b.x").Evaluate(v)));  // a value it lacks
   const Expression e = Parse("a.x * a.x + f(y)");
   ASSERT_EQ(e.atoms().size(), 2u);  // each atom once
@@ -50,7 +50,8 @@ TEST(ExpressionTest, ComparisonsReadOneOperatorOfTheAllowed) {
   EXPECT_EQ(c->op, Comparator::kGreaterEqual);
   EXPECT_EQ(c->lhs.text(), "a.x + 1");
   EXPECT_EQ(c->rhs.text(), "2 * a.x");
-  EXPECT_TRUE(Holds(c->op, c->lhs.Evaluate({{{"", "a.x"}, 1.0}}), c->rhs.Evaluate({{{"", "a.x"}, 1.0}})));
+  EXPECT_TRUE(
+      Holds(c->op, c->lhs.Evaluate({{{"", "a.x"}, 1.0}}), c->rhs.Evaluate({{{"", "a.x"}, 1.0}})));
   EXPECT_FALSE(Holds(Comparator::kLess, NAN, 1.0));
   EXPECT_FALSE(ParseComparison("a.x == 1", kAny, InequalityComparators(), why, at));
   EXPECT_EQ(why, "== is not one of <=, <, >=, > here");
@@ -71,8 +72,8 @@ TEST(ExpressionTest, TuneAndCompareShareTheParserAndKeepTheirAtoms) {
   std::string why;
   std::size_t at = 0;
   // compare's checks gain the sums and parentheses tune's objectives have
-  const auto check = ParseCheck("stsmc.rms_Lh_e_m + 0.001 <= 0.5 * (smc.rms_Lh_e_m + smc.rms_phi_e_rad)",
-                                why, at);
+  const auto check =
+      ParseCheck("stsmc.rms_Lh_e_m + 0.001 <= 0.5 * (smc.rms_Lh_e_m + smc.rms_phi_e_rad)", why, at);
   ASSERT_TRUE(check.has_value()) << why;
   ControllerMetrics m;
   m["stsmc"]["rms_Lh_e_m"] = 0.01;

@@ -302,7 +302,9 @@ TEST_F(CliTest, TuneKilledWithSigkillResumesToTheUninterruptedResult) {
                         "objective: mean(rms_Lh_e_m) +* 2\n";
   const CliResult refused = RunCli("tune " + bad.string() + " --out " + (dir_ / "bad").string());
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.output.find(bad.string() + ":4:30: objective: unexpected '*'"),
+  EXPECT_NE(refused.output.find(bad.string() +
+                                ":4:30: objective: expected a number, an aggregate such as "
+                                "mean(rms_Lh_e_m), or ( (got '*')"),
             std::string::npos)
       << refused.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));

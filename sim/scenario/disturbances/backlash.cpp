@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct Backlash {
   double backlash_rad = 0.0;  ///< total play at the wheel

@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct Bump {
   Pose2 pose;  ///< centre on the floor and heading (x along the length)

@@ -12,7 +12,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct CommandDelay {
   int delay_periods = 0;  ///< whole control periods

@@ -7,7 +7,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct CommandDrop {
   double probability = 0.0;  ///< chance that a command is lost

@@ -7,7 +7,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct EncoderNoise {
   double std_ticks = 0.0;  ///< standard deviation per read

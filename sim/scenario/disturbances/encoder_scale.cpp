@@ -7,7 +7,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct EncoderScale {
   double scale_error = 0.0;  ///< the selected wheels count (1 + scale_error) times their rotation

@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct EncoderSlip {
   double slip_fraction = 0.0;  ///< share of rotation not counted, [0, 1)

@@ -9,7 +9,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
   ReadWrench(map, context, true, spec);

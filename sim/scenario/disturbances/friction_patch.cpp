@@ -8,7 +8,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct FrictionPatch {
   std::vector<Eigen::Vector2d> polygon_m;  ///< region on the floor (>= 3 points)

@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct GyroBias {
   double bias_radps = 0.0;

@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct GyroDrift {
   double drift_radps_per_s = 0.0;  ///< bias = drift * (t - start_s)

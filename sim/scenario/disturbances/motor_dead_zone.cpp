@@ -8,7 +8,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct MotorDeadZone {
   double dead_zone_v = 0.0;  ///< |voltage| below this gives no torque

@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct MotorTorqueScale {
   double scale = 1.0;  ///< factor on the current limit (>= 0)

@@ -8,7 +8,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct OdometryNoise {
   double std_fraction = 0.0;  ///< standard deviation of each increment's share

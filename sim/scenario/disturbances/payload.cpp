@@ -6,7 +6,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct Payload {
   double mass_kg = 0.0;

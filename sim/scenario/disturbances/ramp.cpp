@@ -8,7 +8,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct Ramp {
   Pose2 pose;  ///< centre on the floor and heading (x up the first slope)

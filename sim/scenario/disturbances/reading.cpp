@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 namespace {
 
 using Kind = TreeNode::Kind;
@@ -156,4 +156,4 @@ void ReadPlacement(const MapReader& map, Pose2& pose) {
   ReadDegrees(map, "heading_deg", pose.theta_rad);
 }
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

@@ -11,9 +11,9 @@
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance.hpp"
 #include "sim/scenario/disturbance_loader.hpp"
-#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// Reports `key` of the map, where it is written, with `message`.
 void AtKey(const MapReader& map, std::string_view key, const std::string& message);
@@ -52,4 +52,4 @@ void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& pat
 /// Static terrain's placement: `at_m` (required) and `heading_deg` into `pose`.
 void ReadPlacement(const MapReader& map, Pose2& pose);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

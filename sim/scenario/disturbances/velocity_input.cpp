@@ -9,7 +9,7 @@
 namespace twistbench::disturbances {
 namespace {
 
-using namespace scenario_internal;
+using namespace yaml_read;
 
 struct VelocityInput {
   double v_bias_mps = 0.0;

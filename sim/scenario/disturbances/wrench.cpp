@@ -11,7 +11,7 @@
 #include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 namespace {
 
 // the name of a profile as written in YAML
@@ -143,4 +143,4 @@ void WrenchPhysics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
   state.fired = state.fired || impulse;
 }
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

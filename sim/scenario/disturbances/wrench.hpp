@@ -7,9 +7,9 @@
 #include "sim/scenario/disturbance.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbance_loader.hpp"
-#include "sim/scenario/loader_helpers.hpp"
+#include "sim/scenario/yaml_reader.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// Time profile of a force or torque.
 enum class Profile {
@@ -59,4 +59,4 @@ bool WrenchActive(const DisturbanceSpec& spec, double t_s, double period_s);
 void WrenchPhysics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
                    DisturbancePhysics& physics, bool is_force);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read

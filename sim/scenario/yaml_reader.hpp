@@ -1,7 +1,9 @@
 #pragma once
-/// Internal to sim/scenario: the strict readers the scenario loader and the disturbance loader
-/// share (a schema map, numbers in a range, fixed-size lists, enums, whole numbers), each
-/// reporting problems to an ErrorList in the `file:line:col: key.path: message (got X)` form.
+/// The strict readers every twistbench file is read with: scenarios and their disturbances, and
+/// the studies, compare suites and tunes of sim/study (a schema map, numbers in a range,
+/// fixed-size lists, enums, whole numbers), each reporting problems to an ErrorList in the
+/// `file:line:col: key.path: message (got X)` form. Public: a new file format reads its YAML
+/// through these and sim/scenario/yaml_tree.hpp, so its messages are the loader's.
 
 #include <algorithm>
 #include <array>
@@ -21,7 +23,7 @@
 #include "controller/control_law.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
-namespace twistbench::scenario_internal {
+namespace twistbench::yaml_read {
 
 /// The range a number must lie in.
 enum class Bound { kAny, kPositive, kNonNegative };
@@ -49,7 +51,7 @@ class MapReader {
       std::string_view nearest;
       std::size_t best = 3;
       for (const std::string_view candidate : known) {
-        const std::size_t d = scenario_internal::EditDistance(key, candidate);
+        const std::size_t d = yaml_read::EditDistance(key, candidate);
         if (d < best) best = d, nearest = candidate;
       }
       errors_.Add(node_.key_sources[i], Path(key),
@@ -85,7 +87,7 @@ inline std::optional<double> AsNumber(ErrorList& errors, const TreeNode& node,
                                       const std::string& path, Bound bound = Bound::kAny) {
   double value = 0.0;
   const NumberParse parsed = (node.kind == TreeNode::Kind::kScalar && node.plain)
-                                 ? scenario_internal::ParseNumber(node.text, value)
+                                 ? yaml_read::ParseNumber(node.text, value)
                                  : NumberParse::kNotANumber;
   if (parsed == NumberParse::kNotANumber) {
     errors.Add(node.source, path, fmt::format("expected a number (got {})", Describe(node)));
@@ -286,4 +288,4 @@ using ModelCache = std::map<std::string, ParsedModel, std::less<>>;
 LoadResult CheckParsedScenario(TreeNode tree, const std::filesystem::path& file,
                                const std::vector<PlacedOverride>& overrides, ModelCache& models);
 
-}  // namespace twistbench::scenario_internal
+}  // namespace twistbench::yaml_read
