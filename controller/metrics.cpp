@@ -125,15 +125,15 @@ constexpr const char* kWholeRun = "whole run";
 
 constexpr MetricInfo kMetrics[] = {
     {"rms_Lh_e_m", "m", kWindow, "`sqrt(mean(Lh_e^2))`", true,
-     [](const RunMetrics& m) { return m.channel[0].rms; }},
+     [](const RunMetrics& m) { return m.channel[0].rms; }, kInSummary | kInCompare},
     {"max_Lh_e_m", "m", kWindow, "`max |Lh_e|`", true,
-     [](const RunMetrics& m) { return m.channel[0].max_abs; }},
+     [](const RunMetrics& m) { return m.channel[0].max_abs; }, kInSummary | kInCompare},
     {"iae_Lh_e_m_s", "m s", kWindow, "`sum(|Lh_e|) Ts`, the integral of the absolute error", true,
      [](const RunMetrics& m) { return m.channel[0].iae; }},
     {"rms_phi_e_rad", "rad", kWindow, "`sqrt(mean(phi_e^2))`", true,
-     [](const RunMetrics& m) { return m.channel[1].rms; }},
+     [](const RunMetrics& m) { return m.channel[1].rms; }, kInSummary | kInCompare},
     {"max_phi_e_rad", "rad", kWindow, "`max |phi_e|`", true,
-     [](const RunMetrics& m) { return m.channel[1].max_abs; }},
+     [](const RunMetrics& m) { return m.channel[1].max_abs; }, kInCompare},
     {"iae_phi_e_rad_s", "rad s", kWindow, "`sum(|phi_e|) Ts`", true,
      [](const RunMetrics& m) { return m.channel[1].iae; }},
     {"reaching_time_s1_s", "s", kWholeRun,
@@ -141,16 +141,16 @@ constexpr MetricInfo kMetrics[] = {
      "stays inside for `dwell_s` (default 2 s); `null` if no entry lasts. A sampled sign law "
      "zig-zags about `s = 0` with amplitude about `K Ts`, so the band must be larger than that "
      "(default 0.02, twice `K Ts` for `K = 0.1`)",
-     false, [](const RunMetrics& m) { return m.channel[0].reaching_time_s; }},
+     false, [](const RunMetrics& m) { return m.channel[0].reaching_time_s; }, kInCompare},
     {"reaching_time_s2_s", "s", kWholeRun, "the same for `s2` and `reaching_band[1]`", false,
-     [](const RunMetrics& m) { return m.channel[1].reaching_time_s; }},
+     [](const RunMetrics& m) { return m.channel[1].reaching_time_s; }, kInCompare},
     {"settling_time_Lh_e_s", "s", kWholeRun,
      "the first `t_k` at which `|Lh_e|` enters `settling_band[0]` (default 0.02 m) and then stays "
      "inside for `dwell_s`; `null` if no entry lasts",
-     true, [](const RunMetrics& m) { return m.channel[0].settling_time_s; }},
+     true, [](const RunMetrics& m) { return m.channel[0].settling_time_s; }, kInCompare},
     {"settling_time_phi_e_s", "s", kWholeRun,
      "the same for `|phi_e|` and `settling_band[1]` (default 2 deg)", true,
-     [](const RunMetrics& m) { return m.channel[1].settling_time_s; }},
+     [](const RunMetrics& m) { return m.channel[1].settling_time_s; }, kInCompare},
     {"last_exit_s1_s", "s", kWholeRun,
      "the first `t_k` after which `|s1|` stays within `reaching_band[0]` to the end of the run "
      "(its last exit from the band); `null` if the last period is outside. On a path with "
@@ -167,26 +167,34 @@ constexpr MetricInfo kMetrics[] = {
      "sign changes of `s1` (exact zeros skipped: `+, 0, -` counts once) per second", false,
      [](const RunMetrics& m) { return m.channel[0].s_sign_changes_per_s; }},
     {"sign_changes_s2_per_s", "1/s", kWindow, "the same for `s2`", false,
-     [](const RunMetrics& m) { return m.channel[1].s_sign_changes_per_s; }},
+     [](const RunMetrics& m) { return m.channel[1].s_sign_changes_per_s; }, kInCompare},
     {"tv_v_cmd_mps_per_s", "m/s per s", kWindow,
      "total variation of the sent `v_cmd`, `sum |v_k - v_{k-1}|`, per second: chattering", false,
-     [](const RunMetrics& m) { return m.tv_v_cmd_mps_per_s; }},
+     [](const RunMetrics& m) { return m.tv_v_cmd_mps_per_s; }, kInCompare},
     {"tv_w_cmd_radps_per_s", "rad/s per s", kWindow, "the same for `w_cmd`", false,
-     [](const RunMetrics& m) { return m.tv_w_cmd_radps_per_s; }},
+     [](const RunMetrics& m) { return m.tv_w_cmd_radps_per_s; }, kInSummary | kInCompare},
     {"rms_v_cmd_mps", "m/s", kWindow, "`sqrt(mean(v_cmd^2))`: control effort", false,
-     [](const RunMetrics& m) { return m.rms_v_cmd_mps; }},
+     [](const RunMetrics& m) { return m.rms_v_cmd_mps; }, kInCompare},
     {"rms_w_cmd_radps", "rad/s", kWindow, "`sqrt(mean(w_cmd^2))`", false,
-     [](const RunMetrics& m) { return m.rms_w_cmd_radps; }},
+     [](const RunMetrics& m) { return m.rms_w_cmd_radps; }, kInCompare},
     {"peak_v_cmd_mps", "m/s", kWholeRun, "`max |v_cmd|`", false,
      [](const RunMetrics& m) { return m.peak_v_cmd_mps; }},
     {"peak_w_cmd_radps", "rad/s", kWholeRun, "`max |w_cmd|`", false,
      [](const RunMetrics& m) { return m.peak_w_cmd_radps; }},
     {"saturated_fraction", "1", kWholeRun,
      "fraction of periods in which a `controller.limits` entry was active", false,
-     [](const RunMetrics& m) { return m.saturated_fraction; }},
+     [](const RunMetrics& m) { return m.saturated_fraction; }, kInCompare},
 };
 
 }  // namespace
+
+std::vector<std::string> MetricsShownIn(MetricTables table) {
+  std::vector<std::string> names;
+  for (const MetricInfo& m : kMetrics) {
+    if ((m.tables & table) != 0) names.emplace_back(m.name);
+  }
+  return names;
+}
 
 std::span<const MetricInfo> MetricTable() { return kMetrics; }
 

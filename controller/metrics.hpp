@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -81,6 +82,13 @@ struct RunMetrics {
 /// One metric of a run, under the one name every output gives it: metrics.json, results.csv,
 /// `compare` checks, study summaries and plots (`twistbench schema` prints the table; it is the
 /// generated part of docs/metrics.md).
+/// The tables a metric is a column or row of, beyond metrics.json and results.csv (which have
+/// every metric): MetricInfo::tables.
+enum MetricTables : unsigned {
+  kInSummary = 1u,  ///< a study's summary.md (and its sweep points' paired comparisons, the report)
+  kInCompare = 2u,  ///< compare.md's side-by-side table per scenario
+};
+
 struct MetricInfo {
   const char* name;    ///< e.g. "rms_Lh_e_m": the quantity, then its unit
   const char* unit;    ///< e.g. "m", "rad/s per s", "1" for a fraction
@@ -88,7 +96,11 @@ struct MetricInfo {
   const char* doc;     ///< how it is computed, one line of Markdown
   bool of_errors;      ///< computed from e: it has a value as the controller saw the errors
   double (*get)(const RunMetrics&);
+  unsigned tables = 0;  ///< MetricTables it is shown in
 };
+
+/// The names of the metrics shown in `table` (kInSummary, kInCompare), in MetricTable()'s order.
+std::vector<std::string> MetricsShownIn(MetricTables table);
 
 /// Every metric, in output order (the table beside ComputeMetrics in metrics.cpp).
 std::span<const MetricInfo> MetricTable();

@@ -99,22 +99,6 @@ std::vector<std::string> ToOverrides(const py::handle& overrides) {
   return out;
 }
 
-const char* OutcomeName(tb::StudyOutcome outcome) {
-  switch (outcome) {
-    case tb::StudyOutcome::kOk:
-      return "ok";
-    case tb::StudyOutcome::kRunsFailed:
-      return "runs_failed";
-    case tb::StudyOutcome::kBadInput:
-      return "bad_input";
-    case tb::StudyOutcome::kCancelled:
-      return "cancelled";
-    case tb::StudyOutcome::kWriteError:
-      return "write_error";
-  }
-  return "?";
-}
-
 /// A loaded, valid scenario (twistbench.Scenario).
 struct PyScenario {
   tb::Scenario scenario;
@@ -482,7 +466,7 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
   }
   PyBatchResult r;
   r.study = study.name;
-  r.outcome = OutcomeName(result.outcome);
+  r.outcome = std::string(tb::StudyOutcomeName(result.outcome));
   r.messages = result.messages;
   r.runs = result.runs;
   r.done = result.done;
@@ -560,7 +544,7 @@ py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) 
   py::dict verdict;
   verdict["suite"] = report.suite;
   verdict["passed"] = result.outcome == tb::StudyOutcome::kOk;
-  verdict["outcome"] = OutcomeName(result.outcome);
+  verdict["outcome"] = std::string(tb::StudyOutcomeName(result.outcome));
   verdict["controllers"] = report.controllers;
   verdict["scenarios"] = scenarios;
   verdict["checks"] = checks;

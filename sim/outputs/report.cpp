@@ -336,77 +336,18 @@ std::string RunReport(const fs::path& dir, int& images) {
 
 // ---- a study ----
 
-std::string StudyReport(const fs::path& dir, int& images) {
-  const fs::path summary_file = dir / "summary.json";
-  const Json s = ReadJson(summary_file);
-  const std::string name = Str(s, "study", summary_file);
-  const Json& groups = Field(s, "groups", &Json::is_array, "an array", summary_file);
-  const int runs =
-      Field(s, "runs", &Json::is_number_integer, "an integer", summary_file).get<int>();
-  const int failed =
-      Field(s, "failed", &Json::is_number_integer, "an integer", summary_file).get<int>();
-
-  // controllers in the study's order; sweep points in the summary's order ("all" first), each
-  // a value per sweep key
+// A study's groups as a grid: controllers in the study's order, sweep points in the summary's
+// order ("all" first), each a value per sweep key, and the group of each point and controller.
+struct StudyGrid {
   std::vector<std::string> controllers, keys;
   std::vector<std::vector<std::string>> points;
   std::map<std::pair<std::vector<std::string>, std::string>, const Json*> cell;
-  // the sweep keys: those of the first point that has any; every other point has them all
-  for (const Json& g : groups) {
-    if (g.is_object() && g.contains("point") && g["point"].is_object() && !g["point"].empty()) {
-      for (const auto& [key, value] : g["point"].items()) keys.push_back(key);
-      break;
-    }
-  }
-  for (std::size_t i = 0; i < groups.size(); ++i) {
-    const Json& g = groups[i];
-    const std::string where = fmt::format("groups[{}]", i);
-    const std::string c = Str(g, "controller", summary_file, where);
-    const Json& point = Field(g, "point", &Json::is_object, "an object", summary_file, where);
-    Field(g, "metrics", &Json::is_object, "an object", summary_file, where);
-    // a point's values in the keys' order ("all": none)
-    std::vector<std::string> values;
-    if (!point.empty()) {
-      if (point.size() != keys.size()) {
-        throw Failure{fmt::format("{}: {}.point: {} keys, the other points have {}",
-                                  summary_file.string(), where, point.size(), keys.size())};
-      }
-      for (const std::string& key : keys) {
-        if (!point.contains(key)) {
-          throw Failure{fmt::format("{}: {}.point.{}: missing (the other points have it)",
-                                    summary_file.string(), where, key)};
-        }
-        const Json& value = point[key];
-        values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
-      }
-    }
-    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end())
-      controllers.push_back(c);
-    if (std::find(points.begin(), points.end(), values) == points.end()) points.push_back(values);
-    cell[{values, c}] = &g;
-  }
-
-  std::string list;
-  for (const std::string& c : controllers) {
-    list += fmt::format("{}<code>{}</code>", list.empty() ? "" : ", ", Html(c));
-  }
-  std::string header = fmt::format("<h1>Study {}</h1>\n", Html(name));
-  header += fmt::format(
-      "<p>{} runs, <span class=\"{}\">{} failed, diverged or lost</span>; controllers {}{}.</p>\n",
-      runs, failed == 0 ? "ok" : "bad", failed, list, [&] {
-        std::string swept;
-        for (const std::string& k : keys) {
-          swept += fmt::format("{}<code>{}</code>", swept.empty() ? "" : ", ", Html(k));
-        }
-        return swept.empty() ? std::string() : "; swept " + swept;
-      }());
 
   // the table of one quantity: a row per sweep point (a column per sweep key), a column per
-  // controller
-  const auto table = [&](const std::string& caption, const auto& cell_text) {
-    std::string out = "<div class=\"scroll\"><table>\n";
-    if (!caption.empty()) out += "<caption>" + caption + "</caption>\n";
-    out += "<thead><tr>";
+  // controller, each cell `cell_text` of its group
+  template <typename CellText>
+  std::string Table(const CellText& cell_text) const {
+    std::string out = "<div class=\"scroll\"><table>\n<thead><tr>";
     if (keys.empty()) out += "<th>point</th>";
     for (const std::string& k : keys) out += fmt::format("<th><code>{}</code></th>", Html(k));
     for (const std::string& c : controllers)
@@ -424,24 +365,67 @@ std::string StudyReport(const fs::path& dir, int& images) {
       out += "</tr>\n";
     }
     return out + "</tbody>\n</table></div>\n";
-  };
+  }
+};
 
-  std::string nav = NavItem("success", "Success") + NavItem("failed", "Failed runs") +
-                    NavItem("plots", "Plots") + NavItem("summary", "Metrics");
+StudyGrid ReadStudyGrid(const Json& groups, const fs::path& summary_file) {
+  StudyGrid grid;
+  // the sweep keys: those of the first point that has any; every other point has them all
+  for (const Json& g : groups) {
+    if (g.is_object() && g.contains("point") && g["point"].is_object() && !g["point"].empty()) {
+      for (const auto& [key, value] : g["point"].items()) grid.keys.push_back(key);
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const Json& g = groups[i];
+    const std::string where = fmt::format("groups[{}]", i);
+    const std::string c = Str(g, "controller", summary_file, where);
+    const Json& point = Field(g, "point", &Json::is_object, "an object", summary_file, where);
+    Field(g, "metrics", &Json::is_object, "an object", summary_file, where);
+    // a point's values in the keys' order ("all": none)
+    std::vector<std::string> values;
+    if (!point.empty()) {
+      if (point.size() != grid.keys.size()) {
+        throw Failure{fmt::format("{}: {}.point: {} keys, the other points have {}",
+                                  summary_file.string(), where, point.size(), grid.keys.size())};
+      }
+      for (const std::string& key : grid.keys) {
+        if (!point.contains(key)) {
+          throw Failure{fmt::format("{}: {}.point.{}: missing (the other points have it)",
+                                    summary_file.string(), where, key)};
+        }
+        const Json& value = point[key];
+        values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+      }
+    }
+    if (std::find(grid.controllers.begin(), grid.controllers.end(), c) == grid.controllers.end())
+      grid.controllers.push_back(c);
+    if (std::find(grid.points.begin(), grid.points.end(), values) == grid.points.end())
+      grid.points.push_back(values);
+    grid.cell[{values, c}] = &g;
+  }
+  return grid;
+}
+
+// "Success rate": the share of runs ok per controller and point
+std::string StudySuccessSection(const StudyGrid& grid) {
   std::string body = "<section id=\"success\">\n<h2>Success rate</h2>\n";
   body +=
       "<p>Runs that ended <code>ok</code> (not failed, diverged or lost), per controller and "
       "sweep point (<q>all</q>: every point), with the number of runs; the metrics below are "
       "of those runs.</p>\n";
-  body += table("", [](const Json& g) {
+  body += grid.Table([](const Json& g) {
     const double rate = g.value("success_rate", 0.0);
     return fmt::format("<span class=\"{}\">{:.0f} %</span> ({})", rate == 1.0 ? "ok" : "bad",
                        100.0 * rate, g.value("runs", 0));
   });
-  body += "</section>\n";
+  return body + "</section>\n";
+}
 
-  // the runs that did not end ok, from results.csv
-  body += "<section id=\"failed\">\n<h2>Failed runs</h2>\n";
+// "Failed runs": the runs that did not end ok, from results.csv
+std::string StudyFailedSection(const fs::path& dir) {
+  std::string body = "<section id=\"failed\">\n<h2>Failed runs</h2>\n";
   const fs::path results_file = dir / "results.csv";
   const std::string results = ReadText(results_file);
   std::vector<std::string> columns;
@@ -493,12 +477,12 @@ std::string StudyReport(const fs::path& dir, int& images) {
         "</th></tr></thead>\n<tbody>\n{}</tbody>\n</table></div>\n",
         n_failed, n_failed == 1 ? "" : "s", rows);
   }
-  body += "</section>\n";
+  return body + "</section>\n";
+}
 
-  body += ImageSection(dir / "plots", "Plots", "plots", images,
-                       "No plots in this folder (they need Debian's python3-matplotlib).");
-
-  body += "<section id=\"summary\">\n<h2>Metrics per controller and sweep point</h2>\n";
+// "Metrics per controller and sweep point": summary.md's metrics open, every other folded
+std::string StudyMetricsSection(const StudyGrid& grid, const Json& groups) {
+  std::string body = "<section id=\"summary\">\n<h2>Metrics per controller and sweep point</h2>\n";
   body +=
       "<p>Each cell: mean &plusmn; standard deviation over the runs that ended ok, then "
       "median / 95th percentile / maximum. The first tables are <code>summary.md</code>'s; "
@@ -514,7 +498,7 @@ std::string StudyReport(const fs::path& dir, int& images) {
     const MetricInfo* info = FindMetric(metric);
     const std::string title = fmt::format("<code>{}</code>{}", Html(metric),
                                           info ? fmt::format(" [{}]", Html(info->unit)) : "");
-    const std::string t = table("", [&](const Json& g) -> std::string {
+    const std::string t = grid.Table([&](const Json& g) -> std::string {
       const Json& ms = g["metrics"];
       if (!ms.contains(metric) || !ms[metric].is_object() || !ms[metric].contains("mean")) {
         return "&ndash;";
@@ -530,46 +514,86 @@ std::string StudyReport(const fs::path& dir, int& images) {
     body += open ? "<h3>" + title + "</h3>\n" + doc + t
                  : fmt::format("<details><summary>{}</summary>\n{}{}</details>\n", title, doc, t);
   }
-  body += "</section>\n";
+  return body + "</section>\n";
+}
 
-  // the paired comparisons between controllers (summary.json's, for summary.md's metrics)
-  if (s.contains("comparisons") && s["comparisons"].is_array() && !s["comparisons"].empty()) {
-    nav += NavItem("paired", "Paired comparisons");
-    const Json& st = s.contains("statistics") ? s["statistics"] : Json::object();
-    body += "<section id=\"paired\">\n<h2>Paired comparisons</h2>\n";
-    body += fmt::format(
-        "<p>A &minus; B over the draws both met (the same base, sweep point and sample), with "
-        "{} % {} bootstrap intervals; lower is better. The verdict is <q>better</q> or "
-        "<q>worse</q> only when the interval of the mean difference excludes zero, or, where a "
-        "run is not ok or a value never reached, when P(A better)'s excludes one half.</p>\n"
-        "<div class=\"scroll\"><table>\n<thead><tr><th class=\"text\">A vs B</th>"
-        "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A "
-        "&minus; B [interval]</th>"
-        "<th>P(A better) [interval]</th><th>d<sub>z</sub></th><th class=\"text\">verdict</th>"
-        "</tr></thead>\n<tbody>\n",
-        Cell(Json(100.0 * st.value("level", 0.95))),
-        Html(st.value("method", std::string("bca")) == "bca" ? "BCa" : "percentile"));
-    const auto interval = [](const Json& i) {
-      if (!i.is_object() || !i.contains("estimate") || i["estimate"].is_null()) {
-        return std::string("&ndash;");
-      }
-      return fmt::format("{} [{}, {}]", Cell(i["estimate"]), Cell(i["lo"]), Cell(i["hi"]));
-    };
-    for (const Json& c : s["comparisons"]) {
-      if (!c.is_object() || !c.contains("metric") || !c["metric"].is_string()) continue;
-      const std::string metric = c["metric"].get<std::string>();
-      if (std::find(shown.begin(), shown.end(), metric) == shown.end()) continue;
-      const std::string verdict = c.value("verdict", std::string());
-      body += fmt::format(
-          "<tr><td class=\"text\">{} vs {}</td><td class=\"text\">{}</td>"
-          "<td class=\"text\"><code>{}</code></td>"
-          "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"text\">{}</td></tr>\n",
-          Html(c.value("a", std::string())), Html(c.value("b", std::string())),
-          Html(c.value("point", std::string("all"))), Html(metric), Cell(c.value("pairs", Json(0))),
-          interval(c.value("mean_diff", Json())), interval(c.value("p_better", Json())),
-          Cell(c.value("effect_size", Json(0.0))), Html(verdict));
+// "Paired comparisons": summary.json's, for summary.md's metrics; "" when it has none
+std::string StudyPairedSection(const Json& s) {
+  if (!s.contains("comparisons") || !s["comparisons"].is_array() || s["comparisons"].empty()) {
+    return "";
+  }
+  const std::vector<std::string>& shown = SummaryMetrics();
+  const Json& st = s.contains("statistics") ? s["statistics"] : Json::object();
+  std::string body = "<section id=\"paired\">\n<h2>Paired comparisons</h2>\n";
+  body += fmt::format(
+      "<p>A &minus; B over the draws both met (the same base, sweep point and sample), with "
+      "{} % {} bootstrap intervals; lower is better. The verdict is <q>better</q> or "
+      "<q>worse</q> only when the interval of the mean difference excludes zero, or, where a "
+      "run is not ok or a value never reached, when P(A better)'s excludes one half.</p>\n"
+      "<div class=\"scroll\"><table>\n<thead><tr><th class=\"text\">A vs B</th>"
+      "<th class=\"text\">point</th><th class=\"text\">metric</th><th>pairs</th><th>mean A "
+      "&minus; B [interval]</th>"
+      "<th>P(A better) [interval]</th><th>d<sub>z</sub></th><th class=\"text\">verdict</th>"
+      "</tr></thead>\n<tbody>\n",
+      Cell(Json(100.0 * st.value("level", 0.95))),
+      Html(st.value("method", std::string("bca")) == "bca" ? "BCa" : "percentile"));
+  const auto interval = [](const Json& i) {
+    if (!i.is_object() || !i.contains("estimate") || i["estimate"].is_null()) {
+      return std::string("&ndash;");
     }
-    body += "</tbody>\n</table></div>\n</section>\n";
+    return fmt::format("{} [{}, {}]", Cell(i["estimate"]), Cell(i["lo"]), Cell(i["hi"]));
+  };
+  for (const Json& c : s["comparisons"]) {
+    if (!c.is_object() || !c.contains("metric") || !c["metric"].is_string()) continue;
+    const std::string metric = c["metric"].get<std::string>();
+    if (std::find(shown.begin(), shown.end(), metric) == shown.end()) continue;
+    const std::string verdict = c.value("verdict", std::string());
+    body += fmt::format(
+        "<tr><td class=\"text\">{} vs {}</td><td class=\"text\">{}</td>"
+        "<td class=\"text\"><code>{}</code></td>"
+        "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"text\">{}</td></tr>\n",
+        Html(c.value("a", std::string())), Html(c.value("b", std::string())),
+        Html(c.value("point", std::string("all"))), Html(metric), Cell(c.value("pairs", Json(0))),
+        interval(c.value("mean_diff", Json())), interval(c.value("p_better", Json())),
+        Cell(c.value("effect_size", Json(0.0))), Html(verdict));
+  }
+  return body + "</tbody>\n</table></div>\n</section>\n";
+}
+
+// a study's page: its header, then a section each
+std::string StudyReport(const fs::path& dir, int& images) {
+  const fs::path summary_file = dir / "summary.json";
+  const Json s = ReadJson(summary_file);
+  const std::string name = Str(s, "study", summary_file);
+  const Json& groups = Field(s, "groups", &Json::is_array, "an array", summary_file);
+  const int runs =
+      Field(s, "runs", &Json::is_number_integer, "an integer", summary_file).get<int>();
+  const int failed =
+      Field(s, "failed", &Json::is_number_integer, "an integer", summary_file).get<int>();
+  const StudyGrid grid = ReadStudyGrid(groups, summary_file);
+
+  const auto code_list = [](const std::vector<std::string>& names) {
+    std::string list;
+    for (const std::string& n : names) {
+      list += fmt::format("{}<code>{}</code>", list.empty() ? "" : ", ", Html(n));
+    }
+    return list;
+  };
+  std::string header = fmt::format("<h1>Study {}</h1>\n", Html(name));
+  header += fmt::format(
+      "<p>{} runs, <span class=\"{}\">{} failed, diverged or lost</span>; controllers {}{}.</p>\n",
+      runs, failed == 0 ? "ok" : "bad", failed, code_list(grid.controllers),
+      grid.keys.empty() ? std::string() : "; swept " + code_list(grid.keys));
+
+  std::string nav = NavItem("success", "Success") + NavItem("failed", "Failed runs") +
+                    NavItem("plots", "Plots") + NavItem("summary", "Metrics");
+  std::string body = StudySuccessSection(grid) + StudyFailedSection(dir);
+  body += ImageSection(dir / "plots", "Plots", "plots", images,
+                       "No plots in this folder (they need Debian's python3-matplotlib).");
+  body += StudyMetricsSection(grid, groups);
+  if (std::string paired = StudyPairedSection(s); !paired.empty()) {
+    nav += NavItem("paired", "Paired comparisons");
+    body += paired;
   }
   return Page(fmt::format("twistbench: study {}", name), header, nav, body);
 }

@@ -186,9 +186,24 @@ double AggregateValue(const std::string& function, std::vector<double> values) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+std::string_view StudyOutcomeName(StudyOutcome outcome) {
+  switch (outcome) {
+    case StudyOutcome::kOk:
+      return "ok";
+    case StudyOutcome::kRunsFailed:
+      return "runs_failed";
+    case StudyOutcome::kBadInput:
+      return "bad_input";
+    case StudyOutcome::kCancelled:
+      return "cancelled";
+    case StudyOutcome::kWriteError:
+      return "write_error";
+  }
+  return "?";
+}
+
 const std::vector<std::string>& SummaryMetrics() {
-  static const std::vector<std::string> names = {"rms_Lh_e_m", "rms_phi_e_rad", "max_Lh_e_m",
-                                                 "tv_w_cmd_radps_per_s"};
+  static const std::vector<std::string> names = MetricsShownIn(kInSummary);
   return names;
 }
 

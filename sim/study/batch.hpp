@@ -30,7 +30,7 @@ std::vector<std::pair<std::string, double>> MetricValues(const RunMetrics& metri
 double AggregateValue(const std::string& function, std::vector<double> values);
 
 /// The metrics summary.md tabulates (summary.json has them all), and the ones a study's report
-/// shows first.
+/// shows first: the metric table's kInSummary (controller/metrics.cpp).
 const std::vector<std::string>& SummaryMetrics();
 
 /// How a batch, a merge or a comparison ended.
@@ -41,6 +41,10 @@ enum class StudyOutcome {
   kCancelled,   ///< `cancel` was set: what finished is kept (batch: continue with resume)
   kWriteError,  ///< an output could not be written
 };
+
+/// ok, runs_failed, bad_input, cancelled, write_error: the names programs read (the Python
+/// module's `outcome`).
+std::string_view StudyOutcomeName(StudyOutcome outcome);
 
 /// What a command tells its caller, instead of printing: the library does not print.
 struct StudyResult {

@@ -748,22 +748,9 @@ std::string CompareJson(const CompareReport& report) {
 
 namespace {
 
-// the rows of compare.md's side-by-side table
+// the side-by-side table's rows: the metric table's kInCompare
 const std::vector<std::string>& TableRows() {
-  static const std::vector<std::string> rows = {"reaching_time_s1_s",
-                                                "reaching_time_s2_s",
-                                                "settling_time_Lh_e_s",
-                                                "settling_time_phi_e_s",
-                                                "rms_Lh_e_m",
-                                                "max_Lh_e_m",
-                                                "rms_phi_e_rad",
-                                                "max_phi_e_rad",
-                                                "tv_v_cmd_mps_per_s",
-                                                "tv_w_cmd_radps_per_s",
-                                                "sign_changes_s2_per_s",
-                                                "rms_v_cmd_mps",
-                                                "rms_w_cmd_radps",
-                                                "saturated_fraction"};
+  static const std::vector<std::string> rows = MetricsShownIn(kInCompare);
   return rows;
 }
 

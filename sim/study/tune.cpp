@@ -592,6 +592,198 @@ std::string BestYaml(const TuneSpec& tune, const TuneResult& r) {
   return y;
 }
 
+// history.csv as the journal reads it: this tune's header, then one evaluation a line, in order,
+// each into `replay`
+Journal::Check HistoryReader(const std::string& header, std::size_t columns, const TuneSpec& tune,
+                             const std::vector<Aggregate>& used,
+                             std::vector<TuneEvaluation>& replay) {
+  return [&header, columns, &tune, &used, &replay](
+             std::string_view text, std::map<int, std::string>& done, std::string& reason) {
+    bool ok = true;
+    csv::ForEachLine(text, [&](int line, std::string_view l) {
+      if (line == 1) {
+        if (l != header) {
+          reason =
+              "its header is not this tune's (the parameters or the objective changed): "
+              "choose another --out";
+          ok = false;
+        }
+        return ok;
+      }
+      if (l.empty()) return true;
+      const std::vector<std::string> f = csv::SplitLineTexts(l);
+      try {
+        if (f.size() != columns) throw std::runtime_error(fmt::format("{} fields", f.size()));
+        TuneEvaluation e = ParseHistoryLine(f, tune.parameters.size(), used);
+        if (e.index != line - 2) throw std::runtime_error("evaluations out of order");
+        done.emplace(e.index, std::string(l));
+        replay.push_back(std::move(e));
+      } catch (const std::exception& ex) {
+        reason = fmt::format("line {}: {}", line, ex.what());
+        ok = false;
+      }
+      return ok;
+    });
+    return ok;
+  };
+}
+
+// why the objective stopped NLopt, and what the tune's outcome then is
+struct TuneStop {
+  StudyOutcome outcome = StudyOutcome::kBadInput;
+  std::string why;
+};
+
+// What NLopt minimises: each call is the next evaluation, replayed from the journal while it
+// has it, else run on the study and journaled. A cancel or an error stops NLopt by
+// nlopt::forced_stop, the only way out of its loop, with stop() saying why.
+class TuneObjective {
+ public:
+  TuneObjective(const TuneSpec& tune, const TuneOptions& options,
+                const std::vector<Aggregate>& used, const std::vector<TuneEvaluation>& replay,
+                Journal& journal, TuneResult& out)
+      : tune_(tune), options_(options), used_(used), replay_(replay), journal_(journal), out_(out) {
+    budget_ = (tune.global.algorithm == "none" ? 0 : tune.global.evaluations) +
+              (tune.local.algorithm == "none" ? 0 : tune.local.evaluations);
+  }
+
+  void set_phase(std::string phase) { phase_ = std::move(phase); }
+  const std::optional<TuneStop>& stop() const { return stop_; }
+  void Stop(TuneStop stop) {
+    if (!stop_) stop_ = std::move(stop);
+  }
+
+  // the best feasible evaluation so far, or nullptr
+  const TuneEvaluation* BestSoFar() const {
+    const TuneEvaluation* best = nullptr;
+    for (const TuneEvaluation& e : out_.history) {
+      if (e.feasible && (best == nullptr || e.objective < best->objective)) best = &e;
+    }
+    return best;
+  }
+
+  // NLopt's callback
+  static double Call(const std::vector<double>& u, std::vector<double>& grad, void* data) {
+    (void)grad;  // derivative-free methods only
+    return static_cast<TuneObjective*>(data)->Evaluate(u);
+  }
+
+ private:
+  [[noreturn]] void Halt(TuneStop stop) {
+    Stop(std::move(stop));
+    throw nlopt::forced_stop();
+  }
+  bool Cancelled() const { return options_.cancel != nullptr && options_.cancel->load(); }
+  std::string HistoryFile() const { return (options_.out_dir / "history.csv").string(); }
+
+  double Evaluate(const std::vector<double>& u) {
+    const std::size_t n = tune_.parameters.size();
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = ReadExact(Exact(FromUnit(tune_.parameters[i], u[i])));
+    }
+    const std::size_t k = out_.history.size();
+    TuneEvaluation e;
+    const bool replayed = k < replay_.size();
+    if (replayed) {
+      e = replay_[k];
+      if (e.x != x || e.phase != phase_) {
+        Halt({StudyOutcome::kBadInput,
+              fmt::format("{}: evaluation {} was {} at ({}), this tune asks {} at ({}): the tune "
+                          "file or its studies changed; choose another --out",
+                          HistoryFile(), k, e.phase, fmt::join(e.x, ", "), phase_,
+                          fmt::join(x, ", "))});
+      }
+    } else {
+      if (Cancelled()) Halt({StudyOutcome::kCancelled, ""});
+      try {
+        e = EvaluateCandidate(tune_, tune_.study, TuneOverrides(tune_, x), options_.jobs,
+                              options_.cancel);
+      } catch (const std::exception& ex) {
+        Halt({StudyOutcome::kBadInput, ex.what()});
+      }
+      // the runs it did not finish make it no evaluation
+      if (Cancelled()) Halt({StudyOutcome::kCancelled, ""});
+      e.index = static_cast<int>(k);
+      e.phase = phase_;
+      e.x = x;
+      if (!journal_.Append(HistoryLine(e, used_))) {
+        Halt({StudyOutcome::kWriteError, fmt::format("cannot append to {}", HistoryFile())});
+      }
+    }
+    out_.history.push_back(std::move(e));
+    if (options_.progress) {
+      TuneProgress p;
+      p.evaluations = static_cast<int>(out_.history.size());
+      p.budget = budget_;
+      p.last = &out_.history.back();
+      p.best = BestSoFar();
+      p.replayed = replayed;
+      options_.progress(p);
+    }
+    return out_.history.back().penalized;
+  }
+
+  const TuneSpec& tune_;
+  const TuneOptions& options_;
+  const std::vector<Aggregate>& used_;
+  const std::vector<TuneEvaluation>& replay_;
+  Journal& journal_;
+  TuneResult& out_;
+  std::string phase_;
+  int budget_ = 0;
+  std::optional<TuneStop> stop_;
+};
+
+// one phase of the optimisation from `start` (in the unit cube); false when it stopped before
+// its end (objective.stop() says why)
+bool RunPhase(const TunePhase& p, const std::vector<double>& start, std::uint64_t seed,
+              TuneObjective& objective) {
+  if (p.algorithm == "none") return true;
+  objective.set_phase(p.algorithm);
+  const std::size_t n = start.size();
+  nlopt::opt opt(NloptAlgorithm(p.algorithm), static_cast<unsigned>(n));
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_maxeval(p.evaluations);
+  opt.set_min_objective(&TuneObjective::Call, &objective);
+  if (p.algorithm == "bobyqa" || p.algorithm == "neldermead" || p.algorithm == "sbplx") {
+    opt.set_initial_step(std::vector<double>(n, 0.1));  // a tenth of each range
+    opt.set_xtol_abs(std::vector<double>(n, 1e-6));
+  }
+  nlopt::srand(seed);
+  double value = 0.0;
+  std::vector<double> x = start;
+  try {
+    opt.optimize(x, value);
+  } catch (const nlopt::forced_stop&) {
+    return false;
+  } catch (const nlopt::roundoff_limited&) {
+    // the method cannot improve further: what it found stands
+  } catch (const std::exception& e) {
+    objective.Stop({StudyOutcome::kBadInput, fmt::format("NLopt {}: {}", p.algorithm, e.what())});
+    return false;
+  }
+  return true;
+}
+
+// where the local phase starts: the best feasible point, else the least infeasible, else u0
+std::vector<double> LocalStart(const TuneSpec& tune, const TuneResult& out,
+                               const TuneObjective& objective, std::vector<double> u0) {
+  const TuneEvaluation* from = objective.BestSoFar();
+  if (from == nullptr && !out.history.empty()) {
+    from = &*std::min_element(
+        out.history.begin(), out.history.end(),
+        [](const TuneEvaluation& a, const TuneEvaluation& b) { return a.penalized < b.penalized; });
+  }
+  if (from != nullptr) {
+    for (std::size_t i = 0; i < u0.size(); ++i) {
+      u0[i] = std::clamp(ToUnit(tune.parameters[i], from->x[i]), 0.0, 1.0);
+    }
+  }
+  return u0;
+}
+
 }  // namespace
 
 TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
@@ -600,6 +792,12 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
     out.outcome = outcome;
     out.messages.push_back(std::move(why));
     return out;
+  };
+  const std::filesystem::path history_file = options.out_dir / "history.csv";
+  const auto interrupted = [&] {
+    return fail(StudyOutcome::kCancelled,
+                fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
+                            out.history.size(), history_file.string()));
   };
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
@@ -611,44 +809,14 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   std::string why;
   if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
 
+  // the history so far: this tune's only if what it depends on is the same (fingerprint.txt)
   const std::vector<Aggregate> used = UsedAggregates(tune);
   const std::vector<std::string> columns = HistoryColumns(tune, used);
   std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i)
     header += (i ? "," : "") + csv::Quote(columns[i]);
   std::vector<TuneEvaluation> replay;
-  Journal journal(
-      [&](std::string_view text, std::map<int, std::string>& done, std::string& reason) {
-        bool ok = true;
-        csv::ForEachLine(text, [&](int line, std::string_view l) {
-          if (line == 1) {
-            if (l != header) {
-              reason =
-                  "its header is not this tune's (the parameters or the objective changed): "
-                  "choose another --out";
-              ok = false;
-            }
-            return ok;
-          }
-          if (l.empty()) return true;
-          const std::vector<std::string> f = csv::SplitLineTexts(l);
-          try {
-            if (f.size() != columns.size())
-              throw std::runtime_error(fmt::format("{} fields", f.size()));
-            TuneEvaluation e = ParseHistoryLine(f, tune.parameters.size(), used);
-            if (e.index != line - 2) throw std::runtime_error("evaluations out of order");
-            done.emplace(e.index, std::string(l));
-            replay.push_back(std::move(e));
-          } catch (const std::exception& ex) {
-            reason = fmt::format("line {}: {}", line, ex.what());
-            ok = false;
-          }
-          return ok;
-        });
-        return ok;
-      });
-  // the history is this tune's only if what it depends on is the same (fingerprint.txt)
-  const std::filesystem::path history_file = options.out_dir / "history.csv";
+  Journal journal(HistoryReader(header, columns.size(), tune, used, replay));
   const std::filesystem::path fingerprint_file = options.out_dir / "fingerprint.txt";
   const KeptFingerprint kept =
       KeepFingerprint(history_file, fingerprint_file, Fingerprint(tune), options.resume);
@@ -666,149 +834,33 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
     return fail(StudyOutcome::kBadInput, why);
   }
 
-  // what NLopt minimises: the next evaluation, from the journal when it has it
-  const std::size_t n = tune.parameters.size();
-  std::string stop_reason;  // set when the objective stops NLopt (cancel, an error)
-  std::string phase;
-  const int budget = (tune.global.algorithm == "none" ? 0 : tune.global.evaluations) +
-                     (tune.local.algorithm == "none" ? 0 : tune.local.evaluations);
-  const auto best_so_far = [&]() -> const TuneEvaluation* {
-    const TuneEvaluation* best = nullptr;
-    for (const TuneEvaluation& e : out.history) {
-      if (e.feasible && (best == nullptr || e.objective < best->objective)) best = &e;
-    }
-    return best;
-  };
-  std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& u) {
-    std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = ReadExact(Exact(FromUnit(tune.parameters[i], u[i])));
-    const std::size_t k = out.history.size();
-    TuneEvaluation e;
-    bool replayed = false;
-    if (k < replay.size()) {
-      e = replay[k];
-      if (e.x != x || e.phase != phase) {
-        stop_reason = fmt::format(
-            "{}: evaluation {} was {} at ({}), this tune asks {} at ({}): the tune file or its "
-            "studies changed; choose another --out",
-            (options.out_dir / "history.csv").string(), k, e.phase, fmt::join(e.x, ", "), phase,
-            fmt::join(x, ", "));
-        throw nlopt::forced_stop();
-      }
-      replayed = true;
-    } else {
-      if (options.cancel != nullptr && options.cancel->load()) {
-        stop_reason = "cancelled";
-        throw nlopt::forced_stop();
-      }
-      try {
-        e = EvaluateCandidate(tune, tune.study, TuneOverrides(tune, x), options.jobs,
-                              options.cancel);
-      } catch (const std::exception& ex) {
-        stop_reason = ex.what();
-        throw nlopt::forced_stop();
-      }
-      if (options.cancel != nullptr && options.cancel->load()) {
-        stop_reason = "cancelled";  // the runs it did not finish make it no evaluation
-        throw nlopt::forced_stop();
-      }
-      e.index = static_cast<int>(k);
-      e.phase = phase;
-      e.x = x;
-      if (!journal.Append(HistoryLine(e, used))) {
-        stop_reason =
-            fmt::format("cannot append to {}", (options.out_dir / "history.csv").string());
-        throw nlopt::forced_stop();
-      }
-    }
-    out.history.push_back(std::move(e));
-    if (options.progress) {
-      TuneProgress p;
-      p.evaluations = static_cast<int>(out.history.size());
-      p.budget = budget;
-      p.last = &out.history.back();
-      p.best = best_so_far();
-      p.replayed = replayed;
-      options.progress(p);
-    }
-    return out.history.back().penalized;
-  };
-  struct Trampoline {
-    static double Call(const std::vector<double>& u, std::vector<double>& grad, void* data) {
-      (void)grad;  // derivative-free methods only
-      return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(u);
-    }
-  };
-
-  // the start: each parameter's start, else the middle of its range (in its scale)
-  std::vector<double> u0(n, 0.5);
-  for (std::size_t i = 0; i < n; ++i) {
+  // the optimisation: the global phase from each parameter's start (else the middle of its
+  // range, in its scale), then the local one from the best point
+  TuneObjective objective(tune, options, used, replay, journal, out);
+  std::vector<double> u0(tune.parameters.size(), 0.5);
+  for (std::size_t i = 0; i < u0.size(); ++i) {
     if (tune.parameters[i].start) u0[i] = ToUnit(tune.parameters[i], *tune.parameters[i].start);
   }
-  const auto run_phase = [&](const TunePhase& p, std::vector<double> start) -> bool {
-    if (p.algorithm == "none") return true;
-    phase = p.algorithm;
-    nlopt::opt opt(NloptAlgorithm(p.algorithm), static_cast<unsigned>(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_maxeval(p.evaluations);
-    opt.set_min_objective(&Trampoline::Call, &objective);
-    if (p.algorithm == "bobyqa" || p.algorithm == "neldermead" || p.algorithm == "sbplx") {
-      opt.set_initial_step(std::vector<double>(n, 0.1));  // a tenth of each range
-      opt.set_xtol_abs(std::vector<double>(n, 1e-6));
-    }
-    nlopt::srand(tune.seed);
-    double value = 0.0;
-    try {
-      opt.optimize(start, value);
-    } catch (const nlopt::forced_stop&) {
-      return false;
-    } catch (const nlopt::roundoff_limited&) {
-      // the method cannot improve further: what it found stands
-    } catch (const std::exception& e) {
-      if (stop_reason.empty()) stop_reason = fmt::format("NLopt {}: {}", p.algorithm, e.what());
-      return false;
-    }
-    return true;
-  };
-  bool finished = run_phase(tune.global, u0);
-  if (finished) {
-    // the local method starts from the best feasible point (else the least infeasible, else u0)
-    std::vector<double> start = u0;
-    const TuneEvaluation* from = best_so_far();
-    if (from == nullptr && !out.history.empty()) {
-      from = &*std::min_element(out.history.begin(), out.history.end(),
-                                [](const TuneEvaluation& a, const TuneEvaluation& b) {
-                                  return a.penalized < b.penalized;
-                                });
-    }
-    if (from != nullptr) {
-      for (std::size_t i = 0; i < n; ++i)
-        start[i] = std::clamp(ToUnit(tune.parameters[i], from->x[i]), 0.0, 1.0);
-    }
-    finished = run_phase(tune.local, start);
-  }
+  const bool finished =
+      RunPhase(tune.global, u0, tune.seed, objective) &&
+      RunPhase(tune.local, LocalStart(tune, out, objective, u0), tune.seed, objective);
   if (!finished) {
-    if (stop_reason == "cancelled") {
-      return fail(StudyOutcome::kCancelled,
-                  fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
-                              out.history.size(), (options.out_dir / "history.csv").string()));
-    }
-    return fail(stop_reason.find("cannot append") == 0 ? StudyOutcome::kWriteError
-                                                       : StudyOutcome::kBadInput,
-                stop_reason);
+    const TuneStop stop = objective.stop().value_or(
+        TuneStop{StudyOutcome::kBadInput, "NLopt stopped without a reason"});
+    if (stop.outcome == StudyOutcome::kCancelled) return interrupted();
+    return fail(stop.outcome, stop.why);
   }
   if (replay.size() > out.history.size()) {
     return fail(StudyOutcome::kBadInput,
                 fmt::format("{} holds {} evaluations, this tune makes {}: choose another --out",
                             history_file.string(), replay.size(), out.history.size()));
   }
-  if (const TuneEvaluation* best = best_so_far()) out.best = *best;
+  if (const TuneEvaluation* best = objective.BestSoFar()) out.best = *best;
   if (!out.best) {
     return fail(StudyOutcome::kRunsFailed,
                 fmt::format("no feasible candidate in {} evaluations (a run not ok, or a "
                             "constraint broken, in each): see {}",
-                            out.history.size(), (options.out_dir / "history.csv").string()));
+                            out.history.size(), history_file.string()));
   }
 
   // the best and the untuned study on the holdout, for overfitting
@@ -824,11 +876,7 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   } catch (const std::exception& e) {
     return fail(StudyOutcome::kBadInput, e.what());
   }
-  if (options.cancel != nullptr && options.cancel->load()) {
-    return fail(StudyOutcome::kCancelled,
-                fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
-                            out.history.size(), (options.out_dir / "history.csv").string()));
-  }
+  if (options.cancel != nullptr && options.cancel->load()) return interrupted();
   if (std::string err = WriteFileAtomically(options.out_dir / "best.yaml", BestYaml(tune, out));
       !err.empty()) {
     return fail(StudyOutcome::kWriteError, err);
