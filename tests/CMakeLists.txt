@@ -144,6 +144,23 @@ set_tests_properties(ConsumerProjectFindsTheInstalledPackage PROPERTIES TIMEOUT 
 add_test(NAME GeneratedDocsAreCurrent
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/generate_docs.py $<TARGET_FILE:twistbench> --check)
 
+# The README's three tasks, their commands run as written (tests/tools/readme_tasks.py): the
+# comparison and the study from the built tree; "add your own controller" in a copy of the
+# checkout, which it builds (unoptimised, about 2 minutes on both cores) before adding the law
+foreach(task compare study own)
+  add_test(NAME ReadmeTask_${task}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_tasks.py ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/readme_${task} ${task})
+endforeach()
+# the longest test: first, on both cores (it builds with -j2)
+set_tests_properties(ReadmeTask_own PROPERTIES TIMEOUT 1800 PROCESSORS 2 COST 1000)
+set_tests_properties(ReadmeTask_study PROPERTIES PROCESSORS 2)
+
+# every link of README.md and docs/ resolves inside the repository, anchors included, and no page
+# or comment cites an issue number or a path outside the checkout
+add_test(NAME DocsLinksResolve
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/docs_links.py ${PROJECT_SOURCE_DIR})
+
 # the tree's C++ is clang-formatted (.clang-format; tools/format.sh rewrites it)
 add_test(NAME SourcesAreClangFormatted COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 

@@ -40,9 +40,9 @@ def test_the_docs_example_runs(tmp_path):
     assert (tmp_path / "plot.png").stat().st_size > 10000
 
 
-def test_the_readme_example_runs_and_prints_what_the_readme_shows():
-    readme = (SOURCE_DIR / "README.md").read_text()
-    section = readme.split("\n## Python\n", 1)[1].split("\n## ", 1)[0]
+def test_the_docs_short_example_runs_and_prints_what_the_docs_show():
+    page = (SOURCE_DIR / "docs" / "python.md").read_text()
+    section = page.split("\n## An example\n", 1)[1].split("\n## ", 1)[0]
     blocks = re.findall(r"```(\w*)\n(.*?)```", section, re.S)
     assert [lang for lang, _ in blocks[:2]] == ["python", ""]
     code, shown = blocks[0][1], blocks[1][1]
