@@ -2,7 +2,8 @@
 
 # the control laws: one file each in laws/, named as the law (smc_bl.cpp is controller.type:
 # smc_bl and defines SmcBlLaw()); their table (ControlLaws()) and controller.type's documented
-# choices (law_names.hpp) are generated from the file names, so a new law is its file
+# choices (ControlLawChoices(), declared in law_names.hpp) are generated from the file names, so a
+# new law is its file, and only the table recompiles for it
 file(GLOB TWISTBENCH_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/*.cpp)
 list(SORT TWISTBENCH_LAW_SOURCES)
 set(TWISTBENCH_LAW_DECLS "")

@@ -80,7 +80,7 @@ struct ControllerConfig {
     using schema::F, schema::Rule;
     a.Visit(F(type, {.key = "type",
                      .doc = "the law of u1 ([control laws](#control-laws))",
-                     .type = kControlLawChoices,
+                     .type = ControlLawChoices(),
                      .required = true,
                      .custom = true}));
     a.Visit(F(period_s, {.key = "period_s",
