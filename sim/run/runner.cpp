@@ -117,14 +117,13 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, Ro
   // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
   // a run keeps every period in memory: beyond kMaxRunPeriods (about 600 MB of rows) it is
   // refused, as the loader refuses it (a Scenario built in code is held to the same bound)
-  constexpr double kMaxPeriods = kMaxRunPeriods;
   const double periods = std::floor(scenario.duration_s / period_s + 1e-9);
-  if (!(periods <= kMaxPeriods)) {
+  if (!(periods <= kMaxRunPeriods)) {
     result.status = RunStatus::kFailed;
     result.reason = fmt::format(
         "duration_s / controller.period_s = {} periods, more than the {} a "
         "run may keep",
-        periods, kMaxPeriods);
+        periods, kMaxRunPeriods);
     return result;
   }
   const auto last_period = static_cast<long>(periods);

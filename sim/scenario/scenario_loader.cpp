@@ -29,8 +29,7 @@ std::string ConfigError::Format() const {
 namespace {
 
 // bounds on the work one run may ask for (docs/limits.md)
-constexpr double kMaxPeriods = kMaxRunPeriods;  // rows kept in memory: about 600 MB
-constexpr double kMaxPhysicsSteps = 2e8;        // about 30 min of the Bullet robot on this machine
+constexpr double kMaxPhysicsSteps = 2e8;  // about 30 min of the Bullet robot on this machine
 constexpr int kMaxSnapshots = 10000;
 // samples of a planned path (its length over reference.ds_m): planning 1e6 takes about 15 s
 constexpr double kMaxPathSamples = 5e5;
@@ -723,19 +722,25 @@ void ReadScenario(const TreeNode& root, const std::filesystem::path& file,
   ReadScenarioKeys(root, file, models, errors, out);
 }
 
-void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
-                      yaml_read::ModelCache* models, ErrorList& errors, Scenario& out) {
-  const MapReader top(errors, root, "", KnownKeys<Scenario>());
-  if (!top.ok()) return;
+// What the first reads of a scenario found valid, for the checks across keys that follow.
+struct ReadSoFar {
+  std::optional<double> duration;    ///< duration_s, when given and valid
+  bool rate_ok = false;              ///< physics_rate_hz valid (or its default)
+  bool backend_ok = false;           ///< robot.backend given and valid
+  bool period_ok = false;            ///< controller.period_s valid (or its default)
+  const TreeNode* period = nullptr;  ///< controller.period_s as written, if it is
+  std::size_t before_numbers = 0;    ///< the errors before the top level's numbers were read
+};
 
-  // true when no error since `before` is at `path`
-  const auto clean = [&](std::size_t before, std::string_view path) {
-    return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
-                        errors.errors().end(),
-                        [&](const ConfigError& e) { return e.key_path == path; });
-  };
+// true when no error since `before` is at `path`
+bool Clean(ErrorList& errors, std::size_t before, std::string_view path) {
+  return std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
+                      errors.errors().end(),
+                      [&](const ConfigError& e) { return e.key_path == path; });
+}
 
-  // the run
+// name and seed
+void ReadRunKeys(const MapReader& top, ErrorList& errors, Scenario& out) {
   if (const TreeNode* node = top.Require("name")) {
     if (const auto name = AsString(errors, *node, "name")) {
       const bool valid = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
@@ -753,70 +758,36 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   if (const TreeNode* node = top.Get("seed")) {
     if (const auto seed = AsSeed(errors, *node, "seed")) out.seed = *seed;
   }
-  // duration_s, physics_rate_hz (1 Hz .. 100 kHz: the plant's step count per period must stay
-  // a sane whole number), divergence_Lh_e_m, and the maps limits, formation (in degrees on
-  // input) and metrics
-  const std::size_t before_numbers = errors.errors().size();
-  ReadNumbersOf(top, out);
-  const std::optional<double> duration =
-      top.Get("duration_s") != nullptr && clean(before_numbers, "duration_s")
-          ? std::optional(out.duration_s)
-          : std::nullopt;
-  const bool rate_ok = clean(before_numbers, "physics_rate_hz");
+}
 
-  // the robot and its model file
-  bool backend_ok = false;
-  if (const TreeNode* node = top.Require("robot")) {
-    const MapReader robot(errors, *node, "robot", KnownKeys<Scenario>("robot"));
-    if (robot.ok()) {
-      const std::size_t before = errors.errors().size();
-      ReadRobot(robot, file, models, out.robot);
-      backend_ok = robot.Get("backend") != nullptr && clean(before, "robot.backend");
+// the controller's period must be a whole number of physics steps
+void CheckPeriodIsWholeSteps(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
+                             const Scenario& out) {
+  if (!read.period_ok || !read.rate_ok) return;
+  const TreeNode* period_node = read.period;
+  const double steps = out.controller.period_s * out.physics_rate_hz;
+  const double whole = std::round(steps);
+  if (whole < 1.0 || std::abs(steps - whole) > 1e-9 * steps) {
+    const double step_s = 1.0 / out.physics_rate_hz;
+    if (period_node != nullptr) {
+      errors.Add(period_node->source, "controller.period_s",
+                 fmt::format("must be a whole multiple of the physics step 1/physics_rate_hz "
+                             "= {} s (got {})",
+                             step_s, Describe(*period_node)));
+    } else if (const TreeNode* rate = top.Get("physics_rate_hz")) {
+      errors.Add(rate->source, "physics_rate_hz",
+                 fmt::format("1/physics_rate_hz must divide controller.period_s = {} s (got {})",
+                             out.controller.period_s, Describe(*rate)));
     }
   }
+}
 
-  // the reference
-  if (const TreeNode* node = top.Require("reference")) {
-    const MapReader ref(errors, *node, "reference", KnownKeys<Scenario>("reference"));
-    if (ref.ok()) ReadReference(ref, file, out.reference);
-  }
-
-  // the controller; its period must be a whole number of physics steps
-  bool period_ok = false;
-  const TreeNode* period_node = nullptr;
-  if (const TreeNode* node = top.Require("controller")) {
-    const MapReader ctl(errors, *node, "controller", KnownKeys<Scenario>("controller"));
-    if (ctl.ok()) {
-      const std::size_t before = errors.errors().size();
-      ReadController(ctl, out.controller);
-      ReadFeedback(ctl, out);
-      period_node = ctl.Get("period_s");
-      period_ok = period_node == nullptr ||
-                  std::none_of(errors.errors().begin() + static_cast<std::ptrdiff_t>(before),
-                               errors.errors().end(), [](const ConfigError& e) {
-                                 return e.key_path == "controller.period_s";
-                               });
-    }
-  }
-  if (period_ok && rate_ok) {
-    const double steps = out.controller.period_s * out.physics_rate_hz;
-    const double whole = std::round(steps);
-    if (whole < 1.0 || std::abs(steps - whole) > 1e-9 * steps) {
-      const double step_s = 1.0 / out.physics_rate_hz;
-      if (period_node != nullptr) {
-        errors.Add(period_node->source, "controller.period_s",
-                   fmt::format("must be a whole multiple of the physics step 1/physics_rate_hz "
-                               "= {} s (got {})",
-                               step_s, Describe(*period_node)));
-      } else if (const TreeNode* rate = top.Get("physics_rate_hz")) {
-        errors.Add(rate->source, "physics_rate_hz",
-                   fmt::format("1/physics_rate_hz must divide controller.period_s = {} s (got {})",
-                               out.controller.period_s, Describe(*rate)));
-      }
-    }
-  }
-
-  // a multisine is sampled by the controller's period: a sine above half its rate aliases
+// a multisine is sampled by the controller's period (a sine above half its rate aliases) and
+// by 10 ms knots (at most 20000 s of signal)
+void CheckMultisine(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
+                    const Scenario& out) {
+  const std::optional<double>& duration = read.duration;
+  const bool period_ok = read.period_ok;
   if (out.reference.type == ReferenceType::kMultisine && period_ok) {
     const double nyquist_hz = 0.5 / out.controller.period_s;
     const TreeNode* ref = top.Get("reference");
@@ -832,7 +803,6 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
       }
     }
   }
-  if (duration) out.reference.end_s = *duration;
   // a multisine is a knot every 10 ms: at most 2e6 of them (48 MB), 20000 s of signal
   constexpr double kMaxMultisineS = 2e4;
   if (out.reference.type == ReferenceType::kMultisine && duration && *duration > kMaxMultisineS) {
@@ -840,18 +810,23 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
                fmt::format("a multisine reference is sampled every 10 ms: at most {:g} s (got {})",
                            kMaxMultisineS, Describe(*top.Get("duration_s"))));
   }
+}
 
-  // the work a run may ask for (docs/limits.md): its rows are kept in memory, its steps take time
+// the work a run may ask for (docs/limits.md): its rows are kept in memory, its steps take time
+void CheckRunSize(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
+                  const Scenario& out) {
+  const std::optional<double>& duration = read.duration;
+  const bool period_ok = read.period_ok, rate_ok = read.rate_ok, backend_ok = read.backend_ok;
   if (duration && period_ok) {
     const double periods = *duration / out.controller.period_s;
     const double steps = *duration * out.physics_rate_hz;
     const TreeNode* node = top.Get("duration_s");
-    if (periods > kMaxPeriods) {
+    if (periods > kMaxRunPeriods) {
       errors.Add(
           node->source, "duration_s",
           fmt::format("duration_s / controller.period_s = {:.6g} periods, more than the {:g} "
                       "a run keeps (got {})",
-                      periods, kMaxPeriods, Describe(*node)));
+                      periods, kMaxRunPeriods, Describe(*node)));
     } else if (rate_ok && steps > kMaxPhysicsSteps &&
                !(backend_ok && !BackendTakes("simulated", out.robot.backend))) {
       errors.Add(node->source, "duration_s",
@@ -860,8 +835,13 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
                              steps, kMaxPhysicsSteps, Describe(*node)));
     }
   }
+}
 
-  // disturbances and parameter errors, checked against the robot, the run and the controller
+// disturbances and parameter errors, checked against the robot, the run and the controller
+void ReadDisturbanceKeys(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
+                         Scenario& out) {
+  const std::optional<double>& duration = read.duration;
+  const bool period_ok = read.period_ok, backend_ok = read.backend_ok;
   yaml_read::DisturbanceContext context;
   if (backend_ok) context.backend = out.robot.backend;
   context.duration_s = duration;
@@ -888,22 +868,75 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   if (const TreeNode* node = top.Get("parameter_errors")) {
     yaml_read::ReadParameterErrors(*node, context, errors, out.parameter_errors);
   }
+}
+
+void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
+                      yaml_read::ModelCache* models, ErrorList& errors, Scenario& out) {
+  const MapReader top(errors, root, "", KnownKeys<Scenario>());
+  if (!top.ok()) return;
+  ReadSoFar read;
+  ReadRunKeys(top, errors, out);
+  // duration_s, physics_rate_hz (1 Hz .. 100 kHz: the plant's step count per period must stay
+  // a sane whole number), divergence_Lh_e_m, and the maps limits, formation (in degrees on
+  // input) and metrics
+  read.before_numbers = errors.errors().size();
+  ReadNumbersOf(top, out);
+  if (top.Get("duration_s") != nullptr && Clean(errors, read.before_numbers, "duration_s")) {
+    read.duration = out.duration_s;
+  }
+  read.rate_ok = Clean(errors, read.before_numbers, "physics_rate_hz");
+
+  // the robot and its model file
+  if (const TreeNode* node = top.Require("robot")) {
+    const MapReader robot(errors, *node, "robot", KnownKeys<Scenario>("robot"));
+    if (robot.ok()) {
+      const std::size_t before = errors.errors().size();
+      ReadRobot(robot, file, models, out.robot);
+      read.backend_ok = robot.Get("backend") != nullptr && Clean(errors, before, "robot.backend");
+    }
+  }
+
+  // the reference
+  if (const TreeNode* node = top.Require("reference")) {
+    const MapReader ref(errors, *node, "reference", KnownKeys<Scenario>("reference"));
+    if (ref.ok()) ReadReference(ref, file, out.reference);
+  }
+
+  // the controller and where its feedback comes from
+  if (const TreeNode* node = top.Require("controller")) {
+    const MapReader ctl(errors, *node, "controller", KnownKeys<Scenario>("controller"));
+    if (ctl.ok()) {
+      const std::size_t before = errors.errors().size();
+      ReadController(ctl, out.controller);
+      ReadFeedback(ctl, out);
+      read.period = ctl.Get("period_s");
+      read.period_ok = read.period == nullptr || Clean(errors, before, "controller.period_s");
+    }
+  }
+
+  CheckPeriodIsWholeSteps(top, read, errors, out);
+  CheckMultisine(top, read, errors, out);
+  if (read.duration) out.reference.end_s = *read.duration;
+  CheckRunSize(top, read, errors, out);
+  ReadDisturbanceKeys(top, read, errors, out);
 
   // metrics (read with the top level's numbers): a transient as long as the run leaves no
   // window to measure
   if (const TreeNode* node = top.Get("metrics"); node != nullptr && node->kind == Kind::kMap) {
     const TreeNode* t = node->Find("transient_s");
-    if (t != nullptr && duration && clean(before_numbers, "metrics.transient_s") &&
-        !(out.metrics.transient_s < *duration)) {
-      errors.Add(t->source, "metrics.transient_s",
-                 fmt::format("must be below duration_s = {} (got {})", *duration, Describe(*t)));
+    if (t != nullptr && read.duration &&
+        Clean(errors, read.before_numbers, "metrics.transient_s") &&
+        !(out.metrics.transient_s < *read.duration)) {
+      errors.Add(
+          t->source, "metrics.transient_s",
+          fmt::format("must be below duration_s = {} (got {})", *read.duration, Describe(*t)));
     }
   }
 
   // snapshots
   if (const TreeNode* node = top.Get("snapshots")) {
     out.snapshots.emplace();
-    ReadSnapshots(*node, duration, errors, *out.snapshots);
+    ReadSnapshots(*node, read.duration, errors, *out.snapshots);
   }
 
   // output
