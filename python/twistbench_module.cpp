@@ -239,16 +239,13 @@ std::pair<py::dict, py::list> ReadResults(const fs::path& file) {
     }
     return true;
   });
-  const std::vector<std::string> text_columns = {"base", "controller", "status", "reason",
-                                                 "warnings"};
-  const std::vector<std::string> int_columns = {"run_id", "sample", "seed"};
   py::dict columns;
   for (std::size_t c = 0; c < header.size(); ++c) {
     const std::string& name = header[c];
-    const bool is_text =
-        std::find(text_columns.begin(), text_columns.end(), name) != text_columns.end();
-    const bool is_int =
-        std::find(int_columns.begin(), int_columns.end(), name) != int_columns.end();
+    // the kind the study library gives the column; a parameter is numeric when its values are
+    const tb::ResultsColumnKind kind = tb::KindOfResultsColumn(name);
+    const bool is_text = kind == tb::ResultsColumnKind::kText;
+    const bool is_int = kind == tb::ResultsColumnKind::kInteger;
     // a column is numeric when every non-empty field of it is a number
     bool numeric = !is_text;
     for (const auto& fields : lines) {

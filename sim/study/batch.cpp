@@ -44,10 +44,23 @@ std::vector<std::string> MetricNames() {
   return names;
 }
 
+// results.csv's own columns, before and after the parameters, and their kinds
+constexpr std::pair<std::string_view, ResultsColumnKind> kLeadColumns[] = {
+    {"run_id", ResultsColumnKind::kInteger},
+    {"base", ResultsColumnKind::kText},
+    {"controller", ResultsColumnKind::kText},
+    {"sample", ResultsColumnKind::kInteger}};
+constexpr std::pair<std::string_view, ResultsColumnKind> kRunColumns[] = {
+    {"seed", ResultsColumnKind::kInteger},
+    {"status", ResultsColumnKind::kText},
+    {"reason", ResultsColumnKind::kText},
+    {"warnings", ResultsColumnKind::kText}};
+
 std::string Header(const StudySpec& study) {
-  std::string h = "run_id,base,controller,sample";
+  std::string h;
+  for (const auto& [name, kind] : kLeadColumns) h.append(h.empty() ? "" : ",").append(name);
   for (const std::string& p : ParameterNames(study)) h.append(",").append(Quote(p));
-  h += ",seed,status,reason,warnings";
+  for (const auto& [name, kind] : kRunColumns) h.append(",").append(name);
   for (const std::string& m : MetricNames()) h.append(",").append(m);
   return h;
 }
@@ -184,6 +197,15 @@ double AggregateValue(const std::string& function, std::vector<double> values) {
   if (function == "min") return values.front();
   if (function == "max") return values.back();
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+ResultsColumnKind KindOfResultsColumn(std::string_view name) {
+  for (const auto* columns : {&kLeadColumns, &kRunColumns}) {
+    for (const auto& [column, kind] : *columns) {
+      if (column == name) return kind;
+    }
+  }
+  return FindMetric(name) != nullptr ? ResultsColumnKind::kMetric : ResultsColumnKind::kParameter;
 }
 
 std::string_view StudyOutcomeName(StudyOutcome outcome) {

@@ -33,6 +33,14 @@ double AggregateValue(const std::string& function, std::vector<double> values);
 /// shows first: the metric table's kInSummary (controller/metrics.cpp).
 const std::vector<std::string>& SummaryMetrics();
 
+/// What a column of results.csv holds, for the readers that type it (the Python module): the
+/// run's identity, texts, a metric, or a swept or sampled parameter (a number, or a text where
+/// the values swept are texts).
+enum class ResultsColumnKind { kInteger, kText, kMetric, kParameter };
+
+/// The kind of the results.csv column `name` (a name the header does not have is a parameter).
+ResultsColumnKind KindOfResultsColumn(std::string_view name);
+
 /// How a batch, a merge or a comparison ended.
 enum class StudyOutcome {
   kOk,          ///< every run ok (compare: and every check passes)
