@@ -222,168 +222,218 @@ bool EvaluateCheck(const Check& check, const ControllerMetrics& metrics, double&
   return Holds(check.op, lhs, rhs);
 }
 
+namespace {
+
+// A suite as it is read: the suite so far and where each of its entries was written.
+struct SuiteReading {
+  const std::filesystem::path& file;
+  ErrorList& errors;
+  CompareSuite suite{};
+  std::vector<yaml_read::Source> scenario_sources{}, controller_sources{};
+  std::vector<yaml_read::PlacedOverride> placed_overrides{};
+  std::vector<std::string> metric_names{};
+};
+
+// `key`'s list, each item through `item`; an error when it is missing
+template <typename Item>
+void ForEachListed(const MapReader& top, ErrorList& errors, const char* key, Item item) {
+  if (const TreeNode* node = top.Require(key)) yaml_read::ForEachItem(errors, *node, key, item);
+}
+
+// scenarios: each one that loads, once
+void ReadSuiteScenarios(const MapReader& top, SuiteReading& r) {
+  ErrorList& errors = r.errors;
+  CompareSuite& suite = r.suite;
+  const std::filesystem::path& file = r.file;
+  std::vector<yaml_read::Source>& scenario_sources = r.scenario_sources;
+  ForEachListed(top, errors, "scenarios", [&](const TreeNode& n, const std::string& path) {
+    auto name = yaml_read::AsString(errors, n, path);
+    if (!name) return;
+    const std::filesystem::path p = NextTo(file, *name);
+    LoadResult loaded = LoadScenario(p);
+    if (!loaded.scenario) {
+      errors.Add(n.source, path,
+                 fmt::format("the scenario does not load: {} (got {})",
+                             loaded.errors.front().Format(), n.text));
+      return;
+    }
+    const std::filesystem::path absolute = std::filesystem::absolute(p).lexically_normal();
+    for (std::size_t i = 0; i < suite.scenarios.size(); ++i) {
+      if (suite.scenarios[i] == absolute) {
+        errors.Add(
+            n.source, path,
+            fmt::format("duplicate of scenarios[{}] at {}:{} (got {})", i, scenario_sources[i].line,
+                        scenario_sources[i].column, yaml_read::Describe(n)));
+        return;
+      }
+    }
+    suite.scenarios.push_back(absolute);
+    scenario_sources.push_back(n.source);
+  });
+}
+
+// controllers: laws of the registry, once each, two or more
+void ReadSuiteControllers(const MapReader& top, SuiteReading& r) {
+  ErrorList& errors = r.errors;
+  CompareSuite& suite = r.suite;
+  std::vector<yaml_read::Source>& controller_sources = r.controller_sources;
+  ForEachListed(top, errors, "controllers", [&](const TreeNode& n, const std::string& path) {
+    auto c = yaml_read::AsControlLaw(errors, n, path);
+    if (!c) return;
+    for (std::size_t i = 0; i < suite.controllers.size(); ++i) {
+      if (suite.controllers[i] == *c) {
+        errors.Add(n.source, path,
+                   fmt::format("duplicate of controllers[{}] at {}:{} (got {})", i,
+                               controller_sources[i].line, controller_sources[i].column,
+                               yaml_read::Describe(n)));
+        return;
+      }
+    }
+    suite.controllers.push_back(*c);
+    controller_sources.push_back(n.source);
+  });
+  if (const TreeNode* node = top.Get("controllers");
+      node && node->kind == TreeNode::Kind::kList && node->children.size() == 1) {
+    errors.Add(node->source, "controllers", "expected two or more controllers (got 1 item)");
+  }
+}
+
+// overrides: --set's strings, each remembered where it was written
+void ReadSuiteOverrides(const MapReader& top, SuiteReading& r) {
+  ErrorList& errors = r.errors;
+  if (const TreeNode* node = top.Get("overrides")) {
+    if (node->kind == TreeNode::Kind::kList) {
+      for (std::size_t i = 0; i < node->children.size(); ++i) {
+        auto o =
+            yaml_read::AsString(errors, node->children[i], yaml_read::IndexPath("overrides", i));
+        if (!o) continue;
+        r.suite.overrides.push_back(*o);
+        r.placed_overrides.push_back(yaml_read::PlaceOverrideString(node->children[i]));
+      }
+    } else {
+      errors.Add(node->source, "overrides",
+                 fmt::format("expected a list (got {})", yaml_read::Describe(*node)));
+    }
+  }
+}
+
+// the metric a check names, or an error at it (with what a renamed metric is called now)
+void CheckNamedMetric(ErrorList& errors, const yaml_read::Source& at, const std::string& path,
+                      const std::string& metric, const std::vector<std::string>& metric_names,
+                      const std::string& text) {
+  if (FindMetric(metric) != nullptr) return;
+  // the names this table replaced say what they became
+  static const std::pair<const char*, const char*> kRenamed[] = {
+      {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
+      {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
+      {"effort_v_mps", "rms_v_cmd_mps"},
+      {"effort_w_radps", "rms_w_cmd_radps"},
+      {"peak_v_mps", "peak_v_cmd_mps"},
+      {"peak_w_radps", "peak_w_cmd_radps"}};
+  std::string renamed;
+  for (const auto& [old_name, new_name] : kRenamed) {
+    if (metric == old_name) renamed = fmt::format(" ({} is now {})", old_name, new_name);
+  }
+  errors.Add(at, path,
+             fmt::format("unknown metric {}{}; the metrics are {} (got {})", metric, renamed,
+                         fmt::join(metric_names, ", "), text));
+}
+
+// checks of single runs: each a comparison of the suite's controllers' metrics
+void ReadSuiteChecks(const MapReader& top, SuiteReading& r) {
+  ErrorList& errors = r.errors;
+  CompareSuite& suite = r.suite;
+  // required, unless the suite judges distributions instead
+  if (top.Get("checks") == nullptr && top.Get("distribution_checks") != nullptr) return;
+  ForEachListed(top, errors, "checks", [&](const TreeNode& n, const std::string& path) {
+    auto s = yaml_read::AsString(errors, n, path);
+    if (!s) return;
+    std::string why_check;
+    std::size_t offset = 0;
+    auto check = ParseCheck(*s, why_check, offset);
+    // the column of the problem inside the string (a quoted string starts one later)
+    yaml_read::Source at = n.source;
+    at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+    if (!check) {
+      errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
+      return;
+    }
+    for (const auto& [controller, metric] : Named(*check)) {
+      const std::size_t where = s->find(controller + "." + metric);
+      yaml_read::Source m = n.source;
+      m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
+      if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
+          suite.controllers.end()) {
+        errors.Add(m, path,
+                   fmt::format("controller {} is not in controllers (got {})", controller, *s));
+      }
+      CheckNamedMetric(errors, m, path, metric, r.metric_names, *s);
+    }
+    suite.checks.push_back(std::move(*check));
+  });
+}
+
+// the overrides must give a valid scenario with every controller: each problem once, where
+// the suite wrote it (or where the scenario has it, with the controller named)
+void CheckEveryScenarioLoads(SuiteReading& r) {
+  ErrorList& errors = r.errors;
+  const CompareSuite& suite = r.suite;
+  const std::filesystem::path& file = r.file;
+  if (!errors.empty()) return;
+  std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
+  for (const auto& p : suite.scenarios) {
+    std::string why;
+    const auto text = yaml_read::ReadTextFile(p, why);
+    if (!text) {
+      errors.Add({file.string(), 1, 1}, "scenarios",
+                 fmt::format("cannot read {}: {}", p.string(), why));
+      continue;
+    }
+    for (std::size_t c = 0; c < suite.controllers.size(); ++c) {
+      std::vector<yaml_read::PlacedOverride> o = r.placed_overrides;
+      o.push_back({"controller.type=" + suite.controllers[c], r.controller_sources[c],
+                   r.controller_sources[c]});
+      LoadResult loaded = yaml_read::LoadScenarioWithPlacedOverrides(*text, p, o);
+      for (ConfigError& e : loaded.errors) {
+        // once per place, key and what is wrong, whatever the value
+        const std::string what = e.message.substr(0, e.message.rfind(" (got "));
+        if (!seen.emplace(e.file, e.line, e.column, e.key_path, what).second) continue;
+        if (e.file != file.string()) {
+          e.message +=
+              fmt::format("; with controller {} of {}", suite.controllers[c], file.string());
+        }
+        errors.errors().push_back(std::move(e));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 CompareLoadResult LoadCompareSuite(const std::filesystem::path& file) {
-  CompareLoadResult result;
   ErrorList errors;
-  CompareSuite suite;
-  std::vector<yaml_read::Source> scenario_sources, controller_sources;
-  std::vector<yaml_read::PlacedOverride> placed_overrides;
-  suite.file = std::filesystem::absolute(file).lexically_normal();
-  std::vector<std::string> metric_names;
-  for (const auto& [name, value] : MetricValues(RunMetrics{})) metric_names.push_back(name);
+  SuiteReading r{.file = file, .errors = errors};
+  r.suite.file = std::filesystem::absolute(file).lexically_normal();
+  for (const auto& [name, value] : MetricValues(RunMetrics{})) r.metric_names.push_back(name);
   if (const auto tree = yaml_read::LoadYamlFile(file, errors)) {
     const MapReader top(errors, *tree, "",
                         {"name", "scenarios", "controllers", "overrides", "checks", "study",
                          "distribution_checks"});
-    auto list = [&](const char* key, auto item) {
-      if (const TreeNode* node = top.Require(key)) {
-        yaml_read::ForEachItem(errors, *node, key, item);
-      }
-    };
     if (top.ok()) {
       if (const TreeNode* node = top.Require("name")) {
-        if (auto n = yaml_read::AsString(errors, *node, "name")) suite.name = *n;
+        if (auto n = yaml_read::AsString(errors, *node, "name")) r.suite.name = *n;
       }
-      list("scenarios", [&](const TreeNode& n, const std::string& path) {
-        auto name = yaml_read::AsString(errors, n, path);
-        if (!name) return;
-        const std::filesystem::path p = NextTo(file, *name);
-        LoadResult loaded = LoadScenario(p);
-        if (!loaded.scenario) {
-          errors.Add(n.source, path,
-                     fmt::format("the scenario does not load: {} (got {})",
-                                 loaded.errors.front().Format(), n.text));
-          return;
-        }
-        const std::filesystem::path absolute = std::filesystem::absolute(p).lexically_normal();
-        for (std::size_t i = 0; i < suite.scenarios.size(); ++i) {
-          if (suite.scenarios[i] == absolute) {
-            errors.Add(n.source, path,
-                       fmt::format("duplicate of scenarios[{}] at {}:{} (got {})", i,
-                                   scenario_sources[i].line, scenario_sources[i].column,
-                                   yaml_read::Describe(n)));
-            return;
-          }
-        }
-        suite.scenarios.push_back(absolute);
-        scenario_sources.push_back(n.source);
-      });
-      list("controllers", [&](const TreeNode& n, const std::string& path) {
-        auto c = yaml_read::AsControlLaw(errors, n, path);
-        if (!c) return;
-        for (std::size_t i = 0; i < suite.controllers.size(); ++i) {
-          if (suite.controllers[i] == *c) {
-            errors.Add(n.source, path,
-                       fmt::format("duplicate of controllers[{}] at {}:{} (got {})", i,
-                                   controller_sources[i].line, controller_sources[i].column,
-                                   yaml_read::Describe(n)));
-            return;
-          }
-        }
-        suite.controllers.push_back(*c);
-        controller_sources.push_back(n.source);
-      });
-      if (const TreeNode* node = top.Get("controllers");
-          node && node->kind == TreeNode::Kind::kList && node->children.size() == 1) {
-        errors.Add(node->source, "controllers", "expected two or more controllers (got 1 item)");
-      }
-      if (const TreeNode* node = top.Get("overrides")) {
-        if (node->kind == TreeNode::Kind::kList) {
-          for (std::size_t i = 0; i < node->children.size(); ++i) {
-            auto o = yaml_read::AsString(errors, node->children[i],
-                                         yaml_read::IndexPath("overrides", i));
-            if (!o) continue;
-            suite.overrides.push_back(*o);
-            placed_overrides.push_back(yaml_read::PlaceOverrideString(node->children[i]));
-          }
-        } else {
-          errors.Add(node->source, "overrides",
-                     fmt::format("expected a list (got {})", yaml_read::Describe(*node)));
-        }
-      }
-      // checks of single runs: required, unless the suite judges distributions instead
-      const bool runs_checked =
-          top.Get("checks") != nullptr || top.Get("distribution_checks") == nullptr;
-      if (runs_checked)
-        list("checks", [&](const TreeNode& n, const std::string& path) {
-          auto s = yaml_read::AsString(errors, n, path);
-          if (!s) return;
-          std::string why_check;
-          std::size_t offset = 0;
-          auto check = ParseCheck(*s, why_check, offset);
-          // the column of the problem inside the string (a quoted string starts one later)
-          yaml_read::Source at = n.source;
-          at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
-          if (!check) {
-            errors.Add(at, path, fmt::format("{} (got {})", why_check, *s));
-            return;
-          }
-          for (const auto& [controller, metric] : Named(*check)) {
-            const std::size_t where = s->find(controller + "." + metric);
-            yaml_read::Source m = n.source;
-            m.column += static_cast<int>(where) + (n.plain ? 0 : 1);
-            if (std::find(suite.controllers.begin(), suite.controllers.end(), controller) ==
-                suite.controllers.end()) {
-              errors.Add(
-                  m, path,
-                  fmt::format("controller {} is not in controllers (got {})", controller, *s));
-            }
-            if (FindMetric(metric) == nullptr) {
-              // the names this table replaced say what they became
-              static const std::pair<const char*, const char*> kRenamed[] = {
-                  {"chattering_v_mps2", "tv_v_cmd_mps_per_s"},
-                  {"chattering_w_radps2", "tv_w_cmd_radps_per_s"},
-                  {"effort_v_mps", "rms_v_cmd_mps"},
-                  {"effort_w_radps", "rms_w_cmd_radps"},
-                  {"peak_v_mps", "peak_v_cmd_mps"},
-                  {"peak_w_radps", "peak_w_cmd_radps"}};
-              std::string renamed;
-              for (const auto& [old_name, new_name] : kRenamed) {
-                if (metric == old_name)
-                  renamed = fmt::format(" ({} is now {})", old_name, new_name);
-              }
-              errors.Add(m, path,
-                         fmt::format("unknown metric {}{}; the metrics are {} (got {})", metric,
-                                     renamed, fmt::join(metric_names, ", "), *s));
-            }
-          }
-          suite.checks.push_back(std::move(*check));
-        });
-      ReadDistributionChecks(errors, top, file, suite, metric_names);
+      ReadSuiteScenarios(top, r);
+      ReadSuiteControllers(top, r);
+      ReadSuiteOverrides(top, r);
+      ReadSuiteChecks(top, r);
+      ReadDistributionChecks(errors, top, file, r.suite, r.metric_names);
     }
   }
-  // the overrides must give a valid scenario with every controller: each problem once, where
-  // the suite wrote it (or where the scenario has it, with the controller named)
-  if (errors.empty()) {
-    std::set<std::tuple<std::string, int, int, std::string, std::string>> seen;
-    for (const auto& p : suite.scenarios) {
-      std::string why;
-      const auto text = yaml_read::ReadTextFile(p, why);
-      if (!text) {
-        errors.Add({file.string(), 1, 1}, "scenarios",
-                   fmt::format("cannot read {}: {}", p.string(), why));
-        continue;
-      }
-      for (std::size_t c = 0; c < suite.controllers.size(); ++c) {
-        std::vector<yaml_read::PlacedOverride> o = placed_overrides;
-        o.push_back({"controller.type=" + suite.controllers[c], controller_sources[c],
-                     controller_sources[c]});
-        LoadResult loaded = yaml_read::LoadScenarioWithPlacedOverrides(*text, p, o);
-        for (ConfigError& e : loaded.errors) {
-          // once per place, key and what is wrong, whatever the value
-          const std::string what = e.message.substr(0, e.message.rfind(" (got "));
-          if (!seen.emplace(e.file, e.line, e.column, e.key_path, what).second) continue;
-          if (e.file != file.string()) {
-            e.message +=
-                fmt::format("; with controller {} of {}", suite.controllers[c], file.string());
-          }
-          errors.errors().push_back(std::move(e));
-        }
-      }
-    }
-  }
+  CheckEveryScenarioLoads(r);
+  CompareLoadResult result;
   result.errors = std::move(errors.errors());
-  if (result.errors.empty()) result.suite = std::move(suite);
+  if (result.errors.empty()) result.suite = std::move(r.suite);
   return result;
 }
 
