@@ -238,7 +238,7 @@ def lag_section(jobs):
 
 
 def tuned_rows(jobs):
-    """The tuned gains (the README's table) against each other and against the paper's, on the
+    """The tuned gains (the table of docs/results.md) against each other and against the paper's, on the
     identified response: paired by base and draw."""
     with tempfile.TemporaryDirectory(prefix="twistbench-holdout-") as tmp:
         rows = {name: twistbench.batch(ROOT / "scenarios" / "tune" / f"holdout_dynamic_{name}.yaml",
@@ -248,7 +248,7 @@ def tuned_rows(jobs):
             "paper's STSMC": [r for r in rows["paper"] if r["controller"] == "stsmc"],
             "paper's SMC": [r for r in rows["paper"] if r["controller"] == "smc"]}
     by = {k: {(pathlib.Path(r["base"]).name, r["sample"]): r for r in v} for k, v in runs.items()}
-    md = ["", "The tuned gains of the README's table (rounded as there) on the same robot: "
+    md = ["", "The tuned gains of [results.md](results.md#tuned-gains-stsmc-against-smc-each-tuned-the-same-way) (rounded as there) on the same robot: "
           "`scenarios/tune/holdout_dynamic_{stsmc,smc,paper}.yaml`, the paper's path and the step "
           "into a turn, 8 draws each of the wheel radius and of th1, th2 (0.5 to 1.5 times the "
           "published), no push (the model has no body to push). Paired by path and draw, "

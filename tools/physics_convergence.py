@@ -38,7 +38,7 @@ TOL_POSE_M, TOL_METRIC = 1e-3, 0.01
 FLOORS = {"rms_Lh_e_m": 5e-4, "max_Lh_e_m": 5e-4, "rms_phi_e_rad": 1e-3, "tv_w_cmd_radps_per_s": 5e-3}
 # the defaults' tolerance, what a study needs: 3.5 mm RMS of the true position (a fifth of the
 # paper path's 17 mm tracking error, and under the 6.1 mm that separates the closest two laws in
-# the README's tables, stsmc and smc_bl on the Bullet robot, so that no comparison of laws turns
+# the tables of docs/results.md, stsmc and smc_bl on the Bullet robot, so that no comparison of laws turns
 # on it) and each metric within 2 % or 1 mm, 2 mrad, 0.01 rad/s per s. The cheapest setting
 # within it is what the default should be (docs/bullet.md says where it stands)
 TOL_STUDY_POSE_M, TOL_STUDY_METRIC = 3.5e-3, 0.02
@@ -129,7 +129,7 @@ def main():
           "0.2 never limits the traction behind the firmware's ramps.", "",
           f"The defaults' tolerance, what a study needs: {TOL_STUDY_POSE_M * 1000:g} mm RMS of the "
           "true position (a fifth of the paper path's tracking error, and under the 6.1 mm that "
-          "separates the closest two laws in the README's tables, so that no comparison of laws "
+          "separates the closest two laws in the tables of [results.md](results.md), so that no comparison of laws "
           f"turns on it) and each metric within {TOL_STUDY_METRIC:.0%} or 1 mm, 2 mrad, 0.01 rad/s "
           "per s. The cheapest setting within it is what the default should be "
           "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be) says where the "

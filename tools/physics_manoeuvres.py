@@ -13,7 +13,8 @@ MANOEUVRES = {
     "friction_patch": ROOT / "scenarios" / "disturbances" / "friction_patch.yaml",
 }
 # the bundled patch (friction 0.2) never limits the traction behind the firmware's ramps (the
-# README: it changes nothing); at 0.02 the robot slips on it, which is what the studies must see
+# disturbance table of docs/results.md: it changes nothing); at 0.02 the robot slips on it,
+# which is what the studies must see
 OVERRIDES = {"friction_patch": {"disturbances[0].friction": 0.02, "disturbances[0].lateral_friction": 0.02}}
 
 
