@@ -649,15 +649,9 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   }
   if (out.outcome == StudyOutcome::kBadInput) return out;
 
-  std::error_code ec;
-  std::filesystem::create_directories(options.out_dir, ec);
-  if (ec) {
-    return fail(StudyOutcome::kBadInput,
-                fmt::format("cannot create {}: {}", options.out_dir.string(), ec.message()));
-  }
   FolderLock lock;
   std::string why;
-  if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
+  if (!lock.MakeAndTake(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
   Journal journal(
       [&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
         return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);

@@ -22,6 +22,16 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+bool FolderLock::MakeAndTake(const std::filesystem::path& dir, std::string& why) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    why = fmt::format("cannot create {}: {}", dir.string(), ec.message());
+    return false;
+  }
+  return Take(dir, why);
+}
+
 bool FolderLock::Take(const std::filesystem::path& dir, std::string& why) {
   const std::filesystem::path file = dir / ".lock";
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

@@ -22,6 +22,9 @@ class FolderLock {
   ~FolderLock();
   /// Takes DIR/.lock; false with `why` when another process holds it or it cannot be made.
   bool Take(const std::filesystem::path& dir, std::string& why);
+  /// Makes `dir` (and its parents) if it is missing, then takes its lock: what a batch and a
+  /// tune do before writing anything there. False with `why` when either fails.
+  bool MakeAndTake(const std::filesystem::path& dir, std::string& why);
 
  private:
   int fd_ = -1;

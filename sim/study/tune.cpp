@@ -799,15 +799,9 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
                 fmt::format("interrupted; {} evaluations are in {} (continue with --resume)",
                             out.history.size(), history_file.string()));
   };
-  std::error_code ec;
-  std::filesystem::create_directories(options.out_dir, ec);
-  if (ec) {
-    return fail(StudyOutcome::kBadInput,
-                fmt::format("cannot create {}: {}", options.out_dir.string(), ec.message()));
-  }
   FolderLock lock;
   std::string why;
-  if (!lock.Take(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
+  if (!lock.MakeAndTake(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
 
   // the history so far: this tune's only if what it depends on is the same (fingerprint.txt)
   const std::vector<Aggregate> used = UsedAggregates(tune);
