@@ -22,10 +22,11 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 (
   cd "$build"
   # every test of the targets built here: the CLI-level tests (compare suite, Slurm, the
-  # installed package, the generated docs, the report pages in Chromium, whose run renders with
+  # installed package, the generated docs, the README's tasks, the links, the format check, the
+  # report pages in Chromium, whose run renders with
   # OSMesa), the physics-accuracy runs at 4 kHz (minutes under the sanitizers, and no new code
   # path) and the suites of the targets not built stay in the Release run
   ctest --output-on-failure -j2 --timeout 900 \
-    -E '_NOT_BUILT$|^Defaults/PhysicsAccuracyTest[.]|^(CompareCiSuite|SlurmShardsMergeEqualUnsharded|ConsumerProjectFindsTheInstalledPackage|GeneratedDocsAreCurrent)$|^Report(WorkFolderIsEmptied|RunFolder|StudyFolder|OpensInChromium_.*|BrowserCheckFailsABrokenPage)$'
+    -E '_NOT_BUILT$|^Defaults/PhysicsAccuracyTest[.]|^(CompareCiSuite|SlurmShardsMergeEqualUnsharded|ConsumerProjectFindsTheInstalledPackage|GeneratedDocsAreCurrent|DocsLinksResolve|SourcesAreClangFormatted|ReadmeTask_.*)$|^Report(WorkFolderIsEmptied|RunFolder|StudyFolder|OpensInChromium_.*|BrowserCheckFailsABrokenPage)$'
 )
 TWISTBENCH_FUZZ_BUILD="$build" bash "$root/tools/fuzz.sh"
