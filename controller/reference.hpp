@@ -1,7 +1,10 @@
 #pragma once
 /// Reference trajectories for the virtual robot (q_d, v_d, w_d of eq. 2).
 
+#include <cstddef>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -54,14 +57,36 @@ struct PlannerLimits {
   double leg_spacing_m = 0.5;
 };
 
+/// The planner's bounds on its input: coordinates within 1000 km of the origin (beyond, the
+/// spline's arithmetic loses its metres), consecutive waypoints and inserted leg points at least
+/// 1 mm apart (closer ones give the chord-length spline spans it cannot resolve), and at most
+/// kMaxPlanSamples samples of ds_m and knots of leg_spacing_m along the polyline.
+inline constexpr double kMaxWaypointCoordinateM = 1e6;
+inline constexpr double kMinWaypointSpacingM = 1e-3;
+inline constexpr double kMaxPlanSamples = 5e5;  // planning 1e6 samples takes about 15 s
+
+/// Why PlanWaypoints() cannot take its input: the key of the offending value (`waypoints_m`,
+/// with the index of the point, or a PlannerLimits key) and what is wrong with it.
+struct PlannerInputProblem {
+  std::string key;
+  std::optional<std::size_t> index;
+  std::string message;
+};
+
+/// The preconditions of PlanWaypoints() and ComputeWaypointPlan(), checked: nothing when the
+/// planner takes the input, else the first problem. The loader refuses what this refuses, so no
+/// scenario reaches the planner's assertions.
+std::optional<PlannerInputProblem> CheckPlannerInput(
+    const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerLimits& limits);
+
 /// Smooth (C2) path through 2-D waypoints with a time-optimal velocity profile under
 /// `limits`, found by a forward/backward pass; starts and ends at rest. The path is a natural
 /// cubic spline in x and y over cumulative chord length (straight for two waypoints; with few,
 /// far-apart waypoints it turns in wide arcs that overshoot corners, with dense ones it hugs the
 /// polyline and corners become slow, tight turns). Samples satisfy eq. (2): heading along the
 /// tangent, w = kappa v, |dv/dt| <= a_max. Before t = 0 and past the end the virtual robot stands
-/// still (v = w = 0) at the first or last waypoint. Preconditions: at least two finite
-/// waypoints, consecutive waypoints distinct, limits positive (v_max, a_max, ds finite). A path
+/// still (v = w = 0) at the first or last waypoint. Precondition: CheckPlannerInput() finds
+/// nothing. A path
 /// that doubles back on itself exactly (a cusp) is crawled through with a jump in heading.
 /// waypoint_planner.hpp exposes the plan (curvature, speed limit, profile) for plots.
 std::unique_ptr<Reference> PlanWaypoints(const std::vector<Eigen::Vector2d>& waypoints_m,

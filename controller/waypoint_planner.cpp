@@ -4,8 +4,12 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <iomanip>
 #include <iterator>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -348,26 +352,83 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& waypoin
   return out;
 }
 
-void DemandValid(const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerLimits& limits) {
-  TB_DEMAND(waypoints_m.size() >= 2);
-  for (std::size_t k = 0; k < waypoints_m.size(); ++k) {
-    TB_DEMAND(waypoints_m[k].allFinite());
-    if (k > 0) TB_DEMAND((waypoints_m[k] - waypoints_m[k - 1]).norm() > 0.0);
-  }
-  TB_DEMAND(limits.v_max_mps > 0.0 && std::isfinite(limits.v_max_mps));
-  TB_DEMAND(limits.a_max_mps2 > 0.0 && std::isfinite(limits.a_max_mps2));
-  TB_DEMAND(limits.w_max_radps > 0.0);
-  TB_DEMAND(limits.a_lat_max_mps2 > 0.0);
-  TB_DEMAND(limits.alpha_max_radps2 > 0.0);
-  TB_DEMAND(limits.ds_m > 0.0 && std::isfinite(limits.ds_m));
-  TB_DEMAND(limits.leg_spacing_m > 0.0);
+// a number as the loader prints it (%g)
+std::string Number(double x) {
+  std::ostringstream out;
+  out << std::setprecision(6) << x;
+  return out.str();
 }
 
 }  // namespace
 
+std::optional<PlannerInputProblem> CheckPlannerInput(
+    const std::vector<Eigen::Vector2d>& waypoints_m, const PlannerLimits& limits) {
+  using Problem = PlannerInputProblem;
+  if (waypoints_m.size() < 2) {
+    return Problem{"waypoints_m", std::nullopt,
+                   "expected at least 2 points (got " + std::to_string(waypoints_m.size()) + ")"};
+  }
+  double length_m = 0.0;
+  for (std::size_t k = 0; k < waypoints_m.size(); ++k) {
+    const Eigen::Vector2d& p = waypoints_m[k];
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxWaypointCoordinateM)) {
+      return Problem{"waypoints_m", k,
+                     "each coordinate must be in [-1e+06, 1e+06] m (got [" + Number(p.x()) + ", " +
+                         Number(p.y()) + "])"};
+    }
+    if (k == 0) continue;
+    const double leg_m = std::hypot(p.x() - waypoints_m[k - 1].x(), p.y() - waypoints_m[k - 1].y());
+    if (!(leg_m >= kMinWaypointSpacingM)) {
+      return Problem{"waypoints_m", k,
+                     "consecutive points must be at least 0.001 m apart (got [" + Number(p.x()) +
+                         ", " + Number(p.y()) + "], " + Number(leg_m) + " m from the one before)"};
+    }
+    length_m += leg_m;
+  }
+  const struct {
+    const char* key;
+    double value;
+    bool finite;
+  } positive[] = {{"v_max_mps", limits.v_max_mps, true},
+                  {"a_max_mps2", limits.a_max_mps2, true},
+                  {"w_max_radps", limits.w_max_radps, false},
+                  {"a_lat_max_mps2", limits.a_lat_max_mps2, false},
+                  {"alpha_max_radps2", limits.alpha_max_radps2, false}};
+  for (const auto& limit : positive) {
+    if (!(limit.value > 0.0) || (limit.finite && !std::isfinite(limit.value))) {
+      return Problem{limit.key, std::nullopt,
+                     std::string("must be > 0") + (limit.finite ? " and finite" : "") + " (got " +
+                         Number(limit.value) + ")"};
+    }
+  }
+  if (!(limits.ds_m >= 1e-4 && limits.ds_m <= 1.0)) {
+    return Problem{"ds_m", std::nullopt,
+                   "must be in [0.0001, 1] (got " + Number(limits.ds_m) + ")"};
+  }
+  if (!(limits.leg_spacing_m >= kMinWaypointSpacingM)) {
+    return Problem{"leg_spacing_m", std::nullopt,
+                   "must be >= 0.001 m, the closest waypoints may be (got " +
+                       Number(limits.leg_spacing_m) + ")"};
+  }
+  if (const double samples = length_m / limits.ds_m; samples > kMaxPlanSamples) {
+    return Problem{"ds_m", std::nullopt,
+                   "the path is " + Number(length_m) + " m long: " + Number(samples) +
+                       " samples of ds_m = " + Number(limits.ds_m) + " m, more than the " +
+                       Number(kMaxPlanSamples) + " a plan may have (raise ds_m)"};
+  }
+  if (const double knots = length_m / limits.leg_spacing_m; knots > kMaxPlanSamples) {
+    return Problem{"leg_spacing_m", std::nullopt,
+                   "the path is " + Number(length_m) + " m long: " + Number(knots) +
+                       " points every leg_spacing_m = " + Number(limits.leg_spacing_m) +
+                       " m, more than the " + Number(kMaxPlanSamples) +
+                       " a plan may have (raise leg_spacing_m)"};
+  }
+  return std::nullopt;
+}
+
 WaypointPlan ComputeWaypointPlan(const std::vector<Eigen::Vector2d>& waypoints_m,
                                  const PlannerLimits& limits) {
-  DemandValid(waypoints_m, limits);
+  TB_DEMAND(!CheckPlannerInput(waypoints_m, limits));
   std::vector<std::size_t> original;
   const PathSpline spline(Densify(waypoints_m, limits.leg_spacing_m, &original));
   Plan plan = BuildPlan(spline, limits);
@@ -398,7 +459,7 @@ WaypointPlan ComputeWaypointPlan(const std::vector<Eigen::Vector2d>& waypoints_m
 
 std::unique_ptr<Reference> PlanWaypoints(const std::vector<Eigen::Vector2d>& waypoints_m,
                                          const PlannerLimits& limits) {
-  DemandValid(waypoints_m, limits);
+  TB_DEMAND(!CheckPlannerInput(waypoints_m, limits));
   PathSpline spline(Densify(waypoints_m, limits.leg_spacing_m, nullptr));
   Plan plan = BuildPlan(spline, limits);
   return std::make_unique<WaypointReference>(std::move(spline), std::move(plan));

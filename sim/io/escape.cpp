@@ -1,8 +1,11 @@
 #include "sim/io/escape.hpp"
 
 #include <cctype>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include <fmt/format.h>
 
 namespace twistbench {
 
@@ -40,6 +43,41 @@ std::string MarkdownCell(std::string_view text) {
     }
   }
   return out;
+}
+
+std::size_t Utf8SequenceAt(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char b = byte(i);
+  if (b < 0x80) return 1;
+  // its length from the lead byte, then continuation bytes, no overlong form, no surrogate,
+  // nothing above U+10FFFF
+  const std::size_t n = b >= 0xC2 && b <= 0xDF   ? 2
+                        : b >= 0xE0 && b <= 0xEF ? 3
+                        : b >= 0xF0 && b <= 0xF4 ? 4
+                                                 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  char32_t cp = n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
+  for (std::size_t k = 1; k < n; ++k) {
+    const unsigned char c = byte(i + k);
+    if ((c & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (c & 0x3F);
+  }
+  const bool valid = !(n == 3 && cp < 0x800) && !(n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) &&
+                     !(cp >= 0xD800 && cp <= 0xDFFF);
+  return valid ? n : 0;
+}
+
+std::optional<std::string> TextProblem(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] == '\0') return fmt::format("holds a NUL byte (at byte {})", i);
+    const std::size_t n = Utf8SequenceAt(text, i);
+    if (n == 0) {
+      return fmt::format("is not valid UTF-8 (byte 0x{:02X} at byte {})",
+                         static_cast<unsigned char>(text[i]), i);
+    }
+    i += n;
+  }
+  return std::nullopt;
 }
 
 std::string XmlEscape(std::string_view text, bool attribute) {
@@ -86,23 +124,9 @@ std::string XmlEscape(std::string_view text, bool attribute) {
       ++i;
       continue;
     }
-    // a UTF-8 sequence: its length from the lead byte, then continuation bytes, no overlong
-    // form, no surrogate, nothing above U+10FFFF
-    const std::size_t n = b >= 0xC2 && b <= 0xDF   ? 2
-                          : b >= 0xE0 && b <= 0xEF ? 3
-                          : b >= 0xF0 && b <= 0xF4 ? 4
-                                                   : 0;
-    char32_t cp = n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
-    bool valid = n != 0 && i + n <= text.size();
-    for (std::size_t k = 1; valid && k < n; ++k) {
-      const unsigned char c = byte(i + k);
-      valid = (c & 0xC0) == 0x80;
-      cp = (cp << 6) | (c & 0x3F);
-    }
-    if (valid) {
-      valid = !(n == 3 && cp < 0x800) && !(n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) &&
-              !(cp >= 0xD800 && cp <= 0xDFFF) && cp != 0xFFFE && cp != 0xFFFF;
-    }
+    const std::size_t n = Utf8SequenceAt(text, i);
+    const bool valid = n != 0 && !(n == 3 && text.substr(i, 3) == "\xEF\xBF\xBE") &&
+                       !(n == 3 && text.substr(i, 3) == "\xEF\xBF\xBF");  // U+FFFE, U+FFFF
     if (valid) {
       out.append(text.substr(i, n));
       i += n;

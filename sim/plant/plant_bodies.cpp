@@ -7,7 +7,7 @@ namespace twistbench {
 PlantBodies MakePlantBodies(const RobotModel& m) {
   PlantBodies b;
   const double r = m.geometry.wheel_radius_m;
-  b.chassis_mass_kg = m.mass_kg - 2.0 * m.wheel_mass_kg - m.caster_mass_kg;
+  b.chassis_mass_kg = ChassisMassKg(m);
   TB_DEMAND(b.chassis_mass_kg > 0.0);
   b.com_in_R = Eigen::Vector3d(-m.com_behind_axle_m, 0.0, m.com_height_m);
   b.box_centre_in_R = Eigen::Vector3d(0.210 - 0.5 * m.body_length_m, 0.0, m.com_height_m);

@@ -92,7 +92,7 @@ struct ParameterError {
 struct ParameterErrors {
   std::optional<ParameterError> wheel_radius;  ///< both drive wheels' radius
   std::optional<ParameterError> track;         ///< wheel centre to wheel centre
-  std::optional<ParameterError> mass;          ///< the chassis mass (engines)
+  std::optional<ParameterError> mass;          ///< the robot's mass; the chassis takes it (engines)
   std::optional<ParameterError> inertia;       ///< the chassis inertia, every axis (engines)
   std::optional<ParameterError> d;             ///< the true offset of the controlled point
 };

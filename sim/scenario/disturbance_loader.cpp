@@ -141,22 +141,24 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
   const MapReader map(errors, node, "parameter_errors",
                       {"wheel_radius", "track", "mass", "inertia", "d"});
   if (!map.ok()) return;
-  // the chassis, whose mass the error changes, is the robot less its wheels and caster
+  // the mass error is the whole robot's; the wheels and the caster keep theirs, so the chassis
+  // takes the change and must keep a positive mass
   const RobotModel& model = context.model;
-  const double chassis_kg = model.mass_kg - 2.0 * model.wheel_mass_kg - model.caster_mass_kg;
+  const double parts_kg = model.mass_kg - ChassisMassKg(model);
   struct Parameter {
     std::string_view key;
     std::optional<ParameterError>& field;
     std::string_view absolute_key;  // empty: relative only
     bool physics_only;
     double believed;
+    double floor;  // the plant value must stay above it
   };
   const Parameter parameters[] = {
-      {"wheel_radius", out.wheel_radius, "absolute_m", false, model.geometry.wheel_radius_m},
-      {"track", out.track, "absolute_m", false, model.geometry.track_m},
-      {"mass", out.mass, "absolute_kg", true, chassis_kg},
-      {"inertia", out.inertia, "", true, 0.0},
-      {"d", out.d, "absolute_m", false, context.d_m},
+      {"wheel_radius", out.wheel_radius, "absolute_m", false, model.geometry.wheel_radius_m, 0.0},
+      {"track", out.track, "absolute_m", false, model.geometry.track_m, 0.0},
+      {"mass", out.mass, "absolute_kg", true, model.mass_kg, parts_kg},
+      {"inertia", out.inertia, "", true, 1.0, 0.0},
+      {"d", out.d, "absolute_m", false, context.d_m, 0.0},
   };
   for (const Parameter& parameter : parameters) {
     const TreeNode* value = map.Get(parameter.key);
@@ -191,10 +193,14 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
     const std::string number_path = entry.Path(is_relative ? "relative" : parameter.absolute_key);
     const auto parsed = AsNumber(errors, number, number_path);
     if (!parsed) continue;
-    const double limit = is_relative ? -1.0 : -parameter.believed;
+    const double limit = is_relative ? parameter.floor / parameter.believed - 1.0
+                                     : parameter.floor - parameter.believed;
     if (!(*parsed > limit)) {
       errors.Add(number.source, number_path,
-                 fmt::format("must be > {} so that the plant value stays positive (got {})", limit,
+                 fmt::format("must be > {:.6g} so that the {} stays positive (got {})", limit,
+                             parameter.floor > 0.0 ? "chassis's mass (the robot's less its "
+                                                     "wheels and caster)"
+                                                   : "plant value",
                              Describe(number)));
       continue;
     }

@@ -31,7 +31,6 @@ std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::
                                               ErrorList& errors) {
   std::vector<ReferenceSample> rows;
   std::optional<double> last_t;
-  std::string last_t_text;
   const std::size_t errors_before = errors.errors().size();
   int line_number = 0;
   csv::ForEachLine(text, [&](int number, std::string_view line) {
@@ -40,8 +39,8 @@ std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::
     if (number == 1) {
       if (line != kReferenceCsvHeader) {
         errors.Add(Source{file, 1, 1}, "header",
-                   fmt::format("expected {} (got {})", kReferenceCsvHeader,
-                               line.empty() ? std::string("nothing") : Excerpt(line)));
+                   fmt::format("expected {} (line 1 is {})", kReferenceCsvHeader,
+                               line.empty() ? "empty" : "something else"));
       }
       return true;
     }
@@ -75,12 +74,12 @@ std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::
       if (parsed == NumberParse::kNotFinite ||
           (parsed == NumberParse::kNotANumber && IsNonFiniteWord(field))) {
         errors.Add(at, std::string(kColumns[i]),
-                   fmt::format("must be finite (got {})", Excerpt(field)));
+                   "must be finite (the field is a NaN or an infinity)");
         row_ok = false;
       } else if (parsed == NumberParse::kNotANumber) {
         errors.Add(at, std::string(kColumns[i]),
-                   fmt::format("expected a number (got {})",
-                               field.empty() ? std::string("nothing") : Excerpt(field)));
+                   field.empty() ? "expected a number (the field is empty)"
+                                 : "expected a number (the field is not one)");
         row_ok = false;
       }
     }
@@ -89,11 +88,10 @@ std::vector<ReferenceSample> ReadReferenceCsv(std::string_view text, const std::
     // strictly increasing time
     if (last_t && !(values[0] > *last_t)) {
       errors.Add(Source{file, number, fields[0].column}, "t_s",
-                 fmt::format("times must be strictly increasing (got {} after {})",
-                             Excerpt(fields[0].text), Excerpt(last_t_text)));
+                 fmt::format("times must be strictly increasing (got {:g} after {:g})", values[0],
+                             *last_t));
     }
     last_t = values[0];
-    last_t_text = fields[0].text;
     rows.push_back(
         ReferenceSample{values[0], Pose2{values[1], values[2], values[3]}, values[4], values[5]});
     return true;

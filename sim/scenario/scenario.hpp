@@ -149,6 +149,12 @@ struct RobotModel {
   }
 };
 
+/// The chassis's mass as the engines build it: the robot less its two drive wheels and caster
+/// (the loader refuses a model where that is not positive).
+inline double ChassisMassKg(const RobotModel& m) {
+  return m.mass_kg - 2.0 * m.wheel_mass_kg - m.caster_mass_kg;
+}
+
 /// The row of `type`: generated with the enum, in its order, so every value has one.
 inline const BackendTraits& TraitsOf(BackendType type) {
   const auto at = static_cast<std::size_t>(type);

@@ -31,8 +31,6 @@ namespace {
 // bounds on the work one run may ask for (docs/limits.md)
 constexpr double kMaxPhysicsSteps = 2e8;  // about 30 min of the Bullet robot on this machine
 constexpr int kMaxSnapshots = 10000;
-// samples of a planned path (its length over reference.ds_m): planning 1e6 takes about 15 s
-constexpr double kMaxPathSamples = 5e5;
 
 }  // namespace
 
@@ -96,6 +94,14 @@ void ReadModel(const TreeNode& root, ErrorList& errors, RobotModel& model) {
     if (const auto name = AsString(errors, *node, "name")) model.name = *name;
   }
   ReadNumbersOf(map, model);
+  // the engines' chassis is the robot less its wheels and caster: it must weigh something
+  if (const TreeNode* mass = map.Get("mass_kg");
+      mass != nullptr && model.mass_kg > 0.0 && !(ChassisMassKg(model) > 0.0)) {
+    errors.Add(mass->source, "mass_kg",
+               fmt::format("must be more than the two wheels and the caster, 2 wheel_mass_kg + "
+                           "caster_mass_kg = {:g} kg (got {})",
+                           2.0 * model.wheel_mass_kg + model.caster_mass_kg, Describe(*mass)));
+  }
   // the velocity model's masses and time constants are positive
   const TreeNode* theta = map.Get("dynamic_theta");
   for (const std::size_t i : {0U, 1U, 3U, 5U}) {
@@ -354,7 +360,7 @@ void ReadWaypoints(ErrorList& errors, const TreeNode& node, const std::string& p
     }
     const Eigen::Vector2d point((*values)[0], (*values)[1]);
     // within 1000 km of the origin: beyond, the spline's arithmetic loses its metres
-    if (!(point.cwiseAbs().maxCoeff() <= 1e6)) {
+    if (!(point.cwiseAbs().maxCoeff() <= kMaxWaypointCoordinateM)) {
       errors.Add(item.source, IndexPath(path, i),
                  fmt::format("each coordinate must be in [-1e+06, 1e+06] m (got [{}, {}])",
                              item.children[0].text, item.children[1].text));
@@ -435,6 +441,7 @@ void ReadFrequencies(ErrorList& errors, const TreeNode& node, const std::string&
 void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_file,
                    ReferenceSpec& out) {
   ErrorList& errors = ref.errors();
+  const std::size_t errors_before = errors.errors().size();
   std::optional<ReferenceType> type;
   if (const TreeNode* node = ref.Require("type")) {
     type = AsOneOf<ReferenceType>(errors, *node, ref.Path("type"), YamlNames(ReferenceType{}));
@@ -486,20 +493,25 @@ void ReadReference(const MapReader& ref, const std::filesystem::path& scenario_f
     } else if (const TreeNode* points = required(ReferenceType::kWaypoints, "waypoints_m")) {
       ReadWaypoints(errors, *points, ref.Path("waypoints_m"), out.waypoints_m);
     }
-    // the plan's size: the polyline's length (the spline's is about as long) over ds_m
-    double length_m = 0.0;
-    for (std::size_t i = 1; i < out.waypoints_m.size(); ++i) {
-      length_m += (out.waypoints_m[i] - out.waypoints_m[i - 1]).norm();
-    }
-    if (const double samples = length_m / out.limits.ds_m; samples > kMaxPathSamples) {
-      const char* key = ref.Get("ds_m") != nullptr          ? "ds_m"
-                        : ref.Get("waypoints_m") != nullptr ? "waypoints_m"
-                                                            : "path_family";
-      if (const TreeNode* at = ref.Get(key)) {
-        errors.Add(at->source, ref.Path(key),
-                   fmt::format("the path is {:.6g} m long: {:.3g} samples of ds_m = {:g} m, more "
-                               "than the {:g} a plan may have (raise ds_m)",
-                               length_m, samples, out.limits.ds_m, kMaxPathSamples));
+    // what the planner itself demands (the spacing of the points, the plan's size), where the
+    // keys above hold no error of their own
+    if (errors.errors().size() == errors_before && is_type_known &&
+        *type == ReferenceType::kWaypoints) {
+      if (const auto problem = CheckPlannerInput(out.waypoints_m, out.limits)) {
+        const TreeNode* points = ref.Get("waypoints_m");
+        const TreeNode* at = ref.Get(problem->key);
+        std::string path = ref.Path(problem->key);
+        if (problem->key == "waypoints_m" && points != nullptr && problem->index &&
+            *problem->index < points->children.size()) {
+          at = &points->children[*problem->index];
+          path = IndexPath(path, *problem->index);
+        } else if (at == nullptr) {
+          // a default value or the family's points: the waypoints' own key
+          const char* key = points != nullptr ? "waypoints_m" : "path_family";
+          at = ref.Get(key);
+          path = ref.Path(key);
+        }
+        if (at != nullptr) errors.Add(at->source, path, problem->message);
       }
     }
   }

@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "sim/io/escape.hpp"
+
 namespace twistbench::yaml_read {
 namespace {
 
@@ -58,6 +60,10 @@ TreeNode Convert(const YAML::Node& node, const std::string& file, const Source& 
       out.kind = TreeNode::Kind::kScalar;
       out.text = node.Scalar();
       out.plain = node.Tag() == "?";
+      // every text may end up in a JSON, CSV or HTML output: it must be one
+      if (const auto problem = TextProblem(out.text)) {
+        errors.Add(out.source, path, fmt::format("the value {}", *problem));
+      }
       break;
     case YAML::NodeType::Sequence: {
       out.kind = TreeNode::Kind::kList;
@@ -80,6 +86,10 @@ TreeNode Convert(const YAML::Node& node, const std::string& file, const Source& 
           continue;
         }
         const std::string key = it->first.Scalar();
+        if (const auto problem = TextProblem(key)) {
+          errors.Add(key_source, path, fmt::format("a key {}", *problem));
+          continue;
+        }
         const std::string key_path = JoinPath(path, key);
         // duplicates are reported; the first one stays in effect
         if (const auto first = std::find(out.keys.begin(), out.keys.end(), key);
@@ -111,6 +121,7 @@ struct PathStep {
 };
 
 std::optional<std::vector<PathStep>> ParseKeyPath(std::string_view path) {
+  if (KeyPathBoundProblem(path)) return std::nullopt;
   std::vector<PathStep> steps;
   std::size_t i = 0;
   while (true) {
@@ -302,6 +313,59 @@ void ApplyOverride(std::string_view override_text, int position, const ListDefau
                       root, errors);
 }
 
+std::optional<std::string> KeyPathBoundProblem(std::string_view path) {
+  if (path.size() > kMaxKeyPathChars) {
+    return fmt::format("a key path has at most {} characters (got {})", kMaxKeyPathChars,
+                       path.size());
+  }
+  const auto steps = static_cast<std::size_t>(std::count(path.begin(), path.end(), '.') +
+                                              std::count(path.begin(), path.end(), '[') + 1);
+  if (steps > kMaxKeyPathSteps) {
+    return fmt::format("a key path has at most {} keys and indexes (got {})", kMaxKeyPathSteps,
+                       steps);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> OverrideFromValue(std::string_view key, const OverrideScalar& value,
+                                             std::string& why) {
+  if (const auto problem = KeyPathBoundProblem(key)) {
+    why = *problem;
+    return std::nullopt;
+  }
+  if (const auto problem = TextProblem(key)) {
+    why = fmt::format("the key {}", *problem);
+    return std::nullopt;
+  }
+  if (key.find('=') != std::string_view::npos || !ParseKeyPath(key)) {
+    why = fmt::format(
+        "expected a key path: keys joined by '.', each followed by any [index], without '=' "
+        "(got \"{}\")",
+        Excerpt(key));
+    return std::nullopt;
+  }
+  std::string text;
+  switch (value.kind) {
+    case OverrideScalar::Kind::kBool:
+      text = value.flag ? "true" : "false";
+      break;
+    case OverrideScalar::Kind::kReal:
+      // as Python's repr writes it: a whole number keeps its ".0"
+      text = fmt::format("{}", value.real);
+      if (text.find_first_of(".ein") == std::string::npos) text += ".0";
+      break;
+    case OverrideScalar::Kind::kInteger:
+    case OverrideScalar::Kind::kText:
+      if (const auto problem = TextProblem(value.text)) {
+        why = fmt::format("{}: the value {}", Excerpt(key), *problem);
+        return std::nullopt;
+      }
+      text = value.text;
+      break;
+  }
+  return fmt::format("{}={}", key, text);
+}
+
 std::optional<std::string> CanonicalKeyPath(std::string_view path) {
   const auto steps = ParseKeyPath(path);
   if (!steps) return std::nullopt;
@@ -337,6 +401,14 @@ void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_
   }
   const std::string_view path_text = override_text.substr(0, eq);
   const std::string_view value_text = override_text.substr(eq + 1);
+  if (const auto problem = KeyPathBoundProblem(path_text)) {
+    errors.Add(at_path, "", *problem);
+    return;
+  }
+  if (const auto problem = TextProblem(path_text)) {
+    errors.Add(at_path, "", fmt::format("the key path {}", *problem));
+    return;
+  }
   const auto steps = ParseKeyPath(path_text);
   if (!steps) {
     errors.Add(at_path, "", fmt::format("malformed key path (got {})", path_text));
@@ -355,6 +427,10 @@ void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_
       return;
     }
     if (parsed.IsScalar()) {
+      if (const auto problem = TextProblem(parsed.Scalar())) {
+        errors.Add(at_value, std::string(path_text), fmt::format("the value {}", *problem));
+        return;
+      }
       value.kind = TreeNode::Kind::kScalar;
       value.text = parsed.Scalar();
       value.plain = parsed.Tag() == "?";

@@ -109,6 +109,30 @@ PlacedOverride PlaceOverrideString(const TreeNode& item);
 void ApplyPlacedOverride(const PlacedOverride& placed, const ListDefaults& list_defaults,
                          TreeNode& root, ErrorList& errors);
 
+/// A key path's bounds (docs/limits.md): no scenario key is nested deeper than a few levels,
+/// and a longer path would only make the tree it creates deep.
+inline constexpr std::size_t kMaxKeyPathChars = 1000;
+inline constexpr std::size_t kMaxKeyPathSteps = 32;
+
+/// Why `path` exceeds a key path's bounds, or nothing.
+std::optional<std::string> KeyPathBoundProblem(std::string_view path);
+
+/// One override value as a host language holds it (the values of Python's overrides dict): a
+/// single value, as --set takes (a list is set item by item, `key[0]=...`).
+struct OverrideScalar {
+  enum class Kind { kBool, kInteger, kReal, kText };
+  Kind kind = Kind::kText;
+  bool flag = false;  ///< kBool
+  double real = 0.0;  ///< kReal
+  std::string text;   ///< kInteger: its digits; kText: the text
+};
+
+/// "key=value" as --set takes it, or nullopt with `why`: a key path beyond its bounds, empty or
+/// holding '=', a key or text TextProblem() refuses (a NUL byte, bytes that are not UTF-8).
+/// Booleans become true/false, reals their shortest round-trip text.
+std::optional<std::string> OverrideFromValue(std::string_view key, const OverrideScalar& value,
+                                             std::string& why);
+
 /// The key path in one spelling ("a.b[2].c"; "[02]" becomes "[2]"), or nullopt when it is not
 /// a key path: map keys of any characters but '.', '[' and ']', each followed by any indexes.
 std::optional<std::string> CanonicalKeyPath(std::string_view path);

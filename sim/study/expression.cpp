@@ -85,8 +85,18 @@ class ExpressionParser {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
   int Add(Expression::Node n) {
+    if (out_->nodes_.size() >= kMaxExpressionTerms) {
+      return Failed(fmt::format("more than {} terms and operators", kMaxExpressionTerms));
+    }
     out_->nodes_.push_back(n);
     return static_cast<int>(out_->nodes_.size()) - 1;
+  }
+  // one level deeper (a parenthesis, a sign), refused past kMaxExpressionDepth: the parser and
+  // the evaluator recurse once a level
+  bool Deeper() {
+    if (++depth_ <= kMaxExpressionDepth) return true;
+    Fail(fmt::format("nested more than {} deep", kMaxExpressionDepth));
+    return false;
   }
   int Failed(std::string why) {
     Fail(std::move(why));
@@ -120,7 +130,9 @@ class ExpressionParser {
     Skip();
     if (pos_ < text_.size() && (text_[pos_] == '-' || text_[pos_] == '+')) {
       const bool negate = text_[pos_++] == '-';
+      if (!Deeper()) return -1;
       const int inner = Unary();
+      --depth_;
       if (inner < 0 || !negate) return inner;
       return Add({'n', 0.0, -1, inner, -1});
     }
@@ -137,7 +149,9 @@ class ExpressionParser {
     const char c = text_[pos_];
     if (c == '(') {
       ++pos_;
+      if (!Deeper()) return -1;
       const int inner = Sum();
+      --depth_;
       if (inner < 0) return -1;
       Skip();
       if (pos_ >= text_.size() || text_[pos_] != ')') return Failed("expected )");
@@ -195,6 +209,7 @@ class ExpressionParser {
   const ExpressionLanguage& language_;
   Expression* out_ = nullptr;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::string why_;
   std::size_t fail_at_ = 0;
 };

@@ -45,6 +45,11 @@ struct ExpressionLanguage {
   std::function<std::optional<AtomProblem>(const Atom&)> check;
 };
 
+/// An expression's bounds (docs/limits.md): parentheses and signs nested at most this deep,
+/// and at most this many terms and operators, so neither parsing nor evaluating recurses far.
+inline constexpr int kMaxExpressionDepth = 64;
+inline constexpr std::size_t kMaxExpressionTerms = 1000;
+
 class Expression {
  public:
   /// Parses `text` as one expression; on failure nullopt with `why` and the 0-based offset of the

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -31,6 +32,37 @@ std::vector<Eigen::Vector2d> DenseCorner() {
   for (int i = 0; i <= 4; ++i) points.emplace_back(0.5 * i, 0.0);
   for (int i = 1; i <= 4; ++i) points.emplace_back(2.0, 0.5 * i);
   return points;
+}
+
+// the planner's preconditions as a check: the first problem, by key and point, or nothing
+TEST(WaypointPlannerTest, CheckPlannerInputNamesTheFirstProblem) {
+  const PlannerLimits limits;
+  const std::vector<Eigen::Vector2d> fine = {{0, 0}, {3, 0}, {4, 2.5}};
+  EXPECT_FALSE(CheckPlannerInput(fine, limits));
+  const auto problem = [&](std::vector<Eigen::Vector2d> points, PlannerLimits l) {
+    const auto p = CheckPlannerInput(points, l);
+    std::string where = p ? p->key : "";
+    if (p && p->index) where.append("[").append(std::to_string(*p->index)).append("]");
+    return where;
+  };
+  EXPECT_EQ(problem({{0, 0}}, limits), "waypoints_m");
+  EXPECT_EQ(problem({{0, 0}, {1e-200, 0}, {3, 0}}, limits), "waypoints_m[1]");
+  EXPECT_EQ(problem({{0, 0}, {3, 0}, {3.0005, 0}}, limits), "waypoints_m[2]");
+  EXPECT_EQ(problem({{0, 0}, {NAN, 0}}, limits), "waypoints_m[1]");
+  EXPECT_EQ(problem({{0, 0}, {2e6, 0}}, limits), "waypoints_m[1]");
+  PlannerLimits l = limits;
+  l.v_max_mps = INFINITY;
+  EXPECT_EQ(problem(fine, l), "v_max_mps");
+  l = limits;
+  l.alpha_max_radps2 = NAN;
+  EXPECT_EQ(problem(fine, l), "alpha_max_radps2");
+  l = limits;
+  l.leg_spacing_m = 1e-4;
+  EXPECT_EQ(problem(fine, l), "leg_spacing_m");
+  l = limits;
+  l.ds_m = 1e-4;  // 6.8 m over 0.1 mm: 68,000 samples, a plan may have 500,000
+  EXPECT_EQ(problem(fine, l), "");
+  EXPECT_EQ(problem({{0, 0}, {100, 0}}, l), "ds_m");
 }
 
 TEST(WaypointPlannerTest, StraightPathIsTrapezoidOfClosedFormTime) {

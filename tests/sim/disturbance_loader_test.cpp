@@ -555,6 +555,13 @@ constexpr ErrorCase kParameterErrors[] = {
     {"AbsoluteBeyondBelievedValue", "bullet", "track: {absolute_m: -0.5}", 12, 23,
      "parameter_errors.track.absolute_m: must be > -0.33 so that the plant value stays positive "
      "(got -0.5)"},
+    // the robot weighs 9 kg, its wheels and caster 1.2 kg: the chassis takes the error
+    {"MassLighterThanItsWheels", "bullet", "mass: {relative: -0.9}", 12, 20,
+     "parameter_errors.mass.relative: must be > -0.866667 so that the chassis's mass (the "
+     "robot's less its wheels and caster) stays positive (got -0.9)"},
+    {"MassAbsoluteBelowTheChassis", "bullet", "mass: {absolute_kg: -7.8}", 12, 23,
+     "parameter_errors.mass.absolute_kg: must be > -7.8 so that the chassis's mass (the robot's "
+     "less its wheels and caster) stays positive (got -7.8)"},
     {"MassAbsoluteInKilograms", "bullet", "mass: {relative: 0.1, absolute_m: 1}", 12, 25,
      "parameter_errors.mass.absolute_m: unknown key (did you mean \"absolute_kg\"?)"},
     {"InertiaRelativeOnly", "bullet", "inertia: {}", 12, 12,

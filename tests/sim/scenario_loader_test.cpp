@@ -414,6 +414,35 @@ TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
              "reference.waypoints_m[1]: consecutive points must be distinct (got [1, 2] twice)")});
 }
 
+// the planner's own demands, refused by the loader: points closer than 1 mm (here so close
+// that their distance underflows), more knots than a plan may have
+TEST(ScenarioLoaderTest, WaypointsAtLeastAMillimetreApartAndAPlanOfBoundedSize) {
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: waypoints\n"
+                                        "  waypoints_m: [[0, 0], [1e-200, 0], [3, 0]]\n"))),
+            std::vector<std::string>{
+                At(8, 25,
+                   "reference.waypoints_m[1]: consecutive points must be at least 0.001 m apart "
+                   "(got [1e-200, 0], 1e-200 m from the one before)")});
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: waypoints\n"
+                                        "  waypoints_m: [[0, 0], [3, 0]]\n"
+                                        "  leg_spacing_m: 1e-9\n"))),
+            std::vector<std::string>{
+                At(9, 18,
+                   "reference.leg_spacing_m: must be >= 0.001 m, the closest waypoints may be "
+                   "(got 1e-09)")});
+  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
+                                        "  type: waypoints\n"
+                                        "  waypoints_m: [[0, 0], [1000, 0]]\n"
+                                        "  leg_spacing_m: 0.001\n"))),
+            std::vector<std::string>{
+                At(9, 18,
+                   "reference.leg_spacing_m: the path is 1000 m long: 1e+06 points every "
+                   "leg_spacing_m = 0.001 m, more than the 500000 a plan may have (raise "
+                   "leg_spacing_m)")});
+}
+
 // a path drawn from a family: its waypoints are the generator's, and it is either that or
 // waypoints_m, with ranges the generator needs
 TEST(ScenarioLoaderTest, WaypointsDrawnFromAPathFamily) {
@@ -481,6 +510,22 @@ TEST(ScenarioLoaderTest, ModelFileErrorsNameTheModelFile) {
                 model + ":16:1: wheel_radius: unknown key (did you mean \"wheel_radius_m\"?)"}));
 }
 
+// the engines' chassis is the robot less its wheels and caster (1.2 kg here)
+TEST(ScenarioLoaderTest, ModelLighterThanItsWheelsIsRefused) {
+  const std::string yaml =
+      "name: t\n"
+      "duration_s: 10\n"
+      "robot:\n"
+      "  backend: bullet\n"
+      "  model: model_light.yaml\n" +
+      std::string(kWaypoints) + "controller: {type: stsmc}\n";
+  EXPECT_EQ(
+      Messages(Load(yaml)),
+      std::vector<std::string>{kData + "/model_light.yaml:7:10: mass_kg: must be more than the two "
+                                       "wheels and the caster, 2 wheel_mass_kg + caster_mass_kg = "
+                                       "1.2 kg (got 1)"});
+}
+
 TEST(ScenarioLoaderTest, MalformedYamlReportsParserMark) {
   EXPECT_EQ(Messages(Load("name: t\nduration_s: [1, 2\nrobot: {}\n")),
             std::vector<std::string>{At(3, 6, "malformed YAML: end of sequence flow not found")});
@@ -496,19 +541,36 @@ std::string WithCsv(std::string_view csv) {
   return WithReference("reference: {type: csv, file: " + std::string(csv) + "}\n");
 }
 
+// a CSV reference's errors name the position, never the content: a file the user may not show
+// (a key, /etc/shadow) named as a reference is not echoed
+TEST(ScenarioLoaderTest, CsvErrorsNeverEchoTheFile) {
+  const LoadResult result = Load(WithCsv("model_light.yaml"));
+  ASSERT_FALSE(result.errors.empty());
+  for (const std::string& m : Messages(result)) {
+    for (const char* text : {"Pioneer", "mass", "wheel", "0.5", "#"}) {
+      EXPECT_EQ(m.find(text, m.find(": ", m.find(".yaml:")) + 2), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(Messages(result).front(),
+            kData +
+                "/model_light.yaml:1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps "
+                "(line 1 is something else)");
+}
+
 TEST(ScenarioLoaderTest, CsvBadHeader) {
   const std::string csv = kData + "/reference_bad_header.csv";
   EXPECT_EQ(Messages(Load(WithCsv("reference_bad_header.csv"))),
             std::vector<std::string>{
-                csv + ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (got "
-                      "t,x,y,theta,v,w)"});
+                csv + ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (line 1 is "
+                      "something else)"});
 }
 
 TEST(ScenarioLoaderTest, CsvBadNumbers) {
   const std::string csv = kData + "/reference_bad_number.csv";
   EXPECT_EQ(Messages(Load(WithCsv("reference_bad_number.csv"))),
-            (std::vector<std::string>{csv + ":3:7: y_m: expected a number (got abc)",
-                                      csv + ":3:17: w_radps: must be finite (got nan)"}));
+            (std::vector<std::string>{
+                csv + ":3:7: y_m: expected a number (the field is not one)",
+                csv + ":3:17: w_radps: must be finite (the field is a NaN or an infinity)"}));
 }
 
 TEST(ScenarioLoaderTest, CsvTimesMustIncrease) {
@@ -592,6 +654,19 @@ TEST(ScenarioLoaderTest, SetMalformedOverride) {
   EXPECT_EQ(Messages(Load(WithController(""), {"controller.period_s"})),
             std::vector<std::string>{"--set:1:1: malformed override, expected key.path=value (got "
                                      "controller.period_s)"});
+}
+
+// a key path's size is bounded before anything is built from it (20,000 keys once took 1.2 GB)
+TEST(ScenarioLoaderTest, SetKeyPathIsBounded) {
+  std::string deep = "a";
+  for (int i = 1; i < 33; ++i) deep += ".a";
+  EXPECT_EQ(
+      Messages(Load(WithController(""), {deep + "=1"})),
+      std::vector<std::string>{"--set:1:1: a key path has at most 32 keys and indexes (got 33)"});
+  for (int i = 33; i < 20000; ++i) deep += ".a";
+  EXPECT_EQ(
+      Messages(Load(WithController(""), {deep + "=1"})),
+      std::vector<std::string>{"--set:1:1: a key path has at most 1000 characters (got 39999)"});
 }
 
 TEST(ScenarioLoaderTest, SetIndexOutOfRange) {
@@ -907,7 +982,7 @@ TEST(ScenarioLoaderLimitsTest, WorkIsBoundedAtLoadTime) {
       << steps[0];
 }
 
-// a message quotes at most 40 characters of a file, escaped: it never echoes the file
+// a message quotes at most 40 characters of a file, escaped, and a CSV's not at all
 TEST(ScenarioLoaderLimitsTest, MessagesQuoteShortEscapedExcerpts) {
   const std::string csv = ::testing::TempDir() + "twistbench_long.csv";
   std::ofstream(csv) << std::string(300, 'A') << "\x01\n";
@@ -915,8 +990,9 @@ TEST(ScenarioLoaderLimitsTest, MessagesQuoteShortEscapedExcerpts) {
       std::string(kHead) + "reference: {type: csv, file: " + csv + "}\ncontroller: {type: stsmc}\n",
       kFile));
   ASSERT_EQ(m.size(), 1u);
-  EXPECT_EQ(m[0], csv + ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (got " +
-                      std::string(40, 'A') + "...)");
+  EXPECT_EQ(m[0], csv +
+                      ":1:1: header: expected t_s,x_m,y_m,theta_rad,v_mps,w_radps (line 1 is "
+                      "something else)");
   EXPECT_EQ(yaml_read::Excerpt("a\tb\xff"), "a\\x09b\\xff");
   std::filesystem::remove(csv);
 }

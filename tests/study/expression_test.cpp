@@ -42,6 +42,34 @@ TEST(ExpressionTest, ArithmeticHasPrecedenceSignsAndParentheses) {
   EXPECT_FALSE(Parse("f(y) * 1").IsAtom());
 }
 
+// nesting and size are bounded, so a hostile objective (20,000 parentheses, a 1 MB sum) is
+// refused where it goes too deep or too long instead of overflowing the stack
+TEST(ExpressionTest, DepthAndSizeAreBounded) {
+  const auto refusal = [](const std::string& text) {
+    std::string why;
+    std::size_t offset = 0;
+    const auto e = Expression::Parse(text, kAny, why, offset);
+    return e ? std::string("parsed") : why + " at " + std::to_string(offset);
+  };
+  const auto nested = [](int depth, const std::string& open, const std::string& close) {
+    std::string text;
+    for (int i = 0; i < depth; ++i) text += open;
+    text += "1";
+    for (int i = 0; i < depth; ++i) text += close;
+    return text;
+  };
+  EXPECT_DOUBLE_EQ(Parse(nested(kMaxExpressionDepth, "(", ")")).Evaluate(std::map<Atom, double>{}),
+                   1.0);
+  EXPECT_EQ(refusal(nested(kMaxExpressionDepth + 1, "(", ")")), "nested more than 64 deep at 65");
+  EXPECT_EQ(refusal(nested(20000, "(", ")")), "nested more than 64 deep at 65");
+  EXPECT_EQ(refusal(nested(20000, "-", "")), "nested more than 64 deep at 65");
+  std::string sum = "1";
+  for (int i = 1; i < 500; ++i) sum += "+1";  // 999 nodes
+  EXPECT_DOUBLE_EQ(Parse(sum).Evaluate(std::map<Atom, double>{}), 500.0);
+  for (int i = 0; i < 500000; ++i) sum += "+1";
+  EXPECT_EQ(refusal(sum), "more than 1000 terms and operators at 1001");
+}
+
 TEST(ExpressionTest, ComparisonsReadOneOperatorOfTheAllowed) {
   std::string why;
   std::size_t at = 0;
