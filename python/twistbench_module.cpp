@@ -33,10 +33,12 @@
 #include "sim/identify/identify.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/io/escape.hpp"
 #include "sim/outputs/report.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 #include "sim/study/study.hpp"
@@ -63,23 +65,61 @@ PyObject* g_scenario_error = nullptr;
   throw py::error_already_set();
 }
 
-// a path argument: str or os.PathLike
-fs::path ToPath(const py::handle& value) {
-  return fs::path(py::str(py::module_::import("os").attr("fspath")(value)).cast<std::string>());
+// a Python str as UTF-8: a lone surrogate or a NUL byte (which a path or a C string would cut
+// short) is refused, naming `what`, instead of being cut or failing to cast
+std::string Text(const py::handle& value, std::string_view what) {
+  if (!py::isinstance<py::str>(value)) {
+    throw py::type_error(
+        fmt::format("{}: expected a str (got {})", what,
+                    py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
+  }
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(value.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    throw py::value_error(
+        fmt::format("{}: not valid text (a lone surrogate cannot be written as UTF-8)", what));
+  }
+  std::string text(data, static_cast<std::size_t>(size));
+  if (const auto problem = tb::TextProblem(text)) {
+    throw py::value_error(fmt::format("{}: {}", what, *problem));
+  }
+  return text;
 }
 
-// one override value as --set writes it: YAML scalars, lists in flow style
-std::string OverrideValue(const py::handle& value) {
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
-  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
-  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-    std::vector<std::string> items;
-    for (const py::handle& item : value) items.push_back(OverrideValue(item));
-    return fmt::format("[{}]", fmt::join(items, ", "));
+// a path argument: str or os.PathLike (bytes paths decoded as the file system does)
+fs::path ToPath(const py::handle& value, std::string_view what) {
+  const py::module_ os = py::module_::import("os");
+  return fs::path(Text(os.attr("fsdecode")(os.attr("fspath")(value)), what));
+}
+
+// one override value as --set writes it: a single value (bool, int, float, str)
+std::string OverrideItem(const py::handle& key, const py::handle& value) {
+  const std::string path = Text(key, "overrides: a key");
+  tb::yaml_read::OverrideScalar scalar;
+  using Kind = tb::yaml_read::OverrideScalar::Kind;
+  if (py::isinstance<py::bool_>(value)) {
+    scalar.kind = Kind::kBool;
+    scalar.flag = value.cast<bool>();
+  } else if (py::isinstance<py::int_>(value)) {
+    scalar.kind = Kind::kInteger;
+    scalar.text = py::str(value).cast<std::string>();
+  } else if (py::isinstance<py::float_>(value)) {
+    scalar.kind = Kind::kReal;
+    scalar.real = value.cast<double>();
+  } else if (py::isinstance<py::str>(value)) {
+    scalar.kind = Kind::kText;
+    scalar.text = Text(value, fmt::format("overrides[{}]", path));
+  } else {
+    throw py::type_error(fmt::format(
+        "overrides[{}]: a single value (bool, int, float or str), as --set takes, not a {}; "
+        "set a list item by item ({}[0])",
+        path, py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>(), path));
   }
-  return py::str(value).cast<std::string>();
+  std::string why;
+  auto text = tb::yaml_read::OverrideFromValue(path, scalar, why);
+  if (!text) throw py::value_error(fmt::format("overrides: {}", why));
+  return std::move(*text);
 }
 
 // overrides: None, {"key.path": value}, or ["key.path=value", ...]
@@ -88,14 +128,14 @@ std::vector<std::string> ToOverrides(const py::handle& overrides) {
   if (overrides.is_none()) return out;
   if (py::isinstance<py::dict>(overrides)) {
     for (const auto& [key, value] : overrides.cast<py::dict>()) {
-      out.push_back(py::str(key).cast<std::string>() + "=" + OverrideValue(value));
+      out.push_back(OverrideItem(key, value));
     }
     return out;
   }
   if (py::isinstance<py::str>(overrides)) {
     throw py::type_error("overrides: a dict or a list of \"key=value\" strings, not a str");
   }
-  for (const py::handle& item : overrides) out.push_back(py::str(item).cast<std::string>());
+  for (const py::handle& item : overrides) out.push_back(Text(item, "overrides: an item"));
   return out;
 }
 
@@ -305,7 +345,7 @@ py::dict IdentifyRun(const py::object& run, double holdout) {
     }
     name = r.scenario->scenario.name;
   } else {
-    fs::path path(py::str(run).cast<std::string>());
+    fs::path path = ToPath(run, "run");
     if (fs::is_directory(path)) path /= "log.csv";
     const auto read = tb::identify::ReadSamples(path, why);
     if (!read) throw py::value_error(why);
@@ -389,13 +429,14 @@ PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
       scenario = std::make_shared<PyScenario>(Load(given.file, all));
     }
   } else {
-    scenario = std::make_shared<PyScenario>(Load(ToPath(scenario_or_path), extra));
+    scenario = std::make_shared<PyScenario>(Load(ToPath(scenario_or_path, "scenario"), extra));
   }
   std::optional<fs::path> dir;
   if (!out.is_none()) {
-    dir = ToPath(out);
-    // the folder is replaced as a whole: refuse one that is not a run's before running
-    if (std::string why = tb::CheckReplaceableFolder(*dir, tb::RunFolderEntries()); !why.empty()) {
+    dir = ToPath(out, "out");
+    // the folder is replaced as a whole: refuse one that is not a run's, or that cannot be
+    // written, before running
+    if (std::string why = tb::CheckWritableFolder(*dir, tb::RunFolderEntries()); !why.empty()) {
       throw py::value_error(fmt::format("out: {}", why));
     }
   }
@@ -423,14 +464,14 @@ PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
 
 PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& out,
                     const py::object& progress, bool resume) {
-  const fs::path file = ToPath(study_path);
+  const fs::path file = ToPath(study_path, "study");
   tb::StudyLoadResult loaded = tb::LoadStudy(file);
   if (!loaded.study) RaiseConfigErrors(loaded.errors, file.string());
   const tb::StudySpec& study = *loaded.study;
   tb::BatchOptions options;
   options.jobs = jobs;
   options.resume = resume;
-  options.out_dir = out.is_none() ? fs::path("runs") / "studies" / study.name : ToPath(out);
+  options.out_dir = out.is_none() ? fs::path("runs") / "studies" / study.name : ToPath(out, "out");
   Interruptible watch;
   options.cancel = &watch.cancel;
   if (!progress.is_none()) {
@@ -492,11 +533,11 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
 }
 
 py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) {
-  const fs::path file = ToPath(suite_path);
+  const fs::path file = ToPath(suite_path, "suite");
   tb::CompareLoadResult loaded = tb::LoadCompareSuite(file);
   if (!loaded.suite) RaiseConfigErrors(loaded.errors, file.string());
   const fs::path dir =
-      out.is_none() ? fs::path("runs") / "compare" / loaded.suite->name : ToPath(out);
+      out.is_none() ? fs::path("runs") / "compare" / loaded.suite->name : ToPath(out, "out");
   Interruptible watch;
   tb::CompareResult result;
   watch.Run([&] { result = tb::RunCompare(*loaded.suite, dir, jobs, &watch.cancel); });
@@ -697,7 +738,7 @@ PYBIND11_MODULE(twistbench, m) {
   m.def(
       "load_scenario",
       [](const py::object& path, const py::object& overrides) {
-        return std::make_shared<PyScenario>(Load(ToPath(path), ToOverrides(overrides)));
+        return std::make_shared<PyScenario>(Load(ToPath(path, "path"), ToOverrides(overrides)));
       },
       py::arg("path"), py::arg("overrides") = py::none(),
       "Loads and validates a scenario. overrides: {\"key.path\": value} or [\"key.path=value\"], "
@@ -733,8 +774,9 @@ PYBIND11_MODULE(twistbench, m) {
   m.def(
       "report",
       [](const py::object& dir, const py::object& out) -> std::string {
-        const std::filesystem::path folder = ToPath(dir);
-        const std::filesystem::path file = out.is_none() ? std::filesystem::path() : ToPath(out);
+        const std::filesystem::path folder = ToPath(dir, "dir");
+        const std::filesystem::path file =
+            out.is_none() ? std::filesystem::path() : ToPath(out, "out");
         tb::report::ReportResult r;
         {
           py::gil_scoped_release release;

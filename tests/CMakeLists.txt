@@ -50,7 +50,8 @@ gtest_discover_tests(twistbench_sim_tests DISCOVERY_TIMEOUT 60
 # studies, compare's reports for CI systems (JUnit XML and markdown from a report made by
 # hand, the files written and the paths refused), and tune
 add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp study/compare_test.cpp
-               study/paired_stats_test.cpp study/tune_test.cpp study/expression_test.cpp)
+               study/paired_stats_test.cpp study/tune_test.cpp study/expression_test.cpp
+               study/pool_test.cpp)
 target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
                       nlohmann_json::nlohmann_json
                       twistbench_warnings)

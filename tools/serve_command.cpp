@@ -32,54 +32,6 @@ constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
-// "" when a file can be made in `folder`, else why not (as root, access() would say yes to a
-// read-only place, so it is tried)
-std::string CannotWriteIn(const std::filesystem::path& folder) {
-  std::string probe = (folder / ".twistbench_serve_probe_XXXXXX").string();
-  const int fd = mkstemp(probe.data());
-  if (fd < 0) return fmt::format("cannot write in {}: {}", folder.string(), std::strerror(errno));
-  close(fd);
-  unlink(probe.c_str());
-  return "";
-}
-
-// what makes `dir` unusable as the record's folder, naming the path, or "": checked before
-// serving, since the record is written only when the session ends and a bad --out would lose
-// all of it. The record is written as a run's outputs are (WriteRunOutputs: a fresh folder
-// beside `dir` takes its place), so the same folders are refused as for `run --out`.
-std::string UnusableOutDir(const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  // the folder itself, or the nearest folder above it that exists (the ones between are made)
-  fs::path existing = dir;
-  fs::file_status st = fs::status(existing, ec);
-  while (st.type() == fs::file_type::not_found && existing != ".") {
-    const fs::path parent = existing.parent_path();
-    existing = parent.empty() || parent == existing ? fs::path(".") : parent;
-    st = fs::status(existing, ec);
-  }
-  if (st.type() == fs::file_type::none || st.type() == fs::file_type::not_found) {
-    return fmt::format("cannot reach {}: {}", existing.string(), ec.message());
-  }
-  if (existing != dir) {
-    if (!fs::is_directory(st)) {
-      return fmt::format("cannot create {}: {} is not a folder", dir.string(), existing.string());
-    }
-    if (std::string why = CannotWriteIn(existing); !why.empty()) {
-      return fmt::format("cannot create {}: {}", dir.string(), why);
-    }
-    return "";
-  }
-  // an existing path: a run's folder (or an empty one), in a folder that takes a new one
-  if (std::string why = CheckReplaceableFolder(dir, RunFolderEntries()); !why.empty()) return why;
-  fs::path path = fs::absolute(dir, ec).lexically_normal();
-  if (!path.has_filename() && path.has_parent_path()) path = path.parent_path();
-  for (const fs::path& folder : {path, path.parent_path()}) {
-    if (std::string why = CannotWriteIn(folder); !why.empty()) return why;
-  }
-  return "";
-}
-
 }  // namespace
 
 struct ServeCommand {
@@ -152,7 +104,7 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   const std::filesystem::path dir = !c.out_dir.empty()
                                         ? std::filesystem::path(c.out_dir)
                                         : std::filesystem::path("runs") / ("serve_" + sc.name);
-  if (std::string why = UnusableOutDir(dir); !why.empty()) {
+  if (std::string why = CheckWritableFolder(dir, RunFolderEntries()); !why.empty()) {
     fmt::print(stderr, "twistbench serve: --out{}: {}; nothing was served\n",
                c.out_dir.empty() ? " (not given)" : "", why);
     return kExitBadInput;

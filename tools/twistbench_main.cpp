@@ -77,19 +77,24 @@ void PrintSummary(const tb::Scenario& sc, const tb::RunResult& r,
              std::filesystem::proximate(dir).string());
 }
 
-// the run's snapshots (after its outputs, from its rows): never changes the run's exit code
-void TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
-                   const std::filesystem::path& dir, bool quiet) {
-  if (!sc.snapshots) return;
+// The snapshots, plots and page of a run, made in its staged folder `staged` before that takes
+// `dir`'s place: each returns "" or why the set cannot be complete (a file that could not be
+// written). What cannot be made on this machine (no GL or mesh, no matplotlib) is said and
+// skipped. Paths are printed as they will be, under `dir`.
+std::string TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
+                          const std::filesystem::path& staged, const std::filesystem::path& dir,
+                          bool quiet) {
+  if (!sc.snapshots) return {};
   tb::render::Renderer renderer;
   const tb::snapshots::SnapshotsResult shots =
-      tb::snapshots::WriteSnapshots(sc, tb::snapshots::TrackFromRun(result), dir, renderer);
+      tb::snapshots::WriteSnapshots(sc, tb::snapshots::TrackFromRun(result), staged, renderer);
   for (const std::string& skipped : shots.skipped) {
     fmt::print(stderr, "twistbench: no snapshot at {}\n", skipped);
   }
   if (!shots.error.empty()) {
+    if (shots.write_failed) return fmt::format("snapshots: {}", shots.error);
     fmt::print(stderr, "no snapshots: {}\n", shots.error);
-    if (shots.files.empty()) return;
+    if (shots.files.empty()) return {};
   }
   if (!quiet) {
     fmt::print("  snapshots: {}/ ({} image{}, camera {}, {}x{})\n",
@@ -97,35 +102,40 @@ void TakeSnapshots(const tb::Scenario& sc, const tb::RunResult& result,
                shots.files.size() == 1 ? "" : "s", tb::snapshots::CameraName(sc.snapshots->camera),
                sc.snapshots->size_px[0], sc.snapshots->size_px[1]);
   }
+  return {};
 }
 
-// the run's plots (tools/plot_run.py): never changes the run's exit code
-void MakePlots(const std::filesystem::path& dir, bool quiet) {
+// the run's plots (tools/plot_run.py)
+std::string MakePlots(const std::filesystem::path& staged, const std::filesystem::path& dir,
+                      bool quiet) {
   std::string why;
   const std::filesystem::path script = tb::plots::PlotScript("plot_run.py", why);
   tb::plots::PlotResult plots;
+  plots.unavailable = true;
   if (why.empty()) {
-    plots = tb::plots::PlotRun(script, dir);
+    plots = tb::plots::PlotRun(script, staged);
     why = plots.why;
   }
   if (!plots.ok) {
+    if (!plots.unavailable) return fmt::format("plots: {}", why);
     fmt::print(stderr, "no plots: {}\n", why);
-    return;
+    return {};
   }
   if (!quiet) {
-    fmt::print("  plots: {}/ ({} files)\n", std::filesystem::proximate(plots.dir).string(),
+    fmt::print("  plots: {}/ ({} files)\n", std::filesystem::proximate(dir / "plots").string(),
                plots.files);
   }
+  return {};
 }
 
-// the run's page (report.html, after its plots and snapshots): never changes the run's exit code
-void MakeReport(const std::filesystem::path& dir, bool quiet) {
-  const tb::report::ReportResult r = tb::report::WriteReport(dir);
-  if (!r.error.empty()) {
-    fmt::print(stderr, "no report: {}\n", r.error);
-  } else if (!quiet) {
-    fmt::print("  report: {}\n", std::filesystem::proximate(r.file).string());
-  }
+// the run's page (report.html, after its plots and snapshots)
+std::string MakeReport(const std::filesystem::path& staged, const std::filesystem::path& dir,
+                       bool quiet) {
+  const tb::report::ReportResult r = tb::report::WriteReport(staged);
+  if (!r.error.empty()) return fmt::format("report: {}", r.error);
+  if (!quiet)
+    fmt::print("  report: {}\n", std::filesystem::proximate(dir / "report.html").string());
+  return {};
 }
 
 int Run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
@@ -142,9 +152,9 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
                                     : !sc.output.dir.empty()
                                         ? sc.output.dir
                                         : std::filesystem::path("runs") / sc.name;
-  // the folder is replaced as a whole by the run's outputs: refuse one that is not a run's
-  // before running, not after
-  if (std::string why = tb::CheckReplaceableFolder(dir, tb::RunFolderEntries()); !why.empty()) {
+  // the folder is replaced as a whole by the run's outputs: refuse one that is not a run's, or
+  // one that cannot be written, before running, not after
+  if (std::string why = tb::CheckWritableFolder(dir, tb::RunFolderEntries()); !why.empty()) {
     fmt::print(stderr, "twistbench: {}: {}\n", out.empty() ? "output.dir" : "--out", why);
     return kExitBadInput;
   }
@@ -156,14 +166,24 @@ int Run(const std::string& file, const std::string& out, const std::vector<std::
     result.status = tb::RunStatus::kFailed;
     result.reason = fmt::format("exception: {}", e.what());
   }
-  if (std::string err = tb::WriteRunOutputs(dir, sc, loaded.effective_yaml, result); !err.empty()) {
+  // every output is made in a staged folder that takes dir's place only once all are there: a
+  // run that cannot write one of them (a full disk) leaves the earlier run's folder as it was
+  tb::StagedFolder staged;
+  std::string err = staged.Open(dir, tb::RunFolderEntries());
+  if (err.empty()) err = tb::WriteRunFiles(staged.path(), sc, loaded.effective_yaml, result);
+  if (!err.empty()) {
     fmt::print(stderr, "twistbench: {}\n", err);
     return kExitRunFailed;
   }
   if (!quiet) PrintSummary(sc, result, dir);
-  TakeSnapshots(sc, result, dir, quiet);
-  if (!no_plots) MakePlots(dir, quiet);
-  if (!no_report) MakeReport(dir, quiet);
+  if (err.empty()) err = TakeSnapshots(sc, result, staged.path(), dir, quiet);
+  if (err.empty() && !no_plots) err = MakePlots(staged.path(), dir, quiet);
+  if (err.empty() && !no_report) err = MakeReport(staged.path(), dir, quiet);
+  if (err.empty()) err = staged.Commit();
+  if (!err.empty()) {
+    fmt::print(stderr, "twistbench: {}; nothing was written, {} is as it was\n", err, dir.string());
+    return kExitRunFailed;
+  }
   return result.status == tb::RunStatus::kOk ? kExitOk : kExitRunFailed;
 }
 

@@ -1,6 +1,7 @@
 #include "sim/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>  // kill
 #include <stdio.h>   // renameat2, RENAME_EXCHANGE
 #include <stdlib.h>  // mkdtemp
 #include <sys/stat.h>
@@ -9,7 +10,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -35,6 +38,19 @@ std::filesystem::path FolderPath(const std::filesystem::path& dir) {
   std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal();
   if (!p.has_filename() && p.has_parent_path() && p != p.root_path()) p = p.parent_path();
   return p;
+}
+
+// "" when a file can be made in `folder`, else why not (as root, access() says yes to a
+// read-only place, so a file is made there and removed)
+std::string CannotWriteIn(const std::filesystem::path& folder) {
+  std::string probe = (folder / ".twistbench_probe_XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    return fmt::format("cannot make a file in {}: {}", folder.string(), std::strerror(errno));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return {};
 }
 
 }  // namespace
@@ -68,43 +84,107 @@ std::string CheckReplaceableFolder(const std::filesystem::path& dir,
   return {};
 }
 
-std::string WriteFolderAtomically(const std::filesystem::path& dir,
-                                  const std::vector<NamedContent>& files,
-                                  const std::vector<std::string>& replaceable) {
+std::string FolderKindOf(const std::filesystem::path& dir) {
+  std::ifstream in(dir / kFolderKindFile);
+  std::string word;
+  if (!(in >> word)) return {};
+  return word;
+}
+
+std::string CheckFolderKind(const std::filesystem::path& dir, std::string_view kind,
+                            const std::vector<std::string>& writes) {
+  namespace fs = std::filesystem;
+  const std::string said = FolderKindOf(dir);
+  if (said == kind) return {};
+  if (!said.empty()) {
+    return fmt::format("{} holds a {}'s outputs ({} says so), not a {}'s: choose another --out",
+                       dir.string(), said, (dir / kFolderKindFile).string(), kind);
+  }
+  // unmarked: empty, or what an earlier version's folder of this kind held (a temporary of a
+  // killed writer, .NAME.PID.N.tmp, among it)
+  std::error_code ec;
+  std::vector<std::string> foreign;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool temporary = name.front() == '.' && entry.path().extension() == ".tmp";
+    if (!temporary && name != ".lock" &&
+        std::find(writes.begin(), writes.end(), name) == writes.end()) {
+      foreign.push_back(name);
+    }
+  }
+  if (ec) return fmt::format("cannot read {}: {}", dir.string(), ec.message());
+  if (foreign.empty()) return {};
+  std::sort(foreign.begin(), foreign.end());
+  return fmt::format(
+      "{} holds {}, which no {} writes: refusing to take the folder; choose another --out",
+      dir.string(), foreign.front(), kind);
+}
+
+StagedFolder::~StagedFolder() {
+  if (!fresh_.empty() && !committed_) {
+    std::error_code ec;
+    std::filesystem::remove_all(fresh_, ec);
+  }
+}
+
+std::string StagedFolder::Open(const std::filesystem::path& dir,
+                               const std::vector<std::string>& replaceable) {
   namespace fs = std::filesystem;
   if (std::string why = CheckReplaceableFolder(dir, replaceable); !why.empty()) return why;
-  const fs::path path = FolderPath(dir);
-  const fs::path parent = path.parent_path();
+  target_ = FolderPath(dir);
+  const fs::path parent = target_.parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) return fmt::format("cannot create {}: {}", parent.string(), ec.message());
-  // the new set, whole and on disk, in a folder of its own beside dir
-  std::string hidden = ".";
-  hidden += path.filename().string();
-  hidden += ".new-XXXXXX";
-  std::string pattern = (parent / hidden).string();
-  if (::mkdtemp(pattern.data()) == nullptr) return Why("cannot create a folder beside", path);
-  const fs::path fresh = pattern;
-  const auto give_up = [&](std::string why) {
-    fs::remove_all(fresh, ec);
-    return why;
-  };
-  if (::chmod(fresh.c_str(), 0755) != 0) return give_up(Why("cannot set the mode of", fresh));
-  for (const auto& [name, content] : files) {
-    if (std::string err = WriteFileAtomically(fresh / name, content); !err.empty()) {
-      return give_up(err);
+  // what a process killed while staging this folder left beside it (.NAME.new-PID-XXXXXX, or
+  // .NAME.new-XXXXXX from before the pid was in the name) goes, unless that process lives
+  const std::string prefix = fmt::format(".{}.new-", target_.filename().string());
+  for (const fs::directory_entry& entry : fs::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dash = rest.find('-');
+    if (dash != std::string::npos) {
+      const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+      if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
     }
+    std::error_code ignored;
+    fs::remove_all(entry.path(), ignored);
   }
-  // in dir's place in one step: a rename onto nothing, else an exchange with the old folder
-  if (::rename(fresh.c_str(), path.c_str()) != 0) {
-    if (errno != EEXIST && errno != ENOTEMPTY) return give_up(Why("cannot rename to", path));
-    if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, path.c_str(), RENAME_EXCHANGE) != 0) {
-      return give_up(Why("cannot replace", path));
-    }
-    fs::remove_all(fresh, ec);  // now the old set
-  }
-  SyncFolder(parent);
+  std::string pattern = (parent / fmt::format("{}{}-XXXXXX", prefix, ::getpid())).string();
+  if (::mkdtemp(pattern.data()) == nullptr) return Why("cannot create a folder beside", target_);
+  fresh_ = pattern;
+  if (::chmod(fresh_.c_str(), 0755) != 0) return Why("cannot set the mode of", fresh_);
   return {};
+}
+
+std::string StagedFolder::Commit() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // in the folder's place in one step: a rename onto nothing, else an exchange with the old one
+  if (::rename(fresh_.c_str(), target_.c_str()) != 0) {
+    if (errno != EEXIST && errno != ENOTEMPTY) return Why("cannot rename to", target_);
+    if (::renameat2(AT_FDCWD, fresh_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
+      return Why("cannot replace", target_);
+    }
+    fs::remove_all(fresh_, ec);  // now the old set
+  }
+  committed_ = true;
+  SyncFolder(target_.parent_path());
+  return {};
+}
+
+std::string WriteFolderAtomically(const std::filesystem::path& dir,
+                                  const std::vector<NamedContent>& files,
+                                  const std::vector<std::string>& replaceable) {
+  StagedFolder staged;
+  if (std::string why = staged.Open(dir, replaceable); !why.empty()) return why;
+  for (const auto& [name, content] : files) {
+    if (std::string err = WriteFileAtomically(staged.path() / name, content); !err.empty()) {
+      return err;
+    }
+  }
+  return staged.Commit();
 }
 
 std::string CheckWritableFile(const std::filesystem::path& path) {
@@ -136,15 +216,45 @@ std::string CheckWritableFile(const std::filesystem::path& path) {
   if (!fs::is_directory(fst)) {
     return fmt::format("cannot write {}: {} is not a folder", path.string(), shown.string());
   }
-  // as root, access() says yes to a read-only place, so a file is made there and removed
-  std::string probe = (shown / ".twistbench_probe_XXXXXX").string();
-  const int fd = ::mkstemp(probe.data());
-  if (fd < 0) {
-    return fmt::format("cannot write {}: cannot make a file in {}: {}", path.string(),
-                       shown.string(), std::strerror(errno));
+  if (std::string why = CannotWriteIn(shown); !why.empty()) {
+    return fmt::format("cannot write {}: {}", path.string(), why);
   }
-  ::close(fd);
-  ::unlink(probe.c_str());
+  return {};
+}
+
+std::string CheckWritableFolder(const std::filesystem::path& dir,
+                                const std::vector<std::string>& replaceable) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) return "the folder name is empty";
+  std::error_code ec;
+  // the folder itself, or the nearest folder above it that exists (the ones between are made)
+  fs::path existing = dir;
+  fs::file_status st = fs::status(existing, ec);
+  while (st.type() == fs::file_type::not_found && existing != ".") {
+    const fs::path parent = existing.parent_path();
+    existing = parent.empty() || parent == existing ? fs::path(".") : parent;
+    st = fs::status(existing, ec);
+  }
+  if (st.type() == fs::file_type::none || st.type() == fs::file_type::not_found) {
+    return fmt::format("cannot reach {}: {}", existing.string(), ec.message());
+  }
+  if (existing != dir) {
+    if (!fs::is_directory(st)) {
+      return fmt::format("cannot create {}: {} is not a folder", dir.string(), existing.string());
+    }
+    if (std::string why = CannotWriteIn(existing); !why.empty()) {
+      return fmt::format("cannot create {}: {}", dir.string(), why);
+    }
+    return {};
+  }
+  // an existing path: a folder of the same kind (or an empty one), in a folder that takes a
+  // new one beside it
+  if (std::string why = CheckReplaceableFolder(dir, replaceable); !why.empty()) return why;
+  fs::path path = fs::absolute(dir, ec).lexically_normal();
+  if (!path.has_filename() && path.has_parent_path()) path = path.parent_path();
+  for (const fs::path& folder : {path, path.parent_path()}) {
+    if (std::string why = CannotWriteIn(folder); !why.empty()) return why;
+  }
   return {};
 }
 

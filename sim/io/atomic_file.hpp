@@ -34,6 +34,53 @@ using NamedContent = std::pair<std::string, std::string>;
 std::string CheckReplaceableFolder(const std::filesystem::path& dir,
                                    const std::vector<std::string>& replaceable);
 
+/// Empty when WriteFolderAtomically(dir, ..., replaceable) can be expected to succeed: `dir` is
+/// not empty; when it exists, CheckReplaceableFolder() passes and a file can be made in it and
+/// in the folder above (where the new set is made); when it does not, the nearest existing path
+/// above it is a folder in which a file can be made. Else why not, naming the path. Checked
+/// before a run or a served session whose outputs go to `dir`, so a bad folder loses nothing.
+std::string CheckWritableFolder(const std::filesystem::path& dir,
+                                const std::vector<std::string>& replaceable);
+
+/// The file in an output folder that says which command's outputs it holds: one word, `run`,
+/// `batch` or `tune`, written by the command that made the folder.
+inline constexpr const char* kFolderKindFile = ".twistbench-kind";
+
+/// The kind `dir`'s kFolderKindFile says ("" when it has none or it cannot be read).
+std::string FolderKindOf(const std::filesystem::path& dir);
+
+/// Empty when a command that writes outputs of `kind` may take `dir` (which exists): its
+/// kFolderKindFile says `kind`; or it has none and holds nothing but what such a command
+/// `writes` (an earlier version's folder of this kind, or an empty one), its `.lock` and
+/// temporaries. Else why not, naming the folder's kind or the first entry (by name) that no
+/// such folder has.
+std::string CheckFolderKind(const std::filesystem::path& dir, std::string_view kind,
+                            const std::vector<std::string>& writes);
+
+/// A new set of files for a folder: written into a fresh folder beside it (path()), flushed,
+/// then put in its place in one step by Commit() (a rename, or an atomic exchange with the
+/// existing folder, whose old contents are then removed). Until then the folder is as it was;
+/// a set never committed is removed with this object.
+class StagedFolder {
+ public:
+  StagedFolder() = default;
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  ~StagedFolder();
+  /// Refuses as CheckReplaceableFolder(dir, replaceable) does, removes what a killed process
+  /// left staged beside `dir`, and makes the fresh folder. Empty on success, else why not.
+  std::string Open(const std::filesystem::path& dir, const std::vector<std::string>& replaceable);
+  /// Where the new set is written.
+  const std::filesystem::path& path() const { return fresh_; }
+  /// Puts the set in the folder's place. Empty on success, else why not (the folder as it was).
+  std::string Commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path fresh_;
+  bool committed_ = false;
+};
+
 /// Writes `files` into a fresh folder beside `dir`, flushed to disk, then puts that folder in
 /// `dir`'s place in one step (a rename, or an atomic exchange with an existing `dir`, whose old
 /// contents are then removed), so that a reader finds in `dir` the whole old set or the whole

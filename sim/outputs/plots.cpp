@@ -79,6 +79,7 @@ PlotResult PlotRun(const fs::path& script, const fs::path& run_dir) {
   if (spawned != 0) {
     close(pipe_fds[0]);
     result.why = fmt::format("cannot run {}: {}", python, std::strerror(spawned));
+    result.unavailable = true;
     return result;
   }
 
@@ -110,6 +111,7 @@ PlotResult PlotRun(const fs::path& script, const fs::path& run_dir) {
     constexpr std::string_view kPrefix = "no plots: ";
     const std::size_t at = message.find(kPrefix);
     result.why = at == std::string::npos ? message : message.substr(at + kPrefix.size());
+    result.unavailable = true;
     return result;
   }
   result.why = WIFEXITED(status) ? fmt::format("{} exited with {}: {}", script.filename().string(),

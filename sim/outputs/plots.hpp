@@ -13,6 +13,9 @@ struct PlotResult {
   std::filesystem::path dir;  ///< RUN_DIR/plots
   int files = 0;              ///< PNG files in `dir` when ok
   std::string why;            ///< when not ok: e.g. "matplotlib is not available to ..."
+  /// when not ok: the plots cannot be made here (no Python, no matplotlib, no script), as
+  /// against a script that ran and failed (a full disk)
+  bool unavailable = false;
 };
 
 /// A plot script by file name (plot_run.py, plot_study.py): in `share/twistbench/tools/` beside

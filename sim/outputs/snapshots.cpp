@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "render/image.hpp"
 #include "sim/io/csv.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/yaml_tree.hpp"
@@ -360,7 +361,11 @@ tbr::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vector2
 
 std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
                            const std::vector<TrackRow>& rows, double t_s, const SnapshotSpec& view,
-                           const fs::path& png_path, tbr::Renderer& renderer) {
+                           const fs::path& png_path, tbr::Renderer& renderer, bool* write_failed) {
+  const auto cannot_write = [&](std::string why) {
+    if (write_failed != nullptr) *write_failed = true;
+    return why;
+  };
   const std::optional<std::size_t> row = NearestRow(rows, t_s, scenario.controller.period_s);
   if (!row) {
     if (rows.empty()) return "the log has no rows";
@@ -370,14 +375,22 @@ std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Ve
   const tbr::Scene scene = BuildScene(scenario, desired, rows, *row, view, MeshPath(scenario));
   std::error_code ec;
   if (!png_path.parent_path().empty()) fs::create_directories(png_path.parent_path(), ec);
-  if (ec) return fmt::format("cannot create {}: {}", png_path.parent_path().string(), ec.message());
+  if (ec) {
+    return cannot_write(
+        fmt::format("cannot create {}: {}", png_path.parent_path().string(), ec.message()));
+  }
   // llvmpipe draws thin lines slightly differently in a context's very first frame: that frame
   // is drawn and dropped, so an image depends on its scene alone and `twistbench render`
   // reproduces a run's snapshot pixel for pixel
   if (renderer.gl_description().empty()) {
     if (std::string error = renderer.Render(scene).error; !error.empty()) return error;
   }
-  return renderer.RenderToPng(scene, png_path).error;
+  const tbr::RenderResult image = renderer.Render(scene);
+  if (!image.ok()) return image.error;
+  if (std::string error = tbr::WritePng(image.image, png_path); !error.empty()) {
+    return cannot_write(std::move(error));
+  }
+  return {};
 }
 
 SnapshotsResult WriteSnapshots(const Scenario& scenario, const std::vector<TrackRow>& rows,
@@ -394,7 +407,8 @@ SnapshotsResult WriteSnapshots(const Scenario& scenario, const std::vector<Track
       continue;
     }
     const fs::path file = dir / SnapshotFileName(t, spec.camera);
-    if (std::string error = RenderSnapshot(scenario, desired, rows, t, spec, file, renderer);
+    if (std::string error =
+            RenderSnapshot(scenario, desired, rows, t, spec, file, renderer, &result.write_failed);
         !error.empty()) {
       result.error = std::move(error);
       return result;

@@ -72,16 +72,21 @@ render::Scene BuildScene(const Scenario& scenario, const std::vector<Eigen::Vect
                          const SnapshotSpec& view, const std::filesystem::path& mesh);
 
 /// Renders the row nearest to `t_s` into `png_path`. Returns an empty string or the reason
-/// there is no image ("render: mesh FILE: no such file", "t = 80 s is outside the log ...").
+/// there is no image ("render: mesh FILE: no such file", "t = 80 s is outside the log ...");
+/// `write_failed`, when given, is set when the reason is the file that could not be written.
 std::string RenderSnapshot(const Scenario& scenario, const std::vector<Eigen::Vector2d>& desired,
                            const std::vector<TrackRow>& rows, double t_s, const SnapshotSpec& view,
-                           const std::filesystem::path& png_path, render::Renderer& renderer);
+                           const std::filesystem::path& png_path, render::Renderer& renderer,
+                           bool* write_failed = nullptr);
 
 /// What WriteSnapshots did.
 struct SnapshotsResult {
   std::vector<std::filesystem::path> files;  ///< written, in time order
   std::vector<std::string> skipped;          ///< times past the end of a run that ended early
   std::string error;                         ///< why the rest were not written (empty: none)
+  /// the error is a file that could not be written (a full disk), not a scene that could not
+  /// be drawn (no mesh, no GL)
+  bool write_failed = false;
 };
 
 /// Writes every snapshot of `scenario.snapshots` into `run_dir`/snapshots/. Stops at the first

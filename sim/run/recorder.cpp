@@ -148,17 +148,29 @@ std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result)
 
 const std::vector<std::string>& RunFolderEntries() {
   static const std::vector<std::string> names = {"scenario.yaml", "log.csv", "metrics.json",
-                                                 "snapshots",     "plots",   "report.html"};
+                                                 "snapshots",     "plots",   "report.html",
+                                                 kFolderKindFile};
   return names;
+}
+
+std::string WriteRunFiles(const std::filesystem::path& staged, const Scenario& scenario,
+                          const std::string& effective_yaml, const RunResult& result) {
+  const NamedContent files[] = {{"scenario.yaml", effective_yaml},
+                                {"log.csv", FormatLogCsv(result)},
+                                {"metrics.json", FormatMetricsJson(scenario, result)},
+                                {kFolderKindFile, "run\n"}};
+  for (const auto& [name, content] : files) {
+    if (std::string err = WriteFileAtomically(staged / name, content); !err.empty()) return err;
+  }
+  return {};
 }
 
 std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
                             const std::string& effective_yaml, const RunResult& result) {
-  return WriteFolderAtomically(dir,
-                               {{"scenario.yaml", effective_yaml},
-                                {"log.csv", FormatLogCsv(result)},
-                                {"metrics.json", FormatMetricsJson(scenario, result)}},
-                               RunFolderEntries());
+  StagedFolder staged;
+  std::string err = staged.Open(dir, RunFolderEntries());
+  if (err.empty()) err = WriteRunFiles(staged.path(), scenario, effective_yaml, result);
+  return err.empty() ? staged.Commit() : err;
 }
 
 }  // namespace twistbench

@@ -34,10 +34,12 @@ std::string FormatLogCsv(const RunResult& result);
 std::string FormatMetricsJson(const Scenario& scenario, const RunResult& result);
 
 /// What a run's folder holds: scenario.yaml, log.csv, metrics.json, snapshots/, plots/,
-/// report.html. A folder with anything else in it is not a run's, and is never replaced by one.
+/// report.html and kFolderKindFile (`run`). A folder with anything else in it is not a run's,
+/// and is never replaced by one.
 const std::vector<std::string>& RunFolderEntries();
 
-/// Writes log.csv, metrics.json and scenario.yaml (the effective scenario) as one set: into a
+/// Writes log.csv, metrics.json, scenario.yaml (the effective scenario) and the folder's kind
+/// as one set: into a
 /// fresh folder that then takes `dir`'s place at once (WriteFolderAtomically), so `dir` holds
 /// this run or the one before, never a mix; an earlier run's snapshots, plots and report go
 /// with it.
@@ -45,5 +47,10 @@ const std::vector<std::string>& RunFolderEntries();
 /// refused. Returns an empty string on success, else what went wrong.
 std::string WriteRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
                             const std::string& effective_yaml, const RunResult& result);
+
+/// The files WriteRunOutputs() writes, into the staged folder `staged` (StagedFolder::path()),
+/// for a caller that adds its snapshots, plots and page before committing the set.
+std::string WriteRunFiles(const std::filesystem::path& staged, const Scenario& scenario,
+                          const std::string& effective_yaml, const RunResult& result);
 
 }  // namespace twistbench

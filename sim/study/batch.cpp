@@ -411,7 +411,7 @@ std::optional<int> Finish(const StudySpec& study, const std::filesystem::path& d
     for (std::size_t i = 0; i < g.point.size(); ++i) {
       where += fmt::format("{}{}={}", i ? ", " : "", columns[4 + i], g.point[i]);
     }
-    md += fmt::format("| {} | {} | {} | {:.0f} % | {} |", g.controller,
+    md += fmt::format("| {} | {} | {} | {:.0f} % | {} |", MarkdownCell(g.controller),
                       MarkdownCell(where.empty() ? "all" : where), g.runs,
                       100.0 * j["success_rate"].get<double>(), g.flagged);
     for (const std::string& m : shown) {
@@ -651,7 +651,12 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
 
   FolderLock lock;
   std::string why;
-  if (!lock.MakeAndTake(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
+  if (!lock.MakeAndTake(options.out_dir, "batch",
+                        {"journal.csv", "fingerprint.txt", "results.csv", "summary.json",
+                         "summary.md", "plots", "report.html"},
+                        why)) {
+    return fail(StudyOutcome::kBadInput, why);
+  }
   Journal journal(
       [&](std::string_view text, std::map<int, std::string>& rows, std::string& reason) {
         return ReadRows(study, all, text, options.shard_index, options.shard_count, rows, reason);
@@ -695,7 +700,7 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
     progress.last = last;
     options.progress(progress);
   };
-  ParallelFor(todo.size(), options.jobs, options.cancel, [&](std::size_t i) {
+  const PoolRun pool = ParallelFor(todo.size(), options.jobs, options.cancel, [&](std::size_t i) {
     const RunSpec& r = *todo[i];
     RunResult result;
     std::string status, reason;
@@ -720,6 +725,13 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
   });
   report(true);
   out.done = done.size();
+  // fewer threads change nothing of the results, only the time they took
+  if (pool.started < pool.asked) {
+    out.messages.push_back(
+        fmt::format("ran on {} of the {} threads -j asked for: the system "
+                    "would start no more ({})",
+                    pool.started, pool.asked, pool.why));
+  }
   if (write_error) {
     return fail(StudyOutcome::kWriteError,
                 fmt::format("cannot append to {}", (options.out_dir / "journal.csv").string()));

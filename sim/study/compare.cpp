@@ -442,8 +442,8 @@ namespace {
 // an earlier comparison's draws folder emptied of what a batch writes, or why it cannot be
 std::string ClearDrawsFolder(const std::filesystem::path& dir) {
   static const std::set<std::string> kBatchFiles = {
-      "journal.csv",  "fingerprint.txt", ".lock",          "results.csv",
-      "summary.json", "summary.md",      "journal.csv.tmp"};
+      "journal.csv",  "fingerprint.txt", ".lock",           "results.csv",
+      "summary.json", "summary.md",      "journal.csv.tmp", kFolderKindFile};
   std::error_code ec;
   if (!std::filesystem::exists(dir, ec)) return "";
   if (!std::filesystem::is_directory(dir, ec)) {

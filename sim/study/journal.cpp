@@ -22,14 +22,23 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool FolderLock::MakeAndTake(const std::filesystem::path& dir, std::string& why) {
+bool FolderLock::MakeAndTake(const std::filesystem::path& dir, std::string_view kind,
+                             const std::vector<std::string>& writes, std::string& why) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
     why = fmt::format("cannot create {}: {}", dir.string(), ec.message());
     return false;
   }
-  return Take(dir, why);
+  // the kind is read under the lock: two commands never both take an unmarked folder
+  if (!Take(dir, why)) return false;
+  why = CheckFolderKind(dir, kind, writes);
+  if (!why.empty()) return false;
+  if (FolderKindOf(dir) != kind) {
+    why = WriteFileAtomically(dir / kFolderKindFile, std::string(kind) + "\n");
+    if (!why.empty()) return false;
+  }
+  return true;
 }
 
 bool FolderLock::Take(const std::filesystem::path& dir, std::string& why) {

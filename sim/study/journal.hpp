@@ -22,9 +22,12 @@ class FolderLock {
   ~FolderLock();
   /// Takes DIR/.lock; false with `why` when another process holds it or it cannot be made.
   bool Take(const std::filesystem::path& dir, std::string& why);
-  /// Makes `dir` (and its parents) if it is missing, then takes its lock: what a batch and a
-  /// tune do before writing anything there. False with `why` when either fails.
-  bool MakeAndTake(const std::filesystem::path& dir, std::string& why);
+  /// Makes `dir` (and its parents) if it is missing, takes its lock, and marks it as a folder
+  /// of `kind` ("batch", "tune"): what a batch and a tune do before writing anything there. A
+  /// folder of another kind, or one holding what such a command never `writes`, is refused
+  /// (CheckFolderKind). False with `why` when any of it fails.
+  bool MakeAndTake(const std::filesystem::path& dir, std::string_view kind,
+                   const std::vector<std::string>& writes, std::string& why);
 
  private:
   int fd_ = -1;

@@ -1,14 +1,16 @@
 #include "sim/study/pool.hpp"
 
 #include <algorithm>
+#include <system_error>
 #include <thread>
 #include <vector>
 
 namespace twistbench {
 
-void ParallelFor(std::size_t count, int jobs, const std::atomic<bool>* cancel,
-                 const std::function<void(std::size_t)>& task) {
-  const std::size_t threads = std::min<std::size_t>(
+PoolRun ParallelFor(std::size_t count, int jobs, const std::atomic<bool>* cancel,
+                    const std::function<void(std::size_t)>& task) {
+  PoolRun run;
+  run.asked = std::min<std::size_t>(
       std::max<std::size_t>(1, count),
       jobs > 0 ? static_cast<std::size_t>(jobs)
                : std::max<std::size_t>(1, std::thread::hardware_concurrency()));
@@ -21,8 +23,25 @@ void ParallelFor(std::size_t count, int jobs, const std::atomic<bool>* cancel,
     }
   };
   std::vector<std::thread> pool;
-  for (std::size_t k = 0; k < threads; ++k) pool.emplace_back(worker);
+  pool.reserve(run.asked);
+  bool short_of_threads = false;
+  for (std::size_t k = 0; k < run.asked; ++k) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      run.why = e.what();
+      short_of_threads = true;
+      break;
+    }
+  }
+  run.started = pool.size();
+  // short of threads, this one works too (with none started it does all the work)
+  if (short_of_threads) {
+    ++run.started;
+    worker();
+  }
   for (std::thread& t : pool) t.join();
+  return run;
 }
 
 }  // namespace twistbench

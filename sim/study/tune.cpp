@@ -801,7 +801,11 @@ TuneResult RunTune(const TuneSpec& tune, const TuneOptions& options) {
   };
   FolderLock lock;
   std::string why;
-  if (!lock.MakeAndTake(options.out_dir, why)) return fail(StudyOutcome::kBadInput, why);
+  if (!lock.MakeAndTake(options.out_dir, "tune",
+                        {"history.csv", "fingerprint.txt", "best.yaml", "plots", "report.html"},
+                        why)) {
+    return fail(StudyOutcome::kBadInput, why);
+  }
 
   // the history so far: this tune's only if what it depends on is the same (fingerprint.txt)
   const std::vector<Aggregate> used = UsedAggregates(tune);

@@ -58,3 +58,42 @@ def test_a_missing_file_is_a_scenario_error(tmp_path):
 def test_overrides_must_not_be_a_bare_string():
     with pytest.raises(TypeError):
         twistbench.load_scenario(SCENARIOS / "paper_path.yaml", overrides="duration_s=20")
+
+
+def test_text_that_cannot_be_carried_is_refused_not_cut():
+    # a NUL byte would cut the path short (it once loaded paper_path.yaml); a lone surrogate has
+    # no UTF-8 form
+    for bad in (str(SCENARIOS / "paper_path.yaml") + "\0junk", str(SCENARIOS / "paper\udc80.yaml")):
+        with pytest.raises(ValueError, match=r"path: (holds a NUL byte|not valid text)"):
+            twistbench.load_scenario(bad)
+    path = SCENARIOS / "paper_path.yaml"
+    with pytest.raises(ValueError, match=r"overrides\[name\]: holds a NUL byte"):
+        twistbench.load_scenario(path, overrides={"name": "a\0b"})
+    with pytest.raises(ValueError, match=r"overrides: an item: not valid text"):
+        twistbench.load_scenario(path, overrides=["name=\udcff"])
+    with pytest.raises(ValueError, match=r"expected a key path: keys joined by '.'"):
+        twistbench.load_scenario(path, overrides={"name=x": "y"})
+
+
+def test_an_override_value_is_a_single_value_and_a_key_path_is_bounded():
+    path = SCENARIOS / "paper_path.yaml"
+    deep = []
+    deep.append(deep)  # a list holding itself once recursed until the interpreter died
+    for value in (deep, [[[[1]]]], {"a": 1}, None):
+        with pytest.raises(TypeError, match=r"a single value \(bool, int, float or str\)"):
+            twistbench.load_scenario(path, overrides={"controller.ke": value})
+    with pytest.raises(ValueError, match="a key path has at most 1000 characters"):
+        twistbench.load_scenario(path, overrides={".".join(["a"] * 100000): 1})
+    with pytest.raises(twistbench.ScenarioError, match="a key path has at most 32 keys"):
+        twistbench.load_scenario(path, overrides=[".".join(["a"] * 40) + "=1"])
+
+
+def test_what_the_loader_refuses_is_a_scenario_error_not_an_abort(tmp_path):
+    # inputs that once passed the loader and tripped an assertion, killing the interpreter
+    with pytest.raises(twistbench.ScenarioError, match="at least 0.001 m apart"):
+        twistbench.load_scenario(SCENARIOS / "paper_path.yaml",
+                                 overrides={"reference.waypoints_m[1][0]": 1e-200,
+                                            "reference.waypoints_m[1][1]": 0})
+    with pytest.raises(twistbench.ScenarioError, match="chassis's mass"):
+        twistbench.load_scenario(SCENARIOS / "paper_path_bullet.yaml",
+                                 overrides={"parameter_errors.mass.relative": -0.9})

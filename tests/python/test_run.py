@@ -88,6 +88,14 @@ def test_out_refuses_a_folder_that_is_not_a_runs(tmp_path):
     assert (tmp_path / "precious.txt").read_text() == "keep me"
 
 
+def test_out_that_cannot_be_written_is_refused_before_the_run(tmp_path):
+    # an empty path, a place that takes no file: refused before simulating, not after
+    for out, why in (("", "out: the folder name is empty"),
+                     ("/proc/twistbench_out", "out: cannot create /proc/twistbench_out")):
+        with pytest.raises(ValueError, match=why):
+            twistbench.run(SCENARIOS / "paper_path.yaml", {"duration_s": 20}, out=out)
+
+
 def test_to_pandas(paper_run):
     pd = pytest.importorskip("pandas")
     df = paper_run.to_pandas()

@@ -255,6 +255,57 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
   EXPECT_EQ(RunCli("serve " + kPaper + " --speed nan").exit_code, 2);
 }
 
+// run, batch and tune folders each say what they are (.twistbench-kind): each command refuses
+// a folder of another kind, or one holding what it does not write, before writing anything
+// there, and --resume still takes a folder of its own kind
+TEST_F(CliTest, EachCommandTakesOnlyAFolderOfItsOwnKind) {
+  const fs::path data = fs::path(TWISTBENCH_SOURCE_DIR) / "tests" / "data" / "tune";
+  const std::string tune = "tune " + (data / "initial_pose.yaml").string() + " -j 2 -q --out ";
+  const std::string batch = "batch " + (data / "line_study.yaml").string() + " -j 2 -q --out ";
+  const fs::path run = dir_ / "run", study = dir_ / "study", tuned = dir_ / "tuned";
+  ASSERT_EQ(
+      RunCli("run -q --no-plots " + (data / "line_ideal.yaml").string() + " --out " + run.string())
+          .exit_code,
+      0);
+  ASSERT_EQ(RunCli(batch + study.string()).exit_code, 0);
+  ASSERT_EQ(RunCli(tune + tuned.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(run / ".twistbench-kind"), "run\n");
+  EXPECT_EQ(ReadFile(study / ".twistbench-kind"), "batch\n");
+  EXPECT_EQ(ReadFile(tuned / ".twistbench-kind"), "tune\n");
+  const std::string study_fingerprint = ReadFile(study / "fingerprint.txt");
+  const std::string tune_fingerprint = ReadFile(tuned / "fingerprint.txt");
+
+  const auto refused = [&](const std::string& command, const std::string& why) {
+    const CliResult r = RunCli(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find(why), std::string::npos) << command << "\n" << r.output;
+  };
+  refused(batch + tuned.string(), tuned.string() + " holds a tune's outputs (" +
+                                      (tuned / ".twistbench-kind").string() +
+                                      " says so), not a batch's: choose another --out");
+  refused(batch + run.string(), "holds a run's outputs");
+  refused(tune + study.string(), "holds a batch's outputs");
+  refused(tune + run.string(), "holds a run's outputs");
+  refused("run -q " + kPaper + " --out " + study.string(), "which no earlier output there would");
+  // a folder of someone else's: neither takes it
+  const fs::path mine = dir_ / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep";
+  refused(batch + mine.string(),
+          "holds notes.txt, which no batch writes: refusing to take the folder");
+  refused(tune + mine.string(), "holds notes.txt, which no tune writes");
+  EXPECT_EQ(ReadFile(mine / "notes.txt"), "keep");
+  EXPECT_FALSE(fs::exists(mine / "fingerprint.txt"));
+  EXPECT_FALSE(fs::exists(mine / ".twistbench-kind"));
+  // nothing of the folders refused changed
+  EXPECT_EQ(ReadFile(study / "fingerprint.txt"), study_fingerprint);
+  EXPECT_EQ(ReadFile(tuned / "fingerprint.txt"), tune_fingerprint);
+  EXPECT_TRUE(fs::exists(run / "log.csv"));
+  // each kind resumes its own
+  EXPECT_EQ(RunCli(batch + study.string() + " --resume").exit_code, 0);
+  EXPECT_EQ(RunCli(tune + tuned.string() + " --resume").exit_code, 0);
+}
+
 // `twistbench tune` killed with SIGKILL in the middle: --resume replays history.csv (a line cut
 // by the kill is dropped) and ends with the history and best.yaml of a tune never interrupted,
 // byte for byte; a malformed objective is exit 2 at its file:line:col
@@ -435,6 +486,73 @@ TEST_F(CliTest, ARunReplacesAnEarlierRunsFolderWholeAndNothingElse) {
       << r.output;
   EXPECT_EQ(ReadFile(mine / "notes.txt"), "keep");
   EXPECT_FALSE(fs::exists(mine / "log.csv"));
+
+  // a place nothing can be written in is refused before the run too, not after it (/proc takes
+  // no new files, even from root)
+  if (fs::is_directory("/proc")) {
+    const CliResult p = RunCli(run + " --out /proc/twistbench_run");
+    EXPECT_EQ(p.exit_code, 2) << p.output;
+    EXPECT_NE(p.output.find("twistbench: --out: cannot create /proc/twistbench_run: cannot make a "
+                            "file in /proc: "),
+              std::string::npos)
+        << p.output;
+    EXPECT_EQ(p.output.find("log.csv"), std::string::npos) << p.output;
+  }
+}
+
+// a run's outputs are a set: when one cannot be written (here the report, past a file-size
+// limit of 400 blocks, 200 KiB in sh's 512-byte blocks or 400 KiB in bash's, that log.csv fits
+// in) the run exits 1 and the earlier run's folder stays as
+// it was; a run killed by that limit (SIGXFSZ) leaves its staged folder, which the next run
+// into the same folder removes
+TEST_F(CliTest, ARunThatCannotWriteItsOutputsLeavesTheEarlierFolderAsItWas) {
+  const fs::path out = dir_ / "run";
+  const std::string run = "run -q " + kPaper +
+                          " --set duration_s=20 --set metrics.transient_s=0"
+                          " --set snapshots.every_s=4 --out " +
+                          out.string();
+  ASSERT_EQ(RunCli(run).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "report.html"));
+  const std::string log = ReadFile(out / "log.csv");
+  const std::string report = ReadFile(out / "report.html");
+  ASSERT_GT(report.size(), 450u * 1024u);  // the limit below stops it
+  ASSERT_LT(log.size(), 150u * 1024u);     // and not log.csv
+  const auto limited = [&](const std::string& shell) {
+    CliResult r;
+    const std::string cmd = shell + " exec " + std::string(TWISTBENCH_CLI) + " " + run +
+                            " --set controller.type=smc 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+    const int status = pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    return r;
+  };
+  const auto staged = [&] {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind(".run.new-", 0) == 0) names.push_back(name);
+    }
+    return names;
+  };
+  const CliResult full = limited("trap '' XFSZ; ulimit -f 400;");
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(
+      full.output.find("File too large; nothing was written, " + out.string() + " is as it was"),
+      std::string::npos)
+      << full.output;
+  EXPECT_EQ(ReadFile(out / "log.csv"), log);
+  EXPECT_EQ(ReadFile(out / "report.html"), report);
+  EXPECT_TRUE(staged().empty());
+
+  const CliResult killed = limited("ulimit -f 400;");
+  EXPECT_EQ(killed.exit_code, -SIGXFSZ) << killed.output;
+  EXPECT_EQ(ReadFile(out / "log.csv"), log);
+  EXPECT_EQ(staged().size(), 1u);
+  ASSERT_EQ(RunCli(run).exit_code, 0);
+  EXPECT_TRUE(staged().empty());  // the killed run's staged folder is gone
 }
 
 TEST_F(CliTest, RenderReproducesTheInRunSnapshotPixelForPixel) {
@@ -690,8 +808,8 @@ TEST_F(CliTest, ServeRefusesAnUnusableOutBeforeServing) {
   };
   // /proc takes no new files, even from root (who may write in any folder of mode 0500)
   if (fs::is_directory("/proc")) {
-    cases.push_back(
-        {"/proc/twistbench_out", "cannot create /proc/twistbench_out: cannot write in /proc: "});
+    cases.push_back({"/proc/twistbench_out",
+                     "cannot create /proc/twistbench_out: cannot make a file in /proc: "});
   }
   for (const auto& [out, why] : cases) {
     const CliResult r = RunCliWithin(10, "serve " + kPaper + " --port 0 --out " + out.string());
