@@ -40,6 +40,7 @@ struct ServeCommand {
   std::vector<std::string> sets;
   int port = 8101;
   double speed = 1.0;
+  bool lockstep = false;
   double handshake_timeout_s = 10.0;
   double idle_timeout_s = 30.0;
   long max_rows = arcos::kMaxRecordSamples;
@@ -58,8 +59,15 @@ std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
   c->serve->add_option("--port", c->port, "TCP port (0: any free port; default 8101)")
       ->check(CLI::Range(0, 65535));
   c->serve->add_option("--bind", c->bind, "Address to listen on (default 127.0.0.1)");
-  c->serve->add_option("--speed", c->speed, "Simulated seconds per wall-clock second (default 1)")
-      ->check(FinitePositive());
+  CLI::Option* speed =
+      c->serve
+          ->add_option("--speed", c->speed, "Simulated seconds per wall-clock second (default 1)")
+          ->check(FinitePositive());
+  c->serve
+      ->add_flag("--lockstep", c->lockstep,
+                 "No wall clock: after each SIP the robot waits for the client's PULSE, then "
+                 "advances one SIP period (for robot.arcos.clock: lockstep)")
+      ->excludes(speed);
   c->serve
       ->add_option("--out", c->out_dir,
                    "Output folder (default runs/serve_NAME), checked before serving")
@@ -116,6 +124,7 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
   config.bind_address = c.bind;
   config.port = c.port;
   config.speed = c.speed;
+  config.lockstep = c.lockstep;
   config.duration_s = sc.duration_s;
   config.physics_dt_s = 1.0 / sc.physics_rate_hz;
   config.handshake_timeout_s = c.handshake_timeout_s;
@@ -139,8 +148,10 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
     fmt::print(stderr, "twistbench serve: {}\n", st.message);
     return kExitBadInput;
   }
-  std::printf("twistbench serve: listening on %s:%d (ARCOS, %g x real time, %g s from OPEN)\n",
-              c.bind.c_str(), server.port(), c.speed, sc.duration_s);
+  const std::string clock =
+      c.lockstep ? std::string("in lockstep") : fmt::format("{:g} x real time", c.speed);
+  std::printf("twistbench serve: listening on %s:%d (ARCOS, %s, %g s from OPEN)\n", c.bind.c_str(),
+              server.port(), clock.c_str(), sc.duration_s);
   std::fflush(stdout);
 
   // the record: one row per SIP, measured against the scenario's reference as any run

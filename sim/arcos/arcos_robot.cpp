@@ -280,6 +280,21 @@ HalStatus ArcosRobot::DoDeactivate() {
 
 HalStatus ArcosRobot::DoRead(double t_s, SensorState& s) {
   Pump(0.0);
+  // in lockstep the served robot waits: one PULSE for each SIP period up to t's SIP, each
+  // answered by the next SIP (the first SIP is t = 0's)
+  if (config_.lockstep && has_sip_) {
+    const long wanted = std::lround(t_s / config_.sip_period_s);
+    while (fd_ >= 0 && sips_ - 1 < wanted) {
+      const long before = sips_;
+      if (HalStatus st = Send(EncodeCommand(kPulse)); !st.ok) return st;
+      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(config_.timeout_s));
+      while (fd_ >= 0 && sips_ == before && Clock::now() < deadline) {
+        if (!Pump(std::chrono::duration<double>(deadline - Clock::now()).count())) CloseSocket();
+      }
+      if (sips_ == before) break;  // the check below says why
+    }
+  }
   s.t_s = t_s;
   // a dead link shows here, not only at the next write
   const double since = std::chrono::duration<double>(Clock::now() - last_sip_time_).count();

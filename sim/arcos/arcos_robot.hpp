@@ -37,6 +37,11 @@ struct ArcosRobotConfig {
   std::optional<FirmwareLimits> firmware_limits;
   /// the robot's clock in times real time (`robot.arcos.speed`): the runner paces periods to it
   double speed = 1.0;
+  /// against `twistbench serve --lockstep` (`robot.arcos.clock: lockstep`): no pacing; Read(t)
+  /// waits for the SIP of time t, sending a PULSE for each SIP period the served robot is to
+  /// advance (after the command of the period before)
+  bool lockstep = false;
+  double sip_period_s = 0.1;  ///< the robot's SIP period, what lockstep counts SIPs by
 };
 
 class ArcosRobot final : public RobotHardware {
@@ -44,7 +49,7 @@ class ArcosRobot final : public RobotHardware {
   explicit ArcosRobot(ArcosRobotConfig config) : config_(std::move(config)) {}
   ~ArcosRobot() override;
 
-  double WallClockSpeed() const override { return config_.speed; }
+  double WallClockSpeed() const override { return config_.lockstep ? 0.0 : config_.speed; }
 
   /// The SYNC2 reply's robot name, class and subclass (after Configure()).
   const std::string& robot_name() const { return name_; }

@@ -169,6 +169,9 @@ void ArcosServer::ReadClient(double t_s) {
     receiver_.Feed(std::span<const std::uint8_t>(chunk, static_cast<std::size_t>(n)));
     while (auto payload = receiver_.Next()) {
       last_packet_ = Clock::now();
+      if (config_.lockstep && firmware_.open() && !payload->empty() && (*payload)[0] == kPulse) {
+        ++releases_;
+      }
       const bool was_open = firmware_.open();
       for (const Bytes& reply : firmware_.Handle(*payload, t_s, ReportedPose().theta_rad)) {
         Send(reply);
@@ -243,7 +246,7 @@ HalStatus ArcosServer::Serve(const std::function<void(const ServerSample&)>& on_
   while (stop == nullptr || !stop->load()) {
     // wait for a packet, a connection or the next firmware cycle (at most 20 ms)
     int timeout_ms = 20;
-    if (started) {
+    if (started && !config_.lockstep) {
       const auto due = wall0 + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(sim_t() / config_.speed));
       const auto ms =
@@ -263,21 +266,38 @@ HalStatus ArcosServer::Serve(const std::function<void(const ServerSample&)>& on_
     }
     if (!started) continue;
     if (record_full()) break;
-    // catch up with the wall clock, one firmware cycle at a time (at most 1 s of it per pass)
-    const double target_s =
-        config_.speed * std::chrono::duration<double>(Clock::now() - wall0).count();
-    const long max_cycles = std::max(1L, std::lround(1.0 / cycle_s));
-    for (long n = 0; n < max_cycles && sim_t() + cycle_s <= target_s + 1e-12 && k < end_cycle;
-         ++n) {
+    // one firmware cycle: the ramps, the wheels, the plant; a SIP when one is due
+    const auto cycle = [&] {
       firmware_.Update(sim_t() + cycle_s, cycle_s, ReportedPose().theta_rad);
       if (HalStatus st = robot_.Write(sim_t(), firmware_.Wheels()); !st.ok) {
         status = HalStatus::Error("robot write: " + st.message);
-        break;
+        return false;
       }
       for (long j = 0; j < steps_per_cycle; ++j) plant_.Step(config_.physics_dt_s);
       ++k;
       if (k % cycles_per_sip == 0) report();
-      if (record_full()) break;
+      return !record_full();
+    };
+    if (config_.lockstep && !firmware_.open()) {
+      // the client has gone: the stopped robot's record runs to its end at once
+      while (k < last_cycle && cycle()) {
+      }
+    } else if (config_.lockstep) {
+      // one SIP period for each PULSE the client sent, on no wall clock
+      for (; releases_ > 0 && k < end_cycle; --releases_) {
+        bool going = true;
+        for (long n = 0; n < cycles_per_sip && k < end_cycle && going; ++n) going = cycle();
+        if (!going) break;
+      }
+    } else {
+      // catch up with the wall clock, one firmware cycle at a time (at most 1 s of it per pass)
+      const double target_s =
+          config_.speed * std::chrono::duration<double>(Clock::now() - wall0).count();
+      const long max_cycles = std::max(1L, std::lround(1.0 / cycle_s));
+      for (long n = 0; n < max_cycles && sim_t() + cycle_s <= target_s + 1e-12 && k < end_cycle;
+           ++n) {
+        if (!cycle()) break;
+      }
     }
     if (!status.ok || k >= end_cycle || (k >= last_cycle && !firmware_.open())) break;
     if (record_full()) break;

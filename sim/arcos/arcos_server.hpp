@@ -27,11 +27,14 @@ struct ServerConfig {
   std::string bind_address = "127.0.0.1";  ///< numeric IPv4 address to listen on
   int port = 8101;                         ///< 0: any free port (see ArcosServer::port())
   double speed = 1.0;                      ///< simulated seconds per wall-clock second, > 0
-  double duration_s = 60.0;                ///< simulated time to serve after the first OPEN
-  double physics_dt_s = 1e-3;              ///< plant step
-  double sip_period_s = 0.1;               ///< a SIP every this much simulated time
-  double linger_s = 5.0;                   ///< after duration_s: served (not recorded) until
-                                           ///< the client closes, at most this long
+  /// no wall clock: after each SIP the robot waits for the client's PULSE, then advances one
+  /// SIP period (`serve --lockstep`, for the arcos backend's `robot.arcos.clock: lockstep`)
+  bool lockstep = false;
+  double duration_s = 60.0;    ///< simulated time to serve after the first OPEN
+  double physics_dt_s = 1e-3;  ///< plant step
+  double sip_period_s = 0.1;   ///< a SIP every this much simulated time
+  double linger_s = 5.0;       ///< after duration_s: served (not recorded) until
+                               ///< the client closes, at most this long
   /// wall-clock s, > 0: a connection not open (SYNC0/1/2 and OPEN) this long after it
   /// connected, or after its CLOSE, is closed
   double handshake_timeout_s = 10.0;
@@ -112,7 +115,8 @@ class ArcosServer {
   std::chrono::steady_clock::time_point last_packet_;     // last well-formed packet received
   PacketReceiver receiver_;
   Firmware firmware_;
-  Pose2 X_WO_;  // odometry origin in W (SETO moves it)
+  Pose2 X_WO_;         // odometry origin in W (SETO moves it)
+  long releases_ = 0;  // lockstep: PULSEs received since the last SIP period was served
   ServerStats stats_;
 };
 

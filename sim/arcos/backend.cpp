@@ -23,6 +23,7 @@ MadeRobot Make(const Scenario& scenario, const RobotModel& /*plant_model*/) {
   config.initial_pose = scenario.robot.initial_pose;
   if (scenario.robot.firmware.given) config.firmware_limits = scenario.robot.firmware.limits;
   config.speed = spec.speed;
+  config.lockstep = spec.clock == ArcosClock::kLockstep;
   MadeRobot m;
   m.robot = std::make_unique<arcos::ArcosRobot>(config);
   return m;

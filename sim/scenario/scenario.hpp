@@ -207,6 +207,16 @@ constexpr std::array<schema::Named<ArcosCommand>, 2> YamlNames(ArcosCommand) {
   return {{{"vel_rvel", ArcosCommand::kVelRvel}, {"vel2", ArcosCommand::kVel2}}};
 }
 
+/// Whose clock an arcos run keeps.
+enum class ArcosClock {
+  kWall,      ///< the robot's own: periods paced to the wall clock (times `speed`)
+  kLockstep,  ///< `twistbench serve --lockstep`'s: one SIP period per PULSE, no wall clock
+};
+
+constexpr std::array<schema::Named<ArcosClock>, 2> YamlNames(ArcosClock) {
+  return {{{"wall", ArcosClock::kWall}, {"lockstep", ArcosClock::kLockstep}}};
+}
+
 /// `robot.bullet:` settings of the Bullet world that change no physical parameter, only how
 /// accurately it is solved (robot.backend: bullet; docs/bullet.md "Convergence").
 struct BulletSpec {
@@ -256,9 +266,10 @@ struct ArcosSpec {
   ArcosCommand command = ArcosCommand::kVelRvel;
   double speed = 1.0;  ///< robot seconds per wall-clock second: 1 for a real robot; match
                        ///< `twistbench serve --speed` for a simulator run faster
+  ArcosClock clock = ArcosClock::kWall;
 
   /// Read by the loader's ReadArcos (a serial device excludes host and port), documented in
-  /// docs/arcos.md; port, timeout_s, command and speed by the archive.
+  /// docs/arcos.md; port, timeout_s, command, speed and clock by the archive.
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
@@ -269,6 +280,12 @@ struct ArcosSpec {
     a.Visit(F(timeout_s, {.key = "timeout_s", .unit = "s", .rule = Rule::kPositive}));
     a.Visit(F(command, {.key = "command"}));
     a.Visit(F(speed, {.key = "speed", .rule = Rule::kPositive}));
+    a.Visit(F(clock, {.key = "clock",
+                      .doc = "`lockstep` against `twistbench serve --lockstep`: the served "
+                             "robot advances one SIP period each time this client has read a "
+                             "SIP and sent its command, on no wall clock (tests, fast studies "
+                             "through ARCOS); `controller.period_s` a whole number of 0.1 s SIP "
+                             "periods"}));
   }
 };
 
@@ -346,7 +363,7 @@ struct RobotSpec {
                                        "robot's its own"}));
     a.Visit(F(arcos, {.key = "arcos",
                       .doc = "`arcos` only: [arcos.md](arcos.md)",
-                      .type = "map `{host, port | device, baud, timeout_s, command, speed}`",
+                      .type = "map `{host, port | device, baud, timeout_s, command, speed, clock}`",
                       .fallback = "required with `arcos`",
                       .custom = true,
                       .one_row = true,

@@ -167,7 +167,7 @@ void ReadArcos(const MapReader& robot, bool backend_is_arcos, ArcosSpec& out) {
       }
     }
   }
-  ReadNumbersOf(arcos, out);  // port, timeout_s, command, speed
+  ReadNumbersOf(arcos, out);  // port, timeout_s, command, speed, clock
 }
 
 // robot.firmware: `ideal`, or a map overriding the model's ramps and caps. A real robot
@@ -794,6 +794,26 @@ void CheckPeriodIsWholeSteps(const MapReader& top, const ReadSoFar& read, ErrorL
   }
 }
 
+// in lockstep the client reads a SIP each period: the period is a whole number of SIP periods
+void CheckLockstepPeriod(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
+                         const Scenario& out) {
+  if (!read.period_ok || out.robot.backend != BackendType::kArcos ||
+      out.robot.arcos.clock != ArcosClock::kLockstep) {
+    return;
+  }
+  constexpr double kSipPeriodS = 0.1;
+  const double sips = out.controller.period_s / kSipPeriodS;
+  if (std::round(sips) >= 1.0 && std::abs(sips - std::round(sips)) <= 1e-9 * sips) return;
+  const TreeNode* robot = top.Get("robot");
+  const TreeNode* arcos = robot != nullptr ? robot->Find("arcos") : nullptr;
+  const TreeNode* clock = arcos != nullptr ? arcos->Find("clock") : nullptr;
+  if (clock == nullptr) return;
+  errors.Add(clock->source, "robot.arcos.clock",
+             fmt::format("lockstep needs controller.period_s to be a whole number of the "
+                         "robot's 0.1 s SIP periods (got {} s)",
+                         out.controller.period_s));
+}
+
 // a multisine is sampled by the controller's period (a sine above half its rate aliases) and
 // by 10 ms knots (at most 20000 s of signal)
 void CheckMultisine(const MapReader& top, const ReadSoFar& read, ErrorList& errors,
@@ -927,6 +947,7 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
   }
 
   CheckPeriodIsWholeSteps(top, read, errors, out);
+  CheckLockstepPeriod(top, read, errors, out);
   CheckMultisine(top, read, errors, out);
   if (read.duration) out.reference.end_s = *read.duration;
   CheckRunSize(top, read, errors, out);

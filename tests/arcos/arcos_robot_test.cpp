@@ -23,6 +23,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,7 @@
 #include "sim/arcos/sip.hpp"
 #include "sim/identify/identify.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -299,9 +301,15 @@ class ServeProcess {
     if (pid_ == 0) {
       dup2(pipe_fds[1], STDOUT_FILENO);
       close(pipe_fds[0]);
+      // speed 0: in lockstep, on no wall clock
       const std::string speed_text = std::to_string(speed);
-      std::vector<std::string> args = {TWISTBENCH_CLI, "serve",   scenario, "--port", "0",
-                                       "--speed",      speed_text};
+      std::vector<std::string> args = {TWISTBENCH_CLI, "serve", scenario, "--port", "0"};
+      if (speed > 0.0) {
+        args.emplace_back("--speed");
+        args.push_back(speed_text);
+      } else {
+        args.emplace_back("--lockstep");
+      }
       for (const std::string& set : sets) {
         args.push_back("--set");
         args.push_back(set);
@@ -358,16 +366,61 @@ class ServeProcess {
 };
 
 // paper_path as an ARIA client of `serve` sees it: the arcos backend on serve's port and speed
+// the arcos client of `serve`: at its speed, or (speed 0) in lockstep with it
 LoadResult LoadClient(const ServeProcess& serve, double speed, std::vector<std::string> sets) {
   sets.push_back("robot.arcos.port=" + std::to_string(serve.port()));
-  sets.push_back("robot.arcos.speed=" + std::to_string(speed));
+  sets.push_back(speed > 0.0 ? "robot.arcos.speed=" + std::to_string(speed)
+                             : std::string("robot.arcos.clock=lockstep"));
   return LoadScenario(kSourceDir + "/tests/arcos/paper_path_arcos.yaml", sets);
 }
 
-TEST(ArcosRobotTest, TracksPaperPathThroughServeCloseToTheInProcessRun) {
-  // paper_path's first 30 s at 2.5x real time: 12 s of wall clock
+constexpr double kLockstep = 0.0;
+
+// in lockstep (no wall clock) the whole paper path over the wire is the in-process run but for
+// what the wire itself adds: the SIP's 1 mm and 1 mm/s, the commands' 1 mm/s and 1 deg/s, and
+// the served firmware's cycle. Measured: RMS Lh_e 16.815 mm against 16.828 mm in process, max
+// 95.59 against 96.23 mm, RMS phi_e 0.04460 against 0.04454 rad, max 0.2062 against 0.2077 rad
+// (about 2 s of wall clock for 115 s). Bounds: 0.5 mm RMS, 3 mm max, 0.002 rad RMS, 0.01 rad max.
+// The same run again is the same, byte for byte, on a loaded machine or not.
+TEST(ArcosRobotTest, TracksPaperPathThroughServeInLockstepAsInProcess) {
+  const auto over_wire = [](const std::string& out) {
+    ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kLockstep,
+                       std::vector<std::string>{}, out);
+    EXPECT_GT(serve.port(), 0);
+    LoadResult arcos = LoadClient(serve, kLockstep, {});
+    EXPECT_TRUE(arcos.errors.empty()) << arcos.errors.front().Format();
+    RunResult run = RunScenario(*arcos.scenario);
+    EXPECT_EQ(serve.Wait(30.0), 0);
+    return std::make_pair(run, FormatLogCsv(run));
+  };
+  const auto [wire, wire_log] = over_wire(::testing::TempDir() + "arcos_lockstep_a");
+  ASSERT_EQ(wire.status, RunStatus::kOk) << wire.reason;
+  EXPECT_EQ(over_wire(::testing::TempDir() + "arcos_lockstep_b").second, wire_log);
+
+  LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml");
+  ASSERT_TRUE(local.errors.empty());
+  const RunResult in_process = RunScenario(*local.scenario);
+  ASSERT_EQ(in_process.status, RunStatus::kOk);
+  ASSERT_EQ(wire.rows.size(), in_process.rows.size());
+  const RunMetrics& a = wire.metrics;
+  const RunMetrics& b = in_process.metrics;
+  EXPECT_NEAR(a.channel[0].rms, b.channel[0].rms, 0.0005);
+  EXPECT_NEAR(a.channel[0].max_abs, b.channel[0].max_abs, 0.003);
+  EXPECT_NEAR(a.channel[1].rms, b.channel[1].rms, 0.002);
+  EXPECT_NEAR(a.channel[1].max_abs, b.channel[1].max_abs, 0.01);
+  // and serve recorded it
+  EXPECT_TRUE(std::filesystem::exists(::testing::TempDir() + "arcos_lockstep_a/log.csv"));
+}
+
+// the one test on the wall clock (both sides pace to it): the first 20 s of the paper path at
+// 2.5x real time, 8 s of wall clock. The bounds are loose, for a loaded machine: three runs of
+// these 20 s with two shell loops spinning beside them on the 2 cores gave RMS Lh_e 47.1 to
+// 48.0 mm against 46.9 mm in process, RMS phi_e 0.060 to 0.095 against 0.049 rad, max phi_e
+// 0.116 to 0.225 against 0.100 rad (a late command costs heading in the corners). Margins
+// 20 mm RMS, 80 mm max, 0.1 rad RMS, 0.3 rad max above the in-process run.
+TEST(ArcosRobotTest, TracksPaperPathThroughServeOnTheWallClock) {
   constexpr double kSpeed = 2.5;
-  const std::string duration = "duration_s=30";
+  const std::string duration = "duration_s=20";
   const std::string out = ::testing::TempDir() + "arcos_serve_paper_path";
   ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kSpeed, duration, out);
   ASSERT_GT(serve.port(), 0);
@@ -376,39 +429,26 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeCloseToTheInProcessRun) {
   const RunResult over_wire = RunScenario(*arcos.scenario);
   EXPECT_EQ(serve.Wait(10.0), 0);
   ASSERT_EQ(over_wire.status, RunStatus::kOk) << over_wire.reason;
-
   LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml", {duration});
   ASSERT_TRUE(local.errors.empty());
   const RunResult in_process = RunScenario(*local.scenario);
   ASSERT_EQ(in_process.status, RunStatus::kOk);
   ASSERT_EQ(over_wire.rows.size(), in_process.rows.size());
-  // bounds: the wire adds up to one SIP period (0.1 s) of feedback delay, 1 mm/s and 1 deg/s
-  // command quantisation, and wall-clock jitter (both sides pace to it, here at 2.5x on a loaded
-  // machine). Measured on the full path at 5x, idle: RMS Lh_e 16.83 mm against 16.83 mm in
-  // process, phi_e 0.0451 against 0.0445 rad; on these 30 s at 2.5x with two other processes
-  // spinning on both cores, phi_e up to 0.083 against 0.046 rad (the firmware's ramps make a
-  // late command cost heading in the corners). Margins: 10 mm RMS, 50 mm max, 0.06 rad RMS and
-  // 0.2 rad max above the in-process run.
   const RunMetrics& a = over_wire.metrics;
   const RunMetrics& b = in_process.metrics;
-  EXPECT_LT(a.channel[0].rms, b.channel[0].rms + 0.01);
-  EXPECT_LT(a.channel[0].max_abs, b.channel[0].max_abs + 0.05);
-  EXPECT_LT(a.channel[1].rms, b.channel[1].rms + 0.06);
-  EXPECT_LT(a.channel[1].max_abs, b.channel[1].max_abs + 0.2);
-  // and the serve recorded the run
-  EXPECT_TRUE(std::filesystem::exists(out + "/log.csv"));
+  EXPECT_LT(a.channel[0].rms, b.channel[0].rms + 0.02);
+  EXPECT_LT(a.channel[0].max_abs, b.channel[0].max_abs + 0.08);
+  EXPECT_LT(a.channel[1].rms, b.channel[1].rms + 0.1);
+  EXPECT_LT(a.channel[1].max_abs, b.channel[1].max_abs + 0.3);
   EXPECT_TRUE(std::filesystem::exists(out + "/metrics.json"));
 }
 
 // identification over the wire, as of a real robot: the open-loop steps sent by the arcos
-// backend to `serve`'s robot, the client's own log (the SIP's velocities) fitted. The first 40 s
-// at 4x real time: 10 s of wall clock. The wire adds 1 mm/s and 1 deg/s quantisation and up to
-// a SIP period of delay; the fit must still see the in-process robot's lag within 0.15 s. The
-// served robot is the kinematic one behind the firmware: a Bullet robot under the sanitizers
-// falls behind the wall clock at 4x (its fitted lag then grew by 0.27 s), which is the
-// machine's pace, not the protocol's.
+// backend to `serve`'s robot, the client's own log (the SIP's velocities) fitted, in lockstep
+// (no wall clock, so a slow machine changes nothing). The wire adds 1 mm/s and 1 deg/s
+// quantisation; the fit must still see the in-process robot's lag within 0.15 s.
 TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
-  constexpr double kSpeed = 4.0;
+  constexpr double kSpeed = kLockstep;
   const std::string steps = kSourceDir + "/scenarios/identify/steps.yaml";
   const std::string duration = "duration_s=40";
   const std::string robot = "robot.backend=kinematic";
@@ -417,7 +457,7 @@ TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
   ASSERT_GT(serve.port(), 0);
   LoadResult client = LoadScenario(
       steps, {duration, "robot.backend=arcos", "robot.arcos.port=" + std::to_string(serve.port()),
-              "robot.arcos.speed=" + std::to_string(kSpeed)});
+              "robot.arcos.clock=lockstep"});
   ASSERT_TRUE(client.errors.empty()) << client.errors.front().Format();
   const RunResult wire = RunScenario(*client.scenario);
   EXPECT_EQ(serve.Wait(10.0), 0);
@@ -449,9 +489,9 @@ TEST(ArcosRobotTest, IdentifiesTheServedRobotFromTheClientsLog) {
 
 // a client that falls behind (capped at 0.1 m/s on a 0.5 m/s reference) loses the robot: serve,
 // which cannot stop the client, records the run as lost and exits 1; the client's own run ends
-// as lost too (16 s at 4x: 4 s of wall clock)
+// as lost too (16 s in lockstep)
 TEST(ArcosRobotTest, ServeRecordsALostRobotAsLost) {
-  constexpr double kSpeed = 4.0;
+  constexpr double kSpeed = kLockstep;
   const std::string duration = "duration_s=16";
   const std::string out = ::testing::TempDir() + "arcos_serve_lost";
   ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kSpeed, duration, out);

@@ -39,6 +39,26 @@ TEST(ArcosScenarioTest, LoadsTheArcosBackend) {
   EXPECT_EQ(robot.arcos.speed, 4.0);
 }
 
+// in lockstep the client reads one SIP each period: the period is a whole number of SIPs
+TEST(ArcosScenarioTest, LockstepTakesWholeSipPeriods) {
+  const std::string robot =
+      "  backend: arcos\n"
+      "  model: ../../models/pioneer3dx.yaml\n"
+      "  arcos: {port: 10001, clock: lockstep}\n";
+  const LoadResult r = Load(robot, "  period_s: 0.2\n");
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front().Format();
+  EXPECT_EQ(r.scenario->robot.arcos.clock, ArcosClock::kLockstep);
+  EXPECT_EQ(Messages(Load(robot, "  period_s: 0.15\n")),
+            std::vector<std::string>{At(6, 31,
+                                        "robot.arcos.clock: lockstep needs controller.period_s "
+                                        "to be a whole number of the robot's 0.1 s SIP periods "
+                                        "(got 0.15 s)")});
+  EXPECT_EQ(Messages(Load("  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n"
+                          "  arcos: {clock: lock}\n")),
+            std::vector<std::string>{
+                At(6, 18, "robot.arcos.clock: must be one of wall, lockstep (got lock)")});
+}
+
 // a serial port instead of TCP: device and baud, exclusive with host and port
 TEST(ArcosScenarioTest, LoadsASerialDevice) {
   const LoadResult r = Load(
