@@ -376,6 +376,13 @@ LoadResult LoadClient(const ServeProcess& serve, double speed, std::vector<std::
 
 constexpr double kLockstep = 0.0;
 
+// the paper's path run in process, what the runs over the wire are measured against
+RunResult PaperPathInProcess(const std::vector<std::string>& sets) {
+  const LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml", sets);
+  EXPECT_TRUE(local.errors.empty());
+  return local.scenario ? RunScenario(*local.scenario) : RunResult{};
+}
+
 // in lockstep (no wall clock) the whole paper path over the wire is the in-process run but for
 // what the wire itself adds: the SIP's 1 mm and 1 mm/s, the commands' 1 mm/s and 1 deg/s, and
 // the served firmware's cycle. Measured: RMS Lh_e 16.815 mm against 16.828 mm in process, max
@@ -397,9 +404,7 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeInLockstepAsInProcess) {
   ASSERT_EQ(wire.status, RunStatus::kOk) << wire.reason;
   EXPECT_EQ(over_wire(::testing::TempDir() + "arcos_lockstep_b").second, wire_log);
 
-  LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml");
-  ASSERT_TRUE(local.errors.empty());
-  const RunResult in_process = RunScenario(*local.scenario);
+  const RunResult in_process = PaperPathInProcess({});
   ASSERT_EQ(in_process.status, RunStatus::kOk);
   ASSERT_EQ(wire.rows.size(), in_process.rows.size());
   const RunMetrics& a = wire.metrics;
@@ -412,14 +417,15 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeInLockstepAsInProcess) {
   EXPECT_TRUE(std::filesystem::exists(::testing::TempDir() + "arcos_lockstep_a/log.csv"));
 }
 
-// the one test on the wall clock (both sides pace to it): the first 20 s of the paper path at
-// 2.5x real time, 8 s of wall clock. The bounds are loose, for a loaded machine: three runs of
-// these 20 s with two shell loops spinning beside them on the 2 cores gave RMS Lh_e 47.1 to
-// 48.0 mm against 46.9 mm in process, RMS phi_e 0.060 to 0.095 against 0.049 rad, max phi_e
-// 0.116 to 0.225 against 0.100 rad (a late command costs heading in the corners). Margins
-// 20 mm RMS, 80 mm max, 0.1 rad RMS, 0.3 rad max above the in-process run.
+// the one test on the wall clock (both sides pace to it): the first 20 s of the paper path in
+// real time. A late command costs heading in the corners, more so the faster the clock runs:
+// with `stress-ng --cpu 2` and the Release suite (ctest -j2) beside it on the 2 cores, RMS
+// phi_e was 0.065 and 0.069 rad at 1x (max 0.168 and 0.205) against 0.049 rad (max 0.100) in
+// process, where at 2.5x it reached 0.176 rad. Margins, at 1x: 20 mm RMS and 80 mm max of Lh_e
+// (48.1 and 48.7 mm against 46.9 mm measured), 0.1 rad RMS and 0.3 rad max of phi_e above the
+// in-process run.
 TEST(ArcosRobotTest, TracksPaperPathThroughServeOnTheWallClock) {
-  constexpr double kSpeed = 2.5;
+  constexpr double kSpeed = 1.0;
   const std::string duration = "duration_s=20";
   const std::string out = ::testing::TempDir() + "arcos_serve_paper_path";
   ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kSpeed, duration, out);
@@ -429,9 +435,7 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeOnTheWallClock) {
   const RunResult over_wire = RunScenario(*arcos.scenario);
   EXPECT_EQ(serve.Wait(10.0), 0);
   ASSERT_EQ(over_wire.status, RunStatus::kOk) << over_wire.reason;
-  LoadResult local = LoadScenario(kSourceDir + "/scenarios/paper_path.yaml", {duration});
-  ASSERT_TRUE(local.errors.empty());
-  const RunResult in_process = RunScenario(*local.scenario);
+  const RunResult in_process = PaperPathInProcess({duration});
   ASSERT_EQ(in_process.status, RunStatus::kOk);
   ASSERT_EQ(over_wire.rows.size(), in_process.rows.size());
   const RunMetrics& a = over_wire.metrics;

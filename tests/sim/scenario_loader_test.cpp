@@ -417,30 +417,26 @@ TEST(ScenarioLoaderTest, WaypointsNeedTwoDistinctPoints) {
 // the planner's own demands, refused by the loader: points closer than 1 mm (here so close
 // that their distance underflows), more knots than a plan may have
 TEST(ScenarioLoaderTest, WaypointsAtLeastAMillimetreApartAndAPlanOfBoundedSize) {
-  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
-                                        "  type: waypoints\n"
-                                        "  waypoints_m: [[0, 0], [1e-200, 0], [3, 0]]\n"))),
-            std::vector<std::string>{
-                At(8, 25,
-                   "reference.waypoints_m[1]: consecutive points must be at least 0.001 m apart "
-                   "(got [1e-200, 0], 1e-200 m from the one before)")});
-  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
-                                        "  type: waypoints\n"
-                                        "  waypoints_m: [[0, 0], [3, 0]]\n"
-                                        "  leg_spacing_m: 1e-9\n"))),
-            std::vector<std::string>{
-                At(9, 18,
-                   "reference.leg_spacing_m: must be >= 0.001 m, the closest waypoints may be "
-                   "(got 1e-09)")});
-  EXPECT_EQ(Messages(Load(WithReference("reference:\n"
-                                        "  type: waypoints\n"
-                                        "  waypoints_m: [[0, 0], [1000, 0]]\n"
-                                        "  leg_spacing_m: 0.001\n"))),
-            std::vector<std::string>{
-                At(9, 18,
-                   "reference.leg_spacing_m: the path is 1000 m long: 1e+06 points every "
-                   "leg_spacing_m = 0.001 m, more than the 500000 a plan may have (raise "
-                   "leg_spacing_m)")});
+  struct Case {
+    const char* lines;  // the reference's keys after its type
+    int line, column;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"  waypoints_m: [[0, 0], [1e-200, 0], [3, 0]]\n", 8, 25,
+       "reference.waypoints_m[1]: consecutive points must be at least 0.001 m apart (got "
+       "[1e-200, 0], 1e-200 m from the one before)"},
+      {"  waypoints_m: [[0, 0], [3, 0]]\n  leg_spacing_m: 1e-9\n", 9, 18,
+       "reference.leg_spacing_m: must be >= 0.001 m, the closest waypoints may be (got 1e-09)"},
+      {"  waypoints_m: [[0, 0], [1000, 0]]\n  leg_spacing_m: 0.001\n", 9, 18,
+       "reference.leg_spacing_m: the path is 1000 m long: 1e+06 points every leg_spacing_m = "
+       "0.001 m, more than the 500000 a plan may have (raise leg_spacing_m)"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(
+        Messages(Load(WithReference(std::string("reference:\n  type: waypoints\n") + c.lines))),
+        std::vector<std::string>{At(c.line, c.column, c.message)});
+  }
 }
 
 // a path drawn from a family: its waypoints are the generator's, and it is either that or
