@@ -132,6 +132,12 @@ std::string MakePlots(const std::filesystem::path& staged, const std::filesystem
 std::string MakeReport(const std::filesystem::path& staged, const std::filesystem::path& dir,
                        bool quiet) {
   const tb::report::ReportResult r = tb::report::WriteReport(staged);
+  // a page that cannot be made of this run is said and skipped; one that cannot be written is
+  // the set's failure
+  if (!r.error.empty() && r.bad_input) {
+    fmt::print(stderr, "no report: {}\n", r.error);
+    return {};
+  }
   if (!r.error.empty()) return fmt::format("report: {}", r.error);
   if (!quiet)
     fmt::print("  report: {}\n", std::filesystem::proximate(dir / "report.html").string());
