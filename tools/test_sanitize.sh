@@ -11,11 +11,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TWISTBENCH_ASAN_BUILD:-$root/build-asan}"
 source "$root/tools/packages.sh"
 twistbench_install clang-14 libclang-rt-14-dev
-targets=(twistbench_controller_tests twistbench_sim_tests twistbench_study_tests twistbench_arcos_tests
-         twistbench_fuzz_scenario twistbench_fuzz_study twistbench_fuzz_reference_csv
-         twistbench_fuzz_journal twistbench_fuzz_arcos)
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DTWISTBENCH_SANITIZE=ON -DTWISTBENCH_FUZZ=ON -DTWISTBENCH_BUILD_BENCHMARKS=OFF >/dev/null
+# the test suites, and every fuzz target the build lists (tests/fuzz/CMakeLists.txt)
+targets=(twistbench_controller_tests twistbench_sim_tests twistbench_study_tests twistbench_arcos_tests)
+while read -r name _; do targets+=("twistbench_fuzz_$name"); done < "$build/fuzz_targets.txt"
 cmake --build "$build" -j2 --target "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
