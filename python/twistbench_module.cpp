@@ -329,7 +329,6 @@ struct PyBatchResult {
   py::list comparisons;  // summary.json's paired comparisons
 };
 
-// an interval as a dict
 // twistbench.identify: a Result's rows, a run folder or a log.csv
 py::dict IdentifyRun(const py::object& run, double holdout) {
   tb::identify::Samples samples;
@@ -366,6 +365,7 @@ py::dict IdentifyRun(const py::object& run, double holdout) {
   return d;
 }
 
+// an interval as a dict
 py::dict IntervalDict(const tb::Interval& i) {
   py::dict d;
   d["estimate"] = i.estimate;
@@ -380,11 +380,20 @@ py::dict ComparePairedValues(const std::vector<double>& a, const std::vector<dou
                              const py::object& b_ok, double level, int resamples,
                              const std::string& method, std::uint64_t seed) {
   if (a.size() != b.size()) throw py::value_error("a and b must have the same length");
+  if (a.size() > tb::kMaxStudyRuns) {
+    throw py::value_error(fmt::format("a and b may have at most {} values each (got {})",
+                                      tb::kMaxStudyRuns, a.size()));
+  }
   const auto optional_list = [&](const py::object& o, const char* name, auto fallback) {
     using T = decltype(fallback);
     std::vector<T> v(a.size(), fallback);
     if (!o.is_none()) {
-      v = o.cast<std::vector<T>>();
+      try {
+        v = o.cast<std::vector<T>>();
+      } catch (const py::cast_error&) {
+        throw py::type_error(fmt::format("{} must be a list of {}", name,
+                                         std::is_same_v<T, bool> ? "bools" : "integers"));
+      }
       if (v.size() != a.size()) {
         throw py::value_error(fmt::format("{} must have the length of a ({})", name, a.size()));
       }
@@ -413,6 +422,13 @@ py::dict ComparePairedValues(const std::vector<double>& a, const std::vector<dou
       tb::PairedComparisonJson(tb::ComparePaired(draws, c)));
   d["level"] = level;
   return d;
+}
+
+// jobs as batch and compare take it: 0 for every core, else that many workers
+int CheckJobs(int jobs) {
+  if (jobs < 0)
+    throw py::value_error(fmt::format("jobs must be 0 (every core) or more (got {})", jobs));
+  return jobs;
 }
 
 PyResult Run(const py::object& scenario_or_path, const py::object& overrides,
@@ -469,7 +485,7 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
   if (!loaded.study) RaiseConfigErrors(loaded.errors, file.string());
   const tb::StudySpec& study = *loaded.study;
   tb::BatchOptions options;
-  options.jobs = jobs;
+  options.jobs = CheckJobs(jobs);
   options.resume = resume;
   options.out_dir = out.is_none() ? fs::path("runs") / "studies" / study.name : ToPath(out, "out");
   Interruptible watch;
@@ -533,6 +549,7 @@ PyBatchResult Batch(const py::object& study_path, int jobs, const py::object& ou
 }
 
 py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) {
+  CheckJobs(jobs);
   const fs::path file = ToPath(suite_path, "suite");
   tb::CompareLoadResult loaded = tb::LoadCompareSuite(file);
   if (!loaded.suite) RaiseConfigErrors(loaded.errors, file.string());
@@ -547,6 +564,10 @@ py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) 
     throw py::error_already_set();
   }
   if (result.outcome == tb::StudyOutcome::kBadInput) throw py::value_error(joined);
+  if (result.outcome == tb::StudyOutcome::kWriteError) {
+    PyErr_SetString(PyExc_OSError, joined.c_str());
+    throw py::error_already_set();
+  }
   const tb::CompareReport& report = result.report;
   py::list scenarios, checks;
   for (const tb::CompareScenarioResult& s : report.scenarios) {
@@ -626,6 +647,14 @@ PYBIND11_MODULE(twistbench, m) {
       "twistbench: Pioneer 3-DX trajectory tracking (STSMC, SMC, ...) as a library: "
       "load_scenario, run, batch, compare. See docs/python.md.";
   py::module_::import("numpy");
+  // a path the system refuses (too long, a loop of links) is the OSError Python's own calls raise
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::filesystem::filesystem_error& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
 
   g_scenario_error = PyErr_NewExceptionWithDoc(
       "twistbench.ScenarioError",
@@ -777,6 +806,7 @@ PYBIND11_MODULE(twistbench, m) {
         const std::filesystem::path folder = ToPath(dir, "dir");
         const std::filesystem::path file =
             out.is_none() ? std::filesystem::path() : ToPath(out, "out");
+        if (!out.is_none() && file.empty()) throw py::value_error("out: must not be empty");
         tb::report::ReportResult r;
         {
           py::gil_scoped_release release;

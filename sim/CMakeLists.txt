@@ -1,6 +1,7 @@
 # durable file output (all-or-nothing writes), for the runs, the studies and the renderer; no
 # sim types, so render/ may use it too
-add_library(twistbench_sim_io STATIC io/atomic_file.cpp io/csv.cpp io/escape.cpp)
+add_library(twistbench_sim_io STATIC io/atomic_file.cpp io/csv.cpp io/escape.cpp
+                                     io/read_file.cpp)
 add_library(twistbench::sim_io ALIAS twistbench_sim_io)
 target_include_directories(twistbench_sim_io PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)

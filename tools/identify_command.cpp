@@ -9,6 +9,7 @@
 #include "cli_checks.hpp"
 #include "sim/identify/identify.hpp"
 #include "sim/io/atomic_file.hpp"
+#include "sim/io/read_file.hpp"
 #include "sim/outputs/plots.hpp"
 
 namespace twistbench::cli {
@@ -61,9 +62,9 @@ std::optional<int> RunIdentifyCommand(const IdentifyCommand& c) {
   std::error_code ec;
   const fs::path given(c.run_dir);
   const fs::path log = fs::is_directory(given, ec) ? given / "log.csv" : given;
-  if (!fs::is_regular_file(log, ec)) {
-    fmt::print(stderr, "twistbench identify: {}: no such file (not a finished run?)\n",
-               log.string());
+  if (std::string why = RegularFileProblem(log, kMaxLogFileBytes, "a log"); !why.empty()) {
+    fmt::print(stderr, "twistbench identify: {}: {}{}\n", log.string(), why,
+               why == "no such file" ? " (not a finished run?)" : "");
     return kExitBadInput;
   }
   std::string why;

@@ -53,7 +53,48 @@ std::string CannotWriteIn(const std::filesystem::path& folder) {
   return {};
 }
 
+// whether process `pid` may still run (kill says it does, or that it may not be signalled)
+bool MayRun(long pid) {
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH);
+}
+
+// the pid in a temporary's name, .NAME.PID.N.tmp; 0 when `name` is not one
+long TemporaryPid(const std::string& name) {
+  constexpr std::string_view kTmp = ".tmp";
+  if (name.size() < 2 + kTmp.size() || name.front() != '.' ||
+      name.compare(name.size() - kTmp.size(), kTmp.size(), kTmp) != 0) {
+    return 0;
+  }
+  const std::string stem = name.substr(0, name.size() - kTmp.size());
+  const std::size_t counter_dot = stem.rfind('.');
+  if (counter_dot == std::string::npos || counter_dot == 0) return 0;
+  const std::size_t pid_dot = stem.rfind('.', counter_dot - 1);
+  if (pid_dot == std::string::npos || pid_dot == 0) return 0;
+  const std::string pid = stem.substr(pid_dot + 1, counter_dot - pid_dot - 1);
+  const std::string counter = stem.substr(counter_dot + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() < 19 &&
+           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(pid) || !digits(counter)) return 0;
+  return std::strtol(pid.c_str(), nullptr, 10);
+}
+
 }  // namespace
+
+int RemoveStaleTemporaries(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const long pid = TemporaryPid(it->path().filename().string());
+    if (pid == 0 || MayRun(pid)) continue;
+    std::error_code ignored;
+    if (fs::remove(it->path(), ignored)) ++removed;
+  }
+  return removed;
+}
 
 std::string CheckReplaceableFolder(const std::filesystem::path& dir,
                                    const std::vector<std::string>& replaceable) {
@@ -145,8 +186,7 @@ std::string StagedFolder::Open(const std::filesystem::path& dir,
     const std::string rest = name.substr(prefix.size());
     const std::size_t dash = rest.find('-');
     if (dash != std::string::npos) {
-      const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
-      if (pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
+      if (MayRun(std::strtol(rest.substr(0, dash).c_str(), nullptr, 10))) continue;
     }
     std::error_code ignored;
     fs::remove_all(entry.path(), ignored);

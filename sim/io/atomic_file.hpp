@@ -57,6 +57,12 @@ std::string FolderKindOf(const std::filesystem::path& dir);
 std::string CheckFolderKind(const std::filesystem::path& dir, std::string_view kind,
                             const std::vector<std::string>& writes);
 
+/// Removes, in `dir` and the folders below it, the temporaries WriteFileAtomically() left when
+/// its process was killed (`.NAME.PID.N.tmp` of a pid that no longer runs); a temporary of a
+/// live process is kept. Called by a batch or a tune once it holds its folder's lock. Returns
+/// how many it removed.
+int RemoveStaleTemporaries(const std::filesystem::path& dir);
+
 /// A new set of files for a folder: written into a fresh folder beside it (path()), flushed,
 /// then put in its place in one step by Commit() (a rename, or an atomic exchange with the
 /// existing folder, whose old contents are then removed). Until then the folder is as it was;

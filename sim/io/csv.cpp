@@ -1,11 +1,12 @@
 #include "sim/io/csv.hpp"
 
 #include <charconv>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <optional>
 
 #include <fmt/format.h>
+
+#include "sim/io/read_file.hpp"
 
 namespace twistbench::csv {
 
@@ -52,14 +53,13 @@ std::string Quote(std::string_view text) {
 
 Columns ReadColumns(const std::string& path, const std::vector<std::string>& names) {
   Columns out;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    out.error = fmt::format("{}: cannot be read", path);
+  std::string why;
+  const std::optional<std::string> read = ReadRegularFile(path, kMaxLogFileBytes, "a log", why);
+  if (!read) {
+    out.error = fmt::format("{}: {}", path, why);
     return out;
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string& text = *read;
   std::vector<std::size_t> index;
   std::size_t width = 0;
   out.values.resize(names.size());

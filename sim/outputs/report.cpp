@@ -15,6 +15,7 @@
 #include "controller/metrics.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/io/read_file.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/compare.hpp"
 
@@ -100,18 +101,18 @@ std::string Cell(const Json& value) {
 }
 
 bool ReadFile(const fs::path& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  text = buffer.str();
-  return !in.bad();
+  std::string why;
+  std::optional<std::string> read = ReadRegularFile(path, kMaxLogFileBytes, "a page's input", why);
+  if (!read) return false;
+  text = *std::move(read);
+  return true;
 }
 
 std::string ReadText(const fs::path& path) {
-  std::string text;
-  if (!ReadFile(path, text)) throw Failure{fmt::format("{}: cannot be read", path.string())};
-  return text;
+  std::string why;
+  std::optional<std::string> text = ReadRegularFile(path, kMaxLogFileBytes, "a page's input", why);
+  if (!text) throw Failure{fmt::format("{}: {}", path.string(), why)};
+  return *std::move(text);
 }
 
 // the 1-based line and column of byte `offset` of `text`
@@ -857,6 +858,12 @@ std::string ReportHtml(const fs::path& dir, FolderKind& kind, int& images, std::
 ReportResult WriteReport(const fs::path& dir, const fs::path& out) {
   ReportResult result;
   result.file = out.empty() ? dir / "report.html" : out;
+  // a page goes to an .html file: never over a scenario, a log or anything else named by mistake
+  if (const std::string ext = result.file.extension().string(); ext != ".html" && ext != ".htm") {
+    result.error = fmt::format("{}: a page is written to an .html file", result.file.string());
+    result.bad_input = true;
+    return result;
+  }
   const std::string html = ReportHtml(dir, result.kind, result.images, result.error);
   if (!result.error.empty()) {
     result.bad_input = true;

@@ -37,7 +37,8 @@ struct ReportResult {
 std::string ReportHtml(const std::filesystem::path& dir, FolderKind& kind, int& images,
                        std::string& error);
 
-/// Writes ReportHtml(dir) atomically to `out` (empty: DIR/report.html).
+/// Writes ReportHtml(dir) atomically to `out` (empty: DIR/report.html), which must end in .html or
+/// .htm (else bad input, nothing written).
 ReportResult WriteReport(const std::filesystem::path& dir, const std::filesystem::path& out = {});
 
 /// `bytes` in base64 (RFC 4648, with padding), as a data URI carries them.

@@ -13,6 +13,7 @@
 
 #include "render/image.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/io/read_file.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/yaml_tree.hpp"
 
@@ -156,11 +157,14 @@ std::vector<TrackRow> TrackFromRun(const RunResult& result) {
 
 TrackReadResult ReadTrack(const fs::path& log_csv) {
   TrackReadResult result;
+  // a FIFO or a device is never read: it may never answer, or never end
+  if (std::string why = RegularFileProblem(log_csv, kMaxLogFileBytes, "a log"); !why.empty()) {
+    result.error = fmt::format("{}: {}", log_csv.string(), why);
+    return result;
+  }
   std::ifstream in(log_csv, std::ios::binary);
   if (!in) {
-    std::error_code ec;
-    result.error = fmt::format("{}: {}", log_csv.string(),
-                               fs::exists(log_csv, ec) ? "cannot be read" : "no such file");
+    result.error = fmt::format("{}: cannot be read", log_csv.string());
     return result;
   }
   std::string line;

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sim/io/escape.hpp"
+#include "sim/io/read_file.hpp"
 
 namespace twistbench::yaml_read {
 namespace {
@@ -246,39 +247,7 @@ std::string Excerpt(std::string_view text) {
 }
 
 std::optional<std::string> ReadTextFile(const std::filesystem::path& path, std::string& why) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) {
-    why = "no such file";
-    return std::nullopt;
-  }
-  if (std::filesystem::is_directory(status)) {
-    why = "is a directory";
-    return std::nullopt;
-  }
-  // a device (/dev/zero) never ends and a FIFO may never answer: regular files only, capped
-  if (!std::filesystem::is_regular_file(status)) {
-    why = "is not a regular file";
-    return std::nullopt;
-  }
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxTextFileBytes) {
-    why = fmt::format("is {} bytes, more than the {} a scenario's file may have", size,
-                      kMaxTextFileBytes);
-    return std::nullopt;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    why = "cannot be opened";
-    return std::nullopt;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    why = "cannot be read";
-    return std::nullopt;
-  }
-  return text.str();
+  return ReadRegularFile(path, kMaxTextFileBytes, "a scenario's file", why);
 }
 
 std::optional<TreeNode> ParseYaml(std::string_view text, const std::string& file,

@@ -574,11 +574,24 @@ CompareDraws JudgeDraws(const CompareSuite& suite, const StudySpec& study,
 
 }  // namespace
 
+const std::vector<std::string>& CompareFolderEntries() {
+  static const std::vector<std::string> kEntries = {"compare.md", "compare.json", "draws",
+                                                    "report.html", "plots"};
+  return kEntries;
+}
+
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point started = Clock::now();
   CompareResult result;
+  // a comparison's folder, or a new one, held while it is written: refused before any run
+  FolderLock lock;
+  if (std::string why; !lock.MakeAndTake(out_dir, "compare", CompareFolderEntries(), why)) {
+    result.outcome = StudyOutcome::kBadInput;
+    result.messages.push_back(std::move(why));
+    return result;
+  }
   // every (scenario, controller) on the workers
   struct Job {
     std::size_t scenario;

@@ -143,8 +143,14 @@ struct CompareResult {
   std::vector<std::string> messages;
 };
 
+/// What a comparison's folder holds (with its `.lock` and kFolderKindFile, `compare`).
+const std::vector<std::string>& CompareFolderEntries();
+
 /// Runs the suite on `jobs` workers (0: every core) and writes compare.md and compare.json into
-/// `out_dir`; the study of the distribution checks runs as a batch into `out_dir`/draws.
+/// `out_dir`; the study of the distribution checks runs as a batch into `out_dir`/draws. First,
+/// before any run, `out_dir` is made (or taken, when it is a comparison's, or empty), locked and
+/// marked as a comparison's; a folder of another kind, or holding what a comparison does not
+/// write, is refused (bad input, nothing run).
 CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path& out_dir, int jobs,
                          const std::atomic<bool>* cancel = nullptr);
 

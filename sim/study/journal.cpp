@@ -34,6 +34,8 @@ bool FolderLock::MakeAndTake(const std::filesystem::path& dir, std::string_view 
   if (!Take(dir, why)) return false;
   why = CheckFolderKind(dir, kind, writes);
   if (!why.empty()) return false;
+  // what a writer killed in this folder left half-written
+  RemoveStaleTemporaries(dir);
   if (FolderKindOf(dir) != kind) {
     why = WriteFileAtomically(dir / kFolderKindFile, std::string(kind) + "\n");
     if (!why.empty()) return false;

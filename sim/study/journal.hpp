@@ -25,7 +25,8 @@ class FolderLock {
   /// Makes `dir` (and its parents) if it is missing, takes its lock, and marks it as a folder
   /// of `kind` ("batch", "tune"): what a batch and a tune do before writing anything there. A
   /// folder of another kind, or one holding what such a command never `writes`, is refused
-  /// (CheckFolderKind). False with `why` when any of it fails.
+  /// (CheckFolderKind). Temporaries a killed writer left there are removed
+  /// (RemoveStaleTemporaries). False with `why` when any of it fails.
   bool MakeAndTake(const std::filesystem::path& dir, std::string_view kind,
                    const std::vector<std::string>& writes, std::string& why);
 

@@ -6,6 +6,7 @@
 /// an effect size, and a verdict that says `inconclusive` when its interval straddles zero.
 /// Every metric of the table is one where lower is better. Pure computation: no files.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -106,6 +107,11 @@ struct PairedComparison {
   /// estimate); -1 when there is no distance.
   int pairs_to_settle = 0;
 };
+
+/// The most runs a study may have: each is loaded before anything runs (about 0.1 ms each) and
+/// RunBatch keeps every run's scenario in memory; and so the most draws ComparePaired() is given
+/// (Python's compare_paired included), whose BCa jackknife takes time in their square.
+inline constexpr std::size_t kMaxStudyRuns = 100'000;
 
 /// Compares A with B over `draws` (each a draw both met). The bootstrap seed is `config.seed`.
 PairedComparison ComparePaired(const std::vector<PairedDraw>& draws, const BootstrapConfig& config);

@@ -253,10 +253,6 @@ std::string WithoutGot(const std::string& message) {
   return message.substr(0, message.rfind(" (got "));
 }
 
-// runs a study may have: each is loaded before anything runs (about 0.1 ms each here) and
-// RunBatch keeps every run's scenario in memory (docs/limits.md)
-constexpr double kMaxStudyRuns = 100'000;
-
 // the runs of the study, bases x grid points x samples x controllers, within kMaxStudyRuns;
 // past it, reported at the list that takes the count over
 void CheckRunCount(const TreeNode& top, const StudySpec& study, ErrorList& errors) {
@@ -289,11 +285,11 @@ void CheckRunCount(const TreeNode& top, const StudySpec& study, ErrorList& error
     runs *= f.n;
     names.push_back(f.path);
     counts.push_back(fmt::format("{:g}", f.n));
-    if (runs > kMaxStudyRuns && f.node != nullptr) {
-      errors.Add(
-          f.node->source, f.path,
-          fmt::format("{} = {} = {:g} runs or more, more than the {:g} a study may have",
-                      fmt::join(names, " x "), fmt::join(counts, " x "), runs, kMaxStudyRuns));
+    if (runs > static_cast<double>(kMaxStudyRuns) && f.node != nullptr) {
+      errors.Add(f.node->source, f.path,
+                 fmt::format("{} = {} = {:g} runs or more, more than the {:g} a study may have",
+                             fmt::join(names, " x "), fmt::join(counts, " x "), runs,
+                             static_cast<double>(kMaxStudyRuns)));
       return;
     }
   }

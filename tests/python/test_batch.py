@@ -140,3 +140,11 @@ def test_compare_paired_decides_only_outside_its_interval():
         twistbench.compare_paired([1.0], [1.0, 2.0])
     with pytest.raises(ValueError, match="level"):
         twistbench.compare_paired([1.0], [1.0], level=1.5)
+    # a list of the wrong type is a TypeError that says so, not pybind11's "Unable to cast"
+    with pytest.raises(TypeError, match="strata must be a list of integers"):
+        twistbench.compare_paired([1.0, 2.0], [1.0, 2.0], strata=["a", [1]])
+    with pytest.raises(TypeError, match="a_ok must be a list of bools"):
+        twistbench.compare_paired([1.0, 2.0], [1.0, 2.0], a_ok="yes")
+    # a study's most runs, no more: the BCa jackknife takes time in their square
+    with pytest.raises(ValueError, match="at most 100000 values"):
+        twistbench.compare_paired([1.0] * 100001, [2.0] * 100001)

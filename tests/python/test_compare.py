@@ -53,3 +53,41 @@ def test_report_writes_the_page_the_cli_writes(tmp_path):
     assert html.startswith("<!DOCTYPE html>") and "Verdict: <span class=\"ok\">pass</span>" in html
     with pytest.raises(ValueError, match="not a run, study, comparison or tune folder"):
         twistbench.report(tmp_path)
+
+
+def test_a_folder_not_a_comparisons_is_refused_before_anything_runs(tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    with pytest.raises(ValueError, match="holds notes.txt, which no compare writes"):
+        twistbench.compare(DATA / "compare_small.yaml", out=mine)
+    assert sorted(p.name for p in mine.iterdir()) == [".lock", "notes.txt"]
+    study = tmp_path / "study"
+    twistbench.batch(DATA.parent.parent / "data" / "tune" / "line_study.yaml", out=study)
+    with pytest.raises(ValueError, match="holds a batch's outputs"):
+        twistbench.compare(DATA / "compare_small.yaml", out=study)
+    # a comparison's own folder is taken again, and marked as one
+    twistbench.compare(DATA / "compare_small.yaml", out=tmp_path / "c")
+    twistbench.compare(DATA / "compare_small.yaml", out=tmp_path / "c")
+    assert (tmp_path / "c" / ".twistbench-kind").read_text() == "compare\n"
+    done = run_cli("compare", DATA / "compare_small.yaml", "--out", mine, check=False)
+    assert done.returncode == 2 and "no compare writes" in done.stderr
+    assert not (mine / "report.html").exists()
+    with pytest.raises(ValueError, match="jobs must be 0"):
+        twistbench.compare(DATA / "compare_small.yaml", out=tmp_path / "j", jobs=-1)
+    # as run(out=...): a folder that cannot be made is refused before anything runs
+    with pytest.raises(ValueError, match="cannot create /proc/x"):
+        twistbench.compare(DATA / "compare_small.yaml", out="/proc/x")
+
+
+def test_a_page_goes_only_to_an_html_file(tmp_path):
+    twistbench.compare(DATA / "compare_small.yaml", out=tmp_path / "c")
+    scenario = tmp_path / "notes.yaml"
+    scenario.write_text("name: mine\n")
+    with pytest.raises(ValueError, match="a page is written to an .html file"):
+        twistbench.report(tmp_path / "c", out=scenario)
+    with pytest.raises(ValueError, match="must not be empty"):
+        twistbench.report(tmp_path / "c", out="")
+    assert scenario.read_text() == "name: mine\n"
+    done = run_cli("report", tmp_path / "c", "--out", scenario, check=False)
+    assert done.returncode == 2 and scenario.read_text() == "name: mine\n"

@@ -1,6 +1,7 @@
 """twistbench.identify and `twistbench identify`: the same fit from a Result, a folder and the
 CLI; known parameters recovered; a log that cannot be fitted refused."""
 import json
+import os
 
 import pytest
 
@@ -47,3 +48,17 @@ def test_an_ideal_robot_has_no_lag_to_fit(tmp_path):
     done = run_cli("identify", tmp_path, check=False)
     assert done.returncode == 2
     assert "log.csv:1:1: missing columns w_cmd_radps" in done.stderr
+
+
+def test_a_log_that_is_not_a_regular_file_is_refused_not_read(tmp_path):
+    # a FIFO no one writes would block the read for ever; a path too long is the system's OSError
+    fifo = tmp_path / "log.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="log.csv: is not a regular file"):
+        twistbench.identify(fifo)
+    with pytest.raises(ValueError, match="is not a regular file"):
+        twistbench.identify("/dev/zero")
+    with pytest.raises(OSError, match="File name too long"):
+        twistbench.identify("/tmp/" + "a" * 5000)
+    done = run_cli("identify", tmp_path, check=False)
+    assert done.returncode == 2 and "is not a regular file" in done.stderr

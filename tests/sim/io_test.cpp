@@ -1,4 +1,7 @@
 // sim/io: the one CSV reader and the all-or-nothing outputs (a file, a folder of files).
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "sim/io/atomic_file.hpp"
@@ -118,6 +122,33 @@ TEST_F(FolderTest, AFailedWriteLeavesTheEarlierSet) {
   EXPECT_EQ(Slurp(dir / "a.txt"), "old A");
   EXPECT_EQ(Slurp(dir / "b.txt"), "old B");
   EXPECT_EQ(Entries(root_), std::vector<std::string>{"run"});
+}
+
+// the temporaries of a writer that was killed (its pid gone) are removed, in subfolders too;
+// a live writer's, and files that only look like temporaries, are kept
+TEST_F(FolderTest, AKilledWritersTemporariesAreRemovedALiveOnesKept) {
+  const fs::path dir = root_ / "study";
+  fs::create_directories(dir / "runs" / "r1");
+  const pid_t child = fork();
+  if (child == 0) {
+    // a writer that dies with its temporaries half-written
+    std::ofstream(dir / fmt::format(".summary.json.{}.0.tmp", getpid())) << "{";
+    std::ofstream(dir / "runs" / "r1" / fmt::format(".log.csv.{}.7.tmp", getpid())) << "t";
+    _exit(0);
+  }
+  ASSERT_GT(child, 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  const std::string mine = fmt::format(".journal.csv.{}.3.tmp", getpid());
+  std::ofstream(dir / mine) << "live";
+  for (const char* kept : {".notes.tmp", ".a.b.tmp", ".x.12.tmp", "y.12.3.tmp"}) {
+    std::ofstream(dir / kept) << "kept";
+  }
+  EXPECT_EQ(RemoveStaleTemporaries(dir), 2);
+  EXPECT_EQ(Entries(dir), (std::vector<std::string>{".a.b.tmp", mine, ".notes.tmp", ".x.12.tmp",
+                                                    "runs", "y.12.3.tmp"}));
+  EXPECT_TRUE(Entries(dir / "runs" / "r1").empty());
+  EXPECT_EQ(RemoveStaleTemporaries(root_ / "missing"), 0);
 }
 
 // a folder that is not an earlier set (a home folder, a source tree) is never swapped away

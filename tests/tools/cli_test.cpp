@@ -301,8 +301,12 @@ TEST_F(CliTest, EachCommandTakesOnlyAFolderOfItsOwnKind) {
   EXPECT_EQ(ReadFile(study / "fingerprint.txt"), study_fingerprint);
   EXPECT_EQ(ReadFile(tuned / "fingerprint.txt"), tune_fingerprint);
   EXPECT_TRUE(fs::exists(run / "log.csv"));
-  // each kind resumes its own
+  // each kind resumes its own, and removes what a killed writer left half-written there (pid
+  // 999999999 is above any Linux pid_max)
+  const fs::path stale = study / ".summary.json.999999999.4.tmp";
+  std::ofstream(stale) << "{";
   EXPECT_EQ(RunCli(batch + study.string() + " --resume").exit_code, 0);
+  EXPECT_FALSE(fs::exists(stale));
   EXPECT_EQ(RunCli(tune + tuned.string() + " --resume").exit_code, 0);
 }
 
