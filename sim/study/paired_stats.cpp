@@ -114,6 +114,56 @@ double StatisticOf(Statistic statistic, std::vector<double> values) {
   return Of(statistic, values);
 }
 
+// from the values sorted once, each leave-one-out statistic is read off in constant time (the
+// median's middle, the IQM's middle half from prefix sums): n log n, not the n^2 of recomputing
+// each (100,000 pairs once took over two minutes)
+std::vector<double> Jackknife(Statistic statistic, const std::vector<double>& all) {
+  const std::size_t n = all.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return all[i] < all[j]; });
+  std::vector<double> sorted(n);
+  for (std::size_t k = 0; k < n; ++k) sorted[k] = all[order[k]];
+  // prefix[k]: the sum of the k smallest, in long double so that differences of sums stay exact
+  // to a double's precision
+  std::vector<long double> prefix(n + 1, 0.0L);
+  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + sorted[k];
+  const std::size_t m = n - 1;  // the values left
+  // the k-th smallest of those left when the one at sorted rank r is out
+  const auto left = [&](std::size_t r, std::size_t k) { return sorted[k < r ? k : k + 1]; };
+  // the sum of the left values of ranks [a, b)
+  const auto sum_left = [&](std::size_t r, std::size_t a, std::size_t b) {
+    const std::size_t lo = a < r ? a : a + 1, hi = b <= r ? b : b + 1;
+    long double sum = prefix[hi] - prefix[lo];
+    if (r >= lo && r < hi) sum -= sorted[r];
+    return sum;
+  };
+  std::vector<double> jack(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    double value = kNaN;
+    switch (statistic) {
+      case Statistic::kMean:
+        value = static_cast<double>(sum_left(r, 0, m) / static_cast<long double>(m));
+        break;
+      case Statistic::kMedian:
+        value = m % 2 ? left(r, m / 2) : 0.5 * (left(r, m / 2 - 1) + left(r, m / 2));
+        break;
+      case Statistic::kIqm: {
+        const std::size_t cut = m / 4;
+        value =
+            static_cast<double>(sum_left(r, cut, m - cut) / static_cast<long double>(m - 2 * cut));
+        break;
+      }
+      case Statistic::kP95:
+      case Statistic::kMax:
+        break;  // never asked: no BCa for a quantile, no interval for the maximum
+    }
+    jack[order[r]] = value;
+  }
+  return jack;
+}
+
 std::vector<std::vector<double>> PoolThinStrata(std::vector<std::vector<double>> strata) {
   std::erase_if(strata, [](const auto& v) { return v.empty(); });
   if (std::any_of(strata.begin(), strata.end(), [](const auto& v) { return v.size() < 2; })) {
@@ -174,15 +224,7 @@ Interval BootstrapInterval(const std::vector<std::vector<double>>& given, Statis
         (static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below)) /
         static_cast<double>(theta.size());
     // acceleration: the skewness of the jackknife, each value left out in turn
-    std::vector<double> jack;
-    jack.reserve(all.size());
-    std::vector<double> rest(all.size() - 1);
-    for (std::size_t leave = 0; leave < all.size(); ++leave) {
-      std::copy(all.begin(), all.begin() + static_cast<long>(leave), rest.begin());
-      std::copy(all.begin() + static_cast<long>(leave) + 1, all.end(),
-                rest.begin() + static_cast<long>(leave));
-      jack.push_back(Of(statistic, rest));
-    }
+    const std::vector<double> jack = Jackknife(statistic, all);
     const double jack_mean =
         std::accumulate(jack.begin(), jack.end(), 0.0) / static_cast<double>(jack.size());
     double num = 0.0, den = 0.0;

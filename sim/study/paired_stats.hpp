@@ -46,6 +46,11 @@ struct Interval {
 /// The statistic of the values (NaN when there are none).
 double StatisticOf(Statistic statistic, std::vector<double> values);
 
+/// The jackknife of the mean, the median or the IQM (what BCa's acceleration needs): the
+/// statistic of `values` with each one left out in turn, in the order of `values`; NaN for the
+/// other statistics. At least two values.
+std::vector<double> Jackknife(Statistic statistic, const std::vector<double>& values);
+
 /// The strata a bootstrap resamples within: the non-empty ones, or all of them pooled into one
 /// when any holds a single value (a stratum of one value cannot be resampled within).
 std::vector<std::vector<double>> PoolThinStrata(std::vector<std::vector<double>> strata);

@@ -32,6 +32,31 @@ BootstrapConfig Config(std::uint64_t seed, int resamples = 2000) {
   return c;
 }
 
+// each leave-one-out statistic read off the sorted values equals the statistic recomputed
+// without that value, for every size from 2 (the IQM's cut changes at each multiple of four,
+// the median's form with the parity) and with ties
+TEST(PairedStatsTest, JackknifeEqualsEachStatisticRecomputedWithoutItsValue) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> tie(0, 5);
+  std::normal_distribution<double> spread(0.3, 2.0);
+  for (int n = 2; n <= 41; ++n) {
+    std::vector<double> values;
+    for (int i = 0; i < n; ++i) values.push_back(i % 3 == 0 ? tie(rng) : spread(rng));
+    for (Statistic statistic : {Statistic::kMean, Statistic::kMedian, Statistic::kIqm}) {
+      const std::vector<double> jack = Jackknife(statistic, values);
+      ASSERT_EQ(jack.size(), values.size());
+      for (int leave = 0; leave < n; ++leave) {
+        std::vector<double> rest = values;
+        rest.erase(rest.begin() + leave);
+        EXPECT_NEAR(jack[leave], StatisticOf(statistic, rest), 1e-12)
+            << "n = " << n << ", leaving out " << leave << ", statistic "
+            << static_cast<int>(statistic);
+      }
+    }
+  }
+  EXPECT_TRUE(std::isnan(Jackknife(Statistic::kP95, {1.0, 2.0})[0]));
+}
+
 TEST(PairedStatsTest, StatisticsOfKnownValues) {
   EXPECT_DOUBLE_EQ(StatisticOf(Statistic::kMean, {1, 2, 3, 10}), 4.0);
   EXPECT_DOUBLE_EQ(StatisticOf(Statistic::kMedian, {10, 1, 3, 2}), 2.5);
