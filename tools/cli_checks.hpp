@@ -36,4 +36,16 @@ inline CLI::Validator FinitePositive() {
       "NUMBER > 0");
 }
 
+/// `-j`: 0 for every core, or that many workers (CLI11's NonNegativeNumber names its range up to
+/// the largest double).
+inline CLI::Validator Workers() {
+  return CLI::Validator(
+      [](std::string& value) {
+        return !value.empty() && value.front() == '-'
+                   ? std::string("must be 0 (every core) or more, got " + value)
+                   : std::string();
+      },
+      "N >= 0");
+}
+
 }  // namespace twistbench::cli

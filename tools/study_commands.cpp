@@ -137,8 +137,7 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   c->batch =
       app.add_subcommand("batch", "Run a study (sweeps, Monte-Carlo, controllers) on every core");
   c->batch->add_option("STUDY", c->study_file, "Study YAML file")->required();
-  c->batch->add_option("-j,--jobs", c->jobs, "Workers (default: every core)")
-      ->check(CLI::NonNegativeNumber);
+  c->batch->add_option("-j,--jobs", c->jobs, "Workers (default: every core)")->check(Workers());
   c->batch->add_option("--out", c->out_dir, "Output folder (default: runs/studies/NAME)")
       ->check(NonEmptyPath());
   c->batch->add_option("--shard", c->shard, "Run slice i/N of the study (run id % N == i)");
@@ -153,8 +152,7 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   c->compare = app.add_subcommand(
       "compare", "Run a suite with two or more controllers; exit 1 when a check fails");
   c->compare->add_option("SUITE", c->suite_file, "Suite YAML file")->required();
-  c->compare->add_option("-j,--jobs", c->jobs, "Workers (default: every core)")
-      ->check(CLI::NonNegativeNumber);
+  c->compare->add_option("-j,--jobs", c->jobs, "Workers (default: every core)")->check(Workers());
   c->compare->add_option("--out", c->compare_out, "Output folder (default: runs/compare/NAME)")
       ->check(NonEmptyPath());
   c->compare
@@ -174,7 +172,7 @@ std::shared_ptr<StudyCommands> AddStudyCommands(CLI::App& app) {
   c->tune->add_option("TUNE", c->tune_file, "Tune YAML file")->required();
   c->tune
       ->add_option("-j,--jobs", c->jobs, "Workers for each candidate's runs (default: every core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(Workers());
   c->tune->add_option("--out", c->tune_out, "Output folder (default: runs/tune/NAME)")
       ->check(NonEmptyPath());
   c->tune->add_flag("--resume", c->resume, "Continue an interrupted tune from its history.csv");

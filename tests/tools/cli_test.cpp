@@ -251,6 +251,11 @@ TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
   EXPECT_EQ(empty.exit_code, 2) << empty.output;
   EXPECT_NE(empty.output.find("must not be empty"), std::string::npos) << empty.output;
   EXPECT_EQ(RunCli("batch " + study.string() + " --shard 1/2x").exit_code, 2);
+  const CliResult workers = RunCli("batch " + study.string() + " -j -1");
+  EXPECT_EQ(workers.exit_code, 2) << workers.output;
+  EXPECT_NE(workers.output.find("--jobs: must be 0 (every core) or more, got -1"),
+            std::string::npos)
+      << workers.output;
   EXPECT_EQ(RunCli("batch " + study.string() + " --shard 0/99999999999").exit_code, 2);
   EXPECT_EQ(RunCli("serve " + kPaper + " --speed nan").exit_code, 2);
 }
@@ -1002,6 +1007,19 @@ TEST_F(CliTest, CompareWritesJunitAndMarkdownFiles) {
       << xml;
   EXPECT_EQ(ReadFile(md), ReadFile(dir_ / "out" / "compare.md"));
   EXPECT_NE(ReadFile(md).find("| `stsmc.rms_Lh_e_m < 0` |"), std::string::npos);
+}
+
+// a CI file written into the comparison's own folder does not make it foreign: the folder says
+// it is a comparison's, and the next run into it takes it again
+TEST_F(CliTest, CompareTakesItsFolderAgainWithTheCiFilesItWroteThere) {
+  const std::string suite = std::string(TWISTBENCH_SOURCE_DIR) + "/tests/data/compare/pass.yaml";
+  const fs::path out = dir_ / "out";
+  const std::string command = "compare " + suite + " -j2 --out " + out.string() + " --junit " +
+                              (out / "junit.xml").string();
+  ASSERT_EQ(RunCli(command).exit_code, 0);
+  EXPECT_EQ(ReadFile(out / ".twistbench-kind"), "compare\n");
+  const CliResult again = RunCli(command);
+  EXPECT_EQ(again.exit_code, 0) << again.output;
 }
 
 }  // namespace
