@@ -59,7 +59,8 @@ std::string CheckFolderKind(const std::filesystem::path& dir, std::string_view k
 
 /// Removes, in `dir` and the folders below it, the temporaries WriteFileAtomically() left when
 /// its process was killed (`.NAME.PID.N.tmp` of a pid that no longer runs); a temporary of a
-/// live process is kept. Called by a batch or a tune once it holds its folder's lock. Returns
+/// live process is kept. Called by a batch, a tune or a comparison once it holds its folder's
+/// lock (FolderLock::MakeAndTake). Returns
 /// how many it removed.
 int RemoveStaleTemporaries(const std::filesystem::path& dir);
 

@@ -119,6 +119,7 @@ double StatisticOf(Statistic statistic, std::vector<double> values) {
 // each (100,000 pairs once took over two minutes)
 std::vector<double> Jackknife(Statistic statistic, const std::vector<double>& all) {
   const std::size_t n = all.size();
+  if (n < 2) return std::vector<double>(n, kNaN);  // nothing left to take a statistic of
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),

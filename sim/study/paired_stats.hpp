@@ -48,7 +48,7 @@ double StatisticOf(Statistic statistic, std::vector<double> values);
 
 /// The jackknife of the mean, the median or the IQM (what BCa's acceleration needs): the
 /// statistic of `values` with each one left out in turn, in the order of `values`; NaN for the
-/// other statistics. At least two values.
+/// other statistics, and for fewer than two values.
 std::vector<double> Jackknife(Statistic statistic, const std::vector<double>& values);
 
 /// The strata a bootstrap resamples within: the non-empty ones, or all of them pooled into one

@@ -55,6 +55,7 @@ TEST(PairedStatsTest, JackknifeEqualsEachStatisticRecomputedWithoutItsValue) {
     }
   }
   EXPECT_TRUE(std::isnan(Jackknife(Statistic::kP95, {1.0, 2.0})[0]));
+  EXPECT_TRUE(std::isnan(Jackknife(Statistic::kMedian, {1.0})[0]));
 }
 
 TEST(PairedStatsTest, StatisticsOfKnownValues) {
