@@ -15,15 +15,16 @@
 
 namespace twistbench::schema {
 
-/// The rule a number (or each number of a list) keeps.
-enum class Rule { kAny, kPositive, kNonNegative, kIn };
+/// The rule a number (or each number of a list) keeps: kIn the closed range [lo, hi],
+/// kInOpenHigh the range [lo, hi).
+enum class Rule { kAny, kPositive, kNonNegative, kIn, kInOpenHigh };
 
 /// What a key is: everything but its value.
 struct Meta {
   std::string_view key;        ///< as written in YAML
   std::string_view unit = "";  ///< SI unit (or deg), "" for a pure number
   Rule rule = Rule::kAny;
-  double lo = 0.0, hi = 0.0;  ///< the closed range of Rule::kIn, and of a whole number
+  double lo = 0.0, hi = 0.0;  ///< the range of Rule::kIn and kInOpenHigh, and of a whole number
   std::string_view doc = "";  ///< one line (for a map: what it is, shown on its own row)
   /// The documented type when it is not a number, a list of numbers, a whole number or a map of
   /// its keys: "path", "string", "`a` | `b`".

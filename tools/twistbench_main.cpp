@@ -289,6 +289,10 @@ int Schema(const std::string& markdown) {
     fmt::print("{}", tb::ModelKeysMarkdown());
     return kExitOk;
   }
+  if (markdown == "disturbances") {
+    fmt::print("{}", tb::DisturbanceKeysMarkdown());
+    return kExitOk;
+  }
   if (markdown == "laws") {
     fmt::print("| `controller.type` | u1 |\n|---|---|\n");
     for (const tb::ControlLawInfo& law : tb::ControlLaws()) {
@@ -391,9 +395,9 @@ int main(int argc, char** argv) {
   std::string schema_markdown;
   schema
       ->add_option("--markdown", schema_markdown,
-                   "metrics, log (docs/metrics.md), scenario, laws or model (docs/scenario.md): "
-                   "a generated table")
-      ->check(CLI::IsMember({"metrics", "log", "scenario", "laws", "model"}));
+                   "metrics, log (docs/metrics.md), scenario, laws, model (docs/scenario.md) or "
+                   "disturbances (docs/disturbances.md): a generated table")
+      ->check(CLI::IsMember({"metrics", "log", "scenario", "laws", "model", "disturbances"}));
 
   const auto study_commands = tb::cli::AddStudyCommands(app);
   const auto serve_command = tb::cli::AddServeCommand(app);

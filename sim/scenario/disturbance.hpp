@@ -7,12 +7,14 @@
 /// physics of the physics types by the engine's robot (Bullet, MuJoCo).
 
 #include <any>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
 
+#include "controller/schema_field.hpp"
 #include "sim/scenario/disturbance_types.hpp"
 
 namespace twistbench {
@@ -22,7 +24,16 @@ namespace twistbench {
 
 /// The frame of a push or twist of the chassis (DisturbancePhysics).
 enum class DisturbanceFrame { kWorld, kBody };
+constexpr std::array<schema::Named<DisturbanceFrame>, 2> YamlNames(DisturbanceFrame) {
+  return {{{"world", DisturbanceFrame::kWorld}, {"body", DisturbanceFrame::kBody}}};
+}
+
+/// The wheels an entry acts on (`wheel`).
 enum class WheelSelect { kRight, kLeft, kBoth };
+constexpr std::array<schema::Named<WheelSelect>, 3> YamlNames(WheelSelect) {
+  return {
+      {{"right", WheelSelect::kRight}, {"left", WheelSelect::kLeft}, {"both", WheelSelect::kBoth}}};
+}
 
 /// One entry of `disturbances:`: what every type shares (its window, its wheels, its random
 /// stream), and the type's own values, the struct its file declares.
@@ -66,8 +77,8 @@ bool IsPhysicsOnly(DisturbanceType type);
 /// entry leaves the log byte-identical to none.
 bool IsNoOp(const DisturbanceSpec& spec);
 
-/// One of an entry's own values: its member's name (a unit suffix, SI units, radians) and its
-/// numbers (an enum as its underlying value, a pose as x, y, theta, a polygon as x0, y0, x1, ...).
+/// One of an entry's own values: its key and its numbers as held (SI units, radians for a `_deg`
+/// key; an enum as its underlying value, a polygon as x0, y0, x1, ...).
 struct NamedValue {
   std::string_view name;
   std::vector<double> numbers;

@@ -10,11 +10,13 @@
 #include <optional>
 #include <random>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance.hpp"
 
@@ -124,16 +126,24 @@ class DisturbancePhysics {
 /// (`DisturbanceSpec::InWindow`), with the entry's own random stream.
 struct DisturbanceKind {
   DisturbanceType type = DisturbanceType::kForce;
-  const char* name = "";               ///< as written in YAML, `type: <name>`
-  std::vector<std::string_view> keys;  ///< its keys besides `type` and `stream`
-  bool physics_only = false;           ///< acts on the physics: needs a physics engine
+  const char* name = "";      ///< as written in YAML, `type: <name>`
+  bool physics_only = false;  ///< acts on the physics: needs a physics engine
   WindowKeys window = WindowKeys::kTimed;
+  bool wheel = false;      ///< has the `wheel` key (right, left, both; read before its own keys)
+  const char* doc = "";    ///< what it does, one or two sentences (docs/disturbances.md)
+  const char* rules = "";  ///< the rules between its keys, beyond each key's own ("": none)
 
+  /// Its own keys, as its struct's `Serialize` declares them (`SchemaOf<T>`, null: none); with
+  /// the window's and `wheel` they are `DisturbanceKeys`.
+  std::vector<schema::Meta> (*schema)() = nullptr;
+  /// Its keys' rows of docs/disturbances.md, those of type `only` (`KeyRowsOf<T>`, null: none).
+  std::string (*key_rows)(std::string_view only) = nullptr;
   /// Reads the type's own keys into `spec.values`, the struct of its file (the window and
-  /// `wheel` are read before, unless kByProfile). Null: a type without values of its own.
+  /// `wheel` are read before, unless kByProfile): `ReadDeclared<T>` when the struct's
+  /// declarations say all, else the type's reader. Null: a type without values of its own.
   void (*read)(const yaml_read::MapReader& map, const yaml_read::DisturbanceContext& context,
                DisturbanceSpec& spec) = nullptr;
-  /// Its values by name (`DisturbanceValues`); `ValuesOf<T>` of its struct (null: none).
+  /// Its values by key (`DisturbanceValues`): `ValuesOf<T>` of its struct (null: none).
   std::vector<NamedValue> (*values)(const DisturbanceSpec& spec) = nullptr;
   /// True when the entry can have no effect (null: never).
   bool (*is_no_op)(const DisturbanceSpec& spec) = nullptr;
@@ -180,5 +190,13 @@ std::span<const DisturbanceKind* const> DisturbanceKinds();
 
 /// The kind of `type`.
 const DisturbanceKind& KindOf(DisturbanceType type);
+
+/// Every key of an entry of `kind` besides `type` and `stream`, in order: its window's
+/// (`start_s`, `duration_s`, unless terrain), `wheel` when it has one, then its struct's (a key
+/// of another type, `only`, left out).
+std::vector<std::string_view> DisturbanceKeys(const DisturbanceKind& kind);
+
+/// Its struct's declared keys that belong to `kind` (not `only` another type).
+std::vector<schema::Meta> DeclaredKeys(const DisturbanceKind& kind);
 
 }  // namespace twistbench

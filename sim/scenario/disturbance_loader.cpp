@@ -9,6 +9,7 @@
 
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbances/reading.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 #include "sim/scenario/schema_archive.hpp"
 #include "sim/scenario/yaml_reader.hpp"
 
@@ -23,7 +24,7 @@ using Kind = TreeNode::Kind;
 std::vector<std::string_view> AllKeys(const DisturbanceKind* own = nullptr) {
   std::vector<std::string_view> keys = {"type", "stream"};
   const auto add = [&](const DisturbanceKind& kind) {
-    for (const std::string_view key : kind.keys) {
+    for (const std::string_view key : DisturbanceKeys(kind)) {
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
     }
   };
@@ -46,10 +47,8 @@ const DisturbanceKind* NamedKind(const TreeNode& entry) {
 void ReadWheel(const MapReader& map, DisturbanceSpec& spec) {
   const TreeNode* node = map.Get("wheel");
   if (node == nullptr) return;
-  if (const auto wheel = AsEnum<WheelSelect>(map.errors(), *node, map.Path("wheel"),
-                                             {{"right", WheelSelect::kRight},
-                                              {"left", WheelSelect::kLeft},
-                                              {"both", WheelSelect::kBoth}})) {
+  if (const auto wheel =
+          AsOneOf<WheelSelect>(map.errors(), *node, map.Path("wheel"), YamlNames(WheelSelect{}))) {
     spec.wheel = *wheel;
   }
 }
@@ -91,9 +90,10 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
 
   // keys of another type; static terrain has no window
   const bool terrain = kind.window == WindowKeys::kTerrain;
+  const std::vector<std::string_view> own = DisturbanceKeys(kind);
   for (const std::string_view key : AllKeys()) {
     if (key == "type" || key == "stream" || map.Get(key) == nullptr) continue;
-    if (std::find(kind.keys.begin(), kind.keys.end(), key) != kind.keys.end()) continue;
+    if (std::find(own.begin(), own.end(), key) != own.end()) continue;
     if (terrain && (key == "start_s" || key == "duration_s")) {
       AtKey(map, key,
             fmt::format("terrain geometry is there for the whole run (got {})",
@@ -209,3 +209,41 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
 }
 
 }  // namespace twistbench::yaml_read
+
+namespace twistbench {
+namespace {
+
+// `wheel`, as a key of its own (what the types that have it share)
+struct WheelKey {
+  WheelSelect wheel = WheelSelect::kBoth;
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(wheel, {.key = "wheel", .doc = "the wheels it acts on"}));
+  }
+};
+
+}  // namespace
+
+std::string DisturbanceKeysMarkdown() {
+  std::string out;
+  for (const DisturbanceKind* kind : DisturbanceKinds()) {
+    std::string marks;
+    if (kind->physics_only)
+      marks = kind->window == WindowKeys::kTerrain ? "engine, static" : "engine";
+    out += fmt::format("### `{}`{}\n\n{}", kind->name,
+                       marks.empty() ? "" : fmt::format(" ({})", marks), kind->doc);
+    if (*kind->rules != '\0') out += fmt::format(" {}", kind->rules);
+    out += kind->window == WindowKeys::kTerrain
+               ? " No window: it is built before the run and stays for all of it.\n\n"
+               : " Its window: `start_s`, `duration_s`.\n\n";
+    yaml_read::MarkdownArchive archive(true, kind->name);
+    if (kind->wheel) WheelKey{}.Serialize(archive);
+    if (kind->key_rows != nullptr) archive.rows += kind->key_rows(kind->name);
+    out += archive.rows.empty()
+               ? std::string("No keys of its own.\n\n")
+               : "| key | type, unit | default | rule |\n|---|---|---|---|\n" + archive.rows + "\n";
+  }
+  return out;
+}
+
+}  // namespace twistbench

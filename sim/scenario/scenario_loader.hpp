@@ -38,6 +38,10 @@ std::string ScenarioKeysMarkdown();
 /// The model file's key table (`twistbench schema --markdown model`).
 std::string ModelKeysMarkdown();
 
+/// docs/disturbances.md's section on each type (`twistbench schema --markdown disturbances`):
+/// what it does and its keys' table, from its kind and its struct's `Serialize`.
+std::string DisturbanceKeysMarkdown();
+
 /// Loads and validates `file`. `overrides` are "key.path=value" strings (from --set), applied
 /// before validation and validated the same way. Relative paths inside the file are resolved
 /// against the file's folder.

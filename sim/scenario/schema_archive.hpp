@@ -146,11 +146,19 @@ class ReadArchive {
   void Visit(const schema::Field<double>& field) {
     const schema::Meta& m = field.meta;
     if (Skip(m)) return;
-    if (m.required) {
+    const bool ranged = m.rule == schema::Rule::kIn || m.rule == schema::Rule::kInOpenHigh;
+    const bool open_hi = m.rule == schema::Rule::kInOpenHigh;
+    if (m.required && ranged) {
+      const TreeNode* node = map_.Require(m.key);
+      if (node == nullptr) return;
+      if (const auto v = AsNumberIn(map_.errors(), *node, map_.Path(m.key), m.lo, m.hi, open_hi)) {
+        *field.value = Held(m, *v);
+      }
+    } else if (m.required) {
       if (const auto v = RequireNumber(map_, m.key, BoundOf(m.rule))) *field.value = Held(m, *v);
-    } else if (m.rule == schema::Rule::kIn) {
+    } else if (ranged) {
       double v = *field.value;
-      if (map_.Get(m.key) != nullptr && ReadNumberIn(map_, m.key, v, m.lo, m.hi)) {
+      if (map_.Get(m.key) != nullptr && ReadNumberIn(map_, m.key, v, m.lo, m.hi, open_hi)) {
         *field.value = Held(m, v);
       }
     } else {
@@ -164,6 +172,12 @@ class ReadArchive {
   void Visit(const schema::Field<std::array<double, N>>& field) {
     if (Skip(field.meta)) return;
     ReadNumbers(map_, field.meta.key, *field.value, BoundOf(field.meta.rule));
+  }
+  /// a list of N numbers held as an Eigen vector (a point, a force)
+  template <int N>
+  void Visit(const schema::Field<Eigen::Matrix<double, N, 1>>& field) {
+    if (Skip(field.meta)) return;
+    ReadVector(map_, field.meta.key, field.meta.required, *field.value, BoundOf(field.meta.rule));
   }
   void Visit(const schema::Field<int>& field) {
     const schema::Meta& m = field.meta;
@@ -246,6 +260,16 @@ void ReadNumbersOf(const MapReader& map, S& out, std::string_view only = std::st
   out.Serialize(archive);
 }
 
+/// A column vector of a fixed number of doubles (Eigen::Vector3d, ...).
+template <typename T>
+concept EigenVector = requires {
+  T::RowsAtCompileTime;
+  T::ColsAtCompileTime;
+  typename T::Scalar;
+}
+&&T::ColsAtCompileTime == 1 && T::RowsAtCompileTime > 0 &&
+    std::is_same_v<typename T::Scalar, double>;
+
 template <typename T>
 concept FixedArray = requires {
   std::tuple_size<T>::value;
@@ -270,11 +294,13 @@ class ListDefaultsArchive : public SchemaWalk<ListDefaultsArchive> {
 /// The rows of docs/scenario.md's key table: `| key.path | type, unit | default | rule |`.
 class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
  public:
-  /// without the default column: a file whose every key is required (the model file)
-  explicit MarkdownArchive(bool with_default) : with_default_(with_default) {}
+  /// without the default column: a file whose every key is required (the model file); with
+  /// `only`, the rows of that type alone (a key of another type, `only`, left out)
+  explicit MarkdownArchive(bool with_default, std::string_view only = std::string_view{})
+      : with_default_(with_default), only_(only) {}
   template <typename T>
   void Key(const schema::Meta& m, const schema::Field<T>& field) {
-    if (m.retired) return;
+    if (m.retired || (!only_.empty() && !m.only.empty() && m.only != only_)) return;
     constexpr bool is_map = schema::Serializable<T> || schema::IsOptional<T>::value ||
                             std::is_same_v<T, std::monostate*>;
     if (is_map && !m.one_row) {
@@ -289,7 +315,8 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     } else if constexpr (std::is_same_v<T, int>) {
       if (type.empty()) type = "whole number";
       if (fallback.empty()) fallback = fmt::format("{}", *field.value);
-      rule = fmt::format("{:g} .. {:g}", m.lo, m.hi);
+      // a range the archive keeps; one the loader's own code checks is in the doc
+      if (m.hi > m.lo) rule = fmt::format("{:g} .. {:g}", m.lo, m.hi);
     } else if constexpr (FixedArray<T>) {
       constexpr std::size_t n = std::tuple_size_v<T>;
       if (type.empty()) {
@@ -301,6 +328,18 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
         std::vector<std::string> texts;
         for (const auto v : *field.value)
           texts.push_back(fmt::format("{:.6g}", static_cast<double>(v)));
+        fallback = fmt::format("[{}]", fmt::join(texts, ", "));
+      }
+      rule = RuleText(m, true);
+    } else if constexpr (EigenVector<T>) {
+      if (type.empty()) {
+        type = fmt::format("{} numbers", T::RowsAtCompileTime);
+        if (!m.unit.empty()) type += ", " + std::string(m.unit);
+      }
+      if (fallback.empty()) {
+        std::vector<std::string> texts;
+        for (int i = 0; i < T::RowsAtCompileTime; ++i)
+          texts.push_back(fmt::format("{:.6g}", (*field.value)[i]));
         fallback = fmt::format("[{}]", fmt::join(texts, ", "));
       }
       rule = RuleText(m, true);
@@ -330,7 +369,7 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     if (m.required) fallback = "required";
     std::string text = rule;
     if (!m.doc.empty()) text = text.empty() ? std::string(m.doc) : text + "; " + std::string(m.doc);
-    if (!m.only.empty())
+    if (!m.only.empty() && only_.empty())
       text = fmt::format("`{}` only{}{}", m.only, text.empty() ? "" : ": ", text);
     Row(m, type, fallback, text);
   }
@@ -354,6 +393,7 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     return fmt::format("{:.6g}", m.degrees ? RadToDeg(held) : held);
   }
   bool with_default_;
+  std::string_view only_;
   static std::string RuleText(const schema::Meta& m, bool each) {
     const std::string prefix = each ? "each " : "";
     switch (m.rule) {
@@ -363,6 +403,8 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
         return prefix + ">= 0";
       case schema::Rule::kIn:
         return fmt::format("{}in [{:g}, {:g}]", prefix, m.lo, m.hi);
+      case schema::Rule::kInOpenHigh:
+        return fmt::format("{}in [{:g}, {:g})", prefix, m.lo, m.hi);
       default:
         return "";
     }

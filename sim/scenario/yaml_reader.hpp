@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include "controller/control_law.hpp"
@@ -118,20 +119,30 @@ inline bool ReadNumber(const MapReader& map, std::string_view key, double& out,
   return value.has_value();
 }
 
-/// an optional number in [lo, hi] (a bound that keeps the work finite: docs/limits.md)
+/// a number in [lo, hi], or in [lo, hi) when `open_hi` (a bound that keeps the work finite:
+/// docs/limits.md)
+inline std::optional<double> AsNumberIn(ErrorList& errors, const TreeNode& node,
+                                        const std::string& path, double lo, double hi,
+                                        bool open_hi = false) {
+  const auto value = AsNumber(errors, node, path, Bound::kAny);
+  if (!value) return std::nullopt;
+  if (!(*value >= lo && (open_hi ? *value < hi : *value <= hi))) {
+    errors.Add(
+        node.source, path,
+        fmt::format("must be in [{}, {}{} (got {})", lo, hi, open_hi ? ")" : "]", Describe(node)));
+    return std::nullopt;
+  }
+  return value;
+}
+
+/// an optional number in [lo, hi] (or [lo, hi) when `open_hi`); false when present and invalid
 inline bool ReadNumberIn(const MapReader& map, std::string_view key, double& out, double lo,
-                         double hi) {
+                         double hi, bool open_hi = false) {
   const TreeNode* node = map.Get(key);
   if (node == nullptr) return true;
-  const auto value = AsNumber(map.errors(), *node, map.Path(key), Bound::kAny);
-  if (!value) return false;
-  if (!(*value >= lo && *value <= hi)) {
-    map.errors().Add(node->source, map.Path(key),
-                     fmt::format("must be in [{}, {}] (got {})", lo, hi, Describe(*node)));
-    return false;
-  }
-  out = *value;
-  return true;
+  const auto value = AsNumberIn(map.errors(), *node, map.Path(key), lo, hi, open_hi);
+  if (value) out = *value;
+  return value.has_value();
 }
 
 /// a required number
@@ -175,6 +186,20 @@ bool ReadNumbers(const MapReader& map, std::string_view key, std::array<double, 
   const auto values = AsNumberList(map.errors(), *node, map.Path(key), N, bound);
   if (!values) return false;
   std::copy(values->begin(), values->end(), out.begin());
+  return true;
+}
+
+/// an optional list of N numbers into `out` (Eigen); reported missing when `required` and
+/// absent; false when present and invalid
+template <int N>
+bool ReadVector(const MapReader& map, std::string_view key, bool required,
+                Eigen::Matrix<double, N, 1>& out, Bound bound = Bound::kAny) {
+  const TreeNode* node = required ? map.Require(key) : map.Get(key);
+  if (node == nullptr) return !required;
+  const auto values =
+      AsNumberList(map.errors(), *node, map.Path(key), static_cast<std::size_t>(N), bound);
+  if (!values) return false;
+  for (int i = 0; i < N; ++i) out[i] = (*values)[static_cast<std::size_t>(i)];
   return true;
 }
 

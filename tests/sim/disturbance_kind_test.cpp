@@ -4,12 +4,15 @@
 
 #include "sim/scenario/disturbance_kind.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -17,20 +20,25 @@
 namespace twistbench {
 namespace {
 
-// the rows of the table under "## Types" (up to the next heading) of docs/disturbances.md, by
-// type name
+// the sections under "## Types" of docs/disturbances.md (each `### \`name\`` up to the next
+// heading), by type name
 std::map<std::string, std::string> DocumentedTypes() {
   std::ifstream in(std::string(TWISTBENCH_SOURCE_DIR) + "/docs/disturbances.md");
-  std::map<std::string, std::string> rows;
-  std::string line;
+  std::map<std::string, std::string> sections;
+  std::string line, name;
   bool in_types = false;
   while (std::getline(in, line)) {
-    if (line.rfind("#", 0) == 0) in_types = line == "## Types";
-    if (!in_types || line.rfind("| `", 0) != 0) continue;
-    const std::size_t end = line.find('`', 3);
-    rows[line.substr(3, end - 3)] = line;
+    if (line.rfind("## ", 0) == 0) in_types = line == "## Types";
+    if (line.rfind("#", 0) == 0) name.clear();
+    if (!in_types) continue;
+    if (line.rfind("### `", 0) == 0) {
+      name = line.substr(5, line.find('`', 5) - 5);
+      sections[name] = line + "\n";
+    } else if (!name.empty()) {
+      sections[name] += line + "\n";
+    }
   }
-  return rows;
+  return sections;
 }
 
 // the whole of docs/disturbances.md
@@ -61,22 +69,54 @@ TEST(DisturbanceKindTest, RegistryListsExactlyTheDocumentedTypes) {
   EXPECT_EQ(registered, in_docs);
 }
 
-TEST(DisturbanceKindTest, EachDocumentedRowNamesTheTypesKeysAndBackend) {
+// each type's section (generated from its kind and its struct's `Serialize`) has a row for each
+// of its keys but the window's, none for a key of another type (`only`: a torque has no
+// `point_m`), and says whether it needs an engine and whether it is static terrain
+TEST(DisturbanceKindTest, EachDocumentedSectionNamesTheTypesKeysAndBackend) {
   const std::map<std::string, std::string> documented = DocumentedTypes();
   for (const DisturbanceKind* kind : DisturbanceKinds()) {
-    const auto row = documented.find(kind->name);
-    if (row == documented.end()) continue;  // reported by RegistryListsExactlyTheDocumentedTypes
-    // the window keys are documented once, under "The window"
-    for (const std::string_view key : kind->keys) {
+    const auto section = documented.find(kind->name);
+    if (section == documented.end())
+      continue;  // reported by RegistryListsExactlyTheDocumentedTypes
+    const std::vector<std::string_view> keys = DisturbanceKeys(*kind);
+    for (const std::string_view key : keys) {
       if (key == "start_s" || key == "duration_s") continue;
-      EXPECT_NE(row->second.find(fmt::format("`{}`", key)), std::string::npos)
+      EXPECT_NE(section->second.find(fmt::format("| `{}` |", key)), std::string::npos)
           << kind->name << ": " << key;
     }
-    const std::string head = row->second.substr(0, row->second.find('|', 1));
+    if (kind->schema != nullptr) {
+      for (const schema::Meta& meta : kind->schema()) {
+        if (std::find(keys.begin(), keys.end(), meta.key) != keys.end()) continue;
+        EXPECT_EQ(section->second.find(fmt::format("| `{}` |", meta.key)), std::string::npos)
+            << kind->name << " documents " << meta.key << ", a key of type " << meta.only;
+      }
+    }
+    const std::string head = section->second.substr(0, section->second.find('\n'));
     EXPECT_EQ(head.find("(engine") != std::string::npos, kind->physics_only) << kind->name;
     EXPECT_EQ(head.find("static") != std::string::npos, kind->window == WindowKeys::kTerrain)
         << kind->name;
   }
+}
+
+// a type's keys are its window's, `wheel` and its struct's, each once
+TEST(DisturbanceKindTest, ATypesKeysAreItsWindowItsWheelAndItsDeclarations) {
+  for (const DisturbanceKind* kind : DisturbanceKinds()) {
+    const std::vector<std::string_view> keys = DisturbanceKeys(*kind);
+    const std::set<std::string_view> unique(keys.begin(), keys.end());
+    EXPECT_EQ(unique.size(), keys.size()) << kind->name;
+    EXPECT_EQ(unique.count("start_s") == 1, kind->window != WindowKeys::kTerrain) << kind->name;
+    EXPECT_EQ(unique.count("wheel") == 1, kind->wheel) << kind->name;
+    EXPECT_EQ(keys.size(), (kind->window != WindowKeys::kTerrain ? 2u : 0u) +
+                               (kind->wheel ? 1u : 0u) + DeclaredKeys(*kind).size())
+        << kind->name;
+  }
+  // a force and a torque share their struct, not their keys
+  const std::vector<std::string_view> force = DisturbanceKeys(KindOf(DisturbanceType::kForce));
+  const std::vector<std::string_view> torque = DisturbanceKeys(KindOf(DisturbanceType::kTorque));
+  EXPECT_NE(std::find(force.begin(), force.end(), "point_m"), force.end());
+  EXPECT_EQ(std::find(torque.begin(), torque.end(), "point_m"), torque.end());
+  EXPECT_EQ(std::find(torque.begin(), torque.end(), "force_n"), torque.end());
+  EXPECT_NE(std::find(torque.begin(), torque.end(), "impulse_nms"), torque.end());
 }
 
 TEST(DisturbanceKindTest, DocumentedUnknownTypeMessageListsTheRegistryInOrder) {
@@ -132,6 +172,9 @@ TEST(DisturbanceKindTest, EveryTypeActsOnItsOwnPath) {
 TEST(DisturbanceKindTest, ATypeThatReadsValuesListsThem) {
   for (const DisturbanceKind* kind : DisturbanceKinds()) {
     EXPECT_EQ(kind->read != nullptr, kind->values != nullptr) << kind->name;
+    EXPECT_EQ(kind->schema != nullptr, kind->values != nullptr) << kind->name;
+    EXPECT_EQ(kind->key_rows != nullptr, kind->values != nullptr) << kind->name;
+    EXPECT_NE(*kind->doc, '\0') << kind->name;
     EXPECT_TRUE(kind->payload == nullptr || kind->physics_only) << kind->name;
   }
 }

@@ -119,10 +119,10 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        both,
        {{"profile", {pulse}},
         {"frame", {world}},
-        {"vector", {0, 40, 0}},
+        {"force_n", {0, 40, 0}},
         {"point_m", {0, 0, 0.16}},
         {"frequency_hz", {0}},
-        {"phase_rad", {0}},
+        {"phase_deg", {0}},
         {"cutoff_hz", {1}}}},
       // an impulse: its vector, no duration
       {DisturbanceType::kForce,
@@ -131,10 +131,10 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        both,
        {{"profile", {impulse}},
         {"frame", {world}},
-        {"vector", {0, 8, 0}},
+        {"force_n", {0, 8, 0}},
         {"point_m", {0, 0, 0}},
         {"frequency_hz", {0}},
-        {"phase_rad", {0}},
+        {"phase_deg", {0}},
         {"cutoff_hz", {1}}}},
       // sine: defaults for the window and the point
       {DisturbanceType::kForce,
@@ -143,10 +143,10 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        both,
        {{"profile", {sine}},
         {"frame", {world}},
-        {"vector", {5, 0, 0}},
+        {"force_n", {5, 0, 0}},
         {"point_m", {0, 0, 0}},
         {"frequency_hz", {0.5}},
-        {"phase_rad", {deg90}},
+        {"phase_deg", {deg90}},
         {"cutoff_hz", {1}}}},
       {DisturbanceType::kForce,
        0,
@@ -154,10 +154,10 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        both,
        {{"profile", {noise}},
         {"frame", {world}},
-        {"vector", {3, 3, 0}},
+        {"force_n", {3, 3, 0}},
         {"point_m", {0, 0, 0}},
         {"frequency_hz", {0}},
-        {"phase_rad", {0}},
+        {"phase_deg", {0}},
         {"cutoff_hz", {2}}}},
       {DisturbanceType::kTorque,
        0,
@@ -165,10 +165,9 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        both,
        {{"profile", {constant}},
         {"frame", {body}},
-        {"vector", {0, 0, 0.5}},
-        {"point_m", {0, 0, 0}},
+        {"torque_nm", {0, 0, 0.5}},
         {"frequency_hz", {0}},
-        {"phase_rad", {0}},
+        {"phase_deg", {0}},
         {"cutoff_hz", {1}}}},
       // terrain
       {DisturbanceType::kFrictionPatch,
@@ -182,28 +181,29 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
        0,
        inf,
        both,
-       {{"pose", {5, 0, deg90}},
+       {{"at_m", {5, 0}},
+        {"heading_deg", {deg90}},
         {"width_m", {2}},
         {"height_m", {0.05}},
         {"run_m", {1}},
-        {"length_m", {1.5}}}},
+        {"top_m", {1.5}}}},
       {DisturbanceType::kBump,
        0,
        inf,
        both,
-       {{"pose", {6, 2, -deg90}}, {"length_m", {0.05}}, {"width_m", {1}}, {"height_m", {0.01}}}},
+       {{"at_m", {6, 2}},
+        {"heading_deg", {-deg90}},
+        {"length_m", {0.05}},
+        {"width_m", {1}},
+        {"height_m", {0.01}}}},
       // payload
       {DisturbanceType::kPayload, 10, inf, both, {{"mass_kg", {5}}, {"offset_m", {-0.1, 0, 0.25}}}},
       // actuators
       {DisturbanceType::kMotorTorqueScale, 0, inf, WheelSelect::kRight, {{"scale", {0.5}}}},
       {DisturbanceType::kMotorFailure, 30, inf, WheelSelect::kLeft, {}},
       {DisturbanceType::kMotorDeadZone, 0, inf, both, {{"dead_zone_v", {0.5}}}},
-      {DisturbanceType::kBacklash, 0, inf, both, {{"backlash_rad", {DegToRad(2.0)}}}},
-      {DisturbanceType::kCommandDelay,
-       0,
-       inf,
-       both,
-       {{"delay_periods", {2}}, {"jitter_s", {0.02}}}},
+      {DisturbanceType::kBacklash, 0, inf, both, {{"backlash_deg", {DegToRad(2.0)}}}},
+      {DisturbanceType::kCommandDelay, 0, inf, both, {{"periods", {2}}, {"jitter_s", {0.02}}}},
       {DisturbanceType::kCommandDrop, 0, inf, both, {{"probability", {0.1}}}},
       {DisturbanceType::kVelocityInput,
        0,
@@ -214,10 +214,10 @@ TEST(DisturbanceLoaderTest, LoadsEveryTypeIntoItsFields) {
         {"v_amplitude_mps", {0}},
         {"w_amplitude_radps", {0.1}},
         {"frequency_hz", {0.2}},
-        {"phase_rad", {deg45}}}},
+        {"phase_deg", {deg45}}}},
       // sensors
       {DisturbanceType::kEncoderNoise, 0, inf, both, {{"std_ticks", {50}}}},
-      {DisturbanceType::kEncoderSlip, 0, inf, WheelSelect::kRight, {{"slip_fraction", {0.05}}}},
+      {DisturbanceType::kEncoderSlip, 0, inf, WheelSelect::kRight, {{"fraction", {0.05}}}},
       {DisturbanceType::kGyroBias, 0, inf, both, {{"bias_radps", {0.001}}}},
       {DisturbanceType::kGyroDrift, 0, inf, both, {{"drift_radps_per_s", {1e-5}}}},
       {DisturbanceType::kOdometryNoise, 0, inf, WheelSelect::kLeft, {{"std_fraction", {0.02}}}},
@@ -255,28 +255,29 @@ TEST(DisturbanceLoaderTest, DefaultsAreTheStructDefaults) {
   }
   EXPECT_EQ(ValuesOf(d[0]), (Values{{"profile", {Num(Profile::kConstant)}},
                                     {"frame", {Num(DisturbanceFrame::kWorld)}},
-                                    {"vector", {1, 0, 0}},
+                                    {"force_n", {1, 0, 0}},
                                     {"point_m", {0, 0, 0}},
                                     {"frequency_hz", {0}},
-                                    {"phase_rad", {0}},
+                                    {"phase_deg", {0}},
                                     {"cutoff_hz", {1}}}));
   EXPECT_TRUE(ValuesOf(d[1]).empty());
   const Values patch = ValuesOf(d[2]);
   ASSERT_EQ(patch.size(), 3u);
   EXPECT_EQ(patch[2].first, "lateral_friction");
   EXPECT_TRUE(std::isnan(patch[2].second.at(0)));
-  EXPECT_EQ(ValuesOf(d[3]), (Values{{"pose", {1, 2, 0}},
+  EXPECT_EQ(ValuesOf(d[3]), (Values{{"at_m", {1, 2}},
+                                    {"heading_deg", {0}},
                                     {"width_m", {1}},
                                     {"height_m", {0.02}},
                                     {"run_m", {0.5}},
-                                    {"length_m", {0}}}));  // no flat top
-  EXPECT_EQ(ValuesOf(d[4]), (Values{{"delay_periods", {1}}, {"jitter_s", {0}}}));
+                                    {"top_m", {0}}}));  // no flat top
+  EXPECT_EQ(ValuesOf(d[4]), (Values{{"periods", {1}}, {"jitter_s", {0}}}));
   EXPECT_EQ(ValuesOf(d[5]), (Values{{"v_bias_mps", {0}},
                                     {"w_bias_radps", {0}},
                                     {"v_amplitude_mps", {0}},
                                     {"w_amplitude_radps", {0}},
                                     {"frequency_hz", {0}},
-                                    {"phase_rad", {0}}}));
+                                    {"phase_deg", {0}}}));
   EXPECT_TRUE(IsNoOp(d[5]));
 }
 

@@ -1,30 +1,25 @@
 // backlash: gear backlash between motor and wheel (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct Backlash {
   double backlash_rad = 0.0;  ///< total play at the wheel
-  template <typename List>
-  void ListValues(List& list) const {
-    list("backlash_rad", backlash_rad);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(backlash_rad, {.key = "backlash_deg",
+                             .unit = "deg",
+                             .rule = Rule::kNonNegative,
+                             .doc = "total play at the wheel",
+                             .required = true,
+                             .degrees = true}));
   }
 };
 
 const Backlash& Of(const DisturbanceSpec& d) { return d.Values<Backlash>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  Backlash v;
-  if (const auto deg = RequireNumber(map, "backlash_deg", Bound::kNonNegative)) {
-    v.backlash_rad = DegToRad(*deg);
-  }
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).backlash_rad == 0.0; }
 
@@ -40,9 +35,12 @@ const DisturbanceKind& BacklashKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kBacklash,
       .name = "backlash",
-      .keys = {"start_s", "duration_s", "wheel", "backlash_deg"},
       .physics_only = true,
-      .read = Read,
+      .wheel = true,
+      .doc = "Total gear play between the motor and the wheel.",
+      .schema = SchemaOf<Backlash>,
+      .key_rows = KeyRowsOf<Backlash>,
+      .read = ReadDeclared<Backlash>,
       .values = ValuesOf<Backlash>,
       .is_no_op = IsNoOp,
       .physics = Physics,

@@ -17,10 +17,19 @@ using namespace yaml_read;
 struct CommandDelay {
   int delay_periods = 0;  ///< whole control periods
   double jitter_s = 0.0;  ///< extra delay, uniform in [0, jitter_s]
-  template <typename List>
-  void ListValues(List& list) const {
-    list("delay_periods", delay_periods);
-    list("jitter_s", jitter_s);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(delay_periods, {.key = "periods",
+                              .doc = "whole control periods, >= 0 and below 2^31",
+                              .type = "whole number",
+                              .required = true,
+                              .custom = true}));
+    a.Visit(F(jitter_s, {.key = "jitter_s",
+                         .unit = "s",
+                         .rule = Rule::kNonNegative,
+                         .doc = "< `controller.period_s`",
+                         .custom = true}));
   }
 };
 
@@ -28,7 +37,7 @@ const CommandDelay& Of(const DisturbanceSpec& d) { return d.Values<CommandDelay>
 
 void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
   ErrorList& errors = map.errors();
-  CommandDelay& v = spec.values.emplace<CommandDelay>();
+  CommandDelay& v = ReadValues<CommandDelay>(map, spec);
   if (const TreeNode* node = map.Require("periods")) {
     if (const auto periods = AsSeed(errors, *node, map.Path("periods"))) {
       if (*periods > static_cast<std::uint64_t>(INT_MAX)) {
@@ -62,7 +71,11 @@ const DisturbanceKind& CommandDelayKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kCommandDelay,
       .name = "command_delay",
-      .keys = {"start_s", "duration_s", "periods", "jitter_s"},
+      .doc =
+          "Each command reaches the robot `periods` control periods late, plus a delay drawn "
+          "uniformly from [0, `jitter_s`].",
+      .schema = SchemaOf<CommandDelay>,
+      .key_rows = KeyRowsOf<CommandDelay>,
       .read = Read,
       .values = ValuesOf<CommandDelay>,
       .is_no_op = IsNoOp,

@@ -1,29 +1,22 @@
 // command_drop: a command is lost with a probability (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct CommandDrop {
   double probability = 0.0;  ///< chance that a command is lost
-  template <typename List>
-  void ListValues(List& list) const {
-    list("probability", probability);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(probability,
+              {.key = "probability", .rule = Rule::kIn, .lo = 0.0, .hi = 1.0, .required = true}));
   }
 };
 
 const CommandDrop& Of(const DisturbanceSpec& d) { return d.Values<CommandDrop>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  CommandDrop v;
-  RequireInRange(map, "probability", 0.0, 1.0, false, v.probability);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).probability == 0.0; }
 
@@ -38,8 +31,10 @@ const DisturbanceKind& CommandDropKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kCommandDrop,
       .name = "command_drop",
-      .keys = {"start_s", "duration_s", "probability"},
-      .read = Read,
+      .doc = "Each command is lost with this probability; the robot keeps the last one.",
+      .schema = SchemaOf<CommandDrop>,
+      .key_rows = KeyRowsOf<CommandDrop>,
+      .read = ReadDeclared<CommandDrop>,
       .values = ValuesOf<CommandDrop>,
       .is_no_op = IsNoOp,
       .command = Command,

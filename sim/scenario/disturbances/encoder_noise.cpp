@@ -1,29 +1,25 @@
 // encoder_noise: white noise on the tick counts at each read (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct EncoderNoise {
   double std_ticks = 0.0;  ///< standard deviation per read
-  template <typename List>
-  void ListValues(List& list) const {
-    list("std_ticks", std_ticks);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(std_ticks, {.key = "std_ticks",
+                          .unit = "ticks",
+                          .rule = Rule::kNonNegative,
+                          .doc = "standard deviation per read",
+                          .required = true}));
   }
 };
 
 const EncoderNoise& Of(const DisturbanceSpec& d) { return d.Values<EncoderNoise>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  EncoderNoise v;
-  RequireInto(map, "std_ticks", Bound::kNonNegative, v.std_ticks);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).std_ticks == 0.0; }
 
@@ -41,8 +37,11 @@ const DisturbanceKind& EncoderNoiseKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kEncoderNoise,
       .name = "encoder_noise",
-      .keys = {"start_s", "duration_s", "wheel", "std_ticks"},
-      .read = Read,
+      .wheel = true,
+      .doc = "White noise on the counts at each read; it does not accumulate.",
+      .schema = SchemaOf<EncoderNoise>,
+      .key_rows = KeyRowsOf<EncoderNoise>,
+      .read = ReadDeclared<EncoderNoise>,
       .values = ValuesOf<EncoderNoise>,
       .is_no_op = IsNoOp,
       .reading = Reading,

@@ -2,28 +2,21 @@
 // encoder that the odometry does not know about (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct EncoderScale {
   double scale_error = 0.0;  ///< the selected wheels count (1 + scale_error) times their rotation
-  template <typename List>
-  void ListValues(List& list) const {
-    list("scale_error", scale_error);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(scale_error,
+              {.key = "scale_error", .rule = Rule::kIn, .lo = -0.5, .hi = 0.5, .required = true}));
   }
 };
 
 const EncoderScale& Of(const DisturbanceSpec& d) { return d.Values<EncoderScale>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  EncoderScale v;
-  RequireInRange(map, "scale_error", -0.5, 0.5, false, v.scale_error);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).scale_error == 0.0; }
 
@@ -35,8 +28,13 @@ const DisturbanceKind& EncoderScaleKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kEncoderScale,
       .name = "encoder_scale",
-      .keys = {"start_s", "duration_s", "wheel", "scale_error"},
-      .read = Read,
+      .wheel = true,
+      .doc =
+          "The wheel counts (1 + `scale_error`) times its rotation: a worn tyre or a miscalibrated "
+          "encoder that the odometry does not know about.",
+      .schema = SchemaOf<EncoderScale>,
+      .key_rows = KeyRowsOf<EncoderScale>,
+      .read = ReadDeclared<EncoderScale>,
       .values = ValuesOf<EncoderScale>,
       .is_no_op = IsNoOp,
       .count_factor = CountFactor,

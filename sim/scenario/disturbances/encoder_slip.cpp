@@ -1,28 +1,25 @@
 // encoder_slip: a fraction of a wheel's rotation is not counted (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct EncoderSlip {
   double slip_fraction = 0.0;  ///< share of rotation not counted, [0, 1)
-  template <typename List>
-  void ListValues(List& list) const {
-    list("slip_fraction", slip_fraction);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(slip_fraction, {.key = "fraction",
+                              .rule = Rule::kInOpenHigh,
+                              .lo = 0.0,
+                              .hi = 1.0,
+                              .doc = "share of the rotation not counted",
+                              .required = true}));
   }
 };
 
 const EncoderSlip& Of(const DisturbanceSpec& d) { return d.Values<EncoderSlip>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  EncoderSlip v;
-  RequireInRange(map, "fraction", 0.0, 1.0, true, v.slip_fraction);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).slip_fraction == 0.0; }
 
@@ -34,8 +31,11 @@ const DisturbanceKind& EncoderSlipKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kEncoderSlip,
       .name = "encoder_slip",
-      .keys = {"start_s", "duration_s", "wheel", "fraction"},
-      .read = Read,
+      .wheel = true,
+      .doc = "This share of the wheel's rotation is not counted.",
+      .schema = SchemaOf<EncoderSlip>,
+      .key_rows = KeyRowsOf<EncoderSlip>,
+      .read = ReadDeclared<EncoderSlip>,
       .values = ValuesOf<EncoderSlip>,
       .is_no_op = IsNoOp,
       .count_factor = CountFactor,

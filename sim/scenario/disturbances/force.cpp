@@ -42,10 +42,16 @@ const DisturbanceKind& ForceKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kForce,
       .name = "force",
-      .keys = {"start_s", "duration_s", "profile", "frame", "force_n", "impulse_ns", "point_m",
-               "frequency_hz", "phase_deg", "cutoff_hz"},
       .physics_only = true,
       .window = WindowKeys::kByProfile,
+      .doc =
+          "Pushes the chassis at `point_m` (a force off the centre of mass also turns it), over "
+          "the window or once (`impulse`).",
+      .rules =
+          "`force_n` is required, except for `impulse`, which takes `impulse_ns` instead; `pulse` "
+          "needs a `duration_s` and `impulse` takes none.",
+      .schema = SchemaOf<Wrench>,
+      .key_rows = KeyRowsOf<Wrench>,
       .read = Read,
       .values = ValuesOf<Wrench>,
       .is_no_op = WrenchIsNoOp,

@@ -14,22 +14,38 @@ struct FrictionPatch {
   std::vector<Eigen::Vector2d> polygon_m;  ///< region on the floor (>= 3 points)
   double friction = 0.9;                   ///< wheel and caster friction in it
   double lateral_friction = NAN;           ///< along the axle (NaN: = friction)
-  template <typename List>
-  void ListValues(List& list) const {
-    list("polygon_m", polygon_m);
-    list("friction", friction);
-    list("lateral_friction", lateral_friction);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(polygon_m, {.key = "polygon_m",
+                          .unit = "m",
+                          .doc = "at least 3 points, consecutive ones distinct; it does not cross "
+                                 "itself; area >= 1e-6 m^2; either winding",
+                          .type = "list of [x, y] points",
+                          .required = true,
+                          .custom = true}));
+    a.Visit(F(friction, {.key = "friction",
+                         .rule = Rule::kPositive,
+                         .doc = "along the rolling direction",
+                         .required = true}));
+    a.Visit(F(
+        lateral_friction,
+        {.key = "lateral_friction",
+         .rule = Rule::kPositive,
+         .doc =
+             "along the axle; on `mujoco`, equal to `friction` (its contact friction is isotropic)",
+         .fallback = "= `friction`",
+         .custom = true}));
   }
 };
 
 void Read(const MapReader& map, const DisturbanceContext& context, DisturbanceSpec& spec) {
-  FrictionPatch& v = spec.values.emplace<FrictionPatch>();
+  const std::size_t problems = map.errors().errors().size();
+  FrictionPatch& v = ReadValues<FrictionPatch>(map, spec);
+  const bool friction_read = map.errors().errors().size() == problems;
   if (const TreeNode* node = map.Require("polygon_m")) {
     ReadPolygon(map.errors(), *node, map.Path("polygon_m"), v.polygon_m);
   }
-  const std::size_t problems = map.errors().errors().size();
-  RequireInto(map, "friction", Bound::kPositive, v.friction);
-  const bool friction_read = map.errors().errors().size() == problems;
   if (ReadNumber(map, "lateral_friction", v.lateral_friction, Bound::kPositive) && friction_read &&
       context.backend == BackendType::kMujoco && !std::isnan(v.lateral_friction) &&
       v.lateral_friction != v.friction) {
@@ -80,8 +96,12 @@ const DisturbanceKind& FrictionPatchKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kFrictionPatch,
       .name = "friction_patch",
-      .keys = {"start_s", "duration_s", "polygon_m", "friction", "lateral_friction"},
       .physics_only = true,
+      .doc =
+          "A wheel or the caster whose centre is inside the polygon (world x, y) gets these "
+          "coefficients instead of the model's.",
+      .schema = SchemaOf<FrictionPatch>,
+      .key_rows = KeyRowsOf<FrictionPatch>,
       .read = Read,
       .values = ValuesOf<FrictionPatch>,
       .physics = Physics,

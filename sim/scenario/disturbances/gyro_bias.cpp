@@ -1,28 +1,21 @@
 // gyro_bias: a constant gyro bias (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct GyroBias {
   double bias_radps = 0.0;
-  template <typename List>
-  void ListValues(List& list) const {
-    list("bias_radps", bias_radps);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(
+        F(bias_radps, {.key = "bias_radps", .unit = "rad/s", .doc = "any sign", .required = true}));
   }
 };
 
 const GyroBias& Of(const DisturbanceSpec& d) { return d.Values<GyroBias>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  GyroBias v;
-  RequireInto(map, "bias_radps", Bound::kAny, v.bias_radps);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).bias_radps == 0.0; }
 
@@ -39,8 +32,10 @@ const DisturbanceKind& GyroBiasKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kGyroBias,
       .name = "gyro_bias",
-      .keys = {"start_s", "duration_s", "bias_radps"},
-      .read = Read,
+      .doc = "A constant added to the gyro rate.",
+      .schema = SchemaOf<GyroBias>,
+      .key_rows = KeyRowsOf<GyroBias>,
+      .read = ReadDeclared<GyroBias>,
       .values = ValuesOf<GyroBias>,
       .is_no_op = IsNoOp,
       .reading = Reading,

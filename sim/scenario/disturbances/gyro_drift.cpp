@@ -1,28 +1,22 @@
 // gyro_drift: a gyro bias growing linearly with time, drift * (t - start_s) (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct GyroDrift {
   double drift_radps_per_s = 0.0;  ///< bias = drift * (t - start_s)
-  template <typename List>
-  void ListValues(List& list) const {
-    list("drift_radps_per_s", drift_radps_per_s);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(
+        drift_radps_per_s,
+        {.key = "drift_radps_per_s", .unit = "rad/s per s", .doc = "any sign", .required = true}));
   }
 };
 
 const GyroDrift& Of(const DisturbanceSpec& d) { return d.Values<GyroDrift>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  GyroDrift v;
-  RequireInto(map, "drift_radps_per_s", Bound::kAny, v.drift_radps_per_s);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).drift_radps_per_s == 0.0; }
 
@@ -41,8 +35,10 @@ const DisturbanceKind& GyroDriftKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kGyroDrift,
       .name = "gyro_drift",
-      .keys = {"start_s", "duration_s", "drift_radps_per_s"},
-      .read = Read,
+      .doc = "A gyro bias growing as drift * (t - `start_s`).",
+      .schema = SchemaOf<GyroDrift>,
+      .key_rows = KeyRowsOf<GyroDrift>,
+      .read = ReadDeclared<GyroDrift>,
       .values = ValuesOf<GyroDrift>,
       .is_no_op = IsNoOp,
       .reading = Reading,

@@ -2,6 +2,8 @@
 /// Internal to sim/scenario: what the files of the disturbance types (one per file in this
 /// folder, gathered by the generated `DisturbanceKinds()`) share.
 
+#include <algorithm>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -9,52 +11,96 @@
 
 #include <Eigen/Core>
 
+#include "controller/schema_field.hpp"
 #include "controller/types.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
+#include "sim/scenario/schema_archive.hpp"
 
 namespace twistbench::disturbances {
 
 // Each type's file defines its `const DisturbanceKind& <Type>Kind()` here; the table of them,
 // DisturbanceKinds(), is generated from the file names (sim/CMakeLists.txt).
 
-/// Lists a type's values by name: each type's struct declares
-/// `template <typename List> void ListValues(List& list) const`, calling `list(name, member)` per
-/// member, and its kind's `.values` is `ValuesOf<ItsStruct>`.
-class ValueList {
+/// Lists a type's values by name: the visit of its struct's `Serialize` (the keys of its file,
+/// controller/schema_field.hpp), a member under its first key only (a force's `force_n` and
+/// `impulse_ns` fill one vector), the keys of another type (`only`) left out.
+class ValueArchive {
  public:
-  void operator()(std::string_view name, double value) { out_.push_back({name, {value}}); }
-  void operator()(std::string_view name, int value) {
-    out_.push_back({name, {static_cast<double>(value)}});
-  }
-  template <typename E>
-  requires std::is_enum_v<E>
-  void operator()(std::string_view name, E value) {
-    out_.push_back({name, {static_cast<double>(static_cast<std::underlying_type_t<E>>(value))}});
+  explicit ValueArchive(std::string_view type) : type_(type) {}
+  void Visit(const schema::Field<double>& f) { Add(f.meta, f.value, {*f.value}); }
+  void Visit(const schema::Field<int>& f) { Add(f.meta, f.value, {static_cast<double>(*f.value)}); }
+  template <schema::NamedEnum E>
+  void Visit(const schema::Field<E>& f) {
+    Add(f.meta, f.value, {static_cast<double>(static_cast<std::underlying_type_t<E>>(*f.value))});
   }
   template <int N>
-  void operator()(std::string_view name, const Eigen::Matrix<double, N, 1>& value) {
-    out_.push_back({name, std::vector<double>(value.data(), value.data() + N)});
+  void Visit(const schema::Field<Eigen::Matrix<double, N, 1>>& f) {
+    Add(f.meta, f.value, std::vector<double>(f.value->data(), f.value->data() + N));
   }
-  void operator()(std::string_view name, const Pose2& pose) {
-    out_.push_back({name, {pose.x_m, pose.y_m, pose.theta_rad}});
+  void Visit(const schema::Field<std::vector<Eigen::Vector2d>>& f) {
+    std::vector<double> numbers;
+    for (const Eigen::Vector2d& p : *f.value) numbers.insert(numbers.end(), {p.x(), p.y()});
+    Add(f.meta, f.value, std::move(numbers));
   }
-  void operator()(std::string_view name, const std::vector<Eigen::Vector2d>& points) {
-    NamedValue value{name, {}};
-    for (const Eigen::Vector2d& p : points)
-      value.numbers.insert(value.numbers.end(), {p.x(), p.y()});
-    out_.push_back(std::move(value));
-  }
+  template <typename Fn>
+  void Section(const schema::Meta&, Fn&&) {}
   std::vector<NamedValue> Take() { return std::move(out_); }
 
  private:
+  void Add(const schema::Meta& meta, const void* member, std::vector<double> numbers) {
+    if (!meta.only.empty() && meta.only != type_) return;
+    if (std::find(members_.begin(), members_.end(), member) != members_.end()) return;
+    members_.push_back(member);
+    out_.push_back({meta.key, std::move(numbers)});
+  }
+  std::string_view type_;
+  std::vector<const void*> members_;
   std::vector<NamedValue> out_;
 };
 
+/// A kind's `.values`: its struct's values by key, as held (SI units, radians).
 template <typename T>
 std::vector<NamedValue> ValuesOf(const DisturbanceSpec& spec) {
-  ValueList list;
-  spec.Values<T>().ListValues(list);
+  T copy = spec.Values<T>();
+  ValueArchive list(DisturbanceTypeName(spec.type));
+  copy.Serialize(list);
   return list.Take();
+}
+
+/// A kind's `.schema`: the keys its struct's `Serialize` declares, in order.
+template <typename T>
+std::vector<schema::Meta> SchemaOf() {
+  T probe{};
+  yaml_read::MapKeys walk("");
+  probe.Serialize(walk);
+  return walk.metas;
+}
+
+/// A kind's `.key_rows`: the Markdown rows of its struct's keys of type `only`, with the
+/// struct's defaults.
+template <typename T>
+std::string KeyRowsOf(std::string_view only) {
+  T probe{};
+  yaml_read::MarkdownArchive archive(true, only);
+  probe.Serialize(archive);
+  return archive.rows;
+}
+
+/// Puts a `T` with its defaults in `spec.values` and reads into it the keys its `Serialize`
+/// declares, but the `custom` ones (which the type's reader reads after).
+template <typename T>
+T& ReadValues(const yaml_read::MapReader& map, DisturbanceSpec& spec) {
+  T& values = spec.values.emplace<T>();
+  yaml_read::ReadArchive archive(map, DisturbanceTypeName(spec.type));
+  values.Serialize(archive);
+  return values;
+}
+
+/// A kind's `.read` when the archive reads all of its struct's keys.
+template <typename T>
+void ReadDeclared(const yaml_read::MapReader& map, const yaml_read::DisturbanceContext&,
+                  DisturbanceSpec& spec) {
+  ReadValues<T>(map, spec);
 }
 
 /// While `spec` is in its window at t_s, calls `fault(DriveFaults&)` on each wheel it selects

@@ -3,28 +3,21 @@
 #include <algorithm>
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct MotorDeadZone {
   double dead_zone_v = 0.0;  ///< |voltage| below this gives no torque
-  template <typename List>
-  void ListValues(List& list) const {
-    list("dead_zone_v", dead_zone_v);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(dead_zone_v,
+              {.key = "dead_zone_v", .unit = "V", .rule = Rule::kNonNegative, .required = true}));
   }
 };
 
 const MotorDeadZone& Of(const DisturbanceSpec& d) { return d.Values<MotorDeadZone>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  MotorDeadZone v;
-  RequireInto(map, "dead_zone_v", Bound::kNonNegative, v.dead_zone_v);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).dead_zone_v == 0.0; }
 
@@ -41,9 +34,14 @@ const DisturbanceKind& MotorDeadZoneKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kMotorDeadZone,
       .name = "motor_dead_zone",
-      .keys = {"start_s", "duration_s", "wheel", "dead_zone_v"},
       .physics_only = true,
-      .read = Read,
+      .wheel = true,
+      .doc =
+          "A motor voltage below `dead_zone_v` in size gives no torque; the widest of several "
+          "wins.",
+      .schema = SchemaOf<MotorDeadZone>,
+      .key_rows = KeyRowsOf<MotorDeadZone>,
+      .read = ReadDeclared<MotorDeadZone>,
       .values = ValuesOf<MotorDeadZone>,
       .is_no_op = IsNoOp,
       .physics = Physics,

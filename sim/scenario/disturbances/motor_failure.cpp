@@ -16,8 +16,9 @@ const DisturbanceKind& MotorFailureKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kMotorFailure,
       .name = "motor_failure",
-      .keys = {"start_s", "duration_s", "wheel"},
       .physics_only = true,
+      .wheel = true,
+      .doc = "The motor gives no torque: the wheel runs free.",
       .physics = Physics,
   };
   return kind;

@@ -2,29 +2,24 @@
 // (any backend)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct OdometryNoise {
   double std_fraction = 0.0;  ///< standard deviation of each increment's share
-  template <typename List>
-  void ListValues(List& list) const {
-    list("std_fraction", std_fraction);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(std_fraction, {.key = "std_fraction",
+                             .rule = Rule::kNonNegative,
+                             .doc = "standard deviation of each increment's share",
+                             .required = true}));
   }
 };
 
 const OdometryNoise& Of(const DisturbanceSpec& d) { return d.Values<OdometryNoise>(); }
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  OdometryNoise v;
-  RequireInto(map, "std_fraction", Bound::kNonNegative, v.std_fraction);
-  spec.values = v;
-}
 
 bool IsNoOp(const DisturbanceSpec& d) { return Of(d).std_fraction == 0.0; }
 
@@ -38,8 +33,13 @@ const DisturbanceKind& OdometryNoiseKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kOdometryNoise,
       .name = "odometry_noise",
-      .keys = {"start_s", "duration_s", "wheel", "std_fraction"},
-      .read = Read,
+      .wheel = true,
+      .doc =
+          "Each counted increment (one per read) is off by a random share: the odometry error "
+          "grows as a random walk with distance.",
+      .schema = SchemaOf<OdometryNoise>,
+      .key_rows = KeyRowsOf<OdometryNoise>,
+      .read = ReadDeclared<OdometryNoise>,
       .values = ValuesOf<OdometryNoise>,
       .is_no_op = IsNoOp,
       .count_factor = CountFactor,

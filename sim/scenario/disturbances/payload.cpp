@@ -1,29 +1,21 @@
 // payload: a mass fixed at an offset from the axle centre (physics engines)
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct Payload {
   double mass_kg = 0.0;
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  ///< its centre in the robot frame
-  template <typename List>
-  void ListValues(List& list) const {
-    list("mass_kg", mass_kg);
-    list("offset_m", offset_m);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(
+        F(mass_kg, {.key = "mass_kg", .unit = "kg", .rule = Rule::kPositive, .required = true}));
+    a.Visit(F(offset_m, {.key = "offset_m", .unit = "m", .doc = "its centre in the robot frame"}));
   }
 };
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  Payload v;
-  RequireInto(map, "mass_kg", Bound::kPositive, v.mass_kg);
-  ReadVector(map, "offset_m", false, v.offset_m);
-  spec.values = v;
-}
 
 PayloadMass Held(const DisturbanceSpec& d) {
   const Payload& v = d.Values<Payload>();
@@ -42,9 +34,13 @@ const DisturbanceKind& PayloadKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kPayload,
       .name = "payload",
-      .keys = {"start_s", "duration_s", "mass_kg", "offset_m"},
       .physics_only = true,
-      .read = Read,
+      .doc =
+          "A mass fixed to the chassis at `offset_m` (robot frame) over the window; it moves the "
+          "centre of mass and raises the wheel torques.",
+      .schema = SchemaOf<Payload>,
+      .key_rows = KeyRowsOf<Payload>,
+      .read = ReadDeclared<Payload>,
       .values = ValuesOf<Payload>,
       .physics = Physics,
       .payload = Held,

@@ -3,38 +3,42 @@
 #include <utility>
 
 #include "sim/scenario/disturbances/kinds.hpp"
-#include "sim/scenario/disturbances/reading.hpp"
 
 namespace twistbench::disturbances {
 namespace {
 
-using namespace yaml_read;
-
 struct Ramp {
-  Pose2 pose;  ///< centre on the floor and heading (x up the first slope)
+  Eigen::Vector2d at_m = Eigen::Vector2d::Zero();  ///< centre on the floor
+  double heading_rad = 0.0;                        ///< x up the first slope
   double width_m = 0.0;
   double height_m = 0.0;
   double run_m = 0.0;     ///< horizontal length of each slope
   double length_m = 0.0;  ///< length of the flat top (`top_m`)
-  template <typename List>
-  void ListValues(List& list) const {
-    list("pose", pose);
-    list("width_m", width_m);
-    list("height_m", height_m);
-    list("run_m", run_m);
-    list("length_m", length_m);
+  Pose2 pose() const { return {at_m.x(), at_m.y(), heading_rad}; }
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(
+        at_m,
+        {.key = "at_m", .unit = "m", .doc = "centre on the floor (world x, y)", .required = true}));
+    a.Visit(F(heading_rad, {.key = "heading_deg",
+                            .unit = "deg",
+                            .doc = "direction of its length, up the first slope",
+                            .degrees = true}));
+    a.Visit(F(width_m, {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
+    a.Visit(
+        F(height_m, {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
+    a.Visit(F(run_m, {.key = "run_m",
+                      .unit = "m",
+                      .rule = Rule::kPositive,
+                      .doc = "horizontal length of each slope",
+                      .required = true}));
+    a.Visit(F(length_m, {.key = "top_m",
+                         .unit = "m",
+                         .rule = Rule::kNonNegative,
+                         .doc = "length of the flat top"}));
   }
 };
-
-void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  Ramp v;
-  ReadPlacement(map, v.pose);
-  RequireInto(map, "width_m", Bound::kPositive, v.width_m);
-  RequireInto(map, "height_m", Bound::kPositive, v.height_m);
-  RequireInto(map, "run_m", Bound::kPositive, v.run_m);
-  ReadNumber(map, "top_m", v.length_m, Bound::kNonNegative);
-  spec.values = v;
-}
 
 // slope up, flat top, slope down: a convex prism along x
 void Build(const DisturbanceSpec& spec, DisturbancePhysics& physics) {
@@ -47,7 +51,7 @@ void Build(const DisturbanceSpec& spec, DisturbancePhysics& physics) {
     points.emplace_back(-top, y, s.height_m);
     points.emplace_back(top, y, s.height_m);
   }
-  physics.AddStaticHull(s.pose, points);
+  physics.AddStaticHull(s.pose(), points);
 }
 
 // the corners of a rectangle centred at `centre`, its x along `yaw_rad`
@@ -64,8 +68,8 @@ std::vector<Eigen::Vector2d> Rectangle(const Eigen::Vector2d& centre, double yaw
 // two slope footprints and the flat top as a box
 void Marks(const DisturbanceSpec& spec, double, TerrainMarks& marks) {
   const Ramp& d = spec.Values<Ramp>();
-  const Eigen::Vector2d centre(d.pose.x_m, d.pose.y_m);
-  const double yaw = d.pose.theta_rad;
+  const Eigen::Vector2d centre = d.at_m;
+  const double yaw = d.heading_rad;
   const double offset = 0.5 * (d.length_m + d.run_m);
   for (const double side : {1.0, -1.0}) {
     marks.regions.push_back({Rectangle(centre + Rotated(yaw, Eigen::Vector2d(side * offset, 0.0)),
@@ -83,10 +87,14 @@ const DisturbanceKind& RampKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kRamp,
       .name = "ramp",
-      .keys = {"at_m", "heading_deg", "width_m", "height_m", "run_m", "top_m"},
       .physics_only = true,
       .window = WindowKeys::kTerrain,
-      .read = Read,
+      .doc =
+          "A prism on the floor centred at `at_m`, its length along `heading_deg`: a slope up over "
+          "`run_m`, a flat top `top_m` long at `height_m`, a slope down over `run_m`.",
+      .schema = SchemaOf<Ramp>,
+      .key_rows = KeyRowsOf<Ramp>,
+      .read = ReadDeclared<Ramp>,
       .values = ValuesOf<Ramp>,
       .build = Build,
       .terrain_marks = Marks,

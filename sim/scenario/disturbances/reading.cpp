@@ -46,25 +46,6 @@ void AtKey(const MapReader& map, std::string_view key, const std::string& messag
   }
 }
 
-void RequireInRange(const MapReader& map, std::string_view key, double lo, double hi, bool open_hi,
-                    double& out) {
-  const TreeNode* node = map.Require(key);
-  if (node == nullptr) return;
-  const auto value = AsNumber(map.errors(), *node, map.Path(key));
-  if (!value) return;
-  if (!(*value >= lo && (open_hi ? *value < hi : *value <= hi))) {
-    map.errors().Add(
-        node->source, map.Path(key),
-        fmt::format("must be in [{}, {}{} (got {})", lo, hi, open_hi ? ")" : "]", Describe(*node)));
-    return;
-  }
-  out = *value;
-}
-
-void RequireInto(const MapReader& map, std::string_view key, Bound bound, double& out) {
-  if (const auto value = RequireNumber(map, key, bound)) out = *value;
-}
-
 void ReadDegrees(const MapReader& map, std::string_view key, double& out_rad) {
   double deg = 0.0;
   if (map.Get(key) != nullptr && ReadNumber(map, key, deg)) out_rad = DegToRad(deg);
@@ -146,14 +127,6 @@ void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& pat
     errors.Add(node.source, path,
                fmt::format("region is degenerate: its area is below 1e-6 m^2 (got {} m^2)", area));
   }
-}
-
-void ReadPlacement(const MapReader& map, Pose2& pose) {
-  Eigen::Vector2d at_m(pose.x_m, pose.y_m);
-  ReadVector(map, "at_m", true, at_m);
-  pose.x_m = at_m.x();
-  pose.y_m = at_m.y();
-  ReadDegrees(map, "heading_deg", pose.theta_rad);
 }
 
 }  // namespace twistbench::yaml_read

@@ -18,25 +18,6 @@ namespace twistbench::yaml_read {
 /// Reports `key` of the map, where it is written, with `message`.
 void AtKey(const MapReader& map, std::string_view key, const std::string& message);
 
-/// A list of N numbers into `out`; reported missing when `required` and absent.
-template <int N>
-void ReadVector(const MapReader& map, std::string_view key, bool required,
-                Eigen::Matrix<double, N, 1>& out, Bound bound = Bound::kAny) {
-  const TreeNode* node = required ? map.Require(key) : map.Get(key);
-  if (node == nullptr) return;
-  const auto values =
-      AsNumberList(map.errors(), *node, map.Path(key), static_cast<std::size_t>(N), bound);
-  if (!values) return;
-  for (int i = 0; i < N; ++i) out[i] = (*values)[static_cast<std::size_t>(i)];
-}
-
-/// A required number in [lo, hi] (or [lo, hi) when `open_hi`) into `out`.
-void RequireInRange(const MapReader& map, std::string_view key, double lo, double hi, bool open_hi,
-                    double& out);
-
-/// A required number with `bound` into `out`.
-void RequireInto(const MapReader& map, std::string_view key, Bound bound, double& out);
-
 /// An optional angle, in degrees on input, into `out_rad` (radians).
 void ReadDegrees(const MapReader& map, std::string_view key, double& out_rad);
 
@@ -48,8 +29,5 @@ void ReadWindow(const MapReader& map, const DisturbanceContext& context, bool wi
 /// with an area of at least 1e-6 m^2.
 void ReadPolygon(ErrorList& errors, const TreeNode& node, const std::string& path,
                  std::vector<Eigen::Vector2d>& out);
-
-/// Static terrain's placement: `at_m` (required) and `heading_deg` into `pose`.
-void ReadPlacement(const MapReader& map, Pose2& pose);
 
 }  // namespace twistbench::yaml_read

@@ -23,10 +23,14 @@ const DisturbanceKind& TorqueKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kTorque,
       .name = "torque",
-      .keys = {"start_s", "duration_s", "profile", "frame", "torque_nm", "impulse_nms",
-               "frequency_hz", "phase_deg", "cutoff_hz"},
       .physics_only = true,
       .window = WindowKeys::kByProfile,
+      .doc = "Twists the chassis (z: about the vertical), over the window or once (`impulse`).",
+      .rules =
+          "`torque_nm` is required, except for `impulse`, which takes `impulse_nms` instead; "
+          "`pulse` needs a `duration_s` and `impulse` takes none.",
+      .schema = SchemaOf<Wrench>,
+      .key_rows = KeyRowsOf<Wrench>,
       .read = Read,
       .values = ValuesOf<Wrench>,
       .is_no_op = WrenchIsNoOp,

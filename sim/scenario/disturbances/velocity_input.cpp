@@ -18,34 +18,36 @@ struct VelocityInput {
   double w_amplitude_radps = 0.0;  ///< sinusoid amplitude on w
   double frequency_hz = 0.0;       ///< sinusoid frequency
   double phase_rad = 0.0;
-  template <typename List>
-  void ListValues(List& list) const {
-    list("v_bias_mps", v_bias_mps);
-    list("w_bias_radps", w_bias_radps);
-    list("v_amplitude_mps", v_amplitude_mps);
-    list("w_amplitude_radps", w_amplitude_radps);
-    list("frequency_hz", frequency_hz);
-    list("phase_rad", phase_rad);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(v_bias_mps, {.key = "v_bias_mps", .unit = "m/s", .doc = "any sign"}));
+    a.Visit(F(w_bias_radps, {.key = "w_bias_radps", .unit = "rad/s", .doc = "any sign"}));
+    a.Visit(
+        F(v_amplitude_mps, {.key = "v_amplitude_mps", .unit = "m/s", .rule = Rule::kNonNegative}));
+    a.Visit(F(w_amplitude_radps,
+              {.key = "w_amplitude_radps", .unit = "rad/s", .rule = Rule::kNonNegative}));
+    a.Visit(F(frequency_hz, {.key = "frequency_hz",
+                             .unit = "Hz",
+                             .rule = Rule::kPositive,
+                             .doc = "required when an amplitude is not 0",
+                             .fallback = "none"}));
+    a.Visit(F(phase_rad,
+              {.key = "phase_deg", .unit = "deg", .doc = "of the sinusoid", .degrees = true}));
   }
 };
 
 const VelocityInput& Of(const DisturbanceSpec& d) { return d.Values<VelocityInput>(); }
 
+// the archive reads every key; the reader adds the rule between them
 void Read(const MapReader& map, const DisturbanceContext&, DisturbanceSpec& spec) {
-  VelocityInput v;
-  ReadNumber(map, "v_bias_mps", v.v_bias_mps);
-  ReadNumber(map, "w_bias_radps", v.w_bias_radps);
-  ReadNumber(map, "v_amplitude_mps", v.v_amplitude_mps, Bound::kNonNegative);
-  ReadNumber(map, "w_amplitude_radps", v.w_amplitude_radps, Bound::kNonNegative);
-  ReadNumber(map, "frequency_hz", v.frequency_hz, Bound::kPositive);
-  ReadDegrees(map, "phase_deg", v.phase_rad);
+  const VelocityInput& v = ReadValues<VelocityInput>(map, spec);
   // a sinusoid needs its frequency
   if (map.Get("frequency_hz") == nullptr &&
       (v.v_amplitude_mps != 0.0 || v.w_amplitude_radps != 0.0)) {
     map.errors().Add(map.node().source, map.Path("frequency_hz"),
                      "missing required key when an amplitude is not 0");
   }
-  spec.values = v;
 }
 
 bool IsNoOp(const DisturbanceSpec& d) {
@@ -68,8 +70,10 @@ const DisturbanceKind& VelocityInputKind() {
   static const DisturbanceKind kind{
       .type = DisturbanceType::kVelocityInput,
       .name = "velocity_input",
-      .keys = {"start_s", "duration_s", "v_bias_mps", "w_bias_radps", "v_amplitude_mps",
-               "w_amplitude_radps", "frequency_hz", "phase_deg"},
+      .doc =
+          "Adds bias + amplitude * sin(2 pi f (t - `start_s`) + phase) to the commanded v and w.",
+      .schema = SchemaOf<VelocityInput>,
+      .key_rows = KeyRowsOf<VelocityInput>,
       .read = Read,
       .values = ValuesOf<VelocityInput>,
       .is_no_op = IsNoOp,

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/scenario/disturbances/kinds.hpp"
 #include "sim/scenario/disturbances/reading.hpp"
 #include "sim/scenario/random_stream.hpp"
 
@@ -15,18 +16,9 @@ namespace twistbench::yaml_read {
 namespace {
 
 // the name of a profile as written in YAML
-const char* ProfileName(Profile profile) {
-  switch (profile) {
-    case Profile::kImpulse:
-      return "impulse";
-    case Profile::kPulse:
-      return "pulse";
-    case Profile::kConstant:
-      return "constant";
-    case Profile::kSine:
-      return "sine";
-    case Profile::kRandom:
-      return "random";
+std::string_view ProfileName(Profile profile) {
+  for (const auto& [name, value] : YamlNames(Profile{})) {
+    if (value == profile) return name;
   }
   return "";
 }
@@ -46,17 +38,12 @@ bool ProfileUses(Profile profile, std::string_view key, bool impulse_key, bool v
 void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is_force,
                 DisturbanceSpec& spec) {
   ErrorList& errors = map.errors();
-  Wrench& w = spec.values.emplace<Wrench>();
+  Wrench& w = disturbances::ReadValues<Wrench>(map, spec);
   const std::string_view vector_key = is_force ? "force_n" : "torque_nm";
   const std::string_view impulse_key = is_force ? "impulse_ns" : "impulse_nms";
   std::optional<Profile> profile = Profile::kConstant;
   if (const TreeNode* node = map.Get("profile")) {
-    profile = AsEnum<Profile>(errors, *node, map.Path("profile"),
-                              {{"impulse", Profile::kImpulse},
-                               {"pulse", Profile::kPulse},
-                               {"constant", Profile::kConstant},
-                               {"sine", Profile::kSine},
-                               {"random", Profile::kRandom}});
+    profile = AsOneOf<Profile>(errors, *node, map.Path("profile"), YamlNames(Profile{}));
     if (profile) w.profile = *profile;
   }
   // keys of another profile
@@ -88,14 +75,6 @@ void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is
     ReadVector(map, impulse ? impulse_key : vector_key, true, w.vector,
                profile == Profile::kRandom ? Bound::kNonNegative : Bound::kAny);
   }
-  if (const TreeNode* node = map.Get("frame")) {
-    if (const auto frame = AsEnum<DisturbanceFrame>(
-            errors, *node, map.Path("frame"),
-            {{"world", DisturbanceFrame::kWorld}, {"body", DisturbanceFrame::kBody}})) {
-      w.frame = *frame;
-    }
-  }
-  if (is_force) ReadVector(map, "point_m", false, w.point_m);
 
   // profile parameters
   if (profile == Profile::kSine) {

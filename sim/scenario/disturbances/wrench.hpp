@@ -2,8 +2,11 @@
 /// Internal to sim/scenario: what a force and a torque share (force.cpp, torque.cpp): the
 /// profile-dependent keys, the zero-vector no-op, the activity of an impulse and the physics.
 
+#include <array>
+
 #include <Eigen/Core>
 
+#include "controller/schema_field.hpp"
 #include "sim/scenario/disturbance.hpp"
 #include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/disturbance_loader.hpp"
@@ -19,8 +22,17 @@ enum class Profile {
   kSine,      ///< vector * sin(2 pi f (t - start_s) + phase)
   kRandom,    ///< first-order low-pass filtered white noise, `vector` its standard deviation
 };
+constexpr std::array<schema::Named<Profile>, 5> YamlNames(Profile) {
+  return {{{"impulse", Profile::kImpulse},
+           {"pulse", Profile::kPulse},
+           {"constant", Profile::kConstant},
+           {"sine", Profile::kSine},
+           {"random", Profile::kRandom}}};
+}
 
-/// The values of a force or a torque.
+/// The values of a force or a torque. Its keys depend on the profile, so the reader
+/// (`ReadWrench`) reads all but `frame` and `point_m`; the vector is one member under four keys,
+/// two per type (`only`).
 struct Wrench {
   Profile profile = Profile::kConstant;
   DisturbanceFrame frame = DisturbanceFrame::kWorld;
@@ -31,20 +43,63 @@ struct Wrench {
   double frequency_hz = 0.0;                          ///< sine
   double phase_rad = 0.0;                             ///< sine
   double cutoff_hz = 1.0;                             ///< random: low-pass cut-off
-  template <typename List>
-  void ListValues(List& list) const {
-    list("profile", profile);
-    list("frame", frame);
-    list("vector", vector);
-    list("point_m", point_m);
-    list("frequency_hz", frequency_hz);
-    list("phase_rad", phase_rad);
-    list("cutoff_hz", cutoff_hz);
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule;
+    a.Visit(F(profile, {.key = "profile", .doc = "see the profiles below", .custom = true}));
+    a.Visit(
+        F(frame, {.key = "frame",
+                  .doc = "`world` fixes the vector's direction; `body` turns it with the robot"}));
+    a.Visit(F(vector, {.key = "force_n",
+                       .unit = "N",
+                       .doc = "the vector; `random`: its standard deviation per axis, each >= 0",
+                       .fallback = "required but with `impulse`",
+                       .custom = true,
+                       .only = "force"}));
+    a.Visit(F(vector, {.key = "impulse_ns",
+                       .unit = "N s",
+                       .doc = "`impulse` only: given once, at `start_s`",
+                       .fallback = "required with `impulse`",
+                       .custom = true,
+                       .only = "force"}));
+    a.Visit(F(vector, {.key = "torque_nm",
+                       .unit = "N m",
+                       .doc = "the vector; `random`: its standard deviation per axis, each >= 0",
+                       .fallback = "required but with `impulse`",
+                       .custom = true,
+                       .only = "torque"}));
+    a.Visit(F(vector, {.key = "impulse_nms",
+                       .unit = "N m s",
+                       .doc = "`impulse` only: given once, at `start_s`",
+                       .fallback = "required with `impulse`",
+                       .custom = true,
+                       .only = "torque"}));
+    a.Visit(F(point_m, {.key = "point_m",
+                        .unit = "m",
+                        .doc = "robot frame: the axle centre on the floor, x forward, z up",
+                        .only = "force"}));
+    a.Visit(F(frequency_hz, {.key = "frequency_hz",
+                             .unit = "Hz",
+                             .rule = Rule::kPositive,
+                             .doc = "`sine` only, and required by it",
+                             .fallback = "none",
+                             .custom = true}));
+    a.Visit(F(phase_rad, {.key = "phase_deg",
+                          .unit = "deg",
+                          .doc = "`sine` only",
+                          .degrees = true,
+                          .custom = true}));
+    a.Visit(F(cutoff_hz, {.key = "cutoff_hz",
+                          .unit = "Hz",
+                          .rule = Rule::kPositive,
+                          .doc = "`random` only: the low-pass cut-off",
+                          .custom = true}));
   }
 };
 
-/// Reads profile, window, frame, the vector (force_n / impulse_ns, or torque_nm / impulse_nms)
-/// and the profile's parameters into a `Wrench`; `point_m` too for a force.
+/// Reads the profile, window, the vector (force_n / impulse_ns, or torque_nm / impulse_nms) and
+/// the profile's parameters into a `Wrench`, after the archive has read `frame` (and a force's
+/// `point_m`).
 void ReadWrench(const MapReader& map, const DisturbanceContext& context, bool is_force,
                 DisturbanceSpec& spec);
 
