@@ -6,19 +6,12 @@ namespace twistbench::disturbances {
 namespace {
 
 struct Bump {
-  Eigen::Vector2d at_m = Eigen::Vector2d::Zero();  ///< centre on the floor
-  double heading_rad = 0.0;                        ///< the length's direction
+  Placement placement;  ///< centre on the floor and heading
   double length_m = 0.0, width_m = 0.0, height_m = 0.0;
-  Pose2 pose() const { return {at_m.x(), at_m.y(), heading_rad}; }
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(
-        at_m,
-        {.key = "at_m", .unit = "m", .doc = "centre on the floor (world x, y)", .required = true}));
-    a.Visit(F(
-        heading_rad,
-        {.key = "heading_deg", .unit = "deg", .doc = "direction of its length", .degrees = true}));
+    placement.Serialize(a);
     a.Visit(
         F(length_m, {.key = "length_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
     a.Visit(F(width_m, {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
@@ -29,13 +22,13 @@ struct Bump {
 
 void Build(const DisturbanceSpec& s, DisturbancePhysics& physics) {
   const Bump& v = s.Values<Bump>();
-  physics.AddStaticBox(v.pose(), Eigen::Vector3d(v.length_m, v.width_m, v.height_m));
+  physics.AddStaticBox(v.placement.pose(), Eigen::Vector3d(v.length_m, v.width_m, v.height_m));
 }
 
 void Marks(const DisturbanceSpec& d, double, TerrainMarks& marks) {
   const Bump& v = d.Values<Bump>();
-  marks.obstacles.push_back(
-      {v.at_m, Eigen::Vector3d(v.length_m, v.width_m, v.height_m), v.heading_rad});
+  marks.obstacles.push_back({v.placement.at_m, Eigen::Vector3d(v.length_m, v.width_m, v.height_m),
+                             v.placement.heading_rad});
 }
 
 }  // namespace

@@ -103,6 +103,23 @@ void ReadDeclared(const yaml_read::MapReader& map, const yaml_read::DisturbanceC
   ReadValues<T>(map, spec);
 }
 
+/// Where static terrain stands (`ramp`, `bump`): `at_m` and `heading_deg`, declared in its
+/// struct's `Serialize` by `placement.Serialize(a)` (keys of its own map, not a map of their own).
+struct Placement {
+  Eigen::Vector2d at_m = Eigen::Vector2d::Zero();  ///< centre on the floor (world x, y)
+  double heading_rad = 0.0;                        ///< the direction of its length
+  Pose2 pose() const { return {at_m.x(), at_m.y(), heading_rad}; }
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    a.Visit(schema::F(
+        at_m,
+        {.key = "at_m", .unit = "m", .doc = "centre on the floor (world x, y)", .required = true}));
+    a.Visit(schema::F(
+        heading_rad,
+        {.key = "heading_deg", .unit = "deg", .doc = "direction of its length", .degrees = true}));
+  }
+};
+
 /// While `spec` is in its window at t_s, calls `fault(DriveFaults&)` on each wheel it selects
 /// (the actuator types' physics hooks).
 template <typename Fault>

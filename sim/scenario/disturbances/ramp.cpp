@@ -8,23 +8,15 @@ namespace twistbench::disturbances {
 namespace {
 
 struct Ramp {
-  Eigen::Vector2d at_m = Eigen::Vector2d::Zero();  ///< centre on the floor
-  double heading_rad = 0.0;                        ///< x up the first slope
+  Placement placement;  ///< centre on the floor and heading
   double width_m = 0.0;
   double height_m = 0.0;
   double run_m = 0.0;     ///< horizontal length of each slope
   double length_m = 0.0;  ///< length of the flat top (`top_m`)
-  Pose2 pose() const { return {at_m.x(), at_m.y(), heading_rad}; }
   template <typename Archive>
   void Serialize(Archive& a) {
     using schema::F, schema::Rule;
-    a.Visit(F(
-        at_m,
-        {.key = "at_m", .unit = "m", .doc = "centre on the floor (world x, y)", .required = true}));
-    a.Visit(F(heading_rad, {.key = "heading_deg",
-                            .unit = "deg",
-                            .doc = "direction of its length, up the first slope",
-                            .degrees = true}));
+    placement.Serialize(a);
     a.Visit(F(width_m, {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
     a.Visit(
         F(height_m, {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
@@ -51,7 +43,7 @@ void Build(const DisturbanceSpec& spec, DisturbancePhysics& physics) {
     points.emplace_back(-top, y, s.height_m);
     points.emplace_back(top, y, s.height_m);
   }
-  physics.AddStaticHull(s.pose(), points);
+  physics.AddStaticHull(s.placement.pose(), points);
 }
 
 // the corners of a rectangle centred at `centre`, its x along `yaw_rad`
@@ -68,8 +60,8 @@ std::vector<Eigen::Vector2d> Rectangle(const Eigen::Vector2d& centre, double yaw
 // two slope footprints and the flat top as a box
 void Marks(const DisturbanceSpec& spec, double, TerrainMarks& marks) {
   const Ramp& d = spec.Values<Ramp>();
-  const Eigen::Vector2d centre = d.at_m;
-  const double yaw = d.heading_rad;
+  const Eigen::Vector2d centre = d.placement.at_m;
+  const double yaw = d.placement.heading_rad;
   const double offset = 0.5 * (d.length_m + d.run_m);
   for (const double side : {1.0, -1.0}) {
     marks.regions.push_back({Rectangle(centre + Rotated(yaw, Eigen::Vector2d(side * offset, 0.0)),
