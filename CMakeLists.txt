@@ -105,7 +105,8 @@ add_subdirectory(tools)
 # twistbench-config.cmake, so that find_package(twistbench) gives twistbench::sim_run and the rest
 get_property(TWISTBENCH_BACKENDS GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
 list(TRANSFORM TWISTBENCH_BACKENDS PREPEND sim_ OUTPUT_VARIABLE TWISTBENCH_BACKEND_LIBRARIES)
-set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_scenario sim_plant
+set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_scenario sim_config
+    sim_disturbances sim_loader sim_plant
     ${TWISTBENCH_BACKEND_LIBRARIES} sim_run sim_study sim_identify sim_outputs sim_report render)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})

@@ -3,7 +3,7 @@
 /// keys once, in a `template <typename Archive> void Serialize(Archive& a)` member that visits a
 /// `Field` per key (its YAML key, unit, the rule its value keeps, a one-line doc) in the order
 /// of the file's keys, and a `Section` per map of the file that is not a struct of its own.
-/// Archives (sim/scenario/schema_archive.hpp) list the keys of each map, read the numbers, give
+/// Archives (sim/config/schema_archive.hpp) list the keys of each map, read the numbers, give
 /// the lists' defaults to `--set`, and write docs/scenario.md's key table, so that a key is
 /// written nowhere else. No YAML here.
 

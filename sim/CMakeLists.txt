@@ -7,8 +7,9 @@ target_include_directories(twistbench_sim_io PUBLIC $<BUILD_INTERFACE:${TWISTBEN
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_sim_io PRIVATE fmt::fmt twistbench_warnings)
 
-# sim/: one library per concern; arrows point from run/ down to the backends and scenario/,
-# and from every backend down to hal/ and scenario/ (its factory reads the Scenario).
+# sim/: one library per concern; arrows point from run/ down to the loader and the backends,
+# and from every backend down to hal/, disturbances/ and scenario/ (its factory reads the
+# Scenario's structs; no backend links the loader).
 add_library(twistbench_sim_hal STATIC hal/robot_hardware.cpp)
 add_library(twistbench::sim_hal ALIAS twistbench_sim_hal)
 target_include_directories(twistbench_sim_hal PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
@@ -62,7 +63,7 @@ function(twistbench_add_backend name)
   add_library(twistbench::sim_${name} ALIAS twistbench_sim_${name})
   target_link_libraries(twistbench_sim_${name} ${arg_LINK})
   target_link_libraries(twistbench_sim_${name} PUBLIC twistbench::sim_hal
-                        PRIVATE twistbench::sim_scenario twistbench_warnings)
+                        PRIVATE twistbench::sim_disturbances twistbench_warnings)
   set_property(GLOBAL APPEND PROPERTY TWISTBENCH_BACKENDS ${name})
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS "${arg_WORDS}")
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC "${arg_DOC}")
@@ -105,12 +106,18 @@ endforeach()
 twistbench_generate_table(sim/scenario/backend_types.hpp.in sim/run/backend_factories.cpp.in)
 
 
-# the scenario: YAML -> plain structs; one file per disturbance type under disturbances/. The
-# types are the folder's files (all but its helpers): their enum (disturbance_types.hpp) and
-# their table (DisturbanceKinds()) are generated from the file names, so a new type is its file.
+# The scenario, cut along its seams; each arrow points down:
+#   loader/        YAML text -> the scenario (the only library that sees yaml-cpp)
+#   disturbances/  what each disturbance type reads and does, one file per type
+#   config/        the config tree and its strict readers, with no YAML library
+#   scenario/      the scenario as plain structs, their schema and the backend table: data that
+#                  links nothing but controller
+# The disturbance types are the files of disturbances/ (all but its helpers): their enum
+# (sim/scenario/disturbance_types.hpp) and their table (DisturbanceKinds()) are generated from the
+# file names, so a new type is its file.
 file(GLOB TWISTBENCH_DISTURBANCE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/scenario/disturbances/*.cpp)
-set(TWISTBENCH_DISTURBANCE_HELPERS reading wrench)  # shared by the types' files, not types
+     ${CMAKE_CURRENT_SOURCE_DIR}/disturbances/*.cpp)
+set(TWISTBENCH_DISTURBANCE_HELPERS reading registry wrench)  # shared by the types' files, not types
 set(TWISTBENCH_DISTURBANCE_ENUM "")
 set(TWISTBENCH_DISTURBANCE_DECLS "")
 set(TWISTBENCH_DISTURBANCE_LIST "")
@@ -125,23 +132,37 @@ foreach(source IN LISTS TWISTBENCH_DISTURBANCE_SOURCES)
   string(APPEND TWISTBENCH_DISTURBANCE_LIST "      &${camel}Kind(),\n")
 endforeach()
 twistbench_generate_table(sim/scenario/disturbance_types.hpp.in
-                          sim/scenario/disturbance_kinds.cpp.in)
+                          sim/disturbances/disturbance_kinds.cpp.in)
 
-add_library(twistbench_sim_scenario STATIC
-  scenario/disturbance.cpp
-  scenario/disturbance_loader.cpp
-  ${TWISTBENCH_DISTURBANCE_SOURCES}
-  ${TWISTBENCH_GENERATED_INCLUDE}/disturbance_kinds.cpp
-  scenario/make_reference.cpp
-  scenario/reference_csv.cpp
-  scenario/scenario_loader.cpp
-  scenario/yaml_tree.cpp
-)
+add_library(twistbench_sim_scenario STATIC scenario/make_reference.cpp)
 add_library(twistbench::sim_scenario ALIAS twistbench_sim_scenario)
 target_include_directories(twistbench_sim_scenario PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<BUILD_INTERFACE:${TWISTBENCH_GENERATED_INCLUDE}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
 target_link_libraries(twistbench_sim_scenario PUBLIC twistbench::controller
+                      PRIVATE twistbench_warnings)
+
+add_library(twistbench_sim_config STATIC config/config_tree.cpp)
+add_library(twistbench::sim_config ALIAS twistbench_sim_config)
+target_link_libraries(twistbench_sim_config PUBLIC twistbench::sim_scenario twistbench::sim_io fmt::fmt
+                      PRIVATE twistbench_warnings)
+
+add_library(twistbench_sim_disturbances STATIC
+  ${TWISTBENCH_DISTURBANCE_SOURCES}
+  ${TWISTBENCH_GENERATED_INCLUDE}/disturbance_kinds.cpp
+)
+add_library(twistbench::sim_disturbances ALIAS twistbench_sim_disturbances)
+target_link_libraries(twistbench_sim_disturbances PUBLIC twistbench::sim_config
+                      PRIVATE twistbench_warnings)
+
+add_library(twistbench_sim_loader STATIC
+  loader/disturbance_loader.cpp
+  loader/reference_csv.cpp
+  loader/scenario_loader.cpp
+  loader/yaml_tree.cpp
+)
+add_library(twistbench::sim_loader ALIAS twistbench_sim_loader)
+target_link_libraries(twistbench_sim_loader PUBLIC twistbench::sim_disturbances
                       PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)
 
 add_library(twistbench_sim_run STATIC
@@ -153,7 +174,7 @@ add_library(twistbench_sim_run STATIC
 )
 add_library(twistbench::sim_run ALIAS twistbench_sim_run)
 target_link_libraries(twistbench_sim_run
-  PUBLIC twistbench::sim_scenario twistbench::sim_hal twistbench::sim_firmware twistbench::sim_io
+  PUBLIC twistbench::sim_loader twistbench::sim_hal twistbench::sim_firmware twistbench::sim_io
          ${TWISTBENCH_BACKEND_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)
 
@@ -168,7 +189,7 @@ add_library(twistbench_sim_plant STATIC
 add_library(twistbench::sim_plant ALIAS twistbench_sim_plant)
 target_include_directories(twistbench_sim_plant PUBLIC $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
-target_link_libraries(twistbench_sim_plant PUBLIC twistbench::sim_hal twistbench::sim_scenario
+target_link_libraries(twistbench_sim_plant PUBLIC twistbench::sim_hal twistbench::sim_disturbances
                       PRIVATE twistbench_warnings)
 
 # studies: batch runs, sweeps, Monte-Carlo, shards, merge, compare, tune

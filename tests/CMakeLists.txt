@@ -162,6 +162,10 @@ set_tests_properties(ReadmeTask_study PROPERTIES PROCESSORS 2)
 add_test(NAME DocsLinksResolve
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/docs_links.py ${PROJECT_SOURCE_DIR})
 
+# every library folder includes only its own headers and those of the layers below it
+add_test(NAME IncludesPointDownTheLayers
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/layering.py ${PROJECT_SOURCE_DIR})
+
 # the tree's C++ is clang-formatted (.clang-format; tools/format.sh rewrites it)
 add_test(NAME SourcesAreClangFormatted COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 

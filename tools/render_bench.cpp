@@ -10,10 +10,10 @@
 #include <benchmark/benchmark.h>
 
 #include "render/renderer.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/outputs/snapshots.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace tbr = twistbench::render;
 

@@ -19,9 +19,9 @@
 #include "controller/error_model.hpp"
 #include "sim/arcos/arcos_server.hpp"
 #include "sim/io/atomic_file.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 #include "stop_signal.hpp"
 
 namespace twistbench::cli {

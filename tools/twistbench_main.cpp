@@ -16,12 +16,12 @@
 #include "serve_command.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/escape.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/outputs/plots.hpp"
 #include "sim/outputs/report.hpp"
 #include "sim/outputs/snapshots.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 #include "study_commands.hpp"
 
 namespace tb = twistbench;

@@ -7,10 +7,10 @@
 
 #include "controller/check.hpp"
 #include "sim/bullet/bullet_headers.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 #include "sim/plant/drive_train.hpp"
 #include "sim/plant/plant_bodies.hpp"
 #include "sim/plant/plant_sensors.hpp"
-#include "sim/scenario/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench {

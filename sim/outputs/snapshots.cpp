@@ -12,10 +12,10 @@
 #include <fmt/format.h>
 
 #include "render/image.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 #include "sim/io/csv.hpp"
 #include "sim/io/read_file.hpp"
-#include "sim/scenario/disturbance_kind.hpp"
-#include "sim/scenario/yaml_tree.hpp"
+#include "sim/loader/yaml_tree.hpp"
 
 namespace twistbench::snapshots {
 

@@ -3,7 +3,7 @@
 /// gearbox. Pure computation (no Bullet): the torque saturates at the driver's current limit and
 /// falls with speed through the back-EMF against the battery voltage.
 
-#include "sim/scenario/disturbance_kind.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace twistbench {

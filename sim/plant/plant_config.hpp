@@ -16,7 +16,7 @@ struct PlantConfig {
   SensorSpec sensors;                              ///< gyro rate, noise, bias
   std::uint64_t seed = 0;                          ///< randomness of the sensors and disturbances
   /// The scenario's disturbances; the robot runs the physics hooks of the physics ones
-  /// (forces, terrain, payload, motor faults: sim/scenario/disturbance_kind.hpp) and ignores
+  /// (forces, terrain, payload, motor faults: sim/disturbances/disturbance_kind.hpp) and ignores
   /// the rest.
   std::vector<DisturbanceSpec> disturbances;
   double chassis_inertia_scale = 1.0;  ///< parameter error on the chassis inertia

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/scenario/disturbance_kind.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 #include "sim/scenario/random_stream.hpp"
 
 namespace twistbench {

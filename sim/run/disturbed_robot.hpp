@@ -2,7 +2,7 @@
 /// A robot seen through its disturbances: wraps any backend behind the same HAL and applies the
 /// scenario's command-path and sensor-path disturbances (command delay and jitter, dropped
 /// commands, velocity input, encoder noise and slip, odometry noise, gyro bias and drift)
-/// through their kinds' hooks (sim/scenario/disturbance_kind.hpp); it names no type. Physics
+/// through their kinds' hooks (sim/disturbances/disturbance_kind.hpp); it names no type. Physics
 /// disturbances are applied by the Bullet robot itself. With no disturbances it passes
 /// everything through unchanged.
 
@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
+#include "sim/disturbances/disturbance_kind.hpp"
 #include "sim/hal/robot_hardware.hpp"
 #include "sim/scenario/disturbance.hpp"
-#include "sim/scenario/disturbance_kind.hpp"
 
 namespace twistbench {
 
@@ -45,7 +45,7 @@ class DisturbedRobot final : public RobotHardware, public SimulatedPlant {
   };
   struct Entry {
     DisturbanceSpec spec;
-    const DisturbanceKind* kind;  // its hooks (sim/scenario/disturbance_kind.hpp)
+    const DisturbanceKind* kind;  // its hooks (sim/disturbances/disturbance_kind.hpp)
     std::mt19937_64 rng;
   };
   // sends the command the robot should hold now (with the velocity input added)

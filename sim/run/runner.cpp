@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "controller/odometry.hpp"
-#include "sim/scenario/disturbance_kind.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 
 namespace twistbench {
 

@@ -1,6 +1,6 @@
 #pragma once
 /// A scenario as plain structs, SI units and radians, paths absolute. Produced by
-/// LoadScenario() (sim/scenario/scenario_loader.hpp) after full validation.
+/// LoadScenario() (sim/loader/scenario_loader.hpp) after full validation.
 
 #include <array>
 #include <cstdint>

@@ -14,10 +14,10 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "sim/config/yaml_reader.hpp"
 #include "sim/io/atomic_file.hpp"
+#include "sim/loader/yaml_tree.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/yaml_reader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/journal.hpp"
 #include "sim/study/paired_stats.hpp"

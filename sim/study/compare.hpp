@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "sim/io/escape.hpp"  // MarkdownCell, XmlEscape: what compare's files are escaped by
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/expression.hpp"
 #include "sim/study/paired_stats.hpp"

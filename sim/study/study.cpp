@@ -17,9 +17,9 @@
 #include <fmt/ranges.h>
 
 #include "controller/check.hpp"
+#include "sim/config/yaml_reader.hpp"
+#include "sim/loader/yaml_tree.hpp"
 #include "sim/scenario/random_stream.hpp"
-#include "sim/scenario/yaml_reader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 

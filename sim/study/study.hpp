@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/study/paired_stats.hpp"
 
 namespace twistbench {

@@ -15,11 +15,11 @@
 #include <fmt/ranges.h>
 #include <nlopt.hpp>
 
+#include "sim/config/yaml_reader.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/csv.hpp"
+#include "sim/loader/yaml_tree.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/yaml_reader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
 #include "sim/study/journal.hpp"
 #include "sim/study/pool.hpp"
 

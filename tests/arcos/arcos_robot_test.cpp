@@ -32,9 +32,9 @@
 #include "sim/arcos/sip.hpp"
 #include "sim/identify/identify.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::arcos {
 namespace {

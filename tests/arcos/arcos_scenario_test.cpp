@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

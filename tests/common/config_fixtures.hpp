@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "controller/control_law.hpp"
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench::testing {
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench::testing {
 

@@ -2,8 +2,8 @@
 // RMS formation error; exit 0 when the run is ok.
 #include <cstdio>
 
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 int main() {
   namespace tb = twistbench;

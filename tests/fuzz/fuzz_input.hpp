@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench::fuzz {
 

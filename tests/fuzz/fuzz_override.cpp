@@ -12,8 +12,8 @@
 #include <string>
 #include <string_view>
 
-#include "sim/scenario/scenario_loader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
+#include "sim/loader/scenario_loader.hpp"
+#include "sim/loader/yaml_tree.hpp"
 
 namespace {
 

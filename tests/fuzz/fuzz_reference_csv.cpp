@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "sim/scenario/reference_csv.hpp"
-#include "sim/scenario/yaml_tree.hpp"
+#include "sim/loader/reference_csv.hpp"
+#include "sim/loader/yaml_tree.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   twistbench::yaml_read::ErrorList errors;

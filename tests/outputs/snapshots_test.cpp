@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/recorder.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench::snapshots {
 namespace {

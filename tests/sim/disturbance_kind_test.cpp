@@ -1,8 +1,8 @@
-// The registry of disturbance types (sim/scenario/disturbance_kind.hpp) against itself and
+// The registry of disturbance types (sim/disturbances/disturbance_kind.hpp) against itself and
 // against docs/disturbances.md: every type registered once, documented with its keys, and
 // acting on its own path.
 
-#include "sim/scenario/disturbance_kind.hpp"
+#include "sim/disturbances/disturbance_kind.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -130,11 +130,11 @@ TEST(DisturbanceKindTest, DocumentedUnknownTypeMessageListsTheRegistryInOrder) {
             std::string::npos);
 }
 
-// Each type is the file of its name (sim/scenario/disturbances/NAME.cpp), from which its enum
+// Each type is the file of its name (sim/disturbances/NAME.cpp), from which its enum
 // value and its place in the registry are generated: in file-name order, the value its own.
 TEST(DisturbanceKindTest, EachTypeIsTheFileOfItsName) {
   const std::filesystem::path folder =
-      std::filesystem::path(TWISTBENCH_SOURCE_DIR) / "sim" / "scenario" / "disturbances";
+      std::filesystem::path(TWISTBENCH_SOURCE_DIR) / "sim" / "disturbances";
   std::string previous;
   int position = 0;
   for (const DisturbanceKind* kind : DisturbanceKinds()) {
@@ -150,7 +150,10 @@ TEST(DisturbanceKindTest, EachTypeIsTheFileOfItsName) {
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     const std::string stem = entry.path().stem().string();
-    if (entry.path().extension() == ".cpp" && stem != "reading" && stem != "wrench") ++files;
+    if (entry.path().extension() == ".cpp" && stem != "reading" && stem != "registry" &&
+        stem != "wrench") {
+      ++files;
+    }
   }
   EXPECT_EQ(position, files);
 }

@@ -1,4 +1,4 @@
-#include "sim/scenario/disturbance_loader.hpp"
+#include "sim/loader/disturbance_loader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
+#include "sim/disturbances/wrench.hpp"
+#include "sim/loader/scenario_loader.hpp"
+#include "sim/loader/yaml_tree.hpp"
 #include "sim/scenario/disturbance.hpp"
-#include "sim/scenario/disturbances/wrench.hpp"
-#include "sim/scenario/scenario_loader.hpp"
-#include "sim/scenario/yaml_tree.hpp"
 
 namespace twistbench {
 namespace {

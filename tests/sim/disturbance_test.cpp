@@ -8,10 +8,10 @@
 
 #include "common/config_fixtures.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/disturbed_robot.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

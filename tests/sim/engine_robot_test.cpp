@@ -11,9 +11,9 @@
 #include "common/engines.hpp"
 #include "common/pioneer_model.hpp"
 #include "sim/bullet/bullet_robot.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/plant/drive_train.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

@@ -9,7 +9,7 @@
 #include "common/pioneer_model.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

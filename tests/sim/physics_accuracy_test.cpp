@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 
 #include "common/pioneer_model.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/runner.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {

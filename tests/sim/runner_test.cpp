@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
+#include "sim/loader/scenario_loader.hpp"
 #include "sim/run/recorder.hpp"
-#include "sim/scenario/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {
@@ -330,7 +330,7 @@ TEST(BulletRunTest, LowSpeedTrajectoryStaysCloseToKinematic) {
 #include <set>
 #include <sstream>
 
-#include "sim/scenario/schema_archive.hpp"
+#include "sim/config/schema_archive.hpp"
 
 namespace twistbench {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 #include <sys/stat.h>
 
@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config_fixtures.hpp"
-#include "sim/scenario/yaml_tree.hpp"
+#include "sim/loader/yaml_tree.hpp"
 
 namespace twistbench {
 namespace {
@@ -1001,7 +1001,7 @@ TEST(ScenarioLoaderLimitsTest, MessagesQuoteShortEscapedExcerpts) {
 // its struct and one line in its parent's Serialize, with no reader of its own; a map the
 // loader reads (`own_reader`) is left to it.
 // ---------------------------------------------------------------------------------------------
-#include "sim/scenario/schema_archive.hpp"
+#include "sim/config/schema_archive.hpp"
 
 namespace twistbench {
 namespace {

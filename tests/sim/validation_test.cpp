@@ -22,7 +22,7 @@
 #include "common/engines.hpp"
 #include "common/pioneer_model.hpp"
 #include "sim/firmware/firmware_robot.hpp"
-#include "sim/scenario/scenario_loader.hpp"
+#include "sim/loader/scenario_loader.hpp"
 
 namespace twistbench {
 namespace {
