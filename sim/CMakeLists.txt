@@ -36,6 +36,9 @@ target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
 #   twistbench_add_backend(<name> WORDS <words...> DOC <one line> SOURCES <files...>
 #                          LINK <PUBLIC|PRIVATE targets...>)
 #
+# The folder's config.cpp fills the backend's own config from the scenario
+# (`std::any <Name>ConfigOf(const Scenario&, const RobotModel& plant_model)`); it is compiled
+# into the runner's library, so the backend's library never sees a Scenario.
 # The name is the folder's; WORDS besides it: `simulated` (the runner steps a model of the
 # robot), `engine` (that model has bodies and contacts); DOC is its line of `robot.backend` in
 # docs/scenario.md; SOURCES are its files but backend.cpp, which is added; LINK is what
@@ -59,12 +62,18 @@ function(twistbench_add_backend name)
   if(NOT arg_DOC OR arg_DOC MATCHES "[\"\\\\]")
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: a DOC without quotes or backslashes")
   endif()
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp)
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name} needs its config.cpp "
+            "(${camel}ConfigOf: its own config from the scenario)")
+  endif()
   add_library(twistbench_sim_${name} STATIC ${arg_SOURCES} backend.cpp)
   add_library(twistbench::sim_${name} ALIAS twistbench_sim_${name})
   target_link_libraries(twistbench_sim_${name} ${arg_LINK})
   target_link_libraries(twistbench_sim_${name} PUBLIC twistbench::sim_hal
                         PRIVATE twistbench::sim_disturbances twistbench_warnings)
   set_property(GLOBAL APPEND PROPERTY TWISTBENCH_BACKENDS ${name})
+  set_property(GLOBAL APPEND PROPERTY TWISTBENCH_BACKEND_CONFIG_SOURCES
+               ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp)
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS "${arg_WORDS}")
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC "${arg_DOC}")
 endfunction()
@@ -99,8 +108,10 @@ foreach(name IN LISTS TWISTBENCH_BACKENDS)
   string(APPEND TWISTBENCH_BACKEND_CHOICES "`${name}`")
   string(APPEND TWISTBENCH_BACKEND_DOC "`${name}`: ${doc}")
   string(APPEND TWISTBENCH_BACKEND_DECLS
-         "const BackendFactory& ${camel}Backend();  // sim/${name}/backend.cpp\n")
-  string(APPEND TWISTBENCH_BACKEND_LIST "      &${camel}Backend(),\n")
+         "const BackendFactory& ${camel}Backend();  // sim/${name}/backend.cpp\n"
+         "std::any ${camel}ConfigOf(const Scenario& scenario, const RobotModel& plant_model);"
+         "  // sim/${name}/config.cpp\n")
+  string(APPEND TWISTBENCH_BACKEND_LIST "      Binding{&${camel}Backend(), ${camel}ConfigOf},\n")
   list(APPEND TWISTBENCH_BACKEND_LIBRARIES twistbench::sim_${name})
 endforeach()
 twistbench_generate_table(sim/scenario/backend_types.hpp.in sim/run/backend_factories.cpp.in)
@@ -165,7 +176,11 @@ add_library(twistbench::sim_loader ALIAS twistbench_sim_loader)
 target_link_libraries(twistbench_sim_loader PUBLIC twistbench::sim_disturbances
                       PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)
 
+# each backend's config.cpp (its own config from the scenario) is the runner's: the backend's
+# library never sees a Scenario
+get_property(TWISTBENCH_BACKEND_CONFIG_SOURCES GLOBAL PROPERTY TWISTBENCH_BACKEND_CONFIG_SOURCES)
 add_library(twistbench_sim_run STATIC
+  ${TWISTBENCH_BACKEND_CONFIG_SOURCES}
   run/backends.cpp
   ${TWISTBENCH_GENERATED_INCLUDE}/backend_factories.cpp
   run/disturbed_robot.cpp

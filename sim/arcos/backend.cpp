@@ -3,29 +3,15 @@
 // loader refuses them)
 #include "sim/arcos/arcos_robot.hpp"
 #include "sim/hal/backend_factory.hpp"
-#include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
 
 namespace {
 
-MadeRobot Make(const Scenario& scenario, const RobotModel& /*plant_model*/) {
-  arcos::ArcosRobotConfig config;
-  const ArcosSpec& spec = scenario.robot.arcos;
-  config.host = spec.host;
-  config.port = spec.port;
-  config.device = spec.device;
-  config.baud = spec.baud;
-  config.timeout_s = spec.timeout_s;
-  config.command = spec.command == ArcosCommand::kVel2 ? arcos::DriveCommand::kVel2
-                                                       : arcos::DriveCommand::kVelRvel;
-  config.geometry = scenario.robot.model.geometry;
-  config.initial_pose = scenario.robot.initial_pose;
-  if (scenario.robot.firmware.given) config.firmware_limits = scenario.robot.firmware.limits;
-  config.speed = spec.speed;
-  config.lockstep = spec.clock == ArcosClock::kLockstep;
+MadeRobot Make(const std::any& config) {
   MadeRobot m;
-  m.robot = std::make_unique<arcos::ArcosRobot>(config);
+  m.robot =
+      std::make_unique<arcos::ArcosRobot>(std::any_cast<const arcos::ArcosRobotConfig&>(config));
   return m;
 }
 

@@ -6,21 +6,15 @@ namespace twistbench {
 
 namespace {
 
-MadeRobot Build(const BulletRobotConfig& config) {
-  return MadeRobot::Simulated(std::make_unique<BulletRobot>(config));
-}
-
-MadeRobot Make(const Scenario& scenario, const RobotModel& plant_model) {
-  BulletRobotConfig config;
-  static_cast<PlantConfig&>(config) = PlantConfigOf(scenario, plant_model);
-  config.solver_iterations = scenario.robot.bullet.solver_iterations;
-  return Build(config);
+MadeRobot Make(const std::any& config) {
+  return MadeRobot::Simulated(
+      std::make_unique<BulletRobot>(std::any_cast<const BulletRobotConfig&>(config)));
 }
 
 MadeRobot MakeEngine(const PlantConfig& plant) {
   BulletRobotConfig config;
   static_cast<PlantConfig&>(config) = plant;
-  return Build(config);
+  return Make(config);
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 
 #include "sim/hal/robot_hardware.hpp"
 #include "sim/plant/plant_config.hpp"
-#include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
 

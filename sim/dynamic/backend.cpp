@@ -1,15 +1,14 @@
 // robot.backend: dynamic, the velocity response identified on real Pioneer 3-DX robots
 #include "sim/dynamic/dynamic_robot.hpp"
 #include "sim/hal/backend_factory.hpp"
-#include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
 
 namespace {
 
-MadeRobot Make(const Scenario& scenario, const RobotModel& plant_model) {
-  return MadeRobot::Simulated(std::make_unique<DynamicRobot>(
-      plant_model.geometry, scenario.robot.dynamic.theta, scenario.robot.initial_pose));
+MadeRobot Make(const std::any& config) {
+  const auto& c = std::any_cast<const DynamicRobotConfig&>(config);
+  return MadeRobot::Simulated(std::make_unique<DynamicRobot>(c.geometry, c.theta, c.initial_pose));
 }
 
 }  // namespace

@@ -17,6 +17,13 @@
 
 namespace twistbench {
 
+/// What the dynamic robot is built from (robot.backend: dynamic).
+struct DynamicRobotConfig {
+  DriveGeometry geometry;         ///< the plant's (the model with the parameter errors)
+  std::array<double, 6> theta{};  ///< th1..th6 (robot.dynamic.theta)
+  Pose2 initial_pose;
+};
+
 class DynamicRobot final : public RobotHardware, public SimulatedPlant {
  public:
   /// Preconditions: geometry positive; th1, th2, th4, th6 > 0.

@@ -1,19 +1,20 @@
 #pragma once
-/// What a backend's folder gives the runner: a factory that builds its robot from the scenario.
-/// Each backend folder (`sim/<name>/`, the one with a `backend.cpp`) defines
-/// `const BackendFactory& <Name>Backend()` in its `backend.cpp` and declares its name, words and
-/// doc with `twistbench_add_backend()` in its `CMakeLists.txt`; the enum `BackendType`, the
-/// loader's table `kBackendTraits` and the runner's table of factories are generated from the
-/// folders (sim/CMakeLists.txt), so a backend is its folder (docs/extending.md).
+/// What a backend's folder gives the runner: a factory that builds its robot from its own
+/// config. Each backend folder (`sim/<name>/`, the one with a `backend.cpp`) defines
+/// `const BackendFactory& <Name>Backend()` in its `backend.cpp`, fills its config from the
+/// scenario in its `config.cpp` (`std::any <Name>ConfigOf(const Scenario&, const RobotModel&)`),
+/// and declares its name, words and doc with `twistbench_add_backend()` in its `CMakeLists.txt`;
+/// the enum `BackendType`, the loader's table `kBackendTraits` and the runner's table of
+/// factories are generated from the folders (sim/CMakeLists.txt), so a backend is its folder
+/// (docs/extending.md).
 
+#include <any>
 #include <memory>
 
 #include "sim/hal/robot_hardware.hpp"
 
 namespace twistbench {
 
-struct Scenario;
-struct RobotModel;
 struct PlantConfig;
 
 /// What a factory makes: the robot, and the same object as a plant when it is simulated (the
@@ -31,9 +32,14 @@ struct MadeRobot {
   }
 };
 
+/// What a backend's folder makes its robot from. The backend's library never sees a Scenario:
+/// its own config struct (BulletRobotConfig, ArcosRobotConfig, ...) is filled from the scenario
+/// by its folder's `config.cpp` (`<Name>ConfigOf`), which the runner links, and handed to
+/// `make` in a std::any.
 struct BackendFactory {
-  /// The scenario's robot; `plant_model` is the model file's with the parameter errors applied.
-  MadeRobot (*make)(const Scenario& scenario, const RobotModel& plant_model) = nullptr;
+  /// The robot from the backend's own config (a std::any holding its config struct; another
+  /// type is a programming error, std::bad_any_cast).
+  MadeRobot (*make)(const std::any& config) = nullptr;
   /// A physics engine's robot from what every engine is built from, its own settings at their
   /// defaults: what the engine tests run on every engine of the table. Null on the others.
   MadeRobot (*make_engine)(const PlantConfig& config) = nullptr;

@@ -1,15 +1,14 @@
 // robot.backend: kinematic, the paper's unicycle (eq. 1)
 #include "sim/hal/backend_factory.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
-#include "sim/scenario/scenario.hpp"
 
 namespace twistbench {
 
 namespace {
 
-MadeRobot Make(const Scenario& scenario, const RobotModel& plant_model) {
-  return MadeRobot::Simulated(
-      std::make_unique<KinematicRobot>(plant_model.geometry, scenario.robot.initial_pose));
+MadeRobot Make(const std::any& config) {
+  const auto& c = std::any_cast<const KinematicRobotConfig&>(config);
+  return MadeRobot::Simulated(std::make_unique<KinematicRobot>(c.geometry, c.initial_pose));
 }
 
 }  // namespace

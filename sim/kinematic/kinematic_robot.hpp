@@ -7,6 +7,12 @@
 
 namespace twistbench {
 
+/// What the kinematic robot is built from (robot.backend: kinematic).
+struct KinematicRobotConfig {
+  DriveGeometry geometry;  ///< the plant's (the model with the parameter errors)
+  Pose2 initial_pose;
+};
+
 class KinematicRobot final : public RobotHardware, public SimulatedPlant {
  public:
   /// Preconditions: geometry positive.

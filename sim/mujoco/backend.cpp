@@ -6,14 +6,15 @@ namespace twistbench {
 
 namespace {
 
+MadeRobot Make(const std::any& config) {
+  return MadeRobot::Simulated(
+      std::make_unique<MujocoRobot>(std::any_cast<const MujocoRobotConfig&>(config)));
+}
+
 MadeRobot MakeEngine(const PlantConfig& plant) {
   MujocoRobotConfig config;
   static_cast<PlantConfig&>(config) = plant;
-  return MadeRobot::Simulated(std::make_unique<MujocoRobot>(config));
-}
-
-MadeRobot Make(const Scenario& scenario, const RobotModel& plant_model) {
-  return MakeEngine(PlantConfigOf(scenario, plant_model));
+  return Make(config);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The scenario's robot: its backend's factory (FactoryOf, generated from the backend folders),
+// The scenario's robot: its backend's factory (MakeRobot, generated from the backend folders),
 // then the firmware and the command and sensor disturbances in front of a simulated one. The
 // runner includes no backend.
 #include <memory>
@@ -19,7 +19,7 @@ RobotModel PlantModel(const Scenario& scenario) {
 
 Backend MakeBackend(const Scenario& scenario, bool with_firmware) {
   Backend b;
-  MadeRobot made = FactoryOf(scenario.robot.backend).make(scenario, PlantModel(scenario));
+  MadeRobot made = MakeRobot(scenario, PlantModel(scenario));
   b.inner = std::move(made.robot);
   b.inner_plant = made.plant;
   if (made.plant == nullptr) {

@@ -110,7 +110,13 @@ Backend MakeBackend(const Scenario& scenario, bool with_firmware = true);
 RobotModel PlantModel(const Scenario& scenario);
 
 struct BackendFactory;
+struct MadeRobot;
 /// The factory of a backend (its folder's `backend.cpp`; sim/hal/backend_factory.hpp).
 const BackendFactory& FactoryOf(BackendType type);
+
+/// The scenario's robot: its backend's own config filled from the scenario (its folder's
+/// `config.cpp`), then made by its factory; `plant_model` is the model with the parameter
+/// errors applied (PlantModel).
+MadeRobot MakeRobot(const Scenario& scenario, const RobotModel& plant_model);
 
 }  // namespace twistbench

@@ -641,7 +641,7 @@ TEST(BackendFactoryTest, EveryBackendFolderIsARowWithItsFactory) {
     EXPECT_FALSE(traits.doc.empty()) << traits.name;
     Scenario scenario = *loaded.scenario;
     scenario.robot.backend = traits.type;
-    MadeRobot made = factory.make(scenario, scenario.robot.model);
+    MadeRobot made = MakeRobot(scenario, scenario.robot.model);
     ASSERT_NE(made.robot, nullptr) << traits.name;
     // a simulated backend's robot is the plant the runner steps; another has none, and keeps
     // its own time, which the runner paces the periods to (robot.arcos.speed)
@@ -649,7 +649,7 @@ TEST(BackendFactoryTest, EveryBackendFolderIsARowWithItsFactory) {
     EXPECT_EQ(made.robot->WallClockSpeed(), made.plant != nullptr ? 0.0 : 1.0) << traits.name;
     if (made.plant == nullptr) {
       scenario.robot.arcos.speed = 2.5;
-      EXPECT_EQ(factory.make(scenario, scenario.robot.model).robot->WallClockSpeed(), 2.5);
+      EXPECT_EQ(MakeRobot(scenario, scenario.robot.model).robot->WallClockSpeed(), 2.5);
     }
     if (made.plant != nullptr) {
       EXPECT_EQ(dynamic_cast<SimulatedPlant*>(made.robot.get()), made.plant) << traits.name;

@@ -4,7 +4,9 @@
 Each library folder may include only its own headers and those of the folders below it, as
 ALLOWED says. A new folder must be added here, which is where its place among the layers is
 decided. An include that points up or sideways is reported with its file and line, and the exit
-code is 1; a folder that ALLOWED does not know is reported too.
+code is 1; a folder that ALLOWED does not know is reported too. A backend's library takes its own
+config: in a backend folder only `config.cpp` (which the runner's library compiles) names the
+`Scenario`.
 
 Usage: layering.py SOURCE_DIR
 """
@@ -12,6 +14,7 @@ import pathlib
 import re
 import sys
 
+SCENARIO = re.compile(r"\bScenario\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+(?:/[a-z_]+)?)/[^"]*"', re.M)
 
 BACKENDS = ["sim/arcos", "sim/bullet", "sim/dynamic", "sim/kinematic", "sim/mujoco"]
@@ -65,6 +68,12 @@ def main():
             if path.suffix not in (".cpp", ".hpp", ".in") or not path.is_file():
                 continue
             text = path.read_text(encoding="utf-8")
+            if folder in BACKENDS and path.name != "config.cpp":
+                m = SCENARIO.search(text)
+                if m:
+                    line = text.count("\n", 0, m.start()) + 1
+                    problems.append(f"{path.relative_to(root)}:{line}: names the Scenario; a "
+                                    "backend reads it only in its config.cpp")
             for m in INCLUDE.finditer(text):
                 target = folder_of(m.group(1))
                 if target in ("sim", "yaml-cpp", "fmt", "Eigen", "nlohmann", "gtest"):
