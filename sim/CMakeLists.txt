@@ -250,3 +250,49 @@ add_library(twistbench::sim_report ALIAS twistbench_sim_report)
 target_link_libraries(twistbench_sim_report PUBLIC twistbench::sim_study
                       PRIVATE twistbench::sim_io nlohmann_json::nlohmann_json fmt::fmt
                               twistbench_warnings)
+
+# The layers' rule for links, beside the one for includes (tests/tools/layering.py): the
+# configuration fails when `target` reaches one of the FORBIDDEN targets through its link
+# libraries, directly or not.
+function(twistbench_forbid_links target)
+  set(seen "")
+  set(queue ${target})
+  while(queue)
+    list(POP_FRONT queue current)
+    if(current IN_LIST seen OR NOT TARGET ${current})
+      continue()
+    endif()
+    list(APPEND seen ${current})
+    get_target_property(aliased ${current} ALIASED_TARGET)
+    if(aliased)
+      list(APPEND queue ${aliased})
+      continue()
+    endif()
+    get_target_property(imported ${current} IMPORTED)
+    if(imported)
+      get_target_property(libs ${current} INTERFACE_LINK_LIBRARIES)
+    else()
+      get_target_property(libs ${current} LINK_LIBRARIES)
+    endif()
+    if(libs)
+      list(APPEND queue ${libs})
+    endif()
+  endwhile()
+  foreach(forbidden IN LISTS ARGN)
+    if(forbidden IN_LIST seen)
+      message(FATAL_ERROR "${target} links ${forbidden}, a library above it (sim/CMakeLists.txt)")
+    endif()
+  endforeach()
+endfunction()
+
+# the scenario's structs link nothing but controller; no backend, and nothing below the loader,
+# links the loader or yaml-cpp
+twistbench_forbid_links(twistbench_sim_scenario yaml-cpp twistbench_sim_config
+                        twistbench_sim_disturbances twistbench_sim_loader twistbench_sim_firmware
+                        twistbench_sim_hal twistbench_sim_io)
+foreach(lower sim_config sim_disturbances sim_plant sim_firmware sim_hal)
+  twistbench_forbid_links(twistbench_${lower} yaml-cpp twistbench_sim_loader twistbench_sim_run)
+endforeach()
+foreach(name IN LISTS TWISTBENCH_BACKENDS)
+  twistbench_forbid_links(twistbench_sim_${name} yaml-cpp twistbench_sim_loader twistbench_sim_run)
+endforeach()
