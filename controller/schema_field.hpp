@@ -19,6 +19,23 @@ namespace twistbench::schema {
 /// kInOpenHigh the range [lo, hi).
 enum class Rule { kAny, kPositive, kNonNegative, kIn, kInOpenHigh };
 
+/// The backends that take a key, by what they are (BackendTraits, sim/scenario/backend_types.hpp):
+/// every backend, those the runner steps a model of (`simulated`), those whose model has bodies
+/// and contacts (`engine`), or one backend by its name. A kind, not a word list: a key declared
+/// for the engines is taken by the engine added next.
+struct Backends {
+  enum class Kind { kEvery, kSimulated, kEngine, kNamed };
+  Kind kind = Kind::kEvery;
+  std::string_view name = "";  ///< kNamed: the backend's name (its folder's)
+
+  static constexpr Backends Every() { return {}; }
+  static constexpr Backends Simulated() { return {Kind::kSimulated, ""}; }
+  static constexpr Backends Engines() { return {Kind::kEngine, ""}; }
+  static constexpr Backends Named(std::string_view backend) { return {Kind::kNamed, backend}; }
+  constexpr bool every() const { return kind == Kind::kEvery; }
+  friend constexpr bool operator==(const Backends&, const Backends&) = default;
+};
+
 /// What a key is: everything but its value.
 struct Meta {
   std::string_view key;        ///< as written in YAML
@@ -49,10 +66,10 @@ struct Meta {
   /// Its default means "not given" (snapshots.every_s: 0, times_s instead): a run's record
   /// does not state it.
   bool unstated = false;
-  /// The backends that take the key, space-separated words of their `BackendTraits::words`
-  /// (a backend's name, `simulated`, `engine`); "" for every one. The loader refuses it on the
-  /// others, with one message (BackendKeysTest checks that it does).
-  std::string_view backends = "";
+  /// The backends that take the key (every one, the simulated ones, the physics engines, or one
+  /// by name). The loader refuses it on the others, with one message (BackendKeysTest checks
+  /// that it does).
+  Backends backends{};
   /// Why the other backends refuse it, ending the refusal's message ("a real robot keeps its
   /// own time"); "" for no reason beyond the list.
   std::string_view refused_why = "";
@@ -96,18 +113,6 @@ template <typename E>
 concept NamedEnum = std::is_enum_v<E> && requires {
   YamlNames(E{});
 };
-
-/// True when the space-separated `list` names `word` (an empty list names every word).
-constexpr bool ListNames(std::string_view list, std::string_view word) {
-  if (list.empty()) return true;
-  for (std::size_t at = 0; at <= list.size();) {
-    std::size_t end = list.find(' ', at);
-    if (end == std::string_view::npos) end = list.size();
-    if (list.substr(at, end - at) == word) return true;
-    at = end + 1;
-  }
-  return false;
-}
 
 template <typename T>
 struct IsOptional : std::false_type {};

@@ -52,9 +52,9 @@ std::shared_ptr<ServeCommand> AddServeCommand(CLI::App& app) {
   c->serve = app.add_subcommand(
       "serve", "Serve the scenario's simulated robot over ARCOS (TCP) for ARIA programs");
   c->serve
-      ->add_option(
-          "SCENARIO", c->scenario_file,
-          "Scenario YAML file of a simulated backend (" + BackendsTaking("simulated") + ")")
+      ->add_option("SCENARIO", c->scenario_file,
+                   "Scenario YAML file of a simulated backend (" +
+                       BackendsTaking(schema::Backends::Simulated()) + ")")
       ->required();
   c->serve->add_option("--port", c->port, "TCP port (0: any free port; default 8101)")
       ->check(CLI::Range(0, 65535));
@@ -103,10 +103,11 @@ std::optional<int> RunServeCommand(const ServeCommand& c) {
     return kExitBadInput;
   }
   const Scenario& sc = *loaded.scenario;
-  if (!BackendTakes("simulated", sc.robot.backend)) {
+  if (!IsSimulated(sc.robot.backend)) {
     fmt::print(stderr,
                "twistbench serve: {}: robot.backend is {}; serve needs a simulated robot ({})\n",
-               c.scenario_file, BackendName(sc.robot.backend), BackendsTaking("simulated"));
+               c.scenario_file, BackendName(sc.robot.backend),
+               BackendsTaking(schema::Backends::Simulated()));
     return kExitBadInput;
   }
   const std::filesystem::path dir = !c.out_dir.empty()

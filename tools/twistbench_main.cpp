@@ -323,7 +323,7 @@ int Schema(const std::string& markdown) {
   j["backends"] = nlohmann::ordered_json::array();
   for (const tb::BackendTraits& b : tb::kBackendTraits) {
     j["backends"].push_back({{"name", b.name},
-                             {"simulated", tb::BackendTakes("simulated", b.type)},
+                             {"simulated", tb::IsSimulated(b.type)},
                              {"engine", tb::IsPhysicsEngine(b.type)},
                              {"doc", b.doc}});
   }

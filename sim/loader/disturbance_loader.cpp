@@ -83,9 +83,10 @@ void ReadEntry(const TreeNode& node, std::size_t index, const DisturbanceContext
 
   // physics on the kinematic backend
   if (kind.physics_only && context.backend && !IsPhysicsEngine(*context.backend)) {
-    errors.Add(type_node->source, map.Path("type"),
-               fmt::format("needs robot.backend: {} (got {})", BackendsTaking("engine"),
-                           BackendName(*context.backend)));
+    errors.Add(
+        type_node->source, map.Path("type"),
+        fmt::format("needs robot.backend: {} (got {})", BackendsTaking(schema::Backends::Engines()),
+                    BackendName(*context.backend)));
   }
 
   // keys of another type; static terrain has no window
@@ -165,9 +166,10 @@ void ReadParameterErrors(const TreeNode& node, const DisturbanceContext& context
     if (value == nullptr) continue;
     const std::string path = map.Path(parameter.key);
     if (parameter.physics_only && context.backend && !IsPhysicsEngine(*context.backend)) {
-      AtKey(map, parameter.key,
-            fmt::format("needs robot.backend: {} (got {})", BackendsTaking("engine"),
-                        BackendName(*context.backend)));
+      AtKey(
+          map, parameter.key,
+          fmt::format("needs robot.backend: {} (got {})",
+                      BackendsTaking(schema::Backends::Engines()), BackendName(*context.backend)));
     }
     std::vector<std::string_view> keys = {"relative"};
     if (!parameter.absolute_key.empty()) keys.push_back(parameter.absolute_key);

@@ -184,7 +184,7 @@ void ReadFirmware(const MapReader& robot, std::optional<BackendType> backend, Fi
       errors.Add(node->source, path,
                  fmt::format("expected ideal or a map of {} (got {})",
                              fmt::join(KnownKeys<FirmwareLimits>(), ", "), Describe(*node)));
-    } else if (backend && !BackendTakes("simulated", *backend)) {
+    } else if (backend && !IsSimulated(*backend)) {
       errors.Add(node->source, path,
                  fmt::format("a real robot's firmware always ramps: ideal is for simulated "
                              "backends only (got ideal with robot.backend: {})",
@@ -855,7 +855,7 @@ void CheckRunSize(const MapReader& top, const ReadSoFar& read, ErrorList& errors
                       "a run keeps (got {})",
                       periods, kMaxRunPeriods, Describe(*node)));
     } else if (rate_ok && steps > kMaxPhysicsSteps &&
-               !(backend_ok && !BackendTakes("simulated", out.robot.backend))) {
+               !(backend_ok && !IsSimulated(out.robot.backend))) {
       errors.Add(node->source, "duration_s",
                  fmt::format("duration_s x physics_rate_hz = {:.6g} physics steps, more than the "
                              "{:g} a run may take (got {})",
@@ -877,7 +877,7 @@ void ReadDisturbanceKeys(const MapReader& top, const ReadSoFar& read, ErrorList&
   context.d_m = out.controller.d_m;
   // a real robot (arcos) reports its pose, not encoder ticks (physics_rate_hz, the odometry's
   // keys and what would be injected are refused by ReadScenario, and not here)
-  if (backend_ok && !BackendTakes("simulated", out.robot.backend)) {
+  if (backend_ok && !IsSimulated(out.robot.backend)) {
     if (const TreeNode* ctl = top.Get("controller"); ctl != nullptr && ctl->kind == Kind::kMap) {
       const TreeNode* fb = ctl->Find("feedback");
       if (fb != nullptr && out.feedback == FeedbackSource::kOdometry) {

@@ -165,23 +165,30 @@ inline const BackendTraits& TraitsOf(BackendType type) {
 /// The backend's name as written in `robot.backend`.
 inline const char* BackendName(BackendType type) { return TraitsOf(type).name; }
 
-/// True when a key declared for `backends` (space-separated words, "" for all) is taken by
-/// `type`: the list names one of its words.
-inline bool BackendTakes(std::string_view backends, BackendType type) {
-  if (backends.empty()) return true;
-  const std::string_view words = TraitsOf(type).words;
-  for (std::size_t at = 0; at <= words.size();) {
-    std::size_t end = words.find(' ', at);
-    if (end == std::string_view::npos) end = words.size();
-    if (schema::ListNames(backends, words.substr(at, end - at))) return true;
-    at = end + 1;
+/// A backend the runner steps a model of (its clock, encoder odometry, injected disturbances).
+inline bool IsSimulated(BackendType type) { return TraitsOf(type).simulated; }
+
+/// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
+inline bool IsPhysicsEngine(BackendType type) { return TraitsOf(type).engine; }
+
+/// True when a key declared for `backends` is taken by `type`.
+inline bool BackendTakes(schema::Backends backends, BackendType type) {
+  switch (backends.kind) {
+    case schema::Backends::Kind::kEvery:
+      return true;
+    case schema::Backends::Kind::kSimulated:
+      return IsSimulated(type);
+    case schema::Backends::Kind::kEngine:
+      return IsPhysicsEngine(type);
+    case schema::Backends::Kind::kNamed:
+      return backends.name == TraitsOf(type).name;
   }
   return false;
 }
 
 /// The names of the backends that take a key declared for `backends`, as the messages list
 /// them: "bullet or mujoco", "bullet, kinematic or mujoco".
-inline std::string BackendsTaking(std::string_view backends) {
+inline std::string BackendsTaking(schema::Backends backends) {
   std::string list;
   std::string last;
   for (const BackendTraits& traits : kBackendTraits) {
@@ -190,11 +197,6 @@ inline std::string BackendsTaking(std::string_view backends) {
     last = traits.name;
   }
   return list.empty() ? last : list + " or " + last;
-}
-
-/// A backend that simulates the robot's bodies and contacts (sensors, physics disturbances).
-inline bool IsPhysicsEngine(BackendType type) {
-  return schema::ListNames(TraitsOf(type).words, "engine");
 }
 
 /// How the arcos backend sends the wheel speeds.
@@ -358,7 +360,7 @@ struct RobotSpec {
                         .doc = "physics engines only (refused elsewhere: the kinematic "
                                "robot's sensors are ideal, a real robot's its own); noise drawn "
                                "from the scenario's `seed`",
-                        .backends = "engine",
+                        .backends = schema::Backends::Engines(),
                         .refused_why = "the kinematic robot's sensors are ideal, a real "
                                        "robot's its own"}));
     a.Visit(F(arcos, {.key = "arcos",
@@ -367,9 +369,9 @@ struct RobotSpec {
                       .fallback = "required with `arcos`",
                       .custom = true,
                       .one_row = true,
-                      .backends = "arcos"}));
-    a.Visit(F(bullet, {.key = "bullet", .backends = "bullet"}));
-    a.Visit(F(dynamic, {.key = "dynamic", .backends = "dynamic"}));
+                      .backends = schema::Backends::Named("arcos")}));
+    a.Visit(F(bullet, {.key = "bullet", .backends = schema::Backends::Named("bullet")}));
+    a.Visit(F(dynamic, {.key = "dynamic", .backends = schema::Backends::Named("dynamic")}));
   }
 };
 
@@ -703,7 +705,7 @@ struct Scenario {
                       "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
                       "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
                       "time)",
-               .backends = "simulated",
+               .backends = schema::Backends::Simulated(),
                .refused_why = "a real robot keeps its own time"}));
     a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m",
                                   .unit = "m",
@@ -728,7 +730,7 @@ struct Scenario {
                            .custom = true}));
       c.Section(
           {.key = "odometry",
-           .backends = "simulated",
+           .backends = schema::Backends::Simulated(),
            .refused_why = "a real robot's pose is its own odometry"},
           [&](auto& o) {
             o.Visit(F(odometry_gyro_weight,
@@ -748,7 +750,7 @@ struct Scenario {
                              .type = "list of maps",
                              .fallback = "none",
                              .custom = true,
-                             .backends = "simulated",
+                             .backends = schema::Backends::Simulated(),
                              .refused_why = "nothing is injected into a real robot"}));
     a.Visit(F(parameter_errors, {.key = "parameter_errors",
                                  .doc = "the plant against what the controller believes: "
@@ -756,7 +758,7 @@ struct Scenario {
                                  .type = "map",
                                  .fallback = "none",
                                  .custom = true,
-                                 .backends = "simulated",
+                                 .backends = schema::Backends::Simulated(),
                                  .refused_why = "nothing is injected into a real robot"}));
     a.Visit(F(snapshots, {.key = "snapshots", .own_reader = true}));
   }

@@ -113,7 +113,8 @@ TEST(ArcosScenarioTest, RefusesWhatOnlyASimulatedRobotHas) {
   const char* robot =
       "  backend: arcos\n  model: ../../models/pioneer3dx.yaml\n  arcos: {port: 8101}\n";
   // the simulated backends, "bullet, kinematic or mujoco": the table's (a new one joins them)
-  const std::string only = "only with robot.backend: " + BackendsTaking("simulated") + " ";
+  const std::string only =
+      "only with robot.backend: " + BackendsTaking(schema::Backends::Simulated()) + " ";
   const LoadResult r = Load(robot,
                             "physics_rate_hz: 0\n"
                             "disturbances:\n  - {type: command_delay, periods: 1}\n"

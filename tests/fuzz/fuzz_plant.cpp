@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!loaded.scenario) return 0;
   twistbench::Scenario s = *loaded.scenario;
   // a real robot is not built; the rest runs briefly (the loop, not the path, is under test)
-  if (!twistbench::BackendTakes("simulated", s.robot.backend)) return 0;
+  if (!twistbench::IsSimulated(s.robot.backend)) return 0;
   s.duration_s = std::min(s.duration_s, 0.2);
   s.metrics.transient_s = 0.0;
   (void)twistbench::RunScenario(s);

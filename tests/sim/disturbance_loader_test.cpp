@@ -414,7 +414,7 @@ struct ErrorCase {
 std::string WithEngines(std::string message) {
   const std::string token = "<engines>";
   if (const std::size_t at = message.find(token); at != std::string::npos) {
-    message.replace(at, token.size(), BackendsTaking("engine"));
+    message.replace(at, token.size(), BackendsTaking(schema::Backends::Engines()));
   }
   return message;
 }

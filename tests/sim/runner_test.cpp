@@ -523,9 +523,9 @@ class DeclaredBackends : public yaml_read::SchemaWalk<DeclaredBackends> {
  public:
   template <typename T>
   void Key(const schema::Meta& m, const T&) {
-    if (!m.backends.empty()) found[PathOf(m.key)] = std::string(m.backends);
+    if (!m.backends.every()) found[PathOf(m.key)] = m.backends;
   }
-  std::map<std::string, std::string> found;
+  std::map<std::string, schema::Backends> found;
 };
 
 // What a key's declaration says about the backends that take it is what the loader does: each
@@ -544,7 +544,7 @@ TEST(BackendKeysTest, TheDeclaredBackendsAreTheOnesThatTakeTheKey) {
     for (const KeyCase& c : KeyCases()) {
       if (c.key != key && c.key.rfind(key + ".", 0) != 0) continue;
       ++walked;
-      EXPECT_EQ(c.refused_on, refused) << c.key << " is declared for " << backends;
+      EXPECT_EQ(c.refused_on, refused) << c.key << " is declared for " << BackendsTaking(backends);
     }
     EXPECT_TRUE(walked > 0 || kCoveredElsewhere.count(key)) << key << " is walked by no case";
   }
@@ -569,7 +569,7 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
     for (const ConfigError& e : base.errors) ADD_FAILURE() << e.Format();
     ASSERT_TRUE(base.errors.empty());
     std::string base_log, base_metrics;
-    if (BackendTakes("simulated", backend)) {
+    if (IsSimulated(backend)) {
       const RunResult r = RunScenario(*base.scenario);
       base_log = FormatLogCsv(r);
       base_metrics = FormatMetricsJson(*base.scenario, r);
@@ -588,7 +588,7 @@ TEST(BackendKeysTest, EveryKeyChangesTheRunOrIsRefusedOnEveryBackend) {
         continue;
       }
       ASSERT_TRUE(loaded.errors.empty()) << what << ": " << loaded.errors.front().Format();
-      if (!BackendTakes("simulated", backend) || c.effect == Effect::kRecord) continue;
+      if (!IsSimulated(backend) || c.effect == Effect::kRecord) continue;
       const RunResult r = RunScenario(*loaded.scenario);
       if (c.default_on.count(backend)) {
         EXPECT_EQ(FormatLogCsv(r), base_log) << what << " is the default here";
@@ -645,7 +645,7 @@ TEST(BackendFactoryTest, EveryBackendFolderIsARowWithItsFactory) {
     ASSERT_NE(made.robot, nullptr) << traits.name;
     // a simulated backend's robot is the plant the runner steps; another has none, and keeps
     // its own time, which the runner paces the periods to (robot.arcos.speed)
-    EXPECT_EQ(made.plant != nullptr, BackendTakes("simulated", traits.type)) << traits.name;
+    EXPECT_EQ(made.plant != nullptr, IsSimulated(traits.type)) << traits.name;
     EXPECT_EQ(made.robot->WallClockSpeed(), made.plant != nullptr ? 0.0 : 1.0) << traits.name;
     if (made.plant == nullptr) {
       scenario.robot.arcos.speed = 2.5;

@@ -834,9 +834,9 @@ TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
     EXPECT_TRUE(types.insert(static_cast<int>(t.type)).second) << t.name;
     EXPECT_TRUE(names.insert(t.name).second) << t.name;
     EXPECT_EQ(&TraitsOf(t.type), &t) << t.name;
-    EXPECT_TRUE(BackendTakes(t.name, t.type)) << t.name;
+    EXPECT_TRUE(BackendTakes(schema::Backends::Named(t.name), t.type)) << t.name;
     if (IsPhysicsEngine(t.type)) {
-      EXPECT_TRUE(BackendTakes("simulated", t.type)) << t.name;
+      EXPECT_TRUE(IsSimulated(t.type)) << t.name;
     }
     if (!choices.empty()) choices += ", ";
     choices += t.name;
@@ -854,13 +854,14 @@ TEST(BackendTraitsTest, OneRowPerBackendAndTheLoaderOffersEach) {
 TEST(ScenarioLoaderFirmwareTest, BackendKeysTheBackendCannotHonourAreRefused) {
   const std::string sensors = std::string(kHead) + "  sensors: {gyro_rate_hz: 200}\n" +
                               std::string(kWaypoints) + "controller: {type: stsmc}\n";
-  EXPECT_EQ(Messages(Load(sensors)),
-            (std::vector<std::string>{
-                At(6, 12,
-                   "robot.sensors: only with robot.backend: " + BackendsTaking("engine") +
-                       " (got a map with robot.backend: kinematic): the kinematic robot's sensors "
-                       "are ideal, a "
-                       "real robot's its own")}));
+  EXPECT_EQ(
+      Messages(Load(sensors)),
+      (std::vector<std::string>{At(
+          6, 12,
+          "robot.sensors: only with robot.backend: " + BackendsTaking(schema::Backends::Engines()) +
+              " (got a map with robot.backend: kinematic): the kinematic robot's sensors "
+              "are ideal, a "
+              "real robot's its own")}));
   const std::string bullet = std::string(kHead) + "  bullet: {solver_iterations: 20}\n" +
                              std::string(kWaypoints) + "controller: {type: stsmc}\n";
   EXPECT_EQ(
