@@ -207,34 +207,167 @@ std::string LoadsAt(const StudySpec& study, const std::string& key, double value
   return "";
 }
 
+// `name`: letters, digits, _ - . (it names the tune's folder)
+void ReadTuneName(ErrorList& errors, const MapReader& top, TuneSpec& tune) {
+  if (const TreeNode* n = top.Require("name")) {
+    if (auto name = si::AsString(errors, *n, "name")) {
+      const bool valid = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      });
+      if (valid) {
+        tune.name = *name;
+      } else {
+        errors.Add(n->source, "name",
+                   fmt::format("expected letters, digits, _ - . (got {})", *name));
+      }
+    }
+  }
+}
+
+// an expression in a YAML string: its problem's column in the file
+si::Source ColumnOf(const TreeNode& n, std::size_t offset) {
+  si::Source at = n.source;
+  at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
+  return at;
+}
+
+// `objective` and `constraints`: expressions of the metrics, a problem at its column
+void ReadTuneExpressions(ErrorList& errors, const MapReader& top, TuneSpec& tune) {
+  if (const TreeNode* n = top.Require("objective")) {
+    if (auto text = si::AsString(errors, *n, "objective")) {
+      std::string why;
+      std::size_t offset = 0;
+      if (auto e = ParseObjective(*text, why, offset)) {
+        tune.objective = std::move(*e);
+      } else {
+        errors.Add(ColumnOf(*n, offset), "objective", fmt::format("{} (got {})", why, *text));
+      }
+    }
+  }
+  if (const TreeNode* n = top.Get("constraints")) {
+    si::ForEachItem(errors, *n, "constraints", [&](const TreeNode& item, const std::string& path) {
+      auto text = si::AsString(errors, item, path);
+      if (!text) return;
+      std::string why;
+      std::size_t offset = 0;
+      if (auto c = ParseConstraint(*text, why, offset)) {
+        tune.constraints.push_back(std::move(*c));
+      } else {
+        errors.Add(ColumnOf(item, offset), path, fmt::format("{} (got {})", why, *text));
+      }
+    });
+  }
+}
+
+// `optimizer`: the global and the local algorithm, their budgets and the seed
+void ReadOptimizer(ErrorList& errors, const TreeNode& n, TuneSpec& tune) {
+  const MapReader opt(errors, n, "optimizer",
+                      {"global", "global_evaluations", "local", "local_evaluations", "seed"});
+  if (opt.ok()) {
+    if (const TreeNode* g = opt.Get("global")) {
+      if (auto a = si::AsOneOf<std::string>(errors, *g, "optimizer.global", GlobalAlgorithms())) {
+        tune.global.algorithm = *a;
+      }
+    }
+    if (const TreeNode* l = opt.Get("local")) {
+      if (auto a = si::AsOneOf<std::string>(errors, *l, "optimizer.local", LocalAlgorithms())) {
+        tune.local.algorithm = *a;
+      }
+    }
+    double global = tune.global.evaluations, local = tune.local.evaluations;
+    ReadNumberIn(opt, "global_evaluations", global, 1, 100000);
+    ReadNumberIn(opt, "local_evaluations", local, 1, 100000);
+    for (const auto& [key, value] : {std::pair<const char*, double>{"global_evaluations", global},
+                                     {"local_evaluations", local}}) {
+      if (const TreeNode* v = opt.Get(key); v && value != std::floor(value)) {
+        errors.Add(v->source, opt.Path(key),
+                   fmt::format("expected a whole number (got {})", v->text));
+      }
+    }
+    tune.global.evaluations = static_cast<int>(global);
+    tune.local.evaluations = static_cast<int>(local);
+    if (const TreeNode* s = opt.Get("seed")) {
+      if (auto seed = si::AsSeed(errors, *s, "optimizer.seed")) tune.seed = *seed;
+    }
+    if (tune.global.algorithm == "none" && tune.local.algorithm == "none") {
+      errors.Add(n.source, "optimizer", "global and local are both none: nothing would be tried");
+    }
+  }
+}
+
+// one item of `parameters`: its key, range, scale and start, each checked, and the key checked
+// against the study (and the holdout) when the study loaded
+void ReadTuneParameter(ErrorList& errors, const TreeNode& item, const std::string& path,
+                       bool have_study, TuneSpec& tune) {
+  using si::RequireNumber;
+  const MapReader p(errors, item, path, {"key", "min", "max", "scale", "start"});
+  if (!p.ok()) return;
+  TuneParameter param;
+  const TreeNode* key = p.Require("key");
+  const auto min = RequireNumber(p, "min", Bound::kAny);
+  const auto max = RequireNumber(p, "max", Bound::kAny);
+  if (key == nullptr || !min || !max) return;
+  auto k = si::AsString(errors, *key, p.Path("key"));
+  if (!k) return;
+  param.key = *k;
+  param.min = *min;
+  param.max = *max;
+  if (const TreeNode* s = p.Get("scale")) {
+    auto scale = si::AsEnum<bool>(errors, *s, p.Path("scale"), {{"linear", false}, {"log", true}});
+    if (!scale) return;
+    param.log = *scale;
+  }
+  if (param.min >= param.max) {
+    errors.Add(p.Get("max")->source, p.Path("max"),
+               fmt::format("must be above min {} (got {})", Exact(param.min), Exact(param.max)));
+    return;
+  }
+  if (param.log && param.min <= 0.0) {
+    errors.Add(p.Get("min")->source, p.Path("min"),
+               fmt::format("scale log needs min > 0 (got {})", Exact(param.min)));
+    return;
+  }
+  if (p.Get("start") != nullptr) {
+    double start = 0.0;
+    if (!ReadNumberIn(p, "start", start, param.min, param.max)) return;
+    param.start = start;
+  }
+  for (const TuneParameter& other : tune.parameters) {
+    if (other.key == param.key) {
+      errors.Add(key->source, p.Path("key"), fmt::format("tuned twice (got {})", param.key));
+      return;
+    }
+  }
+  if (have_study) {
+    std::string why = Conflict(tune.study, param.key, "tuned");
+    if (why.empty() && tune.holdout) why = Conflict(*tune.holdout, param.key, "holdout");
+    if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
+    if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
+    if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
+    if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.max);
+    if (!why.empty()) {
+      errors.Add(key->source, p.Path("key"), fmt::format("{} (got {})", why, param.key));
+      return;
+    }
+  }
+  tune.parameters.push_back(std::move(param));
+}
+
 }  // namespace
 
 TuneLoadResult LoadTune(const std::filesystem::path& file) {
-  using namespace yaml_read;
   TuneLoadResult result;
   ErrorList errors;
   TuneSpec tune;
   tune.file = std::filesystem::absolute(file).lexically_normal();
   std::optional<TreeNode> tree = si::LoadYamlFile(file, errors);
-  bool have_study = false;
   if (tree) {
     const MapReader top(
         errors, *tree, "",
         {"name", "study", "holdout", "parameters", "objective", "constraints", "optimizer"});
     if (top.ok()) {
-      if (const TreeNode* n = top.Require("name")) {
-        if (auto name = si::AsString(errors, *n, "name")) {
-          const bool valid = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
-            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-          });
-          if (valid) {
-            tune.name = *name;
-          } else {
-            errors.Add(n->source, "name",
-                       fmt::format("expected letters, digits, _ - . (got {})", *name));
-          }
-        }
-      }
+      ReadTuneName(errors, top, tune);
+      bool have_study = false;
       if (const TreeNode* n = top.Require("study")) {
         if (auto s = ReadStudy(errors, file, *n, "study")) {
           tune.study = std::move(*s);
@@ -243,136 +376,13 @@ TuneLoadResult LoadTune(const std::filesystem::path& file) {
       }
       if (const TreeNode* n = top.Get("holdout"))
         tune.holdout = ReadStudy(errors, file, *n, "holdout");
-
-      // an expression in a YAML string: its problem's column in the file
-      const auto column_of = [](const TreeNode& n, std::size_t offset) {
-        si::Source at = n.source;
-        at.column += static_cast<int>(offset) + (n.plain ? 0 : 1);
-        return at;
-      };
-      if (const TreeNode* n = top.Require("objective")) {
-        if (auto text = si::AsString(errors, *n, "objective")) {
-          std::string why;
-          std::size_t offset = 0;
-          if (auto e = ParseObjective(*text, why, offset)) {
-            tune.objective = std::move(*e);
-          } else {
-            errors.Add(column_of(*n, offset), "objective", fmt::format("{} (got {})", why, *text));
-          }
-        }
-      }
-      if (const TreeNode* n = top.Get("constraints")) {
-        si::ForEachItem(
-            errors, *n, "constraints", [&](const TreeNode& item, const std::string& path) {
-              auto text = si::AsString(errors, item, path);
-              if (!text) return;
-              std::string why;
-              std::size_t offset = 0;
-              if (auto c = ParseConstraint(*text, why, offset)) {
-                tune.constraints.push_back(std::move(*c));
-              } else {
-                errors.Add(column_of(item, offset), path, fmt::format("{} (got {})", why, *text));
-              }
-            });
-      }
-      if (const TreeNode* n = top.Get("optimizer")) {
-        const MapReader opt(errors, *n, "optimizer",
-                            {"global", "global_evaluations", "local", "local_evaluations", "seed"});
-        if (opt.ok()) {
-          if (const TreeNode* g = opt.Get("global")) {
-            if (auto a =
-                    si::AsOneOf<std::string>(errors, *g, "optimizer.global", GlobalAlgorithms())) {
-              tune.global.algorithm = *a;
-            }
-          }
-          if (const TreeNode* l = opt.Get("local")) {
-            if (auto a =
-                    si::AsOneOf<std::string>(errors, *l, "optimizer.local", LocalAlgorithms())) {
-              tune.local.algorithm = *a;
-            }
-          }
-          double global = tune.global.evaluations, local = tune.local.evaluations;
-          ReadNumberIn(opt, "global_evaluations", global, 1, 100000);
-          ReadNumberIn(opt, "local_evaluations", local, 1, 100000);
-          for (const auto& [key, value] :
-               {std::pair<const char*, double>{"global_evaluations", global},
-                {"local_evaluations", local}}) {
-            if (const TreeNode* v = opt.Get(key); v && value != std::floor(value)) {
-              errors.Add(v->source, opt.Path(key),
-                         fmt::format("expected a whole number (got {})", v->text));
-            }
-          }
-          tune.global.evaluations = static_cast<int>(global);
-          tune.local.evaluations = static_cast<int>(local);
-          if (const TreeNode* s = opt.Get("seed")) {
-            if (auto seed = si::AsSeed(errors, *s, "optimizer.seed")) tune.seed = *seed;
-          }
-          if (tune.global.algorithm == "none" && tune.local.algorithm == "none") {
-            errors.Add(n->source, "optimizer",
-                       "global and local are both none: nothing would be tried");
-          }
-        }
-      }
+      ReadTuneExpressions(errors, top, tune);
+      if (const TreeNode* n = top.Get("optimizer")) ReadOptimizer(errors, *n, tune);
       if (const TreeNode* n = top.Require("parameters")) {
-        si::ForEachItem(
-            errors, *n, "parameters", [&](const TreeNode& item, const std::string& path) {
-              const MapReader p(errors, item, path, {"key", "min", "max", "scale", "start"});
-              if (!p.ok()) return;
-              TuneParameter param;
-              const TreeNode* key = p.Require("key");
-              const auto min = RequireNumber(p, "min", Bound::kAny);
-              const auto max = RequireNumber(p, "max", Bound::kAny);
-              if (key == nullptr || !min || !max) return;
-              auto k = si::AsString(errors, *key, p.Path("key"));
-              if (!k) return;
-              param.key = *k;
-              param.min = *min;
-              param.max = *max;
-              if (const TreeNode* s = p.Get("scale")) {
-                auto scale = si::AsEnum<bool>(errors, *s, p.Path("scale"),
-                                              {{"linear", false}, {"log", true}});
-                if (!scale) return;
-                param.log = *scale;
-              }
-              if (param.min >= param.max) {
-                errors.Add(p.Get("max")->source, p.Path("max"),
-                           fmt::format("must be above min {} (got {})", Exact(param.min),
-                                       Exact(param.max)));
-                return;
-              }
-              if (param.log && param.min <= 0.0) {
-                errors.Add(p.Get("min")->source, p.Path("min"),
-                           fmt::format("scale log needs min > 0 (got {})", Exact(param.min)));
-                return;
-              }
-              if (p.Get("start") != nullptr) {
-                double start = 0.0;
-                if (!ReadNumberIn(p, "start", start, param.min, param.max)) return;
-                param.start = start;
-              }
-              for (const TuneParameter& other : tune.parameters) {
-                if (other.key == param.key) {
-                  errors.Add(key->source, p.Path("key"),
-                             fmt::format("tuned twice (got {})", param.key));
-                  return;
-                }
-              }
-              if (have_study) {
-                std::string why = Conflict(tune.study, param.key, "tuned");
-                if (why.empty() && tune.holdout)
-                  why = Conflict(*tune.holdout, param.key, "holdout");
-                if (why.empty()) why = LoadsAt(tune.study, param.key, param.min);
-                if (why.empty()) why = LoadsAt(tune.study, param.key, param.max);
-                if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.min);
-                if (why.empty() && tune.holdout) why = LoadsAt(*tune.holdout, param.key, param.max);
-                if (!why.empty()) {
-                  errors.Add(key->source, p.Path("key"),
-                             fmt::format("{} (got {})", why, param.key));
-                  return;
-                }
-              }
-              tune.parameters.push_back(std::move(param));
-            });
+        si::ForEachItem(errors, *n, "parameters",
+                        [&](const TreeNode& item, const std::string& path) {
+                          ReadTuneParameter(errors, item, path, have_study, tune);
+                        });
       }
     }
   }
