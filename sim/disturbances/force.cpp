@@ -39,26 +39,18 @@ void Physics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
 }  // namespace
 
 const DisturbanceKind& ForceKind() {
-  static const DisturbanceKind kind{
+  static const DisturbanceKind kind = WrenchKind({
       .type = DisturbanceType::kForce,
       .name = "force",
-      .physics_only = true,
-      .window = WindowKeys::kByProfile,
-      .doc =
-          "Pushes the chassis at `point_m` (a force off the centre of mass also turns it), over "
-          "the window or once (`impulse`).",
+      .doc = "Pushes the chassis at `point_m` (a force off the centre of mass also turns it), over "
+             "the window or once (`impulse`).",
       .rules =
           "`force_n` is required, except for `impulse`, which takes `impulse_ns` instead; `pulse` "
           "needs a `duration_s` and `impulse` takes none.",
-      .schema = SchemaOf<Wrench>,
-      .key_rows = KeyRowsOf<Wrench>,
       .read = Read,
-      .values = ValuesOf<Wrench>,
-      .is_no_op = WrenchIsNoOp,
-      .active = WrenchActive,
       .physics = Physics,
       .push = Push,
-  };
+  });
   return kind;
 }
 

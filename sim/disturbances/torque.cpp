@@ -20,23 +20,15 @@ void Physics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
 }  // namespace
 
 const DisturbanceKind& TorqueKind() {
-  static const DisturbanceKind kind{
+  static const DisturbanceKind kind = WrenchKind({
       .type = DisturbanceType::kTorque,
       .name = "torque",
-      .physics_only = true,
-      .window = WindowKeys::kByProfile,
       .doc = "Twists the chassis (z: about the vertical), over the window or once (`impulse`).",
-      .rules =
-          "`torque_nm` is required, except for `impulse`, which takes `impulse_nms` instead; "
-          "`pulse` needs a `duration_s` and `impulse` takes none.",
-      .schema = SchemaOf<Wrench>,
-      .key_rows = KeyRowsOf<Wrench>,
+      .rules = "`torque_nm` is required, except for `impulse`, which takes `impulse_nms` instead; "
+               "`pulse` needs a `duration_s` and `impulse` takes none.",
       .read = Read,
-      .values = ValuesOf<Wrench>,
-      .is_no_op = WrenchIsNoOp,
-      .active = WrenchActive,
       .physics = Physics,
-  };
+  });
   return kind;
 }
 

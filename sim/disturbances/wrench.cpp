@@ -123,3 +123,18 @@ void WrenchPhysics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
 }
 
 }  // namespace twistbench::yaml_read
+
+namespace twistbench::disturbances {
+
+DisturbanceKind WrenchKind(DisturbanceKind own) {
+  own.physics_only = true;
+  own.window = WindowKeys::kByProfile;
+  own.schema = SchemaOf<yaml_read::Wrench>;
+  own.key_rows = KeyRowsOf<yaml_read::Wrench>;
+  own.values = ValuesOf<yaml_read::Wrench>;
+  own.is_no_op = yaml_read::WrenchIsNoOp;
+  own.active = yaml_read::WrenchActive;
+  return own;
+}
+
+}  // namespace twistbench::disturbances

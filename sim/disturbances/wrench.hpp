@@ -115,3 +115,12 @@ void WrenchPhysics(const DisturbanceSpec& spec, double t_s, PhysicsState& state,
                    DisturbancePhysics& physics, bool is_force);
 
 }  // namespace twistbench::yaml_read
+
+namespace twistbench::disturbances {
+
+/// A force's or a torque's kind: `own` (its type, name, docs, reader and hooks) with what the
+/// two share filled in: a physics type whose window depends on the profile, the `Wrench`
+/// struct's schema, rows and listing, and the no-op and activity tests.
+DisturbanceKind WrenchKind(DisturbanceKind own);
+
+}  // namespace twistbench::disturbances
