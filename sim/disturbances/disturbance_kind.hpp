@@ -218,6 +218,6 @@ const DisturbanceKind& KindOf(DisturbanceType type);
 std::vector<std::string_view> DisturbanceKeys(const DisturbanceKind& kind);
 
 /// Its struct's declared keys that belong to `kind` (not `only` another type).
-std::vector<schema::Meta> DeclaredKeys(const DisturbanceKind& kind);
+std::vector<schema::Meta> OwnKeys(const DisturbanceKind& kind);
 
 }  // namespace twistbench

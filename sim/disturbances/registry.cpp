@@ -31,7 +31,7 @@ bool IsNoOp(const DisturbanceSpec& spec) {
   return kind.is_no_op != nullptr && kind.is_no_op(spec);
 }
 
-std::vector<schema::Meta> DeclaredKeys(const DisturbanceKind& kind) {
+std::vector<schema::Meta> OwnKeys(const DisturbanceKind& kind) {
   std::vector<schema::Meta> keys;
   if (kind.schema == nullptr) return keys;
   for (const schema::Meta& meta : kind.schema()) {
@@ -44,7 +44,7 @@ std::vector<std::string_view> DisturbanceKeys(const DisturbanceKind& kind) {
   std::vector<std::string_view> keys;
   if (kind.window != WindowKeys::kTerrain) keys = {"start_s", "duration_s"};
   if (kind.wheel) keys.emplace_back("wheel");
-  for (const schema::Meta& meta : DeclaredKeys(kind)) keys.push_back(meta.key);
+  for (const schema::Meta& meta : OwnKeys(kind)) keys.push_back(meta.key);
   return keys;
 }
 

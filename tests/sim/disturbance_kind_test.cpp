@@ -107,7 +107,7 @@ TEST(DisturbanceKindTest, ATypesKeysAreItsWindowItsWheelAndItsDeclarations) {
     EXPECT_EQ(unique.count("start_s") == 1, kind->window != WindowKeys::kTerrain) << kind->name;
     EXPECT_EQ(unique.count("wheel") == 1, kind->wheel) << kind->name;
     EXPECT_EQ(keys.size(), (kind->window != WindowKeys::kTerrain ? 2u : 0u) +
-                               (kind->wheel ? 1u : 0u) + DeclaredKeys(*kind).size())
+                               (kind->wheel ? 1u : 0u) + OwnKeys(*kind).size())
         << kind->name;
   }
   // a force and a torque share their struct, not their keys
