@@ -14,14 +14,15 @@ struct FormationConfig {
 
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Written;
     a.Visit(F(Lh_d_m, {.key = "Lh_d_m",
                        .unit = "m",
                        .rule = Rule::kNonNegative,
                        .doc = "Lh_d, the desired distance from the virtual robot"}));
-    a.Visit(F(
-        phi_d_rad,
-        {.key = "phi_d_deg", .unit = "deg", .doc = "phi_d, the desired bearing", .degrees = true}));
+    a.Visit(F(phi_d_rad, {.key = "phi_d_deg",
+                          .unit = "deg",
+                          .doc = "phi_d, the desired bearing",
+                          .written = Written::kDegrees}));
   }
 };
 

@@ -36,6 +36,29 @@ struct Backends {
   friend constexpr bool operator==(const Backends&, const Backends&) = default;
 };
 
+/// Whether a file must write the key.
+enum class Need { kOptional, kRequired };
+
+/// How the file writes a number: as the struct holds it, or in degrees for a member held in
+/// radians (DegToRad on reading, RadToDeg in docs and records).
+enum class Written { kAsHeld, kDegrees };
+
+/// Who reads the key's value. kArchive: the schema archive, with its rule. kOwnCode: the
+/// loader's own code (a path, a list of pairs, a value whose checks need other keys); the key is
+/// still known and documented from here, and a record leaves a map of this kind as written.
+/// kOwnReader: a map that the loader's function for it reads (its keys' checks need one another,
+/// or it has kOwnCode keys); the archive does not go into it to read, but does to state its
+/// defaults in a record.
+enum class ReadBy { kArchive, kOwnCode, kOwnReader };
+
+/// How the docs show a map: a row per key, or one row (`map {its keys}`).
+enum class Layout { kKeyByKey, kOneRow };
+
+/// A key's standing. kRetired: known, so that its message can say what replaced it, but no
+/// longer documented, read or recorded. kUnstated: its default means "not given"
+/// (snapshots.every_s: 0, times_s instead), so a run's record does not state it.
+enum class Standing { kCurrent, kRetired, kUnstated };
+
 /// What a key is: everything but its value.
 struct Meta {
   std::string_view key;        ///< as written in YAML
@@ -48,24 +71,13 @@ struct Meta {
   std::string_view type = "";
   /// The documented default when it is not the member's value: "required with `arcos`", ...
   std::string_view fallback = "";
-  bool required = false;  ///< a missing key is an error
-  bool degrees = false;   ///< written in degrees (unit "deg"), held in radians (DegToRad)
-  /// Read by the loader's own code (a path, a list of pairs, a value whose checks need other
-  /// keys), not by the archive; the key is still known and documented from here.
-  bool custom = false;
-  /// A map documented as one row (`map {its keys}`) rather than a row per key.
-  bool one_row = false;
-  /// A map that the loader's function for it reads (its keys' checks need one another, or it
-  /// has `custom` keys): the archive does not go into it. Any other map is read by the archive
-  /// with the map that holds it, key by key.
-  bool own_reader = false;
+  Need need = Need::kOptional;
+  Written written = Written::kAsHeld;
+  ReadBy read_by = ReadBy::kArchive;
+  Layout layout = Layout::kKeyByKey;
   /// Only with this value of the map's `type` key (a reference type); "" for every type.
   std::string_view only = "";
-  /// Known, so that its message can say what replaced it, but no longer documented.
-  bool retired = false;
-  /// Its default means "not given" (snapshots.every_s: 0, times_s instead): a run's record
-  /// does not state it.
-  bool unstated = false;
+  Standing standing = Standing::kCurrent;
   /// The backends that take the key (every one, the simulated ones, the physics engines, or one
   /// by name). The loader refuses it on the others, with one message (BackendKeysTest checks
   /// that it does).
@@ -73,6 +85,23 @@ struct Meta {
   /// Why the other backends refuse it, ending the refusal's message ("a real robot keeps its
   /// own time"); "" for no reason beyond the list.
   std::string_view refused_why = "";
+
+  /// The key belongs to a map whose `type` key is `map_type` ("": the map has none, or any).
+  constexpr bool OfType(std::string_view map_type) const {
+    return map_type.empty() || only.empty() || only == map_type;
+  }
+  /// The archive reads the value (not the loader's own code) in a map of type `map_type`.
+  constexpr bool ReadByArchive(std::string_view map_type = "") const {
+    return read_by != ReadBy::kOwnCode && standing != Standing::kRetired && OfType(map_type);
+  }
+  /// It has a row in the docs' key tables (a retired key has none).
+  constexpr bool Documented(std::string_view map_type = "") const {
+    return standing != Standing::kRetired && OfType(map_type);
+  }
+  /// A run's record writes its default when the file leaves it out.
+  constexpr bool Stated() const { return standing == Standing::kCurrent; }
+  constexpr bool required() const { return need == Need::kRequired; }
+  constexpr bool degrees() const { return written == Written::kDegrees; }
 };
 
 /// A key and the member it fills.
@@ -108,7 +137,8 @@ using Named = std::pair<std::string_view, E>;
 /// An enum whose YAML names are declared beside it, by a constexpr function that
 /// argument-dependent lookup finds: `constexpr std::array<schema::Named<E>, N> YamlNames(E)`, in
 /// the order that messages ("must be one of ...") and docs list them. The archives read it by
-/// name and document its names; the loader's own code reads a `custom` one with the same names.
+/// name and document its names; the loader's own code reads a `ReadBy::kOwnCode` one with the same
+/// names.
 template <typename E>
 concept NamedEnum = std::is_enum_v<E> && requires {
   YamlNames(E{});

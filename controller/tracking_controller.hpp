@@ -77,12 +77,12 @@ struct ControllerConfig {
 
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy;
     a.Visit(F(type, {.key = "type",
                      .doc = "the law of u1 ([control laws](#control-laws))",
                      .type = ControlLawChoices(),
-                     .required = true,
-                     .custom = true}));
+                     .need = Need::kRequired,
+                     .read_by = ReadBy::kOwnCode}));
     a.Visit(F(period_s, {.key = "period_s",
                          .unit = "s",
                          .rule = Rule::kPositive,

@@ -67,10 +67,10 @@ constexpr double RadToDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
 template <typename Archive>
 void Pose2::Serialize(Archive& a) {
-  using schema::F;
+  using schema::F, schema::Written;
   a.Visit(F(x_m, {.key = "x_m", .unit = "m"}));
   a.Visit(F(y_m, {.key = "y_m", .unit = "m"}));
-  a.Visit(F(theta_rad, {.key = "theta_deg", .unit = "deg", .degrees = true}));
+  a.Visit(F(theta_rad, {.key = "theta_deg", .unit = "deg", .written = Written::kDegrees}));
 }
 
 /// Wraps an angle to (-pi, pi].

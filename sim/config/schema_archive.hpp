@@ -136,8 +136,8 @@ inline std::optional<int> AsWholeNumber(ErrorList& errors, const TreeNode& node,
 /// Reads the numbers declared for one map that are present in it, keeping their rules; an
 /// absent key keeps the member's default (a required one is reported missing), the named enums
 /// (schema::NamedEnum) by their names, and the maps it holds, key by key. Strings, paths,
-/// `custom` keys and `own_reader` maps are the loader's to read; so is a key of another type
-/// than `only` (when `only` is given).
+/// `ReadBy::kOwnCode` keys and `kOwnReader` maps are the loader's to read; so is a key of another
+/// type than `only` (when `only` is given).
 class ReadArchive {
  public:
   explicit ReadArchive(const MapReader& map, std::string_view only = std::string_view{})
@@ -148,13 +148,13 @@ class ReadArchive {
     if (Skip(m)) return;
     const bool ranged = m.rule == schema::Rule::kIn || m.rule == schema::Rule::kInOpenHigh;
     const bool open_hi = m.rule == schema::Rule::kInOpenHigh;
-    if (m.required && ranged) {
+    if (m.required() && ranged) {
       const TreeNode* node = map_.Require(m.key);
       if (node == nullptr) return;
       if (const auto v = AsNumberIn(map_.errors(), *node, map_.Path(m.key), m.lo, m.hi, open_hi)) {
         *field.value = Held(m, *v);
       }
-    } else if (m.required) {
+    } else if (m.required()) {
       if (const auto v = RequireNumber(map_, m.key, BoundOf(m.rule))) *field.value = Held(m, *v);
     } else if (ranged) {
       double v = *field.value;
@@ -177,12 +177,12 @@ class ReadArchive {
   template <int N>
   void Visit(const schema::Field<Eigen::Matrix<double, N, 1>>& field) {
     if (Skip(field.meta)) return;
-    ReadVector(map_, field.meta.key, field.meta.required, *field.value, BoundOf(field.meta.rule));
+    ReadVector(map_, field.meta.key, field.meta.required(), *field.value, BoundOf(field.meta.rule));
   }
   void Visit(const schema::Field<int>& field) {
     const schema::Meta& m = field.meta;
     if (Skip(m)) return;
-    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    const TreeNode* node = m.required() ? map_.Require(m.key) : map_.Get(m.key);
     if (node == nullptr) return;
     if (const auto v = AsWholeNumber(map_.errors(), *node, map_.Path(m.key), static_cast<int>(m.lo),
                                      static_cast<int>(m.hi))) {
@@ -193,13 +193,14 @@ class ReadArchive {
   void Visit(const schema::Field<E>& field) {
     const schema::Meta& m = field.meta;
     if (Skip(m)) return;
-    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    const TreeNode* node = m.required() ? map_.Require(m.key) : map_.Get(m.key);
     if (node == nullptr) return;
     if (const auto v = AsOneOf<E>(map_.errors(), *node, map_.Path(m.key), YamlNames(E{}))) {
       *field.value = *v;
     }
   }
-  /// a map: read here, into the member, unless the loader reads it (`own_reader`, `custom`)
+  /// a map: read here, into the member, unless the loader reads it (`ReadBy::kOwnReader`,
+  /// `kOwnCode`)
   template <typename T>
   void Visit(const schema::Field<T>& field) {
     if constexpr (schema::Serializable<T>) {
@@ -224,19 +225,17 @@ class ReadArchive {
   // the reader of the map `m` of schema S when the file has it and it is the archive's to read
   template <typename S>
   std::optional<MapReader> Inner(const schema::Meta& m) const {
-    if (Skip(m) || m.own_reader) return std::nullopt;
-    const TreeNode* node = m.required ? map_.Require(m.key) : map_.Get(m.key);
+    if (Skip(m) || m.read_by == schema::ReadBy::kOwnReader) return std::nullopt;
+    const TreeNode* node = m.required() ? map_.Require(m.key) : map_.Get(m.key);
     if (node == nullptr) return std::nullopt;
     std::optional<MapReader> inner;
     inner.emplace(map_.errors(), *node, map_.Path(m.key), KnownKeys<S>());
     if (!inner->ok()) return std::nullopt;
     return inner;
   }
-  bool Skip(const schema::Meta& m) const {
-    return m.custom || m.retired || (!only_.empty() && !m.only.empty() && m.only != only_);
-  }
+  bool Skip(const schema::Meta& m) const { return !m.ReadByArchive(only_); }
   static double Held(const schema::Meta& m, double written) {
-    return m.degrees ? DegToRad(written) : written;
+    return m.degrees() ? DegToRad(written) : written;
   }
   static Bound BoundOf(schema::Rule rule) {
     switch (rule) {
@@ -300,10 +299,10 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
       : with_default_(with_default), only_(only) {}
   template <typename T>
   void Key(const schema::Meta& m, const schema::Field<T>& field) {
-    if (m.retired || (!only_.empty() && !m.only.empty() && m.only != only_)) return;
+    if (!m.Documented(only_)) return;
     constexpr bool is_map = schema::Serializable<T> || schema::IsOptional<T>::value ||
                             std::is_same_v<T, std::monostate*>;
-    if (is_map && !m.one_row) {
+    if (is_map && m.layout != schema::Layout::kOneRow) {
       // a map documented key by key: its own row only when it says what it is
       if (!m.doc.empty()) Row(m, m.type.empty() ? "map" : m.type, "", m.doc);
       return;
@@ -366,7 +365,7 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
         type.replace(at, 6, fmt::format("{{{}}}", fmt::join(names, ", ")));
       }
     }
-    if (m.required) fallback = "required";
+    if (m.required()) fallback = "required";
     std::string text = rule;
     if (!m.doc.empty()) text = text.empty() ? std::string(m.doc) : text + "; " + std::string(m.doc);
     if (!m.only.empty() && only_.empty())
@@ -374,7 +373,9 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
     Row(m, type, fallback, text);
   }
   /// a map documented in one row is not walked
-  bool Enter(const schema::Meta& m) { return !m.one_row && !m.retired; }
+  bool Enter(const schema::Meta& m) {
+    return m.layout != schema::Layout::kOneRow && m.Documented();
+  }
   std::string rows;
 
  private:
@@ -390,7 +391,7 @@ class MarkdownArchive : public SchemaWalk<MarkdownArchive> {
   }
   static std::string Number(const schema::Meta& m, double held) {
     if (std::isinf(held)) return "none";
-    return fmt::format("{:.6g}", m.degrees ? RadToDeg(held) : held);
+    return fmt::format("{:.6g}", m.degrees() ? RadToDeg(held) : held);
   }
   bool with_default_;
   std::string_view only_;
@@ -460,9 +461,9 @@ class BackendRefusals : public SchemaWalk<BackendRefusals> {
 /// Adds to the tree of a valid scenario every declared number that the file leaves out, with
 /// the value the loaded scenario holds (its default), so that the record states the numbers the
 /// run used and replays the same when a default changes. Left out: keys the backend does not
-/// take, keys of another reference type, unlimited (infinite) values, `unstated` ones, and the
-/// maps and non-numbers the loader reads with its own code (enums, paths, robot.firmware, whose
-/// values are the model file's, robot.arcos).
+/// take, keys of another reference type, unlimited (infinite) values, `Standing::kUnstated` ones,
+/// and the maps and non-numbers the loader reads with its own code (enums, paths, robot.firmware,
+/// whose values are the model file's, robot.arcos).
 class ExplicitDefaults {
  public:
   ExplicitDefaults(TreeNode& root, BackendType backend) : map_(&root), backend_(backend) {}
@@ -523,10 +524,10 @@ class ExplicitDefaults {
     node.text = std::move(text);
     return node;
   }
-  // an absent key of the current map that this run's file may have (a `custom` one only when
-  // `any_custom`: a number the loader reads with its own code)
+  // an absent key of the current map that this run's file may have (a `ReadBy::kOwnCode` one only
+  // when `any_custom`: a number the loader reads with its own code)
   bool Takes(const schema::Meta& m, bool any_custom = false) const {
-    if (map_ == nullptr || (m.custom && !any_custom) || m.retired || m.unstated ||
+    if (map_ == nullptr || (m.read_by == schema::ReadBy::kOwnCode && !any_custom) || !m.Stated() ||
         map_->Find(m.key) != nullptr) {
       return false;
     }
@@ -548,7 +549,7 @@ class ExplicitDefaults {
   }
   // the shortest text that reads back as `held` (degrees: through DegToRad)
   static std::optional<std::string> Written(const schema::Meta& m, double held) {
-    if (!m.degrees) return fmt::format("{}", held);
+    if (!m.degrees()) return fmt::format("{}", held);
     const double deg = RadToDeg(held);
     for (int digits = 1; digits <= 17; ++digits) {
       const std::string text = fmt::format("{:.{}g}", deg, digits);
@@ -563,7 +564,9 @@ class ExplicitDefaults {
   void Into(const schema::Meta& meta, bool create, Fn&& fn) {
     // a map the loader reads with its own code (robot.firmware: the model's values, robot.arcos:
     // a device excludes a port) is left as written
-    if (map_ == nullptr || meta.custom || meta.retired || !Applies(meta)) return;
+    if (map_ == nullptr || meta.read_by == schema::ReadBy::kOwnCode || !meta.Documented() ||
+        !Applies(meta))
+      return;
     TreeNode* outer = map_;
     TreeNode* inner = outer->Find(meta.key);
     if (inner != nullptr && inner->kind != TreeNode::Kind::kMap) return;

@@ -9,13 +9,13 @@ struct Backlash {
   double backlash_rad = 0.0;  ///< total play at the wheel
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::Written;
     a.Visit(F(backlash_rad, {.key = "backlash_deg",
                              .unit = "deg",
                              .rule = Rule::kNonNegative,
                              .doc = "total play at the wheel",
-                             .required = true,
-                             .degrees = true}));
+                             .need = Need::kRequired,
+                             .written = Written::kDegrees}));
   }
 };
 

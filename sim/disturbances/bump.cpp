@@ -10,13 +10,14 @@ struct Bump {
   double length_m = 0.0, width_m = 0.0, height_m = 0.0;
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     placement.Serialize(a);
-    a.Visit(
-        F(length_m, {.key = "length_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
-    a.Visit(F(width_m, {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
-    a.Visit(
-        F(height_m, {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
+    a.Visit(F(length_m,
+              {.key = "length_m", .unit = "m", .rule = Rule::kPositive, .need = Need::kRequired}));
+    a.Visit(F(width_m,
+              {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .need = Need::kRequired}));
+    a.Visit(F(height_m,
+              {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .need = Need::kRequired}));
   }
 };
 

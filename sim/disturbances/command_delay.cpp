@@ -19,17 +19,17 @@ struct CommandDelay {
   double jitter_s = 0.0;  ///< extra delay, uniform in [0, jitter_s]
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy;
     a.Visit(F(delay_periods, {.key = "periods",
                               .doc = "whole control periods, >= 0 and below 2^31",
                               .type = "whole number",
-                              .required = true,
-                              .custom = true}));
+                              .need = Need::kRequired,
+                              .read_by = ReadBy::kOwnCode}));
     a.Visit(F(jitter_s, {.key = "jitter_s",
                          .unit = "s",
                          .rule = Rule::kNonNegative,
                          .doc = "< `controller.period_s`",
-                         .custom = true}));
+                         .read_by = ReadBy::kOwnCode}));
   }
 };
 

@@ -10,9 +10,10 @@ struct CommandDrop {
   double probability = 0.0;  ///< chance that a command is lost
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(probability,
-              {.key = "probability", .rule = Rule::kIn, .lo = 0.0, .hi = 1.0, .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(
+        probability,
+        {.key = "probability", .rule = Rule::kIn, .lo = 0.0, .hi = 1.0, .need = Need::kRequired}));
   }
 };
 

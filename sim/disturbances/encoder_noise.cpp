@@ -10,12 +10,12 @@ struct EncoderNoise {
   double std_ticks = 0.0;  ///< standard deviation per read
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     a.Visit(F(std_ticks, {.key = "std_ticks",
                           .unit = "ticks",
                           .rule = Rule::kNonNegative,
                           .doc = "standard deviation per read",
-                          .required = true}));
+                          .need = Need::kRequired}));
   }
 };
 

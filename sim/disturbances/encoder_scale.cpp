@@ -10,9 +10,10 @@ struct EncoderScale {
   double scale_error = 0.0;  ///< the selected wheels count (1 + scale_error) times their rotation
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(scale_error,
-              {.key = "scale_error", .rule = Rule::kIn, .lo = -0.5, .hi = 0.5, .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(
+        scale_error,
+        {.key = "scale_error", .rule = Rule::kIn, .lo = -0.5, .hi = 0.5, .need = Need::kRequired}));
   }
 };
 

@@ -9,13 +9,13 @@ struct EncoderSlip {
   double slip_fraction = 0.0;  ///< share of rotation not counted, [0, 1)
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     a.Visit(F(slip_fraction, {.key = "fraction",
                               .rule = Rule::kInOpenHigh,
                               .lo = 0.0,
                               .hi = 1.0,
                               .doc = "share of the rotation not counted",
-                              .required = true}));
+                              .need = Need::kRequired}));
   }
 };
 

@@ -16,18 +16,18 @@ struct FrictionPatch {
   double lateral_friction = NAN;           ///< along the axle (NaN: = friction)
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy;
     a.Visit(F(polygon_m, {.key = "polygon_m",
                           .unit = "m",
                           .doc = "at least 3 points, consecutive ones distinct; it does not cross "
                                  "itself; area >= 1e-6 m^2; either winding",
                           .type = "list of [x, y] points",
-                          .required = true,
-                          .custom = true}));
+                          .need = Need::kRequired,
+                          .read_by = ReadBy::kOwnCode}));
     a.Visit(F(friction, {.key = "friction",
                          .rule = Rule::kPositive,
                          .doc = "along the rolling direction",
-                         .required = true}));
+                         .need = Need::kRequired}));
     a.Visit(F(
         lateral_friction,
         {.key = "lateral_friction",
@@ -35,7 +35,7 @@ struct FrictionPatch {
          .doc =
              "along the axle; on `mujoco`, equal to `friction` (its contact friction is isotropic)",
          .fallback = "= `friction`",
-         .custom = true}));
+         .read_by = ReadBy::kOwnCode}));
   }
 };
 

@@ -9,9 +9,9 @@ struct GyroBias {
   double bias_radps = 0.0;
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(
-        F(bias_radps, {.key = "bias_radps", .unit = "rad/s", .doc = "any sign", .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(bias_radps,
+              {.key = "bias_radps", .unit = "rad/s", .doc = "any sign", .need = Need::kRequired}));
   }
 };
 

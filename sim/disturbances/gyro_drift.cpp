@@ -9,10 +9,11 @@ struct GyroDrift {
   double drift_radps_per_s = 0.0;  ///< bias = drift * (t - start_s)
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(
-        drift_radps_per_s,
-        {.key = "drift_radps_per_s", .unit = "rad/s per s", .doc = "any sign", .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(drift_radps_per_s, {.key = "drift_radps_per_s",
+                                  .unit = "rad/s per s",
+                                  .doc = "any sign",
+                                  .need = Need::kRequired}));
   }
 };
 

@@ -87,7 +87,7 @@ std::string KeyRowsOf(std::string_view only) {
 }
 
 /// Puts a `T` with its defaults in `spec.values` and reads into it the keys its `Serialize`
-/// declares, but the `custom` ones (which the type's reader reads after).
+/// declares, but the `ReadBy::kOwnCode` ones (which the type's reader reads after).
 template <typename T>
 T& ReadValues(const yaml_read::MapReader& map, DisturbanceSpec& spec) {
   T& values = spec.values.emplace<T>();
@@ -111,12 +111,14 @@ struct Placement {
   Pose2 pose() const { return {at_m.x(), at_m.y(), heading_rad}; }
   template <typename Archive>
   void Serialize(Archive& a) {
-    a.Visit(schema::F(
-        at_m,
-        {.key = "at_m", .unit = "m", .doc = "centre on the floor (world x, y)", .required = true}));
-    a.Visit(schema::F(
-        heading_rad,
-        {.key = "heading_deg", .unit = "deg", .doc = "direction of its length", .degrees = true}));
+    a.Visit(schema::F(at_m, {.key = "at_m",
+                             .unit = "m",
+                             .doc = "centre on the floor (world x, y)",
+                             .need = schema::Need::kRequired}));
+    a.Visit(schema::F(heading_rad, {.key = "heading_deg",
+                                    .unit = "deg",
+                                    .doc = "direction of its length",
+                                    .written = schema::Written::kDegrees}));
   }
 };
 

@@ -11,9 +11,10 @@ struct MotorDeadZone {
   double dead_zone_v = 0.0;  ///< |voltage| below this gives no torque
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(dead_zone_v,
-              {.key = "dead_zone_v", .unit = "V", .rule = Rule::kNonNegative, .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(
+        dead_zone_v,
+        {.key = "dead_zone_v", .unit = "V", .rule = Rule::kNonNegative, .need = Need::kRequired}));
   }
 };
 

@@ -9,11 +9,11 @@ struct MotorTorqueScale {
   double scale = 1.0;  ///< factor on the current limit (>= 0)
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     a.Visit(F(scale, {.key = "scale",
                       .rule = Rule::kNonNegative,
                       .doc = "factor on the limit",
-                      .required = true}));
+                      .need = Need::kRequired}));
   }
 };
 

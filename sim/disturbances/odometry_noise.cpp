@@ -11,11 +11,11 @@ struct OdometryNoise {
   double std_fraction = 0.0;  ///< standard deviation of each increment's share
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     a.Visit(F(std_fraction, {.key = "std_fraction",
                              .rule = Rule::kNonNegative,
                              .doc = "standard deviation of each increment's share",
-                             .required = true}));
+                             .need = Need::kRequired}));
   }
 };
 

@@ -10,9 +10,9 @@ struct Payload {
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  ///< its centre in the robot frame
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(
-        F(mass_kg, {.key = "mass_kg", .unit = "kg", .rule = Rule::kPositive, .required = true}));
+    using schema::F, schema::Rule, schema::Need;
+    a.Visit(F(mass_kg,
+              {.key = "mass_kg", .unit = "kg", .rule = Rule::kPositive, .need = Need::kRequired}));
     a.Visit(F(offset_m, {.key = "offset_m", .unit = "m", .doc = "its centre in the robot frame"}));
   }
 };

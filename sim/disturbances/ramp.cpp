@@ -15,16 +15,17 @@ struct Ramp {
   double length_m = 0.0;  ///< length of the flat top (`top_m`)
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need;
     placement.Serialize(a);
-    a.Visit(F(width_m, {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
-    a.Visit(
-        F(height_m, {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .required = true}));
+    a.Visit(F(width_m,
+              {.key = "width_m", .unit = "m", .rule = Rule::kPositive, .need = Need::kRequired}));
+    a.Visit(F(height_m,
+              {.key = "height_m", .unit = "m", .rule = Rule::kPositive, .need = Need::kRequired}));
     a.Visit(F(run_m, {.key = "run_m",
                       .unit = "m",
                       .rule = Rule::kPositive,
                       .doc = "horizontal length of each slope",
-                      .required = true}));
+                      .need = Need::kRequired}));
     a.Visit(F(length_m, {.key = "top_m",
                          .unit = "m",
                          .rule = Rule::kNonNegative,

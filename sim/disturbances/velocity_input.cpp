@@ -20,7 +20,7 @@ struct VelocityInput {
   double phase_rad = 0.0;
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Written;
     a.Visit(F(v_bias_mps, {.key = "v_bias_mps", .unit = "m/s", .doc = "any sign"}));
     a.Visit(F(w_bias_radps, {.key = "w_bias_radps", .unit = "rad/s", .doc = "any sign"}));
     a.Visit(
@@ -32,8 +32,10 @@ struct VelocityInput {
                              .rule = Rule::kPositive,
                              .doc = "required when an amplitude is not 0",
                              .fallback = "none"}));
-    a.Visit(F(phase_rad,
-              {.key = "phase_deg", .unit = "deg", .doc = "of the sinusoid", .degrees = true}));
+    a.Visit(F(phase_rad, {.key = "phase_deg",
+                          .unit = "deg",
+                          .doc = "of the sinusoid",
+                          .written = Written::kDegrees}));
   }
 };
 

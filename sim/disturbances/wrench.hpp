@@ -45,8 +45,9 @@ struct Wrench {
   double cutoff_hz = 1.0;                             ///< random: low-pass cut-off
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(profile, {.key = "profile", .doc = "see the profiles below", .custom = true}));
+    using schema::F, schema::Rule, schema::Written, schema::ReadBy;
+    a.Visit(F(profile,
+              {.key = "profile", .doc = "see the profiles below", .read_by = ReadBy::kOwnCode}));
     a.Visit(
         F(frame, {.key = "frame",
                   .doc = "`world` fixes the vector's direction; `body` turns it with the robot"}));
@@ -54,25 +55,25 @@ struct Wrench {
                        .unit = "N",
                        .doc = "the vector; `random`: its standard deviation per axis, each >= 0",
                        .fallback = "required but with `impulse`",
-                       .custom = true,
+                       .read_by = ReadBy::kOwnCode,
                        .only = "force"}));
     a.Visit(F(vector, {.key = "impulse_ns",
                        .unit = "N s",
                        .doc = "`impulse` only: given once, at `start_s`",
                        .fallback = "required with `impulse`",
-                       .custom = true,
+                       .read_by = ReadBy::kOwnCode,
                        .only = "force"}));
     a.Visit(F(vector, {.key = "torque_nm",
                        .unit = "N m",
                        .doc = "the vector; `random`: its standard deviation per axis, each >= 0",
                        .fallback = "required but with `impulse`",
-                       .custom = true,
+                       .read_by = ReadBy::kOwnCode,
                        .only = "torque"}));
     a.Visit(F(vector, {.key = "impulse_nms",
                        .unit = "N m s",
                        .doc = "`impulse` only: given once, at `start_s`",
                        .fallback = "required with `impulse`",
-                       .custom = true,
+                       .read_by = ReadBy::kOwnCode,
                        .only = "torque"}));
     a.Visit(F(point_m, {.key = "point_m",
                         .unit = "m",
@@ -83,17 +84,17 @@ struct Wrench {
                              .rule = Rule::kPositive,
                              .doc = "`sine` only, and required by it",
                              .fallback = "none",
-                             .custom = true}));
+                             .read_by = ReadBy::kOwnCode}));
     a.Visit(F(phase_rad, {.key = "phase_deg",
                           .unit = "deg",
                           .doc = "`sine` only",
-                          .degrees = true,
-                          .custom = true}));
+                          .written = Written::kDegrees,
+                          .read_by = ReadBy::kOwnCode}));
     a.Visit(F(cutoff_hz, {.key = "cutoff_hz",
                           .unit = "Hz",
                           .rule = Rule::kPositive,
                           .doc = "`random` only: the low-pass cut-off",
-                          .custom = true}));
+                          .read_by = ReadBy::kOwnCode}));
   }
 };
 

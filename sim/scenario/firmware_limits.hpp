@@ -29,7 +29,7 @@ struct FirmwareLimits {
                     .unit = unit,
                     .rule = schema::Rule::kPositive,
                     .doc = doc,
-                    .required = required}));
+                    .need = required ? schema::Need::kRequired : schema::Need::kOptional}));
     };
     k(trans_accel_mps2, "trans_accel_mps2", "m/s^2",
       "TransAccel: growth of the |v| set-point (the default of robot.firmware)");

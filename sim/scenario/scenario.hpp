@@ -83,17 +83,17 @@ struct RobotModel {
   /// The model file's keys: every one required, in the file's order.
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy;
     constexpr Rule kPos = Rule::kPositive, kNonNeg = Rule::kNonNegative;
     const auto m = [&](double& v, std::string_view key, std::string_view unit, Rule rule,
                        std::string_view doc) {
-      a.Visit(F(v, {.key = key, .unit = unit, .rule = rule, .doc = doc, .required = true}));
+      a.Visit(F(v, {.key = key, .unit = unit, .rule = rule, .doc = doc, .need = Need::kRequired}));
     };
     a.Visit(F(name, {.key = "name",
                      .doc = "the robot's name",
                      .type = "string",
-                     .required = true,
-                     .custom = true}));
+                     .need = Need::kRequired,
+                     .read_by = ReadBy::kOwnCode}));
     m(mass_kg, "mass_kg", "kg", kPos, "total mass");
     m(geometry.wheel_radius_m, "wheel_radius_m", "m", kPos, "R, the drive wheels' radius");
     m(geometry.track_m, "track_m", "m", kPos, "L, wheel centre to wheel centre");
@@ -141,7 +141,7 @@ struct RobotModel {
               {.key = "dynamic_theta",
                .doc = "th1..th6 of De La Cruz and Carelli's velocity model (`robot.backend: "
                       "dynamic`, docs/identify.md): th1, th2, th4, th6 > 0",
-               .required = true}));
+               .need = Need::kRequired}));
     firmware.Serialize(a, true);
     m(firmware.cycle_s, "firmware_cycle_s", "s", kPos,
       "the firmware's motion cycle: the ramps advance once per cycle, rounded to a whole "
@@ -274,11 +274,11 @@ struct ArcosSpec {
   /// docs/arcos.md; port, timeout_s, command, speed and clock by the archive.
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(host, {.key = "host", .type = "string", .custom = true}));
+    using schema::F, schema::Rule, schema::ReadBy;
+    a.Visit(F(host, {.key = "host", .type = "string", .read_by = ReadBy::kOwnCode}));
     a.Visit(F(port, {.key = "port", .lo = 1, .hi = 65535}));
-    a.Visit(F(device, {.key = "device", .type = "path", .custom = true}));
-    a.Visit(F(baud, {.key = "baud", .custom = true}));
+    a.Visit(F(device, {.key = "device", .type = "path", .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(baud, {.key = "baud", .read_by = ReadBy::kOwnCode}));
     a.Visit(F(timeout_s, {.key = "timeout_s", .unit = "s", .rule = Rule::kPositive}));
     a.Visit(F(command, {.key = "command"}));
     a.Visit(F(speed, {.key = "speed", .rule = Rule::kPositive}));
@@ -325,22 +325,22 @@ struct RobotSpec {
 
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F;
+    using schema::F, schema::Need, schema::ReadBy, schema::Layout, schema::Standing;
     a.Visit(F(backend, {.key = "backend",
                         .doc = kBackendDoc,
                         .type = kBackendChoices,
-                        .required = true,
-                        .custom = true}));
+                        .need = Need::kRequired,
+                        .read_by = ReadBy::kOwnCode}));
     a.Visit(F(model_file, {.key = "model",
                            .doc = "relative to the scenario file's folder; the model file is "
                                   "loaded strictly too ([below](#the-model-file))",
                            .type = "path",
-                           .required = true,
-                           .custom = true}));
+                           .need = Need::kRequired,
+                           .read_by = ReadBy::kOwnCode}));
     a.Visit(F(initial_pose, {.key = "initial_pose",
                              .doc = "the robot's axle centre at t = 0; every key optional",
                              .fallback = "zeros",
-                             .one_row = true}));
+                             .layout = Layout::kOneRow}));
     a.Visit(
         F(firmware,
           {.key = "firmware",
@@ -353,9 +353,11 @@ struct RobotSpec {
                   "caps without the ramps: the identified lag holds its firmware's ramps",
            .type = "`ideal` | map `{keys}`",
            .fallback = "the model file's",
-           .custom = true,
-           .one_row = true}));
-    a.Visit(F(firmware, {.key = "firmware_accel_limits", .custom = true, .retired = true}));
+           .read_by = ReadBy::kOwnCode,
+           .layout = Layout::kOneRow}));
+    a.Visit(F(firmware, {.key = "firmware_accel_limits",
+                         .read_by = ReadBy::kOwnCode,
+                         .standing = Standing::kRetired}));
     a.Visit(F(sensors, {.key = "sensors",
                         .doc = "physics engines only (refused elsewhere: the kinematic "
                                "robot's sensors are ideal, a real robot's its own); noise drawn "
@@ -367,8 +369,8 @@ struct RobotSpec {
                       .doc = "`arcos` only: [arcos.md](arcos.md)",
                       .type = "map `{host, port | device, baud, timeout_s, command, speed, clock}`",
                       .fallback = "required with `arcos`",
-                      .custom = true,
-                      .one_row = true,
+                      .read_by = ReadBy::kOwnCode,
+                      .layout = Layout::kOneRow,
                       .backends = schema::Backends::Named("arcos")}));
     a.Visit(F(bullet, {.key = "bullet", .backends = schema::Backends::Named("bullet")}));
     a.Visit(F(dynamic, {.key = "dynamic", .backends = schema::Backends::Named("dynamic")}));
@@ -399,27 +401,29 @@ struct ReferenceSpec {
   /// The keys of each type (`only`); a key of another type than the file's is an error.
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
-    a.Visit(F(type,
-              {.key = "type", .doc = "selects the keys below", .required = true, .custom = true}));
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy, schema::Layout;
+    a.Visit(F(type, {.key = "type",
+                     .doc = "selects the keys below",
+                     .need = Need::kRequired,
+                     .read_by = ReadBy::kOwnCode}));
     a.Visit(F(initial_pose, {.key = "initial_pose",
                              .doc = "the start of the virtual robot; every key optional",
                              .fallback = "zeros",
-                             .one_row = true,
+                             .layout = Layout::kOneRow,
                              .only = "velocity_profile"}));
     a.Visit(F(knots, {.key = "knots",
                       .doc = "at least one; the first `t_s` is 0; times non-decreasing; at most "
                              "two knots share a time (a step)",
                       .type = "list of `[t_s, v_mps, w_radps]`",
                       .fallback = "required",
-                      .custom = true,
+                      .read_by = ReadBy::kOwnCode,
                       .only = "velocity_profile"}));
     a.Visit(F(waypoints_m, {.key = "waypoints_m",
                             .doc = "at least 2 points, consecutive points distinct, each "
                                    "coordinate in [-1e6, 1e6] m",
                             .type = "list of `[x, y]`, m",
                             .fallback = "required, unless `path_family`",
-                            .custom = true,
+                            .read_by = ReadBy::kOwnCode,
                             .only = "waypoints"}));
     a.Visit(F(path_family,
               {.key = "path_family",
@@ -477,7 +481,7 @@ struct ReferenceSpec {
                      .doc = "relative to the scenario file's folder ([below](#csv-references))",
                      .type = "path",
                      .fallback = "required",
-                     .custom = true,
+                     .read_by = ReadBy::kOwnCode,
                      .only = "csv"}));
     MultisineSpec& m = multisine;
     a.Visit(F(m.v_mean_mps, {.key = "v_mean_mps",
@@ -506,7 +510,7 @@ struct ReferenceSpec {
                                         "distinct",
                                  .type = "list of numbers, Hz",
                                  .fallback = "required",
-                                 .custom = true,
+                                 .read_by = ReadBy::kOwnCode,
                                  .only = "multisine"}));
     a.Visit(F(m.start_s, {.key = "start_s",
                           .unit = "s",
@@ -552,37 +556,37 @@ struct SnapshotSpec {
 
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::ReadBy, schema::Layout, schema::Standing;
     a.Visit(F(times_s, {.key = "times_s",
                         .doc = "at least one, each in [0, `duration_s`]; not with `every_s`",
                         .type = "list of numbers, s",
                         .fallback = "none",
-                        .custom = true}));
+                        .read_by = ReadBy::kOwnCode}));
     a.Visit(F(every_s, {.key = "every_s",
                         .unit = "s",
                         .rule = Rule::kPositive,
                         .doc = "at 0, every_s, 2 every_s, ... <= `duration_s`; not with "
                                "`times_s` (one of the two is required)",
                         .fallback = "none",
-                        .unstated = true}));
+                        .standing = Standing::kUnstated}));
     a.Section({.key = "camera",
                .doc = "top-down view of the whole run, a camera behind the robot, or a free "
                       "camera: `eye_m`, `target_m` 3 numbers each (required, different), "
                       "`fov_deg` in (0, 180), default 45",
                .type = "`top` | `chase` | map `{eye_m, target_m, fov_deg}`",
                .fallback = "`top`",
-               .custom = true,
-               .one_row = true},
+               .read_by = ReadBy::kOwnCode,
+               .layout = Layout::kOneRow},
               [&](auto& c) {
-                c.Visit(F(eye_m, {.key = "eye_m", .custom = true}));
-                c.Visit(F(target_m, {.key = "target_m", .custom = true}));
-                c.Visit(F(fov_rad, {.key = "fov_deg", .custom = true}));
+                c.Visit(F(eye_m, {.key = "eye_m", .read_by = ReadBy::kOwnCode}));
+                c.Visit(F(target_m, {.key = "target_m", .read_by = ReadBy::kOwnCode}));
+                c.Visit(F(fov_rad, {.key = "fov_deg", .read_by = ReadBy::kOwnCode}));
               });
     a.Visit(F(size_px, {.key = "size_px",
                         .doc = "each in [16, 8192]; `--set snapshots.size_px[0]=320` works without "
                                "the key in the file",
                         .type = "2 whole numbers `[width, height]`",
-                        .custom = true}));
+                        .read_by = ReadBy::kOwnCode}));
   }
 };
 
@@ -647,7 +651,7 @@ struct OutputSpec {
                             .doc = "relative to the scenario file's folder",
                             .type = "path",
                             .fallback = "none",
-                            .custom = true}));
+                            .read_by = schema::ReadBy::kOwnCode}));
   }
 };
 
@@ -681,19 +685,20 @@ struct Scenario {
   /// The scenario file's keys (docs/scenario.md's key table is written from this).
   template <typename Archive>
   void Serialize(Archive& a) {
-    using schema::F, schema::Rule;
+    using schema::F, schema::Rule, schema::Need, schema::ReadBy;
     a.Visit(F(name, {.key = "name",
                      .doc = "`[A-Za-z0-9_.-]+`",
                      .type = "string",
-                     .required = true,
-                     .custom = true}));
-    a.Visit(F(duration_s,
-              {.key = "duration_s", .unit = "s", .rule = Rule::kPositive, .required = true}));
+                     .need = Need::kRequired,
+                     .read_by = ReadBy::kOwnCode}));
+    a.Visit(
+        F(duration_s,
+          {.key = "duration_s", .unit = "s", .rule = Rule::kPositive, .need = Need::kRequired}));
     a.Visit(F(seed, {.key = "seed",
                      .doc = "0 .. 2^64-1, decimal: the draws of the run (noise, random "
                             "disturbances)",
                      .type = "whole number",
-                     .custom = true}));
+                     .read_by = ReadBy::kOwnCode}));
     a.Visit(F(physics_rate_hz,
               {.key = "physics_rate_hz",
                .unit = "Hz",
@@ -712,10 +717,11 @@ struct Scenario {
                                   .rule = Rule::kPositive,
                                   .doc = "the run ends as diverged beyond it"}));
     a.Visit(F(limits, {.key = "limits"}));
-    a.Visit(F(robot, {.key = "robot", .required = true, .own_reader = true}));
-    a.Visit(F(reference, {.key = "reference", .required = true, .own_reader = true}));
+    a.Visit(F(robot, {.key = "robot", .need = Need::kRequired, .read_by = ReadBy::kOwnReader}));
+    a.Visit(
+        F(reference, {.key = "reference", .need = Need::kRequired, .read_by = ReadBy::kOwnReader}));
     a.Visit(F(formation, {.key = "formation"}));
-    a.Section({.key = "controller", .required = true}, [&](auto& c) {
+    a.Section({.key = "controller", .need = Need::kRequired}, [&](auto& c) {
       controller.Serialize(c);
       c.Visit(F(feedback, {.key = "feedback",
                            .doc = "the pose the controller is given; `odometry` refused on "
@@ -727,7 +733,7 @@ struct Scenario {
                            .type = "`odometry` | `ground_truth` | `none`",
                            .fallback = "odometry on a physics engine, ground truth on "
                                        "`kinematic`, the reported pose on `arcos`",
-                           .custom = true}));
+                           .read_by = ReadBy::kOwnCode}));
       c.Section(
           {.key = "odometry",
            .backends = schema::Backends::Simulated(),
@@ -740,16 +746,16 @@ struct Scenario {
                        .hi = 1,
                        .doc = "share of each heading increment taken from the gyro (0: encoders "
                               "only); refused on `arcos`",
-                       .custom = true}));
+                       .read_by = ReadBy::kOwnCode}));
           });
     });
     a.Visit(F(metrics, {.key = "metrics"}));
-    a.Visit(F(output, {.key = "output", .own_reader = true}));
+    a.Visit(F(output, {.key = "output", .read_by = ReadBy::kOwnReader}));
     a.Visit(F(disturbances, {.key = "disturbances",
                              .doc = "scheduled disturbances: [disturbances.md](disturbances.md)",
                              .type = "list of maps",
                              .fallback = "none",
-                             .custom = true,
+                             .read_by = ReadBy::kOwnCode,
                              .backends = schema::Backends::Simulated(),
                              .refused_why = "nothing is injected into a real robot"}));
     a.Visit(F(parameter_errors, {.key = "parameter_errors",
@@ -757,10 +763,10 @@ struct Scenario {
                                         "[disturbances.md](disturbances.md)",
                                  .type = "map",
                                  .fallback = "none",
-                                 .custom = true,
+                                 .read_by = ReadBy::kOwnCode,
                                  .backends = schema::Backends::Simulated(),
                                  .refused_why = "nothing is injected into a real robot"}));
-    a.Visit(F(snapshots, {.key = "snapshots", .own_reader = true}));
+    a.Visit(F(snapshots, {.key = "snapshots", .read_by = ReadBy::kOwnReader}));
   }
 };
 

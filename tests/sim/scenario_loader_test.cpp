@@ -1026,10 +1026,10 @@ struct ProbeOuter {
   template <typename Archive>
   void Serialize(Archive& a) {
     a.Visit(schema::F(x, {.key = "x"}));
-    a.Visit(schema::F(inner, {.key = "inner", .required = true}));
+    a.Visit(schema::F(inner, {.key = "inner", .need = schema::Need::kRequired}));
     a.Visit(schema::F(maybe, {.key = "maybe"}));
     a.Visit(schema::F(absent, {.key = "absent"}));
-    a.Visit(schema::F(theirs, {.key = "theirs", .own_reader = true}));
+    a.Visit(schema::F(theirs, {.key = "theirs", .read_by = schema::ReadBy::kOwnReader}));
   }
 };
 
