@@ -54,8 +54,6 @@ if(TWISTBENCH_BUILD_TESTS)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  # the cross-engine section of docs/validation.md is what tools/cross_engine.py measures (about
-  # 50 s on 2 cores): fails when Bullet or MuJoCo, or their agreement, changes
   # the identification section of docs/validation.md and the lag section of docs/identify.md
   # are what tools/identification.py measures (about 10 s on 2 cores)
   add_test(NAME IdentificationIsCurrent
@@ -64,10 +62,23 @@ if(TWISTBENCH_BUILD_TESTS)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # the cross-engine section of docs/validation.md is what tools/cross_engine.py measures (about
+  # 50 s on 2 cores): fails when Bullet or MuJoCo, or their agreement, changes
   add_test(NAME CrossEngineIsCurrent
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/cross_engine.py --check --jobs 2)
   set_tests_properties(CrossEngineIsCurrent PROPERTIES
     TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # docs/results.md's generated blocks are what tools/results.py measures (about 160 s on 2
+  # cores, 90 of them the engines study) and the tables it copies from the pages above: fails
+  # when a figure of the results page changes
+  add_test(NAME ResultsAreCurrent
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/results.py --check --jobs 2)
+  set_tests_properties(ResultsAreCurrent PROPERTIES
+    TIMEOUT 900
+    PROCESSORS 2
+    COST 900
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -7,6 +7,8 @@ A block is the text between `<!-- generated: twistbench schema --markdown NAME -
 (a source file of the repository shown whole in a ```cpp, or for CMake ```cmake, fence, indented as the markers are: a
 worked example that cannot drift from the code it shows). With --check nothing is written and
 the exit code is 1 when a block is stale (ctest runs it so), naming the file and the block.
+Blocks that open with `<!-- generated: tools/results.py ... -->` are measured by
+tools/results.py (ctest ResultsAreCurrent) and left alone here.
 
 Usage: generate_docs.py TWISTBENCH_BINARY [--check]
 """
@@ -22,6 +24,7 @@ BLOCK = re.compile(r"(<!-- generated: twistbench schema --markdown (\w+) -->\n)(
 FILE_BLOCK = re.compile(r"^(( *)<!-- generated: file (\S+) -->\n)(.*?)(^\2<!-- end generated -->)",
                         re.S | re.M)
 MARKER = re.compile(r"<!-- generated: ")
+MEASURED_BLOCK = re.compile(r"<!-- generated: tools/results.py [^\n]*? -->\n.*?<!-- end generated -->", re.S)
 
 
 def fenced(path, indent):
@@ -58,7 +61,8 @@ def main():
 
         # every marker must open a block that one of the patterns fills
         markers = len(MARKER.findall(text))
-        blocks = len(BLOCK.findall(text)) + len(FILE_BLOCK.findall(text))
+        blocks = (len(BLOCK.findall(text)) + len(FILE_BLOCK.findall(text)) +
+                  len(MEASURED_BLOCK.findall(text)))
         if markers != blocks:
             print(f"docs/{doc.name}: {markers - blocks} generated marker(s) without a block "
                   "(each start marker needs its end marker, at the same indent)", file=sys.stderr)
