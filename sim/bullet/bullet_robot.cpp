@@ -24,6 +24,24 @@ constexpr double kMargin = 0.001;
 
 btVector3 V(double x, double y, double z) { return btVector3(x, y, z); }
 
+// The robot's world: Bullet's discrete world without its predictive contacts. Those are for
+// continuous collision detection, which no body here has (no CCD motion threshold), so they never
+// make a contact; Bullet still integrates every body a second time per step to find that out.
+// Without them each step's result is the same to the bit (GoldenTest's logs) and cheaper.
+class RobotWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+ protected:
+  void createPredictiveContacts(btScalar /*time_step*/) override {}
+};
+
+// Collision groups: the robot's parts (chassis, wheels, caster) touch only static bodies (the
+// floor, ramps, bumps). They cannot touch one another (hinges and the caster's joint hold them
+// apart), so the broadphase need not pair them at all.
+constexpr int kPartGroup = btBroadphaseProxy::DefaultFilter;
+constexpr int kPartMask = btBroadphaseProxy::StaticFilter;
+
 }  // namespace
 
 struct BulletRobot::Impl {
@@ -35,7 +53,7 @@ struct BulletRobot::Impl {
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  RobotWorld world{&dispatcher, &broadphase, &solver, &collision_config};
 
   std::unique_ptr<btCollisionShape> ground_shape;
   std::unique_ptr<btBoxShape> body_box;
@@ -98,31 +116,31 @@ struct BulletRobot::Impl {
     // constraints before bodies, bodies before the world
     for (Entry& e : entries) {
       if (e.joint) world.removeConstraint(e.joint.get());
-      if (e.body) {
-        delete e.body->getMotionState();
-        world.removeRigidBody(e.body.get());
-      }
+      if (e.body) world.removeRigidBody(e.body.get());
     }
-    for (auto& b : terrain) {
-      delete b->getMotionState();
-      world.removeRigidBody(b.get());
-    }
+    for (auto& b : terrain) world.removeRigidBody(b.get());
     world.removeConstraint(caster_joint.get());
     for (auto& h : hinges) world.removeConstraint(h.get());
     for (btRigidBody* b :
          {ground.get(), chassis.get(), caster.get(), wheels[0].get(), wheels[1].get()}) {
-      delete b->getMotionState();
       world.removeRigidBody(b);
     }
   }
 
+  // A body without a motion state: nothing reads an interpolated "graphics" transform, so
+  // Bullet need not write one for every body after every step. A robot's part touches only
+  // static bodies; a static body (mass 0) takes Bullet's own groups.
   std::unique_ptr<btRigidBody> MakeBody(double mass, btCollisionShape* shape,
                                         const btTransform& X_W, const btVector3& inertia) {
-    btRigidBody::btRigidBodyConstructionInfo info(mass, new btDefaultMotionState(X_W), shape,
-                                                  inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
+    info.m_startWorldTransform = X_W;
     auto body = std::make_unique<btRigidBody>(info);
     body->setActivationState(DISABLE_DEACTIVATION);  // no sleeping
-    world.addRigidBody(body.get());
+    if (mass > 0.0) {
+      world.addRigidBody(body.get(), kPartGroup, kPartMask);
+    } else {
+      world.addRigidBody(body.get());
+    }
     return body;
   }
 
@@ -350,7 +368,6 @@ struct BulletRobot::Impl {
     if (on == static_cast<bool>(e.joint)) return;
     if (!on) {
       world.removeConstraint(e.joint.get());
-      delete e.body->getMotionState();
       world.removeRigidBody(e.body.get());
       e.joint.reset();
       e.body.reset();
@@ -365,8 +382,8 @@ struct BulletRobot::Impl {
     const btTransform X_CP(btQuaternion::getIdentity(),
                            V(s.offset_m.x(), s.offset_m.y(), s.offset_m.z()) - com_in_R);
     const btTransform X_WP = chassis->getWorldTransform() * X_CP;
-    btRigidBody::btRigidBodyConstructionInfo info(s.mass_kg, new btDefaultMotionState(X_WP),
-                                                  e.shape.get(), inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(s.mass_kg, nullptr, e.shape.get(), inertia);
+    info.m_startWorldTransform = X_WP;
     e.body = std::make_unique<btRigidBody>(info);
     e.body->setActivationState(DISABLE_DEACTIVATION);
     e.body->setLinearVelocity(
