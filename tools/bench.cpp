@@ -17,6 +17,7 @@
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/loader/scenario_loader.hpp"
 #include "sim/mujoco/mujoco_robot.hpp"
+#include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
 #include "sim/study/batch.hpp"
 #include "sim/study/paired_stats.hpp"
@@ -111,6 +112,24 @@ BENCHMARK(BM_KinematicPlantStep);
 // output
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
+
+// log.csv's text of the paper_path run on the kinematic backend (1151 rows), set against
+// BM_PaperPathKinematicRun: what writing the log adds to the run
+void BM_FormatPaperPathLogCsv(benchmark::State& state) {
+  const tb::Scenario& sc = PaperScenario();
+  const auto reference = tb::MakeReference(sc.reference);
+  tb::Backend backend = tb::MakeBackend(sc);
+  const tb::RunResult r = tb::RunClosedLoop(sc, *reference, *backend.robot, *backend.plant);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = tb::FormatLogCsv(r);
+    bytes += text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes_per_s"] =
+      benchmark::Counter(static_cast<double>(bytes), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FormatPaperPathLogCsv)->Unit(benchmark::kMillisecond);
 
 // the same on the dynamic robot (the identified velocity model, RK4 per physics step): set
 // against BM_PaperPathKinematicRun, the unicycle's cost

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <system_error>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "sim/io/atomic_file.hpp"
@@ -93,14 +93,21 @@ std::string LogCsvHeader() {
   return header;
 }
 
+// The cells' format strings are compiled (FMT_COMPILE): a cell costs its shortest round-trip
+// digits alone, not a parse of "{}," as well; the bytes are the same.
 std::string FormatLogCsv(const RunResult& result) {
   fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}\n", LogCsvHeader());
+  const auto to = std::back_inserter(out);
+  fmt::format_to(to, FMT_COMPILE("{}\n"), LogCsvHeader());
   for (const LogRow& r : result.rows) {
     for (const LogColumn& c : kColumns) {
-      if (c.get != nullptr) fmt::format_to(std::back_inserter(out), "{},", c.get(r));
+      if (c.get != nullptr) fmt::format_to(to, FMT_COMPILE("{},"), c.get(r));
     }
-    fmt::format_to(std::back_inserter(out), "{}\n", fmt::join(r.active, "+"));
+    for (std::size_t i = 0; i < r.active.size(); ++i) {
+      if (i > 0) out.push_back('+');
+      fmt::format_to(to, FMT_COMPILE("{}"), r.active[i]);
+    }
+    out.push_back('\n');
   }
   return fmt::to_string(out);
 }
