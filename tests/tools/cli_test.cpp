@@ -185,8 +185,8 @@ TEST_F(CliTest, LostRunExitsOneAndSaysSo) {
   EXPECT_TRUE(fs::exists(out / "log.csv"));
 }
 
-const fs::path kWheelRadiusStudy =
-    fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "studies" / "wheel_radius.yaml";
+// 15 short Bullet runs: long enough for a second process to meet the first one's lock
+const fs::path kCliStudy = fs::path(TWISTBENCH_SOURCE_DIR) / "tests" / "data" / "cli_study.yaml";
 
 // `twistbench batch STUDY -j 1 -q --out OUT` as a child, once its journal holds `lines` lines
 // (the header is one); its pid, or -1
@@ -211,7 +211,7 @@ pid_t StartBatch(const fs::path& study, const fs::path& out, int lines) {
 // Ctrl-C on `twistbench batch`: the CLI turns the signal into the library's cancellation, the
 // runs in progress finish and are kept, the exit code is 130, and --resume finishes the study
 TEST_F(CliTest, InterruptedBatchExits130AndResumes) {
-  const fs::path study = kWheelRadiusStudy;
+  const fs::path study = kCliStudy;
   const fs::path out = dir_ / "study";
   const pid_t child = StartBatch(study, out, 2);
   ASSERT_GT(child, 0);
@@ -231,7 +231,7 @@ TEST_F(CliTest, InterruptedBatchExits130AndResumes) {
 // two batches on one folder: the second is refused (exit 2), naming the first one's pid, and
 // the first finishes untouched; --out '' is refused, not replaced by the default
 TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
-  const fs::path study = kWheelRadiusStudy;
+  const fs::path study = kCliStudy;
   const fs::path out = dir_ / "study";
   const pid_t child = StartBatch(study, out, 1);
   ASSERT_GT(child, 0);
