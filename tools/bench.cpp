@@ -1,4 +1,5 @@
 // `twistbench bench`: Google Benchmark cases for the controller and the closed loop.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include "controller/tracking_controller.hpp"
+#include "sim/bullet/bullet_headers.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
 #include "sim/loader/scenario_loader.hpp"
@@ -164,6 +166,67 @@ BENCHMARK(BM_BulletRawStep);
 
 void BM_MujocoRawStep(benchmark::State& state) { RawStep<tb::MujocoRobot>(state, "mujoco"); }
 BENCHMARK(BM_MujocoRawStep);
+
+// The yardstick the engines' rows are set against: a plain Bullet world with Bullet's defaults (a
+// static plane and one 1 kg box of 0.2 m resting on it, 10 solver iterations), stepped at 1 kHz
+// in the same process. A backend's real-time factor over this one's is a ratio that this
+// machine's noise, which moves every absolute figure, leaves alone.
+void BM_YardstickBulletWorld(benchmark::State& state) {
+  btDefaultCollisionConfiguration collision;
+  btCollisionDispatcher dispatcher(&collision);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &collision);
+  world.setGravity(btVector3(0, 0, -9.81));
+  btStaticPlaneShape plane(btVector3(0, 0, 1), 0.0);
+  btRigidBody ground(btRigidBody::btRigidBodyConstructionInfo(0.0, nullptr, &plane));
+  world.addRigidBody(&ground);
+  btBoxShape box(btVector3(0.1, 0.1, 0.1));
+  btVector3 inertia;
+  box.calculateLocalInertia(1.0, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &box, inertia);
+  info.m_startWorldTransform.setOrigin(btVector3(0, 0, 0.1));
+  btRigidBody body(info);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&body);
+  for (int k = 0; k < 1000; ++k) world.stepSimulation(1e-3, 0, 1e-3);  // settled on its face
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    world.stepSimulation(1e-3, 0, 1e-3);
+    simulated_s += 1e-3;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  world.removeRigidBody(&body);
+  world.removeRigidBody(&ground);
+}
+BENCHMARK(BM_YardstickBulletWorld);
+
+// the whole process of `twistbench run -q --no-plots` on the kinematic paper path (this binary:
+// start-up, loading, the run, log.csv and metrics.json written), wall time; against
+// BM_PaperPathKinematicRun and BM_FormatPaperPathLogCsv, the same work in-process
+void BM_ProcessRunKinematic(benchmark::State& state) {
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("twistbench_bench_process_" + std::to_string(::getpid()));
+  const std::string scenario = PaperScenarioPath();
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::execl(self.c_str(), self.c_str(), "run", "-q", "--no-plots", scenario.c_str(), "--out",
+              dir.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    int status = 0;
+    if (child < 0 || ::waitpid(child, &status, 0) != child || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+      state.SkipWithError("twistbench run failed");
+      break;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_ProcessRunKinematic)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // the whole paper_path run on the Bullet robot (closed loop, odometry feedback, no file output)
 // at a physics rate: its cost per physics step sets against BM_BulletRawStep, and the rates'
