@@ -88,6 +88,7 @@ add_executable(twistbench_render_tests
   render/plot_run_test.cpp
 )
 target_include_directories(twistbench_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(twistbench_render_tests twistbench_render_osmesa)
 target_link_libraries(twistbench_render_tests PRIVATE twistbench::render GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_render_tests PRIVATE

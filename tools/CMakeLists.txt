@@ -4,6 +4,8 @@ add_executable(twistbench twistbench_main.cpp study_commands.cpp serve_command.c
 target_link_libraries(twistbench PRIVATE twistbench::sim_run twistbench::sim_study twistbench::sim_identify
                       twistbench::sim_outputs twistbench::sim_report twistbench::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       twistbench_warnings)
+# the renderer's OSMesa module, which it loads on its first snapshot
+add_dependencies(twistbench twistbench_render_osmesa)
 target_compile_definitions(twistbench PRIVATE TWISTBENCH_VERSION="${PROJECT_VERSION}"
                            TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TWISTBENCH_BUILD_BENCHMARKS)

@@ -18,6 +18,10 @@ grep -q "^status ok, 301 periods, RMS Lh_e " "$work/consumer.txt"
   --set duration_s=20 --out "$work/run" -q
 test -s "$work/run/log.csv"
 test -s "$work/run/metrics.json"
+# a snapshot: the installed CLI finds the installed OSMesa module beside itself
+"$work/prefix/bin/twistbench" run "$work/prefix/share/twistbench/scenarios/paper_path.yaml" \
+  --set duration_s=15 --set snapshots.every_s=15 --no-plots --out "$work/snap" -q
+test -s "$work/snap/snapshots/t000.0s_top.png"
 # the plots come from the installed plot script, when matplotlib is there
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   ls "$work/run/plots/"*.png >/dev/null

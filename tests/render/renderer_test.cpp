@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -92,6 +93,44 @@ void Dump(const Image& image, const std::string& name) {
   if (const char* dir = std::getenv("TWISTBENCH_RENDER_TEST_DUMP")) {
     WritePng(image, std::filesystem::path(dir) / (name + ".png"));
   }
+}
+
+// whether libOSMesa is mapped into this process
+bool OsmesaLoaded() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    if (line.find("libOSMesa") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// The GL half is a module that the first Render loads: making a renderer, and a scene it
+// refuses, load nothing (ctest runs each test in a process of its own)
+TEST(RendererTest, OsmesaIsLoadedOnTheFirstRenderOnly) {
+  ASSERT_FALSE(OsmesaLoaded()) << "linked into the test: the renderer would load it at start-up";
+  Renderer renderer;
+  EXPECT_FALSE(renderer.Render(FlatScene(0, 10)).ok());
+  EXPECT_FALSE(OsmesaLoaded());
+  EXPECT_EQ(renderer.gl_description(), "");
+  const RenderResult r = renderer.Render(FlatScene(16, 8));
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_TRUE(OsmesaLoaded());
+  EXPECT_NE(renderer.gl_description().find("OpenGL"), std::string::npos);
+}
+
+// a module that is not there is an error that says where the renderer looked, not a crash
+TEST(RendererTest, AMissingModuleIsAnErrorNamingWhereItLooked) {
+  ASSERT_EQ(setenv("TWISTBENCH_RENDER_MODULE", "/nonexistent/libtwistbench_render_osmesa.so", 1),
+            0);
+  Renderer renderer;
+  const RenderResult r = renderer.Render(FlatScene(16, 8));
+  unsetenv("TWISTBENCH_RENDER_MODULE");
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("render: cannot load the OSMesa renderer"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("/nonexistent/libtwistbench_render_osmesa.so"), std::string::npos)
+      << r.error;
+  EXPECT_TRUE(r.image.rgba.empty());
 }
 
 TEST(RendererTest, ImageHasTheRequestedSizeAndIsNotBlank) {
