@@ -19,6 +19,7 @@ import sys
 import numpy as np
 
 import twistbench
+from doc_output import write_or_check
 
 from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT, default_rate_hz
 
@@ -138,16 +139,7 @@ def main():
             results[key] = r
     doc = DOC.read_text()
     new = splice(doc, section(results))
-    if a.check:
-        if new != doc:
-            print(f"{DOC} is stale: run tools/cross_engine.py", file=sys.stderr)
-            return 1
-        return 0
-    tmp = DOC.with_suffix(".md.tmp")
-    tmp.write_text(new)
-    tmp.replace(DOC)
-    print(f"wrote {DOC}")
-    return 0
+    return write_or_check({DOC: new}, a.check, "tools/cross_engine.py")
 
 
 if __name__ == "__main__":

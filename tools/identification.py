@@ -28,6 +28,7 @@ import tempfile
 import numpy as np
 
 import twistbench
+from doc_output import write_or_check
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios" / "identify"
@@ -293,24 +294,9 @@ def main():
     new = {VALIDATION: replace(VALIDATION.read_text(), V_BEGIN, V_END,
                                identification_section(runs, plot=not a.check)),
            IDENTIFY: replace(IDENTIFY.read_text(), L_BEGIN, L_END, lag_section(a.jobs))}
-    stale = [p for p, text in new.items() if p.read_text() != text]
-    if a.check:
-        if stale:
-            import difflib
-            for p in stale:
-                sys.stdout.writelines(difflib.unified_diff(p.read_text().splitlines(True),
-                                                           new[p].splitlines(True), str(p),
-                                                           "regenerated"))
-            print("not what tools/identification.py measures now: regenerate them")
-            return 1
-        print("docs/validation.md and docs/identify.md are current")
-        return 0
-    for p, text in new.items():
-        tmp = p.with_suffix(".md.tmp")
-        tmp.write_text(text)
-        tmp.replace(p)
-    print("wrote docs/validation.md, docs/identify.md, docs/images/identify_{steps,bode}.png")
-    return 0
+    if not a.check:
+        print("wrote docs/images/identify_{steps,bode}.png")
+    return write_or_check(new, a.check, "tools/identification.py")
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ import tempfile
 import numpy as np
 
 import twistbench
+from doc_output import write_or_check
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -828,21 +829,9 @@ def main():
     head += [f"| {c} | {t} | {s} | {m} | **{v}** |" for c, t, s, m, v in rows]
     text = "\n".join(head + [""] + md).rstrip("\n") + "\n"
     out = pathlib.Path(a.out)
-    if a.check:
-        current = out.read_text() if out.exists() else ""
-        if current != text:
-            import difflib
-            sys.stdout.writelines(difflib.unified_diff(current.splitlines(True), text.splitlines(True),
-                                                       str(out), "regenerated"))
-            print(f"{out} is not what tools/paper_claims.py measures now: regenerate it")
-            return 1
-        print(f"{out} is current ({len(rows)} claims)")
-        return 0
-    tmp = out.with_suffix(".md.tmp")
-    tmp.write_text(text)
-    tmp.replace(out)
-    print(f"wrote {out}: " + "; ".join(f"{c}: {v}" for c, _, _, _, v in rows))
-    return 0
+    if not a.check:
+        print("; ".join(f"{c}: {v}" for c, _, _, _, v in rows))
+    return write_or_check({out: text}, a.check, "tools/paper_claims.py")
 
 
 if __name__ == "__main__":

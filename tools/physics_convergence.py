@@ -24,6 +24,7 @@ import numpy as np
 import twistbench
 
 from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT, default_rate_hz
+from doc_output import write_atomically
 
 RATES = [500, 1000, 2000, 4000]
 ITERATIONS = [4, 10, 20]
@@ -168,9 +169,7 @@ def main():
               f"difference {d[2] * 1000:.3f} mm.")
     md += ["", f"![accuracy against cost](images/{pathlib.Path(a.plot).name})", ""]
     out = pathlib.Path(a.out)
-    tmp = out.with_suffix(".md.tmp")
-    tmp.write_text("\n".join(md))
-    tmp.replace(out)
+    write_atomically(out, "\n".join(md))
 
     import matplotlib
     matplotlib.use("Agg")

@@ -14,7 +14,6 @@ stale blocks: ctest's ResultsAreCurrent.
 """
 import argparse
 import concurrent.futures
-import difflib
 import math
 import pathlib
 import re
@@ -22,6 +21,7 @@ import sys
 import tempfile
 
 import twistbench
+from doc_output import write_or_check
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -375,19 +375,9 @@ def main():
             return mt.group(1) + body + mt.group(4)
 
         new = BLOCK.sub(fill, text)
-    if a.check:
-        if stale:
-            sys.stdout.writelines(difflib.unified_diff(text.splitlines(True), new.splitlines(True),
-                                                       str(DOC), "measured now"))
-            print(f"{DOC}: stale block(s) {', '.join(stale)}: run tools/results.py", file=sys.stderr)
-            return 1
-        print(f"{DOC} is current ({len(names)} blocks)")
-        return 0
-    tmp = DOC.with_suffix(".md.tmp")
-    tmp.write_text(new)
-    tmp.replace(DOC)
-    print(f"wrote {DOC}: {len(names)} blocks, {len(stale)} changed")
-    return 0
+    if stale:
+        print(f"{DOC}: stale block(s) {', '.join(stale)}", file=sys.stderr)
+    return write_or_check({DOC: new}, a.check, "tools/results.py")
 
 
 if __name__ == "__main__":
