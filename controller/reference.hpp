@@ -64,6 +64,9 @@ struct PlannerLimits {
 inline constexpr double kMaxWaypointCoordinateM = 1e6;
 inline constexpr double kMinWaypointSpacingM = 1e-3;
 inline constexpr double kMaxPlanSamples = 5e5;  // planning 1e6 samples takes about 15 s
+/// The smallest v_max, a_max, w_max, a_lat_max and alpha_max the planner takes (SI units): below
+/// it, a denormal limit such as 1e-309 made a plan's times overflow to infinity.
+inline constexpr double kMinPlannerLimit = 1e-9;
 
 /// Why PlanWaypoints() cannot take its input: the key of the offending value (`waypoints_m`,
 /// with the index of the point, or a PlannerLimits key) and what is wrong with it.

@@ -400,6 +400,15 @@ std::optional<PlannerInputProblem> CheckPlannerInput(
                      std::string("must be > 0") + (limit.finite ? " and finite" : "") + " (got " +
                          Number(limit.value) + ")"};
     }
+    // a limit of 1e-309 (a denormal) made the planned times overflow to infinity: a speed at a
+    // sample is at least about the smallest limit over the path's curvature, so above this
+    // floor every time of a plan of at most kMaxPlanSamples stays finite
+    if (limit.value < kMinPlannerLimit) {
+      return Problem{limit.key, std::nullopt,
+                     "must be at least " + Number(kMinPlannerLimit) +
+                         " (a smaller limit gives a plan of infinite duration; got " +
+                         Number(limit.value) + ")"};
+    }
   }
   if (!(limits.ds_m >= 1e-4 && limits.ds_m <= 1.0)) {
     return Problem{"ds_m", std::nullopt,

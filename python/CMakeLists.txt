@@ -70,11 +70,13 @@ if(TWISTBENCH_BUILD_TESTS)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  # docs/results.md's generated blocks are what tools/results.py measures (about 160 s on 2
-  # cores, 90 of them the engines study) and the tables it copies from the pages above: fails
-  # when a figure of the results page changes
+  # docs/results.md's generated blocks are what tools/results.py measures and the tables it
+  # copies from the pages above: fails when a figure of the results page changes. All but the
+  # engines study (about 80 s on 2 cores); that one (90 s more) .ci/run checks after the suite,
+  # to keep the suite near 10 minutes
   add_test(NAME ResultsAreCurrent
-           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/results.py --check --jobs 2)
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/results.py --check --jobs 2
+                   --skip engines)
   set_tests_properties(ResultsAreCurrent PROPERTIES
     TIMEOUT 900
     PROCESSORS 2

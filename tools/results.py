@@ -2,6 +2,7 @@
 """Measures the figures of docs/results.md and writes its generated blocks.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/results.py [--check] [--jobs N]
+                                                               [--only B,...] [--skip B,...]
 
 A block is the text between `<!-- generated: tools/results.py NAME -->` and
 `<!-- end generated -->`. NAME is one of the measurements below (the runs and studies of the
@@ -10,7 +11,9 @@ table under that heading of another generated page (paper_claims.md, validation.
 identify.md, physics_convergence.md), copied so that a figure has one source. The prose between
 the blocks holds no measured figure. Every run is deterministic, so the same code gives the
 same page, byte for byte, whatever --jobs is. --check writes nothing and exits 1 naming the
-stale blocks: ctest's ResultsAreCurrent.
+stale blocks. --only and --skip choose measured blocks by name (the copied tables go with every
+run but an --only one): ctest's ResultsAreCurrent checks all but `engines`, whose study takes
+half of the whole (90 s of 170 on 2 cores), and .ci/run checks `engines` after the suite.
 """
 import argparse
 import concurrent.futures
@@ -37,7 +40,9 @@ DISTURBANCES = [("push", "100 N, 0.2 s, +y"), ("wind", "random force, 3 N"),
                 ("command_delay", "1 period + 20 ms jitter"),
                 ("sensor_faults", "encoder slip 5 %, gyro drift"),
                 ("parameter_errors", "wheel radius +5 %")]
-STUDIES = ["firmware", "firmware_remedy", "wheel_radius", "engines"]
+# the blocks that read a study read nothing else; every other measured block reads single runs
+STUDY_OF_BLOCK = {"firmware": "firmware", "firmware_remedy": "firmware_remedy",
+                  "wheel_radius": "wheel_radius", "engines": "engines"}
 BLOCK = re.compile(r"(<!-- generated: tools/results.py ([^\n]*?) -->\n)(.*?)(<!-- end generated -->)",
                    re.S)
 
@@ -87,9 +92,11 @@ def table(header, rows):
 
 # ---- measuring --------------------------------------------------------------------------------
 
-def measure(jobs, work_dir):
-    """Every run and study the blocks read, keyed by what it is. Runs go on `jobs` threads (the
-    module runs C++ without the GIL); studies one after another, each on `jobs` threads."""
+def measure(jobs, work_dir, blocks):
+    """What the measured `blocks` read, keyed by what it is: the single runs when one of them
+    reads runs, and the studies they name. Runs go on `jobs` threads (the module runs C++ without
+    the GIL); studies one after another, each on `jobs` threads."""
+    measured = {}
     runs = {}
     for plant, scenario in PLANTS.items():
         for law in LAWS:
@@ -103,10 +110,11 @@ def measure(jobs, work_dir):
             runs["rate", law, rate] = (PLANTS["bullet"], {"controller.type": law, "physics_rate_hz": rate})
     for name, _ in DISTURBANCES:
         runs["disturbance", name] = (SCENARIOS / "disturbances" / f"{name}.yaml", {})
-    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = {k: pool.submit(twistbench.run, s, o) for k, (s, o) in runs.items()}
-        measured = {k: f.result() for k, f in futures.items()}
-    for name in STUDIES:
+    if any(b not in STUDY_OF_BLOCK for b in blocks):
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            futures = {k: pool.submit(twistbench.run, s, o) for k, (s, o) in runs.items()}
+            measured.update({k: f.result() for k, f in futures.items()})
+    for name in sorted({STUDY_OF_BLOCK[b] for b in blocks if b in STUDY_OF_BLOCK}):
         measured["study", name] = twistbench.batch(SCENARIOS / "studies" / f"{name}.yaml", jobs=jobs,
                                                    out=work_dir / name)
     return measured
@@ -355,20 +363,33 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--check", action="store_true")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", default="", help="comma-separated measured blocks: these alone")
+    ap.add_argument("--skip", default="", help="comma-separated measured blocks: all but these")
     a = ap.parse_args()
     text = DOC.read_text()
     names = [mt.group(2) for mt in BLOCK.finditer(text)]
-    unknown = [n for n in names if not n.startswith("table ") and n not in BLOCKS]
+    only = [n for n in a.only.split(",") if n]
+    skip = [n for n in a.skip.split(",") if n]
+    unknown = [n for n in names + only + skip if not n.startswith("table ") and n not in BLOCKS]
     if unknown:
         print(f"{DOC}: unknown block(s) {', '.join(unknown)}; known: table, {', '.join(BLOCKS)}",
               file=sys.stderr)
         return 2
+
+    def chosen(name):
+        if name.startswith("table "):
+            return not only
+        return (not only or name in only) and name not in skip
+
     with tempfile.TemporaryDirectory() as work:
-        measured = measure(a.jobs, pathlib.Path(work))
+        measured = measure(a.jobs, pathlib.Path(work),
+                           [n for n in names if chosen(n) and not n.startswith("table ")])
         stale = []
 
         def fill(mt):
             name = mt.group(2)
+            if not chosen(name):
+                return mt.group(0)
             body = copied_table(name[len("table "):]) if name.startswith("table ") else BLOCKS[name](measured)
             if body != mt.group(3):
                 stale.append(name)

@@ -59,6 +59,21 @@ TEST(WaypointPlannerTest, CheckPlannerInputNamesTheFirstProblem) {
   l = limits;
   l.leg_spacing_m = 1e-4;
   EXPECT_EQ(problem(fine, l), "leg_spacing_m");
+  // a positive limit below the floor (the fuzzer's denormal v_max gave a plan of infinite
+  // times), and the floor itself, which plans to finite times
+  l = limits;
+  l.v_max_mps = 4.2e-309;
+  EXPECT_EQ(problem(fine, l), "v_max_mps");
+  l = limits;
+  l.w_max_radps = 0.5 * kMinPlannerLimit;
+  EXPECT_EQ(problem(fine, l), "w_max_radps");
+  l = limits;
+  l.a_max_mps2 = kMinPlannerLimit;
+  l.v_max_mps = kMinPlannerLimit;
+  EXPECT_EQ(problem(fine, l), "");
+  const WaypointPlan slow = ComputeWaypointPlan(fine, l);
+  ASSERT_FALSE(slow.t_s.empty());
+  EXPECT_TRUE(std::isfinite(slow.t_s.back())) << slow.t_s.back();
   l = limits;
   l.ds_m = 1e-4;  // 6.8 m over 0.1 mm: 68,000 samples, a plan may have 500,000
   EXPECT_EQ(problem(fine, l), "");
