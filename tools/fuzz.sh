@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Runs every fuzz target (tests/fuzz/) with libFuzzer for $TWISTBENCH_FUZZ_SECONDS each (default
 # 60), under ASan and UBSan, starting from its seed corpus (the bundled files). Fails when a
-# target crashes, leaks, hangs past $TWISTBENCH_FUZZ_TIMEOUT_S (default 60 s: the largest study
-# the loader accepts, 100,000 runs, takes about 12 s to load in Release) on one input or
+# target crashes, leaks, hangs past $TWISTBENCH_FUZZ_TIMEOUT_S (default 180 s: the slowest input
+# the loader accepts takes that under the sanitizers; a planned path of 280,000 samples limited by
+# alpha_max took 14 s in Release and 68 s here, and the largest study, 100,000 runs, about 12 s
+# to load in Release) on one input or
 # goes past 2 GB: the input is kept in $build/fuzz-crashes/<target>/ and its path printed;
 # copy it into tests/fuzz/regressions/<target>/ once fixed.
 # Usage: tools/fuzz.sh [target...]   (default: all; the build folder is $TWISTBENCH_FUZZ_BUILD,
@@ -11,7 +13,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TWISTBENCH_FUZZ_BUILD:-$root/build-asan}"
 seconds="${TWISTBENCH_FUZZ_SECONDS:-60}"
-timeout_s="${TWISTBENCH_FUZZ_TIMEOUT_S:-60}"
+timeout_s="${TWISTBENCH_FUZZ_TIMEOUT_S:-180}"
 source "$root/tools/packages.sh"
 twistbench_install clang-14 libclang-rt-14-dev
 
