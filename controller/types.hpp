@@ -3,6 +3,7 @@
 /// SI units and radians throughout; frames: W is the world (ground) frame.
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "controller/schema_field.hpp"
@@ -76,26 +77,51 @@ void Pose2::Serialize(Archive& a) {
 /// Wraps an angle to (-pi, pi].
 inline double WrapAngle(double a_rad) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  // within (-pi, pi] std::remainder returns its argument exactly: the same bits, without its
+  // cost (it was 15 % of the kinematic robot's step)
+  if (a_rad > -std::numbers::pi && a_rad <= std::numbers::pi) return a_rad;
   double r = std::remainder(a_rad, kTwoPi);  // in [-pi, pi]
   if (r <= -std::numbers::pi) r += kTwoPi;
   return r;
 }
 
+/// The sine and cosine of the heading an arc ended at, for the next arc to start from: the same
+/// bits as computing them again, for one sincos a step instead of two.
+struct ArcCache {
+  double theta_rad = std::numeric_limits<double>::quiet_NaN();  ///< NaN: nothing cached
+  double sin = 0.0, cos = 0.0;
+};
+
 /// The unicycle of eq. (1) moved for dt at a held twist (v, w): exactly, along its arc (a line
 /// when w dt is below 1e-9 rad, by the second-order expansion of the arc, exact to ~1e-18).
-inline void MoveAlongArc(Pose2& pose, double v_mps, double w_radps, double dt_s) {
+/// `cache` holds the end heading's sine and cosine between calls on the same pose.
+inline void MoveAlongArc(Pose2& pose, double v_mps, double w_radps, double dt_s, ArcCache& cache) {
   const double th0 = pose.theta_rad;
   const double dth = w_radps * dt_s;
   if (std::abs(dth) < 1e-9) {
     const double thm = th0 + 0.5 * dth;
     pose.x_m += v_mps * dt_s * std::cos(thm);
     pose.y_m += v_mps * dt_s * std::sin(thm);
-  } else {
-    const double r = v_mps / w_radps;
-    pose.x_m += r * (std::sin(th0 + dth) - std::sin(th0));
-    pose.y_m += -r * (std::cos(th0 + dth) - std::cos(th0));
+    pose.theta_rad = WrapAngle(th0 + dth);
+    return;
   }
-  pose.theta_rad = WrapAngle(th0 + dth);
+  // the cache is bit-exact: it holds sin and cos of exactly th0, or it is not used
+  const bool cached = cache.theta_rad == th0;
+  const double s0 = cached ? cache.sin : std::sin(th0);
+  const double c0 = cached ? cache.cos : std::cos(th0);
+  const double th1 = th0 + dth;
+  const double s1 = std::sin(th1), c1 = std::cos(th1);
+  const double r = v_mps / w_radps;
+  pose.x_m += r * (s1 - s0);
+  pose.y_m += -r * (c1 - c0);
+  pose.theta_rad = WrapAngle(th1);
+  cache = {th1, s1, c1};  // a wrapped heading differs from th1 and misses next time
+}
+
+/// MoveAlongArc without a cache between calls.
+inline void MoveAlongArc(Pose2& pose, double v_mps, double w_radps, double dt_s) {
+  ArcCache none;
+  MoveAlongArc(pose, v_mps, w_radps, dt_s, none);
 }
 
 /// sign with sign(0) = 0 (the paper's switching functions need it).

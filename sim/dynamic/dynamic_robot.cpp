@@ -39,7 +39,7 @@ void DynamicRobot::Step(double dt_s) {
   const double v = 0.5 * (x0.v_mps + twist_.v_mps);
   const double w = 0.5 * (x0.w_radps + twist_.w_radps);
   const double dth = w * dt_s;
-  MoveAlongArc(pose_, v, w, dt_s);
+  MoveAlongArc(pose_, v, w, dt_s, arc_);
   heading_unwrapped_rad_ += dth;
   const WheelSpeeds mean = WheelSpeedsFromTwist({v, w}, geometry_);
   wheel_angle_rad_[0] += mean.right_radps * dt_s;

@@ -47,6 +47,7 @@ class DynamicRobot final : public RobotHardware, public SimulatedPlant {
   DriveGeometry geometry_;
   std::array<double, 6> theta_;
   Pose2 pose_;
+  ArcCache arc_;                            // the heading's sine and cosine, from the last step
   Twist2 command_;                          ///< (v_ref, w_ref) of the held wheel command
   Twist2 twist_;                            ///< the body's (v, w)
   double wheel_angle_rad_[2] = {0.0, 0.0};  // [right, left], for the encoder state

@@ -15,7 +15,7 @@ KinematicRobot::KinematicRobot(const DriveGeometry& geometry, const Pose2& initi
 void KinematicRobot::Step(double dt_s) {
   // exact integration of eq. (1) for a twist held over the step: an arc, or a line
   const double dth = twist_.w_radps * dt_s;
-  MoveAlongArc(pose_, twist_.v_mps, twist_.w_radps, dt_s);
+  MoveAlongArc(pose_, twist_.v_mps, twist_.w_radps, dt_s, arc_);
   heading_unwrapped_rad_ += dth;
   wheel_angle_rad_[0] += wheels_.right_radps * dt_s;
   wheel_angle_rad_[1] += wheels_.left_radps * dt_s;

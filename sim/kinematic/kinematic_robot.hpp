@@ -30,6 +30,7 @@ class KinematicRobot final : public RobotHardware, public SimulatedPlant {
  private:
   DriveGeometry geometry_;
   Pose2 pose_;
+  ArcCache arc_;                            // the heading's sine and cosine, from the last step
   WheelSpeeds wheels_;                      // held command = actual wheel speeds
   Twist2 twist_;                            // body twist of wheels_
   double wheel_angle_rad_[2] = {0.0, 0.0};  // [right, left], for the encoder state
