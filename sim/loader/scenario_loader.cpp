@@ -941,6 +941,8 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     }
   }
 
+  // a file that names no physics rate gets its backend's
+  if (top.Get("physics_rate_hz") == nullptr) out.physics_rate_hz = DefaultPhysicsRateHz(out);
   CheckPeriodIsWholeSteps(top, read, errors, out);
   CheckLockstepPeriod(top, read, errors, out);
   CheckMultisine(top, read, errors, out);

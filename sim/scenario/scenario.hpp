@@ -3,6 +3,7 @@
 /// LoadScenario() (sim/loader/scenario_loader.hpp) after full validation.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -655,7 +656,8 @@ struct OutputSpec {
   }
 };
 
-/// The physics step rate a scenario gets when it names none: the cheapest rate at which the
+/// The physics step rate a scenario on a physics engine gets when it names none (the kinematic
+/// robot's is DefaultPhysicsRateHz's): the cheapest rate at which the
 /// Bullet robot stays within the defaults' tolerance of its finest solve (3.5 mm RMS of the true
 /// position, every metric within 2 % or 1 mm), measured by tools/physics_convergence.py
 /// (docs/physics_convergence.md, docs/bullet.md); 1 kHz misses it.
@@ -705,11 +707,13 @@ struct Scenario {
                .rule = Rule::kIn,
                .lo = 1,
                .hi = 1e5,
-               .doc = "the default from the convergence study "
+               .doc = "the defaults from the convergence study "
                       "([physics_convergence.md](physics_convergence.md)); "
                       "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
                       "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
                       "time)",
+               .fallback = "2000; `kinematic`: the firmware's cycle, 200 on the Pioneer "
+                           "(2000 where `controller.period_s` is not a whole number of cycles)",
                .backends = schema::Backends::Simulated(),
                .refused_why = "a real robot keeps its own time"}));
     a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m",
@@ -769,6 +773,22 @@ struct Scenario {
     a.Visit(F(snapshots, {.key = "snapshots", .read_by = ReadBy::kOwnReader}));
   }
 };
+
+/// The physics rate a scenario gets when it names none, by its backend. The physics engines and
+/// the dynamic robot: kDefaultPhysicsRateHz. The kinematic robot integrates its arcs exactly and
+/// its wheels change only when the firmware's cycle does, so it steps at that cycle (200 Hz on
+/// the Pioneer) where the controller's period is a whole number of cycles, and at
+/// kDefaultPhysicsRateHz where it is not.
+inline double DefaultPhysicsRateHz(const Scenario& s) {
+  if (s.robot.backend != BackendType::kKinematic) return kDefaultPhysicsRateHz;
+  const double cycle_s = s.robot.firmware.limits.cycle_s;
+  if (!(cycle_s > 0.0)) return kDefaultPhysicsRateHz;
+  double rate_hz = 1.0 / cycle_s;
+  if (std::abs(rate_hz - std::round(rate_hz)) <= 1e-9 * rate_hz) rate_hz = std::round(rate_hz);
+  const double cycles = s.controller.period_s * rate_hz;
+  const bool whole = cycles >= 1.0 - 1e-9 && std::abs(cycles - std::round(cycles)) <= 1e-9 * cycles;
+  return whole && rate_hz >= 1.0 ? rate_hz : kDefaultPhysicsRateHz;
+}
 
 /// Builds the reference trajectory of a loaded scenario.
 std::unique_ptr<Reference> MakeReference(const ReferenceSpec& spec);

@@ -125,7 +125,7 @@ TEST(ScenarioLoaderTest, AppliesStructDefaults) {
   const ControllerConfig controller;
   const PlannerLimits limits;
   EXPECT_EQ(s.seed, defaults.seed);
-  EXPECT_EQ(s.physics_rate_hz, defaults.physics_rate_hz);
+  EXPECT_EQ(s.physics_rate_hz, 200.0);  // the kinematic robot's: the firmware's 5 ms cycle
   EXPECT_EQ(s.divergence_Lh_e_m, defaults.divergence_Lh_e_m);
   EXPECT_EQ(s.robot.initial_pose.x_m, 0.0);
   EXPECT_EQ(s.robot.initial_pose.theta_rad, 0.0);
@@ -304,6 +304,29 @@ TEST(ScenarioLoaderTest, PeriodMustBeWholeNumberOfPhysicsSteps) {
                    "1/physics_rate_hz = 0.0005 s (got 0.10025)")});
   // the default step count, 200, is accepted
   EXPECT_TRUE(Load(WithController("  period_s: 0.1\n")).errors.empty());
+}
+
+// a file that names no physics rate gets its backend's: the firmware's cycle on the kinematic
+// robot, whose arcs are exact between the cycle's changes of the wheel speeds; 2 kHz on the
+// others, and on the kinematic robot where the period is not a whole number of cycles
+TEST(ScenarioLoaderTest, PhysicsRateDefaultsByBackend) {
+  const auto rate = [](const std::vector<std::string>& overrides) {
+    const LoadResult r = Load(WithController("  period_s: 0.1\n"), overrides);
+    EXPECT_TRUE(r.errors.empty()) << r.errors.front().Format();
+    return r.scenario ? r.scenario->physics_rate_hz : 0.0;
+  };
+  EXPECT_EQ(rate({}), 200.0);
+  EXPECT_EQ(rate({"robot.backend=dynamic"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"robot.backend=bullet"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"robot.backend=mujoco"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"controller.period_s=0.0025"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"controller.period_s=0.005"}), 200.0);
+  EXPECT_EQ(rate({"physics_rate_hz=1000"}), 1000.0);
+  // the run's record states the rate the run used
+  const LoadResult r = Load(WithController(""));
+  ASSERT_TRUE(r.scenario);
+  EXPECT_NE(r.effective_yaml.find("\nphysics_rate_hz: 200\n"), std::string::npos)
+      << r.effective_yaml;
 }
 
 TEST(ScenarioLoaderTest, DuplicateKey) {
