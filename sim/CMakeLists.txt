@@ -44,7 +44,7 @@ target_link_libraries(twistbench_sim_firmware PUBLIC twistbench::sim_hal
 # docs/scenario.md; SOURCES are its files but backend.cpp, which is added; LINK is what
 # target_link_libraries takes, in its keyword form (PUBLIC, PRIVATE).
 function(twistbench_add_backend name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "DOC" "WORDS;SOURCES;LINK")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "DOC;RATE_HZ" "WORDS;SOURCES;LINK")
   twistbench_entry_name(${name} "${CMAKE_CURRENT_SOURCE_DIR} (a backend)" camel)
   if(name MATCHES "^(simulated|engine)$")
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: a backend is not named ${name}, a word "
@@ -62,6 +62,17 @@ function(twistbench_add_backend name)
   if(NOT arg_DOC OR arg_DOC MATCHES "[\"\\\\]")
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: a DOC without quotes or backslashes")
   endif()
+  # RATE_HZ: the physics rate a scenario gets when it names none (the convergence study's
+  # cheapest within the defaults' tolerance), or `firmware`: the model's firmware cycle (a plant
+  # whose steps are exact between the cycle's changes); none: kDefaultPhysicsRateHz
+  if(NOT arg_RATE_HZ)
+    set(arg_RATE_HZ kDefaultPhysicsRateHz)
+  elseif(arg_RATE_HZ STREQUAL "firmware")
+    set(arg_RATE_HZ 0)
+  elseif(NOT arg_RATE_HZ MATCHES "^[1-9][0-9]*$")
+    message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: RATE_HZ is a whole number "
+            "of Hz or `firmware` (got ${arg_RATE_HZ})")
+  endif()
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp)
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name} needs its config.cpp "
             "(${camel}ConfigOf: its own config from the scenario)")
@@ -76,6 +87,7 @@ function(twistbench_add_backend name)
                ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp)
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS "${arg_WORDS}")
   set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC "${arg_DOC}")
+  set_property(GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_RATE_HZ "${arg_RATE_HZ}")
 endfunction()
 
 file(GLOB TWISTBENCH_BACKEND_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/backend.cpp)
@@ -95,6 +107,7 @@ set(TWISTBENCH_BACKEND_LIBRARIES "")
 foreach(name IN LISTS TWISTBENCH_BACKENDS)
   get_property(words GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_WORDS)
   get_property(doc GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_DOC)
+  get_property(rate_hz GLOBAL PROPERTY TWISTBENCH_BACKEND_${name}_RATE_HZ)
   twistbench_entry_name(${name} "sim/${name}" camel)
   set(simulated false)
   set(engine false)
@@ -106,7 +119,7 @@ foreach(name IN LISTS TWISTBENCH_BACKENDS)
   endif()
   string(APPEND TWISTBENCH_BACKEND_ENUM "  k${camel},  ///< sim/${name}/\n")
   string(APPEND TWISTBENCH_BACKEND_ROWS
-         "    {BackendType::k${camel}, \"${name}\", ${simulated}, ${engine},\n     \"${doc}\"},\n")
+         "    {BackendType::k${camel}, \"${name}\", ${simulated}, ${engine}, ${rate_hz},\n     \"${doc}\"},\n")
   if(TWISTBENCH_BACKEND_CHOICES)
     string(APPEND TWISTBENCH_BACKEND_CHOICES " | ")
     string(APPEND TWISTBENCH_BACKEND_DOC "; ")

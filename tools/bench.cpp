@@ -36,8 +36,8 @@ std::string PaperScenarioPath() {
 }
 
 // the bundled paper scenario on a backend ("" keeps the file's, the kinematic robot), at a
-// physics rate (0 keeps the file's: the default, tb::kDefaultPhysicsRateHz); loaded once per
-// combination
+// physics rate (0 keeps the file's: the backend's default, tb::DefaultPhysicsRateHz); loaded once
+// per combination
 const tb::Scenario& PaperScenario(const std::string& backend = "", int rate_hz = 0) {
   static std::map<std::pair<std::string, int>, tb::Scenario> loaded;  // cases run one at a time
   const auto key = std::make_pair(backend, rate_hz);
@@ -229,13 +229,14 @@ void BM_ProcessRunKinematic(benchmark::State& state) {
 BENCHMARK(BM_ProcessRunKinematic)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // the whole paper_path run on the Bullet robot (closed loop, odometry feedback, no file output)
-// at a physics rate: its cost per physics step sets against BM_BulletRawStep, and the rates'
-// accuracy is in docs/physics_convergence.md
+// at a physics rate (rate_hz:0, the backend's default): its cost per physics step sets against
+// BM_BulletRawStep, and the rates' accuracy is in docs/physics_convergence.md
 void BM_PaperPathBulletRun(benchmark::State& state) {
   RunWholeScenario(state, PaperScenario("bullet", static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_PaperPathBulletRun)
     ->ArgName("rate_hz")
+    ->Arg(0)
     ->Arg(500)
     ->Arg(1000)
     ->Arg(2000)

@@ -21,7 +21,7 @@ import numpy as np
 import twistbench
 from doc_output import write_or_check
 
-from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT, default_rate_hz
+from physics_manoeuvres import MANOEUVRES as VALIDATION, OVERRIDES, ROOT
 
 DOC = ROOT / "docs" / "validation.md"
 BEGIN, END = "<!-- cross-engine: begin (tools/cross_engine.py) -->", "<!-- cross-engine: end -->"
@@ -29,7 +29,9 @@ BEGIN, END = "<!-- cross-engine: begin (tools/cross_engine.py) -->", "<!-- cross
 MANOEUVRES = dict(VALIDATION, payload=ROOT / "scenarios" / "disturbances" / "payload.yaml",
                   ramp=ROOT / "scenarios" / "disturbances" / "ramp.yaml")
 ENGINES = ["bullet", "mujoco"]
-RATE, FINE = default_rate_hz(), 4000  # the default rate; the convergence study's finest
+# both engines at one rate, so that a difference is in what they simulate: MuJoCo's default
+# (Bullet's, 1600 Hz, is coarser); and at 4 kHz, where each one's numerical error is measured
+RATE, FINE = 2000, 4000
 METRICS = [("rms_Lh_e_m", "RMS Lh_e [mm]", 1000), ("max_Lh_e_m", "max Lh_e [mm]", 1000),
            ("rms_phi_e_rad", "RMS phi_e [mrad]", 1000), ("tv_w_cmd_radps_per_s", "TV w_cmd [rad/s per s]", 1)]
 # The engines agree when their true paths are within 5 mm RMS of each other and every metric
@@ -74,7 +76,8 @@ def section(results):
           "Written by `tools/cross_engine.py` (`PYTHONPATH=build/python /usr/bin/python3 "
           "tools/cross_engine.py`; the ctest `CrossEngineIsCurrent` fails when this section is "
           "stale). Each manoeuvre runs on both engines from the same model file, with the real "
-          f"firmware and the paper's STSMC on odometry, at the default {RATE} Hz; and at {FINE} Hz "
+          f"firmware and the paper's STSMC on odometry, at {RATE} Hz (MuJoCo's default; Bullet's is "
+          f"1600 Hz: [physics_convergence.md](physics_convergence.md)); and at {FINE} Hz "
           f"on each engine, whose difference from the {RATE} Hz run is that engine's numerical "
           "error.", "",
           f"Tolerance: the true positions within {TOL_POSE_M * 1000:g} mm RMS of each other and "

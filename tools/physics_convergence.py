@@ -1,16 +1,16 @@
 #!/usr/bin/python3
-"""How fine must the Bullet robot's physics be? Runs the validation manoeuvres at physics rates
-500 .. 4000 Hz and 4, 10 and 20 solver iterations, compares each with the finest setting
-(4000 Hz, 20 iterations), and writes docs/physics_convergence.md and its plot.
+"""How fine must each robot's physics be? Runs the validation manoeuvres on every backend at its
+physics rates (and on Bullet at 4, 10 and 20 solver iterations), compares each with the backend's
+finest setting, and writes docs/physics_convergence.md and its plot.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/physics_convergence.py [--jobs 2]
+        [--backends bullet,mujoco,dynamic,kinematic]
         [--out docs/physics_convergence.md] [--plot docs/images/physics_convergence.png]
 
-250 Hz is not in the study: the gyro samples at 100 Hz, and the physics rate must be a whole
-multiple of it. Accuracy is the difference from the finest setting, period by period: the true
-pose (position and heading), the odometry's pose, and the metrics. Cost is the wall time per
-simulated second of one run, on one core each (--jobs runs at a time), measured in this run:
-the machine is shared, so the ratios between settings mean more than the absolute figures.
+Accuracy is the difference from the finest setting, period by period: the true pose (position
+and heading), the odometry's pose, and the metrics. Cost is the wall time per simulated second of
+one run, on one core each (--jobs runs at a time), measured in this run: the machine is shared,
+so the ratios between settings mean more than the absolute figures.
 """
 import argparse
 import concurrent.futures
@@ -23,13 +23,29 @@ import numpy as np
 
 import twistbench
 
-from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT, default_rate_hz
+from physics_manoeuvres import MANOEUVRES, OVERRIDES, ROOT
 from doc_output import write_atomically
 
-RATES = [500, 1000, 2000, 4000]
-ITERATIONS = [4, 10, 20]
-FINEST = (4000, 20)
-DEFAULT = (default_rate_hz(), 10)  # the model's: the default rate, 10 solver iterations
+# each backend's settings: physics rates, and for Bullet its solver iterations (None: the
+# backend has no such setting), each rate a whole number of the firmware's 5 ms cycles (at
+# 500 Hz it is 2.5 steps, which the firmware rounds to 3: a 6 ms cycle, so that row measures a
+# different firmware as well as a coarser step); `extra` adds single settings between the grid's
+# rates, where the cheapest within the defaults' tolerance may lie. The finest is what the others
+# are compared with. MuJoCo's finest is 8 kHz: its contact stiffens with the step, and against
+# 4 kHz a 2 kHz push looks closer than it is. The kinematic and dynamic robots start at the
+# firmware's 200 Hz cycle.
+BACKENDS = {
+    "bullet": {"rates": [500, 1000, 2000, 4000], "iterations": [4, 10, 20], "extra": [(1200, 10), (1400, 10), (1600, 10)],
+               "finest": (4000, 20)},
+    "mujoco": {"rates": [500, 1000, 2000, 3000, 4000, 8000], "iterations": [None], "extra": [],
+               "finest": (8000, None)},
+    "dynamic": {"rates": [200, 500, 1000, 2000, 4000], "iterations": [None], "extra": [],
+                "finest": (4000, None)},
+    "kinematic": {"rates": [200, 1000, 2000, 4000], "iterations": [None], "extra": [],
+                  "finest": (4000, None)},
+}
+NAMES = {"bullet": "Bullet", "mujoco": "MuJoCo", "dynamic": "Dynamic", "kinematic": "Kinematic"}
+BULLET_ITERATIONS = 10  # robot.bullet.solver_iterations' default
 METRICS = ["rms_Lh_e_m", "max_Lh_e_m", "rms_phi_e_rad", "tv_w_cmd_radps_per_s"]
 # the tolerance a setting must keep against the finest one: 1 mm RMS of the true position (a
 # twentieth of the paper-path tracking error, 17 mm) and, on each metric above, 1 % or an
@@ -38,7 +54,7 @@ METRICS = ["rms_Lh_e_m", "max_Lh_e_m", "rms_phi_e_rad", "tv_w_cmd_radps_per_s"]
 TOL_POSE_M, TOL_METRIC = 1e-3, 0.01
 FLOORS = {"rms_Lh_e_m": 5e-4, "max_Lh_e_m": 5e-4, "rms_phi_e_rad": 1e-3, "tv_w_cmd_radps_per_s": 5e-3}
 # the defaults' tolerance, what a study needs: 3.5 mm RMS of the true position (a fifth of the
-# paper path's 17 mm tracking error, and under the 6.1 mm that separates the closest two laws in
+# paper path's 17 mm tracking error, and under the 5.9 mm that separates the closest two laws in
 # the tables of docs/results.md, stsmc and smc_bl on the Bullet robot, so that no comparison of laws turns
 # on it) and each metric within 2 % or 1 mm, 2 mrad, 0.01 rad/s per s. The cheapest setting
 # within it is what the default should be (docs/bullet.md says where it stands)
@@ -46,13 +62,43 @@ TOL_STUDY_POSE_M, TOL_STUDY_METRIC = 3.5e-3, 0.02
 STUDY_FLOORS = {"rms_Lh_e_m": 1e-3, "max_Lh_e_m": 1e-3, "rms_phi_e_rad": 2e-3, "tv_w_cmd_radps_per_s": 1e-2}
 
 
-def one(manoeuvre, rate, iterations):
+def settings(backend):
+    b = BACKENDS[backend]
+    return sorted([(rate, its) for rate in b["rates"] for its in b["iterations"]] + b["extra"])
+
+
+def overrides_of(backend, manoeuvre, rate, iterations):
+    o = {"robot.backend": backend}
+    if rate is not None:
+        o["physics_rate_hz"] = rate
+    if iterations is not None:
+        o["robot.bullet.solver_iterations"] = iterations
+    o.update(OVERRIDES.get(manoeuvre, {}))
+    return o
+
+
+def default_of(backend):
+    """The backend's default setting: the rate the loader gives a file that names none."""
+    sc = twistbench.load_scenario(str(MANOEUVRES["spin"]), {"robot.backend": backend})
+    rate = int(round(sc.physics_rate_hz))
+    return rate, (BULLET_ITERATIONS if backend == "bullet" else None)
+
+
+def accepted(backend, manoeuvre):
+    """The manoeuvres a backend can run: the kinematic and dynamic robots take no forces and
+    no terrain, and the loader refuses them."""
+    try:
+        twistbench.load_scenario(str(MANOEUVRES[manoeuvre]), overrides_of(backend, manoeuvre, None, None))
+        return True
+    except twistbench.ScenarioError:  # the loader's refusal: the backend cannot honour the manoeuvre's keys
+        return False
+
+
+def one(backend, manoeuvre, rate, iterations):
     started = time.perf_counter()
-    overrides = {"physics_rate_hz": rate, "robot.bullet.solver_iterations": iterations}
-    overrides.update(OVERRIDES.get(manoeuvre, {}))
-    r = twistbench.run(MANOEUVRES[manoeuvre], overrides)
+    r = twistbench.run(MANOEUVRES[manoeuvre], overrides_of(backend, manoeuvre, rate, iterations))
     wall = time.perf_counter() - started
-    return manoeuvre, rate, iterations, r, wall
+    return backend, manoeuvre, rate, iterations, r, wall
 
 
 def compare(r, ref):
@@ -74,54 +120,72 @@ def compare(r, ref):
             "same_status": r.status == ref.status}
 
 
+def within_study(c):
+    """One manoeuvre within the defaults' tolerance."""
+    return c["pose_rms"] <= TOL_STUDY_POSE_M and c["metrics_within_study"] and c["same_status"]
+
+
+def label(rate, its):
+    return f"{rate} Hz" + ("" if its is None else f", {its} iterations")
+
+
+def summarise(backend, manoeuvres, rows):
+    """Per setting of a backend: the worst over its manoeuvres, and the mean cost."""
+    out = []
+    for rate, its in settings(backend):
+        cs = [rows[backend, m, rate, its] for m in manoeuvres]
+        worst_pose = max(c["pose_rms"] for c in cs)
+        same = all(c["same_status"] for c in cs)
+        out.append({
+            "rate": rate, "its": its, "pose": worst_pose, "pose_max": max(c["pose_max"] for c in cs),
+            "odom": max(c["odom_rms"] for c in cs), "metric": max(c["metric_max"] for c in cs),
+            "cost": sum(c["wall_per_sim_s"] for c in cs) / len(cs),
+            "within": worst_pose <= TOL_POSE_M and all(c["metrics_within"] for c in cs) and same,
+            "study": (worst_pose <= TOL_STUDY_POSE_M and all(c["metrics_within_study"] for c in cs)
+                      and same)})
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--backends", default=",".join(BACKENDS),
+                    help="comma-separated, of " + ", ".join(BACKENDS))
     ap.add_argument("--out", default=str(ROOT / "docs" / "physics_convergence.md"))
     ap.add_argument("--plot", default=str(ROOT / "docs" / "images" / "physics_convergence.png"))
     a = ap.parse_args()
+    backends = [b for b in a.backends.split(",") if b]
+    for b in backends:
+        if b not in BACKENDS:
+            raise SystemExit(f"--backends: no backend {b!r} (of {', '.join(BACKENDS)})")
 
-    jobs = [(m, rate, its) for m in MANOEUVRES for rate in RATES for its in ITERATIONS]
+    runs = {b: [m for m in MANOEUVRES if accepted(b, m)] for b in backends}
+    defaults = {b: default_of(b) for b in backends}
+    jobs = [(b, m, rate, its) for b in backends for m in runs[b] for rate, its in settings(b)]
     results = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        for m, rate, its, r, wall in pool.map(lambda j: one(*j), jobs):
-            results[m, rate, its] = (r, wall)
-            print(f"{m} {rate} Hz {its} it: {r.status}, {wall:.2f} s", file=sys.stderr)
+        for b, m, rate, its, r, wall in pool.map(lambda j: one(*j), jobs):
+            results[b, m, rate, its] = (r, wall)
+            print(f"{b} {m} {label(rate, its)}: {r.status}, {wall:.2f} s", file=sys.stderr)
 
     rows = {}
-    for (m, rate, its), (r, _) in results.items():
-        ref = results[(m,) + FINEST][0]
-        rows[m, rate, its] = compare(r, ref)
-    durations = {m: results[(m,) + FINEST][0].log["t_s"][-1] for m in MANOEUVRES}
-    for (m, rate, its), c in rows.items():
-        c["wall_per_sim_s"] = results[m, rate, its][1] / durations[m]
+    for (b, m, rate, its), (r, wall) in results.items():
+        ref = results[(b, m) + BACKENDS[b]["finest"]][0]
+        rows[b, m, rate, its] = compare(r, ref)
+        rows[b, m, rate, its]["wall_per_sim_s"] = wall / ref.log["t_s"][-1]
+    per_setting = {b: summarise(b, runs[b], rows) for b in backends}
 
-    # per setting: the worst over the manoeuvres, and the mean cost
-    setting_rows = []
-    for rate in RATES:
-        for its in ITERATIONS:
-            cs = [rows[m, rate, its] for m in MANOEUVRES]
-            worst_pose = max(c["pose_rms"] for c in cs)
-            worst_metric = max(c["metric_max"] for c in cs)
-            cost = sum(rows[m, rate, its]["wall_per_sim_s"] for m in MANOEUVRES) / len(MANOEUVRES)
-            same = all(c["same_status"] for c in cs)
-            within = worst_pose <= TOL_POSE_M and all(c["metrics_within"] for c in cs) and same
-            study = (worst_pose <= TOL_STUDY_POSE_M and
-                     all(c["metrics_within_study"] for c in cs) and same)
-            setting_rows.append((rate, its, worst_pose, max(c["pose_max"] for c in cs),
-                                 max(c["odom_rms"] for c in cs), worst_metric, cost, within, study))
-    default_cost = next(r[6] for r in setting_rows if (r[0], r[1]) == DEFAULT)
-    cheapest = min((r for r in setting_rows if r[7]), key=lambda r: r[6], default=None)
-    cheapest_study = min((r for r in setting_rows if r[8]), key=lambda r: r[6], default=None)
-
-    md = ["# Physics convergence: how fine the Bullet robot must be solved", "",
+    md = ["# Physics convergence: how fine each robot must be solved", "",
           "Written by `tools/physics_convergence.py` (`PYTHONPATH=build/python /usr/bin/python3 "
           "tools/physics_convergence.py`); the numbers are one run on this project's 2-core "
-          "shared machine. Every setting of the physics rate (`physics_rate_hz`) and the solver "
-          "iterations (`robot.bullet.solver_iterations`) runs the six manoeuvres below with the "
-          "paper's STSMC behind the real firmware, and is compared period by period with the "
-          "finest setting, 4000 Hz and 20 iterations.", "",
-          "Manoeuvres: " + ", ".join(f"`{m}` (`{p.relative_to(ROOT)}`)" for m, p in MANOEUVRES.items()) + ".", "",
+          "shared machine. On each backend, every setting of the physics rate (`physics_rate_hz`), "
+          "and on Bullet of the solver iterations (`robot.bullet.solver_iterations`), runs the "
+          "manoeuvres below with the paper's STSMC behind the real firmware, and is compared "
+          "period by period with the backend's finest setting: "
+          + "; ".join(f"{NAMES[b]} {label(*BACKENDS[b]['finest'])}" for b in backends) + ".", "",
+          "Manoeuvres: " + ", ".join(f"`{m}` (`{p.relative_to(ROOT)}`)" for m, p in MANOEUVRES.items())
+          + ". The kinematic and dynamic robots take no forces and no terrain, so they run the first "
+          "four.", "",
           f"Tolerance: {TOL_POSE_M * 1000:g} mm RMS of the true position (a twentieth of the "
           f"paper path's 17 mm tracking error) and, on each of "
           + ", ".join(f"`{m}`" for m in METRICS) + f", {TOL_METRIC:.0%} or an absolute floor "
@@ -129,44 +193,67 @@ def main():
           "manoeuvre, with the same status. `friction_patch` runs at friction 0.02: the bundled "
           "0.2 never limits the traction behind the firmware's ramps.", "",
           f"The defaults' tolerance, what a study needs: {TOL_STUDY_POSE_M * 1000:g} mm RMS of the "
-          "true position (a fifth of the paper path's tracking error, and under the 6.1 mm that "
-          "separates the closest two laws in the tables of [results.md](results.md), so that no comparison of laws "
-          f"turns on it) and each metric within {TOL_STUDY_METRIC:.0%} or 1 mm, 2 mrad, 0.01 rad/s "
-          "per s. The cheapest setting within it is what the default should be "
-          "([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be) says where the "
-          "default stands).", "",
-          "## Per setting: the worst manoeuvre", "",
-          "| rate [Hz] | iterations | true position RMS [mm] | true position max [mm] | odometry RMS [mm] | worst relative metric difference | wall per simulated s [ms] | cost against the default | within 1 mm | within the defaults' tolerance |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
-    for rate, its, pose, pose_max, odom, metric, cost, within, study in setting_rows:
-        md.append(f"| {rate} | {its} | {pose * 1000:.3f} | {pose_max * 1000:.3f} | {odom * 1000:.3f} | "
-                  f"{metric:.2%} | {cost * 1000:.2f} | {cost / default_cost:.2f} | {'yes' if within else 'no'} | "
-                  f"{'yes' if study else 'no'} |")
-    md += ["", f"## Per manoeuvre: the default ({DEFAULT[0]} Hz, {DEFAULT[1]} iterations) against the finest", "",
-           "| manoeuvre | status | true position RMS [mm] | max [mm] | heading max [mrad] | odometry RMS [mm] | worst metric difference |",
-           "|---|---|---|---|---|---|---|"]
-    for m in MANOEUVRES:
-        c = rows[(m,) + DEFAULT]
-        md.append(f"| {m} | {c['status']} | {c['pose_rms'] * 1000:.3f} | {c['pose_max'] * 1000:.3f} | "
-                  f"{c['heading_max'] * 1000:.2f} | {c['odom_rms'] * 1000:.3f} | {c['metric_max']:.2%} |")
-    md += ["", "## What it says", ""]
-    if cheapest is None:
-        md.append("No setting but the finest keeps the tolerance on every manoeuvre.")
-    else:
-        md.append(f"The cheapest setting within 1 mm is {cheapest[0]} Hz with {cheapest[1]} "
-                  f"iterations, at {cheapest[6] / default_cost:.2f} times the default's cost "
-                  f"(worst RMS position difference {cheapest[2] * 1000:.3f} mm).")
-    if cheapest_study is not None:
-        md.append(f"The cheapest setting within the defaults' tolerance is {cheapest_study[0]} Hz "
-                  f"with {cheapest_study[1]} iterations (worst RMS position difference "
-                  f"{cheapest_study[2] * 1000:.3f} mm)"
-                  + (": the default." if (cheapest_study[0], cheapest_study[1]) == DEFAULT else
-                     f", at {cheapest_study[6] / default_cost:.2f} times the default's cost: the "
-                     "defaults should move to it."))
-    d = next(r for r in setting_rows if (r[0], r[1]) == DEFAULT)
-    md.append(f"The default ({DEFAULT[0]} Hz, {DEFAULT[1]} iterations) is {'within' if d[7] else 'outside'} 1 mm "
-              f"and {'within' if d[8] else 'outside'} the defaults' tolerance: worst RMS position "
-              f"difference {d[2] * 1000:.3f} mm.")
+          "true position (a fifth of the paper path's tracking error, and under the 5.9 mm that "
+          "separates the closest two laws in the tables of [results.md](results.md), so that no "
+          f"comparison of laws turns on it) and each metric within {TOL_STUDY_METRIC:.0%} or 1 mm, "
+          "2 mrad, 0.01 rad/s per s. The cheapest setting within it is what a backend's default "
+          "should be ([bullet.md](bullet.md#convergence-how-fine-the-physics-must-be) says where "
+          "Bullet's stands).", "",
+          "## Each backend's default", "",
+          "| backend | default | worst true position RMS at the default [mm] | within the defaults' tolerance | cheapest setting within it | its cost against the default | wall per simulated s at the default [ms] |",
+          "|---|---|---|---|---|---|---|"]
+    verdicts = []
+    for b in backends:
+        d = next(r for r in per_setting[b] if (r["rate"], r["its"]) == defaults[b])
+        cheapest = min((r for r in per_setting[b] if r["study"]), key=lambda r: r["cost"], default=None)
+        # a setting within 5 % of the default's cost is the same cost on this machine: the default
+        # stands for it
+        same_cost = cheapest is not None and cheapest["cost"] >= 0.95 * d["cost"]
+        if same_cost and d["study"]:
+            cheapest = d
+        md.append(f"| {b} | {label(*defaults[b])} | {d['pose'] * 1000:.3f} | {'yes' if d['study'] else 'no'} | "
+                  + (f"{label(cheapest['rate'], cheapest['its'])} | {cheapest['cost'] / d['cost']:.2f}"
+                     if cheapest else "none but the finest | -")
+                  + f" | {d['cost'] * 1000:.2f} |")
+        if not d["study"]:
+            out = [m for m in runs[b] if not within_study(rows[(b, m) + defaults[b]])]
+            by_rate = "; ".join(
+                f"`{m}`: " + ", ".join(f"{rows[b, m, rate, its]['pose_rms'] * 1000:.1f} mm at {rate} Hz"
+                                       for rate, its in settings(b) if (rate, its) != BACKENDS[b]["finest"])
+                for m in out)
+            verdicts.append(f"{NAMES[b]}'s default ({label(*defaults[b])}) is outside the defaults' "
+                            f"tolerance on {', '.join(f'`{m}`' for m in out)}: worst RMS position "
+                            f"difference {d['pose'] * 1000:.3f} mm. From the finest setting, by rate: "
+                            f"{by_rate}.")
+        elif cheapest and (cheapest["rate"], cheapest["its"]) != defaults[b] and not same_cost:
+            verdicts.append(f"{NAMES[b]}'s default ({label(*defaults[b])}) is within the defaults' "
+                            f"tolerance, but {label(cheapest['rate'], cheapest['its'])} is too, at "
+                            f"{cheapest['cost'] / d['cost']:.2f} times its cost.")
+        else:
+            verdicts.append(f"{NAMES[b]}'s default ({label(*defaults[b])}) is the cheapest setting "
+                            f"within the defaults' tolerance (worst RMS position difference "
+                            f"{d['pose'] * 1000:.3f} mm).")
+    md += ["", "## What it says", ""] + verdicts
+    for b in backends:
+        fin = BACKENDS[b]["finest"]
+        has_its = BACKENDS[b]["iterations"] != [None]
+        md += ["", f"## {NAMES[b]}: per setting, the worst manoeuvre", "",
+               "| rate [Hz] | " + ("iterations | " if has_its else "")
+               + "true position RMS [mm] | true position max [mm] | odometry RMS [mm] | worst relative metric difference | wall per simulated s [ms] | cost against the default | within 1 mm | within the defaults' tolerance |",
+               "|---|" + ("---|" if has_its else "") + "---|---|---|---|---|---|---|---|"]
+        dcost = next(r["cost"] for r in per_setting[b] if (r["rate"], r["its"]) == defaults[b])
+        for r in per_setting[b]:
+            md.append(f"| {r['rate']} | " + (f"{r['its']} | " if has_its else "")
+                      + f"{r['pose'] * 1000:.3f} | {r['pose_max'] * 1000:.3f} | {r['odom'] * 1000:.3f} | "
+                      f"{r['metric']:.2%} | {r['cost'] * 1000:.2f} | {r['cost'] / dcost:.2f} | "
+                      f"{'yes' if r['within'] else 'no'} | {'yes' if r['study'] else 'no'} |")
+        md += ["", f"## {NAMES[b]}: per manoeuvre, the default ({label(*defaults[b])}) against {label(*fin)}", "",
+               "| manoeuvre | status | true position RMS [mm] | max [mm] | heading max [mrad] | odometry RMS [mm] | worst metric difference |",
+               "|---|---|---|---|---|---|---|"]
+        for m in runs[b]:
+            c = rows[(b, m) + defaults[b]]
+            md.append(f"| {m} | {c['status']} | {c['pose_rms'] * 1000:.3f} | {c['pose_max'] * 1000:.3f} | "
+                      f"{c['heading_max'] * 1000:.2f} | {c['odom_rms'] * 1000:.3f} | {c['metric_max']:.2%} |")
     md += ["", f"![accuracy against cost](images/{pathlib.Path(a.plot).name})", ""]
     out = pathlib.Path(a.out)
     write_atomically(out, "\n".join(md))
@@ -175,19 +262,23 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    markers = {4: "s", 10: "o", 20: "^"}
-    for its in ITERATIONS:
-        pts = [(r[6] * 1000, max(r[2] * 1000, 1e-6), r[0]) for r in setting_rows if r[1] == its and (r[0], r[1]) != FINEST]
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=markers[its], label=f"{its} iterations")
-        for x, y, rate in pts:
-            ax.annotate(f"{rate} Hz", (x, y), xytext=(4, 4), textcoords="offset points", fontsize=7)
+    markers = {4: "s", 10: "o", 20: "^", None: "D"}
+    for b in backends:
+        for its in BACKENDS[b]["iterations"]:
+            pts = [(r["cost"] * 1000, max(r["pose"] * 1000, 1e-6), r["rate"]) for r in per_setting[b]
+                   if r["its"] == its and (r["rate"], r["its"]) != BACKENDS[b]["finest"]]
+            name = NAMES[b] + ("" if its is None else f", {its} iterations")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=markers[its], label=name)
+            for x, y, rate in pts:
+                ax.annotate(f"{rate} Hz", (x, y), xytext=(4, 4), textcoords="offset points", fontsize=7)
     ax.axhline(TOL_POSE_M * 1000, color="tab:red", lw=0.8, ls="--", label="tolerance (1 mm)")
+    ax.axhline(TOL_STUDY_POSE_M * 1000, color="tab:red", lw=0.8, ls=":", label="defaults' tolerance (3.5 mm)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("wall time per simulated second [ms] (mean over the manoeuvres)")
-    ax.set_ylabel("worst RMS position difference [mm]\nfrom 4000 Hz, 20 iterations")
+    ax.set_ylabel("worst RMS position difference [mm]\nfrom the backend's finest setting")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     plot = pathlib.Path(a.plot)
     tmp = plot.with_name("." + plot.name + ".tmp.png")
     fig.savefig(tmp, dpi=110, bbox_inches="tight")

@@ -17,9 +17,3 @@ MANOEUVRES = {
 # which is what the studies must see
 OVERRIDES = {"friction_patch": {"disturbances[0].friction": 0.02, "disturbances[0].lateral_friction": 0.02}}
 
-
-def default_rate_hz():
-    """The physics rate a scenario gets when it names none (sim/scenario/scenario.hpp,
-    kDefaultPhysicsRateHz): read from a bundled manoeuvre, which names none."""
-    import twistbench
-    return int(round(twistbench.load_scenario(str(MANOEUVRES["spin"])).physics_rate_hz))

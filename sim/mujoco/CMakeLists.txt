@@ -2,6 +2,7 @@
 # same model file; MuJoCo stays private to this target
 twistbench_add_backend(mujoco
   WORDS simulated engine
+  RATE_HZ 2000
   DOC "the same Pioneer in MuJoCo ([mujoco.md](mujoco.md))"
   SOURCES mujoco_robot.cpp
   LINK PUBLIC twistbench::sim_plant PRIVATE mujoco::mujoco fmt::fmt

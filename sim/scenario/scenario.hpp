@@ -656,20 +656,14 @@ struct OutputSpec {
   }
 };
 
-/// The physics step rate a scenario on a physics engine gets when it names none (the kinematic
-/// robot's is DefaultPhysicsRateHz's): the cheapest rate at which the
-/// Bullet robot stays within the defaults' tolerance of its finest solve (3.5 mm RMS of the true
-/// position, every metric within 2 % or 1 mm), measured by tools/physics_convergence.py
-/// (docs/physics_convergence.md, docs/bullet.md); 1 kHz misses it.
-inline constexpr double kDefaultPhysicsRateHz = 2000.0;
-
 struct Scenario {
   std::filesystem::path file;  ///< the scenario file it was loaded from
   std::string name;            ///< required, [A-Za-z0-9_.-]+
   double duration_s = 0.0;     ///< required, > 0
   std::uint64_t seed = 0;      ///< randomness of the run
-  double physics_rate_hz =
-      kDefaultPhysicsRateHz;      ///< plant step rate; period_s a whole number of steps
+  /// plant step rate; period_s a whole number of steps (the loader gives a file that names
+  /// none its backend's, DefaultPhysicsRateHz)
+  double physics_rate_hz = kDefaultPhysicsRateHz;
   double divergence_Lh_e_m = 50;  ///< |Lh_e| beyond this ends the run as diverged
   RunLimits limits;               ///< when the robot counts as lost
   RobotSpec robot;
@@ -707,13 +701,14 @@ struct Scenario {
                .rule = Rule::kIn,
                .lo = 1,
                .hi = 1e5,
-               .doc = "the defaults from the convergence study "
-                      "([physics_convergence.md](physics_convergence.md)); "
+               .doc = "each backend's default is the convergence study's cheapest rate "
+                      "within a study's tolerance (2000 where the controller's period is not a "
+                      "whole number of its steps); "
                       "`controller.period_s * physics_rate_hz` must be a whole number >= 1 "
                       "(within 1e-9 relative); refused on `arcos` (a real robot keeps its own "
                       "time)",
-               .fallback = "2000; `kinematic`: the firmware's cycle, 200 on the Pioneer "
-                           "(2000 where `controller.period_s` is not a whole number of cycles)",
+               .fallback = "the backend's: "
+                           "[physics_convergence.md](physics_convergence.md#each-backends-default)",
                .backends = schema::Backends::Simulated(),
                .refused_why = "a real robot keeps its own time"}));
     a.Visit(F(divergence_Lh_e_m, {.key = "divergence_Lh_e_m",
@@ -774,19 +769,20 @@ struct Scenario {
   }
 };
 
-/// The physics rate a scenario gets when it names none, by its backend. The physics engines and
-/// the dynamic robot: kDefaultPhysicsRateHz. The kinematic robot integrates its arcs exactly and
-/// its wheels change only when the firmware's cycle does, so it steps at that cycle (200 Hz on
-/// the Pioneer) where the controller's period is a whole number of cycles, and at
-/// kDefaultPhysicsRateHz where it is not.
+/// The physics rate a scenario gets when it names none: its backend's (BackendTraits'
+/// default_rate_hz, from the convergence study, tools/physics_convergence.py): for a plant whose
+/// steps are exact between the firmware cycle's changes of the wheel speeds (the kinematic and
+/// dynamic robots), the model's firmware cycle, 200 Hz on the Pioneer. Where the controller's
+/// period is not a whole number of the backend's steps, kDefaultPhysicsRateHz.
 inline double DefaultPhysicsRateHz(const Scenario& s) {
-  if (s.robot.backend != BackendType::kKinematic) return kDefaultPhysicsRateHz;
-  const double cycle_s = s.robot.firmware.limits.cycle_s;
-  if (!(cycle_s > 0.0)) return kDefaultPhysicsRateHz;
-  double rate_hz = 1.0 / cycle_s;
-  if (std::abs(rate_hz - std::round(rate_hz)) <= 1e-9 * rate_hz) rate_hz = std::round(rate_hz);
-  const double cycles = s.controller.period_s * rate_hz;
-  const bool whole = cycles >= 1.0 - 1e-9 && std::abs(cycles - std::round(cycles)) <= 1e-9 * cycles;
+  double rate_hz = TraitsOf(s.robot.backend).default_rate_hz;
+  if (rate_hz == 0.0) {
+    const double cycle_s = s.robot.firmware.limits.cycle_s;
+    rate_hz = cycle_s > 0.0 ? 1.0 / cycle_s : kDefaultPhysicsRateHz;
+    if (std::abs(rate_hz - std::round(rate_hz)) <= 1e-9 * rate_hz) rate_hz = std::round(rate_hz);
+  }
+  const double steps = s.controller.period_s * rate_hz;
+  const bool whole = steps >= 1.0 - 1e-9 && std::abs(steps - std::round(steps)) <= 1e-9 * steps;
   return whole && rate_hz >= 1.0 ? rate_hz : kDefaultPhysicsRateHz;
 }
 

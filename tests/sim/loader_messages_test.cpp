@@ -182,7 +182,8 @@ TEST(EffectiveScenarioTest, StatesTheDefaultsTheBackendTakes) {
   // the file names neither: they are the defaults
   ASSERT_EQ(ReadText(kSource / "scenarios" / "paper_path_bullet.yaml").find("physics_rate_hz"),
             std::string::npos);
-  EXPECT_NE(b.find(fmt::format("\nphysics_rate_hz: {}\n", kDefaultPhysicsRateHz)),
+  EXPECT_NE(b.find(fmt::format("\nphysics_rate_hz: {}\n",
+                               TraitsOf(BackendType::kBullet).default_rate_hz)),
             std::string::npos)
       << b;
   EXPECT_NE(b.find("\n  bullet:\n    solver_iterations: 10\n"), std::string::npos) << b;

@@ -307,8 +307,9 @@ TEST(ScenarioLoaderTest, PeriodMustBeWholeNumberOfPhysicsSteps) {
 }
 
 // a file that names no physics rate gets its backend's: the firmware's cycle on the kinematic
-// robot, whose arcs are exact between the cycle's changes of the wheel speeds; 2 kHz on the
-// others, and on the kinematic robot where the period is not a whole number of cycles
+// and dynamic robots, whose steps are exact between the cycle's changes of the wheel speeds;
+// the convergence study's rates on the engines; 2 kHz where the period is not a whole number of
+// the backend's steps
 TEST(ScenarioLoaderTest, PhysicsRateDefaultsByBackend) {
   const auto rate = [](const std::vector<std::string>& overrides) {
     const LoadResult r = Load(WithController("  period_s: 0.1\n"), overrides);
@@ -316,10 +317,11 @@ TEST(ScenarioLoaderTest, PhysicsRateDefaultsByBackend) {
     return r.scenario ? r.scenario->physics_rate_hz : 0.0;
   };
   EXPECT_EQ(rate({}), 200.0);
-  EXPECT_EQ(rate({"robot.backend=dynamic"}), kDefaultPhysicsRateHz);
-  EXPECT_EQ(rate({"robot.backend=bullet"}), kDefaultPhysicsRateHz);
-  EXPECT_EQ(rate({"robot.backend=mujoco"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"robot.backend=dynamic"}), 200.0);
+  EXPECT_EQ(rate({"robot.backend=bullet"}), 1600.0);
+  EXPECT_EQ(rate({"robot.backend=mujoco"}), 2000.0);
   EXPECT_EQ(rate({"controller.period_s=0.0025"}), kDefaultPhysicsRateHz);
+  EXPECT_EQ(rate({"robot.backend=bullet", "controller.period_s=0.001"}), kDefaultPhysicsRateHz);
   EXPECT_EQ(rate({"controller.period_s=0.005"}), 200.0);
   EXPECT_EQ(rate({"physics_rate_hz=1000"}), 1000.0);
   // the run's record states the rate the run used

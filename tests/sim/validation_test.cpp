@@ -27,8 +27,7 @@
 namespace twistbench {
 namespace {
 
-constexpr double kDt = 1.0 / kDefaultPhysicsRateHz;  // physics step, s: the runner's default
-constexpr double kG = 9.81;                          // the Bullet world's gravity, m/s^2
+constexpr double kG = 9.81;  // the Bullet world's gravity, m/s^2
 
 // How far a tyre's tread may creep over the floor while it transmits the ramps' traction
 // (~1.7 N a wheel, 6 % of its friction): a rubber tyre's longitudinal slip stiffness is some
@@ -41,6 +40,10 @@ constexpr double kCreepAllowMps = 2.5e-3;
 // The engine the current test runs on: every test runs on both (the fixture sets it before the
 // test body), and each figure it prints is named after it
 BackendType g_engine = BackendType::kBullet;
+
+// the physics rate and step: the engine's default (its RATE_HZ)
+double RateHz() { return TraitsOf(g_engine).default_rate_hz; }
+double Dt() { return 1.0 / RateHz(); }
 
 void Measured(const std::string& what, double value) {
   testing::Measured((std::string(BackendName(g_engine)) + ": " + what).c_str(), value);
@@ -153,12 +156,13 @@ class Rig {
       std::vector<DisturbanceSpec> disturbances = {})
       : phys_(model) {
     config_.model = model;
+    config_.physics_rate_hz = RateHz();
     config_.disturbances = std::move(disturbances);
     MadeRobot made = testing::MakeEngine(g_engine, config_);
     plant_ = made.plant;
     hal_ = std::move(made.robot);
     if (firmware) {
-      firmware_ = std::make_unique<FirmwareRobot>(*hal_, *plant_, *firmware, model.geometry, kDt);
+      firmware_ = std::make_unique<FirmwareRobot>(*hal_, *plant_, *firmware, model.geometry, Dt());
     }
     EXPECT_TRUE(Hal().Configure().ok);
     EXPECT_TRUE(Hal().Activate().ok);
@@ -175,12 +179,12 @@ class Rig {
 
   // steps for `seconds`, calling each() after every step
   void Run(double seconds, const std::function<void()>& each = {}) {
-    const long n = std::lround(seconds / kDt);
+    const long n = std::lround(seconds / Dt());
     for (long k = 0; k < n; ++k) {
       if (firmware_) {
-        firmware_->Step(kDt);
+        firmware_->Step(Dt());
       } else {
-        plant_->Step(kDt);
+        plant_->Step(Dt());
       }
       ++steps_;
       Derive();
@@ -188,11 +192,11 @@ class Rig {
     }
   }
 
-  double t() const { return static_cast<double>(steps_) * kDt; }
+  double t() const { return static_cast<double>(steps_) * Dt(); }
   // when the firmware takes up a command written now: at the start of its next cycle
   double NextCycleS() const {
-    const long per = std::max(1L, std::lround(config_.model.firmware.cycle_s / kDt));
-    return static_cast<double>((steps_ + per - 1) / per * per) * kDt;
+    const long per = std::max(1L, std::lround(config_.model.firmware.cycle_s / Dt()));
+    return static_cast<double>((steps_ + per - 1) / per * per) * Dt();
   }
   Pose2 Pose() const { return plant_->GroundTruthPose(); }
   Twist2 Twist() const { return plant_->GroundTruthTwist(); }
@@ -233,7 +237,7 @@ class Rig {
     for (int i = 0; i < 2; ++i) {
       const double vx = tw.v_mps + (i == 0 ? 1.0 : -1.0) * phys_.b * tw.w_radps;
       tread_[i] = SurfaceSpeed(tel.slip_ratio[i], vx);
-      wheel_angle_[i] += tread_[i] / phys_.r * kDt;
+      wheel_angle_[i] += tread_[i] / phys_.r * Dt();
       const double encoder =
           static_cast<double>(s.encoder_ticks[i]) * 2.0 * M_PI / s.ticks_per_wheel_rev;
       pitch_[i] = wheel_angle_[i] - encoder;
@@ -486,7 +490,7 @@ TEST_P(ValidationTest, TurningCircleHasRadiusVOverW) {
   rig.Run(1.0);
   std::vector<Pose2> trail;
   rig.Run(2.0 * M_PI / 0.3, [&] {
-    if (std::lround(rig.t() / kDt) % 10 == 0) trail.push_back(rig.Pose());
+    if (std::lround(rig.t() / Dt()) % 10 == 0) trail.push_back(rig.Pose());
   });
   double cx = 0, cy = 0;
   for (const Pose2& p : trail) cx += p.x_m, cy += p.y_m;
@@ -551,7 +555,7 @@ TEST_P(ValidationTest, BrakingFromTopSpeedAtTransDecelStopsInVSquaredOverTwoA) {
   });
   const Pose2 end = rig.Pose();
   const double distance = std::hypot(end.x_m - start.x_m, end.y_m - start.y_m);
-  const double tolerance = kCreepAllowMps * v0 / a + v0 * kDt;
+  const double tolerance = kCreepAllowMps * v0 / a + v0 * Dt();
   Measured("stopping distance from 1 m/s at TransDecel, m", distance);
   Measured("expected v^2/(2a) + v (1/K_v - cycle/2), m", expected);
   Measured("largest |pitch| cruising at 1 m/s, deg", RadToDeg(pitch_cruise));
@@ -607,7 +611,7 @@ TEST_P(ValidationTest, HardStopFromTopSpeedNodsOntoItsNoseButDoesNotTipOver) {
   double touch_rate = NAN, last_phi = 0.0;
   std::vector<std::array<double, 3>> com;  // t, along the start's heading, height
   std::vector<double> v_hist;
-  const auto w10 = static_cast<std::size_t>(std::lround(0.010 / kDt));  // steps in 10 ms
+  const auto w10 = static_cast<std::size_t>(std::lround(0.010 / Dt()));  // steps in 10 ms
   rig.Command({0.0, 0.0});
   rig.Run(3.0, [&] {
     const Pose2 p = rig.Pose();
@@ -630,7 +634,7 @@ TEST_P(ValidationTest, HardStopFromTopSpeedNodsOntoItsNoseButDoesNotTipOver) {
     }
     if (phi > pitch_max) pitch_max = phi, pitch_max_t = rig.t() - t0;
     if (std::isnan(touch_rate) && phi >= ph.NoseTouchPitchRad()) {
-      touch_rate = (phi - last_phi) / kDt;
+      touch_rate = (phi - last_phi) / Dt();
     }
     last_phi = phi;
     const PlantTelemetry tel = rig.Telemetry();
@@ -717,10 +721,10 @@ TEST_P(ValidationTest, LateralPushHoldsBelowTheFrictionLimitAndSlidesAbove) {
   auto acting_s = [](double start, double duration) {
     long n = 0;
     for (long k = 0; k < 100000; ++k) {
-      const double t = static_cast<double>(k) * kDt;
+      const double t = static_cast<double>(k) * Dt();
       if (t >= start && t < start + duration) ++n;
     }
-    return static_cast<double>(n) * kDt;
+    return static_cast<double>(n) * Dt();
   };
   auto name_of = [](double f, double v, const char* where) {
     return std::to_string(static_cast<int>(std::lround(f))) + " N " + where + ", " +
@@ -766,7 +770,7 @@ TEST_P(ValidationTest, LateralPushHoldsBelowTheFrictionLimitAndSlidesAbove) {
     const double theta0 = rig.Pose().theta_rad;
     rig.Run(0.1 + duration, [&] {  // to the push's end: the CoM's sideways velocity peaks there
       const std::array<double, 2> now = rig.Com();
-      vy = std::max(vy, (now[1] - prev[1]) / kDt);
+      vy = std::max(vy, (now[1] - prev[1]) / Dt());
       prev = now;
       turn = std::max(turn, std::abs(rig.Pose().theta_rad - theta0));
     });

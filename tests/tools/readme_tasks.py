@@ -91,10 +91,10 @@ def task_study(source, build, work, found):
     with open(folder / "results.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     expect(len(rows) == 32, f"32 runs in results.csv (got {len(rows)})")
-    # what the README says of them: one draw is lost by both controllers, every other run is ok
+    # what the README says of them: one draw is lost by STSMC, every other run is ok
     not_ok = [r for r in rows if r["status"] != "ok"]
-    expect(len(not_ok) == 2 and {r["status"] for r in not_ok} == {"lost"} and
-           len({r["sample"] for r in not_ok}) == 1, "one draw lost by both controllers, no other")
+    expect(len(not_ok) == 1 and not_ok[0]["status"] == "lost" and
+           not_ok[0]["controller"] == "stsmc", "one draw lost by STSMC, no other run")
     expect("a run was not ok" in out, "batch exited 1 for the lost runs")
     expect("rms_Lh_e_m" in out and "tv_w_cmd_radps_per_s" in out, "the printed comparison rows")
     expect(re.search(r"\b(better|worse|inconclusive)\b", out), "a verdict in the printed rows")
