@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "controller/check.hpp"
 
@@ -21,6 +22,7 @@ FirmwareRobot::FirmwareRobot(RobotHardware& robot, SimulatedPlant& plant,
 HalStatus FirmwareRobot::DoActivate() {
   firmware_.Stop(true);
   steps_ = 0;
+  to_cycle_ = 0;
   return robot_.Activate();
 }
 
@@ -39,10 +41,15 @@ HalStatus FirmwareRobot::DoWrite(double /*t_s*/, const WheelSpeeds& command) {
 
 void FirmwareRobot::Step(double dt_s) {
   // a firmware cycle starts: the ramps advance and the wheels get the new set-points
-  if (steps_ % steps_per_cycle_ == 0) {
+  // (a countdown, not steps_ % steps_per_cycle_: a 64-bit division a step was a tenth of the
+  // kinematic robot's step)
+  if (to_cycle_ == 0) {
+    to_cycle_ = steps_per_cycle_;
     firmware_.Update(dt_s_ * steps_per_cycle_);
-    last_ = robot_.Write(static_cast<double>(steps_) * dt_s_, firmware_.Wheels());
+    HalStatus st = robot_.Write(static_cast<double>(steps_) * dt_s_, firmware_.Wheels());
+    if (!st.ok || !last_.ok) last_ = std::move(st);
   }
+  --to_cycle_;
   plant_.Step(dt_s);
   ++steps_;
 }

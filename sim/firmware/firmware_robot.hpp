@@ -40,7 +40,8 @@ class FirmwareRobot final : public RobotHardware, public SimulatedPlant {
   double dt_s_;
   int steps_per_cycle_;
   long steps_ = 0;
-  HalStatus last_;  // the backend's answer to the latest write
+  int to_cycle_ = 0;  // steps until the next cycle starts (0: at this step)
+  HalStatus last_;    // the backend's answer to the latest write
 };
 
 }  // namespace twistbench
