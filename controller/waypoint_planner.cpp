@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <iomanip>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -205,18 +206,29 @@ Plan BuildPlan(const PathSpline& spline, const PlannerLimits& limits) {
     plan.v_limit_mps[j] = std::min(before, after);
   }
 
-  // time-optimal profile under |dv/dt| <= a_max: forward pass, then backward pass
+  // time-optimal profile under |dv/dt| <= a_max: forward pass, then backward pass. The passes
+  // repeat with the angular-acceleration rounds below, which change few speeds each; every
+  // bound sqrt(v_neighbour^2 + dv2) is kept with the neighbour's speed it came from and computed
+  // again only when that speed changed: the same bits, without a sqrt a sample a pass (the
+  // chain of sqrts was most of a plan's time)
   const double dv2 = 2.0 * limits.a_max_mps2 * ds;
   plan.v_mps = plan.v_limit_mps;
   plan.v_mps.front() = plan.v_mps.back() = 0.0;
+  struct Bound {
+    double from = std::numeric_limits<double>::quiet_NaN();  // NaN: not computed yet
+    double value = 0.0;
+  };
+  std::vector<Bound> after_previous(n), before_next(n);
+  const auto bound = [dv2](double v, Bound& b) {
+    if (!(v == b.from)) b = {v, std::sqrt(v * v + dv2)};
+    return b.value;
+  };
   const auto accel_passes = [&] {
     for (std::size_t j = 1; j + 1 < n; ++j) {
-      plan.v_mps[j] =
-          std::min(plan.v_mps[j], std::sqrt(plan.v_mps[j - 1] * plan.v_mps[j - 1] + dv2));
+      plan.v_mps[j] = std::min(plan.v_mps[j], bound(plan.v_mps[j - 1], after_previous[j]));
     }
     for (std::size_t j = n - 1; j-- > 1;) {
-      plan.v_mps[j] =
-          std::min(plan.v_mps[j], std::sqrt(plan.v_mps[j + 1] * plan.v_mps[j + 1] + dv2));
+      plan.v_mps[j] = std::min(plan.v_mps[j], bound(plan.v_mps[j + 1], before_next[j]));
     }
   };
   accel_passes();
@@ -241,6 +253,20 @@ Plan BuildPlan(const PathSpline& spline, const PlannerLimits& limits) {
       }
       return worst;
     };
+    // an interval's excess depends on its two speeds alone: kept with them, computed again
+    // when either changed
+    struct Excess {
+      double a = std::numeric_limits<double>::quiet_NaN(), b = 0.0;  // NaN: not computed yet
+      double r = 0.0;
+    };
+    std::vector<Excess> excesses(intervals);
+    const auto excess_of = [&](std::size_t i) {
+      Excess& e = excesses[i];
+      if (!(plan.v_mps[i] == e.a && plan.v_mps[i + 1] == e.b)) {
+        e = {plan.v_mps[i], plan.v_mps[i + 1], excess(i)};
+      }
+      return e.r;
+    };
     std::vector<double> scale(n);
     for (int round = 0; round < 1000; ++round) {
       // every interval's factor from the same speeds, then each sample takes the smaller of
@@ -248,7 +274,7 @@ Plan BuildPlan(const PathSpline& spline, const PlannerLimits& limits) {
       std::fill(scale.begin(), scale.end(), 1.0);
       bool changed = false;
       for (std::size_t i = 0; i < intervals; ++i) {
-        const double r = excess(i);
+        const double r = excess_of(i);
         if (r <= 1.0 + 1e-9) continue;
         const double f = (1.0 - 1e-12) / std::sqrt(r);
         scale[i] = std::min(scale[i], f);

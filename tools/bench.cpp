@@ -115,6 +115,17 @@ BENCHMARK(BM_KinematicPlantStep);
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
 
+// planning the paper path's reference (waypoints, the firmware-respecting limits with
+// alpha_max): what each run pays before its first period, set against BM_PaperPathKinematicRun
+void BM_PlanPaperPath(benchmark::State& state) {
+  const tb::Scenario& sc = PaperScenario();
+  for (auto _ : state) {
+    const auto reference = tb::MakeReference(sc.reference);
+    benchmark::DoNotOptimize(reference.get());
+  }
+}
+BENCHMARK(BM_PlanPaperPath)->Unit(benchmark::kMillisecond);
+
 // log.csv's text of the paper_path run on the kinematic backend (1151 rows), set against
 // BM_PaperPathKinematicRun: what writing the log adds to the run
 void BM_FormatPaperPathLogCsv(benchmark::State& state) {
