@@ -55,6 +55,8 @@ struct PlannerLimits {
   /// the path follows the polyline and its corners stay sharp (> 0; inf: a spline through the
   /// given points only, which rounds sparse corners into wide arcs).
   double leg_spacing_m = 0.5;
+
+  bool operator==(const PlannerLimits&) const = default;
 };
 
 /// The planner's bounds on its input: coordinates within 1000 km of the origin (beyond, the
@@ -63,7 +65,7 @@ struct PlannerLimits {
 /// kMaxPlanSamples samples of ds_m and knots of leg_spacing_m along the polyline.
 inline constexpr double kMaxWaypointCoordinateM = 1e6;
 inline constexpr double kMinWaypointSpacingM = 1e-3;
-inline constexpr double kMaxPlanSamples = 5e5;  // planning 1e6 samples takes about 15 s
+inline constexpr double kMaxPlanSamples = 5e5;  // 280,000 alpha-limited samples plan in 1.3 s
 /// The smallest v_max, a_max, w_max, a_lat_max and alpha_max the planner takes (SI units): below
 /// it, a denormal limit such as 1e-309 made a plan's times overflow to infinity.
 inline constexpr double kMinPlannerLimit = 1e-9;

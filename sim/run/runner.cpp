@@ -1,5 +1,6 @@
 #include "sim/run/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -257,6 +258,50 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, Ro
 
 RunResult RunScenario(const Scenario& scenario) {
   const std::unique_ptr<Reference> reference = MakeReference(scenario.reference);
+  Backend backend = MakeBackend(scenario);
+  return RunClosedLoop(scenario, *reference, *backend.robot, backend.plant);
+}
+
+namespace {
+
+bool SamePoints(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) { return p == q; });
+}
+
+}  // namespace
+
+std::shared_ptr<const Reference> ReferenceCache::Get(const ReferenceSpec& spec) {
+  if (spec.type != ReferenceType::kWaypoints) return MakeReference(spec);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_) {
+      if (e.limits == spec.limits && SamePoints(e.waypoints_m, spec.waypoints_m)) {
+        return e.reference;
+      }
+    }
+  }
+  // planned outside the lock: two runs that miss together plan the same path twice, and one
+  // plan is kept
+  std::shared_ptr<const Reference> made = MakeReference(spec);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  ++built_;
+  for (const Entry& e : entries_) {
+    if (e.limits == spec.limits && SamePoints(e.waypoints_m, spec.waypoints_m)) return e.reference;
+  }
+  if (capacity_ == 0) return made;
+  if (entries_.size() >= capacity_) entries_.pop_front();
+  entries_.push_back({spec.waypoints_m, spec.limits, made});
+  return made;
+}
+
+std::size_t ReferenceCache::plans_built() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return built_;
+}
+
+RunResult RunScenario(const Scenario& scenario, ReferenceCache& references) {
+  const std::shared_ptr<const Reference> reference = references.Get(scenario.reference);
   Backend backend = MakeBackend(scenario);
   return RunClosedLoop(scenario, *reference, *backend.robot, backend.plant);
 }

@@ -4,7 +4,9 @@
 /// with a zero-order hold, and the two meet only through the HAL.
 
 #include <cmath>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -90,6 +92,37 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, Ro
 
 /// Builds the scenario's reference and backend, and runs it.
 RunResult RunScenario(const Scenario& scenario);
+
+/// The planned references of a batch of runs, shared by the runs that plan the same path (the
+/// same waypoints and planner limits): a study's runs mostly share a handful of paths, and
+/// planning one (BM_PlanPaperPath) costs more than the kinematic robot's whole run. A plan is a
+/// pure function of its waypoints and limits, so a run gives the same bytes from a shared plan
+/// as from its own. Other reference types are cheap and built per run. It keeps the `capacity`
+/// paths planned last (a study of drawn paths plans a new one for nearly every run).
+/// Thread-safe: runs on every core share one.
+class ReferenceCache {
+ public:
+  explicit ReferenceCache(std::size_t capacity = 16) : capacity_(capacity) {}
+
+  /// The scenario's reference: a kept plan when one matches, else built (and kept, if planned).
+  std::shared_ptr<const Reference> Get(const ReferenceSpec& spec);
+  /// How many plans were built, for the tests.
+  std::size_t plans_built() const;
+
+ private:
+  struct Entry {
+    std::vector<Eigen::Vector2d> waypoints_m;
+    PlannerLimits limits;
+    std::shared_ptr<const Reference> reference;
+  };
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::deque<Entry> entries_;  // the oldest first
+  std::size_t built_ = 0;
+};
+
+/// RunScenario with its reference from `references`.
+RunResult RunScenario(const Scenario& scenario, ReferenceCache& references);
 
 /// The scenario's robot: the backend (with the plant's parameter errors applied) behind the
 /// motion firmware (unless `robot.firmware: ideal`) and seen through the command and sensor

@@ -682,7 +682,9 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
     if (!done.count(r->id)) todo.push_back(r);
   }
 
-  // the pool takes the next run until none is left or the caller cancels
+  // the pool takes the next run until none is left or the caller cancels; the runs share the
+  // paths they plan
+  ReferenceCache references;
   std::mutex rows_mutex;
   bool write_error = false;
   BatchProgress progress;
@@ -705,7 +707,7 @@ StudyResult RunBatch(const StudySpec& study, const BatchOptions& options) {
     RunResult result;
     std::string status, reason;
     try {
-      result = RunScenario(*scenarios[r.id]);
+      result = RunScenario(*scenarios[r.id], references);
       status = RunStatusName(result.status);
       reason = result.reason;
     } catch (const std::exception& e) {

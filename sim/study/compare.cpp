@@ -603,6 +603,7 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
   for (std::size_t s = 0; s < suite.scenarios.size(); ++s) {
     for (const std::string& c : suite.controllers) work.push_back(Job{s, c, {}});
   }
+  ReferenceCache references;  // the runs share the paths they plan
   ParallelFor(work.size(), jobs, cancel, [&](std::size_t i) {
     const Clock::time_point t0 = Clock::now();
     std::vector<std::string> o = suite.overrides;
@@ -611,7 +612,7 @@ CompareResult RunCompare(const CompareSuite& suite, const std::filesystem::path&
     try {
       LoadResult loaded = LoadScenario(suite.scenarios[work[i].scenario], o);
       if (loaded.scenario) {
-        work[i].result = RunScenario(*loaded.scenario);
+        work[i].result = RunScenario(*loaded.scenario, references);
       } else {
         work[i].result.status = RunStatus::kFailed;
         work[i].result.reason = loaded.errors.front().Format();

@@ -428,6 +428,7 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
   std::vector<std::optional<RunResult>> results(runs.size());
   std::mutex error_mutex;
   std::string load_error;
+  ReferenceCache references;  // the runs share the paths they plan
   ParallelFor(runs.size(), jobs, cancel, [&](std::size_t i) {
     // nothing escapes a worker: an exception there would end the process
     try {
@@ -441,7 +442,7 @@ TuneEvaluation EvaluateCandidate(const TuneSpec& tune, const StudySpec& study,
       }
       RunResult r;
       try {
-        r = RunScenario(*loaded.scenario);
+        r = RunScenario(*loaded.scenario, references);
       } catch (const std::exception& e) {
         r.status = RunStatus::kFailed;
         r.reason = e.what();

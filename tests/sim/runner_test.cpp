@@ -130,6 +130,60 @@ TEST(RunnerTest, TwoRunsGiveIdenticalLogs) {
   EXPECT_EQ(FormatLogCsv(RunScenario(sc)), FormatLogCsv(RunScenario(sc)));
 }
 
+// a study's runs share the paths they plan: the same waypoints and limits give one plan, and a
+// run from the shared plan writes the same bytes as one that planned its own
+TEST(ReferenceCacheTest, RunsOfOnePathShareOnePlanAndGiveTheSameBytes) {
+  const char* path = R"(
+name: path
+duration_s: 20
+robot: {backend: kinematic, model: ../models/pioneer3dx.yaml,
+        initial_pose: {x_m: -0.5, y_m: -0.4, theta_deg: 10}}
+reference: {type: waypoints, waypoints_m: [[0, 0], [3, 0], [4, 2]], alpha_max_radps2: 0.5}
+controller: {type: stsmc}
+)";
+  ReferenceCache cache;
+  const Scenario a = Load(path);
+  const Scenario smc = Load(path, {"controller.type=smc", "robot.initial_pose.y_m=-0.2"});
+  const Scenario slower = Load(path, {"reference.v_max_mps=0.3"});
+  const Scenario moved = Load(path, {"reference.waypoints_m[2][1]=2.5"});
+  const std::string alone = FormatLogCsv(RunScenario(a));
+  EXPECT_EQ(FormatLogCsv(RunScenario(a, cache)), alone);
+  EXPECT_EQ(FormatLogCsv(RunScenario(a, cache)), alone);  // from the kept plan
+  EXPECT_EQ(FormatLogCsv(RunScenario(smc, cache)), FormatLogCsv(RunScenario(smc)));
+  EXPECT_EQ(cache.plans_built(), 1U);  // the controller and the start do not change the path
+  EXPECT_EQ(cache.Get(a.reference), cache.Get(smc.reference));
+  EXPECT_NE(cache.Get(slower.reference), cache.Get(a.reference));  // other limits
+  EXPECT_NE(cache.Get(moved.reference), cache.Get(a.reference));   // another waypoint
+  EXPECT_EQ(cache.plans_built(), 3U);
+  EXPECT_EQ(FormatLogCsv(RunScenario(moved, cache)), FormatLogCsv(RunScenario(moved)));
+  // a velocity profile is not planned: built for each run
+  const Scenario profile = Load(kProfile);
+  EXPECT_NE(cache.Get(profile.reference), cache.Get(profile.reference));
+  EXPECT_EQ(cache.plans_built(), 3U);
+}
+
+TEST(ReferenceCacheTest, KeepsTheLastPlansUpToItsCapacity) {
+  const char* path = R"(
+name: path
+duration_s: 1
+robot: {backend: kinematic, model: ../models/pioneer3dx.yaml}
+reference: {type: waypoints, waypoints_m: [[0, 0], [3, 0]]}
+controller: {type: stsmc}
+)";
+  ReferenceCache cache(2);
+  std::vector<Scenario> paths;
+  for (const char* x : {"3", "4", "5"}) {
+    paths.push_back(Load(path, {std::string("reference.waypoints_m[1][0]=") + x}));
+  }
+  for (const Scenario& s : paths) cache.Get(s.reference);
+  EXPECT_EQ(cache.plans_built(), 3U);
+  cache.Get(paths[2].reference);  // kept
+  cache.Get(paths[1].reference);  // kept
+  EXPECT_EQ(cache.plans_built(), 3U);
+  cache.Get(paths[0].reference);  // the oldest, dropped: planned again
+  EXPECT_EQ(cache.plans_built(), 4U);
+}
+
 TEST(RunnerTest, DivergenceEndsTheRunWithAReason) {
   // a 2 m/s reference against a robot capped at 0.1 m/s
   const Scenario sc = Load(kProfile, {"reference.knots[0][1]=2", "reference.knots[1][1]=2",
