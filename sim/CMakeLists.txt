@@ -63,8 +63,8 @@ function(twistbench_add_backend name)
     message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}: backend ${name}: a DOC without quotes or backslashes")
   endif()
   # RATE_HZ: the physics rate a scenario gets when it names none (the convergence study's
-  # cheapest within the defaults' tolerance), or `firmware`: the model's firmware cycle (a plant
-  # whose steps are exact between the cycle's changes); none: kDefaultPhysicsRateHz
+  # cheapest within the defaults' tolerance), or `firmware`: the model's firmware cycle (for a
+  # plant without contacts, whose wheels change only at the cycle); none: kDefaultPhysicsRateHz
   if(NOT arg_RATE_HZ)
     set(arg_RATE_HZ kDefaultPhysicsRateHz)
   elseif(arg_RATE_HZ STREQUAL "firmware")

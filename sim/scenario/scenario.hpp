@@ -770,10 +770,11 @@ struct Scenario {
 };
 
 /// The physics rate a scenario gets when it names none: its backend's (BackendTraits'
-/// default_rate_hz, from the convergence study, tools/physics_convergence.py): for a plant whose
-/// steps are exact between the firmware cycle's changes of the wheel speeds (the kinematic and
-/// dynamic robots), the model's firmware cycle, 200 Hz on the Pioneer. Where the controller's
-/// period is not a whole number of the backend's steps, kDefaultPhysicsRateHz.
+/// default_rate_hz, from the convergence study, tools/physics_convergence.py): for a plant
+/// without contacts, the model's firmware cycle, 200 Hz on the Pioneer (the kinematic robot is
+/// exact between the cycle's changes of the wheel speeds, the dynamic one within 0.001 mm of its
+/// 4 kHz path). Where the controller's period is not a whole number of the backend's steps,
+/// kDefaultPhysicsRateHz.
 inline double DefaultPhysicsRateHz(const Scenario& s) {
   double rate_hz = TraitsOf(s.robot.backend).default_rate_hz;
   if (rate_hz == 0.0) {
