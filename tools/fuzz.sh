@@ -3,8 +3,8 @@
 # 60), under ASan and UBSan, starting from its seed corpus (the bundled files). Fails when a
 # target crashes, leaks, hangs past $TWISTBENCH_FUZZ_TIMEOUT_S (default 180 s: above the slowest
 # inputs the loader accepts under the sanitizers; the largest study, 100,000 runs, takes about
-# 12 s to load in Release, and a planned path of 280,000 samples limited by alpha_max, which took
-# 68 s here, plans in 1.3 s in Release since the planner keeps its bounds) on one input or
+# 12 s to load in Release, and a planned path of 280,000 samples limited by alpha_max takes
+# about 60 s here, 1.3 s in Release) on one input or
 # goes past 2 GB: the input is kept in $build/fuzz-crashes/<target>/ and its path printed;
 # copy it into tests/fuzz/regressions/<target>/ once fixed.
 # Usage: tools/fuzz.sh [target...]   (default: all; the build folder is $TWISTBENCH_FUZZ_BUILD,
