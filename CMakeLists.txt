@@ -96,6 +96,10 @@ function(twistbench_generate_table header_in source_in)
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twistbench/${folder})
 endfunction()
 
+# control laws built as plugins (twistbench_add_law_plugin), and where they go: the same folder
+# in the build tree as once installed, where a plugin named without a / is looked for
+include(cmake/twistbench-law-plugin.cmake)
+set(TWISTBENCH_LAW_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/twistbench/laws)
 add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(render)
@@ -106,8 +110,9 @@ add_subdirectory(tools)
 get_property(TWISTBENCH_BACKENDS GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
 list(TRANSFORM TWISTBENCH_BACKENDS PREPEND sim_ OUTPUT_VARIABLE TWISTBENCH_BACKEND_LIBRARIES)
 set(TWISTBENCH_LIBRARIES controller sim_io sim_hal sim_firmware sim_scenario sim_config
-    sim_disturbances sim_loader sim_plant
-    ${TWISTBENCH_BACKEND_LIBRARIES} sim_run sim_study sim_identify sim_outputs sim_report render)
+    sim_disturbances sim_loader sim_plant sim_laws
+    ${TWISTBENCH_BACKEND_LIBRARIES} sim_run sim_study sim_identify sim_outputs sim_report render
+    law_plugin)
 foreach(lib ${TWISTBENCH_LIBRARIES})
   set_target_properties(twistbench_${lib} PROPERTIES EXPORT_NAME ${lib})
   list(APPEND TWISTBENCH_LIBRARY_TARGETS twistbench_${lib})
@@ -128,6 +133,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/twistbench-config-v
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/twistbench-config.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/twistbench-config-version.cmake
+              cmake/twistbench-law-plugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/twistbench)
 install(DIRECTORY models scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/twistbench)
 

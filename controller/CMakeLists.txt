@@ -19,6 +19,8 @@ foreach(source IN LISTS TWISTBENCH_LAW_SOURCES)
   endif()
   string(APPEND TWISTBENCH_LAW_CHOICES "`${law}`")
 endforeach()
+# and the laws from outside: a class in a Python file, a plugin built out of tree (sim/laws/)
+string(APPEND TWISTBENCH_LAW_CHOICES " | `python` | `plugin`")
 twistbench_generate_table(controller/law_names.hpp.in controller/control_laws.cpp.in)
 
 add_library(twistbench_controller STATIC

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "controller/check.hpp"
 
@@ -9,11 +10,17 @@ namespace twistbench {
 
 TrackingController::TrackingController(const ControllerConfig& config,
                                        const FormationConfig& formation,
-                                       const DriveGeometry& geometry)
-    : config_(config), error_model_(formation, config.d_m), geometry_(geometry) {
-  const ControlLawInfo* law = FindControlLaw(config.type);
-  TB_DEMAND(law != nullptr);
-  law_ = law->make(config);
+                                       const DriveGeometry& geometry,
+                                       std::unique_ptr<ControlLaw> law)
+    : config_(config),
+      error_model_(formation, config.d_m),
+      geometry_(geometry),
+      law_(std::move(law)) {
+  if (law_ == nullptr) {
+    const ControlLawInfo* info = FindControlLaw(config.type);
+    TB_DEMAND(info != nullptr);
+    law_ = info->make(config);
+  }
   TB_DEMAND(config.period_s > 0.0);
   TB_DEMAND(geometry.wheel_radius_m > 0.0 && geometry.track_m > 0.0);
   for (int i = 0; i < 2; ++i) {
@@ -83,16 +90,30 @@ ControlOutput TrackingController::Update(const Pose2& robot, const ReferenceSamp
   }
 
   // eq. (14) and the law
-  for (int i = 0; i < 2; ++i) {
-    out.s[i] = e(i) + config_.ke[i] * integral_[i];
-    out.sigma[i] = law_->State(i);
-    out.u1[i] = law_->Output(i, out.s[i]);
-  }
+  LawInput in;
+  in.t_s = reference.t_s;
+  in.period_s = config_.period_s;
+  in.error = &out.error;
+  for (int i = 0; i < 2; ++i) out.s[i] = e(i) + config_.ke[i] * integral_[i];
+  in.s = out.s;
+  in.integral = integral_;
+  in.ke = config_.ke;
+  in.d_m = config_.d_m;
+  in.robot = robot;
+  in.reference = reference;
+  in.last_command = last_command_;
+  const LawOutput law = law_->Evaluate(in);
+  out.sigma = law.sigma;
 
-  // eq. (11) multiplied out: r = u1 - ke e - A, with Lh * r1 computed without a division
-  const double r0 = out.u1[0] - config_.ke[0] * e(0) - out.error.Lh_A(0);
-  const double lh_r1 = out.error.Lh_m * (out.u1[1] - config_.ke[1] * e(1)) - out.error.Lh_A(1);
-  out.command_unsaturated = ErrorModel::SolveCommand(out.error, config_.d_m, r0, lh_r1);
+  if (law_->output_kind() == LawOutputKind::kCommand) {
+    out.command_unsaturated = {law.value[0], law.value[1]};
+  } else {
+    out.u1 = law.value;
+    // eq. (11) multiplied out: r = u1 - ke e - A, with Lh * r1 computed without a division
+    const double r0 = out.u1[0] - config_.ke[0] * e(0) - out.error.Lh_A(0);
+    const double lh_r1 = out.error.Lh_m * (out.u1[1] - config_.ke[1] * e(1)) - out.error.Lh_A(1);
+    out.command_unsaturated = ErrorModel::SolveCommand(out.error, config_.d_m, r0, lh_r1);
+  }
 
   out.command = out.command_unsaturated;
   out.saturated =
@@ -102,10 +123,8 @@ ControlOutput TrackingController::Update(const Pose2& robot, const ReferenceSamp
   // forward Euler after the command; frozen while saturated (anti-windup)
   if (!out.saturated) {
     const double ts = config_.period_s;
-    for (int i = 0; i < 2; ++i) {
-      integral_[i] += ts * e(i);
-      law_->Advance(i, out.s[i], ts);
-    }
+    for (int i = 0; i < 2; ++i) integral_[i] += ts * e(i);
+    law_->Commit(in);
   }
   return out;
 }

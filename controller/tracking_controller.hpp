@@ -119,7 +119,7 @@ struct ControlOutput {
   TrackingError error;            ///< e and the geometry at t_k
   std::array<double, 2> s{};      ///< sliding variable at t_k
   std::array<double, 2> sigma{};  ///< the law's state at t_k (STSMC's sigma; else zero)
-  std::array<double, 2> u1{};     ///< the law's output
+  std::array<double, 2> u1{};     ///< the law's output (0 for a law that gives the command)
   Twist2 command_unsaturated;     ///< u_c of eq. (11) before limits
   Twist2 command;                 ///< u_c after limits (what is sent)
   WheelSpeeds wheels;             ///< eq. (18) of `command`
@@ -131,15 +131,16 @@ struct ControlOutput {
 /// of the period is computed, and freeze while a limit is active (anti-windup).
 class TrackingController {
  public:
-  /// Preconditions: a registered law, period_s > 0, d_m > 0, ke >= 0 (> 0 with
-  /// kCancelInitialError), boundary_layer > 0, formation.Lh_d_m >= 0, geometry positive.
+  /// Preconditions: a registered law (or `law`, a law from outside, made), period_s > 0,
+  /// d_m > 0, ke >= 0 (> 0 with kCancelInitialError), boundary_layer > 0,
+  /// formation.Lh_d_m >= 0, geometry positive.
   TrackingController(const ControllerConfig& config, const FormationConfig& formation,
-                     const DriveGeometry& geometry);
+                     const DriveGeometry& geometry, std::unique_ptr<ControlLaw> law = nullptr);
 
   /// Forgets all state (integral, sigma, held bearing, the previous command).
   void Reset();
 
-  /// One control period at t_k.
+  /// One control period at t_k. Throws ControlLawError when the law cannot go on.
   ControlOutput Update(const Pose2& robot, const ReferenceSample& reference);
 
   const ControllerConfig& config() const { return config_; }

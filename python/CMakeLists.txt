@@ -20,7 +20,7 @@ endif()
 get_property(backends GLOBAL PROPERTY TWISTBENCH_BACKENDS)  # sim/'s backend folders
 list(TRANSFORM backends PREPEND sim_)
 foreach(lib controller sim_io sim_hal sim_firmware sim_scenario sim_config sim_disturbances
-            sim_loader sim_plant ${backends}
+            sim_loader sim_plant sim_laws ${backends}
             sim_run sim_study sim_identify sim_report)
   set_property(TARGET twistbench_${lib} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()

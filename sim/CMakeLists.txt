@@ -185,6 +185,29 @@ add_library(twistbench::sim_disturbances ALIAS twistbench_sim_disturbances)
 target_link_libraries(twistbench_sim_disturbances PUBLIC twistbench::sim_config
                       PRIVATE twistbench_warnings)
 
+# the control laws from outside the build: a class in a Python file, run in a Python process of
+# its own per run, whose host script (laws/law_host.py) is compiled in as text; a plugin, a
+# shared library of the ABI of laws/law_plugin.hpp loaded at run time. The loader reads them
+# (a plugin of another ABI is refused at load)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/law_host.py)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/laws/law_host.py TWISTBENCH_LAW_HOST)
+configure_file(laws/law_host.cpp.in ${TWISTBENCH_GENERATED_INCLUDE}/law_host.cpp @ONLY)
+add_library(twistbench_sim_laws STATIC laws/external_law.cpp laws/plugin_law.cpp laws/python_law.cpp
+            ${TWISTBENCH_GENERATED_INCLUDE}/law_host.cpp)
+add_library(twistbench::sim_laws ALIAS twistbench_sim_laws)
+target_link_libraries(twistbench_sim_laws PUBLIC twistbench::sim_scenario twistbench::law_plugin
+                      ${CMAKE_DL_LIBS} PRIVATE fmt::fmt twistbench_warnings)
+# where twistbench looks for a plugin named without a /, relative to its binary's folder's parent
+# (the build tree is laid out as the installed package)
+target_compile_definitions(twistbench_sim_laws PRIVATE
+  TWISTBENCH_LAW_PLUGIN_DIR="${TWISTBENCH_LAW_PLUGIN_DIR}")
+# what a plugin compiles against: the ABI's header, and nlohmann-json for its params
+add_library(twistbench_law_plugin INTERFACE)
+add_library(twistbench::law_plugin ALIAS twistbench_law_plugin)
+target_include_directories(twistbench_law_plugin INTERFACE $<BUILD_INTERFACE:${TWISTBENCH_INCLUDE_ROOT}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twistbench>)
+target_link_libraries(twistbench_law_plugin INTERFACE nlohmann_json::nlohmann_json)
+
 add_library(twistbench_sim_loader STATIC
   loader/disturbance_loader.cpp
   loader/reference_csv.cpp
@@ -193,7 +216,8 @@ add_library(twistbench_sim_loader STATIC
 )
 add_library(twistbench::sim_loader ALIAS twistbench_sim_loader)
 target_link_libraries(twistbench_sim_loader PUBLIC twistbench::sim_disturbances
-                      PRIVATE twistbench::sim_io yaml-cpp fmt::fmt twistbench_warnings)
+                      PRIVATE twistbench::sim_laws twistbench::sim_io yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+                              twistbench_warnings)
 
 # each backend's config.cpp (its own config from the scenario) is the runner's: the backend's
 # library never sees a Scenario
@@ -209,6 +233,7 @@ add_library(twistbench_sim_run STATIC
 add_library(twistbench::sim_run ALIAS twistbench_sim_run)
 target_link_libraries(twistbench_sim_run
   PUBLIC twistbench::sim_loader twistbench::sim_hal twistbench::sim_firmware twistbench::sim_io
+         twistbench::sim_laws
          ${TWISTBENCH_BACKEND_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt twistbench_warnings)
 

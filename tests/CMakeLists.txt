@@ -38,8 +38,22 @@ add_executable(twistbench_sim_tests
   sim/drive_train_test.cpp
   sim/dynamic_robot_test.cpp
   sim/identify_test.cpp
+  sim/python_law_test.cpp
+  sim/plugin_law_test.cpp
 )
 target_include_directories(twistbench_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the plugin laws' tests load the bundled plugin and these: a law that fails on demand, one of
+# another ABI, and a library that is no law
+foreach(plugin faulty_law old_abi_law not_a_law)
+  twistbench_add_law_plugin(test_${plugin} plugins/${plugin}.cpp)
+  target_link_libraries(test_${plugin} PRIVATE twistbench_warnings)
+  set_target_properties(test_${plugin} PROPERTIES OUTPUT_NAME ${plugin}
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+  add_dependencies(twistbench_sim_tests test_${plugin})
+endforeach()
+add_dependencies(twistbench_sim_tests pi_s_plugin)
+target_compile_definitions(twistbench_sim_tests PRIVATE
+  TWISTBENCH_TEST_PLUGINS="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 target_link_libraries(twistbench_sim_tests PRIVATE twistbench::sim_run twistbench::sim_bullet twistbench::sim_mujoco twistbench::sim_dynamic twistbench::sim_identify fmt::fmt GTest::gtest_main
                       twistbench_warnings)
 target_compile_definitions(twistbench_sim_tests PRIVATE
@@ -55,6 +69,8 @@ add_executable(twistbench_study_tests study/batch_test.cpp study/study_test.cpp 
 target_link_libraries(twistbench_study_tests PRIVATE twistbench::sim_study GTest::gtest_main
                       nlohmann_json::nlohmann_json
                       twistbench_warnings)
+target_include_directories(twistbench_study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(twistbench_study_tests pi_s_plugin)
 target_compile_definitions(twistbench_study_tests PRIVATE
   TWISTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(twistbench_study_tests DISCOVERY_TIMEOUT 60
@@ -146,10 +162,10 @@ set_tests_properties(ConsumerProjectFindsTheInstalledPackage PROPERTIES TIMEOUT 
 add_test(NAME GeneratedDocsAreCurrent
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/generate_docs.py $<TARGET_FILE:twistbench> --check)
 
-# The README's three tasks, their commands run as written (tests/tools/readme_tasks.py): the
+# The README's tasks, their commands run as written (tests/tools/readme_tasks.py): the
 # comparison and the study from the built tree; "add your own controller" in a copy of the
 # checkout, which it builds (unoptimised, about 2 minutes on both cores) before adding the law
-foreach(task compare study own)
+foreach(task compare study own python plugin)
   add_test(NAME ReadmeTask_${task}
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_tasks.py ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/readme_${task} ${task})

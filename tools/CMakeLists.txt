@@ -15,6 +15,13 @@ if(TWISTBENCH_BUILD_BENCHMARKS)
 endif()
 
 install(TARGETS twistbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the bundled plugin law (scenarios/laws/pi_s_plugin.cpp), which scenarios name `pi_s_plugin`
+twistbench_add_law_plugin(pi_s_plugin ${PROJECT_SOURCE_DIR}/scenarios/laws/pi_s_plugin.cpp)
+target_link_libraries(pi_s_plugin PRIVATE twistbench_warnings)
+set_target_properties(pi_s_plugin PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${TWISTBENCH_LAW_PLUGIN_DIR})
+add_dependencies(twistbench pi_s_plugin)
+install(TARGETS pi_s_plugin LIBRARY DESTINATION ${TWISTBENCH_LAW_PLUGIN_DIR})
 # the plot scripts, where the binary looks for them: share/twistbench/tools beside its folder,
 # in the build tree as once installed
 foreach(script plot_run.py plot_study.py plot_tune.py plot_identify.py)

@@ -17,6 +17,8 @@
 #include "sim/bullet/bullet_headers.hpp"
 #include "sim/bullet/bullet_robot.hpp"
 #include "sim/kinematic/kinematic_robot.hpp"
+#include "sim/laws/plugin_law.hpp"
+#include "sim/laws/python_law.hpp"
 #include "sim/loader/scenario_loader.hpp"
 #include "sim/mujoco/mujoco_robot.hpp"
 #include "sim/run/recorder.hpp"
@@ -72,10 +74,26 @@ void RunWholeScenario(benchmark::State& state, const tb::Scenario& sc) {
 
 // one controller update on a state that changes every call, one case per law:
 // BM_ControllerUpdate/stsmc, ...
+// BM_ControllerUpdate/python is the paper's STSMC written in Python (scenarios/laws/stsmc.py),
+// in its own process as a run has it: the exchange over the socket and the Python call;
+// BM_ControllerUpdate/plugin the bundled PI plugin (scenarios/laws/pi_s_plugin.cpp), in process
 void BM_ControllerUpdate(benchmark::State& state, const char* law) {
   tb::ControllerConfig config;
   config.type = law;
-  tb::TrackingController controller(config, tb::FormationConfig{}, tb::DriveGeometry{});
+  std::unique_ptr<tb::ControlLaw> made;
+  if (config.type == tb::kPythonLawType) {
+    tb::PythonLawSpec spec;
+    spec.module = std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/laws/stsmc.py";
+    spec.class_name = "Stsmc";
+    if (const char* python = std::getenv("TWISTBENCH_BENCH_PYTHON")) spec.interpreter = python;
+    made = tb::MakePythonLaw(spec);
+  } else if (config.type == tb::kPluginLawType) {
+    tb::PluginLawSpec spec;
+    spec.library = tb::FindLawPlugin("pi_s_plugin").value_or("pi_s_plugin.so");
+    made = tb::MakePluginLaw(spec);
+  }
+  tb::TrackingController controller(config, tb::FormationConfig{}, tb::DriveGeometry{},
+                                    std::move(made));
   tb::ReferenceSample ref;
   ref.v_mps = 0.4;
   ref.w_radps = 0.1;
@@ -94,6 +112,10 @@ const bool kControllerUpdates = [] {
     benchmark::RegisterBenchmark(("BM_ControllerUpdate/" + std::string(law.name)).c_str(),
                                  BM_ControllerUpdate, law.name);
   }
+  benchmark::RegisterBenchmark("BM_ControllerUpdate/python", BM_ControllerUpdate,
+                               tb::kPythonLawType.data());
+  benchmark::RegisterBenchmark("BM_ControllerUpdate/plugin", BM_ControllerUpdate,
+                               tb::kPluginLawType.data());
   return true;
 }();
 
@@ -114,6 +136,22 @@ BENCHMARK(BM_KinematicPlantStep);
 // output
 void BM_PaperPathKinematicRun(benchmark::State& state) { RunWholeScenario(state, PaperScenario()); }
 BENCHMARK(BM_PaperPathKinematicRun)->Unit(benchmark::kMillisecond);
+
+// the same run with a law written in Python (scenarios/paper_path_python.yaml): its process
+// started, the module imported, and 1151 periods exchanged
+void BM_PaperPathKinematicRunPython(benchmark::State& state) {
+  static const tb::Scenario sc = [] {
+    tb::LoadResult r =
+        tb::LoadScenario(std::string(TWISTBENCH_SOURCE_DIR) + "/scenarios/paper_path_python.yaml");
+    if (!r.scenario) {
+      std::fprintf(stderr, "%s\n", r.errors.front().Format().c_str());
+      std::exit(2);
+    }
+    return *r.scenario;
+  }();
+  RunWholeScenario(state, sc);
+}
+BENCHMARK(BM_PaperPathKinematicRunPython)->Unit(benchmark::kMillisecond);
 
 // planning the paper path's reference (waypoints, the firmware-respecting limits with
 // alpha_max): what each run pays before its first period, set against BM_PaperPathKinematicRun

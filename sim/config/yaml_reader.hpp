@@ -249,11 +249,13 @@ std::optional<T> AsEnum(ErrorList& errors, const TreeNode& node, const std::stri
   return AsOneOf<T>(errors, node, path, choices);
 }
 
-/// the name of a registered control law (controller/control_law.hpp)
+/// the name of a registered control law (controller/control_law.hpp), or `python`, `plugin`
 inline std::optional<std::string> AsControlLaw(ErrorList& errors, const TreeNode& node,
                                                const std::string& path) {
   std::vector<std::pair<std::string_view, std::string>> names;
   for (const ControlLawInfo& law : ControlLaws()) names.emplace_back(law.name, law.name);
+  names.emplace_back(kPythonLawType, kPythonLawType);  // controller.python's class
+  names.emplace_back(kPluginLawType, kPluginLawType);  // controller.plugin's library
   return AsOneOf<std::string>(errors, node, path, names);
 }
 

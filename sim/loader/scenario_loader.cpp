@@ -12,9 +12,11 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include "sim/config/schema_archive.hpp"
 #include "sim/config/yaml_reader.hpp"
+#include "sim/laws/plugin_law.hpp"
 #include "sim/loader/disturbance_loader.hpp"
 #include "sim/loader/reference_csv.hpp"
 #include "sim/loader/yaml_tree.hpp"
@@ -44,6 +46,7 @@ using yaml_read::Describe;
 using yaml_read::ErrorList;
 using yaml_read::IndexPath;
 using yaml_read::Items;
+using yaml_read::JoinPath;
 using yaml_read::KnownKeys;
 using yaml_read::MapReader;
 using yaml_read::ReadNumber;
@@ -554,6 +557,182 @@ void ReadController(const MapReader& ctl, ControllerConfig& out) {
   }
 }
 
+// a YAML value as JSON, for a Python law's keyword arguments: a plain scalar that reads as a
+// whole number is an int, one that reads as a number a float, true/false a bool; a quoted one
+// and anything else a string; lists and maps as such
+nlohmann::json ToJson(ErrorList& errors, const TreeNode& node, const std::string& path) {
+  switch (node.kind) {
+    case Kind::kNull:
+      return nullptr;
+    case Kind::kScalar: {
+      if (!node.plain) return node.text;
+      if (node.text == "true" || node.text == "false") return node.text == "true";
+      std::int64_t whole = 0;
+      const char* end = node.text.data() + node.text.size();
+      if (const auto [at, ec] = std::from_chars(node.text.data(), end, whole);
+          ec == std::errc() && at == end) {
+        return whole;
+      }
+      double value = 0.0;
+      switch (yaml_read::ParseNumber(node.text, value)) {
+        case yaml_read::NumberParse::kOk:
+          return value;
+        case yaml_read::NumberParse::kNotFinite:
+          errors.Add(node.source, path, fmt::format("must be finite (got {})", Describe(node)));
+          return nullptr;
+        case yaml_read::NumberParse::kNotANumber:
+          break;
+      }
+      return node.text;
+    }
+    case Kind::kList: {
+      nlohmann::json list = nlohmann::json::array();
+      for (std::size_t i = 0; i < node.children.size(); ++i) {
+        list.push_back(ToJson(errors, node.children[i], IndexPath(path, i)));
+      }
+      return list;
+    }
+    case Kind::kMap: {
+      nlohmann::json map = nlohmann::json::object();
+      for (std::size_t i = 0; i < node.keys.size(); ++i) {
+        map[node.keys[i]] = ToJson(errors, node.children[i], JoinPath(path, node.keys[i]));
+      }
+      return map;
+    }
+  }
+  return nullptr;
+}
+
+// a Python identifier: a class name, a keyword argument
+bool IsPythonName(std::string_view text) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  return !text.empty() && letter(text.front()) &&
+         std::all_of(text.begin(), text.end(),
+                     [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
+// a law's `params`: a map (keyed by Python names, for a Python law's keyword arguments), as JSON
+std::optional<std::string> ReadLawParams(const MapReader& law, bool python_names) {
+  ErrorList& errors = law.errors();
+  const TreeNode* p = law.Get("params");
+  if (p == nullptr) return std::nullopt;
+  const std::string path = law.Path("params");
+  if (p->kind != Kind::kMap) {
+    errors.Add(p->source, path,
+               fmt::format("expected a map of {} (got {})",
+                           python_names ? "keyword arguments" : "parameters", Describe(*p)));
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; python_names && i < p->keys.size(); ++i) {
+    if (!IsPythonName(p->keys[i])) {
+      errors.Add(p->key_sources[i], JoinPath(path, p->keys[i]),
+                 fmt::format("a keyword argument must be a Python name (got {})", p->keys[i]));
+    }
+  }
+  return ToJson(errors, *p, path).dump();
+}
+
+// the map `key` of a law from outside (controller.python, controller.plugin), or nullptr; an
+// error when the controller's type is the law's (`chosen`) and the map is missing
+const TreeNode* LawMap(const MapReader& ctl, std::string_view key, bool chosen,
+                       std::string_view needs) {
+  const TreeNode* node = ctl.Get(key);
+  if (const TreeNode* type = ctl.Get("type"); node == nullptr && chosen && type != nullptr) {
+    ctl.errors().Add(type->source, ctl.Path("type"),
+                     fmt::format("type {0} needs the law's controller.{0}: {1} (got no "
+                                 "controller.{0})",
+                                 key, needs));
+  }
+  return node;
+}
+
+// controller.python: the module (a file that exists), the class (a Python name), its keyword
+// arguments (a map keyed by Python names), the interpreter and the timeout. `chosen`: the
+// controller's type is python, which needs the map
+void ReadPythonLaw(const MapReader& ctl, const std::filesystem::path& scenario_file, bool chosen,
+                   std::optional<PythonLawSpec>& out) {
+  ErrorList& errors = ctl.errors();
+  const TreeNode* node = LawMap(ctl, "python", chosen, "{module, class}");
+  if (node == nullptr) return;
+  const MapReader py(errors, *node, ctl.Path("python"), KnownKeys<PythonLawSpec>());
+  if (!py.ok()) return;
+  PythonLawSpec spec;
+  if (const auto module = ReadPath(py, "module", true, scenario_file)) {
+    spec.module = module->absolute;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(module->absolute, ec)) {
+      errors.Add(
+          py.Get("module")->source, py.Path("module"),
+          fmt::format("no such file: {} (got {})", module->display, Describe(*py.Get("module"))));
+    }
+  }
+  if (const TreeNode* c = py.Require("class")) {
+    if (const auto name = AsString(errors, *c, py.Path("class"))) {
+      if (IsPythonName(*name)) {
+        spec.class_name = *name;
+      } else {
+        errors.Add(c->source, py.Path("class"),
+                   fmt::format("expected a Python class name (got {})", Describe(*c)));
+      }
+    }
+  }
+  if (const auto params = ReadLawParams(py, /*python_names=*/true)) spec.params_json = *params;
+  if (const TreeNode* i = py.Get("interpreter")) {
+    if (const auto text = AsString(errors, *i, py.Path("interpreter"))) {
+      if (text->empty()) {
+        errors.Add(i->source, py.Path("interpreter"), "must not be empty (got \"\")");
+      } else {
+        // a name is looked up on PATH; a path is relative to the scenario
+        spec.interpreter = text->find('/') == std::string::npos
+                               ? *text
+                               : Resolve(scenario_file, *text).absolute.string();
+      }
+    }
+  }
+  ReadNumbersOf(py, spec);  // timeout_s
+  out = std::move(spec);
+}
+
+// controller.plugin: the library (a path, or a name on the plugin search path) that loads as a
+// plugin of this ABI, and its params. `chosen`: the controller's type is plugin
+void ReadPluginLaw(const MapReader& ctl, const std::filesystem::path& scenario_file, bool chosen,
+                   std::optional<PluginLawSpec>& out) {
+  ErrorList& errors = ctl.errors();
+  const TreeNode* node = LawMap(ctl, "plugin", chosen, "{library}");
+  if (node == nullptr) return;
+  const MapReader plugin(errors, *node, ctl.Path("plugin"), KnownKeys<PluginLawSpec>());
+  if (!plugin.ok()) return;
+  PluginLawSpec spec;
+  bool library_ok = false;
+  if (const TreeNode* lib = plugin.Require("library")) {
+    const std::string path = plugin.Path("library");
+    if (const auto text = AsString(errors, *lib, path)) {
+      if (text->empty()) {
+        errors.Add(lib->source, path, "must not be empty (got \"\")");
+      } else if (text->find('/') != std::string::npos) {
+        spec.library = Resolve(scenario_file, *text).absolute;
+        library_ok = true;
+      } else if (const auto found = FindLawPlugin(*text)) {
+        spec.library = *found;
+        library_ok = true;
+      } else {
+        std::vector<std::string> folders;
+        for (const auto& f : LawPluginSearchPath()) folders.push_back(f.string());
+        errors.Add(lib->source, path,
+                   fmt::format("no plugin {}.so in {} (got {})", *text, fmt::join(folders, ", "),
+                               Describe(*lib)));
+      }
+      std::string why;
+      if (library_ok && LoadLawPlugin(spec.library, why) == nullptr) {
+        errors.Add(lib->source, path,
+                   fmt::format("{}: {} (got {})", spec.library.string(), why, Describe(*lib)));
+      }
+    }
+  }
+  if (const auto params = ReadLawParams(plugin, /*python_names=*/false)) spec.params_json = *params;
+  out = std::move(spec);
+}
+
 // what the controller is given as the pose, and how the odometry fuses the gyro
 void ReadFeedback(const MapReader& ctl, Scenario& out) {
   ErrorList& errors = ctl.errors();
@@ -935,6 +1114,8 @@ void ReadScenarioKeys(const TreeNode& root, const std::filesystem::path& file,
     if (ctl.ok()) {
       const std::size_t before = errors.errors().size();
       ReadController(ctl, out.controller);
+      ReadPythonLaw(ctl, file, out.controller.type == kPythonLawType, out.python_law);
+      ReadPluginLaw(ctl, file, out.controller.type == kPluginLawType, out.plugin_law);
       ReadFeedback(ctl, out);
       read.period = ctl.Get("period_s");
       read.period_ok = read.period == nullptr || Clean(errors, before, "controller.period_s");

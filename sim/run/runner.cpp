@@ -10,6 +10,7 @@
 
 #include "controller/odometry.hpp"
 #include "sim/disturbances/disturbance_kind.hpp"
+#include "sim/laws/external_law.hpp"
 
 namespace twistbench {
 
@@ -102,7 +103,208 @@ std::vector<int> ActiveDisturbances(const std::vector<DisturbanceSpec>& specs, d
   return out;
 }
 
+// the pose the controller is given: the scenario's, or by default ground truth without a plant
+// (a real robot) and on the kinematic robot, odometry on an engine
+FeedbackSource FeedbackOf(const Scenario& scenario, const SimulatedPlant* plant) {
+  return scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
+         : plant == nullptr                            ? FeedbackSource::kGroundTruth
+         : IsPhysicsEngine(scenario.robot.backend)     ? FeedbackSource::kOdometry
+                                                       : FeedbackSource::kGroundTruth;
+}
+
+// the odometry's config: the robot's geometry, its ticks from the first reading
+OdometryConfig OdometryConfigOf(const Scenario& scenario) {
+  OdometryConfig config;
+  config.geometry = scenario.robot.model.geometry;
+  config.ticks_per_wheel_rev = 1.0;  // set from the first reading
+  config.gyro_weight = scenario.odometry_gyro_weight;
+  return config;
+}
+
 }  // namespace
+
+ClosedLoop::ClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+                       SimulatedPlant* plant, std::unique_ptr<ControlLaw> law)
+    : scenario_(scenario),
+      reference_(reference),
+      robot_(robot),
+      plant_(plant),
+      period_s_(scenario.controller.period_s),
+      dt_s_(1.0 / scenario.physics_rate_hz),
+      steps_per_period_(static_cast<int>(std::llround(period_s_ * scenario.physics_rate_hz))),
+      // what is measured: the true pose's errors, with the true offset d of the controlled point
+      truth_(scenario.formation, scenario.parameter_errors.d
+                                     ? scenario.parameter_errors.d->Apply(scenario.controller.d_m)
+                                     : scenario.controller.d_m),
+      odometry_config_(OdometryConfigOf(scenario)),
+      feedback_(FeedbackOf(scenario, plant)),
+      // open loop (controller.feedback: none): no controller, no formation to lose
+      open_loop_(feedback_ == FeedbackSource::kNone),
+      lost_(scenario.limits, scenario.formation.Lh_d_m) {
+  // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
+  // a run keeps every period in memory: beyond kMaxRunPeriods (about 600 MB of rows) it is
+  // refused, as the loader refuses it (a Scenario built in code is held to the same bound)
+  const double periods = std::floor(scenario.duration_s / period_s_ + 1e-9);
+  if (!(periods <= kMaxRunPeriods)) {
+    Fail(RunStatus::kFailed,
+         fmt::format("duration_s / controller.period_s = {} periods, more than the {} a "
+                     "run may keep",
+                     periods, kMaxRunPeriods));
+    return;
+  }
+  last_period_ = static_cast<long>(periods);
+  result_.rows.reserve(static_cast<std::size_t>(last_period_ + 1));
+  // the law: a built-in one (the controller makes it), `law`, or one from outside (a Python
+  // process, a plugin) made here, whose failure to start fails the run (open loop runs none)
+  try {
+    if (open_loop_) {
+      law = std::make_unique<ControlLaw>();
+    } else if (law == nullptr) {
+      law = MakeExternalLaw(scenario);
+    }
+  } catch (const ControlLawError& e) {
+    Fail(RunStatus::kFailed, e.what());
+    return;
+  }
+  controller_.emplace(scenario.controller, scenario.formation, scenario.robot.model.geometry,
+                      std::move(law));
+}
+
+void ClosedLoop::Fail(RunStatus status, std::string why) {
+  result_.status = status;
+  result_.reason = std::move(why);
+  ended_ = true;
+}
+
+bool ClosedLoop::Start() {
+  if (ended_) return false;
+  // lifecycle: configure, activate
+  if (HalStatus st = robot_.Configure(); !st.ok) {
+    Fail(RunStatus::kFailed, "robot configure: " + st.message);
+    return false;
+  }
+  if (HalStatus st = robot_.Activate(); !st.ok) {
+    Fail(RunStatus::kFailed, "robot activate: " + st.message);
+    return false;
+  }
+  activated_ = true;
+  wall0_ = std::chrono::steady_clock::now();
+  // a real robot keeps its own time: the periods are paced to the wall clock, times its speed
+  pace_ = robot_.WallClockSpeed();
+  return true;
+}
+
+bool ClosedLoop::Observe() {
+  if (ended_) return false;
+  const double t_s = static_cast<double>(k_) * period_s_;
+  if (pace_ > 0.0) {
+    std::this_thread::sleep_until(wall0_ +
+                                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(t_s / pace_)));
+  }
+  // read -> feedback -> controller -> write, through the HAL only
+  sensors_ = SensorState{};
+  if (HalStatus st = robot_.Read(t_s, sensors_); !st.ok) {
+    Fail(RunStatus::kFailed, "robot read: " + st.message);
+    return false;
+  }
+  LogRow& row = row_;
+  row = LogRow{};
+  row.t_s = t_s;
+  if (plant_ != nullptr) {
+    row.true_pose = plant_->GroundTruthPose();
+    row.robot_twist = plant_->GroundTruthTwist();
+    row.telemetry = plant_->Telemetry();
+  } else {
+    row.true_pose = sensors_.reported_pose;
+    row.robot_twist = TwistFromWheelSpeeds(sensors_.wheel_speeds, scenario_.robot.model.geometry);
+  }
+  // the odometry starts from the known initial pose, as ARIA's does
+  if (!odometry_ && sensors_.ticks_per_wheel_rev > 0.0) {
+    odometry_config_.ticks_per_wheel_rev = sensors_.ticks_per_wheel_rev;
+    odometry_.emplace(odometry_config_, scenario_.robot.initial_pose);
+  }
+  if (odometry_) {
+    odometry_->Update(sensors_.encoder_ticks, sensors_.gyro_angle_rad);
+    row.odometry_pose = odometry_->pose();
+  }
+  if (feedback_ == FeedbackSource::kOdometry && !odometry_) {
+    Fail(RunStatus::kFailed, "controller.feedback is odometry but the robot has no encoders");
+    return false;
+  }
+  row.feedback_pose = feedback_ == FeedbackSource::kOdometry ? row.odometry_pose : row.true_pose;
+  row.reference = reference_.Sample(t_s);
+  row.true_error = truth_.Evaluate(row.true_pose, row.reference);
+  return true;
+}
+
+bool ClosedLoop::Act() {
+  if (ended_) return false;
+  LogRow& row = row_;
+  const double t_s = row.t_s;
+  if (open_loop_) {
+    // the reference's own velocity is the command: an excitation, for identification
+    row.control.error = row.true_error;
+    row.control.command = {row.reference.v_mps, row.reference.w_radps};
+    row.control.command_unsaturated = row.control.command;
+    row.control.wheels = WheelSpeedsFromTwist(row.control.command, scenario_.robot.model.geometry);
+  } else {
+    try {
+      row.control = controller_->Update(row.feedback_pose, row.reference);
+    } catch (const ControlLawError& e) {
+      Fail(RunStatus::kFailed, fmt::format("{} (at t = {} s)", e.what(), t_s));
+      return false;
+    }
+  }
+  row.active = ActiveDisturbances(scenario_.disturbances, t_s, period_s_);
+  const bool finite = Finite(row.control) && row.true_error.e.allFinite();
+  const double lh_e = row.true_error.e(0);
+  result_.rows.push_back(row);
+  if (!finite) {
+    Fail(RunStatus::kFailed, "non-finite error or command at t = " + std::to_string(t_s) + " s");
+    return false;
+  }
+  if (!open_loop_ && std::abs(lh_e) > scenario_.divergence_Lh_e_m) {
+    Fail(RunStatus::kDiverged,
+         "|Lh_e| exceeded divergence_Lh_e_m at t = " + std::to_string(t_s) + " s");
+    return false;
+  }
+  if (std::string why = open_loop_ ? std::string() : lost_.Check(t_s, lh_e); !why.empty()) {
+    Fail(RunStatus::kLost, std::move(why));
+    return false;
+  }
+  if (HalStatus st = robot_.Write(t_s, row.control.wheels); !st.ok) {
+    Fail(RunStatus::kFailed, "robot write: " + st.message);
+    return false;
+  }
+  if (k_ == last_period_) {
+    ended_ = true;  // the whole run: its status stays ok
+    return false;
+  }
+  ++k_;
+  if (plant_ == nullptr) return true;
+  // zero-order hold over the period
+  for (int j = 0; j < steps_per_period_; ++j) plant_->Step(dt_s_);
+  return true;
+}
+
+RunResult ClosedLoop::Finish() {
+  ended_ = true;
+  // a run that never started (its law, its robot's configure or activate failed) has no metrics
+  if (!activated_) return std::move(result_);
+  robot_.Deactivate();
+  activated_ = false;
+  std::vector<PeriodRecord> records;
+  records.reserve(result_.rows.size());
+  for (const LogRow& row : result_.rows) records.push_back(ToRecord(row));
+  result_.metrics = ComputeMetrics(records, scenario_.metrics, period_s_);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    records[k].e = {result_.rows[k].control.error.e(0), result_.rows[k].control.error.e(1)};
+  }
+  result_.feedback_metrics = ComputeMetrics(records, scenario_.metrics, period_s_);
+  result_.warnings = RunWarnings(scenario_, result_.rows);
+  return std::move(result_);
+}
 
 RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
                         SimulatedPlant& plant) {
@@ -111,149 +313,12 @@ RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, Ro
 
 RunResult RunClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
                         SimulatedPlant* plant) {
-  RunResult result;
-  const double period_s = scenario.controller.period_s;
-  const double dt_s = 1.0 / scenario.physics_rate_hz;
-  const auto steps_per_period = static_cast<int>(std::llround(period_s * scenario.physics_rate_hz));
-  // periods at t_k = k Ts for every t_k <= duration (times from k, never accumulated)
-  // a run keeps every period in memory: beyond kMaxRunPeriods (about 600 MB of rows) it is
-  // refused, as the loader refuses it (a Scenario built in code is held to the same bound)
-  const double periods = std::floor(scenario.duration_s / period_s + 1e-9);
-  if (!(periods <= kMaxRunPeriods)) {
-    result.status = RunStatus::kFailed;
-    result.reason = fmt::format(
-        "duration_s / controller.period_s = {} periods, more than the {} a "
-        "run may keep",
-        periods, kMaxRunPeriods);
-    return result;
+  ClosedLoop loop(scenario, reference, robot, plant);
+  if (loop.Start()) {
+    while (loop.Observe() && loop.Act()) {
+    }
   }
-  const auto last_period = static_cast<long>(periods);
-  result.rows.reserve(static_cast<std::size_t>(last_period + 1));
-
-  TrackingController controller(scenario.controller, scenario.formation,
-                                scenario.robot.model.geometry);
-  // what is measured: the true pose's errors, with the true offset d of the controlled point
-  const double true_d_m = scenario.parameter_errors.d
-                              ? scenario.parameter_errors.d->Apply(scenario.controller.d_m)
-                              : scenario.controller.d_m;
-  ErrorModel truth(scenario.formation, true_d_m);
-  // the odometry starts from the known initial pose, as ARIA's does
-  OdometryConfig odometry_config;
-  odometry_config.geometry = scenario.robot.model.geometry;
-  odometry_config.ticks_per_wheel_rev = 1.0;  // set from the first reading
-  odometry_config.gyro_weight = scenario.odometry_gyro_weight;
-  std::optional<Odometry> odometry;
-  // without a plant (a real robot) the robot's reported pose stands in for the ground truth
-  const FeedbackSource feedback = scenario.feedback != FeedbackSource::kDefault ? scenario.feedback
-                                  : plant == nullptr ? FeedbackSource::kGroundTruth
-                                  : IsPhysicsEngine(scenario.robot.backend)
-                                      ? FeedbackSource::kOdometry
-                                      : FeedbackSource::kGroundTruth;
-  // open loop (controller.feedback: none): no controller, no formation to lose
-  const bool open_loop = feedback == FeedbackSource::kNone;
-  LostDetector lost(scenario.limits, scenario.formation.Lh_d_m);
-  auto fail = [&](RunStatus status, std::string why) {
-    result.status = status;
-    result.reason = std::move(why);
-  };
-
-  // lifecycle: configure, activate
-  if (HalStatus st = robot.Configure(); !st.ok) {
-    fail(RunStatus::kFailed, "robot configure: " + st.message);
-    return result;
-  }
-  if (HalStatus st = robot.Activate(); !st.ok) {
-    fail(RunStatus::kFailed, "robot activate: " + st.message);
-    return result;
-  }
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  // a real robot keeps its own time: the periods are paced to the wall clock, times its speed
-  const double pace = robot.WallClockSpeed();
-  for (long k = 0; k <= last_period; ++k) {
-    const double t_s = static_cast<double>(k) * period_s;
-    if (pace > 0.0) {
-      std::this_thread::sleep_until(wall0 +
-                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                        std::chrono::duration<double>(t_s / pace)));
-    }
-    // read -> feedback -> controller -> write, through the HAL only
-    SensorState sensors;
-    if (HalStatus st = robot.Read(t_s, sensors); !st.ok) {
-      fail(RunStatus::kFailed, "robot read: " + st.message);
-      break;
-    }
-    LogRow row;
-    row.t_s = t_s;
-    if (plant != nullptr) {
-      row.true_pose = plant->GroundTruthPose();
-      row.robot_twist = plant->GroundTruthTwist();
-      row.telemetry = plant->Telemetry();
-    } else {
-      row.true_pose = sensors.reported_pose;
-      row.robot_twist = TwistFromWheelSpeeds(sensors.wheel_speeds, scenario.robot.model.geometry);
-    }
-    if (!odometry && sensors.ticks_per_wheel_rev > 0.0) {
-      odometry_config.ticks_per_wheel_rev = sensors.ticks_per_wheel_rev;
-      odometry.emplace(odometry_config, scenario.robot.initial_pose);
-    }
-    if (odometry) {
-      odometry->Update(sensors.encoder_ticks, sensors.gyro_angle_rad);
-      row.odometry_pose = odometry->pose();
-    }
-    if (feedback == FeedbackSource::kOdometry && !odometry) {
-      fail(RunStatus::kFailed, "controller.feedback is odometry but the robot has no encoders");
-      break;
-    }
-    row.feedback_pose = feedback == FeedbackSource::kOdometry ? row.odometry_pose : row.true_pose;
-    row.reference = reference.Sample(t_s);
-    row.true_error = truth.Evaluate(row.true_pose, row.reference);
-    if (open_loop) {
-      // the reference's own velocity is the command: an excitation, for identification
-      row.control.error = row.true_error;
-      row.control.command = {row.reference.v_mps, row.reference.w_radps};
-      row.control.command_unsaturated = row.control.command;
-      row.control.wheels = WheelSpeedsFromTwist(row.control.command, scenario.robot.model.geometry);
-    } else {
-      row.control = controller.Update(row.feedback_pose, row.reference);
-    }
-    row.active = ActiveDisturbances(scenario.disturbances, t_s, period_s);
-    const bool finite = Finite(row.control) && row.true_error.e.allFinite();
-    const double lh_e = row.true_error.e(0);
-    result.rows.push_back(row);
-    if (!finite) {
-      fail(RunStatus::kFailed, "non-finite error or command at t = " + std::to_string(t_s) + " s");
-      break;
-    }
-    if (!open_loop && std::abs(lh_e) > scenario.divergence_Lh_e_m) {
-      fail(RunStatus::kDiverged,
-           "|Lh_e| exceeded divergence_Lh_e_m at t = " + std::to_string(t_s) + " s");
-      break;
-    }
-    if (std::string why = open_loop ? std::string() : lost.Check(t_s, lh_e); !why.empty()) {
-      fail(RunStatus::kLost, std::move(why));
-      break;
-    }
-    if (HalStatus st = robot.Write(t_s, row.control.wheels); !st.ok) {
-      fail(RunStatus::kFailed, "robot write: " + st.message);
-      break;
-    }
-    if (k == last_period || plant == nullptr) continue;
-    // zero-order hold over the period
-    for (int j = 0; j < steps_per_period; ++j) plant->Step(dt_s);
-  }
-  robot.Deactivate();
-
-  std::vector<PeriodRecord> records;
-  records.reserve(result.rows.size());
-  for (const LogRow& row : result.rows) records.push_back(ToRecord(row));
-  result.metrics = ComputeMetrics(records, scenario.metrics, period_s);
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    records[k].e = {result.rows[k].control.error.e(0), result.rows[k].control.error.e(1)};
-  }
-  result.feedback_metrics = ComputeMetrics(records, scenario.metrics, period_s);
-  result.warnings = RunWarnings(scenario, result.rows);
-  return result;
+  return loop.Finish();
 }
 
 RunResult RunScenario(const Scenario& scenario) {

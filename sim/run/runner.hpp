@@ -1,16 +1,19 @@
 #pragma once
-#include <algorithm>
 /// The closed loop: the plant steps at physics_rate_hz, the controller runs every period_s
 /// with a zero-order hold, and the two meet only through the HAL.
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controller/metrics.hpp"
+#include "controller/odometry.hpp"
 #include "controller/reference.hpp"
 #include "controller/tracking_controller.hpp"
 #include "sim/firmware/firmware_robot.hpp"
@@ -77,6 +80,65 @@ struct RunResult {
   std::vector<LogRow> rows;           ///< every period that was computed
   RunMetrics metrics;                 ///< from the true errors (what is measured)
   RunMetrics feedback_metrics;  ///< the same from the errors the controller saw (its feedback)
+};
+
+/// The closed loop one period at a time: RunClosedLoop runs it to the end; a step API (the
+/// Python module's Env) drives it with a law whose command comes from outside. Each period is
+/// Observe (read the robot at t_k, the feedback, the reference, the true errors) then Act (the
+/// law, the checks, the write, the plant stepped over the period). The row of a period is
+/// recorded by its Act.
+class ClosedLoop {
+ public:
+  /// `law`: the law to run instead of the scenario's (nullptr: the scenario's). A law from
+  /// outside that cannot be made ends the run at once (failed).
+  ClosedLoop(const Scenario& scenario, const Reference& reference, RobotHardware& robot,
+             SimulatedPlant* plant, std::unique_ptr<ControlLaw> law = nullptr);
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
+
+  /// Configures and activates the robot; false when the run has ended.
+  bool Start();
+  /// Reads period k's sensors and fills its row up to the controller; false when the run ended.
+  bool Observe();
+  /// The period's command, its checks and its write, then the plant to t_{k+1}; false when the
+  /// run ended, by a status or after its last period.
+  bool Act();
+  /// Deactivates the robot and computes the metrics: the run's result (once).
+  RunResult Finish();
+
+  bool ended() const { return ended_; }
+  /// The status and reason so far (ok until something ends the run).
+  RunStatus status() const { return result_.status; }
+  const std::string& reason() const { return result_.reason; }
+  /// The period being run: its sensors and (after Observe) its row.
+  long period() const { return k_; }
+  long last_period() const { return last_period_; }
+  const SensorState& sensors() const { return sensors_; }
+  const LogRow& row() const { return row_; }
+
+ private:
+  void Fail(RunStatus status, std::string why);
+
+  const Scenario& scenario_;
+  const Reference& reference_;
+  RobotHardware& robot_;
+  SimulatedPlant* plant_;
+  double period_s_, dt_s_;
+  int steps_per_period_;
+  ErrorModel truth_;
+  OdometryConfig odometry_config_;
+  std::optional<Odometry> odometry_;
+  FeedbackSource feedback_;
+  bool open_loop_;
+  LostDetector lost_;
+  std::optional<TrackingController> controller_;
+  RunResult result_;
+  long k_ = 0, last_period_ = 0;
+  bool ended_ = false, activated_ = false;
+  double pace_ = 0.0;
+  std::chrono::steady_clock::time_point wall0_;
+  SensorState sensors_;
+  LogRow row_;
 };
 
 /// Runs the closed loop over `robot` (which must also be `plant`, or the plant behind it).

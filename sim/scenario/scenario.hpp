@@ -522,6 +522,76 @@ struct ReferenceSpec {
   }
 };
 
+/// A control law written in Python: a class in a module file, made with `params` as its
+/// keyword arguments, run in a Python process of its own per run (sim/laws/python_law.hpp;
+/// the contract is docs/python_laws.md's).
+struct PythonLawSpec {
+  std::filesystem::path module;         ///< the module file, absolute
+  std::string class_name;               ///< the class in it
+  std::string params_json = "{}";       ///< the keyword arguments, as a JSON object
+  std::string interpreter = "python3";  ///< found on PATH unless a path
+  double timeout_s = 10.0;              ///< the longest wait for one answer of the law
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::Rule, schema::ReadBy;
+    a.Visit(F(module, {.key = "module",
+                       .doc = "the law's Python file, relative to the scenario file's folder",
+                       .type = "path",
+                       .fallback = "required with `type: python`",
+                       .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(class_name, {.key = "class",
+                           .doc = "the class in it ([python_laws.md](python_laws.md))",
+                           .type = "string",
+                           .fallback = "required with `type: python`",
+                           .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(params_json, {.key = "params",
+                            .doc = "the class's keyword arguments: numbers, lists of numbers, "
+                                   "strings, booleans or maps of them; a study sweeps and draws "
+                                   "`controller.python.params.NAME` like any key",
+                            .type = "map",
+                            .fallback = "none",
+                            .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(interpreter, {.key = "interpreter",
+                            .doc = "the Python that runs the law: a name found on PATH or a path "
+                                   "(relative to the scenario file's folder when it has a /)",
+                            .type = "string",
+                            .fallback = "`python3`, found on PATH",
+                            .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(timeout_s, {.key = "timeout_s",
+                          .unit = "s",
+                          .rule = Rule::kPositive,
+                          .doc = "the longest the law may take to start or to answer a period; "
+                                 "beyond it the run fails"}));
+  }
+};
+
+/// A control law built out of tree: a shared library of the ABI of sim/laws/law_plugin.hpp,
+/// its law made with `params` for each run (sim/laws/plugin_law.hpp; docs/plugin_laws.md).
+struct PluginLawSpec {
+  std::filesystem::path library;   ///< the shared library, absolute (found by the loader)
+  std::string params_json = "{}";  ///< its parameters, as a JSON object
+
+  template <typename Archive>
+  void Serialize(Archive& a) {
+    using schema::F, schema::ReadBy;
+    a.Visit(F(library, {.key = "library",
+                        .doc = "the plugin: a path to its shared library (relative to the "
+                               "scenario file's folder), or a name without a / looked up as "
+                               "NAME.so in $TWISTBENCH_PLUGIN_PATH and then in twistbench's own "
+                               "`lib/twistbench/laws`",
+                        .type = "path or name",
+                        .fallback = "required with `type: plugin`",
+                        .read_by = ReadBy::kOwnCode}));
+    a.Visit(F(params_json, {.key = "params",
+                            .doc = "the law's parameters, given to it as a JSON object; a study "
+                                   "sweeps and draws `controller.plugin.params.NAME` like any key",
+                            .type = "map",
+                            .fallback = "none",
+                            .read_by = ReadBy::kOwnCode}));
+  }
+};
+
 /// What the controller is given as the robot's pose.
 enum class FeedbackSource {
   kDefault,      ///< ground truth on the kinematic backend, odometry on Bullet and MuJoCo
@@ -670,6 +740,8 @@ struct Scenario {
   ReferenceSpec reference;
   FormationConfig formation;
   ControllerConfig controller;
+  std::optional<PythonLawSpec> python_law;             ///< controller.python, when the file has it
+  std::optional<PluginLawSpec> plugin_law;             ///< controller.plugin, when the file has it
   FeedbackSource feedback = FeedbackSource::kDefault;  ///< controller.feedback
   double odometry_gyro_weight = 1.0;  ///< controller.odometry.gyro_weight, in [0, 1]
   MetricsConfig metrics;
@@ -722,6 +794,18 @@ struct Scenario {
     a.Visit(F(formation, {.key = "formation"}));
     a.Section({.key = "controller", .need = Need::kRequired}, [&](auto& c) {
       controller.Serialize(c);
+      c.Visit(F(python_law, {.key = "python",
+                             .doc = "the law of `type: python`, a class in a Python file "
+                                    "([python_laws.md](python_laws.md)); kept, unused, with "
+                                    "another type (a study's `controllers` list picks)",
+                             .fallback = "none",
+                             .read_by = ReadBy::kOwnReader}));
+      c.Visit(F(plugin_law, {.key = "plugin",
+                             .doc = "the law of `type: plugin`, built out of tree against the "
+                                    "installed package ([plugin_laws.md](plugin_laws.md)); kept, "
+                                    "unused, with another type",
+                             .fallback = "none",
+                             .read_by = ReadBy::kOwnReader}));
       c.Visit(F(feedback, {.key = "feedback",
                            .doc = "the pose the controller is given; `odometry` refused on "
                                   "`arcos` (no encoder ticks: the robot reports its pose). "

@@ -417,6 +417,31 @@ TEST(ArcosRobotTest, TracksPaperPathThroughServeInLockstepAsInProcess) {
   EXPECT_TRUE(std::filesystem::exists(::testing::TempDir() + "arcos_lockstep_a/log.csv"));
 }
 
+// a law written in Python drives a robot over ARCOS as the built-in law does: the paper's
+// STSMC in Python (scenarios/laws/stsmc.py, the paper's gains by default) against `serve` in
+// lockstep gives the built-in stsmc's log, byte for byte
+TEST(ArcosRobotTest, APythonLawDrivesServeAsTheBuiltInLawDoes) {
+  const auto over_wire = [](const std::string& out, const std::vector<std::string>& sets) {
+    ServeProcess serve(kSourceDir + "/scenarios/paper_path.yaml", kLockstep,
+                       std::vector<std::string>{}, out);
+    EXPECT_GT(serve.port(), 0);
+    LoadResult arcos = LoadClient(serve, kLockstep, sets);
+    EXPECT_TRUE(arcos.errors.empty()) << arcos.errors.front().Format();
+    RunResult run = RunScenario(*arcos.scenario);
+    EXPECT_EQ(serve.Wait(30.0), 0);
+    EXPECT_EQ(run.status, RunStatus::kOk) << run.reason;
+    return FormatLogCsv(run);
+  };
+  const std::string builtin = over_wire(::testing::TempDir() + "arcos_python_a", {});
+  const std::string python =
+      over_wire(::testing::TempDir() + "arcos_python_b",
+                {"controller.type=python",
+                 "controller.python.module=" + kSourceDir + "/scenarios/laws/stsmc.py",
+                 "controller.python.class=Stsmc"});
+  EXPECT_GT(builtin.size(), 100000u);
+  EXPECT_EQ(python, builtin);
+}
+
 // the one test on the wall clock (both sides pace to it), a smoke test: the first 20 s of the
 // paper path in real time arrive whole and keep the formation. How close they come depends on
 // the machine's load, since a late command costs heading in the corners: RMS phi_e was 0.065

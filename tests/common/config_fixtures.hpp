@@ -65,7 +65,7 @@ inline std::string LawChoices() {
   for (const ControlLawInfo& law : ControlLaws()) {
     names += (names.empty() ? "" : ", ") + std::string(law.name);
   }
-  return names;
+  return names + ", " + std::string(kPythonLawType) + ", " + std::string(kPluginLawType);
 }
 
 /// Every error of a load, formatted.
@@ -73,6 +73,18 @@ inline std::vector<std::string> Messages(const LoadResult& result) {
   std::vector<std::string> messages;
   for (const ConfigError& error : result.errors) messages.push_back(error.Format());
   return messages;
+}
+
+/// The errors of a short kinematic scenario (kInlineFile) whose controller map is `controller`,
+/// its lines at two spaces' indent from line 6: "  type: python\n  python: {...}\n".
+inline std::vector<std::string> ControllerMessages(const std::string& controller) {
+  return Messages(
+      LoadScenarioFromString("name: t\nduration_s: 5\n"
+                             "robot: {backend: kinematic, model: ../../models/pioneer3dx.yaml}\n"
+                             "reference: {type: waypoints, waypoints_m: [[0, 0], [1, 0]]}\n"
+                             "controller:\n" +
+                                 controller,
+                             kInlineFile));
 }
 
 }  // namespace twistbench::testing

@@ -26,4 +26,26 @@ test -s "$work/snap/snapshots/t000.0s_top.png"
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   ls "$work/run/plots/"*.png >/dev/null
 fi
+# the plugin built here, in a study beside the built-in laws, run by the installed CLI (found by
+# its path); its runs equal those of the installed copy of the same law (found by its name)
+data="$work/prefix/share/twistbench/scenarios"
+cat > "$work/plugin_study.yaml" <<EOF
+name: consumer_plugin
+base: $data/paper_path_plugin.yaml
+seed: 4
+controllers: [stsmc, smc, plugin]
+overrides: [duration_s=30, "controller.plugin.library=$work/build/my_pi_law.so"]
+monte_carlo:
+  samples: 2
+  parameters:
+    - {key: robot.initial_pose.theta_deg, distribution: uniform, min: 10, max: 30}
+EOF
+"$work/prefix/bin/twistbench" batch "$work/plugin_study.yaml" -j2 --out "$work/plugin_study" \
+  2>/dev/null
+test "$(grep -c ",plugin,.*,ok," "$work/plugin_study/results.csv")" = 2
+"$work/prefix/bin/twistbench" run "$data/paper_path_plugin.yaml" --set duration_s=30 \
+  --set controller.plugin.library="$work/build/my_pi_law.so" --no-plots --out "$work/own" -q
+"$work/prefix/bin/twistbench" run "$data/paper_path_plugin.yaml" --set duration_s=30 \
+  --no-plots --out "$work/installed" -q
+cmp "$work/own/log.csv" "$work/installed/log.csv"
 echo "consumer: 1 passed, 0 failed"

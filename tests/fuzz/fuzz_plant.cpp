@@ -16,6 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   twistbench::Scenario s = *loaded.scenario;
   // a real robot is not built; the rest runs briefly (the loop, not the path, is under test)
   if (!twistbench::IsSimulated(s.robot.backend)) return 0;
+  // nor a law in Python (whose module the input may point at any file): the built-in STSMC
+  // drives the plant instead
+  if (s.controller.type == twistbench::kPythonLawType) s.controller.type = "stsmc";
   s.duration_s = std::min(s.duration_s, 0.2);
   s.metrics.transient_s = 0.0;
   (void)twistbench::RunScenario(s);

@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "sim/laws/plugin_law.hpp"
 #include "sim/loader/scenario_loader.hpp"
 #include "sim/run/recorder.hpp"
 #include "sim/run/runner.hpp"
@@ -38,9 +39,15 @@ std::string ReadText(const fs::path& file) {
   return text.str();
 }
 
-// the message with the source folder written as <src>, so that the file is the same in any
-// checkout
+// the message with the source folder written as <src> and the plugin search path as <laws>, so
+// that the file is the same in any checkout and build folder
 std::string Portable(std::string text) {
+  for (const std::filesystem::path& folder : LawPluginSearchPath()) {
+    const std::string laws = folder.string();
+    for (std::size_t at = text.find(laws); at != std::string::npos; at = text.find(laws, at)) {
+      text.replace(at, laws.size(), "<laws>");
+    }
+  }
   const std::string src = kSource.string();
   for (std::size_t at = text.find(src); at != std::string::npos; at = text.find(src, at)) {
     text.replace(at, src.size(), "<src>");

@@ -415,6 +415,19 @@ KeyCase K(std::string key, std::vector<std::string> overrides, Effect effect,
 // a lighter robot for robot.model: the bundled file with another mass and wheel radius
 std::string LightModelFile() { return ::testing::TempDir() + "twistbench_model_light.yaml"; }
 
+// the bundled PI law of s in Python and as a plugin (scenarios/laws/), with `more`
+std::vector<std::string> PythonLaw(std::vector<std::string> more = {}) {
+  more.insert(more.begin(), {"controller.type=python",
+                             "controller.python.module=" + std::string(TWISTBENCH_SOURCE_DIR) +
+                                 "/scenarios/laws/pi_s.py",
+                             "controller.python.class=PiS"});
+  return more;
+}
+std::vector<std::string> PluginLaw(std::vector<std::string> more = {}) {
+  more.insert(more.begin(), {"controller.type=plugin", "controller.plugin.library=pi_s_plugin"});
+  return more;
+}
+
 std::vector<KeyCase> KeyCases() {
   using B = BackendType;
   return {
@@ -496,6 +509,20 @@ std::vector<KeyCase> KeyCases() {
         {}),
       K("controller.limits.dv_max_mps2", {"controller.limits.dv_max_mps2=0.1"}, Effect::kLog, {}),
       K("controller.limits.dw_max_radps2", {"controller.limits.dw_max_radps2=0.5"}, Effect::kLog,
+        {}),
+      // the laws from outside: each key of theirs makes the run another law's
+      K("controller.python", PythonLaw(), Effect::kLog, {}),
+      K("controller.python.module", PythonLaw(), Effect::kLog, {}),
+      K("controller.python.class", PythonLaw(), Effect::kLog, {}),
+      K("controller.python.params", PythonLaw({"controller.python.params.kp=0.3"}), Effect::kLog,
+        {}),
+      K("controller.python.interpreter", PythonLaw({"controller.python.interpreter=python3"}),
+        Effect::kLog, {}),
+      K("controller.python.timeout_s", PythonLaw({"controller.python.timeout_s=30"}), Effect::kLog,
+        {}),
+      K("controller.plugin", PluginLaw(), Effect::kLog, {}),
+      K("controller.plugin.library", PluginLaw(), Effect::kLog, {}),
+      K("controller.plugin.params", PluginLaw({"controller.plugin.params.kp=0.3"}), Effect::kLog,
         {}),
       K("metrics.transient_s", {"metrics.transient_s=1"}, Effect::kMetrics, {}),
       K("metrics.settling_band", {"metrics.settling_band[0]=5"}, Effect::kMetrics, {}),

@@ -9,13 +9,16 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/config_fixtures.hpp"
 #include "controller/control_law.hpp"
 #include "sim/study/compare.hpp"
 
@@ -482,6 +485,60 @@ sweeps:
   EXPECT_NE(ReadFile(dir_ / "d" / "summary.md").find("50 %"), std::string::npos);
 }
 
+// control laws from outside the build in a study beside a built-in one: a Python law whose
+// params are swept like any key, each of its runs a Python process of its own, and the same law
+// as a plugin; the same bytes whatever -j. A sweep value the Python law refuses fails those runs
+// with the traceback's last line, and the study goes on
+TEST_F(StudyTest, LawsFromOutsideRunInParallelAndTheirFailuresAreRecorded) {
+  const StudySpec s = Study(R"(
+name: outside_laws
+base: ../paper_path_python.yaml
+seed: 3
+controllers: [stsmc, python, plugin]
+overrides: [duration_s=12, metrics.transient_s=0, controller.plugin.library=pi_s_plugin]
+sweeps:
+  - {key: controller.python.params.kp, values: [0.1, 0.2, oops]}
+monte_carlo:
+  samples: 2
+  parameters:
+    - {key: robot.initial_pose.theta_deg, distribution: uniform, min: 10, max: 30}
+)");
+  ASSERT_EQ(RunBatchCode(s, Options(1, 0, 1, false, dir_ / "j1")), 1);
+  ASSERT_EQ(RunBatchCode(s, Options(2, 0, 1, false, dir_ / "j2")), 1);
+  const std::string csv = ReadFile(dir_ / "j1" / "results.csv");
+  EXPECT_EQ(csv, ReadFile(dir_ / "j2" / "results.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 19);
+  const std::string failed =
+      ",failed,controller.python: ValueError: could not convert string to float: 'oops' "
+      "(pi_s.py:";
+  std::size_t failures = 0;
+  for (std::size_t at = csv.find(failed); at != std::string::npos; at = csv.find(failed, at + 1)) {
+    ++failures;
+  }
+  EXPECT_EQ(failures, 2u) << csv;
+  // by (controller, kp, sample): the status and metrics. The Python runs of the other values are
+  // ok and differ with kp; the plugin (kp = 0.1 always, ok at every point) gives the Python law's
+  // runs of kp = 0.1 (the same draws: a grid point's draws are its own)
+  std::map<std::string, std::string> runs;
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);  // the header
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_GT(f.size(), 8u);
+    // run_id, base, controller, sample, kp, theta_deg, seed, status, ...
+    runs[f[2] + " " + f[4] + " " + f[3]] = line.substr(line.find(',' + f[7] + ','));
+  }
+  for (const std::string sample : {"0", "1"}) {
+    EXPECT_EQ(runs.at("plugin 0.1 " + sample), runs.at("python 0.1 " + sample));
+    EXPECT_EQ(runs.at("plugin oops " + sample).rfind(",ok,", 0), 0u);
+    EXPECT_NE(runs.at("python 0.2 " + sample), runs.at("python 0.1 " + sample));
+    EXPECT_EQ(runs.at("python 0.1 " + sample).rfind(",ok,", 0), 0u);
+  }
+}
+
 TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   const fs::path file = dir_ / "bad.yaml";
   std::ofstream(file) << "name: bad\n"
@@ -499,11 +556,8 @@ TEST_F(StudyTest, BadStudyFilesGetFileLineColumnErrors) {
   ASSERT_EQ(messages.size(), 10u) << ::testing::PrintToString(messages);
   EXPECT_EQ(messages[0].rfind(f + ":2:7: base: the base scenario does not load: ", 0), 0u)
       << messages[0];
-  std::string laws;  // the registry's names, as the message lists them
-  for (const ControlLawInfo& law : ControlLaws()) {
-    laws += (laws.empty() ? "" : ", ") + std::string(law.name);
-  }
-  EXPECT_EQ(messages[1], f + ":3:22: controllers[1]: must be one of " + laws + " (got pid)");
+  EXPECT_EQ(messages[1],
+            f + ":3:22: controllers[1]: must be one of " + testing::LawChoices() + " (got pid)");
   EXPECT_EQ(messages[2], f + ":5:30: sweeps[0].valus: unknown key (did you mean \"values\"?)");
   EXPECT_EQ(messages[3], f + ":5:5: sweeps[0].values: missing required key");
   EXPECT_EQ(messages[4],

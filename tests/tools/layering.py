@@ -30,8 +30,10 @@ ALLOWED = {
     "sim/config": ["controller", "sim/io", "sim/scenario"],
     "sim/disturbances": ["controller", "sim/io", "sim/scenario", "sim/config"],
     "sim/plant": ["controller", "sim/hal", "sim/scenario", "sim/config", "sim/disturbances"],
-    "sim/loader": ["controller", "sim/io", "sim/scenario", "sim/config", "sim/disturbances"],
+    "sim/loader": ["controller", "sim/io", "sim/scenario", "sim/config", "sim/disturbances",
+                   "sim/laws"],
     "sim/identify": ["sim/io"],
+    "sim/laws": ["controller", "sim/io", "sim/scenario"],
 }
 # a backend sees the structs, the HAL, the firmware, the plant and the disturbances; never the
 # loader, the runner or another backend

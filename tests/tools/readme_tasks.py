@@ -3,11 +3,12 @@
 
 The README marks each task's blocks with an HTML comment before the fence:
 `<!-- task: NAME -->` is a shell block, run by bash from the top of a checkout;
-`<!-- task: law PATH -->` is a file the task asks the reader to save at PATH first.
+`<!-- task: law PATH -->` is a file the task asks the reader to save at PATH first;
+`<!-- task: shows PATH -->` is a part of the checkout's file PATH, shown as it is.
 
     readme_tasks.py SOURCE_DIR BUILD_DIR WORK_DIR TASK
 
-A task that uses the built tree (compare, study) runs in WORK_DIR, where `build`, `scenarios`,
+A task that uses the built tree (compare, study, python, plugin) runs in WORK_DIR, where `build`, `scenarios`,
 `models` and `tools` are links to the checkout and its build, so its outputs land in WORK_DIR.
 A task that changes the source (own) runs in a copy of the checkout with a fresh build (what
 tools/demo.sh left behind, without the tests and unoptimised), saves its files there, then runs
@@ -124,13 +125,48 @@ def task_own(source, build, work, found):
     expect(len(rows) == 36 and sum(r["controller"] == "my_law" for r in rows) == 12,
            "36 runs, 12 of them the new law's")
 
+def check_law_from_outside(work, law):
+    """What the README's commands of a law from outside (`python`, `plugin`) wrote: its run
+    (runs/LAW_law) ended ok, and its study (runs/studies/LAW_law) has 24 runs, all ok, 8 its."""
+    metrics = (work / f"runs/{law}_law/metrics.json").read_text()
+    expect('"status": "ok"' in metrics and f'"controller": "{law}"' in metrics,
+           f"the {law} law's run ended ok")
+    folder = work / f"runs/studies/{law}_law"
+    expect((folder / "report.html").is_file(), f"{law}_law/report.html")
+    with open(folder / "results.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    expect(len(rows) == 24 and all(r["status"] == "ok" for r in rows) and
+           sum(r["controller"] == law for r in rows) == 8,
+           f"24 runs, all ok, 8 of them the {law} law's")
+
+
+def task_python(source, build, work, found):
+    # the law the README shows is the bundled one
+    law = (source / "scenarios/laws/pi_s.py").read_text()
+    shown = found.get("shows", [])
+    expect(shown and all(path == "scenarios/laws/pi_s.py" and text in law for path, text in shown),
+           "the README's PiS is scenarios/laws/pi_s.py's")
+    work = linked_work(source, build, work)
+    out = run_block(found["python"][0][1], work)
+    check_law_from_outside(work, "python")
+    expect(re.search(r"stsmc vs python \| all \| rms_Lh_e_m \|.*\| better \|", out),
+           "STSMC's RMS Lh_e better than PI's, as the README says")
+
+
+def task_plugin(source, build, work, found):
+    work = linked_work(source, build, work)
+    run_block(found["plugin"][0][1], work)
+    check_law_from_outside(work, "plugin")
+
+
 def main():
     source, build, work = (pathlib.Path(a).resolve() for a in sys.argv[1:4])
     task = sys.argv[4]
     found = blocks((source / "README.md").read_text())
     expect(task in found, f"README has a block marked `task: {task}`")
-    {"compare": task_compare, "study": task_study, "own": task_own}[task](source, build, work,
-                                                                        found)
+    tasks = {"compare": task_compare, "study": task_study, "own": task_own, "python": task_python,
+             "plugin": task_plugin}
+    tasks[task](source, build, work, found)
     print(f"README task {task}: ok")
 
 
