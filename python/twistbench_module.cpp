@@ -640,6 +640,156 @@ py::dict Compare(const py::object& suite_path, const py::object& out, int jobs) 
   return verdict;
 }
 
+// The command of a step: a law of the command kind whose output the caller sets each period
+class ActionLaw final : public tb::ControlLaw {
+ public:
+  tb::LawOutputKind output_kind() const override { return tb::LawOutputKind::kCommand; }
+  tb::LawOutput Evaluate(const tb::LawInput& /*in*/) override {
+    return tb::LawOutput{.value = {command_.v_mps, command_.w_radps}, .sigma = {}};
+  }
+  void Set(const tb::Twist2& command) { command_ = command; }
+
+ private:
+  tb::Twist2 command_;
+};
+
+py::tuple Pair(double a, double b) { return py::make_tuple(a, b); }
+py::tuple PoseTuple(const tb::Pose2& p) { return py::make_tuple(p.x_m, p.y_m, p.theta_rad); }
+
+/// A scenario as an episode, one control period a step, in Gymnasium's conventions
+/// (twistbench.Env): the action replaces the controller's law; the firmware, the disturbances
+/// and the limits act as in a run, and the episode's result is the run's.
+class PyEnv {
+ public:
+  PyEnv(const py::object& scenario_or_path, const py::object& overrides, std::string action)
+      : action_kind_(std::move(action)) {
+    if (action_kind_ != "twist" && action_kind_ != "wheels") {
+      throw py::value_error(
+          fmt::format("action must be \"twist\" (v, w) or \"wheels\" (omega_R, omega_L) "
+                      "(got \"{}\")",
+                      action_kind_));
+    }
+    const std::vector<std::string> extra = ToOverrides(overrides);
+    if (py::isinstance<PyScenario>(scenario_or_path)) {
+      const PyScenario& given = scenario_or_path.cast<const PyScenario&>();
+      std::vector<std::string> all = given.overrides;
+      all.insert(all.end(), extra.begin(), extra.end());
+      scenario_ = std::make_shared<PyScenario>(Load(given.file, all));
+    } else {
+      scenario_ = std::make_shared<PyScenario>(Load(ToPath(scenario_or_path, "scenario"), extra));
+    }
+    if (scenario_->scenario.feedback == tb::FeedbackSource::kNone) {
+      throw py::value_error(
+          "controller.feedback is none (open loop): the reference drives the robot, not the "
+          "actions");
+    }
+  }
+
+  // (observation, info)
+  py::tuple Reset(const py::object& seed) {
+    episode_ = std::make_unique<tb::Scenario>(scenario_->scenario);
+    if (!seed.is_none()) episode_->seed = seed.cast<std::uint64_t>();
+    loop_.reset();
+    backend_ = tb::Backend{};
+    finished_.reset();
+    reference_ = tb::MakeReference(episode_->reference);
+    backend_ = tb::MakeBackend(*episode_);
+    auto law = std::make_unique<ActionLaw>();
+    action_ = law.get();
+    loop_ = std::make_unique<tb::ClosedLoop>(*episode_, *reference_, *backend_.robot,
+                                             backend_.plant, std::move(law));
+    if (!loop_->Start() || !loop_->Observe()) {
+      End();
+      throw std::runtime_error(fmt::format("the episode cannot start: {}", loop_->reason()));
+    }
+    last_observation_ = Observation();
+    return py::make_tuple(last_observation_, Info());
+  }
+
+  // (observation, reward, terminated, truncated, info)
+  py::tuple Step(const py::object& action) {
+    if (loop_ == nullptr) throw std::runtime_error("reset() first");
+    if (finished_) throw std::runtime_error("the episode is over: reset() starts another");
+    const auto pair = action.cast<std::vector<double>>();
+    if (pair.size() != 2) {
+      throw py::value_error(fmt::format("an action is two numbers (got {})", pair.size()));
+    }
+    const tb::Twist2 command =
+        action_kind_ == "twist"
+            ? tb::Twist2{pair[0], pair[1]}
+            : tb::TwistFromWheelSpeeds({pair[0], pair[1]}, episode_->robot.model.geometry);
+    action_->Set(command);
+    // the period's row (its command, its checks, its write), then the next period's sensors
+    const bool going = loop_->Act() && loop_->Observe();
+    if (going) last_observation_ = Observation();
+    const py::dict info = Info();
+    bool terminated = false, truncated = false;
+    if (!going) {
+      terminated = loop_->status() != tb::RunStatus::kOk;
+      truncated = !terminated;
+      End();
+    }
+    return py::make_tuple(last_observation_, 0.0, terminated, truncated, info);
+  }
+
+  // the episode's log and metrics, as `run` gives them
+  PyResult Result() const {
+    if (!finished_) throw std::runtime_error("the episode is not over");
+    auto run = std::make_shared<tb::RunResult>(*finished_);
+    auto scenario = std::make_shared<PyScenario>(*scenario_);
+    scenario->scenario = *episode_;
+    return PyResult{scenario, run, MakeLog(*run), std::nullopt};
+  }
+
+  std::shared_ptr<PyScenario> scenario() const { return scenario_; }
+  const std::string& action_kind() const { return action_kind_; }
+
+ private:
+  void End() { finished_ = loop_->Finish(); }
+
+  // what the robot's sensors and odometry give at t_k, and the reference
+  py::dict Observation() const {
+    const tb::SensorState& s = loop_->sensors();
+    const tb::LogRow& row = loop_->row();
+    py::dict obs;
+    obs["t_s"] = row.t_s;
+    obs["odometry"] = PoseTuple(row.odometry_pose);
+    obs["encoder_ticks"] = py::make_tuple(s.encoder_ticks[0], s.encoder_ticks[1]);
+    obs["wheel_speeds_radps"] = Pair(s.wheel_speeds.right_radps, s.wheel_speeds.left_radps);
+    obs["gyro_radps"] = s.gyro_z_radps;
+    obs["gyro_angle_rad"] = s.gyro_angle_rad;
+    if (s.has_reported_pose) obs["reported_pose"] = PoseTuple(s.reported_pose);
+    obs["reference"] =
+        py::make_tuple(row.reference.pose.x_m, row.reference.pose.y_m, row.reference.pose.theta_rad,
+                       row.reference.v_mps, row.reference.w_radps);
+    obs["feedback"] = PoseTuple(row.feedback_pose);
+    return obs;
+  }
+
+  // what is true but not observed: the pose, the errors, the status
+  py::dict Info() const {
+    const tb::LogRow& row = loop_->row();
+    py::dict info;
+    info["t_s"] = row.t_s;
+    info["true_pose"] = PoseTuple(row.true_pose);
+    info["Lh_e_m"] = row.true_error.e(0);
+    info["phi_e_rad"] = row.true_error.e(1);
+    info["status"] = tb::RunStatusName(loop_->status());
+    info["reason"] = loop_->reason();
+    return info;
+  }
+
+  std::string action_kind_;
+  std::shared_ptr<PyScenario> scenario_;
+  std::unique_ptr<tb::Scenario> episode_;  // the scenario with the reset's seed
+  std::unique_ptr<tb::Reference> reference_;
+  tb::Backend backend_;
+  ActionLaw* action_ = nullptr;  // the loop's controller's
+  std::unique_ptr<tb::ClosedLoop> loop_;
+  std::optional<tb::RunResult> finished_;
+  py::dict last_observation_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(twistbench, m) {
@@ -737,6 +887,30 @@ PYBIND11_MODULE(twistbench, m) {
       .def("__repr__", [](const PyResult& r) {
         return fmt::format("<twistbench.Result {} {}: {} periods>", r.scenario->scenario.name,
                            tb::RunStatusName(r.run->status), r.run->rows.size());
+      });
+
+  py::class_<PyEnv>(m, "Env",
+                    "A scenario as an episode, one control period a step, in Gymnasium's "
+                    "conventions: reset(seed) -> (observation, info); step(action) -> "
+                    "(observation, reward, terminated, truncated, info), reward always 0.0. "
+                    "The action, (v, w) or (omega_R, omega_L), replaces the controller's law; "
+                    "the firmware, disturbances and limits act as in a run. result() is the "
+                    "finished episode's Result, as run gives it.")
+      .def(py::init<const py::object&, const py::object&, std::string>(), py::arg("scenario"),
+           py::arg("overrides") = py::none(), py::kw_only(), py::arg("action") = "twist")
+      .def("reset", &PyEnv::Reset, py::kw_only(), py::arg("seed") = py::none(),
+           "Starts an episode (seed: the scenario's seed, else its own); (observation, info)")
+      .def("step", &PyEnv::Step, py::arg("action"),
+           "One control period with this command; (observation, 0.0, terminated, truncated, "
+           "info)")
+      .def("result", &PyEnv::Result, "The finished episode as a Result (log, metrics, log_csv)")
+      .def_property_readonly("scenario", &PyEnv::scenario)
+      .def_property_readonly("action", &PyEnv::action_kind, "twist or wheels")
+      .def_property_readonly(
+          "period_s", [](const PyEnv& e) { return e.scenario()->scenario.controller.period_s; })
+      .def("__repr__", [](const PyEnv& e) {
+        return fmt::format("<twistbench.Env {}: action {}>", e.scenario()->scenario.name,
+                           e.action_kind());
       });
 
   py::class_<PyBatchResult>(m, "BatchResult", "A finished study (batch): results.csv and more")
