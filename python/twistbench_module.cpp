@@ -687,11 +687,19 @@ class PyEnv {
 
   // (observation, info)
   py::tuple Reset(const py::object& seed) {
-    episode_ = std::make_unique<tb::Scenario>(scenario_->scenario);
-    if (!seed.is_none()) episode_->seed = seed.cast<std::uint64_t>();
+    const std::uint64_t episode_seed =
+        seed.is_none() ? scenario_->scenario.seed : seed.cast<std::uint64_t>();
+    // the last episode's loop, then its robot (the wrappers before the backend they hold), then
+    // what they read
     loop_.reset();
+    action_ = nullptr;
+    backend_.disturbed.reset();
+    backend_.firmware.reset();
     backend_ = tb::Backend{};
+    reference_.reset();
     finished_.reset();
+    episode_ = std::make_unique<tb::Scenario>(scenario_->scenario);
+    episode_->seed = episode_seed;
     reference_ = tb::MakeReference(episode_->reference);
     backend_ = tb::MakeBackend(*episode_);
     auto law = std::make_unique<ActionLaw>();
@@ -699,8 +707,9 @@ class PyEnv {
     loop_ = std::make_unique<tb::ClosedLoop>(*episode_, *reference_, *backend_.robot,
                                              backend_.plant, std::move(law));
     if (!loop_->Start() || !loop_->Observe()) {
+      const std::string why = loop_->reason();
       End();
-      throw std::runtime_error(fmt::format("the episode cannot start: {}", loop_->reason()));
+      throw std::runtime_error(fmt::format("the episode cannot start: {}", why));
     }
     last_observation_ = Observation();
     return py::make_tuple(last_observation_, Info());

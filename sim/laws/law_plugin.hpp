@@ -101,6 +101,9 @@ twistbench_law_plugin Table(const char* name) {
     } catch (const std::exception& e) {
       CopyError(e.what(), error, size);
       return nullptr;
+    } catch (...) {  // nothing may cross the C boundary
+      CopyError("an exception that is not a std::exception", error, size);
+      return nullptr;
     }
   };
   table.update = [](void* law, const twistbench_law_input* in, twistbench_law_output* out,
@@ -121,6 +124,9 @@ twistbench_law_plugin Table(const char* name) {
     } catch (const std::exception& e) {
       CopyError(e.what(), error, size);
       return 1;
+    } catch (...) {
+      CopyError("an exception that is not a std::exception", error, size);
+      return 1;
     }
   };
   table.advance = [](void* law, const twistbench_law_input* in, char* error,
@@ -131,6 +137,9 @@ twistbench_law_plugin Table(const char* name) {
       return 0;
     } catch (const std::exception& e) {
       CopyError(e.what(), error, size);
+      return 1;
+    } catch (...) {
+      CopyError("an exception that is not a std::exception", error, size);
       return 1;
     }
   };

@@ -131,7 +131,9 @@ std::optional<std::filesystem::path> FindLawPlugin(const std::string& name) {
   for (const std::filesystem::path& folder : LawPluginSearchPath()) {
     std::error_code ec;
     const std::filesystem::path file = folder / (name + ".so");
-    if (std::filesystem::is_regular_file(file, ec)) return file.lexically_normal();
+    if (std::filesystem::is_regular_file(file, ec)) {
+      return std::filesystem::absolute(file).lexically_normal();  // dlopen's: with a /
+    }
   }
   return std::nullopt;
 }
@@ -167,10 +169,10 @@ const twistbench_law_plugin* LoadLawPlugin(const std::filesystem::path& library,
                  t == nullptr || t->abi_version != TWISTBENCH_LAW_ABI_VERSION ||
                  t->input_size != sizeof(twistbench_law_input) || t->create == nullptr ||
                  t->update == nullptr || t->advance == nullptr || t->destroy == nullptr ||
-                 t->name == nullptr) {
+                 t->name == nullptr || (t->output_kind != 0 && t->output_kind != 1)) {
         error =
-            "its twistbench_law_table is not of this ABI (a null table or function, or "
-            "another input size)";
+            "its twistbench_law_table is not of this ABI (a null table, function or name, "
+            "another input size, or an output_kind other than 0 and 1)";
       } else {
         table = t;
       }

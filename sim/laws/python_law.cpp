@@ -35,8 +35,9 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "the law's messages are little-endian");
 
-constexpr int kChildFd = 3;  // the socket, in the law's process
-constexpr int kAnswer = 4;   // sigma and the output
+constexpr int kChildFd = 3;                      // the socket, in the law's process
+constexpr int kAnswer = 4;                       // sigma and the output
+constexpr std::uint32_t kMaxMessage = 1U << 24;  // a traceback's bytes at the most
 using Clock = std::chrono::steady_clock;
 
 [[noreturn]] void Fail(const std::string& why) { throw ControlLawError(why); }
@@ -75,6 +76,23 @@ std::string Ended(int status) {
   return "ended";
 }
 
+// waits for `pid` to end, at most `grace` (then kills it): its waitpid status
+int Reap(pid_t pid, std::chrono::milliseconds grace) {
+  int status = 0;
+  const auto deadline = Clock::now() + grace;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) return status;
+    if (done < 0 && errno != EINTR) return 0;  // not ours to wait for (cannot happen)
+    if (Clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  kill(pid, SIGKILL);
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
 // The interpreter running law_host.py, and the socket to it.
 class HostProcess {
  public:
@@ -88,26 +106,38 @@ class HostProcess {
     // away from the low numbers, so that the dup2 onto kChildFd is never onto itself (which
     // would leave it close-on-exec)
     const int child = fcntl(pair[1], F_DUPFD_CLOEXEC, 10);
+    const int dup_errno = errno;
     close(pair[1]);
     if (child < 0) {
-      Fail(fmt::format("controller.python: cannot make a socket: {}", std::strerror(errno)));
+      CloseSocket();
+      Fail(fmt::format("controller.python: cannot make a socket: {}", std::strerror(dup_errno)));
     }
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, 2, 1);  // the law's printing: to stderr
     posix_spawn_file_actions_adddup2(&actions, child, kChildFd);
+    // nothing else of ours: files and sockets other threads hold open stay theirs
+    posix_spawn_file_actions_addclosefrom_np(&actions, kChildFd + 1);
+    // a process group of its own: a terminal's Ctrl-C is twistbench's to handle (a study
+    // finishes the runs in progress and keeps them), not a KeyboardInterrupt in the law
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
     std::string script(kLawHostScript);
     std::string fd = std::to_string(kChildFd);
     std::string dash_b = "-B", dash_c = "-c";
     std::vector<char*> argv = {interpreter_.data(), dash_b.data(), dash_c.data(),
                                script.data(),       fd.data(),     nullptr};
     const int spawned =
-        posix_spawnp(&pid_, interpreter_.c_str(), &actions, nullptr, argv.data(), environ);
+        posix_spawnp(&pid_, interpreter_.c_str(), &actions, &attributes, argv.data(), environ);
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
     close(child);
     if (spawned != 0) {
       pid_ = -1;
+      CloseSocket();
       Fail(fmt::format("controller.python.interpreter: cannot run {}: {}", interpreter_,
                        std::strerror(spawned)));
     }
@@ -117,18 +147,8 @@ class HostProcess {
 
   // closing the socket ends the host; a host that does not end within a second is killed
   ~HostProcess() {
-    if (fd_ >= 0) close(fd_);
-    if (pid_ <= 0) return;
-    int status = 0;
-    const auto deadline = Clock::now() + std::chrono::seconds(1);
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (Clock::now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
+    CloseSocket();
+    if (pid_ > 0) Reap(pid_, std::chrono::seconds(1));
   }
 
   void Send(std::string_view payload) {
@@ -153,6 +173,12 @@ class HostProcess {
     ReadExactly(head.data(), head.size(), deadline, waiting_for);
     std::uint32_t size = 0;
     std::memcpy(&size, head.data(), sizeof size);
+    if (size > kMaxMessage) {
+      Fail(
+          fmt::format("controller.python: the Python process sent a message of {} bytes, more "
+                      "than the {} a law's answer or traceback may take",
+                      size, kMaxMessage));
+    }
     std::string payload(size, '\0');
     ReadExactly(payload.data(), payload.size(), deadline, waiting_for);
     return payload;
@@ -177,18 +203,22 @@ class HostProcess {
     }
   }
 
+  void CloseSocket() {
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+  }
+
   [[noreturn]] void TimedOut(std::string_view waiting_for) {
-    kill(pid_, SIGKILL);
-    int status = 0;
-    waitpid(pid_, &status, 0);
+    Reap(pid_, std::chrono::milliseconds(0));
     pid_ = -1;
     Fail(fmt::format("controller.python: no answer to {} within timeout_s = {} s (killed)",
                      waiting_for, timeout_s_));
   }
 
+  // the socket closed: the process ends (or, holding on, is killed after a second)
   [[noreturn]] void Died() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
+    CloseSocket();
+    const int status = Reap(pid_, std::chrono::seconds(1));
     pid_ = -1;
     Fail(fmt::format("controller.python: the Python process ({}) {}", interpreter_, Ended(status)));
   }

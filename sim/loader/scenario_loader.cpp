@@ -629,7 +629,12 @@ std::optional<std::string> ReadLawParams(const MapReader& law, bool python_names
                  fmt::format("a keyword argument must be a Python name (got {})", p->keys[i]));
     }
   }
-  return ToJson(errors, *p, path).dump();
+  try {
+    return ToJson(errors, *p, path).dump();
+  } catch (const nlohmann::json::type_error&) {  // the one error dump has: text not UTF-8
+    errors.Add(p->source, path, "holds text that is not valid UTF-8");
+    return std::nullopt;
+  }
 }
 
 // the map `key` of a law from outside (controller.python, controller.plugin), or nullptr; an
@@ -645,6 +650,9 @@ const TreeNode* LawMap(const MapReader& ctl, std::string_view key, bool chosen,
   }
   return node;
 }
+
+// the longest controller.python.timeout_s: about 11 days, far beyond any run's period
+constexpr double kMaxLawTimeoutS = 1e6;
 
 // controller.python: the module (a file that exists), the class (a Python name), its keyword
 // arguments (a map keyed by Python names), the interpreter and the timeout. `chosen`: the
@@ -690,6 +698,10 @@ void ReadPythonLaw(const MapReader& ctl, const std::filesystem::path& scenario_f
     }
   }
   ReadNumbersOf(py, spec);  // timeout_s
+  if (const TreeNode* t = py.Get("timeout_s"); t != nullptr && spec.timeout_s > kMaxLawTimeoutS) {
+    errors.Add(t->source, py.Path("timeout_s"),
+               fmt::format("must be at most {:g} s (got {})", kMaxLawTimeoutS, Describe(*t)));
+  }
   out = std::move(spec);
 }
 

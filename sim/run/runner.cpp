@@ -165,9 +165,16 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const Reference& reference, Rob
   } catch (const ControlLawError& e) {
     Fail(RunStatus::kFailed, e.what());
     return;
+  } catch (const std::exception& e) {  // out of memory, a system error: the run's, not ours
+    Fail(RunStatus::kFailed, fmt::format("controller: {}", e.what()));
+    return;
   }
   controller_.emplace(scenario.controller, scenario.formation, scenario.robot.model.geometry,
                       std::move(law));
+}
+
+ClosedLoop::~ClosedLoop() {
+  if (activated_) robot_.Deactivate();
 }
 
 void ClosedLoop::Fail(RunStatus status, std::string why) {
@@ -253,6 +260,9 @@ bool ClosedLoop::Act() {
       row.control = controller_->Update(row.feedback_pose, row.reference);
     } catch (const ControlLawError& e) {
       Fail(RunStatus::kFailed, fmt::format("{} (at t = {} s)", e.what(), t_s));
+      return false;
+    } catch (const std::exception& e) {
+      Fail(RunStatus::kFailed, fmt::format("controller: {} (at t = {} s)", e.what(), t_s));
       return false;
     }
   }

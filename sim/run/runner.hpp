@@ -95,6 +95,8 @@ class ClosedLoop {
              SimulatedPlant* plant, std::unique_ptr<ControlLaw> law = nullptr);
   ClosedLoop(const ClosedLoop&) = delete;
   ClosedLoop& operator=(const ClosedLoop&) = delete;
+  /// An abandoned loop (a step API's episode not run to its end) deactivates its robot.
+  ~ClosedLoop();
 
   /// Configures and activates the robot; false when the run has ended.
   bool Start();

@@ -561,8 +561,8 @@ struct PythonLawSpec {
     a.Visit(F(timeout_s, {.key = "timeout_s",
                           .unit = "s",
                           .rule = Rule::kPositive,
-                          .doc = "the longest the law may take to start or to answer a period; "
-                                 "beyond it the run fails"}));
+                          .doc = "the longest the law may take to start or to answer a period "
+                                 "(at most 1e6 s); beyond it the run fails"}));
   }
 };
 

@@ -240,6 +240,10 @@ TEST(PythonLawLoaderTest, BadLawsAreRefusedWithFileLineColumn) {
                 At(7, 72,
                    "controller.python.params.a-b: a keyword argument must be a Python "
                    "name (got a-b)")}));
+  EXPECT_EQ(messages("  type: python\n  python: {module: ../../scenarios/laws/pi_s.py, class: "
+                     "PiS, timeout_s: 1e7}\n"),
+            std::vector<std::string>{
+                At(7, 73, "controller.python.timeout_s: must be at most 1e+06 s (got 1e7)")});
   EXPECT_EQ(messages("  type: python\n  python: {modul: x.py, class: Law}\n"),
             (std::vector<std::string>{
                 At(7, 11, "controller.python.module: missing required key"),

@@ -228,6 +228,45 @@ TEST_F(CliTest, InterruptedBatchExits130AndResumes) {
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 16);  // header + 15 runs
 }
 
+// Ctrl-C as a terminal sends it, to the whole process group, on a study of a Python law: the
+// laws' processes are in groups of their own, so they do not see it; the runs in progress
+// finish ok (no KeyboardInterrupt in the journal) and --resume finishes the study
+TEST_F(CliTest, CtrlCOnAStudyOfAPythonLawIsTheStudysToHandle) {
+  const fs::path study =
+      fs::path(TWISTBENCH_SOURCE_DIR) / "scenarios" / "studies" / "python_law.yaml";
+  const fs::path out = dir_ / "study";
+  const pid_t child = fork();
+  if (child == 0) {
+    setpgid(0, 0);  // a terminal's foreground group of its own
+    execl(TWISTBENCH_CLI, TWISTBENCH_CLI, "batch", study.c_str(), "-j", "2", "-q", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(child, 0);
+  const fs::path journal = out / "journal.csv";
+  for (int k = 0; k < 5000; ++k) {
+    if (fs::exists(journal)) {
+      const std::string j = ReadFile(journal);
+      if (std::count(j.begin(), j.end(), '\n') >= 4) break;  // some runs done, a Python one too
+    }
+    usleep(2000);
+  }
+  kill(-child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string kept = ReadFile(journal);
+  EXPECT_EQ(kept.find("KeyboardInterrupt"), std::string::npos) << kept;
+  EXPECT_EQ(kept.find(",failed,"), std::string::npos) << kept;
+  const CliResult resumed =
+      RunCli("batch " + study.string() + " -j 2 -q --resume --out " + out.string());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  const std::string results = ReadFile(out / "results.csv");
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 25);  // header + 24 runs
+  EXPECT_EQ(results.find(",failed,"), std::string::npos) << results;
+}
+
 // two batches on one folder: the second is refused (exit 2), naming the first one's pid, and
 // the first finishes untouched; --out '' is refused, not replaced by the default
 TEST_F(CliTest, ASecondBatchOnTheSameFolderIsRefused) {
